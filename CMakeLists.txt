@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(airtube VERSION 0.1.0 LANGUAGES CXX C)
+
+# AIRTUBE_FIRMWARE_ONLY builds just the portable firmware library: used by the cross builds
+# (toolchain/*.cmake), where the host-only parts (simulator, tools, LCM) must not be compiled.
+option(AIRTUBE_FIRMWARE_ONLY "Build only the firmware library (cross builds)" OFF)
+option(AIRTUBE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(AIRTUBE_BUILD_TESTS "Build the Catch2 tests" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake)
+include(AirtubeWarnings)
+
+if(AIRTUBE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Eigen 3.4 (header only). Found by its CMake config on the host; the cross toolchains point
+# at the same headers, which are portable.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(firmware)
+
+if(NOT AIRTUBE_FIRMWARE_ONLY)
+  add_subdirectory(sim)
+  add_subdirectory(tools)
+  if(AIRTUBE_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+endif()

@@ -1,0 +1,9 @@
+# The desktop plant simulator (host only).
+add_library(airtube_sim STATIC
+  src/nonlinear_dynamics.cpp
+  src/nonlinear_plant.cpp
+  src/model_comparison.cpp
+)
+target_include_directories(airtube_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airtube_sim PUBLIC airtube_firmware)
+airtube_strict_warnings(airtube_sim)

@@ -1,0 +1,113 @@
+#include "airtube/sim/nonlinear_plant.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "airtube/firmware/model/mixer.hpp"
+
+namespace airtube::sim {
+namespace {
+
+const char* const kStateNames[model::kNumStates] = {"x_m",     "y_m",     "z_m",      "vx_mps",
+                                                    "vy_mps",  "vz_mps",  "roll_rad", "pitch_rad",
+                                                    "yaw_rad", "p_radps", "q_radps",  "r_radps"};
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument("plant: " + what);
+}
+
+}  // namespace
+
+NonlinearPlant::NonlinearPlant(const Params& params, const PlantConfig& config)
+    : params_(params), config_(config) {
+  if (!params_.isValid()) fail("vehicle parameters are not valid (non-finite or non-positive)");
+  if (!std::isfinite(config_.substep_s) || config_.substep_s <= 0.0 || config_.substep_s > 0.1) {
+    std::ostringstream msg;
+    msg << "substep_s must be in (0, 0.1] s, got " << config_.substep_s;
+    fail(msg.str());
+  }
+}
+
+void NonlinearPlant::reset(const State& state, double time_s) {
+  for (int i = 0; i < model::kNumStates; ++i) {
+    if (!std::isfinite(state(i))) {
+      std::ostringstream msg;
+      msg << "state component " << kStateNames[i] << " is not finite (" << state(i) << ")";
+      fail(msg.str());
+    }
+  }
+  if (!std::isfinite(time_s)) fail("reset time is not finite");
+  state_ = state;
+  time_s_ = time_s;
+  on_ground_ = config_.ground_contact && state_(model::kPosZ) <= 0.0;
+  if (on_ground_) state_(model::kPosZ) = 0.0;
+}
+
+State NonlinearPlant::rk4Step(const Params& params, const State& state, const Forces& forces_n,
+                              double dt_s) {
+  const State k1 = nonlinearDerivative(params, state, forces_n);
+  const State k2 = nonlinearDerivative(params, state + 0.5 * dt_s * k1, forces_n);
+  const State k3 = nonlinearDerivative(params, state + 0.5 * dt_s * k2, forces_n);
+  const State k4 = nonlinearDerivative(params, state + dt_s * k3, forces_n);
+  return state + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+void NonlinearPlant::advance(const Forces& forces_n, double duration_s) {
+  for (int i = 0; i < model::kNumInputs; ++i) {
+    const double f = forces_n(i);
+    if (!std::isfinite(f) || f < params_.motor_force_min_n - 1.0 ||
+        f > params_.motor_force_max_n + 1.0) {
+      std::ostringstream msg;
+      msg << "motor " << (i + 1) << " force " << f << " N is outside [" << params_.motor_force_min_n
+          << ", " << params_.motor_force_max_n << "] N";
+      fail(msg.str());
+    }
+  }
+  if (!std::isfinite(duration_s) || duration_s <= 0.0) {
+    std::ostringstream msg;
+    msg << "duration_s must be positive and finite, got " << duration_s;
+    fail(msg.str());
+  }
+  // Whole sub-steps of equal length (the period is not always a multiple of the sub-step).
+  const int steps = static_cast<int>(std::ceil(duration_s / config_.substep_s - 1e-9));
+  const double dt_s = duration_s / steps;
+  for (int i = 0; i < steps; ++i) {
+    state_ = rk4Step(params_, state_, forces_n, dt_s);
+    if (config_.ground_contact) applyGroundContact(forces_n);
+  }
+  time_s_ += duration_s;
+  for (int i = 0; i < model::kNumStates; ++i) {
+    if (!std::isfinite(state_(i))) {
+      std::ostringstream msg;
+      msg << "integration diverged: " << kStateNames[i] << " became " << state_(i);
+      fail(msg.str());
+    }
+  }
+}
+
+void NonlinearPlant::applyGroundContact(const Forces& forces_n) {
+  using model::kPosZ;
+  using model::kVelZ;
+  if (state_(kPosZ) > 0.0) {
+    on_ground_ = false;
+    return;
+  }
+  state_(kPosZ) = 0.0;
+  if (state_(kVelZ) < 0.0) state_(kVelZ) = 0.0;
+  // Vertical thrust component against the weight: resting unless the rotors lift it.
+  const double thrust_n = forces_n.sum();
+  const double vertical_n =
+      thrust_n * std::cos(state_(model::kRoll)) * std::cos(state_(model::kPitch));
+  if (vertical_n <= params_.mass_kg * params_.gravity_mps2) {
+    on_ground_ = true;
+    state_.segment<3>(model::kVelX).setZero();
+    state_(model::kRoll) = 0.0;
+    state_(model::kPitch) = 0.0;
+    state_.segment<3>(model::kRateP).setZero();
+  } else {
+    on_ground_ = false;
+  }
+}
+
+}  // namespace airtube::sim

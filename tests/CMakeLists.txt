@@ -1,0 +1,28 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# Catch's main, compiled once (about 20 s) and shared by every test binary. Built here rather
+# than taken from Debian because Debian's prebuilt main lacks benchmarking support.
+add_library(airtube_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(airtube_catch_main PUBLIC Catch2::Catch2)
+
+# Counts heap allocations: replaces malloc & co. (or uses the sanitizer's hooks under ASan).
+add_library(airtube_alloc_counter STATIC support/allocation_counter.cpp)
+target_include_directories(airtube_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+if(AIRTUBE_SANITIZE)
+  target_compile_definitions(airtube_alloc_counter PRIVATE AIRTUBE_ALLOC_COUNTER_SANITIZER_HOOKS)
+endif()
+airtube_strict_warnings(airtube_alloc_counter)
+
+# airtube_add_test(NAME SOURCES... LIBS ...): one binary per component, tests discovered by Catch.
+function(airtube_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:airtube_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_LIBS})
+  airtube_strict_warnings(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(firmware)
+add_subdirectory(sim)
+add_subdirectory(tools)

@@ -1,0 +1,4 @@
+// Catch2's main, compiled once for all test binaries.
+#define CATCH_CONFIG_MAIN
+#define CATCH_CONFIG_ENABLE_BENCHMARKING
+#include <catch2/catch.hpp>

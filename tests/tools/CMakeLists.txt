@@ -1,0 +1,10 @@
+# Command-line programs: --help works, bad options fail, outputs are written.
+add_test(NAME tools:model_compare_help COMMAND airtube-model-compare --help)
+add_test(NAME tools:model_compare_rejects_bad_option
+         COMMAND airtube-model-compare --peak-deg 95)
+set_tests_properties(tools:model_compare_rejects_bad_option PROPERTIES WILL_FAIL TRUE)
+add_test(NAME tools:model_compare_writes_csv
+         COMMAND ${CMAKE_COMMAND}
+                 -DPROGRAM=$<TARGET_FILE:airtube-model-compare>
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/model_compare
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_model_compare.cmake)

@@ -1,0 +1,18 @@
+# Runs airtube-model-compare and checks that both CSV files exist with a header and rows.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${PROGRAM} --out ${OUT} --sweep-max-deg 20 RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "airtube-model-compare exited with ${rc}")
+endif()
+foreach(name trajectory.csv sweep.csv)
+  file(STRINGS ${OUT}/${name} lines)
+  list(LENGTH lines count)
+  if(count LESS 3)
+    message(FATAL_ERROR "${name} has ${count} lines")
+  endif()
+endforeach()
+file(STRINGS ${OUT}/sweep.csv sweep)
+list(LENGTH sweep rows)
+if(NOT rows EQUAL 5)  # header + 5, 10, 15, 20 deg
+  message(FATAL_ERROR "sweep.csv has ${rows} lines, expected 5")
+endif()
