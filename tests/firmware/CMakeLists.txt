@@ -5,3 +5,17 @@ airtube_add_test(airtube_firmware_tests
     test_no_allocation.cpp
   LIBS airtube_firmware airtube_alloc_counter
 )
+# Only fixed-size Eigen in these tests: make any Eigen heap use assert as well.
+target_compile_definitions(airtube_firmware_tests PRIVATE EIGEN_NO_MALLOC)
+
+# The QP solver: random problems against a dense reference, degenerate cases, warm starts.
+add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp)
+target_include_directories(airtube_solver_test_support PUBLIC ../support solver)
+target_link_libraries(airtube_solver_test_support PUBLIC airtube_firmware)
+airtube_strict_warnings(airtube_solver_test_support)
+
+airtube_add_test(airtube_solver_tests
+  SOURCES
+    solver/test_solver_random.cpp
+  LIBS airtube_solver_test_support airtube_alloc_counter
+)

@@ -1,8 +1,9 @@
 # Strict warnings for project code only. Third-party headers (Eigen, Catch2, LCM) come in as
 # SYSTEM includes so that they are not held to these rules.
 function(airtube_strict_warnings target)
+  # -Wno-use-after-free: GCC 12 reports a false positive inside Eigen's aligned realloc.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow
-                                           -Wnon-virtual-dtor)
+                                           -Wnon-virtual-dtor -Wno-use-after-free)
 endfunction()
 
 # Rules of the flight-computer code: no exceptions, no RTTI, Eigen may not allocate,
@@ -10,5 +11,7 @@ endfunction()
 function(airtube_firmware_rules target)
   target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti -fstack-usage
                                            -Wdouble-promotion)
-  target_compile_definitions(${target} PUBLIC EIGEN_NO_MALLOC EIGEN_MAX_ALIGN_BYTES=16)
+  # EIGEN_NO_MALLOC is private: test code that links the firmware may use dynamic matrices
+  # for its references. The alignment must agree everywhere (it changes the ABI): public.
+  target_compile_definitions(${target} PRIVATE EIGEN_NO_MALLOC PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
 endfunction()

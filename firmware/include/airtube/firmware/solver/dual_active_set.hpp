@@ -1,0 +1,576 @@
+#pragma once
+/// @file
+/// Dual active-set solver for OcpQp with a fixed Riccati factorisation and a Schur complement on
+/// the active bounds. See DESIGN.md beside this file for the method and its cost.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "airtube/firmware/solver/ocp_qp.hpp"
+#include "airtube/firmware/solver/packed_cholesky.hpp"
+#include "airtube/firmware/solver/riccati.hpp"
+#include "airtube/firmware/solver/solver_status.hpp"
+
+namespace airtube::solver {
+
+/// Where a bound row stands. Rows are numbered inputs first (k * NU + i, k = 0..N-1), then
+/// state bounds (N NU + (k - 1) NXB + j, k = 1..N).
+enum class RowStatus : std::uint8_t {
+  kInactive = 0,    ///< multiplier zero
+  kUpper = 1,       ///< in the working set, held at its upper bound
+  kLower = 2,       ///< in the working set, held at its lower bound
+  kSaturatedUpper = 3,  ///< soft, violated above: multiplier = +weight
+  kSaturatedLower = 4,  ///< soft, violated below: multiplier = -weight
+};
+
+template <typename Scalar>
+struct SolverSettings {
+  int max_iterations = 400;  ///< cap on direction passes (adds + drops)
+  /// A bound counts as violated beyond tol * (1 + |bound|).
+  Scalar feasibility_tol = std::is_same<Scalar, float>::value ? Scalar(2e-5) : Scalar(1e-9);
+  /// A new bound whose Schur complement is below this share of its diagonal is dependent.
+  Scalar dependency_tol = std::is_same<Scalar, float>::value ? Scalar(1e-6) : Scalar(1e-12);
+};
+
+/// The solver. All memory is inside the object (no heap); construct it once, statically.
+/// MaxActive is the capacity of the working set (bounds held with equality at once).
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive = 64>
+class DualActiveSetSolver {
+ public:
+  using Qp = OcpQp<Scalar, NX, NU, N, NXB>;
+  using Traj = Trajectory<Scalar, NX, NU, N>;
+  static constexpr int kInputRows = N * NU;
+  static constexpr int kRows = N * NU + N * NXB;
+
+  /// Factors A, B, Q, R, S, P. Call again whenever they change; q, r, c, x0 and bounds may change
+  /// freely between solves. Returns false on a non-positive-definite R + B'PB.
+  bool setup(const Qp& qp) {
+    factored_ = factorization_.factor(qp);
+    clearWarmStart();
+    return factored_;
+  }
+
+  /// Solves qp (whose matrices must be those given to setup). With `warm`, starts from the row
+  /// statuses left by the last solve (or by shiftWarmStart); otherwise from no active bound.
+  SolveStatus solve(const Qp& qp, bool warm, const SolverSettings<Scalar>& settings = {});
+
+  /// Moves every row status one stage earlier (MPC: the next problem starts one period later).
+  void shiftWarmStart();
+  void clearWarmStart() {
+    for (int i = 0; i < kRows; ++i) status_[i] = RowStatus::kInactive;
+  }
+
+  const Traj& solution() const { return z_; }
+  const SolveInfo<Scalar>& info() const { return info_; }
+  /// Multiplier of a row: > 0 pushes down from the upper bound, < 0 up from the lower.
+  Scalar multiplier(int row) const { return lambda_[row]; }
+  RowStatus rowStatus(int row) const { return status_[row]; }
+  const RiccatiFactorization<Scalar, NX, NU, N>& factorization() const { return factorization_; }
+
+  /// Stage and component of a row.
+  static int rowStage(int row) {
+    return row < kInputRows ? row / NU : 1 + (row - kInputRows) / NXB;
+  }
+
+ private:
+  using Inf = std::numeric_limits<Scalar>;
+
+  // --- data access by row ---------------------------------------------------------------------
+  static bool isInputRow(int row) { return row < kInputRows; }
+  Scalar lower(const Qp& qp, int row) const {
+    return isInputRow(row) ? qp.u_lower(row % NU, row / NU)
+                           : qp.x_lower((row - kInputRows) % NXB, (row - kInputRows) / NXB);
+  }
+  Scalar upper(const Qp& qp, int row) const {
+    return isInputRow(row) ? qp.u_upper(row % NU, row / NU)
+                           : qp.x_upper((row - kInputRows) % NXB, (row - kInputRows) / NXB);
+  }
+  Scalar softWeight(const Qp& qp, int row) const {
+    return isInputRow(row) ? Inf::infinity()
+                           : qp.x_soft_weight((row - kInputRows) % NXB, (row - kInputRows) / NXB);
+  }
+  static Scalar value(const Qp& qp, const Traj& t, int row) {
+    if (isInputRow(row)) return t.u(row % NU, row / NU);
+    const int j = (row - kInputRows) % NXB;
+    return t.x(qp.state_bound_index[j], 1 + (row - kInputRows) / NXB);
+  }
+  void addLinear(const Qp& qp, int row, Scalar coeff) {
+    if (isInputRow(row)) {
+      ru_(row % NU, row / NU) += coeff;
+    } else {
+      const int j = (row - kInputRows) % NXB;
+      qx_(qp.state_bound_index[j], 1 + (row - kInputRows) / NXB) += coeff;
+    }
+  }
+
+  bool validate(const Qp& qp) const;
+  /// z = z(lambda): one full pass with every multiplier as a linear cost.
+  void primalFromMultipliers(const Qp& qp, Traj& out);
+  /// out = response of z to a unit multiplier on `row` minus sum r_i on the working set rows.
+  void directionPass(const Qp& qp, int row, const Scalar* r, bool with_working_set, Traj& out);
+  void removeFromWorkingSet(int position, RowStatus new_status, Scalar new_lambda);
+  /// One step of iterative refinement: z exactly from the multipliers, then the working-set
+  /// multipliers corrected by M^-1 (z_W - b_W) and z recomputed.
+  void refine(const Qp& qp);
+  void computeKkt(const Qp& qp);
+  void sanitizeOnFailure();
+  SolveStatus finish(const Qp& qp, SolveStatus status);
+
+  RiccatiFactorization<Scalar, NX, NU, N> factorization_;
+  bool factored_ = false;
+  Traj z_;      // current primal iterate
+  Traj col_;    // response to the entering row
+  Traj dir_;    // primal step direction
+  Eigen::Matrix<Scalar, NX, N + 1> qx_;  // linear-term scratch for a pass
+  Eigen::Matrix<Scalar, NU, N> ru_;
+  Eigen::Matrix<Scalar, NU, N> d_scratch_;
+  Scalar lambda_[kRows];
+  RowStatus status_[kRows];
+  std::int16_t working_[MaxActive];  // rows in the working set, in factor order
+  PackedCholesky<Scalar, MaxActive> chol_;
+  Scalar vec_m_[MaxActive];
+  Scalar vec_r_[MaxActive];
+  SolveInfo<Scalar> info_;
+};
+
+// ------------------------------------------------------------------------------------------------
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& qp) const {
+  if (!qp.x0.allFinite() || !qp.c.allFinite() || !qp.q_linear.allFinite() ||
+      !qp.r_linear.allFinite()) {
+    return false;
+  }
+  for (int j = 0; j < NXB; ++j) {
+    if (qp.state_bound_index[j] < 0 || qp.state_bound_index[j] >= NX) return false;
+  }
+  for (int row = 0; row < kRows; ++row) {
+    const Scalar lo = lower(qp, row), hi = upper(qp, row), w = softWeight(qp, row);
+    if (std::isnan(lo) || std::isnan(hi) || std::isnan(w) || lo > hi || w <= 0) return false;
+    if (lo == Inf::infinity() || hi == -Inf::infinity()) return false;
+  }
+  return true;
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::primalFromMultipliers(const Qp& qp,
+                                                                                Traj& out) {
+  qx_ = qp.q_linear;
+  ru_ = qp.r_linear;
+  for (int row = 0; row < kRows; ++row) {
+    if (lambda_[row] != Scalar(0)) addLinear(qp, row, lambda_[row]);
+  }
+  factorization_.solve(qx_, ru_, &qp.c, &qp.x0, N, d_scratch_, out);
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::directionPass(const Qp& qp, int row,
+                                                                        const Scalar* r,
+                                                                        bool with_working_set,
+                                                                        Traj& out) {
+  qx_.setZero();
+  ru_.setZero();
+  addLinear(qp, row, Scalar(1));
+  int last = rowStage(row);
+  if (with_working_set) {
+    for (int i = 0; i < chol_.size(); ++i) {
+      addLinear(qp, working_[i], -r[i]);
+      const int stage = rowStage(working_[i]);
+      if (stage > last) last = stage;
+    }
+  }
+  factorization_.solve(qx_, ru_, nullptr, nullptr, last, d_scratch_, out);
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::removeFromWorkingSet(
+    int position, RowStatus new_status, Scalar new_lambda) {
+  const int row = working_[position];
+  chol_.remove(position);
+  for (int i = position; i < chol_.size(); ++i) working_[i] = working_[i + 1];
+  status_[row] = new_status;
+  lambda_[row] = new_lambda;
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(const Qp& qp) {
+  primalFromMultipliers(qp, z_);
+  const int nw = chol_.size();
+  if (nw == 0) return;
+  for (int i = 0; i < nw; ++i) {
+    const int row = working_[i];
+    const Scalar bound = (status_[row] == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
+    vec_r_[i] = value(qp, z_, row) - bound;
+  }
+  chol_.forwardSolve(vec_r_);
+  chol_.backwardSolve(vec_r_);
+  for (int i = 0; i < nw; ++i) {
+    const int row = working_[i];
+    const Scalar w = softWeight(qp, row);
+    const bool equality = lower(qp, row) == upper(qp, row);
+    const Scalar lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
+    const Scalar hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+    Scalar lam = lambda_[row] + vec_r_[i];
+    lam = lam < lo_box ? lo_box : (lam > hi_box ? hi_box : lam);
+    lambda_[row] = lam;
+  }
+  primalFromMultipliers(qp, z_);
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::shiftWarmStart() {
+  // Input rows: stage k takes stage k+1's status; the last stage starts inactive.
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < NU; ++i) {
+      status_[k * NU + i] = (k + 1 < N) ? status_[(k + 1) * NU + i] : RowStatus::kInactive;
+    }
+  }
+  for (int k = 1; k <= N; ++k) {
+    for (int j = 0; j < NXB; ++j) {
+      const int row = kInputRows + (k - 1) * NXB + j;
+      status_[row] = (k < N) ? status_[row + NXB] : RowStatus::kInactive;
+    }
+  }
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
+    const Qp& qp, bool warm, const SolverSettings<Scalar>& settings) {
+  info_ = SolveInfo<Scalar>{};
+  chol_.clear();
+  if (!factored_) return finish(qp, SolveStatus::kNumericalFailure);
+  if (!validate(qp)) return finish(qp, SolveStatus::kInvalidProblem);
+
+  // 1. Multipliers of the start: saturated soft rows keep their weight, all else zero.
+  for (int row = 0; row < kRows; ++row) {
+    lambda_[row] = Scalar(0);
+    if (!warm) status_[row] = RowStatus::kInactive;
+    const RowStatus st = status_[row];
+    const Scalar w = softWeight(qp, row);
+    if (st == RowStatus::kSaturatedUpper || st == RowStatus::kSaturatedLower) {
+      const bool ok = std::isfinite(w) &&
+                      std::isfinite(st == RowStatus::kSaturatedUpper ? upper(qp, row)
+                                                                     : lower(qp, row));
+      if (ok) {
+        lambda_[row] = (st == RowStatus::kSaturatedUpper) ? w : -w;
+      } else {
+        status_[row] = RowStatus::kInactive;
+      }
+    }
+  }
+  primalFromMultipliers(qp, z_);
+
+  // 2. Warm start: factor the previous working set, solve for its multipliers, and drop rows
+  //    whose multiplier leaves its box until the start is dual feasible.
+  if (warm) {
+    for (int row = 0; row < kRows; ++row) {
+      const RowStatus st = status_[row];
+      if (st != RowStatus::kUpper && st != RowStatus::kLower) continue;
+      status_[row] = RowStatus::kInactive;
+      const Scalar bound = (st == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
+      if (!std::isfinite(bound) || chol_.size() >= MaxActive) continue;
+      directionPass(qp, row, nullptr, false, col_);
+      ++info_.iterations;
+      const Scalar m_pp = -value(qp, col_, row);
+      for (int i = 0; i < chol_.size(); ++i) vec_m_[i] = -value(qp, col_, working_[i]);
+      chol_.forwardSolve(vec_m_);
+      Scalar schur = m_pp;
+      for (int i = 0; i < chol_.size(); ++i) schur -= vec_m_[i] * vec_m_[i];
+      if (!(schur > settings.dependency_tol * m_pp)) continue;  // dependent: leave it out
+      working_[chol_.size()] = static_cast<std::int16_t>(row);
+      chol_.append(vec_m_, std::sqrt(schur));
+      status_[row] = st;
+    }
+    for (int guard = 0; guard <= MaxActive && chol_.size() > 0; ++guard) {
+      for (int i = 0; i < chol_.size(); ++i) {
+        const int row = working_[i];
+        const Scalar bound = (status_[row] == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
+        vec_r_[i] = value(qp, z_, row) - bound;
+      }
+      chol_.forwardSolve(vec_r_);
+      chol_.backwardSolve(vec_r_);
+      int worst = -1;
+      Scalar worst_excess = 0;
+      for (int i = 0; i < chol_.size(); ++i) {
+        const int row = working_[i];
+        const Scalar w = softWeight(qp, row);
+        const bool equality = lower(qp, row) == upper(qp, row);
+        const Scalar lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
+        const Scalar hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+        const Scalar excess = vec_r_[i] < lo_box ? lo_box - vec_r_[i]
+                              : vec_r_[i] > hi_box ? vec_r_[i] - hi_box : Scalar(0);
+        if (excess > worst_excess) {
+          worst_excess = excess;
+          worst = i;
+        }
+      }
+      if (worst < 0) break;
+      removeFromWorkingSet(worst, RowStatus::kInactive, Scalar(0));
+    }
+    for (int i = 0; i < chol_.size(); ++i) lambda_[working_[i]] = vec_r_[i];
+    if (chol_.size() > 0) primalFromMultipliers(qp, z_);
+  }
+
+  // 3. Main loop: pick the worst KKT violation, move its multiplier until the bound holds.
+  //    `refined`: z and the working-set multipliers were recomputed exactly since the last step
+  //    (the incremental updates drift, most in float); optimality is only declared then.
+  bool refined = false;
+  while (true) {
+    int p = -1;
+    Scalar worst = 0;
+    Scalar sigma = 0;
+    for (int row = 0; row < kRows; ++row) {
+      const RowStatus st = status_[row];
+      if (st == RowStatus::kUpper || st == RowStatus::kLower) continue;
+      const Scalar v = value(qp, z_, row);
+      const Scalar lo = lower(qp, row), hi = upper(qp, row);
+      Scalar viol = 0, dir = 0;
+      if (st == RowStatus::kInactive) {
+        if (v - hi > viol) {
+          viol = v - hi;
+          dir = 1;
+        }
+        if (lo - v > viol) {
+          viol = lo - v;
+          dir = -1;
+        }
+        if (viol <= settings.feasibility_tol * (1 + std::abs(dir > 0 ? hi : lo))) continue;
+      } else if (st == RowStatus::kSaturatedUpper) {
+        viol = hi - v;
+        dir = -1;
+        if (viol <= settings.feasibility_tol * (1 + std::abs(hi))) continue;
+      } else {
+        viol = v - lo;
+        dir = 1;
+        if (viol <= settings.feasibility_tol * (1 + std::abs(lo))) continue;
+      }
+      if (viol > worst) {
+        worst = viol;
+        p = row;
+        sigma = dir;
+      }
+    }
+    if (p < 0) {
+      if (refined) return finish(qp, SolveStatus::kOptimal);
+      refine(qp);
+      refined = true;
+      continue;
+    }
+    refined = false;
+
+    // The bound the row is moved onto, and the box its multiplier may move in.
+    const RowStatus start_status = status_[p];
+    const bool to_upper = (start_status == RowStatus::kInactive) ? (sigma > 0)
+                                                                 : (start_status ==
+                                                                    RowStatus::kSaturatedUpper);
+    const Scalar target = to_upper ? upper(qp, p) : lower(qp, p);
+    const Scalar w_p = softWeight(qp, p);
+    const bool equality_p = lower(qp, p) == upper(qp, p);
+
+    if (info_.iterations >= settings.max_iterations) {
+      return finish(qp, SolveStatus::kIterationLimit);
+    }
+    directionPass(qp, p, nullptr, false, col_);
+    ++info_.iterations;
+    const Scalar m_pp = -value(qp, col_, p);
+
+    // Inner loop: full step (p joins), partial step (a working row leaves), or p saturates.
+    bool done_with_p = false;
+    while (!done_with_p) {
+      const int nw = chol_.size();
+      for (int i = 0; i < nw; ++i) vec_m_[i] = -value(qp, col_, working_[i]);
+      chol_.forwardSolve(vec_m_);  // l = L^-1 m
+      Scalar schur = m_pp;
+      for (int i = 0; i < nw; ++i) schur -= vec_m_[i] * vec_m_[i];
+      for (int i = 0; i < nw; ++i) vec_r_[i] = vec_m_[i];
+      chol_.backwardSolve(vec_r_);  // r = M^-1 m
+      const bool dependent = !(schur > settings.dependency_tol * m_pp);
+
+      // Step limits.
+      const Scalar v_now = value(qp, z_, p);
+      const Scalar viol = std::abs(v_now - target);
+      Scalar t_full = dependent ? Inf::infinity() : viol / schur;
+      // p's own multiplier: from 0 it may grow to the weight (or, for an equality, cross to
+      // the other side); from saturation it may shrink to zero (equality: to -weight).
+      Scalar t_self = Inf::infinity();
+      if (std::isfinite(w_p)) {
+        const Scalar end = (sigma > 0) ? w_p : -w_p;
+        const Scalar stop = (start_status == RowStatus::kInactive || equality_p) ? end
+                                                                                 : Scalar(0);
+        t_self = (stop - lambda_[p]) / sigma;
+        if (t_self < 0) t_self = 0;
+      }
+      Scalar t_block = Inf::infinity();
+      int block = -1;
+      Scalar block_value = 0;
+      for (int i = 0; i < nw; ++i) {
+        const int row = working_[i];
+        const Scalar rate = -sigma * vec_r_[i];
+        if (rate == Scalar(0)) continue;
+        const Scalar w = softWeight(qp, row);
+        const bool equality = lower(qp, row) == upper(qp, row);
+        const Scalar lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
+        const Scalar hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+        const Scalar end = rate > 0 ? hi_box : lo_box;
+        if (!std::isfinite(end)) continue;
+        Scalar t = (end - lambda_[row]) / rate;
+        if (t < 0) t = 0;
+        if (t < t_block) {
+          t_block = t;
+          block = i;
+          block_value = end;
+        }
+      }
+      const Scalar t = t_full < t_self ? (t_full < t_block ? t_full : t_block)
+                                       : (t_self < t_block ? t_self : t_block);
+      if (!std::isfinite(t)) return finish(qp, SolveStatus::kInfeasible);
+
+      // Primal direction for this working set, then the step.
+      if (info_.iterations >= settings.max_iterations) {
+        return finish(qp, SolveStatus::kIterationLimit);
+      }
+      directionPass(qp, p, vec_r_, true, dir_);
+      ++info_.iterations;
+      const Scalar step = sigma * t;
+      z_.x += step * dir_.x;
+      z_.u += step * dir_.u;
+      lambda_[p] += step;
+      for (int i = 0; i < nw; ++i) lambda_[working_[i]] -= step * vec_r_[i];
+
+      if (t == t_block && block >= 0 && t_block <= t_full && t_block <= t_self) {
+        const int row = working_[block];
+        RowStatus next = RowStatus::kInactive;
+        if (block_value != Scalar(0)) {
+          next = block_value > 0 ? RowStatus::kSaturatedUpper : RowStatus::kSaturatedLower;
+        }
+        removeFromWorkingSet(block, next, block_value);
+        (void)row;
+        continue;  // same p, smaller working set
+      }
+      if (t == t_self && t_self <= t_full) {
+        // p's multiplier reached the end of its box without the bound being met.
+        const Scalar end = (start_status == RowStatus::kInactive || equality_p)
+                               ? ((sigma > 0) ? w_p : -w_p)
+                               : Scalar(0);
+        lambda_[p] = end;
+        status_[p] = end == Scalar(0) ? RowStatus::kInactive
+                     : end > 0        ? RowStatus::kSaturatedUpper
+                                      : RowStatus::kSaturatedLower;
+        done_with_p = true;
+        continue;
+      }
+      // Full step: p is on its bound and joins the working set.
+      if (nw >= MaxActive) return finish(qp, SolveStatus::kWorkingSetFull);
+      working_[nw] = static_cast<std::int16_t>(p);
+      chol_.append(vec_m_, std::sqrt(schur));
+      status_[p] = to_upper ? RowStatus::kUpper : RowStatus::kLower;
+      done_with_p = true;
+    }
+  }
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(const Qp& qp,
+                                                                        SolveStatus status) {
+  info_.status = status;
+  if (status == SolveStatus::kInvalidProblem || !factored_) {
+    clearWarmStart();
+    for (int row = 0; row < kRows; ++row) lambda_[row] = Scalar(0);
+    sanitizeOnFailure();
+    return status;
+  }
+  // The incremental updates drift; the returned point is recomputed exactly from the
+  // multipliers, which also makes it consistent with the dynamics.
+  primalFromMultipliers(qp, z_);
+  if (!z_.x.allFinite() || !z_.u.allFinite()) {
+    info_.status = SolveStatus::kNumericalFailure;
+    clearWarmStart();
+    sanitizeOnFailure();
+    return info_.status;
+  }
+  computeKkt(qp);
+  info_.working_set_size = chol_.size();
+  return info_.status;
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::sanitizeOnFailure() {
+  // Never hand out NaN: the caller sees the status and falls back; the numbers are zeros.
+  z_.x.setZero();
+  z_.u.setZero();
+  info_.working_set_size = 0;
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp& qp) {
+  KktResiduals<Scalar> kkt;
+  int saturated = 0, active_u = 0, active_x = 0;
+  Scalar soft_violation = 0;
+  for (int row = 0; row < kRows; ++row) {
+    const Scalar v = value(qp, z_, row);
+    const Scalar lo = lower(qp, row), hi = upper(qp, row), w = softWeight(qp, row);
+    const Scalar lam = lambda_[row];
+    const Scalar above = v - hi, below = lo - v;
+    const bool soft = std::isfinite(w);
+    if (!soft) {
+      const Scalar viol = above > below ? above : below;
+      if (viol > kkt.primal) kkt.primal = viol;
+    } else {
+      const Scalar viol = above > below ? above : below;
+      if (viol > soft_violation) soft_violation = viol;
+    }
+    // Dual feasibility: lambda > 0 only at the upper side, < 0 at the lower, |lambda| <= w.
+    Scalar dual = 0;
+    if (std::abs(lam) > w) dual = std::abs(lam) - w;
+    if (dual > kkt.dual) kkt.dual = dual;
+    // Complementarity: a positive multiplier needs v >= hi (== for non-saturated), etc.
+    Scalar comp = 0;
+    if (lam > 0) {
+      comp = (lam < w) ? std::abs(lam * above) : (above < 0 ? lam * -above : Scalar(0));
+    } else if (lam < 0) {
+      comp = (-lam < w) ? std::abs(lam * below) : (below < 0 ? -lam * -below : Scalar(0));
+    }
+    if (comp > kkt.complementarity) kkt.complementarity = comp;
+    if (lam != Scalar(0)) {
+      if (isInputRow(row)) {
+        ++active_u;
+      } else {
+        ++active_x;
+      }
+      if (status_[row] == RowStatus::kSaturatedUpper ||
+          status_[row] == RowStatus::kSaturatedLower) {
+        ++saturated;
+      }
+    }
+  }
+  // Stationarity in u with the costates of the dynamics, computed backwards:
+  //   pi_N = P x_N + q_N + lam_N,  pi_k = Q x_k + S'u_k + q_k + A'pi_{k+1} + lam_k,
+  //   R u_k + S x_k + r_k + B'pi_{k+1} + lam_u,k = 0.
+  qx_.setZero();
+  ru_.setZero();
+  for (int row = 0; row < kRows; ++row) {
+    if (lambda_[row] != Scalar(0)) addLinear(qp, row, lambda_[row]);
+  }
+  Eigen::Matrix<Scalar, NX, 1> pi =
+      qp.p_terminal * z_.x.col(N) + qp.q_linear.col(N) + qx_.col(N);
+  for (int k = N - 1; k >= 0; --k) {
+    const Eigen::Matrix<Scalar, NU, 1> res = qp.r_weight * z_.u.col(k) +
+                                             qp.s_cross * z_.x.col(k) + qp.r_linear.col(k) +
+                                             qp.b.transpose() * pi + ru_.col(k);
+    const Scalar m = res.cwiseAbs().maxCoeff();
+    if (m > kkt.stationarity) kkt.stationarity = m;
+    if (k > 0) {
+      pi = qp.q_weight * z_.x.col(k) + qp.s_cross.transpose() * z_.u.col(k) +
+           qp.q_linear.col(k) + qp.a.transpose() * pi + qx_.col(k);
+    }
+  }
+  info_.kkt = kkt;
+  info_.saturated_soft = saturated;
+  info_.active_input_bounds = active_u;
+  info_.active_state_bounds = active_x;
+  info_.max_soft_violation = soft_violation > 0 ? soft_violation : Scalar(0);
+}
+
+}  // namespace airtube::solver

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// The optimal-control QP solved every control period, with all sizes fixed at compile time.
+///
+///   min  sum_{k=0}^{N-1} [ 1/2 x_k'Q x_k + 1/2 u_k'R u_k + u_k'S x_k + q_k'x_k + r_k'u_k ]
+///        + 1/2 x_N'P x_N + q_N'x_N  + sum_soft rho |violation|
+///   s.t. x_{k+1} = A x_k + B u_k + c_k,   x_0 given,
+///        u_lo(k) <= u_k <= u_hi(k)                       (hard, k = 0..N-1)
+///        x_lo(k) <= x_k[idx_j] <= x_hi(k), j < NXB       (hard or L1-soft, k = 1..N)
+///
+/// Q, P positive semidefinite, R positive definite. Infinite bounds are allowed (the row is
+/// then never active); lower == upper is an equality. A soft state bound with weight rho costs
+/// rho per unit of violation: an exact penalty, so the solution equals the hard one whenever
+/// that one exists and rho exceeds its multiplier.
+
+#include <Eigen/Core>
+#include <limits>
+
+namespace airtube::solver {
+
+template <typename Scalar, int NX, int NU, int N, int NXB>
+struct OcpQp {
+  static_assert(NX > 0 && NU > 0 && N > 0 && NXB > 0 && NXB <= NX, "bad OCP sizes");
+  static constexpr int kNx = NX;
+  static constexpr int kNu = NU;
+  static constexpr int kHorizon = N;
+  static constexpr int kNumStateBounds = NXB;
+
+  Eigen::Matrix<Scalar, NX, NX> a;
+  Eigen::Matrix<Scalar, NX, NU> b;
+  Eigen::Matrix<Scalar, NX, NX> q_weight;         ///< Q, stages 1..N-1 (stage 0 is constant)
+  Eigen::Matrix<Scalar, NU, NU> r_weight;         ///< R
+  Eigen::Matrix<Scalar, NU, NX> s_cross;          ///< S (u'S x), usually zero
+  Eigen::Matrix<Scalar, NX, NX> p_terminal;       ///< P
+  Eigen::Matrix<Scalar, NX, N> c;                 ///< column k: affine term of step k
+  Eigen::Matrix<Scalar, NX, N + 1> q_linear;      ///< column k: q_k, column N: terminal
+  Eigen::Matrix<Scalar, NU, N> r_linear;          ///< column k: r_k
+  Eigen::Matrix<Scalar, NX, 1> x0;
+  Eigen::Matrix<Scalar, NU, N> u_lower;           ///< column k: bounds of u_k
+  Eigen::Matrix<Scalar, NU, N> u_upper;
+  Eigen::Matrix<Scalar, NXB, N> x_lower;          ///< column k-1: bounds of x_k, k = 1..N
+  Eigen::Matrix<Scalar, NXB, N> x_upper;
+  Eigen::Matrix<Scalar, NXB, N> x_soft_weight;    ///< L1 weight per unit; +inf = hard bound
+  int state_bound_index[NXB];                     ///< which state component row j bounds
+
+  /// A problem with zero data, identity weights, no bounds (all infinite), hard state rows on
+  /// the first NXB state components.
+  static OcpQp unconstrained() {
+    OcpQp qp;
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    qp.a.setIdentity();
+    qp.b.setZero();
+    qp.q_weight.setIdentity();
+    qp.r_weight.setIdentity();
+    qp.s_cross.setZero();
+    qp.p_terminal.setIdentity();
+    qp.c.setZero();
+    qp.q_linear.setZero();
+    qp.r_linear.setZero();
+    qp.x0.setZero();
+    qp.u_lower.setConstant(-inf);
+    qp.u_upper.setConstant(inf);
+    qp.x_lower.setConstant(-inf);
+    qp.x_upper.setConstant(inf);
+    qp.x_soft_weight.setConstant(inf);
+    for (int j = 0; j < NXB; ++j) qp.state_bound_index[j] = j;
+    return qp;
+  }
+};
+
+/// A state-input trajectory: x_0..x_N and u_0..u_{N-1}.
+template <typename Scalar, int NX, int NU, int N>
+struct Trajectory {
+  Eigen::Matrix<Scalar, NX, N + 1> x;
+  Eigen::Matrix<Scalar, NU, N> u;
+};
+
+}  // namespace airtube::solver

@@ -1,0 +1,126 @@
+#pragma once
+/// @file
+/// Riccati recursion for the equality-constrained (dynamics only) optimal-control problem.
+///
+/// The factorisation depends only on A, B, Q, R, S, P, so with a time-invariant model it is
+/// computed once (`factor`) and every later solve is a pair of vector passes (`solve`):
+/// O(N (NX^2 + NX NU)) each. The value-function Hessians P_k are kept in packed symmetric form
+/// (NX (NX + 1) / 2 numbers a stage) because they are only needed for P_{k+1} c_k.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cmath>
+
+#include "airtube/firmware/solver/ocp_qp.hpp"
+
+namespace airtube::solver {
+
+template <typename Scalar, int NX, int NU, int N>
+class RiccatiFactorization {
+ public:
+  using MatX = Eigen::Matrix<Scalar, NX, NX>;
+  using MatU = Eigen::Matrix<Scalar, NU, NU>;
+  using MatUX = Eigen::Matrix<Scalar, NU, NX>;
+  using VecX = Eigen::Matrix<Scalar, NX, 1>;
+  using VecU = Eigen::Matrix<Scalar, NU, 1>;
+  using Traj = Trajectory<Scalar, NX, NU, N>;
+  static constexpr int kPacked = NX * (NX + 1) / 2;
+
+  /// Factors the problem's matrices. Returns false if some R + B'P B is not positive definite
+  /// or a value is not finite.
+  template <int NXB>
+  bool factor(const OcpQp<Scalar, NX, NU, N, NXB>& qp) {
+    a_ = qp.a;
+    b_ = qp.b;
+    MatX p_next = qp.p_terminal;
+    for (int k = N - 1; k >= 0; --k) {
+      storePacked(k, p_next);  // P_{k+1}
+      const Eigen::Matrix<Scalar, NU, NX> bt_p = b_.transpose() * p_next;
+      const MatU re = qp.r_weight + bt_p * b_;
+      const MatUX cross = qp.s_cross + bt_p * a_;
+      llt_[k].compute(re);
+      if (llt_[k].info() != Eigen::Success) return false;
+      gain_[k] = -llt_[k].solve(cross);
+      if (!gain_[k].allFinite()) return false;
+      MatX p_k = qp.q_weight + a_.transpose() * p_next * a_ + cross.transpose() * gain_[k];
+      p_next = Scalar(0.5) * (p_k + p_k.transpose());  // keep it exactly symmetric
+    }
+    return p_next.allFinite();
+  }
+
+  /// Solves the LQ problem with linear terms (qx: column k = q_k, k = 0..N; ru: column k = r_k)
+  /// and, when `affine`, the initial state x0 and affine terms c; otherwise both are zero (a
+  /// direction). Linear terms beyond stage `last_stage` must be zero: the backward pass starts
+  /// there. `d` is scratch of NU x N.
+  void solve(const Eigen::Matrix<Scalar, NX, N + 1>& qx, const Eigen::Matrix<Scalar, NU, N>& ru,
+             const Eigen::Matrix<Scalar, NX, N>* c, const VecX* x0, int last_stage,
+             Eigen::Matrix<Scalar, NU, N>& d, Traj& out) const {
+    VecX s = (last_stage >= N) ? VecX(qx.col(N)) : VecX::Zero();
+    const int first = last_stage >= N ? N - 1 : last_stage;
+    for (int k = N - 1; k > first; --k) d.col(k).setZero();
+    for (int k = first; k >= 0; --k) {
+      VecX w = s;
+      if (c != nullptr) addPackedTimes(k, c->col(k), w);
+      const VecU g = ru.col(k) + b_.transpose() * w;
+      d.col(k) = -llt_[k].solve(g);
+      s = qx.col(k) + a_.transpose() * w + gain_[k].transpose() * g;
+    }
+    VecX x = (x0 != nullptr) ? *x0 : VecX::Zero();
+    out.x.col(0) = x;
+    for (int k = 0; k < N; ++k) {
+      const VecU u = gain_[k] * x + d.col(k);
+      out.u.col(k) = u;
+      VecX next = a_ * x + b_ * u;
+      if (c != nullptr) next += c->col(k);
+      out.x.col(k + 1) = next;
+      x = next;
+    }
+  }
+
+  const MatUX& gain(int k) const { return gain_[k]; }
+
+  /// P_{k+1} unpacked (for tests and diagnostics).
+  MatX valueHessian(int k) const {
+    MatX p;
+    int idx = 0;
+    for (int i = 0; i < NX; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        p(i, j) = packed_[k][idx];
+        p(j, i) = packed_[k][idx];
+        ++idx;
+      }
+    }
+    return p;
+  }
+
+ private:
+  void storePacked(int k, const MatX& p) {
+    int idx = 0;
+    for (int i = 0; i < NX; ++i) {
+      for (int j = 0; j <= i; ++j) packed_[k][idx++] = p(i, j);
+    }
+  }
+
+  /// w += P_{k+1} v using the packed lower triangle.
+  template <typename Derived>
+  void addPackedTimes(int k, const Eigen::MatrixBase<Derived>& v, VecX& w) const {
+    const Scalar* p = packed_[k];
+    int idx = 0;
+    for (int i = 0; i < NX; ++i) {
+      for (int j = 0; j < i; ++j) {
+        const Scalar pij = p[idx++];
+        w(i) += pij * v(j);
+        w(j) += pij * v(i);
+      }
+      w(i) += p[idx++] * v(i);
+    }
+  }
+
+  MatX a_;
+  Eigen::Matrix<Scalar, NX, NU> b_;
+  MatUX gain_[N];
+  Eigen::LLT<MatU> llt_[N];
+  Scalar packed_[N][kPacked];
+};
+
+}  // namespace airtube::solver

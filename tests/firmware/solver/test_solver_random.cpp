@@ -1,0 +1,92 @@
+// Seeded random feasible problems against the dense interior-point reference, every optimal
+// solution certified by the independent KKT checker.
+#include <catch2/catch.hpp>
+
+#include "airtube/firmware/solver/dual_active_set.hpp"
+#include "dense_ocp.hpp"
+#include "random_problems.hpp"
+
+using namespace airtube;
+
+namespace {
+
+// Debug + sanitizer builds run the dense reference about 30 times slower: fewer problems there.
+#if defined(AIRTUBE_SANITIZED_BUILD)
+constexpr int kScaleDown = 5;
+#else
+constexpr int kScaleDown = 1;
+#endif
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void runRandomSuite(int full_count, unsigned seed0, const testing::RandomProblemOptions& opt,
+                    double kkt_tol, double ref_tol) {
+  using Solver = solver::DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>;
+  static Solver solver;  // large: keep it off the stack
+  const int count = full_count / kScaleDown;
+  int total_active_u = 0, total_active_x = 0, compared = 0;
+  for (int i = 0; i < count; ++i) {
+    const unsigned seed = seed0 + static_cast<unsigned>(i);
+    const auto qp = testing::randomProblem<Scalar, NX, NU, N, NXB>(seed, opt);
+    REQUIRE(solver.setup(qp));
+    solver::SolverSettings<Scalar> settings;
+    settings.max_iterations = 4 * Solver::kRows;  // cold starts on random data: many bounds
+    const auto status = solver.solve(qp, false, settings);
+    INFO("seed " << seed << " status " << solver::toString(status) << " iterations "
+                 << solver.info().iterations);
+    REQUIRE(status == solver::SolveStatus::kOptimal);
+    const auto check = testing::checkKkt(qp, solver.solution(),
+                                         [&](int row) { return solver.multiplier(row); });
+    INFO("stationarity " << check.stationarity << " primal " << check.primal << " dual "
+                         << check.dual << " complementarity " << check.complementarity
+                         << " dynamics " << check.dynamics);
+    CHECK(check.worst() < kkt_tol);
+    bool converged = false;
+    const Eigen::VectorXd ref = testing::referenceSolution(qp, &converged);
+    if (!converged) continue;  // the interior point's own failures are counted below
+    ++compared;
+    Eigen::VectorXd u(N * NU);
+    for (int k = 0; k < N; ++k) u.segment(k * NU, NU) = solver.solution().u.col(k).template cast<double>();
+    CHECK(testing::relativeDistance(u, ref) < ref_tol);
+    total_active_u += solver.info().active_input_bounds;
+    total_active_x += solver.info().active_state_bounds;
+  }
+  // The dense interior point (with crossover) fails on a few strongly degenerate problems; the
+  // KKT certificate above still covers those. It must succeed on nearly all.
+  INFO("compared with the reference: " << compared << " of " << count);
+  CHECK(compared >= count * 9 / 10);
+  // The suite is only meaningful if it exercises both kinds of bound.
+  INFO("active input bounds " << total_active_u << ", active state bounds " << total_active_x);
+  CHECK(total_active_u > count);
+  CHECK(total_active_x > count);
+}
+
+}  // namespace
+
+TEST_CASE("random problems, hard bounds, several sizes (double)", "[solver][random]") {
+  const testing::RandomProblemOptions opt;
+  runRandomSuite<double, 2, 1, 5, 1, 5>(150, 100, opt, 1e-8, 1e-6);
+  runRandomSuite<double, 4, 2, 10, 2, 20>(150, 1000, opt, 1e-8, 1e-6);
+  runRandomSuite<double, 6, 3, 20, 3, 60>(100, 2000, opt, 1e-8, 1e-6);
+}
+
+TEST_CASE("random problems 12x4, N = 35 (double)", "[solver][random]") {
+  testing::RandomProblemOptions opt;
+  runRandomSuite<double, 12, 4, 35, 5, 140>(100, 3000, opt, 1e-8, 1e-6);
+}
+
+TEST_CASE("random problems with soft state bounds and equalities (double)", "[solver][random]") {
+  testing::RandomProblemOptions opt;
+  opt.soft_states = true;
+  opt.equality_share = 0.1;
+  runRandomSuite<double, 4, 2, 10, 2, 20>(150, 4000, opt, 1e-8, 1e-6);
+  runRandomSuite<double, 6, 3, 20, 3, 60>(100, 4500, opt, 1e-8, 1e-6);
+  opt.equality_share = 0.0;  // (equalities make the dense reference slow at this size)
+  runRandomSuite<double, 12, 4, 35, 5, 140>(10, 5000, opt, 1e-8, 1e-6);
+}
+
+TEST_CASE("random problems in float", "[solver][random][float]") {
+  testing::RandomProblemOptions opt;
+  runRandomSuite<float, 4, 2, 10, 2, 20>(100, 6000, opt, 1e-4, 1e-3);
+  opt.soft_states = true;
+  runRandomSuite<float, 6, 3, 20, 3, 60>(50, 7000, opt, 1e-4, 1e-3);
+}
