@@ -1,6 +1,7 @@
 # The portable flight-software library: no heap, no exceptions, no RTTI, no OS.
 add_library(airtube_firmware STATIC
   src/model/linear_model.cpp
+  src/solver/flight_solver_instances.cpp
 )
 target_include_directories(airtube_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)

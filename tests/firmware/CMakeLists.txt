@@ -17,5 +17,6 @@ airtube_strict_warnings(airtube_solver_test_support)
 airtube_add_test(airtube_solver_tests
   SOURCES
     solver/test_solver_random.cpp
+    solver/test_solver_cases.cpp
   LIBS airtube_solver_test_support airtube_alloc_counter
 )

@@ -31,3 +31,34 @@ TEMPLATE_TEST_CASE("vehicle model entry points do not allocate", "[alloc][model]
   CHECK(back.sum() > 0);  // use the results so nothing is optimised away
   CHECK(euler.a.sum() + zoh.b.sum() != 0);
 }
+
+#include "airtube/firmware/solver/flight_solver.hpp"
+
+TEMPLATE_TEST_CASE("the flight solver does not allocate", "[alloc][solver]", float, double) {
+  using S = TestType;
+  using Qp = airtube::solver::FlightQp<S>;
+  static airtube::solver::FlightSolver<S> solver;
+  static Qp qp = Qp::unconstrained();
+  const auto lin = discretize(continuousLinearModel(VehicleParams<S>()), S(0.1),
+                              Discretization::kForwardEuler);
+  qp.a = lin.a;
+  qp.b = lin.b;
+  for (int k = 0; k < 35; ++k) qp.c.col(k) = lin.c;
+  qp.r_weight *= S(1e-4);
+  qp.u_lower.setConstant(0);
+  qp.u_upper.setConstant(9000);
+  qp.q_linear.row(0).setConstant(S(-20));  // pull east: tilt, so bounds become active
+  qp.x_upper.row(0).setConstant(S(5));
+  qp.x_soft_weight.setConstant(S(100));
+  airtube::testing::AllocationCounter counter;
+  const bool factored = solver.setup(qp);
+  const auto cold = solver.solve(qp, false);
+  solver.shiftWarmStart();
+  const auto warm = solver.solve(qp, true);
+  const std::size_t allocations = counter.count();
+  CHECK(allocations == 0);
+  CHECK(factored);
+  CHECK(cold == airtube::solver::SolveStatus::kOptimal);
+  CHECK(warm == airtube::solver::SolveStatus::kOptimal);
+  CHECK(solver.info().active_input_bounds + solver.info().active_state_bounds > 0);
+}

@@ -20,7 +20,7 @@ namespace airtube::solver {
 
 template <typename Scalar, int NX, int NU, int N, int NXB>
 struct OcpQp {
-  static_assert(NX > 0 && NU > 0 && N > 0 && NXB > 0 && NXB <= NX, "bad OCP sizes");
+  static_assert(NX > 0 && NU > 0 && N > 0 && NXB > 0, "bad OCP sizes");
   static constexpr int kNx = NX;
   static constexpr int kNu = NU;
   static constexpr int kHorizon = N;

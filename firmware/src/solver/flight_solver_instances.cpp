@@ -1,0 +1,13 @@
+// Compiles the solver at the flight controller's sizes (12 states, 4 inputs, N = 35, five
+// bounded states: position and roll/pitch) in both precisions, so that every build of the
+// firmware library, the cross builds included, compiles and reports stack use for it.
+#include "airtube/firmware/solver/flight_solver.hpp"
+
+namespace airtube::solver {
+
+template class RiccatiFactorization<double, 12, 4, 35>;
+template class RiccatiFactorization<float, 12, 4, 35>;
+template class DualActiveSetSolver<double, 12, 4, 35, 5, kFlightMaxActive>;
+template class DualActiveSetSolver<float, 12, 4, 35, 5, kFlightMaxActive>;
+
+}  // namespace airtube::solver

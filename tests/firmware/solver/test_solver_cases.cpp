@@ -1,0 +1,262 @@
+// Degenerate and hard cases, warm starts, the iteration cap, bad input, determinism.
+#include <catch2/catch.hpp>
+#include <cstring>
+
+#include "airtube/firmware/model/linear_model.hpp"
+#include "airtube/firmware/solver/dual_active_set.hpp"
+#include "dense_ocp.hpp"
+#include "random_problems.hpp"
+
+using namespace airtube;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A double integrator per axis (position, velocity), one force: x(k+1) = A x + B u + c.
+using Di = solver::OcpQp<double, 2, 1, 20, 1>;
+using DiSolver = solver::DualActiveSetSolver<double, 2, 1, 20, 1, 20>;
+
+Di doubleIntegrator() {
+  Di qp = Di::unconstrained();
+  qp.a << 1, 0.1, 0, 1;
+  qp.b << 0.005, 0.1;
+  qp.q_weight = Eigen::Vector2d(1.0, 0.1).asDiagonal();
+  qp.p_terminal = qp.q_weight;
+  qp.r_weight << 0.01;
+  qp.x0 << 2.0, 0.0;
+  qp.u_lower.setConstant(-3.0);
+  qp.u_upper.setConstant(3.0);
+  return qp;
+}
+
+template <typename Solver, typename Qp>
+testing::KktCheck kktOf(const Solver& s, const Qp& qp) {
+  return testing::checkKkt(qp, s.solution(), [&](int row) { return s.multiplier(row); });
+}
+
+}  // namespace
+
+TEST_CASE("a state bound active at many consecutive stages (riding the floor)", "[solver]") {
+  Di qp = doubleIntegrator();
+  qp.q_linear.row(0).setConstant(20.0);  // pulls the position below zero ...
+  qp.q_linear(0, 0) = 0;
+  qp.x0 << 0.5, 0.0;
+  qp.x_lower.setConstant(0.0);           // ... onto the floor
+  static DiSolver s;
+  REQUIRE(s.setup(qp));
+  REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
+  int on_floor = 0;
+  for (int k = 1; k <= 20; ++k) on_floor += std::abs(s.solution().x(0, k)) < 1e-9 ? 1 : 0;
+  CHECK(on_floor >= 12);
+  CHECK(kktOf(s, qp).worst() < 1e-8);
+  bool converged = false;
+  const Eigen::VectorXd ref = testing::referenceSolution(qp, &converged);
+  REQUIRE(converged);
+  CHECK(testing::relativeDistance(Eigen::VectorXd(s.solution().u.transpose()), ref) < 1e-6);
+}
+
+TEST_CASE("lower == upper on inputs is an equality", "[solver]") {
+  Di qp = doubleIntegrator();
+  for (int k = 0; k < 20; k += 3) qp.u_lower(0, k) = qp.u_upper(0, k) = 0.5;
+  static DiSolver s;
+  REQUIRE(s.setup(qp));
+  REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
+  for (int k = 0; k < 20; k += 3) CHECK(s.solution().u(0, k) == Approx(0.5).margin(1e-12));
+  CHECK(kktOf(s, qp).worst() < 1e-8);
+}
+
+TEST_CASE("duplicated and redundant bounds", "[solver]") {
+  // The same state component bounded twice (identical rows) plus a bound that the input
+  // limits already imply: the working set must stay independent.
+  using Qp = solver::OcpQp<double, 2, 1, 20, 3>;
+  Qp qp = Qp::unconstrained();
+  const Di base = doubleIntegrator();
+  qp.a = base.a;
+  qp.b = base.b;
+  qp.q_weight = base.q_weight;
+  qp.p_terminal = base.p_terminal;
+  qp.r_weight = base.r_weight;
+  qp.x0 = base.x0;
+  qp.u_lower = base.u_lower;
+  qp.u_upper = base.u_upper;
+  qp.q_linear.row(0).setConstant(20.0);
+  qp.x0 << 0.5, 0.0;
+  qp.state_bound_index[0] = 0;
+  qp.state_bound_index[1] = 0;
+  qp.state_bound_index[2] = 1;
+  qp.x_lower.row(0).setConstant(0.0);
+  qp.x_lower.row(1).setConstant(0.0);
+  qp.x_lower.row(2).setConstant(-100.0);  // |v| <= 0.3 k never reaches it: redundant
+  static solver::DualActiveSetSolver<double, 2, 1, 20, 3, 20> s;
+  REQUIRE(s.setup(qp));
+  REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
+  CHECK(kktOf(s, qp).worst() < 1e-8);
+  bool converged = false;
+  const Eigen::VectorXd ref = testing::referenceSolution(qp, &converged);
+  REQUIRE(converged);
+  CHECK(testing::relativeDistance(Eigen::VectorXd(s.solution().u.transpose()), ref) < 1e-6);
+  // Only one of each duplicated pair can be in the working set.
+  for (int k = 1; k <= 20; ++k) {
+    const int r0 = 20 + (k - 1) * 3, r1 = r0 + 1;
+    CHECK_FALSE((s.rowStatus(r0) == solver::RowStatus::kLower &&
+                 s.rowStatus(r1) == solver::RowStatus::kLower));
+  }
+}
+
+TEST_CASE("hard-infeasible bounds are reported; soft ones give the least violation",
+          "[solver]") {
+  Di qp = doubleIntegrator();
+  qp.x_upper(0, 4) = -5.0;  // from x = 2 at rest, |u| <= 3: unreachable in 5 steps
+  static DiSolver s;
+  REQUIRE(s.setup(qp));
+  CHECK(s.solve(qp, false) == solver::SolveStatus::kInfeasible);
+  CHECK(s.solution().u.allFinite());
+
+  qp.x_soft_weight.setConstant(1e4);
+  REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
+  // Least violation: with a large weight, full braking power toward the bound.
+  for (int k = 0; k < 4; ++k) CHECK(s.solution().u(0, k) == Approx(-3.0).margin(1e-9));
+  CHECK(s.info().saturated_soft == 1);
+  CHECK(s.info().max_soft_violation > 6.0);
+  CHECK(kktOf(s, qp).worst() < 1e-8);
+}
+
+TEST_CASE("soft bounds equal hard ones whenever those are feasible", "[solver]") {
+  for (unsigned seed = 0; seed < 40; ++seed) {
+    auto hard = testing::randomProblem<double, 4, 2, 10, 2>(seed + 900);
+    auto soft = hard;
+    soft.x_soft_weight.setConstant(1e5);  // above every hard multiplier
+    static solver::DualActiveSetSolver<double, 4, 2, 10, 2, 20> s;
+    REQUIRE(s.setup(hard));
+    solver::SolverSettings<double> settings;
+    settings.max_iterations = 1000;
+    REQUIRE(s.solve(hard, false, settings) == solver::SolveStatus::kOptimal);
+    const auto u_hard = s.solution().u;
+    REQUIRE(s.solve(soft, false, settings) == solver::SolveStatus::kOptimal);
+    CHECK((s.solution().u - u_hard).cwiseAbs().maxCoeff() < 1e-8);
+    CHECK(s.info().saturated_soft == 0);
+  }
+}
+
+TEST_CASE("zero-weight attitude states on the quadcopter model", "[solver]") {
+  using Qp = solver::OcpQp<double, 12, 4, 35, 5>;
+  const model::VehicleParams<double> params;
+  const auto lin = model::discretize(model::continuousLinearModel(params), 0.1,
+                                     model::Discretization::kForwardEuler);
+  Qp qp = Qp::unconstrained();
+  qp.a = lin.a;
+  qp.b = lin.b;
+  qp.q_weight.setZero();
+  qp.q_weight.diagonal().head<6>().setOnes();  // position, velocity; angles and rates: zero
+  qp.p_terminal = qp.q_weight;
+  qp.r_weight = 1e-4 * Eigen::Matrix4d::Identity();
+  for (int k = 0; k < 35; ++k) {
+    qp.c.col(k) = lin.c;
+    qp.r_linear.col(k).setConstant(-1e-4 * params.hoverForcePerMotorN());
+  }
+  qp.x0.setZero();
+  qp.x0(2) = 100;
+  // Track a point 30 m east, 10 m tube per axis, motor limits.
+  for (int k = 1; k <= 35; ++k) qp.q_linear(0, k) = -30.0;
+  qp.q_linear(0, 35) = -30.0;
+  qp.u_lower.setConstant(0.0);
+  qp.u_upper.setConstant(9000.0);
+  int idx[5] = {0, 1, 2, 6, 7};
+  for (int j = 0; j < 5; ++j) qp.state_bound_index[j] = idx[j];
+  const double deg30 = 30.0 * M_PI / 180.0;
+  for (int k = 0; k < 35; ++k) {
+    qp.x_lower.col(k) << -9, -9, 91, -deg30, -deg30;
+    qp.x_upper.col(k) << 9, 9, 109, deg30, deg30;
+  }
+  qp.x_soft_weight.setConstant(1e3);
+  static solver::DualActiveSetSolver<double, 12, 4, 35, 5, 64> s;
+  REQUIRE(s.setup(qp));
+  REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
+  CHECK(s.info().active_state_bounds > 0);
+  CHECK(kktOf(s, qp).worst() < 1e-8);
+  bool converged = false;
+  const Eigen::VectorXd ref = testing::referenceSolution(qp, &converged);
+  REQUIRE(converged);
+  Eigen::VectorXd u(140);
+  for (int k = 0; k < 35; ++k) u.segment<4>(4 * k) = s.solution().u.col(k);
+  CHECK(testing::relativeDistance(u, ref) < 1e-6);
+}
+
+TEST_CASE("warm start from the solution gives the cold solution", "[solver][warm]") {
+  static solver::DualActiveSetSolver<double, 6, 3, 20, 3, 60> s;
+  solver::SolverSettings<double> settings;
+  settings.max_iterations = 2000;
+  for (unsigned seed = 0; seed < 30; ++seed) {
+    auto qp = testing::randomProblem<double, 6, 3, 20, 3>(seed + 77);
+    REQUIRE(s.setup(qp));
+    REQUIRE(s.solve(qp, false, settings) == solver::SolveStatus::kOptimal);
+    const auto cold = s.solution();
+    const int cold_iterations = s.info().iterations;
+    REQUIRE(s.solve(qp, true, settings) == solver::SolveStatus::kOptimal);
+    CHECK((s.solution().u - cold.u).cwiseAbs().maxCoeff() < 1e-9);
+    // Re-factoring the working set costs one pass a row, but no add/drop search.
+    CHECK(s.info().iterations <= cold_iterations);
+    // A perturbed problem, warm from the shifted set, still reaches the cold answer.
+    qp.x0 += 0.05 * Eigen::Matrix<double, 6, 1>::Ones();
+    s.shiftWarmStart();
+    REQUIRE(s.solve(qp, true, settings) == solver::SolveStatus::kOptimal);
+    const auto warm = s.solution();
+    REQUIRE(s.solve(qp, false, settings) == solver::SolveStatus::kOptimal);
+    CHECK((s.solution().u - warm.u).cwiseAbs().maxCoeff() < 1e-8);
+  }
+}
+
+TEST_CASE("the iteration cap is respected and the iterate is usable", "[solver]") {
+  auto qp = testing::randomProblem<double, 6, 3, 20, 3>(5);
+  static solver::DualActiveSetSolver<double, 6, 3, 20, 3, 60> s;
+  REQUIRE(s.setup(qp));
+  solver::SolverSettings<double> settings;
+  settings.max_iterations = 3;
+  CHECK(s.solve(qp, false, settings) == solver::SolveStatus::kIterationLimit);
+  CHECK(s.info().iterations <= 3);
+  CHECK(s.solution().u.allFinite());
+  CHECK(s.solution().x.allFinite());
+  // The iterate still satisfies the dynamics and its multipliers are dual feasible.
+  const auto check = kktOf(s, qp);
+  CHECK(check.dynamics < 1e-12);
+  CHECK(check.dual < 1e-12);
+  CHECK(s.info().kkt.primal > 0);  // honest: it is not feasible yet
+}
+
+TEST_CASE("bad input is rejected, never NaN out", "[solver]") {
+  Di qp = doubleIntegrator();
+  static DiSolver s;
+  REQUIRE(s.setup(qp));
+  Di bad = qp;
+  bad.x0(1) = std::nan("");
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  CHECK(s.solution().u.allFinite());
+  bad = qp;
+  bad.u_lower(0, 3) = 4.0;  // above the upper bound 3
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  bad = qp;
+  bad.x_soft_weight(0, 2) = -1.0;
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  bad = qp;
+  bad.state_bound_index[0] = 7;
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  Di indefinite = qp;
+  indefinite.r_weight << -1.0;
+  CHECK_FALSE(s.setup(indefinite));
+  CHECK(s.solve(indefinite, false) == solver::SolveStatus::kNumericalFailure);
+}
+
+TEST_CASE("solves are bitwise deterministic", "[solver]") {
+  auto qp = testing::randomProblem<double, 12, 4, 35, 5>(42);
+  static solver::DualActiveSetSolver<double, 12, 4, 35, 5, 140> a, b;
+  solver::SolverSettings<double> settings;
+  settings.max_iterations = 4000;
+  REQUIRE(a.setup(qp));
+  REQUIRE(b.setup(qp));
+  REQUIRE(a.solve(qp, false, settings) == solver::SolveStatus::kOptimal);
+  REQUIRE(b.solve(qp, false, settings) == solver::SolveStatus::kOptimal);
+  CHECK(std::memcmp(a.solution().u.data(), b.solution().u.data(), sizeof(double) * 140) == 0);
+  CHECK(std::memcmp(a.solution().x.data(), b.solution().x.data(), sizeof(double) * 432) == 0);
+  CHECK(a.info().iterations == b.info().iterations);
+}
