@@ -39,8 +39,8 @@ TEMPLATE_TEST_CASE("the flight solver does not allocate", "[alloc][solver]", flo
   using Qp = airtube::solver::FlightQp<S>;
   static airtube::solver::FlightSolver<S> solver;
   static Qp qp = Qp::unconstrained();
-  const auto lin = discretize(continuousLinearModel(VehicleParams<S>()), S(0.1),
-                              Discretization::kForwardEuler);
+  const auto lin =
+      discretize(continuousLinearModel(VehicleParams<S>()), S(0.1), Discretization::kForwardEuler);
   qp.a = lin.a;
   qp.b = lin.b;
   for (int k = 0; k < 35; ++k) qp.c.col(k) = lin.c;

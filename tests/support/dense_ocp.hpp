@@ -14,9 +14,9 @@ namespace airtube::testing {
 
 /// x = phi x0 + gamma u + offset (all stages stacked, x_0..x_N), with u stacked u_0..u_{N-1}.
 struct Condensed {
-  Eigen::MatrixXd gamma;   ///< (N+1) NX x N NU
-  Eigen::VectorXd free;    ///< states with u = 0
-  Eigen::MatrixXd hessian; ///< of the cost in u
+  Eigen::MatrixXd gamma;    ///< (N+1) NX x N NU
+  Eigen::VectorXd free;     ///< states with u = 0
+  Eigen::MatrixXd hessian;  ///< of the cost in u
   Eigen::VectorXd gradient;
 };
 
@@ -157,9 +157,7 @@ struct KktCheck {
   double dual = 0;
   double complementarity = 0;
   double dynamics = 0;
-  double worst() const {
-    return std::max({stationarity, primal, dual, complementarity, dynamics});
-  }
+  double worst() const { return std::max({stationarity, primal, dual, complementarity, dynamics}); }
 };
 
 /// Checks a returned solution (x, u and the row multipliers) on the condensed problem:
@@ -178,8 +176,8 @@ KktCheck checkKkt(const Qp& qp, const Traj& t, MultiplierFn multiplier) {
   out.dynamics = (x - x_dyn).cwiseAbs().maxCoeff() / (1.0 + x_dyn.cwiseAbs().maxCoeff());
 
   Eigen::VectorXd grad = c.hessian * u + c.gradient;
-  double scale = 1.0 + std::max((c.hessian * u).cwiseAbs().maxCoeff(),
-                                c.gradient.cwiseAbs().maxCoeff());
+  double scale =
+      1.0 + std::max((c.hessian * u).cwiseAbs().maxCoeff(), c.gradient.cwiseAbs().maxCoeff());
   for (const auto& r : rows) {
     const double lam = double(multiplier(r.row));
     const double v = r.input ? u(r.var) : x_dyn(r.var);

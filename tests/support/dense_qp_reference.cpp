@@ -23,7 +23,7 @@ DenseQpResult solveDenseQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& f,
   DenseQpResult out;
   Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd s = (hvec - g * w).cwiseMax(1.0);  // slack of G w + s = h
-  Eigen::VectorXd z = Eigen::VectorXd::Ones(m);       // multipliers
+  Eigen::VectorXd z = Eigen::VectorXd::Ones(m);      // multipliers
   const double scale = 1.0 + std::max(f.cwiseAbs().maxCoeff(), hvec.cwiseAbs().maxCoeff());
   for (int it = 0; it < max_iterations; ++it) {
     const Eigen::VectorXd r_dual = h * w + f + g.transpose() * z;

@@ -12,11 +12,11 @@
 namespace airtube::testing {
 
 struct RandomProblemOptions {
-  bool soft_states = false;      ///< state bounds soft (weight 1e3) instead of hard
-  double infinite_share = 0.2;   ///< share of bounds left infinite
-  double equality_share = 0.0;   ///< share of input bounds with lower == upper
+  bool soft_states = false;        ///< state bounds soft (weight 1e3) instead of hard
+  double infinite_share = 0.2;     ///< share of bounds left infinite
+  double equality_share = 0.0;     ///< share of input bounds with lower == upper
   double zero_weight_share = 0.3;  ///< share of states with no weight in Q
-  double pull = 3.0;             ///< size of the linear costs that pull off the feasible point
+  double pull = 3.0;               ///< size of the linear costs that pull off the feasible point
 };
 
 template <typename Scalar, int NX, int NU, int N, int NXB>

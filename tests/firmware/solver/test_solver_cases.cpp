@@ -42,7 +42,7 @@ TEST_CASE("a state bound active at many consecutive stages (riding the floor)", 
   qp.q_linear.row(0).setConstant(20.0);  // pulls the position below zero ...
   qp.q_linear(0, 0) = 0;
   qp.x0 << 0.5, 0.0;
-  qp.x_lower.setConstant(0.0);           // ... onto the floor
+  qp.x_lower.setConstant(0.0);  // ... onto the floor
   static DiSolver s;
   REQUIRE(s.setup(qp));
   REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
@@ -104,8 +104,7 @@ TEST_CASE("duplicated and redundant bounds", "[solver]") {
   }
 }
 
-TEST_CASE("hard-infeasible bounds are reported; soft ones give the least violation",
-          "[solver]") {
+TEST_CASE("hard-infeasible bounds are reported; soft ones give the least violation", "[solver]") {
   Di qp = doubleIntegrator();
   qp.x_upper(0, 4) = -5.0;  // from x = 2 at rest, |u| <= 3: unreachable in 5 steps
   static DiSolver s;

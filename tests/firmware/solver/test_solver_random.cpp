@@ -34,8 +34,8 @@ void runRandomSuite(int full_count, unsigned seed0, const testing::RandomProblem
     INFO("seed " << seed << " status " << solver::toString(status) << " iterations "
                  << solver.info().iterations);
     REQUIRE(status == solver::SolveStatus::kOptimal);
-    const auto check = testing::checkKkt(qp, solver.solution(),
-                                         [&](int row) { return solver.multiplier(row); });
+    const auto check =
+        testing::checkKkt(qp, solver.solution(), [&](int row) { return solver.multiplier(row); });
     INFO("stationarity " << check.stationarity << " primal " << check.primal << " dual "
                          << check.dual << " complementarity " << check.complementarity
                          << " dynamics " << check.dynamics);
@@ -45,7 +45,8 @@ void runRandomSuite(int full_count, unsigned seed0, const testing::RandomProblem
     if (!converged) continue;  // the interior point's own failures are counted below
     ++compared;
     Eigen::VectorXd u(N * NU);
-    for (int k = 0; k < N; ++k) u.segment(k * NU, NU) = solver.solution().u.col(k).template cast<double>();
+    for (int k = 0; k < N; ++k)
+      u.segment(k * NU, NU) = solver.solution().u.col(k).template cast<double>();
     CHECK(testing::relativeDistance(u, ref) < ref_tol);
     total_active_u += solver.info().active_input_bounds;
     total_active_x += solver.info().active_state_bounds;

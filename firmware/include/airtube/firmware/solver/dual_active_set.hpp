@@ -18,9 +18,9 @@ namespace airtube::solver {
 /// Where a bound row stands. Rows are numbered inputs first (k * NU + i, k = 0..N-1), then
 /// state bounds (N NU + (k - 1) NXB + j, k = 1..N).
 enum class RowStatus : std::uint8_t {
-  kInactive = 0,    ///< multiplier zero
-  kUpper = 1,       ///< in the working set, held at its upper bound
-  kLower = 2,       ///< in the working set, held at its lower bound
+  kInactive = 0,        ///< multiplier zero
+  kUpper = 1,           ///< in the working set, held at its upper bound
+  kLower = 2,           ///< in the working set, held at its lower bound
   kSaturatedUpper = 3,  ///< soft, violated above: multiplier = +weight
   kSaturatedLower = 4,  ///< soft, violated below: multiplier = -weight
 };
@@ -120,9 +120,9 @@ class DualActiveSetSolver {
 
   RiccatiFactorization<Scalar, NX, NU, N> factorization_;
   bool factored_ = false;
-  Traj z_;      // current primal iterate
-  Traj col_;    // response to the entering row
-  Traj dir_;    // primal step direction
+  Traj z_;                               // current primal iterate
+  Traj col_;                             // response to the entering row
+  Traj dir_;                             // primal step direction
   Eigen::Matrix<Scalar, NX, N + 1> qx_;  // linear-term scratch for a pass
   Eigen::Matrix<Scalar, NU, N> ru_;
   Eigen::Matrix<Scalar, NU, N> d_scratch_;
@@ -133,6 +133,7 @@ class DualActiveSetSolver {
   Scalar vec_m_[MaxActive];
   Scalar vec_r_[MaxActive];
   SolveInfo<Scalar> info_;
+  bool z_exact_ = false;  // z_ is z(lambda) exactly (no incremental step since)
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -156,20 +157,21 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& 
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::primalFromMultipliers(const Qp& qp,
-                                                                                Traj& out) {
+                                                                                   Traj& out) {
   qx_ = qp.q_linear;
   ru_ = qp.r_linear;
   for (int row = 0; row < kRows; ++row) {
     if (lambda_[row] != Scalar(0)) addLinear(qp, row, lambda_[row]);
   }
   factorization_.solve(qx_, ru_, &qp.c, &qp.x0, N, d_scratch_, out);
+  z_exact_ = (&out == &z_);
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::directionPass(const Qp& qp, int row,
-                                                                        const Scalar* r,
-                                                                        bool with_working_set,
-                                                                        Traj& out) {
+                                                                           const Scalar* r,
+                                                                           bool with_working_set,
+                                                                           Traj& out) {
   qx_.setZero();
   ru_.setZero();
   addLinear(qp, row, Scalar(1));
@@ -196,8 +198,9 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::removeFromWorkingSe
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(const Qp& qp) {
-  primalFromMultipliers(qp, z_);
   const int nw = chol_.size();
+  if (z_exact_ && nw == 0) return;  // nothing has moved since z was computed exactly
+  primalFromMultipliers(qp, z_);
   if (nw == 0) return;
   for (int i = 0; i < nw; ++i) {
     const int row = working_[i];
@@ -250,9 +253,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     const RowStatus st = status_[row];
     const Scalar w = softWeight(qp, row);
     if (st == RowStatus::kSaturatedUpper || st == RowStatus::kSaturatedLower) {
-      const bool ok = std::isfinite(w) &&
-                      std::isfinite(st == RowStatus::kSaturatedUpper ? upper(qp, row)
-                                                                     : lower(qp, row));
+      const bool ok =
+          std::isfinite(w) &&
+          std::isfinite(st == RowStatus::kSaturatedUpper ? upper(qp, row) : lower(qp, row));
       if (ok) {
         lambda_[row] = (st == RowStatus::kSaturatedUpper) ? w : -w;
       } else {
@@ -299,8 +302,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
         const bool equality = lower(qp, row) == upper(qp, row);
         const Scalar lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
         const Scalar hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
-        const Scalar excess = vec_r_[i] < lo_box ? lo_box - vec_r_[i]
-                              : vec_r_[i] > hi_box ? vec_r_[i] - hi_box : Scalar(0);
+        const Scalar excess = vec_r_[i] < lo_box   ? lo_box - vec_r_[i]
+                              : vec_r_[i] > hi_box ? vec_r_[i] - hi_box
+                                                   : Scalar(0);
         if (excess > worst_excess) {
           worst_excess = excess;
           worst = i;
@@ -362,9 +366,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
 
     // The bound the row is moved onto, and the box its multiplier may move in.
     const RowStatus start_status = status_[p];
-    const bool to_upper = (start_status == RowStatus::kInactive) ? (sigma > 0)
-                                                                 : (start_status ==
-                                                                    RowStatus::kSaturatedUpper);
+    const bool to_upper = (start_status == RowStatus::kInactive)
+                              ? (sigma > 0)
+                              : (start_status == RowStatus::kSaturatedUpper);
     const Scalar target = to_upper ? upper(qp, p) : lower(qp, p);
     const Scalar w_p = softWeight(qp, p);
     const bool equality_p = lower(qp, p) == upper(qp, p);
@@ -397,8 +401,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       Scalar t_self = Inf::infinity();
       if (std::isfinite(w_p)) {
         const Scalar end = (sigma > 0) ? w_p : -w_p;
-        const Scalar stop = (start_status == RowStatus::kInactive || equality_p) ? end
-                                                                                 : Scalar(0);
+        const Scalar stop = (start_status == RowStatus::kInactive || equality_p) ? end : Scalar(0);
         t_self = (stop - lambda_[p]) / sigma;
         if (t_self < 0) t_self = 0;
       }
@@ -436,6 +439,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       const Scalar step = sigma * t;
       z_.x += step * dir_.x;
       z_.u += step * dir_.u;
+      z_exact_ = false;
       lambda_[p] += step;
       for (int i = 0; i < nw; ++i) lambda_[working_[i]] -= step * vec_r_[i];
 
@@ -473,7 +477,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(const Qp& qp,
-                                                                        SolveStatus status) {
+                                                                           SolveStatus status) {
   info_.status = status;
   if (status == SolveStatus::kInvalidProblem || !factored_) {
     clearWarmStart();
@@ -483,7 +487,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(const
   }
   // The incremental updates drift; the returned point is recomputed exactly from the
   // multipliers, which also makes it consistent with the dynamics.
-  primalFromMultipliers(qp, z_);
+  if (!z_exact_) primalFromMultipliers(qp, z_);
   if (!z_.x.allFinite() || !z_.u.allFinite()) {
     info_.status = SolveStatus::kNumericalFailure;
     clearWarmStart();
@@ -553,17 +557,16 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
   for (int row = 0; row < kRows; ++row) {
     if (lambda_[row] != Scalar(0)) addLinear(qp, row, lambda_[row]);
   }
-  Eigen::Matrix<Scalar, NX, 1> pi =
-      qp.p_terminal * z_.x.col(N) + qp.q_linear.col(N) + qx_.col(N);
+  Eigen::Matrix<Scalar, NX, 1> pi = qp.p_terminal * z_.x.col(N) + qp.q_linear.col(N) + qx_.col(N);
   for (int k = N - 1; k >= 0; --k) {
-    const Eigen::Matrix<Scalar, NU, 1> res = qp.r_weight * z_.u.col(k) +
-                                             qp.s_cross * z_.x.col(k) + qp.r_linear.col(k) +
-                                             qp.b.transpose() * pi + ru_.col(k);
+    const Eigen::Matrix<Scalar, NU, 1> res = qp.r_weight * z_.u.col(k) + qp.s_cross * z_.x.col(k) +
+                                             qp.r_linear.col(k) + qp.b.transpose() * pi +
+                                             ru_.col(k);
     const Scalar m = res.cwiseAbs().maxCoeff();
     if (m > kkt.stationarity) kkt.stationarity = m;
     if (k > 0) {
-      pi = qp.q_weight * z_.x.col(k) + qp.s_cross.transpose() * z_.u.col(k) +
-           qp.q_linear.col(k) + qp.a.transpose() * pi + qx_.col(k);
+      pi = qp.q_weight * z_.x.col(k) + qp.s_cross.transpose() * z_.u.col(k) + qp.q_linear.col(k) +
+           qp.a.transpose() * pi + qx_.col(k);
     }
   }
   info_.kkt = kkt;

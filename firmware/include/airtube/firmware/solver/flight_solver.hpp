@@ -9,9 +9,10 @@ namespace airtube::solver {
 
 inline constexpr int kFlightHorizon = 35;
 inline constexpr int kFlightStateBounds = 5;
-/// Working-set capacity: 64 bounds held with equality at once. The Schur factor grows with its
-/// square (16.6 KiB in double at 64); 64 keeps solver plus problem inside the 96 KiB budget.
-inline constexpr int kFlightMaxActive = 64;
+/// Working-set capacity: 56 bounds held with equality at once (saturated soft bounds do not
+/// count). The Schur factor grows with its square (12.5 KiB in double at 56); 56 keeps solver
+/// plus problem data inside the 96 KiB budget. A solve that needs more reports kWorkingSetFull.
+inline constexpr int kFlightMaxActive = 56;
 
 template <typename Scalar>
 using FlightQp = OcpQp<Scalar, 12, 4, kFlightHorizon, kFlightStateBounds>;

@@ -28,20 +28,20 @@ struct OcpQp {
 
   Eigen::Matrix<Scalar, NX, NX> a;
   Eigen::Matrix<Scalar, NX, NU> b;
-  Eigen::Matrix<Scalar, NX, NX> q_weight;         ///< Q, stages 1..N-1 (stage 0 is constant)
-  Eigen::Matrix<Scalar, NU, NU> r_weight;         ///< R
-  Eigen::Matrix<Scalar, NU, NX> s_cross;          ///< S (u'S x), usually zero
-  Eigen::Matrix<Scalar, NX, NX> p_terminal;       ///< P
-  Eigen::Matrix<Scalar, NX, N> c;                 ///< column k: affine term of step k
-  Eigen::Matrix<Scalar, NX, N + 1> q_linear;      ///< column k: q_k, column N: terminal
-  Eigen::Matrix<Scalar, NU, N> r_linear;          ///< column k: r_k
+  Eigen::Matrix<Scalar, NX, NX> q_weight;     ///< Q, stages 1..N-1 (stage 0 is constant)
+  Eigen::Matrix<Scalar, NU, NU> r_weight;     ///< R
+  Eigen::Matrix<Scalar, NU, NX> s_cross;      ///< S (u'S x), usually zero
+  Eigen::Matrix<Scalar, NX, NX> p_terminal;   ///< P
+  Eigen::Matrix<Scalar, NX, N> c;             ///< column k: affine term of step k
+  Eigen::Matrix<Scalar, NX, N + 1> q_linear;  ///< column k: q_k, column N: terminal
+  Eigen::Matrix<Scalar, NU, N> r_linear;      ///< column k: r_k
   Eigen::Matrix<Scalar, NX, 1> x0;
-  Eigen::Matrix<Scalar, NU, N> u_lower;           ///< column k: bounds of u_k
+  Eigen::Matrix<Scalar, NU, N> u_lower;  ///< column k: bounds of u_k
   Eigen::Matrix<Scalar, NU, N> u_upper;
-  Eigen::Matrix<Scalar, NXB, N> x_lower;          ///< column k-1: bounds of x_k, k = 1..N
+  Eigen::Matrix<Scalar, NXB, N> x_lower;  ///< column k-1: bounds of x_k, k = 1..N
   Eigen::Matrix<Scalar, NXB, N> x_upper;
-  Eigen::Matrix<Scalar, NXB, N> x_soft_weight;    ///< L1 weight per unit; +inf = hard bound
-  int state_bound_index[NXB];                     ///< which state component row j bounds
+  Eigen::Matrix<Scalar, NXB, N> x_soft_weight;  ///< L1 weight per unit; +inf = hard bound
+  int state_bound_index[NXB];                   ///< which state component row j bounds
 
   /// A problem with zero data, identity weights, no bounds (all infinite), hard state rows on
   /// the first NXB state components.

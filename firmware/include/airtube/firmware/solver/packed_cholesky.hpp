@@ -44,7 +44,8 @@ class PackedCholesky {
     return true;
   }
 
-  /// Deletes row and column q of M and refactors the trailing block with a rank-one update: L33' L33'^T = L33 L33^T + l32 l32^T. O(size^2).
+  /// Deletes row and column q of M and refactors the trailing block with a rank-one update: L33'
+  /// L33'^T = L33 L33^T + l32 l32^T. O(size^2).
   void remove(int q) {
     // Column q below the diagonal becomes the update vector.
     Scalar x[Capacity];
@@ -92,4 +93,3 @@ class PackedCholesky {
 };
 
 }  // namespace airtube::solver
-

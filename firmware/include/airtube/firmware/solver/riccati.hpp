@@ -38,9 +38,12 @@ class RiccatiFactorization {
       const Eigen::Matrix<Scalar, NU, NX> bt_p = b_.transpose() * p_next;
       const MatU re = qp.r_weight + bt_p * b_;
       const MatUX cross = qp.s_cross + bt_p * a_;
-      llt_[k].compute(re);
-      if (llt_[k].info() != Eigen::Success) return false;
-      gain_[k] = -llt_[k].solve(cross);
+      const Eigen::LLT<MatU> llt(re);
+      if (llt.info() != Eigen::Success) return false;
+      // The explicit inverse (NU x NU) turns every later pass's two triangular solves into one
+      // small product; R + B'PB is well conditioned here (R positive definite).
+      re_inverse_[k] = llt.solve(MatU::Identity());
+      gain_[k] = -re_inverse_[k] * cross;
       if (!gain_[k].allFinite()) return false;
       MatX p_k = qp.q_weight + a_.transpose() * p_next * a_ + cross.transpose() * gain_[k];
       p_next = Scalar(0.5) * (p_k + p_k.transpose());  // keep it exactly symmetric
@@ -62,7 +65,7 @@ class RiccatiFactorization {
       VecX w = s;
       if (c != nullptr) addPackedTimes(k, c->col(k), w);
       const VecU g = ru.col(k) + b_.transpose() * w;
-      d.col(k) = -llt_[k].solve(g);
+      d.col(k) = -(re_inverse_[k] * g);
       s = qx.col(k) + a_.transpose() * w + gain_[k].transpose() * g;
     }
     VecX x = (x0 != nullptr) ? *x0 : VecX::Zero();
@@ -119,7 +122,7 @@ class RiccatiFactorization {
   MatX a_;
   Eigen::Matrix<Scalar, NX, NU> b_;
   MatUX gain_[N];
-  Eigen::LLT<MatU> llt_[N];
+  MatU re_inverse_[N];
   Scalar packed_[N][kPacked];
 };
 

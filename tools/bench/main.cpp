@@ -1,0 +1,306 @@
+// airtube-bench: replays closed-loop MPC flights on the linear model and times the QP solver.
+//
+// Each scenario flies the documented route of reference_path.hpp with the linear model as the
+// plant; every control period builds the N-stage QP (the "update": reference window, tube and
+// attitude bounds, linear terms) and solves it, warm-started from the previous step's working
+// set shifted by one stage, or cold. The timing covers update + solve.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "airtube/firmware/model/linear_model.hpp"
+#include "airtube/firmware/model/mixer.hpp"
+#include "airtube/firmware/solver/flight_solver.hpp"
+#include "reference_path.hpp"
+
+namespace {
+
+using namespace airtube;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTs = 0.1;
+
+/// Weights and bounds of a scenario.
+struct Scenario {
+  std::string name;
+  double q_position;    ///< weight on position error (per m^2)
+  double q_velocity;    ///< weight on velocity error
+  double r_weight;      ///< weight on each motor force (per N^2) ...
+  bool r_on_deviation;  ///< ... on its deviation from hover (else on the absolute force)
+  double tube_half_m;   ///< per-axis bound around the reference: radius - width / 2
+  double attitude_deg;  ///< |roll|, |pitch| bound (soft), <= 0: none
+  double tube_weight;   ///< L1 weight per metre outside the tube
+};
+
+const Scenario kScenarios[] = {
+    {"cruise", 1.0, 1.0, 1e-4, true, 9.0, 30.0, 1e3},
+    {"tight", 1e-4, 1.0, 1e-4, true, 4.0, 20.0, 1e3},
+    {"seed", 1.0, 1.0, 10.0, false, 49.0, 30.0, 1e5},
+};
+
+struct CaseResult {
+  std::string scenario, precision, start;
+  int horizon = 0, steps = 0;
+  double median_us = 0, p90_us = 0, p99_us = 0, max_us = 0;
+  double iters_mean = 0;
+  int iters_max = 0;
+  double kkt_max = 0;
+  double active_state_share = 0, active_input_share = 0;
+  double worst_over_period = 0;
+  int not_optimal = 0;
+  double max_box_deviation_m = 0;
+};
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+template <typename S, int N>
+CaseResult runCase(const Scenario& sc, bool warm, const bench::ReferencePath& path) {
+  using Qp = solver::OcpQp<S, 12, 4, N, 5>;
+  using Solver = solver::DualActiveSetSolver<S, 12, 4, N, 5, solver::kFlightMaxActive>;
+  static Solver solver;
+  static Qp qp;
+  const model::VehicleParams<double> params;
+  const auto lin_d = model::discretize(model::continuousLinearModel(params), kTs,
+                                       model::Discretization::kForwardEuler);
+  const auto lin_s = model::discretize(model::continuousLinearModel(model::VehicleParams<S>()),
+                                       S(kTs), model::Discretization::kForwardEuler);
+  qp = Qp::unconstrained();
+  qp.a = lin_s.a;
+  qp.b = lin_s.b;
+  qp.q_weight.setZero();
+  qp.q_weight.diagonal().template head<3>().setConstant(S(sc.q_position));
+  qp.q_weight.diagonal().template segment<3>(3).setConstant(S(sc.q_velocity));
+  qp.p_terminal = qp.q_weight;
+  qp.r_weight = S(sc.r_weight) * Eigen::Matrix<S, 4, 4>::Identity();
+  const S hover = S(params.hoverForcePerMotorN());
+  for (int k = 0; k < N; ++k) {
+    qp.c.col(k) = lin_s.c;
+    qp.r_linear.col(k).setConstant(sc.r_on_deviation ? -S(sc.r_weight) * hover : S(0));
+  }
+  qp.u_lower.setConstant(S(0));
+  qp.u_upper.setConstant(S(9000));
+  const int idx[5] = {0, 1, 2, 6, 7};
+  for (int j = 0; j < 5; ++j) qp.state_bound_index[j] = idx[j];
+  const S att =
+      sc.attitude_deg > 0 ? S(sc.attitude_deg * kPi / 180.0) : std::numeric_limits<S>::infinity();
+  qp.x_soft_weight.row(0).setConstant(S(sc.tube_weight));
+  qp.x_soft_weight.row(1).setConstant(S(sc.tube_weight));
+  qp.x_soft_weight.row(2).setConstant(S(sc.tube_weight));
+  qp.x_soft_weight.row(3).setConstant(S(1e5));
+  qp.x_soft_weight.row(4).setConstant(S(1e5));
+  qp.x_lower.row(3).setConstant(-att);
+  qp.x_upper.row(3).setConstant(att);
+  qp.x_lower.row(4).setConstant(-att);
+  qp.x_upper.row(4).setConstant(att);
+  if (!solver.setup(qp)) {
+    std::cerr << "airtube-bench: factorisation failed\n";
+    std::exit(1);
+  }
+  solver.clearWarmStart();
+
+  const int steps = static_cast<int>(std::ceil((path.durationS() + 5.0) / kTs));
+  model::StateVector<double> x = model::StateVector<double>::Zero();
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(steps));
+  CaseResult res;
+  res.scenario = sc.name;
+  res.precision = std::is_same<S, float>::value ? "float" : "double";
+  res.start = warm ? "warm" : "cold";
+  res.horizon = N;
+  res.steps = steps;
+  long iter_sum = 0;
+  int with_state = 0, with_input = 0;
+  solver::SolverSettings<S> settings;
+  settings.max_iterations = 1000;
+  for (int step = 0; step < steps; ++step) {
+    const double t = step * kTs;
+    const auto start = std::chrono::steady_clock::now();
+    // --- update: the QP of this step, positions relative to the vehicle ---
+    const Eigen::Vector3d origin = x.head<3>();
+    model::StateVector<double> x_rel = x;
+    x_rel.head<3>().setZero();
+    qp.x0 = x_rel.cast<S>();
+    for (int k = 1; k <= N; ++k) {
+      const auto ref = path.at(t + k * kTs);
+      const Eigen::Vector3d p = ref.position_m - origin;
+      Eigen::Matrix<S, 12, 1> xref = Eigen::Matrix<S, 12, 1>::Zero();
+      xref.template head<3>() = p.cast<S>();
+      xref.template segment<3>(3) = ref.velocity_mps.cast<S>();
+      qp.q_linear.col(k) = -(qp.q_weight * xref);
+      for (int a = 0; a < 3; ++a) {
+        qp.x_lower(a, k - 1) = S(p(a) - sc.tube_half_m);
+        qp.x_upper(a, k - 1) = S(p(a) + sc.tube_half_m);
+      }
+    }
+    if (warm) solver.shiftWarmStart();
+    const auto status = solver.solve(qp, warm, settings);
+    const auto end = std::chrono::steady_clock::now();
+    times.push_back(std::chrono::duration<double, std::micro>(end - start).count());
+
+    const auto& info = solver.info();
+    if (status != solver::SolveStatus::kOptimal) ++res.not_optimal;
+    iter_sum += info.iterations;
+    res.iters_max = std::max(res.iters_max, info.iterations);
+    res.kkt_max = std::max({res.kkt_max, double(info.kkt.stationarity), double(info.kkt.primal),
+                            double(info.kkt.complementarity)});
+    with_state += info.active_state_bounds > 0 ? 1 : 0;
+    with_input += info.active_input_bounds > 0 ? 1 : 0;
+    // --- plant: the linear model, first input applied ---
+    Eigen::Vector4d u = solver.solution().u.col(0).template cast<double>();
+    u = u.cwiseMax(0.0).cwiseMin(9000.0);
+    x = lin_d.a * x + lin_d.b * u + lin_d.c;
+    const Eigen::Vector3d dev = x.head<3>() - path.at(t + kTs).position_m;
+    res.max_box_deviation_m = std::max(res.max_box_deviation_m, dev.cwiseAbs().maxCoeff());
+  }
+  res.median_us = percentile(times, 0.5);
+  res.p90_us = percentile(times, 0.9);
+  res.p99_us = percentile(times, 0.99);
+  res.max_us = percentile(times, 1.0);
+  res.iters_mean = double(iter_sum) / steps;
+  res.active_state_share = double(with_state) / steps;
+  res.active_input_share = double(with_input) / steps;
+  res.worst_over_period = res.max_us * 1e-6 / kTs;
+  return res;
+}
+
+/// Time of the unconstrained problem: the factorisation, and one vector pass with it.
+void riccatiFloor(double& factor_us, double& solve_us) {
+  using Qp = solver::FlightQp<double>;
+  static Qp qp = Qp::unconstrained();
+  static solver::RiccatiFactorization<double, 12, 4, 35> f;
+  const auto lin = model::discretize(model::continuousLinearModel(model::VehicleParams<double>()),
+                                     kTs, model::Discretization::kForwardEuler);
+  qp.a = lin.a;
+  qp.b = lin.b;
+  for (int k = 0; k < 35; ++k) qp.c.col(k) = lin.c;
+  qp.q_linear.setRandom();
+  static solver::Trajectory<double, 12, 4, 35> out;
+  static Eigen::Matrix<double, 4, 35> d;
+  std::vector<double> tf, ts;
+  for (int i = 0; i < 2000; ++i) {
+    auto a = std::chrono::steady_clock::now();
+    f.factor(qp);
+    auto b = std::chrono::steady_clock::now();
+    f.solve(qp.q_linear, qp.r_linear, &qp.c, &qp.x0, 35, d, out);
+    auto c = std::chrono::steady_clock::now();
+    tf.push_back(std::chrono::duration<double, std::micro>(b - a).count());
+    ts.push_back(std::chrono::duration<double, std::micro>(c - b).count());
+  }
+  factor_us = percentile(tf, 0.5);
+  solve_us = percentile(ts, 0.5);
+}
+
+void printRow(const CaseResult& r) {
+  std::printf(
+      "%-7s %-6s %-4s %3d %5d %8.1f %8.1f %8.1f %8.1f %7.1f %5d %9.1e %6.1f%% %6.1f%% %9.5f %4d "
+      "%7.2f\n",
+      r.scenario.c_str(), r.precision.c_str(), r.start.c_str(), r.horizon, r.steps, r.median_us,
+      r.p90_us, r.p99_us, r.max_us, r.iters_mean, r.iters_max, r.kkt_max,
+      100 * r.active_state_share, 100 * r.active_input_share, r.worst_over_period, r.not_optimal,
+      r.max_box_deviation_m);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "airtube-bench: times the MPC QP solver on closed-loop flights of the linear "
+      "model (scenarios cruise, tight, seed; double and float; warm and cold)."};
+  std::string json_path;
+  std::vector<std::string> only;
+  bool skip_scaling = false;
+  app.add_option("--json", json_path, "also write the results as JSON to this file");
+  app.add_option("--scenario", only, "run only these scenarios")
+      ->check(CLI::IsMember({"cruise", "tight", "seed"}));
+  app.add_flag("--no-scaling", skip_scaling, "skip the horizon study (N = 10, 20, 35, 70)");
+  CLI11_PARSE(app, argc, argv);
+
+  const bench::ReferencePath path;
+  std::vector<CaseResult> results;
+  std::printf("route: %.0f s, corner radius %.0f m, Ts = %.1f s\n", path.durationS(),
+              path.cornerRadiusM(), kTs);
+  std::printf("%-7s %-6s %-4s %3s %5s %8s %8s %8s %8s %7s %5s %9s %7s %7s %9s %4s %7s\n", "case",
+              "prec", "strt", "N", "steps", "med_us", "p90_us", "p99_us", "max_us", "it_mean",
+              "itmax", "kkt_max", "state", "input", "max/Ts", "nopt", "dev_m");
+  for (const auto& sc : kScenarios) {
+    if (!only.empty() && std::find(only.begin(), only.end(), sc.name) == only.end()) continue;
+    for (bool warm : {true, false}) {
+      results.push_back(runCase<double, 35>(sc, warm, path));
+      printRow(results.back());
+      results.push_back(runCase<float, 35>(sc, warm, path));
+      printRow(results.back());
+      std::fflush(stdout);
+    }
+  }
+  std::vector<CaseResult> scaling;
+  if (!skip_scaling) {
+    std::printf("horizon study (cruise, double, warm):\n");
+    const Scenario& cruise = kScenarios[0];
+    scaling.push_back(runCase<double, 10>(cruise, true, path));
+    printRow(scaling.back());
+    scaling.push_back(runCase<double, 20>(cruise, true, path));
+    printRow(scaling.back());
+    scaling.push_back(runCase<double, 35>(cruise, true, path));
+    printRow(scaling.back());
+    scaling.push_back(runCase<double, 70>(cruise, true, path));
+    printRow(scaling.back());
+  }
+  double factor_us = 0, pass_us = 0;
+  riccatiFloor(factor_us, pass_us);
+  const std::size_t ws_double =
+      sizeof(solver::FlightSolver<double>) + sizeof(solver::FlightQp<double>);
+  const std::size_t ws_float =
+      sizeof(solver::FlightSolver<float>) + sizeof(solver::FlightQp<float>);
+  std::printf(
+      "unconstrained Riccati, N = 35: factor %.1f us, one solve pass %.1f us "
+      "(median of 2000)\n",
+      factor_us, pass_us);
+  std::printf("workspace (solver + QP data): double %zu B (%.1f KiB), float %zu B (%.1f KiB)\n",
+              ws_double, ws_double / 1024.0, ws_float, ws_float / 1024.0);
+
+  if (!json_path.empty()) {
+    std::ofstream out(json_path);
+    if (!out) {
+      std::cerr << "airtube-bench: cannot write " << json_path << "\n";
+      return 1;
+    }
+    auto write_case = [&](const CaseResult& r) {
+      out << "{\"scenario\": \"" << r.scenario << "\", \"precision\": \"" << r.precision
+          << "\", \"start\": \"" << r.start << "\", \"N\": " << r.horizon
+          << ", \"steps\": " << r.steps << ", \"median_us\": " << r.median_us
+          << ", \"p90_us\": " << r.p90_us << ", \"p99_us\": " << r.p99_us
+          << ", \"max_us\": " << r.max_us << ", \"iters_mean\": " << r.iters_mean
+          << ", \"iters_max\": " << r.iters_max << ", \"kkt_max\": " << r.kkt_max
+          << ", \"active_state_share\": " << r.active_state_share
+          << ", \"active_input_share\": " << r.active_input_share
+          << ", \"worst_over_period\": " << r.worst_over_period
+          << ", \"not_optimal_steps\": " << r.not_optimal
+          << ", \"max_box_deviation_m\": " << r.max_box_deviation_m << "}";
+    };
+    out << "{\"cases\": [";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (i) out << ", ";
+      write_case(results[i]);
+    }
+    out << "], \"horizon_scaling\": [";
+    for (std::size_t i = 0; i < scaling.size(); ++i) {
+      if (i) out << ", ";
+      write_case(scaling[i]);
+    }
+    out << "], \"unconstrained_riccati_us\": " << pass_us
+        << ", \"riccati_factor_us\": " << factor_us
+        << ", \"workspace_bytes\": {\"double\": " << ws_double << ", \"float\": " << ws_float
+        << "}}\n";
+    std::printf("wrote %s\n", json_path.c_str());
+  }
+  return 0;
+}
