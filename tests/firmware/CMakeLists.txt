@@ -13,6 +13,11 @@ add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp
 target_include_directories(airtube_solver_test_support PUBLIC ../support solver)
 target_link_libraries(airtube_solver_test_support PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_solver_test_support)
+if(AIRTUBE_SANITIZE)
+  # The dense reference is O(n^3) Eigen code: unoptimised it makes the sanitizer run take
+  # minutes. Optimise it (still instrumented).
+  target_compile_options(airtube_solver_test_support PRIVATE -O2)
+endif()
 
 airtube_add_test(airtube_solver_tests
   SOURCES

@@ -12,8 +12,10 @@ add_test(NAME tools:model_compare_writes_csv
 add_test(NAME tools:bench_help COMMAND airtube-bench --help)
 add_test(NAME tools:bench_rejects_unknown_scenario COMMAND airtube-bench --scenario nope)
 set_tests_properties(tools:bench_rejects_unknown_scenario PROPERTIES WILL_FAIL TRUE)
+if(NOT AIRTUBE_SANITIZE)  # a full flight per case: minutes in a debug build
 add_test(NAME tools:bench_writes_json
          COMMAND ${CMAKE_COMMAND}
                  -DPROGRAM=$<TARGET_FILE:airtube-bench>
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.cmake)
+endif()

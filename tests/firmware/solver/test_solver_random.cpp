@@ -12,7 +12,7 @@ namespace {
 
 // Debug + sanitizer builds run the dense reference about 30 times slower: fewer problems there.
 #if defined(AIRTUBE_SANITIZED_BUILD)
-constexpr int kScaleDown = 5;
+constexpr int kScaleDown = 10;
 #else
 constexpr int kScaleDown = 1;
 #endif

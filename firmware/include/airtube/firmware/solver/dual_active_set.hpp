@@ -105,6 +105,14 @@ class DualActiveSetSolver {
     }
   }
 
+  /// The interval a working-set row's multiplier may take: [0, w] held at its upper bound,
+  /// [-w, 0] at its lower, [-w, w] for an equality (w = soft weight, +inf if hard).
+  void multiplierBox(const Qp& qp, int row, Scalar& lo_box, Scalar& hi_box) const {
+    const Scalar w = softWeight(qp, row);
+    const bool equality = lower(qp, row) == upper(qp, row);
+    lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
+    hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+  }
   bool validate(const Qp& qp) const;
   /// z = z(lambda): one full pass with every multiplier as a linear cost.
   void primalFromMultipliers(const Qp& qp, Traj& out);
@@ -211,10 +219,8 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(const Qp& qp
   chol_.backwardSolve(vec_r_);
   for (int i = 0; i < nw; ++i) {
     const int row = working_[i];
-    const Scalar w = softWeight(qp, row);
-    const bool equality = lower(qp, row) == upper(qp, row);
-    const Scalar lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
-    const Scalar hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+    Scalar lo_box, hi_box;
+    multiplierBox(qp, row, lo_box, hi_box);
     Scalar lam = lambda_[row] + vec_r_[i];
     lam = lam < lo_box ? lo_box : (lam > hi_box ? hi_box : lam);
     lambda_[row] = lam;
@@ -298,10 +304,8 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       Scalar worst_excess = 0;
       for (int i = 0; i < chol_.size(); ++i) {
         const int row = working_[i];
-        const Scalar w = softWeight(qp, row);
-        const bool equality = lower(qp, row) == upper(qp, row);
-        const Scalar lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
-        const Scalar hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+        Scalar lo_box, hi_box;
+        multiplierBox(qp, row, lo_box, hi_box);
         const Scalar excess = vec_r_[i] < lo_box   ? lo_box - vec_r_[i]
                               : vec_r_[i] > hi_box ? vec_r_[i] - hi_box
                                                    : Scalar(0);
@@ -412,10 +416,8 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
         const int row = working_[i];
         const Scalar rate = -sigma * vec_r_[i];
         if (rate == Scalar(0)) continue;
-        const Scalar w = softWeight(qp, row);
-        const bool equality = lower(qp, row) == upper(qp, row);
-        const Scalar lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
-        const Scalar hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+        Scalar lo_box, hi_box;
+        multiplierBox(qp, row, lo_box, hi_box);
         const Scalar end = rate > 0 ? hi_box : lo_box;
         if (!std::isfinite(end)) continue;
         Scalar t = (end - lambda_[row]) / rate;
@@ -444,13 +446,11 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       for (int i = 0; i < nw; ++i) lambda_[working_[i]] -= step * vec_r_[i];
 
       if (t == t_block && block >= 0 && t_block <= t_full && t_block <= t_self) {
-        const int row = working_[block];
         RowStatus next = RowStatus::kInactive;
         if (block_value != Scalar(0)) {
           next = block_value > 0 ? RowStatus::kSaturatedUpper : RowStatus::kSaturatedLower;
         }
         removeFromWorkingSet(block, next, block_value);
-        (void)row;
         continue;  // same p, smaller working set
       }
       if (t == t_self && t_self <= t_full) {
