@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "airtube/firmware/solver/fixed_sparse.hpp"
 #include "airtube/firmware/solver/ocp_qp.hpp"
 
 namespace airtube::solver {
@@ -32,6 +33,10 @@ class RiccatiFactorization {
   bool factor(const OcpQp<Scalar, NX, NU, N, NXB>& qp) {
     a_ = qp.a;
     b_ = qp.b;
+    // Lists pay off when at most a third of the entries are nonzero (index loads cost).
+    const bool a_fits = a_sparse_.assign(qp.a);
+    const bool b_fits = b_sparse_.assign(qp.b);
+    use_sparse_ = a_fits && b_fits;
     MatX p_next = qp.p_terminal;
     for (int k = N - 1; k >= 0; --k) {
       storePacked(k, p_next);  // P_{k+1}
@@ -64,16 +69,36 @@ class RiccatiFactorization {
     for (int k = first; k >= 0; --k) {
       VecX w = s;
       if (c != nullptr) addPackedTimes(k, c->col(k), w);
-      const VecU g = ru.col(k) + b_.transpose() * w;
+      VecU g = ru.col(k);
+      if (use_sparse_) {
+        b_sparse_.addTransposeMultiply(w, g);
+      } else {
+        g.noalias() += b_.transpose() * w;
+      }
       d.col(k) = -(re_inverse_[k] * g);
-      s = qx.col(k) + a_.transpose() * w + gain_[k].transpose() * g;
+      s = qx.col(k);
+      if (use_sparse_) {
+        a_sparse_.addTransposeMultiply(w, s);
+      } else {
+        s.noalias() += a_.transpose() * w;
+      }
+      s.noalias() += gain_[k].transpose() * g;
     }
     VecX x = (x0 != nullptr) ? *x0 : VecX::Zero();
     out.x.col(0) = x;
     for (int k = 0; k < N; ++k) {
       const VecU u = gain_[k] * x + d.col(k);
       out.u.col(k) = u;
-      VecX next = a_ * x + b_ * u;
+      VecX next;
+      if (use_sparse_) {
+        VecX bu;
+        a_sparse_.multiply(x, next);
+        b_sparse_.multiply(u, bu);
+        next += bu;
+      } else {
+        next.noalias() = a_ * x;
+        next.noalias() += b_ * u;
+      }
       if (c != nullptr) next += c->col(k);
       out.x.col(k + 1) = next;
       x = next;
@@ -121,6 +146,9 @@ class RiccatiFactorization {
 
   MatX a_;
   Eigen::Matrix<Scalar, NX, NU> b_;
+  FixedSparse<Scalar, NX, NX> a_sparse_;
+  FixedSparse<Scalar, NX, NU> b_sparse_;
+  bool use_sparse_ = false;
   MatUX gain_[N];
   MatU re_inverse_[N];
   Scalar packed_[N][kPacked];
