@@ -9,7 +9,8 @@ airtube_add_test(airtube_firmware_tests
 target_compile_definitions(airtube_firmware_tests PRIVATE EIGEN_NO_MALLOC)
 
 # The QP solver: random problems against a dense reference, degenerate cases, warm starts.
-add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp)
+add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp
+                                               ../support/dense_ocp.cpp)
 target_include_directories(airtube_solver_test_support PUBLIC ../support solver)
 target_link_libraries(airtube_solver_test_support PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_solver_test_support)

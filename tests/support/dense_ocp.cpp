@@ -1,0 +1,182 @@
+#include "dense_ocp.hpp"
+
+#include "dense_qp_reference.hpp"
+
+namespace airtube::testing {
+
+Condensed condense(const DenseOcp& qp) {
+  const int NX = qp.nx, NU = qp.nu, N = qp.horizon;
+  Condensed c;
+  c.gamma = Eigen::MatrixXd::Zero((N + 1) * NX, N * NU);
+  c.free = Eigen::VectorXd::Zero((N + 1) * NX);
+  const Eigen::MatrixXd a = qp.a;
+  const Eigen::MatrixXd b = qp.b;
+  c.free.head(NX) = qp.x0;
+  for (int k = 0; k < N; ++k) {
+    c.free.segment((k + 1) * NX, NX) = a * c.free.segment(k * NX, NX) + qp.c.col(k);
+    c.gamma.block((k + 1) * NX, 0, NX, N * NU) = a * c.gamma.block(k * NX, 0, NX, N * NU);
+    c.gamma.block((k + 1) * NX, k * NU, NX, NU) += b;
+  }
+  // Cost: sum_k 1/2 x'Qx + 1/2 u'Ru + u'Sx + q'x + r'u, terminal P, q_N.
+  const Eigen::Index nx_all = (N + 1) * NX, nu_all = N * NU;
+  Eigen::MatrixXd qbig = Eigen::MatrixXd::Zero(nx_all, nx_all);
+  Eigen::MatrixXd rbig = Eigen::MatrixXd::Zero(nu_all, nu_all);
+  Eigen::MatrixXd sbig = Eigen::MatrixXd::Zero(nu_all, nx_all);
+  Eigen::VectorXd qlin(nx_all), rlin(nu_all);
+  for (int k = 0; k <= N; ++k) {
+    qlin.segment(k * NX, NX) = qp.q_linear.col(k);
+    if (k > 0 && k < N) qbig.block(k * NX, k * NX, NX, NX) = qp.q_weight;
+    if (k == N) qbig.block(k * NX, k * NX, NX, NX) = qp.p_terminal;
+    if (k < N) {
+      rbig.block(k * NU, k * NU, NU, NU) = qp.r_weight;
+      sbig.block(k * NU, k * NX, NU, NX) = qp.s_cross;
+      rlin.segment(k * NU, NU) = qp.r_linear.col(k);
+    }
+  }
+  qlin.head(NX).setZero();  // stage-0 state is fixed
+  const Eigen::MatrixXd& g = c.gamma;
+  c.hessian = g.transpose() * qbig * g + rbig + sbig * g + g.transpose() * sbig.transpose();
+  c.hessian = 0.5 * (c.hessian + c.hessian.transpose()).eval();
+  c.gradient = g.transpose() * (qbig * c.free + qlin) + rlin + sbig * c.free;
+  return c;
+}
+
+std::vector<DenseRow> denseRows(const DenseOcp& qp) {
+  const int NX = qp.nx, NU = qp.nu, N = qp.horizon, NXB = qp.nxb;
+  std::vector<DenseRow> rows;
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < NU; ++i) {
+      rows.push_back({k * NU + i, true, k * NU + i, double(qp.u_lower(i, k)),
+                      double(qp.u_upper(i, k)), INFINITY});
+    }
+  }
+  for (int k = 1; k <= N; ++k) {
+    for (int j = 0; j < NXB; ++j) {
+      rows.push_back({N * NU + (k - 1) * NXB + j, false, k * NX + qp.state_bound_index[j],
+                      double(qp.x_lower(j, k - 1)), double(qp.x_upper(j, k - 1)),
+                      double(qp.x_soft_weight(j, k - 1))});
+    }
+  }
+  return rows;
+}
+
+Eigen::VectorXd referenceSolution(const DenseOcp& qp, bool* converged) {
+  // converged: the interior point converged and its crossover found the exact solution.
+  const Condensed c = condense(qp);
+  const auto rows = denseRows(qp);
+  const Eigen::Index nu = c.hessian.rows();
+  int nsoft = 0;
+  for (const auto& r : rows) nsoft += std::isfinite(r.weight) ? 1 : 0;
+  const Eigen::Index n = nu + nsoft;
+  std::vector<Eigen::VectorXd> g_rows;
+  std::vector<double> h_vals;
+  int soft_index = 0;
+  for (const auto& r : rows) {
+    Eigen::VectorXd grad = Eigen::VectorXd::Zero(n);
+    double offset = 0;
+    if (r.input) {
+      grad(r.var) = 1;
+    } else {
+      grad.head(nu) = c.gamma.row(r.var).transpose();
+      offset = c.free(r.var);
+    }
+    const bool soft = std::isfinite(r.weight);
+    if (std::isfinite(r.hi)) {
+      Eigen::VectorXd gr = grad;
+      if (soft) gr(nu + soft_index) = -1;
+      g_rows.push_back(gr);
+      h_vals.push_back(r.hi - offset);
+    }
+    if (std::isfinite(r.lo)) {
+      Eigen::VectorXd gr = -grad;
+      if (soft) gr(nu + soft_index) = -1;
+      g_rows.push_back(gr);
+      h_vals.push_back(offset - r.lo);
+    }
+    if (soft) {
+      Eigen::VectorXd gr = Eigen::VectorXd::Zero(n);
+      gr(nu + soft_index) = -1;
+      g_rows.push_back(gr);
+      h_vals.push_back(0);
+      ++soft_index;
+    }
+  }
+  Eigen::MatrixXd g(static_cast<Eigen::Index>(g_rows.size()), n);
+  Eigen::VectorXd h(static_cast<Eigen::Index>(h_vals.size()));
+  for (std::size_t i = 0; i < g_rows.size(); ++i) {
+    g.row(static_cast<Eigen::Index>(i)) = g_rows[i].transpose();
+    h(static_cast<Eigen::Index>(i)) = h_vals[i];
+  }
+  Eigen::MatrixXd hess = Eigen::MatrixXd::Zero(n, n);
+  hess.topLeftCorner(nu, nu) = c.hessian;
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
+  f.head(nu) = c.gradient;
+  soft_index = 0;
+  for (const auto& r : rows) {
+    if (std::isfinite(r.weight)) f(nu + soft_index++) = r.weight;
+  }
+  const DenseQpResult res = solveDenseQp(hess, f, g, h);
+  if (converged) *converged = res.converged && res.polished;
+  return res.w.head(nu);
+}
+
+KktCheck checkKkt(const DenseOcp& qp, const Eigen::MatrixXd& xs, const Eigen::MatrixXd& us,
+                  const Eigen::VectorXd& multipliers) {
+  const int NX = qp.nx, NU = qp.nu, N = qp.horizon;
+  const Condensed c = condense(qp);
+  const auto rows = denseRows(qp);
+  Eigen::VectorXd u(N * NU), x((N + 1) * NX);
+  for (int k = 0; k < N; ++k) u.segment(k * NU, NU) = us.col(k);
+  for (int k = 0; k <= N; ++k) x.segment(k * NX, NX) = xs.col(k);
+  KktCheck out;
+  const Eigen::VectorXd x_dyn = c.free + c.gamma * u;
+  out.dynamics = (x - x_dyn).cwiseAbs().maxCoeff() / (1.0 + x_dyn.cwiseAbs().maxCoeff());
+
+  Eigen::VectorXd grad = c.hessian * u + c.gradient;
+  double scale =
+      1.0 + std::max((c.hessian * u).cwiseAbs().maxCoeff(), c.gradient.cwiseAbs().maxCoeff());
+  for (const auto& r : rows) {
+    const double lam = multipliers(r.row);
+    const double v = r.input ? u(r.var) : x_dyn(r.var);
+    const double bscale = 1.0 + std::max(std::isfinite(r.lo) ? std::abs(r.lo) : 0.0,
+                                         std::isfinite(r.hi) ? std::abs(r.hi) : 0.0);
+    if (lam != 0) {
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(N * NU);
+      if (r.input) {
+        d(r.var) = 1;
+      } else {
+        d = c.gamma.row(r.var).transpose();
+      }
+      grad += lam * d;
+      scale = std::max(scale, 1.0 + std::abs(lam) * d.cwiseAbs().maxCoeff());
+    }
+    const double above = v - r.hi, below = r.lo - v;
+    const bool soft = std::isfinite(r.weight);
+    if (!soft) out.primal = std::max(out.primal, std::max(above, below) / bscale);
+    // Dual: lambda > 0 needs a finite upper bound, < 0 a finite lower, |lambda| <= weight.
+    if (lam > 0 && !std::isfinite(r.hi)) out.dual = std::max(out.dual, 1.0);
+    if (lam < 0 && !std::isfinite(r.lo)) out.dual = std::max(out.dual, 1.0);
+    if (soft) out.dual = std::max(out.dual, (std::abs(lam) - r.weight) / (1.0 + r.weight));
+    // Complementarity, with the soft cases: |lambda| < weight needs the bound held exactly,
+    // |lambda| = weight needs the bound reached or violated; lambda = 0 needs no violation
+    // beyond the bound for soft rows (else the penalty would push back).
+    const double lscale = 1.0 + std::abs(lam);
+    if (lam > 0) {
+      const bool at_weight = soft && lam >= r.weight * (1 - 1e-12);
+      const double gap = at_weight ? std::max(0.0, -above) : std::abs(above);
+      out.complementarity = std::max(out.complementarity, lam * gap / (lscale * bscale));
+    } else if (lam < 0) {
+      const bool at_weight = soft && -lam >= r.weight * (1 - 1e-12);
+      const double gap = at_weight ? std::max(0.0, -below) : std::abs(below);
+      out.complementarity = std::max(out.complementarity, -lam * gap / (lscale * bscale));
+    } else if (soft) {
+      out.primal = std::max(out.primal, std::max(above, below) / bscale);
+    }
+  }
+  out.stationarity = grad.cwiseAbs().maxCoeff() / scale;
+  out.primal = std::max(out.primal, 0.0);
+  out.dual = std::max(out.dual, 0.0);
+  return out;
+}
+
+}  // namespace airtube::testing
