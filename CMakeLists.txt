@@ -30,6 +30,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_subdirectory(firmware)
 
 if(NOT AIRTUBE_FIRMWARE_ONLY)
+  # Host-only libraries. Debian's GeographicLib ships a find module, not a config file.
+  list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+  find_package(GeographicLib REQUIRED)
+  find_package(tomlplusplus REQUIRED)
+  find_package(CLI11 REQUIRED)
   add_subdirectory(sim)
   add_subdirectory(tools)
   if(AIRTUBE_BUILD_TESTS)

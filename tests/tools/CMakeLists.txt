@@ -19,3 +19,8 @@ add_test(NAME tools:bench_writes_json
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.cmake)
 endif()
+
+airtube_add_test(airtube_route_tests SOURCES test_route.cpp LIBS airtube_route)
+target_compile_definitions(airtube_route_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(airtube_route_tests SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(airtube_route_tests PRIVATE ${GeographicLib_LIBRARIES})

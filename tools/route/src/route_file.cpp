@@ -1,0 +1,176 @@
+#include <toml++/toml.h>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "airtube/route/route_spec.hpp"
+
+namespace airtube::route {
+namespace {
+
+/// Builds "source:line: key 'name': problem".
+class ErrorContext {
+ public:
+  explicit ErrorContext(std::string source) : source_(std::move(source)) {}
+  [[noreturn]] void fail(const toml::node* node, const std::string& key,
+                         const std::string& problem) const {
+    std::ostringstream msg;
+    msg << source_;
+    if (node != nullptr && node->source().begin.line > 0) msg << ':' << node->source().begin.line;
+    msg << ": key '" << key << "': " << problem;
+    throw RouteError(msg.str());
+  }
+  [[noreturn]] void failTop(const std::string& problem) const {
+    throw RouteError(source_ + ": " + problem);
+  }
+
+ private:
+  std::string source_;
+};
+
+void rejectUnknownKeys(const ErrorContext& ctx, const toml::table& table,
+                       const std::set<std::string>& known, const std::string& prefix) {
+  for (const auto& [key, node] : table) {
+    const std::string k(key.str());
+    if (known.count(k) == 0) ctx.fail(&node, prefix + k, "unknown key (a typo?)");
+  }
+}
+
+double readNumber(const ErrorContext& ctx, const toml::table& table, const std::string& key,
+                  const std::string& prefix, std::optional<double> fallback) {
+  const toml::node* node = table.get(key);
+  if (node == nullptr) {
+    if (fallback) return *fallback;
+    ctx.fail(&table, prefix + key, "missing");
+  }
+  const auto value = node->value<double>();  // integers convert too
+  if (!value || !(node->is_floating_point() || node->is_integer())) {
+    ctx.fail(node, prefix + key, "must be a number");
+  }
+  if (!std::isfinite(*value)) ctx.fail(node, prefix + key, "must be finite");
+  return *value;
+}
+
+std::string readString(const ErrorContext& ctx, const toml::table& table, const std::string& key,
+                       const std::string& prefix) {
+  const toml::node* node = table.get(key);
+  if (node == nullptr) ctx.fail(&table, prefix + key, "missing");
+  const auto value = node->value<std::string>();
+  if (!value || !node->is_string()) ctx.fail(node, prefix + key, "must be a string");
+  if (value->empty()) ctx.fail(node, prefix + key, "must not be empty");
+  return *value;
+}
+
+void checkLatLon(const ErrorContext& ctx, const toml::table& table, const std::string& prefix,
+                 double lat, double lon) {
+  if (lat < -90 || lat > 90) {
+    ctx.fail(table.get("lat_deg"), prefix + "lat_deg",
+             "latitude " + std::to_string(lat) + " is outside [-90, 90]");
+  }
+  if (lon < -180 || lon > 180) {
+    ctx.fail(table.get("lon_deg"), prefix + "lon_deg",
+             "longitude " + std::to_string(lon) + " is outside [-180, 180]");
+  }
+}
+
+void requirePositive(const ErrorContext& ctx, const toml::table& t, const std::string& key,
+                     double value, bool allow_zero) {
+  if (value < 0 || (!allow_zero && value == 0)) {
+    ctx.fail(t.get(key), key,
+             std::string("must be ") + (allow_zero ? "non-negative" : "positive") + ", got " +
+                 std::to_string(value));
+  }
+}
+
+}  // namespace
+
+RouteSpec parseRoute(const std::string& toml_text, const std::string& source) {
+  const ErrorContext ctx(source);
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ':' << e.source().begin.line << ": TOML syntax: " << e.description();
+    throw RouteError(msg.str());
+  }
+  rejectUnknownKeys(ctx, root,
+                    {"name", "cruise_altitude_m", "cruise_speed_mps", "tube_radius_m", "dwell_s",
+                     "max_accel_mps2", "max_climb_mps", "stop"},
+                    "");
+  RouteSpec spec;
+  spec.name = readString(ctx, root, "name", "");
+  spec.cruise_altitude_m = readNumber(ctx, root, "cruise_altitude_m", "", 100.0);
+  spec.cruise_speed_mps = readNumber(ctx, root, "cruise_speed_mps", "", 50.0);
+  spec.tube_radius_m = readNumber(ctx, root, "tube_radius_m", "", 50.0);
+  spec.dwell_s = readNumber(ctx, root, "dwell_s", "", 30.0);
+  spec.max_accel_mps2 = readNumber(ctx, root, "max_accel_mps2", "", 2.0);
+  spec.max_climb_mps = readNumber(ctx, root, "max_climb_mps", "", 5.0);
+  requirePositive(ctx, root, "cruise_altitude_m", spec.cruise_altitude_m, false);
+  requirePositive(ctx, root, "cruise_speed_mps", spec.cruise_speed_mps, false);
+  requirePositive(ctx, root, "tube_radius_m", spec.tube_radius_m, false);
+  requirePositive(ctx, root, "dwell_s", spec.dwell_s, true);
+  requirePositive(ctx, root, "max_accel_mps2", spec.max_accel_mps2, false);
+  requirePositive(ctx, root, "max_climb_mps", spec.max_climb_mps, false);
+
+  const toml::array* stops = root["stop"].as_array();
+  if (stops == nullptr) ctx.failTop("no [[stop]] tables: a route needs at least two stops");
+  if (stops->size() < 2) {
+    ctx.fail(root.get("stop"), "stop",
+             "a route needs at least two stops, found " + std::to_string(stops->size()));
+  }
+  for (std::size_t i = 0; i < stops->size(); ++i) {
+    const std::string prefix = "stop[" + std::to_string(i) + "].";
+    const toml::table* t = (*stops)[i].as_table();
+    if (t == nullptr) ctx.fail(&(*stops)[i], "stop", "each stop must be a table");
+    rejectUnknownKeys(ctx, *t, {"name", "lat_deg", "lon_deg", "ground_alt_m", "via"}, prefix);
+    Stop stop;
+    stop.name = readString(ctx, *t, "name", prefix);
+    stop.lat_deg = readNumber(ctx, *t, "lat_deg", prefix, std::nullopt);
+    stop.lon_deg = readNumber(ctx, *t, "lon_deg", prefix, std::nullopt);
+    stop.ground_alt_m = readNumber(ctx, *t, "ground_alt_m", prefix, 0.0);
+    checkLatLon(ctx, *t, prefix, stop.lat_deg, stop.lon_deg);
+    if (const toml::node* via_node = t->get("via")) {
+      const toml::array* via = via_node->as_array();
+      if (via == nullptr) ctx.fail(via_node, prefix + "via", "must be an array of inline tables");
+      for (std::size_t j = 0; j < via->size(); ++j) {
+        const std::string vprefix = prefix + "via[" + std::to_string(j) + "].";
+        const toml::table* vt = (*via)[j].as_table();
+        if (vt == nullptr) ctx.fail(&(*via)[j], prefix + "via", "each via point must be a table");
+        rejectUnknownKeys(ctx, *vt, {"lat_deg", "lon_deg", "alt_m"}, vprefix);
+        ViaPoint p;
+        p.lat_deg = readNumber(ctx, *vt, "lat_deg", vprefix, std::nullopt);
+        p.lon_deg = readNumber(ctx, *vt, "lon_deg", vprefix, std::nullopt);
+        checkLatLon(ctx, *vt, vprefix, p.lat_deg, p.lon_deg);
+        if (vt->get("alt_m") != nullptr) {
+          p.alt_m = readNumber(ctx, *vt, "alt_m", vprefix, std::nullopt);
+          if (*p.alt_m <= 0) ctx.fail(vt->get("alt_m"), vprefix + "alt_m", "must be positive");
+        }
+        stop.via.push_back(p);
+      }
+    }
+    if (!spec.stops.empty()) {
+      const Stop& prev = spec.stops.back();
+      // About 1 m at these latitudes: the same place twice in a row is an input mistake.
+      if (std::abs(prev.lat_deg - stop.lat_deg) < 1e-5 &&
+          std::abs(prev.lon_deg - stop.lon_deg) < 1e-5 && stop.via.empty()) {
+        ctx.fail(t, prefix + "lat_deg",
+                 "stop '" + stop.name + "' is at the same place as the stop before it ('" +
+                     prev.name + "')");
+      }
+    }
+    spec.stops.push_back(std::move(stop));
+  }
+  return spec;
+}
+
+RouteSpec readRouteFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RouteError(path + ": cannot open the route file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseRoute(text.str(), path);
+}
+
+}  // namespace airtube::route
