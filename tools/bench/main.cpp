@@ -39,7 +39,7 @@ struct Scenario {
 
 const Scenario kScenarios[] = {
     {"cruise", 1.0, 1.0, 1e-4, true, 9.0, 30.0, 1e3},
-    {"tight", 1e-4, 1.0, 1e-4, true, 4.0, 20.0, 1e3},
+    {"tight", 1e-5, 1.0, 1e-4, true, 3.0, 20.0, 1e3},
     {"seed", 1.0, 1.0, 10.0, false, 49.0, 30.0, 1e5},
 };
 

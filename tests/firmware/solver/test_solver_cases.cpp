@@ -6,6 +6,7 @@
 #include "airtube/firmware/solver/dual_active_set.hpp"
 #include "dense_ocp.hpp"
 #include "random_problems.hpp"
+#include "solver_instances.hpp"
 
 using namespace airtube;
 
