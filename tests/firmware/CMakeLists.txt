@@ -24,6 +24,7 @@ airtube_add_test(airtube_solver_tests
   SOURCES
     solver/test_solver_random.cpp
     solver/test_solver_cases.cpp
-    solver/solver_instances.cpp
+    solver/solver_instances_a.cpp
+    solver/solver_instances_b.cpp
   LIBS airtube_solver_test_support airtube_alloc_counter
 )

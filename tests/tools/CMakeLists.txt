@@ -9,10 +9,10 @@ add_test(NAME tools:model_compare_writes_csv
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/model_compare
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_model_compare.cmake)
 
+if(TARGET airtube-bench)
 add_test(NAME tools:bench_help COMMAND airtube-bench --help)
 add_test(NAME tools:bench_rejects_unknown_scenario COMMAND airtube-bench --scenario nope)
 set_tests_properties(tools:bench_rejects_unknown_scenario PROPERTIES WILL_FAIL TRUE)
-if(NOT AIRTUBE_SANITIZE)  # a full flight per case: minutes in a debug build
 add_test(NAME tools:bench_writes_json
          COMMAND ${CMAKE_COMMAND}
                  -DPROGRAM=$<TARGET_FILE:airtube-bench>

@@ -1,20 +1,23 @@
 #pragma once
 /// @file
-/// Solver sizes shared by the solver test files, compiled once in solver_instances.cpp (the
+/// Solver sizes shared by the solver test files, compiled once in solver_instances_{a,b}.cpp (the
 /// instantiations are the slow part of building these tests, most of all under the sanitizers).
 
 #include "airtube/firmware/solver/dual_active_set.hpp"
 
-#define AIRTUBE_TEST_SOLVER_SIZES(X) \
-  X(double, 2, 1, 5, 1, 5)           \
-  X(double, 4, 2, 10, 2, 20)         \
-  X(double, 6, 3, 20, 3, 60)         \
-  X(double, 12, 4, 35, 5, 140)       \
-  X(double, 12, 4, 35, 5, 64)        \
-  X(double, 2, 1, 20, 1, 20)         \
-  X(double, 2, 1, 20, 3, 20)         \
-  X(float, 4, 2, 10, 2, 20)          \
+// Two halves, compiled in two files so that a two-core build does them side by side.
+#define AIRTUBE_TEST_SOLVER_SIZES_A(X) \
+  X(double, 12, 4, 35, 5, 140)         \
+  X(double, 12, 4, 35, 5, 64)          \
+  X(double, 2, 1, 5, 1, 5)             \
+  X(double, 2, 1, 20, 1, 20)
+#define AIRTUBE_TEST_SOLVER_SIZES_B(X) \
+  X(double, 4, 2, 10, 2, 20)           \
+  X(double, 6, 3, 20, 3, 60)           \
+  X(double, 2, 1, 20, 3, 20)           \
+  X(float, 4, 2, 10, 2, 20)            \
   X(float, 6, 3, 20, 3, 60)
+#define AIRTUBE_TEST_SOLVER_SIZES(X) AIRTUBE_TEST_SOLVER_SIZES_A(X) AIRTUBE_TEST_SOLVER_SIZES_B(X)
 
 #define AIRTUBE_EXTERN_SOLVER(S, NX, NU, N, NXB, CAP) \
   extern template class airtube::solver::DualActiveSetSolver<S, NX, NU, N, NXB, CAP>;

@@ -1,0 +1,5 @@
+#include "solver_instances.hpp"
+
+#define AIRTUBE_DEFINE_SOLVER(S, NX, NU, N, NXB, CAP) \
+  template class airtube::solver::DualActiveSetSolver<S, NX, NU, N, NXB, CAP>;
+AIRTUBE_TEST_SOLVER_SIZES_B(AIRTUBE_DEFINE_SOLVER)
