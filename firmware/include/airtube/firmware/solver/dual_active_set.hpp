@@ -114,6 +114,18 @@ class DualActiveSetSolver {
     hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
   }
   bool validate(const Qp& qp) const;
+  /// qx_ += lambda on state rows, ru_ += lambda on input rows (stage by stage, no division).
+  void addMultipliersToLinearTerms(const Qp& qp) {
+    const Scalar* lam = lambda_;
+    for (int k = 0; k < N; ++k) {
+      for (int i = 0; i < NU; ++i, ++lam) ru_(i, k) += *lam;
+    }
+    for (int k = 1; k <= N; ++k) {
+      for (int j = 0; j < NXB; ++j, ++lam) qx_(qp.state_bound_index[j], k) += *lam;
+    }
+  }
+  /// Scans every row not in the working set for the largest violation (see solve, step 3).
+  int mostViolatedRow(const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma) const;
   /// z = z(lambda): one full pass with every multiplier as a linear cost.
   void primalFromMultipliers(const Qp& qp, Traj& out);
   /// out = response of z to a unit multiplier on `row` minus sum r_i on the working set rows.
@@ -155,12 +167,62 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& 
   for (int j = 0; j < NXB; ++j) {
     if (qp.state_bound_index[j] < 0 || qp.state_bound_index[j] >= NX) return false;
   }
-  for (int row = 0; row < kRows; ++row) {
-    const Scalar lo = lower(qp, row), hi = upper(qp, row), w = softWeight(qp, row);
-    if (std::isnan(lo) || std::isnan(hi) || std::isnan(w) || lo > hi || w <= 0) return false;
-    if (lo == Inf::infinity() || hi == -Inf::infinity()) return false;
-  }
+  // Written as whole-array comparisons: each is false for NaN, so NaN bounds are rejected too.
+  const Scalar inf = Inf::infinity();
+  if (!(qp.u_lower.array() <= qp.u_upper.array()).all()) return false;
+  if (!(qp.x_lower.array() <= qp.x_upper.array()).all()) return false;
+  if (!(qp.u_lower.array() < inf).all() || !(qp.u_upper.array() > -inf).all()) return false;
+  if (!(qp.x_lower.array() < inf).all() || !(qp.x_upper.array() > -inf).all()) return false;
+  if (!(qp.x_soft_weight.array() > Scalar(0)).all()) return false;
   return true;
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+int DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::mostViolatedRow(
+    const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma) const {
+  int p = -1;
+  Scalar worst = 0;
+  const Scalar tol = settings.feasibility_tol;
+  // One row: its value, bounds and status; keeps the worst violation of a bound that should
+  // hold (inactive rows) or of a saturation that no longer holds (saturated rows).
+  auto check = [&](int row, Scalar v, Scalar lo, Scalar hi) {
+    const RowStatus st = status_[row];
+    Scalar viol = 0, dir = 0;
+    if (st == RowStatus::kInactive) {
+      if (v - hi > tol * (1 + std::abs(hi))) {
+        viol = v - hi;
+        dir = 1;
+      } else if (lo - v > tol * (1 + std::abs(lo))) {
+        viol = lo - v;
+        dir = -1;
+      }
+    } else if (st == RowStatus::kSaturatedUpper) {
+      if (hi - v > tol * (1 + std::abs(hi))) {
+        viol = hi - v;
+        dir = -1;
+      }
+    } else if (st == RowStatus::kSaturatedLower) {
+      if (v - lo > tol * (1 + std::abs(lo))) {
+        viol = v - lo;
+        dir = 1;
+      }
+    }
+    if (viol > worst) {
+      worst = viol;
+      p = row;
+      sigma = dir;
+    }
+  };
+  int row = 0;
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < NU; ++i, ++row) check(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k));
+  }
+  for (int k = 1; k <= N; ++k) {
+    for (int j = 0; j < NXB; ++j, ++row) {
+      check(row, z_.x(qp.state_bound_index[j], k), qp.x_lower(j, k - 1), qp.x_upper(j, k - 1));
+    }
+  }
+  return p;
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -168,9 +230,7 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::primalFromMultiplie
                                                                                    Traj& out) {
   qx_ = qp.q_linear;
   ru_ = qp.r_linear;
-  for (int row = 0; row < kRows; ++row) {
-    if (lambda_[row] != Scalar(0)) addLinear(qp, row, lambda_[row]);
-  }
+  addMultipliersToLinearTerms(qp);
   factorization_.solve(qx_, ru_, &qp.c, &qp.x0, N, d_scratch_, out);
   z_exact_ = (&out == &z_);
 }
@@ -326,42 +386,11 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
   //    (the incremental updates drift, most in float); optimality is only declared then.
   bool refined = false;
   while (true) {
-    int p = -1;
-    Scalar worst = 0;
     Scalar sigma = 0;
-    for (int row = 0; row < kRows; ++row) {
-      const RowStatus st = status_[row];
-      if (st == RowStatus::kUpper || st == RowStatus::kLower) continue;
-      const Scalar v = value(qp, z_, row);
-      const Scalar lo = lower(qp, row), hi = upper(qp, row);
-      Scalar viol = 0, dir = 0;
-      if (st == RowStatus::kInactive) {
-        if (v - hi > viol) {
-          viol = v - hi;
-          dir = 1;
-        }
-        if (lo - v > viol) {
-          viol = lo - v;
-          dir = -1;
-        }
-        if (viol <= settings.feasibility_tol * (1 + std::abs(dir > 0 ? hi : lo))) continue;
-      } else if (st == RowStatus::kSaturatedUpper) {
-        viol = hi - v;
-        dir = -1;
-        if (viol <= settings.feasibility_tol * (1 + std::abs(hi))) continue;
-      } else {
-        viol = v - lo;
-        dir = 1;
-        if (viol <= settings.feasibility_tol * (1 + std::abs(lo))) continue;
-      }
-      if (viol > worst) {
-        worst = viol;
-        p = row;
-        sigma = dir;
-      }
-    }
+    const int p = mostViolatedRow(qp, settings, sigma);
     if (p < 0) {
-      if (refined) return finish(qp, SolveStatus::kOptimal);
+      // Nothing moved since z was computed exactly from the multipliers: already refined.
+      if (refined || (z_exact_ && chol_.size() == 0)) return finish(qp, SolveStatus::kOptimal);
       refine(qp);
       refined = true;
       continue;
@@ -512,41 +541,48 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
   KktResiduals<Scalar> kkt;
   int saturated = 0, active_u = 0, active_x = 0;
   Scalar soft_violation = 0;
-  for (int row = 0; row < kRows; ++row) {
-    const Scalar v = value(qp, z_, row);
-    const Scalar lo = lower(qp, row), hi = upper(qp, row), w = softWeight(qp, row);
+  // One row: primal, dual and complementarity residuals, and the activity counts.
+  auto check = [&](int row, Scalar v, Scalar lo, Scalar hi, Scalar w, bool input_row) {
     const Scalar lam = lambda_[row];
     const Scalar above = v - hi, below = lo - v;
-    const bool soft = std::isfinite(w);
-    if (!soft) {
-      const Scalar viol = above > below ? above : below;
+    const Scalar viol = above > below ? above : below;
+    if (!std::isfinite(w)) {
       if (viol > kkt.primal) kkt.primal = viol;
-    } else {
-      const Scalar viol = above > below ? above : below;
-      if (viol > soft_violation) soft_violation = viol;
+    } else if (viol > soft_violation) {
+      soft_violation = viol;
     }
+    if (lam == Scalar(0)) return;
     // Dual feasibility: lambda > 0 only at the upper side, < 0 at the lower, |lambda| <= w.
-    Scalar dual = 0;
-    if (std::abs(lam) > w) dual = std::abs(lam) - w;
+    const Scalar dual = std::abs(lam) > w ? std::abs(lam) - w : Scalar(0);
     if (dual > kkt.dual) kkt.dual = dual;
     // Complementarity: a positive multiplier needs v >= hi (== for non-saturated), etc.
     Scalar comp = 0;
     if (lam > 0) {
       comp = (lam < w) ? std::abs(lam * above) : (above < 0 ? lam * -above : Scalar(0));
-    } else if (lam < 0) {
+    } else {
       comp = (-lam < w) ? std::abs(lam * below) : (below < 0 ? -lam * -below : Scalar(0));
     }
     if (comp > kkt.complementarity) kkt.complementarity = comp;
-    if (lam != Scalar(0)) {
-      if (isInputRow(row)) {
-        ++active_u;
-      } else {
-        ++active_x;
-      }
-      if (status_[row] == RowStatus::kSaturatedUpper ||
-          status_[row] == RowStatus::kSaturatedLower) {
-        ++saturated;
-      }
+    if (input_row) {
+      ++active_u;
+    } else {
+      ++active_x;
+    }
+    if (status_[row] == RowStatus::kSaturatedUpper || status_[row] == RowStatus::kSaturatedLower) {
+      ++saturated;
+    }
+  };
+  const Scalar inf = Inf::infinity();
+  int row = 0;
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < NU; ++i, ++row) {
+      check(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k), inf, true);
+    }
+  }
+  for (int k = 1; k <= N; ++k) {
+    for (int j = 0; j < NXB; ++j, ++row) {
+      check(row, z_.x(qp.state_bound_index[j], k), qp.x_lower(j, k - 1), qp.x_upper(j, k - 1),
+            qp.x_soft_weight(j, k - 1), false);
     }
   }
   // Stationarity in u with the costates of the dynamics, computed backwards:
@@ -554,19 +590,22 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
   //   R u_k + S x_k + r_k + B'pi_{k+1} + lam_u,k = 0.
   qx_.setZero();
   ru_.setZero();
-  for (int row = 0; row < kRows; ++row) {
-    if (lambda_[row] != Scalar(0)) addLinear(qp, row, lambda_[row]);
-  }
-  Eigen::Matrix<Scalar, NX, 1> pi = qp.p_terminal * z_.x.col(N) + qp.q_linear.col(N) + qx_.col(N);
+  addMultipliersToLinearTerms(qp);
+  using VecX = Eigen::Matrix<Scalar, NX, 1>;
+  using VecU = Eigen::Matrix<Scalar, NU, 1>;
+  VecX pi = qp.p_terminal.lazyProduct(z_.x.col(N)) + qp.q_linear.col(N) + qx_.col(N);
   for (int k = N - 1; k >= 0; --k) {
-    const Eigen::Matrix<Scalar, NU, 1> res = qp.r_weight * z_.u.col(k) + qp.s_cross * z_.x.col(k) +
-                                             qp.r_linear.col(k) + qp.b.transpose() * pi +
-                                             ru_.col(k);
+    VecU res = qp.r_weight.lazyProduct(z_.u.col(k)) + qp.s_cross.lazyProduct(z_.x.col(k)) +
+               qp.r_linear.col(k) + ru_.col(k);
+    factorization_.addBTransposeTimes(pi, res);
     const Scalar m = res.cwiseAbs().maxCoeff();
     if (m > kkt.stationarity) kkt.stationarity = m;
     if (k > 0) {
-      pi = qp.q_weight * z_.x.col(k) + qp.s_cross.transpose() * z_.u.col(k) + qp.q_linear.col(k) +
-           qp.a.transpose() * pi + qx_.col(k);
+      VecX next;
+      factorization_.qTimes(z_.x.col(k), next, qp.q_weight);
+      next += qp.s_cross.transpose().lazyProduct(z_.u.col(k)) + qp.q_linear.col(k) + qx_.col(k);
+      factorization_.addATransposeTimes(pi, next);
+      pi = next;
     }
   }
   info_.kkt = kkt;

@@ -37,6 +37,7 @@ class RiccatiFactorization {
     const bool a_fits = a_sparse_.assign(qp.a);
     const bool b_fits = b_sparse_.assign(qp.b);
     use_sparse_ = a_fits && b_fits;
+    q_fits_ = q_sparse_.assign(qp.q_weight);
     MatX p_next = qp.p_terminal;
     for (int k = N - 1; k >= 0; --k) {
       storePacked(k, p_next);  // P_{k+1}
@@ -73,14 +74,14 @@ class RiccatiFactorization {
       if (use_sparse_) {
         b_sparse_.addTransposeMultiply(w, g);
       } else {
-        g.noalias() += b_.transpose() * w;
+        g.noalias() += b_.transpose().lazyProduct(w);
       }
       d.col(k) = -(re_inverse_[k] * g);
       s = qx.col(k);
       if (use_sparse_) {
         a_sparse_.addTransposeMultiply(w, s);
       } else {
-        s.noalias() += a_.transpose() * w;
+        s.noalias() += a_.transpose().lazyProduct(w);
       }
       s.noalias() += gain_[k].transpose() * g;
     }
@@ -96,8 +97,8 @@ class RiccatiFactorization {
         b_sparse_.multiply(u, bu);
         next += bu;
       } else {
-        next.noalias() = a_ * x;
-        next.noalias() += b_ * u;
+        next.noalias() = a_.lazyProduct(x);
+        next.noalias() += b_.lazyProduct(u);
       }
       if (c != nullptr) next += c->col(k);
       out.x.col(k + 1) = next;
@@ -106,6 +107,31 @@ class RiccatiFactorization {
   }
 
   const MatUX& gain(int k) const { return gain_[k]; }
+
+  /// out += A' v and out += B' v through the nonzero lists when they are used (KKT residuals).
+  void addATransposeTimes(const VecX& v, VecX& out) const {
+    if (use_sparse_) {
+      a_sparse_.addTransposeMultiply(v, out);
+    } else {
+      out.noalias() += a_.transpose().lazyProduct(v);
+    }
+  }
+  /// out = Q v (Q of the problem given to factor; usually diagonal).
+  template <typename Derived>
+  void qTimes(const Eigen::MatrixBase<Derived>& v, VecX& out, const MatX& q) const {
+    if (q_fits_) {
+      q_sparse_.multiply(v, out);
+    } else {
+      out.noalias() = q.lazyProduct(v);
+    }
+  }
+  void addBTransposeTimes(const VecX& v, VecU& out) const {
+    if (use_sparse_) {
+      b_sparse_.addTransposeMultiply(v, out);
+    } else {
+      out.noalias() += b_.transpose().lazyProduct(v);
+    }
+  }
 
   /// P_{k+1} unpacked (for tests and diagnostics).
   MatX valueHessian(int k) const {
@@ -149,6 +175,8 @@ class RiccatiFactorization {
   FixedSparse<Scalar, NX, NX> a_sparse_;
   FixedSparse<Scalar, NX, NU> b_sparse_;
   bool use_sparse_ = false;
+  FixedSparse<Scalar, NX, NX> q_sparse_;
+  bool q_fits_ = false;
   MatUX gain_[N];
   MatU re_inverse_[N];
   Scalar packed_[N][kPacked];
