@@ -1,7 +1,7 @@
 # Route files (TOML) and their projection to local metres (GeographicLib). Host only.
-add_library(airtube_route STATIC src/route_file.cpp src/local_route.cpp)
+add_library(airtube_route STATIC src/route_file.cpp src/local_route.cpp src/flight_plan.cpp)
 target_include_directories(airtube_route PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(airtube_route SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(airtube_route PUBLIC tomlplusplus::tomlplusplus
+target_link_libraries(airtube_route PUBLIC tomlplusplus::tomlplusplus airtube_firmware
                                     PRIVATE ${GeographicLib_LIBRARIES})
 airtube_strict_warnings(airtube_route)

@@ -5,6 +5,7 @@
 /// std::invalid_argument).
 
 #include "airtube/sim/nonlinear_dynamics.hpp"
+#include "airtube/sim/plant.hpp"
 
 namespace airtube::sim {
 
@@ -20,22 +21,23 @@ struct PlantConfig {
 /// put back on it and its downward velocity removed. While on the ground with the vertical
 /// thrust component not exceeding the weight, the vehicle rests: velocity, body rates, roll and
 /// pitch are zero (it sits level on its skids; yaw is kept). Thrust above the weight lifts it off.
-class NonlinearPlant {
+class NonlinearPlant final : public Plant {
  public:
   /// Throws std::invalid_argument if the parameters or the config are invalid.
   NonlinearPlant(const Params& params, const PlantConfig& config);
 
   /// Sets the state. Throws std::invalid_argument naming the first non-finite component.
-  void reset(const State& state, double time_s = 0.0);
+  void reset(const State& state, double time_s = 0.0) override;
 
   /// Integrates over duration_s (a positive multiple of nothing in particular: the last sub-step
   /// is shortened to land exactly on the end) with the forces held constant. Throws
   /// std::invalid_argument for non-finite or negative forces, forces above the motor maximum by
   /// more than 1 N, or a non-positive / non-finite duration.
-  void advance(const Forces& forces_n, double duration_s);
+  void advance(const Forces& forces_n, double duration_s) override;
 
-  const State& state() const { return state_; }
-  double timeS() const { return time_s_; }
+  const State& state() const override { return state_; }
+  double timeS() const override { return time_s_; }
+  const char* name() const override { return "nonlinear"; }
   bool onGround() const { return on_ground_; }
   const Params& params() const { return params_; }
 

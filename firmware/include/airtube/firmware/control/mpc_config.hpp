@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// Configuration of the MPC path follower: the weight profile, the tube, the attitude limits and
+/// the fallback policy. Plain data, checked by MpcController::setup.
+
+#include <cstdint>
+
+namespace airtube::control {
+
+/// Weights of the QP cost (per unit squared; positions in m, velocities in m/s, angles in rad,
+/// rates in rad/s, forces in N). Q weighs stages 1..N-1, P = Q the terminal stage.
+struct MpcWeights {
+  double q_position = 1.0;
+  double q_velocity = 1.0;
+  double q_attitude = 0.0;  ///< roll, pitch, yaw
+  double q_rate = 0.0;      ///< body rates
+  double r_force = 1e-4;    ///< each motor force ...
+  bool r_on_deviation = true;  ///< ... on its deviation from hover (else the absolute force)
+  /// Seed code: every stage also pulled toward the horizon's last reference point.
+  double pull_to_last = 0.0;
+  /// Seed code: the terminal position equals the last reference point (kept as an exact L1
+  /// penalty with terminal_weight_per_m, so it is the hard equality whenever that is feasible).
+  bool terminal_position_equality = false;
+  /// Exact L1 penalty on leaving the tube, per m and stage. It reproduces the hard tube whenever
+  /// that is feasible only if it exceeds the hard tube's multipliers, which scale with the force
+  /// weight: the seed's R = 10 on hover forces of 1962 N needs about 2.5e6 (see README).
+  double tube_weight_per_m = 1e4;
+  double terminal_weight_per_m = 1e5;  ///< seed terminal equality (L1)
+};
+
+/// The seed paper's weights: P = Q = W = I3 on position and velocity error, R = 10 I4 on the
+/// absolute motor forces, plus the convex parts of the authors' code (the pull toward the last
+/// reference point and the terminal position equality). The code's negative velocity weight is
+/// non-convex and left out.
+inline MpcWeights seedWeights() {
+  MpcWeights w;
+  w.q_position = 1.0;
+  w.q_velocity = 1.0;
+  w.r_force = 10.0;
+  w.r_on_deviation = false;
+  w.pull_to_last = 1.0;
+  w.terminal_position_equality = true;
+  w.tube_weight_per_m = 1e7;
+  w.terminal_weight_per_m = 1e7;
+  return w;
+}
+
+/// Our weights for a smooth, comfortable, feasible flight: unit position and velocity error, a
+/// light weight on each motor force's deviation from hover, and small attitude and rate weights
+/// that keep the unmodelled couplings of the nonlinear plant (yaw) damped.
+inline MpcWeights defaultWeights() {
+  MpcWeights w;
+  w.q_position = 1.0;
+  w.q_velocity = 1.0;
+  w.q_attitude = 1.0;
+  w.q_rate = 1.0;
+  w.r_force = 1e-4;
+  w.r_on_deviation = true;
+  return w;
+}
+
+struct MpcConfig {
+  MpcWeights weights = defaultWeights();
+  double ts_s = 0.1;                ///< control period
+  double tube_radius_m = 50.0;      ///< the box half-width is tube_radius - vehicle width / 2
+  double attitude_limit_deg = 30.0; ///< |roll|, |pitch| bound; <= 0: none
+  double attitude_weight_per_rad = 1e5;
+  int max_iterations = 300;            ///< solver passes per step
+  /// Consecutive failed solves after which the controller holds position (1 s at 10 Hz; the
+  /// shifted plan has 34 inputs left, so every fallback up to the hold has a planned input).
+  int max_consecutive_fallbacks = 10;
+};
+
+}  // namespace airtube::control

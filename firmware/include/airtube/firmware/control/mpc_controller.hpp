@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// The MPC path follower: every control period it builds the CFTOC QP over N = 35 from the linear
+/// model, the reference window (N + 1 points of the plan at t, t + Ts, ...) and the tube, solves
+/// it warm-started from the last step, and returns the first motor forces.
+///
+/// Positions in the QP are relative to the vehicle (x_0 has zero position), which keeps the
+/// numbers small in float. Robustness (see README "The controller"):
+///  - a state or time that is not finite or out of range is rejected: the step is a fallback;
+///  - a solve that is not optimal (iteration cap, numerical failure, working set full) falls back
+///    to the previous optimal plan shifted by the steps since it was computed;
+///  - after `max_consecutive_fallbacks` fallbacks in a row the controller holds: the reference
+///    is frozen at the vehicle's position with zero velocity until reset(); while a hold solve
+///    fails too, the command is the hover trim (m g / 4 on each motor).
+/// No heap; everything lives in the object (construct it once, statically).
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "airtube/firmware/control/mpc_config.hpp"
+#include "airtube/firmware/model/vehicle_params.hpp"
+#include "airtube/firmware/route/route_plan.hpp"
+#include "airtube/firmware/solver/flight_solver.hpp"
+
+namespace airtube::control {
+
+enum class SetupError : std::uint8_t {
+  kOk = 0,
+  kBadParams,      ///< vehicle parameters invalid
+  kBadWeights,     ///< a weight negative or not finite, or r_force not positive
+  kBadTube,        ///< tube radius not above half the vehicle width, or weights not positive
+  kBadPeriod,      ///< ts_s not positive
+  kFactorFailed,   ///< the Riccati factorisation failed
+};
+const char* toString(SetupError error);
+
+/// What one step produced.
+struct ControlOutput {
+  Eigen::Vector4d motor_force_n = Eigen::Vector4d::Zero();
+  solver::SolveStatus status = solver::SolveStatus::kNumericalFailure;
+  int iterations = 0;
+  int working_set_size = 0;
+  int active_state_bounds = 0;
+  int saturated_soft = 0;
+  double max_soft_violation_m = 0;  ///< largest predicted violation of a soft bound
+  double kkt_max = 0;               ///< largest KKT residual of the returned solution
+  bool fallback = false;            ///< the command is from the shifted plan (or trim)
+  bool input_rejected = false;      ///< the state or time was rejected at the boundary
+  bool holding = false;             ///< the controller is in hold
+  int consecutive_fallbacks = 0;
+};
+
+template <typename Scalar>
+class MpcController {
+ public:
+  using Qp = solver::FlightQp<Scalar>;
+  using Solver = solver::FlightSolver<Scalar>;
+  using State = Eigen::Matrix<double, 12, 1>;
+  static constexpr int kHorizon = solver::kFlightHorizon;
+
+  /// Checks the configuration, builds the model and factors the QP. Must succeed before step().
+  SetupError setup(const model::VehicleParams<double>& params, const MpcConfig& config);
+
+  /// One control period at time t_s with the measured state x.
+  ControlOutput step(const State& x, double t_s, const route::RoutePlan& plan);
+
+  /// Forgets the warm start, the plan and the hold.
+  void reset();
+
+  const Qp& qp() const { return qp_; }
+  const Solver& solver() const { return solver_; }
+  /// Predicted position of stage k of the last optimal solve, absolute (m).
+  Eigen::Vector3d predictedPosition(int k) const;
+  /// Reference point of stage k of the last step, absolute (m).
+  Eigen::Vector3d referencePosition(int k) const { return ref_position_.col(k); }
+  bool holding() const { return holding_; }
+  const MpcConfig& config() const { return config_; }
+
+ private:
+  void buildQp(const State& x, double t_s, const route::RoutePlan& plan);
+  ControlOutput fallback(ControlOutput out);
+  bool stateAcceptable(const State& x, double t_s) const;
+
+  Solver solver_;
+  Qp qp_;
+  MpcConfig config_;
+  model::VehicleParams<double> params_;
+  Eigen::Matrix<Scalar, 12, 1> q_diag_;    ///< diagonal of Q
+  Eigen::Matrix<double, 4, kHorizon> plan_u_ = Eigen::Matrix<double, 4, kHorizon>::Zero();
+  Eigen::Matrix<double, 3, kHorizon + 1> ref_position_ =
+      Eigen::Matrix<double, 3, kHorizon + 1>::Zero();
+  Eigen::Matrix<double, 3, kHorizon + 1> plan_position_ =
+      Eigen::Matrix<double, 3, kHorizon + 1>::Zero();
+  Eigen::Vector3d hold_point_ = Eigen::Vector3d::Zero();
+  Eigen::Vector4d hover_n_ = Eigen::Vector4d::Zero();
+  int plan_age_ = -1;  ///< steps since the stored plan was computed; -1: none
+  int consecutive_fallbacks_ = 0;
+  bool holding_ = false;
+  bool ready_ = false;
+  bool warm_ = false;
+};
+
+extern template class MpcController<double>;
+extern template class MpcController<float>;
+
+}  // namespace airtube::control

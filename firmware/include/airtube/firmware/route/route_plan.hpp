@@ -1,0 +1,142 @@
+#pragma once
+/// @file
+/// The flight plan inside the firmware: a route turned into a timed reference (position and
+/// velocity at any time), in fixed-capacity storage, sampled on the fly by the controller.
+///
+/// Shape of a plan (see README "The reference"): for each leg from stop i to stop i + 1
+///  1. vertical take-off from the ground to the first cruise point, rest to rest;
+///  2. a short hover (settle_s);
+///  3. the cruise polyline (above stop i, the via points, above stop i + 1), its corners
+///     rounded by circular arcs, flown rest to rest with a speed profile;
+///  4. a short hover, then the vertical descent and landing, rest to rest;
+///  5. the dwell on the ground (not after the last stop).
+/// Every rest-to-rest piece has a trapezoidal speed profile: the speed limit of each primitive
+/// (cruise speed on level lines, the climb limit on sloped and vertical ones, sqrt(a_lat r) on an
+/// arc of radius r) and one acceleration limit along the track, so the reference starts and ends
+/// at rest and never asks for more than the limits.
+///
+/// Frame: x east, y north, z up, metres; z is the height above the ground, which the simulator
+/// takes as the plane z = 0.
+///
+/// No heap: capacities are compile-time constants; build() reports what does not fit.
+
+#include <cstdint>
+
+namespace airtube::route {
+
+/// Capacities of the fixed storage.
+inline constexpr int kMaxStops = 16;            ///< stops in a route
+inline constexpr int kMaxViaPerLeg = 16;        ///< via points on the way to one stop
+inline constexpr int kMaxPrimitives = 256;      ///< lines, arcs and holds of the whole plan
+inline constexpr int kMaxStopNameLength = 47;   ///< characters (plus the terminating zero)
+
+/// Limits and shape parameters of the reference.
+struct PlanLimits {
+  double cruise_altitude_m = 100;  ///< height of the cruise above the ground
+  double cruise_speed_mps = 50;
+  double max_accel_mps2 = 2.0;           ///< along the track, cruise pieces
+  double max_climb_mps = 5.0;            ///< vertical speed limit
+  double vertical_accel_mps2 = 1.0;      ///< along the track of take-off and landing
+  double bank_angle_deg = 20.0;          ///< corners: radius v^2 / (g tan(bank)), a_lat = g tan
+  double gravity_mps2 = 9.81;
+  double settle_s = 2.0;                 ///< hover between climb, cruise and descent
+  double dwell_s = 30.0;                 ///< on the ground at each intermediate stop
+};
+
+/// A point in the local frame.
+struct Point3 {
+  double x = 0, y = 0, z = 0;
+};
+
+/// The route as the controller receives it: stops on the ground (z ignored, taken as 0) and the
+/// via points (with their height) on the way to each stop.
+struct RouteDescription {
+  int num_stops = 0;
+  Point3 stop[kMaxStops];
+  char stop_name[kMaxStops][kMaxStopNameLength + 1] = {};
+  int num_via[kMaxStops] = {};  ///< num_via[i]: via points on the way to stop i (i >= 1)
+  Point3 via[kMaxStops][kMaxViaPerLeg];
+  PlanLimits limits;
+};
+
+enum class PlanError : std::uint8_t {
+  kOk = 0,
+  kTooFewStops,         ///< fewer than two stops
+  kTooManyStops,        ///< more than kMaxStops
+  kTooManyViaPoints,    ///< more than kMaxViaPerLeg on one leg
+  kNotFinite,           ///< a coordinate or limit is NaN or infinite
+  kBadLimit,            ///< a speed, acceleration, altitude or time is not positive
+  kDuplicateStop,       ///< two consecutive stops (or points of a leg) coincide
+  kTooManyPrimitives,   ///< the plan needs more than kMaxPrimitives
+};
+const char* toString(PlanError error);
+
+/// Reference at one time.
+struct ReferenceSample {
+  Point3 position_m;
+  Point3 velocity_mps;
+  int leg = 0;  ///< 0-based leg index (from stop `leg` to stop `leg + 1`)
+};
+
+enum class PrimitiveKind : std::uint8_t { kLine, kArc, kHold };
+
+/// One timed piece of the path. Lines: start + s * dir. Arcs: center + r (-n cos(s/r) +
+/// dir sin(s/r)), dir the tangent at the start and n the unit normal toward the center. Holds: at
+/// `start`. Speed along it: trapezoid from v_in up to v_peak, then down to v_out.
+struct Primitive {
+  PrimitiveKind kind = PrimitiveKind::kHold;
+  std::int16_t leg = 0;
+  Point3 start, dir, normal, center;
+  double radius_m = 0;
+  double length_m = 0;
+  double t_start_s = 0, duration_s = 0;
+  double v_limit_mps = 0;  ///< set while building
+  double v_in_mps = 0, v_peak_mps = 0, v_out_mps = 0, accel_mps2 = 0;
+  double t_accel_s = 0, t_cruise_s = 0;  ///< phase durations (decel is the rest)
+};
+
+class RoutePlan {
+ public:
+  /// Builds the plan; on error the plan is empty and sampling returns the first stop.
+  PlanError build(const RouteDescription& route);
+
+  /// Reference at time t_s: before the start, on the ground at the first stop; after the end,
+  /// on the ground at the last stop. Binary search over the primitives: O(log kMaxPrimitives).
+  ReferenceSample sample(double t_s) const;
+
+  double durationS() const { return duration_s_; }
+  int numStops() const { return num_stops_; }
+  const Point3& stop(int i) const { return stops_[i]; }
+  const char* stopName(int i) const { return names_[i]; }
+  /// Time at which the reference lands at stop i (0 for the first stop).
+  double landingTimeS(int i) const { return landing_time_s_[i]; }
+  int numPrimitives() const { return count_; }
+  const Primitive& primitive(int i) const { return primitives_[i]; }
+  /// Length of the path of all primitives (m).
+  double pathLengthM() const { return path_length_m_; }
+
+  /// Closest point of the path to p, searched among primitives whose time interval overlaps
+  /// [t_from_s, t_to_s] (a window around the current reference keeps it cheap). Returns the
+  /// distance in metres.
+  double distanceToPath(const Point3& p, double t_from_s, double t_to_s) const;
+
+ private:
+  PlanError addPrimitive(const Primitive& prim);
+  PlanError addHold(const Point3& at, double duration_s, int leg);
+  /// A rest-to-rest piece through `points` (count >= 2) with rounded corners.
+  PlanError addPiece(const Point3* points, int count, double corner_radius_m, double accel_mps2,
+                     int leg, const PlanLimits& limits);
+  void profilePiece(int first, int last, double accel_mps2);
+  int findPrimitive(double t_s) const;
+
+  Primitive primitives_[kMaxPrimitives];
+  int count_ = 0;
+  double duration_s_ = 0;
+  double path_length_m_ = 0;
+  int num_stops_ = 0;
+  Point3 stops_[kMaxStops];
+  char names_[kMaxStops][kMaxStopNameLength + 1] = {};
+  double landing_time_s_[kMaxStops] = {};
+};
+
+}  // namespace airtube::route

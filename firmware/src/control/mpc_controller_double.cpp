@@ -1,0 +1,21 @@
+// MpcController<double>: compiled once here (one scalar per file keeps builds parallel).
+#include "mpc_controller_impl.hpp"
+
+namespace airtube::control {
+
+const char* toString(SetupError error) {
+  switch (error) {
+    case SetupError::kOk: return "ok";
+    case SetupError::kBadParams: return "vehicle parameters are invalid";
+    case SetupError::kBadWeights: return "a weight is negative or not finite (r_force must be > 0)";
+    case SetupError::kBadTube:
+      return "tube radius must exceed half the vehicle width, and penalty weights must be > 0";
+    case SetupError::kBadPeriod: return "the control period must be positive";
+    case SetupError::kFactorFailed: return "the Riccati factorisation failed";
+  }
+  return "unknown setup error";
+}
+
+template class MpcController<double>;
+
+}  // namespace airtube::control

@@ -1,0 +1,8 @@
+// MpcController<float>: compiled once here (one scalar per file keeps builds parallel).
+#include "mpc_controller_impl.hpp"
+
+namespace airtube::control {
+
+template class MpcController<float>;
+
+}  // namespace airtube::control

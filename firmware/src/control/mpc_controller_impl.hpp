@@ -1,0 +1,233 @@
+#pragma once
+// Definitions of MpcController<Scalar>; included by one translation unit per scalar type.
+
+#include <cmath>
+#include <limits>
+
+#include "airtube/firmware/control/mpc_controller.hpp"
+#include "airtube/firmware/model/linear_model.hpp"
+#include "airtube/firmware/model/mixer.hpp"
+#include "airtube/firmware/model/state_layout.hpp"
+
+namespace airtube::control {
+
+namespace detail {
+constexpr double kPi = 3.14159265358979323846;
+/// Bounds on the measured state that the boundary accepts: beyond these the estimate is broken.
+constexpr double kMaxPositionM = 1e7;
+constexpr double kMaxSpeedMps = 1e3;
+constexpr double kMaxAngleRad = 10.0;
+constexpr double kMaxRateRadps = 100.0;
+
+inline bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0; }
+}  // namespace detail
+
+template <typename Scalar>
+SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& params,
+                                        const MpcConfig& config) {
+  ready_ = false;
+  if (!params.isValid()) return SetupError::kBadParams;
+  const MpcWeights& w = config.weights;
+  if (!detail::finiteNonNegative(w.q_position) || !detail::finiteNonNegative(w.q_velocity) ||
+      !detail::finiteNonNegative(w.q_attitude) || !detail::finiteNonNegative(w.q_rate) ||
+      !detail::finiteNonNegative(w.pull_to_last) || !std::isfinite(w.r_force) ||
+      !(w.r_force > 0)) {
+    return SetupError::kBadWeights;
+  }
+  if (!std::isfinite(config.tube_radius_m) ||
+      !(config.tube_radius_m > params.vehicle_width_m / 2) ||
+      !(config.weights.tube_weight_per_m > 0) || !(config.attitude_weight_per_rad > 0) ||
+      !(config.weights.terminal_weight_per_m > 0) || std::isnan(config.attitude_limit_deg)) {
+    return SetupError::kBadTube;
+  }
+  if (!std::isfinite(config.ts_s) || !(config.ts_s > 0)) return SetupError::kBadPeriod;
+  config_ = config;
+  if (config_.max_iterations < 1) config_.max_iterations = 1;
+  if (config_.max_consecutive_fallbacks < 0) config_.max_consecutive_fallbacks = 0;
+  params_ = params;
+  hover_n_ = model::hoverForces(params);
+
+  const auto lin = model::discretize(model::continuousLinearModel(params), config.ts_s,
+                                     model::Discretization::kForwardEuler);
+  qp_ = Qp::unconstrained();
+  qp_.a = lin.a.template cast<Scalar>();
+  qp_.b = lin.b.template cast<Scalar>();
+  for (int k = 0; k < kHorizon; ++k) qp_.c.col(k) = lin.c.template cast<Scalar>();
+
+  q_diag_.setZero();
+  q_diag_.template head<3>().setConstant(Scalar(w.q_position));
+  q_diag_.template segment<3>(3).setConstant(Scalar(w.q_velocity));
+  q_diag_.template segment<3>(6).setConstant(Scalar(w.q_attitude));
+  q_diag_.template segment<3>(9).setConstant(Scalar(w.q_rate));
+  Eigen::Matrix<Scalar, 12, 1> hessian_diag = q_diag_;
+  // The pull toward the last point adds its weight to the position Hessian of stages 1..N-1;
+  // the terminal stage is the last point itself.
+  hessian_diag.template head<3>().array() += Scalar(w.pull_to_last);
+  qp_.q_weight = hessian_diag.asDiagonal();
+  qp_.p_terminal = q_diag_.asDiagonal();
+  qp_.r_weight = Scalar(w.r_force) * Eigen::Matrix<Scalar, 4, 4>::Identity();
+  qp_.s_cross.setZero();
+  const Scalar r_lin = w.r_on_deviation ? -Scalar(w.r_force) * Scalar(hover_n_(0)) : Scalar(0);
+  qp_.r_linear.setConstant(r_lin);
+  qp_.u_lower.setConstant(Scalar(params.motor_force_min_n));
+  qp_.u_upper.setConstant(Scalar(params.motor_force_max_n));
+  const int rows[5] = {model::kPosX, model::kPosY, model::kPosZ, model::kRoll, model::kPitch};
+  for (int j = 0; j < 5; ++j) qp_.state_bound_index[j] = rows[j];
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  const Scalar att =
+      config.attitude_limit_deg > 0 ? Scalar(config.attitude_limit_deg * detail::kPi / 180) : inf;
+  for (int k = 0; k < kHorizon; ++k) {
+    for (int j = 0; j < 3; ++j) qp_.x_soft_weight(j, k) = Scalar(config.weights.tube_weight_per_m);
+    for (int j = 3; j < 5; ++j) {
+      qp_.x_soft_weight(j, k) = Scalar(config.attitude_weight_per_rad);
+      qp_.x_lower(j, k) = -att;
+      qp_.x_upper(j, k) = att;
+    }
+  }
+  if (w.terminal_position_equality) {
+    for (int j = 0; j < 3; ++j) {
+      qp_.x_soft_weight(j, kHorizon - 1) = Scalar(config.weights.terminal_weight_per_m);
+    }
+  }
+  if (!solver_.setup(qp_)) return SetupError::kFactorFailed;
+  reset();
+  ready_ = true;
+  return SetupError::kOk;
+}
+
+template <typename Scalar>
+void MpcController<Scalar>::reset() {
+  solver_.clearWarmStart();
+  warm_ = false;
+  plan_age_ = -1;
+  consecutive_fallbacks_ = 0;
+  holding_ = false;
+}
+
+template <typename Scalar>
+bool MpcController<Scalar>::stateAcceptable(const State& x, double t_s) const {
+  if (!std::isfinite(t_s) || !x.allFinite()) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(x(model::kPosX + i)) > detail::kMaxPositionM) return false;
+    if (std::fabs(x(model::kVelX + i)) > detail::kMaxSpeedMps) return false;
+    if (std::fabs(x(model::kRoll + i)) > detail::kMaxAngleRad) return false;
+    if (std::fabs(x(model::kRateP + i)) > detail::kMaxRateRadps) return false;
+  }
+  return true;
+}
+
+template <typename Scalar>
+void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::RoutePlan& plan) {
+  const Eigen::Vector3d origin = x.head<3>();
+  State x_rel = x;
+  x_rel.head<3>().setZero();
+  qp_.x0 = x_rel.cast<Scalar>();
+  // Reference window: N + 1 points of the plan, one period apart (or the hold point).
+  Eigen::Matrix<double, 3, kHorizon + 1> ref_vel;
+  for (int k = 0; k <= kHorizon; ++k) {
+    if (holding_) {
+      ref_position_.col(k) = hold_point_;
+      ref_vel.col(k).setZero();
+    } else {
+      const route::ReferenceSample s = plan.sample(t_s + k * config_.ts_s);
+      ref_position_.col(k) << s.position_m.x, s.position_m.y, s.position_m.z;
+      ref_vel.col(k) << s.velocity_mps.x, s.velocity_mps.y, s.velocity_mps.z;
+    }
+  }
+  const double half_m = config_.tube_radius_m - params_.vehicle_width_m / 2;
+  const Eigen::Vector3d last_rel = ref_position_.col(kHorizon) - origin;
+  const Scalar pull = Scalar(config_.weights.pull_to_last);
+  qp_.q_linear.col(0).setZero();
+  for (int k = 1; k <= kHorizon; ++k) {
+    const Eigen::Vector3d p_rel = ref_position_.col(k) - origin;
+    auto q = qp_.q_linear.col(k);
+    q.setZero();
+    for (int a = 0; a < 3; ++a) {
+      q(a) = -q_diag_(a) * Scalar(p_rel(a));
+      q(3 + a) = -q_diag_(3 + a) * Scalar(ref_vel(a, k));
+      if (k < kHorizon) q(a) -= pull * Scalar(last_rel(a));
+      const bool equality = (k == kHorizon) && config_.weights.terminal_position_equality;
+      const double half = equality ? 0.0 : half_m;
+      qp_.x_lower(a, k - 1) = Scalar(p_rel(a) - half);
+      qp_.x_upper(a, k - 1) = Scalar(p_rel(a) + half);
+    }
+  }
+}
+
+template <typename Scalar>
+ControlOutput MpcController<Scalar>::fallback(ControlOutput out) {
+  out.fallback = true;
+  ++consecutive_fallbacks_;
+  if (plan_age_ >= 0) ++plan_age_;
+  if (plan_age_ >= 0 && plan_age_ < kHorizon) {
+    out.motor_force_n = plan_u_.col(plan_age_);
+  } else {
+    out.motor_force_n = hover_n_;
+  }
+  if (consecutive_fallbacks_ > config_.max_consecutive_fallbacks && !holding_) {
+    holding_ = true;
+    // Hold where the last plan put the vehicle now (or at the last reference if none).
+    hold_point_ = plan_age_ >= 0 && plan_age_ <= kHorizon ? Eigen::Vector3d(plan_position_.col(plan_age_))
+                                                           : Eigen::Vector3d(ref_position_.col(0));
+  }
+  // The solver's warm start came from a failed solve: start the next one cold.
+  warm_ = false;
+  out.holding = holding_;
+  out.consecutive_fallbacks = consecutive_fallbacks_;
+  return out;
+}
+
+template <typename Scalar>
+ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
+                                          const route::RoutePlan& plan) {
+  ControlOutput out;
+  if (!ready_) {
+    out.status = solver::SolveStatus::kInvalidProblem;
+    out.input_rejected = true;
+    return fallback(out);
+  }
+  if (!stateAcceptable(x, t_s)) {
+    out.status = solver::SolveStatus::kInvalidProblem;
+    out.input_rejected = true;
+    return fallback(out);
+  }
+  buildQp(x, t_s, plan);
+  if (warm_) solver_.shiftWarmStart();
+  solver::SolverSettings<Scalar> settings;
+  settings.max_iterations = config_.max_iterations;
+  out.status = solver_.solve(qp_, warm_, settings);
+  const auto& info = solver_.info();
+  out.iterations = info.iterations;
+  out.working_set_size = info.working_set_size;
+  out.active_state_bounds = info.active_state_bounds;
+  out.saturated_soft = info.saturated_soft;
+  out.max_soft_violation_m = double(info.max_soft_violation);
+  out.kkt_max = double(info.kkt.stationarity);
+  if (double(info.kkt.primal) > out.kkt_max) out.kkt_max = double(info.kkt.primal);
+  if (double(info.kkt.complementarity) > out.kkt_max) out.kkt_max = double(info.kkt.complementarity);
+  if (out.status != solver::SolveStatus::kOptimal) return fallback(out);
+
+  const auto& z = solver_.solution();
+  const Eigen::Vector3d origin = x.head<3>();
+  for (int k = 0; k < kHorizon; ++k) plan_u_.col(k) = z.u.col(k).template cast<double>();
+  for (int k = 0; k <= kHorizon; ++k) {
+    plan_position_.col(k) = z.x.col(k).template head<3>().template cast<double>() + origin;
+  }
+  plan_age_ = 0;
+  warm_ = true;
+  consecutive_fallbacks_ = 0;
+  // The solver's bounds are hard on the inputs; clamp only against rounding in float.
+  out.motor_force_n = plan_u_.col(0)
+                          .cwiseMax(params_.motor_force_min_n)
+                          .cwiseMin(params_.motor_force_max_n);
+  out.holding = holding_;
+  out.consecutive_fallbacks = 0;
+  return out;
+}
+
+template <typename Scalar>
+Eigen::Vector3d MpcController<Scalar>::predictedPosition(int k) const {
+  return plan_position_.col(k);
+}
+
+}  // namespace airtube::control

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// One flight in one process: the firmware controller and a plant, stepped every control
+/// period, everything recorded. No LCM: for tests and quick studies (airtube-fly).
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "airtube/firmware/control/mpc_controller.hpp"
+#include "airtube/firmware/route/route_plan.hpp"
+#include "airtube/sim/plant.hpp"
+
+namespace airtube::fly {
+
+struct FlightOptions {
+  double period_s = 0.1;
+  double landing_tolerance_m = 2.0;  ///< landed: within this of the stop, slower than 0.5 m/s
+  double landed_speed_mps = 0.5;
+  double extra_time_s = 120.0;  ///< the flight is given up this long after the plan's end
+};
+
+/// One control period: the state measured at t_s, the reference at t_s, the command applied
+/// from t_s to t_s + period, and what the controller reported.
+struct StepRecord {
+  double t_s = 0;
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+  Eigen::Vector3d ref_position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ref_velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector4d u_n = Eigen::Vector4d::Zero();
+  double solve_us = 0;
+  int iterations = 0;
+  int status = 0;  ///< solver::SolveStatus
+  bool fallback = false;
+  bool holding = false;
+  int leg = 0;
+  int active_state_bounds = 0;
+  double predicted_soft_violation = 0;
+};
+
+struct FlightLog {
+  std::vector<StepRecord> steps;
+  bool completed = false;  ///< landed at the final stop within the tolerance
+  double wall_time_s = 0;
+};
+
+/// Progress: called about every 1 % of the plan's duration with the step just taken.
+using ProgressFn = std::function<void(const StepRecord&, double plan_duration_s)>;
+
+/// Flies the plan from rest on the ground at its first stop until the vehicle has landed at the
+/// last stop, or until extra_time_s after the plan's end.
+FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, sim::Plant& plant,
+                    control::MpcController<double>& controller, const ProgressFn& progress = {});
+
+/// True when x is on (or within the tolerance of) the ground point of `stop` and slow.
+bool landedAt(const route::Point3& stop, const Eigen::Matrix<double, 12, 1>& x,
+              const FlightOptions& options);
+
+}  // namespace airtube::fly

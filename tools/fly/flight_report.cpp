@@ -1,0 +1,185 @@
+#include "flight_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace airtube::fly {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::lround(p * static_cast<double>(v.size() - 1)));
+  return v[std::min(i, v.size() - 1)];
+}
+
+std::ofstream openOrThrow(const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out.precision(10);
+  return out;
+}
+
+}  // namespace
+
+FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
+                           const ReportContext& ctx) {
+  FlightReport r;
+  r.route = ctx.route_name;
+  r.plant = ctx.plant;
+  r.profile = ctx.profile;
+  r.completed = log.completed;
+  r.steps = static_cast<int>(log.steps.size());
+  r.tube_radius_m = ctx.tube_radius_m;
+  r.box_half_width_m = ctx.tube_radius_m - ctx.vehicle_width_m / 2;
+  r.attitude_limit_deg = ctx.attitude_limit_deg;
+  r.plan_duration_s = plan.durationS();
+  r.plan_length_m = plan.pathLengthM();
+  r.wall_time_s = log.wall_time_s;
+  if (log.steps.empty()) return r;
+  r.flight_time_s = log.steps.back().t_s;
+  r.real_time_factor = log.wall_time_s > 0 ? r.flight_time_s / log.wall_time_s : 0;
+
+  const double induced_coeff = 1.0 / std::sqrt(2 * ctx.air_density_kgpm3 * ctx.rotor_disk_area_m2);
+  std::vector<double> solve_times;
+  solve_times.reserve(log.steps.size());
+  long iteration_sum = 0;
+  int solves = 0;
+  double energy_j = 0;
+  // A stop counts as reached when the vehicle is landed on it after the reference has landed
+  // there (the first stop: at the start).
+  std::vector<bool> reached(static_cast<std::size_t>(plan.numStops()), false);
+  for (std::size_t i = 0; i < log.steps.size(); ++i) {
+    const StepRecord& s = log.steps[i];
+    const Eigen::Vector3d pos = s.x.head<3>();
+    const double box = (pos - s.ref_position_m).cwiseAbs().maxCoeff();
+    r.max_box_deviation_m = std::max(r.max_box_deviation_m, box);
+    if (box > r.box_half_width_m + 1e-3) ++r.tube_violation_steps;
+    r.max_below_reference_m = std::max(r.max_below_reference_m, s.ref_position_m.z() - pos.z());
+    const double path = plan.distanceToPath({pos.x(), pos.y(), pos.z()}, s.t_s - 60, s.t_s + 60);
+    r.max_path_distance_m = std::max(r.max_path_distance_m, path);
+    r.max_roll_deg = std::max(r.max_roll_deg, std::fabs(s.x(6)) * kRadToDeg);
+    r.max_pitch_deg = std::max(r.max_pitch_deg, std::fabs(s.x(7)) * kRadToDeg);
+    if (i + 1 < log.steps.size()) {
+      r.distance_flown_m += (log.steps[i + 1].x.head<3>() - pos).norm();
+    }
+    for (int st = 0; st < plan.numStops(); ++st) {
+      if (!reached[static_cast<std::size_t>(st)] && s.t_s >= plan.landingTimeS(st) &&
+          landedAt(plan.stop(st), s.x, ctx.options)) {
+        reached[static_cast<std::size_t>(st)] = true;
+      }
+    }
+    const bool last_record = log.completed && i + 1 == log.steps.size();
+    if (last_record) continue;  // landed: no solve, no command applied
+    r.input_cost += ctx.input_cost_r * s.u_n.squaredNorm() * ctx.period_s;
+    for (int m = 0; m < 4; ++m) {
+      energy_j += std::pow(std::max(0.0, s.u_n(m)), 1.5) * induced_coeff * ctx.period_s;
+    }
+    solve_times.push_back(s.solve_us);
+    iteration_sum += s.iterations;
+    ++solves;
+    r.iterations_max = std::max(r.iterations_max, s.iterations);
+    if (s.fallback) ++r.fallbacks;
+    if (s.holding) r.entered_hold = true;
+    if (s.solve_us > ctx.period_s * 1e6) ++r.deadline_misses;
+  }
+  for (int st = 0; st < plan.numStops(); ++st) {
+    if (reached[static_cast<std::size_t>(st)]) r.stops_reached.emplace_back(plan.stopName(st));
+  }
+  r.energy_kwh = energy_j / 3.6e6;
+  r.solve_us.median = percentile(solve_times, 0.5);
+  r.solve_us.p99 = percentile(solve_times, 0.99);
+  r.solve_us.max = percentile(solve_times, 1.0);
+  r.iterations_mean = solves > 0 ? double(iteration_sum) / solves : 0;
+  return r;
+}
+
+void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightLog& log,
+                    const route::RoutePlan& plan, const ReportContext& ctx) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create run folder " + dir + ": " + ec.message());
+  const fs::path root(dir);
+
+  nlohmann::ordered_json j;
+  j["route"] = r.route;
+  j["plant"] = r.plant;
+  j["profile"] = r.profile;
+  j["completed"] = r.completed;
+  j["steps"] = r.steps;
+  j["flight_time_s"] = r.flight_time_s;
+  j["distance_flown_m"] = r.distance_flown_m;
+  j["stops_reached"] = r.stops_reached;
+  j["max_box_deviation_m"] = r.max_box_deviation_m;
+  j["max_path_distance_m"] = r.max_path_distance_m;
+  j["max_below_reference_m"] = r.max_below_reference_m;
+  j["tube_violation_steps"] = r.tube_violation_steps;
+  j["max_roll_deg"] = r.max_roll_deg;
+  j["max_pitch_deg"] = r.max_pitch_deg;
+  j["input_cost"] = r.input_cost;
+  j["energy_kwh"] = r.energy_kwh;
+  j["solve_us"] = {{"median", r.solve_us.median}, {"p99", r.solve_us.p99}, {"max", r.solve_us.max}};
+  j["qp_iterations"] = {{"mean", r.iterations_mean}, {"max", r.iterations_max}};
+  j["fallbacks"] = r.fallbacks;
+  j["deadline_misses"] = r.deadline_misses;
+  j["entered_hold"] = r.entered_hold;
+  j["tube_radius_m"] = r.tube_radius_m;
+  j["box_half_width_m"] = r.box_half_width_m;
+  j["attitude_limit_deg"] = r.attitude_limit_deg;
+  j["plan_duration_s"] = r.plan_duration_s;
+  j["plan_length_m"] = r.plan_length_m;
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.real_time_factor;
+  j["rotor_disk_area_m2"] = ctx.rotor_disk_area_m2;
+  j["landing_tolerance_m"] = ctx.options.landing_tolerance_m;
+  nlohmann::ordered_json stops = nlohmann::ordered_json::array();
+  for (int i = 0; i < plan.numStops(); ++i) {
+    stops.push_back({{"name", plan.stopName(i)},
+                     {"x_m", plan.stop(i).x},
+                     {"y_m", plan.stop(i).y},
+                     {"landing_time_s", plan.landingTimeS(i)}});
+  }
+  j["stops"] = stops;
+  {
+    std::ofstream out = openOrThrow(root / "report.json");
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + (root / "report.json").string());
+  }
+  {
+    std::ofstream out = openOrThrow(root / "trajectory.csv");
+    out << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad,p_radps,q_radps,"
+           "r_radps,ref_x_m,ref_y_m,ref_z_m,ref_vx_mps,ref_vy_mps,ref_vz_mps,u1_n,u2_n,u3_n,u4_n,"
+           "solve_us,iterations,status,fallback,holding,leg,active_state_bounds\n";
+    for (const StepRecord& s : log.steps) {
+      out << s.t_s;
+      for (int i = 0; i < 12; ++i) out << ',' << s.x(i);
+      for (int i = 0; i < 3; ++i) out << ',' << s.ref_position_m(i);
+      for (int i = 0; i < 3; ++i) out << ',' << s.ref_velocity_mps(i);
+      for (int i = 0; i < 4; ++i) out << ',' << s.u_n(i);
+      out << ',' << s.solve_us << ',' << s.iterations << ',' << s.status << ','
+          << (s.fallback ? 1 : 0) << ',' << (s.holding ? 1 : 0) << ',' << s.leg << ','
+          << s.active_state_bounds << '\n';
+    }
+    if (!out) throw std::runtime_error("cannot write " + (root / "trajectory.csv").string());
+  }
+  {
+    std::ofstream out = openOrThrow(root / "reference.csv");
+    out << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,leg\n";
+    for (double t = 0; t <= plan.durationS() + 0.25; t += 0.5) {
+      const route::ReferenceSample s = plan.sample(t);
+      out << t << ',' << s.position_m.x << ',' << s.position_m.y << ',' << s.position_m.z << ','
+          << s.velocity_mps.x << ',' << s.velocity_mps.y << ',' << s.velocity_mps.z << ','
+          << s.leg << '\n';
+    }
+    if (!out) throw std::runtime_error("cannot write " + (root / "reference.csv").string());
+  }
+}
+
+}  // namespace airtube::fly

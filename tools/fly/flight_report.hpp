@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// What a flight shows: the report's numbers, computed from the recorded steps alone (so that
+/// the same code serves the in-process flight and, later, flights read back from LCM logs), and
+/// the files of a run folder (report.json, trajectory.csv, reference.csv).
+
+#include <string>
+#include <vector>
+
+#include "airtube/firmware/route/route_plan.hpp"
+#include "flight.hpp"
+
+namespace airtube::fly {
+
+/// What the report needs to know besides the steps.
+struct ReportContext {
+  std::string route_name;
+  std::string plant;    ///< "linear" | "nonlinear"
+  std::string profile;  ///< "default" | "seed"
+  double tube_radius_m = 50;
+  double vehicle_width_m = 2;
+  double attitude_limit_deg = 30;  ///< <= 0: none
+  double period_s = 0.1;
+  /// Ideal induced power by momentum theory, P = T^1.5 / sqrt(2 rho A) per rotor.
+  double rotor_disk_area_m2 = 12.566;  ///< a 2 m rotor radius (fits the 3 m arms at 45 deg)
+  double air_density_kgpm3 = 1.225;
+  double input_cost_r = 10.0;  ///< the paper's R = 10 I on the absolute forces
+  FlightOptions options;
+};
+
+struct Stats {
+  double median = 0, p99 = 0, max = 0, mean = 0;
+};
+
+struct FlightReport {
+  std::string route, plant, profile;
+  bool completed = false;
+  int steps = 0;
+  double flight_time_s = 0;
+  double distance_flown_m = 0;
+  std::vector<std::string> stops_reached;
+  double max_box_deviation_m = 0;  ///< largest per-axis distance from the step's reference
+  double max_path_distance_m = 0;  ///< largest distance from the planned path
+  double max_below_reference_m = 0;  ///< largest sag under the reference
+  int tube_violation_steps = 0;  ///< vehicle outside the box by more than 1 mm
+  double max_roll_deg = 0, max_pitch_deg = 0;
+  double input_cost = 0;  ///< sum of u' R u Ts with the paper's R
+  double energy_kwh = 0;
+  Stats solve_us;
+  double iterations_mean = 0;
+  int iterations_max = 0;
+  int fallbacks = 0;
+  int deadline_misses = 0;  ///< solves longer than the control period
+  bool entered_hold = false;
+  double tube_radius_m = 0, box_half_width_m = 0, attitude_limit_deg = 0;
+  double plan_duration_s = 0, plan_length_m = 0;
+  double wall_time_s = 0, real_time_factor = 0;
+};
+
+FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
+                           const ReportContext& context);
+
+/// Writes report.json, trajectory.csv (one row a step) and reference.csv (the plan every 0.5 s)
+/// into `dir` (created if missing). Throws std::runtime_error naming the file on failure.
+void writeRunFolder(const std::string& dir, const FlightReport& report, const FlightLog& log,
+                    const route::RoutePlan& plan, const ReportContext& context);
+
+}  // namespace airtube::fly

@@ -1,0 +1,191 @@
+// airtube-fly: flies a route in one process, the firmware MPC controller against the linear or
+// the nonlinear plant, and writes a run folder (report.json, trajectory.csv, reference.csv,
+// PNG plots).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <unistd.h>
+
+#include "airtube/firmware/control/mpc_controller.hpp"
+#include "airtube/route/flight_plan.hpp"
+#include "airtube/sim/linear_plant.hpp"
+#include "airtube/sim/nonlinear_plant.hpp"
+#include "flight.hpp"
+#include "flight_report.hpp"
+
+namespace {
+
+using namespace airtube;
+
+// Large objects with static storage: the controller is built the way the firmware holds it.
+control::MpcController<double> g_controller;
+route::RoutePlan g_plan;
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+void printProgress(const fly::StepRecord& s, double plan_duration_s, const route::RoutePlan& plan,
+                   double distance_m, double wall_s, bool tty) {
+  const double share = std::min(1.0, s.t_s / plan_duration_s);
+  const int width = 30;
+  const int filled = static_cast<int>(share * width);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.append(static_cast<std::size_t>(width - filled), '.');
+  const int leg = std::max(0, std::min(s.leg, plan.numStops() - 2));
+  std::fprintf(stderr, "%s[%s] %3.0f%%  leg %d/%d %s -> %s  %6.1f km  t %6.0f s  x%.0f real time%s",
+               tty ? "\r" : "", bar.c_str(), 100 * share, leg + 1, plan.numStops() - 1,
+               plan.stopName(leg), plan.stopName(leg + 1), distance_m / 1000, s.t_s,
+               wall_s > 0 ? s.t_s / wall_s : 0.0, tty ? "   " : "\n");
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "airtube-fly: flies a route with the firmware MPC controller in one process (no LCM) and "
+      "writes a run folder: report.json, trajectory.csv, reference.csv and PNG plots."};
+  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  std::string out_dir;
+  std::string plant_name = "nonlinear";
+  std::string profile = "default";
+  std::string inertia = "table1";
+  double tube_radius_m = NAN;
+  double attitude_limit_deg = 30.0;
+  fly::ReportContext ctx;
+  bool no_plots = false, quiet = false;
+  app.add_option("--route", route_file, "route file (TOML)")->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--out", out_dir, "run folder (default runs/ROUTE-PLANT-PROFILE)");
+  app.add_option("--plant", plant_name, "plant: nonlinear (the simulator) or linear (the paper's)")
+      ->check(CLI::IsMember({"linear", "nonlinear"}))->capture_default_str();
+  app.add_option("--profile", profile, "weight profile: default or seed (the paper's weights)")
+      ->check(CLI::IsMember({"default", "seed"}))->capture_default_str();
+  app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--attitude-limit-deg", attitude_limit_deg,
+                 "|roll|, |pitch| limit in degrees; 0 turns it off")
+      ->check(CLI::Range(0.0, 89.0))->capture_default_str();
+  app.add_option("--landing-tolerance", ctx.options.landing_tolerance_m,
+                 "landed when within this many metres of the stop")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--inertia", inertia, "inertia set: table1 (paper Table 1) or point-masses")
+      ->check(CLI::IsMember({"table1", "point-masses"}))->capture_default_str();
+  app.add_option("--rotor-disk-area", ctx.rotor_disk_area_m2,
+                 "rotor disk area in m^2 for the momentum-theory energy")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  double tube_weight = NAN;
+  app.add_option("--tube-weight", tube_weight,
+                 "L1 penalty per m outside the tube (default: the profile's, 1e4 or 1e7 seed)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  app.add_flag("--quiet", quiet, "no progress bar");
+  CLI11_PARSE(app, argc, argv);
+
+  route::LocalRoute local;
+  try {
+    local = route::projectRoute(route::readRouteFile(route_file));
+    route::buildPlan(local, route_file, g_plan);
+  } catch (const route::RouteError& e) {
+    std::cerr << "airtube-fly: " << e.what() << "\n";
+    return 2;
+  }
+  const auto params = model::VehicleParams<double>::withInertia(
+      inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
+  control::MpcConfig config;
+  config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
+  config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
+  config.attitude_limit_deg = attitude_limit_deg;
+  if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
+  const control::SetupError setup = g_controller.setup(params, config);
+  if (setup != control::SetupError::kOk) {
+    std::cerr << "airtube-fly: controller set-up failed: " << control::toString(setup)
+              << " (tube radius " << config.tube_radius_m << " m)\n";
+    return 2;
+  }
+  std::unique_ptr<sim::Plant> plant;
+  if (plant_name == "linear") {
+    plant = std::make_unique<sim::LinearPlant>(params, ctx.options.period_s);
+  } else {
+    plant = std::make_unique<sim::NonlinearPlant>(params, sim::PlantConfig{});
+  }
+  if (out_dir.empty()) out_dir = "runs/" + local.spec.name + "-" + plant_name + "-" + profile;
+
+  ctx.route_name = local.spec.name;
+  ctx.plant = plant_name;
+  ctx.profile = profile;
+  ctx.tube_radius_m = config.tube_radius_m;
+  ctx.vehicle_width_m = params.vehicle_width_m;
+  ctx.attitude_limit_deg = attitude_limit_deg;
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "airtube-fly: %s, %d stops, %.1f km of path, plan %.0f s; %s plant, %s profile, "
+                 "tube %.1f m, attitude limit %.0f deg\n",
+                 local.spec.name.c_str(), g_plan.numStops(), g_plan.pathLengthM() / 1000,
+                 g_plan.durationS(), plant_name.c_str(), profile.c_str(), config.tube_radius_m,
+                 attitude_limit_deg);
+  }
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  double distance_m = 0;
+  Eigen::Vector3d last_pos(g_plan.stop(0).x, g_plan.stop(0).y, 0);
+  const auto wall_start = std::chrono::steady_clock::now();
+  fly::ProgressFn progress;
+  if (!quiet) {
+    progress = [&](const fly::StepRecord& s, double duration_s) {
+      distance_m += (s.x.head<3>() - last_pos).norm();
+      last_pos = s.x.head<3>();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      printProgress(s, duration_s, g_plan, distance_m, wall, tty);
+    };
+  }
+  fly::FlightLog log;
+  try {
+    log = fly::runFlight(g_plan, ctx.options, *plant, g_controller, progress);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "\nairtube-fly: the plant rejected a value: " << e.what() << "\n";
+    return 3;
+  }
+  if (!quiet && tty) std::fprintf(stderr, "\n");
+  const fly::FlightReport report = fly::computeReport(log, g_plan, ctx);
+  try {
+    fly::writeRunFolder(out_dir, report, log, g_plan, ctx);
+  } catch (const std::exception& e) {
+    std::cerr << "airtube-fly: " << e.what() << "\n";
+    return 3;
+  }
+  std::printf(
+      "%s: %s after %.0f s (%d steps, %.1f km flown); max box deviation %.2f m (box %.1f m), "
+      "%d tube-violation steps, max roll %.1f / pitch %.1f deg, energy %.1f kWh, solve median "
+      "%.0f us / max %.0f us, %d fallbacks; wall %.1f s\n",
+      out_dir.c_str(), report.completed ? "landed" : "NOT COMPLETED", report.flight_time_s,
+      report.steps, report.distance_flown_m / 1000, report.max_box_deviation_m,
+      report.box_half_width_m, report.tube_violation_steps, report.max_roll_deg,
+      report.max_pitch_deg, report.energy_kwh, report.solve_us.median, report.solve_us.max,
+      report.fallbacks, report.wall_time_s);
+  if (!no_plots) {
+    const std::string cmd = "/usr/bin/python3 " +
+                            shellQuote(std::string(AIRTUBE_SOURCE_DIR) + "/tools/plot_flight.py") +
+                            " " + shellQuote(out_dir);
+    if (std::system(cmd.c_str()) != 0) {
+      std::cerr << "airtube-fly: plotting failed (the data in " << out_dir
+                << " is complete); command: " << cmd << "\n";
+      return 4;
+    }
+  }
+  return 0;
+}

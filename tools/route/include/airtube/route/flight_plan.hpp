@@ -1,0 +1,20 @@
+#pragma once
+/// @file
+/// From a projected route (host, heap) to the firmware's fixed-capacity route description and
+/// plan. Capacity problems are reported as RouteError naming the file, the stop and the limit.
+
+#include <string>
+
+#include "airtube/firmware/route/route_plan.hpp"
+#include "airtube/route/local_route.hpp"
+
+namespace airtube::route {
+
+/// The firmware's description of `route`: stops, via points (their alt_m as z), the route's
+/// limits. `source` names the route in errors. Throws RouteError.
+RouteDescription makeRouteDescription(const LocalRoute& route, const std::string& source);
+
+/// Builds the plan of `route` into `plan`. Throws RouteError with the plan's error.
+void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& plan);
+
+}  // namespace airtube::route
