@@ -62,3 +62,32 @@ TEMPLATE_TEST_CASE("the flight solver does not allocate", "[alloc][solver]", flo
   CHECK(warm == airtube::solver::SolveStatus::kOptimal);
   CHECK(solver.info().active_input_bounds + solver.info().active_state_bounds > 0);
 }
+
+#include "airtube/firmware/control/mpc_controller.hpp"
+#include "airtube/firmware/route/route_plan.hpp"
+
+TEMPLATE_TEST_CASE("the route plan and the controller step do not allocate", "[alloc][control]",
+                   float, double) {
+  static airtube::route::RoutePlan plan;
+  static airtube::control::MpcController<TestType> controller;
+  static airtube::route::RouteDescription route;
+  route.num_stops = 2;
+  route.stop[1] = {1500, 800, 0};
+  route.num_via[1] = 1;
+  route.via[1][0] = {0, 800, 100};
+  airtube::testing::AllocationCounter counter;
+  const auto built = plan.build(route);
+  const auto setup = controller.setup(VehicleParams<double>(), airtube::control::MpcConfig{});
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+  double force_sum = 0;
+  for (int k = 0; k < 50; ++k) {
+    const auto out = controller.step(x, k * 0.1, plan);
+    force_sum += out.motor_force_n.sum();
+    x(2) += 0.1;  // move a little so each step differs
+  }
+  const std::size_t allocations = counter.count();
+  CHECK(allocations == 0);
+  CHECK(built == airtube::route::PlanError::kOk);
+  CHECK(setup == airtube::control::SetupError::kOk);
+  CHECK(force_sum > 0);
+}

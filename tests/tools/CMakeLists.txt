@@ -24,3 +24,24 @@ airtube_add_test(airtube_route_tests SOURCES test_route.cpp LIBS airtube_route)
 target_compile_definitions(airtube_route_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(airtube_route_tests SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(airtube_route_tests PRIVATE ${GeographicLib_LIBRARIES})
+
+airtube_add_test(airtube_flight_tests SOURCES test_flight.cpp LIBS airtube_flight)
+target_compile_definitions(airtube_flight_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(nlohmann_json 3.11 REQUIRED)
+target_link_libraries(airtube_flight_tests PRIVATE nlohmann_json::nlohmann_json)
+
+# airtube-fly: help, bad input, and a whole run folder with plots.
+add_test(NAME tools:fly_help COMMAND airtube-fly --help)
+add_test(NAME tools:fly_rejects_bad_plant COMMAND airtube-fly --plant wooden --no-plots)
+set_tests_properties(tools:fly_rejects_bad_plant PROPERTIES WILL_FAIL TRUE)
+add_test(NAME tools:fly_reports_bad_route_file
+         COMMAND ${CMAKE_COMMAND}
+                 -DPROGRAM=$<TARGET_FILE:airtube-fly>
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fly_bad_route
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fly_bad_route.cmake)
+add_test(NAME tools:fly_writes_run_folder
+         COMMAND ${CMAKE_COMMAND}
+                 -DPROGRAM=$<TARGET_FILE:airtube-fly>
+                 -DROUTE=${PROJECT_SOURCE_DIR}/tools/routes/short_test.toml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fly_run
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fly_run.cmake)

@@ -177,6 +177,7 @@ int main(int argc, char** argv) {
       report.box_half_width_m, report.tube_violation_steps, report.max_roll_deg,
       report.max_pitch_deg, report.energy_kwh, report.solve_us.median, report.solve_us.max,
       report.fallbacks, report.wall_time_s);
+  std::fflush(stdout);
   if (!no_plots) {
     const std::string cmd = "/usr/bin/python3 " +
                             shellQuote(std::string(AIRTUBE_SOURCE_DIR) + "/tools/plot_flight.py") +

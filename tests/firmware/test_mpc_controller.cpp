@@ -1,0 +1,127 @@
+// The MPC controller: set-up checks, a step that tracks the plan, boundary rejection, fallback to
+// the shifted plan and the hold.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+
+#include "airtube/firmware/control/mpc_controller.hpp"
+#include "airtube/firmware/model/linear_model.hpp"
+
+using namespace airtube;
+using State = Eigen::Matrix<double, 12, 1>;
+
+namespace {
+
+const route::RoutePlan& straightPlan() {
+  static route::RoutePlan plan;
+  static bool built = false;
+  if (!built) {
+    route::RouteDescription d;
+    d.num_stops = 2;
+    d.stop[0] = {0, 0, 0};
+    d.stop[1] = {2000, 0, 0};
+    d.limits.cruise_speed_mps = 30;
+    REQUIRE(plan.build(d) == route::PlanError::kOk);
+    built = true;
+  }
+  return plan;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("controller set-up refuses bad configurations", "[control]", float, double) {
+  static control::MpcController<TestType> c;
+  const model::VehicleParams<double> params;
+  control::MpcConfig config;
+  config.tube_radius_m = 0.9;  // not above half the 2 m width
+  CHECK(c.setup(params, config) == control::SetupError::kBadTube);
+  config = control::MpcConfig{};
+  config.weights.r_force = 0;
+  CHECK(c.setup(params, config) == control::SetupError::kBadWeights);
+  config = control::MpcConfig{};
+  config.weights.q_position = NAN;
+  CHECK(c.setup(params, config) == control::SetupError::kBadWeights);
+  config = control::MpcConfig{};
+  config.ts_s = 0;
+  CHECK(c.setup(params, config) == control::SetupError::kBadPeriod);
+  model::VehicleParams<double> bad = params;
+  bad.mass_kg = -1;
+  CHECK(c.setup(bad, control::MpcConfig{}) == control::SetupError::kBadParams);
+  // Not set up: every step is a fallback, never a crash.
+  const control::ControlOutput out = c.step(State::Zero(), 0, straightPlan());
+  CHECK(out.fallback);
+  CHECK(c.setup(params, control::MpcConfig{}) == control::SetupError::kOk);
+}
+
+TEMPLATE_TEST_CASE("the controller tracks the plan on its own linear model", "[control]", float,
+                   double) {
+  static control::MpcController<TestType> c;
+  const model::VehicleParams<double> params;
+  control::MpcConfig config;
+  config.tube_radius_m = 10;
+  REQUIRE(c.setup(params, config) == control::SetupError::kOk);
+  const auto lin = model::discretize(model::continuousLinearModel(params), 0.1,
+                                     model::Discretization::kForwardEuler);
+  const route::RoutePlan& plan = straightPlan();
+  State x = State::Zero();
+  double worst = 0;
+  int fallbacks = 0;
+  for (int k = 0; k * 0.1 < plan.durationS() + 10; ++k) {  // 10 s to settle on the ground
+    const control::ControlOutput out = c.step(x, k * 0.1, plan);
+    fallbacks += out.fallback ? 1 : 0;
+    CHECK(out.motor_force_n.minCoeff() >= 0);
+    CHECK(out.motor_force_n.maxCoeff() <= 9000);
+    x = lin.a * x + lin.b * out.motor_force_n + lin.c;
+    const route::ReferenceSample r = plan.sample((k + 1) * 0.1);
+    worst = std::max(worst, (x.head<3>() - Eigen::Vector3d(r.position_m.x, r.position_m.y,
+                                                            r.position_m.z))
+                                .cwiseAbs()
+                                .maxCoeff());
+  }
+  CHECK(fallbacks == 0);
+  CHECK(worst < 9.0);  // inside the 10 m tube's box
+  CHECK((x.head<3>() - Eigen::Vector3d(2000, 0, 0)).norm() < 0.5);  // landed at the stop
+}
+
+TEST_CASE("bad state is rejected, the shifted plan flies on, and the controller holds",
+          "[control]") {
+  static control::MpcController<double> c;
+  const model::VehicleParams<double> params;
+  control::MpcConfig config;
+  config.max_consecutive_fallbacks = 3;
+  REQUIRE(c.setup(params, config) == control::SetupError::kOk);
+  const route::RoutePlan& plan = straightPlan();
+  State x = State::Zero();
+  x(2) = 50;
+  const control::ControlOutput good = c.step(x, 20.0, plan);
+  REQUIRE_FALSE(good.fallback);
+  const Eigen::Vector4d planned_1 = c.solver().solution().u.col(1).cast<double>();
+  const Eigen::Vector4d planned_2 = c.solver().solution().u.col(2).cast<double>();
+
+  State bad = x;
+  bad(4) = NAN;
+  control::ControlOutput out = c.step(bad, 20.1, plan);
+  CHECK(out.fallback);
+  CHECK(out.input_rejected);
+  CHECK(out.consecutive_fallbacks == 1);
+  CHECK((out.motor_force_n - planned_1).norm() < 1e-9);  // the plan, one stage on
+  bad(4) = 0;
+  bad(0) = 1e9;  // out of range
+  out = c.step(bad, 20.2, plan);
+  CHECK(out.input_rejected);
+  CHECK((out.motor_force_n - planned_2).norm() < 1e-9);
+  out = c.step(x, NAN, plan);
+  CHECK(out.input_rejected);
+  CHECK_FALSE(out.holding);
+  out = c.step(bad, 20.4, plan);
+  CHECK(out.consecutive_fallbacks == 4);
+  CHECK(out.holding);  // more than 3 in a row
+  // In hold the reference is frozen: a good state gives an optimal solve toward the hold point,
+  // and the plan's time no longer matters.
+  out = c.step(x, 40.0, plan);
+  CHECK_FALSE(out.fallback);
+  CHECK(out.holding);
+  CHECK((c.referencePosition(solver::kFlightHorizon) - c.referencePosition(0)).norm() < 1e-9);
+  c.reset();
+  CHECK_FALSE(c.holding());
+}

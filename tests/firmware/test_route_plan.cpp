@@ -1,0 +1,144 @@
+// The firmware flight plan: shape, limits and continuity of the reference, capacities, errors.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+
+#include "airtube/firmware/route/route_plan.hpp"
+
+using namespace airtube::route;
+
+namespace {
+
+/// Two legs: A -> (via, a 90 deg corner) -> B, then B -> C straight.
+RouteDescription twoLegRoute() {
+  RouteDescription d;
+  d.num_stops = 3;
+  d.stop[0] = {0, 0, 0};
+  d.stop[1] = {3000, 3000, 0};
+  d.stop[2] = {6000, 3000, 0};
+  std::strcpy(d.stop_name[0], "A");
+  std::strcpy(d.stop_name[1], "B");
+  std::strcpy(d.stop_name[2], "C");
+  d.num_via[1] = 1;
+  d.via[1][0] = {0, 3000, 100};
+  d.limits.cruise_speed_mps = 50;
+  d.limits.dwell_s = 10;
+  return d;
+}
+
+double dist(const Point3& a, const Point3& b) {
+  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+}
+double speed(const Point3& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
+
+}  // namespace
+
+TEST_CASE("the plan starts and ends at rest on the ground at the stops", "[route]") {
+  static RoutePlan plan;
+  REQUIRE(plan.build(twoLegRoute()) == PlanError::kOk);
+  const ReferenceSample start = plan.sample(0);
+  CHECK(dist(start.position_m, {0, 0, 0}) < 1e-9);
+  CHECK(speed(start.velocity_mps) == 0);
+  const ReferenceSample end = plan.sample(plan.durationS());
+  CHECK(dist(end.position_m, {6000, 3000, 0}) < 1e-9);
+  CHECK(speed(end.velocity_mps) == 0);
+  // Landed at B at its landing time, and still there through the dwell.
+  const double tb = plan.landingTimeS(1);
+  CHECK(dist(plan.sample(tb).position_m, {3000, 3000, 0}) < 1e-6);
+  CHECK(dist(plan.sample(tb + 9.9).position_m, {3000, 3000, 0}) < 1e-9);
+  CHECK(plan.sample(tb + 10.5).position_m.z > 0);  // the next take-off has begun
+  CHECK(plan.sample(tb - 1).leg == 0);
+  CHECK(plan.sample(tb + 11).leg == 1);
+  CHECK(std::string(plan.stopName(2)) == "C");
+}
+
+TEST_CASE("the reference is continuous and within the speed and acceleration limits", "[route]") {
+  static RoutePlan plan;
+  RouteDescription d = twoLegRoute();
+  REQUIRE(plan.build(d) == PlanError::kOk);
+  const double dt = 0.01;
+  ReferenceSample prev = plan.sample(0);
+  double max_speed = 0, max_climb = 0, max_jump = 0, max_accel = 0;
+  Point3 prev_v = prev.velocity_mps;
+  for (double t = dt; t <= plan.durationS() + 1; t += dt) {
+    const ReferenceSample s = plan.sample(t);
+    max_speed = std::max(max_speed, speed(s.velocity_mps));
+    max_climb = std::max(max_climb, std::fabs(s.velocity_mps.z));
+    // Position moves by v dt (within the acceleration term): no jumps anywhere.
+    max_jump = std::max(max_jump, dist(s.position_m, prev.position_m) - speed(s.velocity_mps) * dt);
+    const Point3 dv{s.velocity_mps.x - prev_v.x, s.velocity_mps.y - prev_v.y,
+                    s.velocity_mps.z - prev_v.z};
+    max_accel = std::max(max_accel, speed(dv) / dt);
+    prev = s;
+    prev_v = s.velocity_mps;
+  }
+  CHECK(max_speed <= d.limits.cruise_speed_mps + 1e-9);
+  CHECK(max_speed > 0.99 * d.limits.cruise_speed_mps);  // the long legs reach cruise speed
+  CHECK(max_climb <= d.limits.max_climb_mps + 1e-9);
+  CHECK(max_jump < 0.01);
+  // Along-track 2 m/s^2, and on the corner arc the centripetal v^2/r = g tan(20 deg) = 3.57.
+  CHECK(max_accel <= std::hypot(d.limits.max_accel_mps2, 9.81 * std::tan(20 * M_PI / 180)) + 0.05);
+}
+
+TEST_CASE("corners are rounded to the banked-turn radius", "[route]") {
+  static RoutePlan plan;
+  REQUIRE(plan.build(twoLegRoute()) == PlanError::kOk);
+  int arcs = 0;
+  for (int i = 0; i < plan.numPrimitives(); ++i) {
+    const Primitive& p = plan.primitive(i);
+    if (p.kind != PrimitiveKind::kArc) continue;
+    ++arcs;
+    // v^2 / (g tan 20 deg) = 2500 / 3.5705 = 700.2 m, and the arc's speed fits its radius.
+    CHECK(p.radius_m == Approx(2500 / (9.81 * std::tan(20 * M_PI / 180))).epsilon(1e-9));
+    CHECK(p.v_peak_mps * p.v_peak_mps / p.radius_m <= 9.81 * std::tan(20 * M_PI / 180) + 1e-9);
+    CHECK(p.length_m == Approx(p.radius_m * M_PI / 2).epsilon(1e-9));  // a 90 deg turn
+  }
+  CHECK(arcs == 1);
+  // Every sampled reference point lies on the path.
+  for (double t = 0; t < plan.durationS(); t += 1.7) {
+    const ReferenceSample s = plan.sample(t);
+    CHECK(plan.distanceToPath(s.position_m, t - 1, t + 1) < 1e-6);
+  }
+  // A point 30 m off the first cruise line is 30 m from the path.
+  CHECK(plan.distanceToPath({30, 1000, 100}, 0, plan.durationS()) == Approx(30).epsilon(1e-9));
+}
+
+TEST_CASE("bad routes are refused with their error", "[route]") {
+  static RoutePlan plan;
+  RouteDescription d = twoLegRoute();
+  d.num_stops = 1;
+  CHECK(plan.build(d) == PlanError::kTooFewStops);
+  CHECK(plan.numPrimitives() == 0);
+  d = twoLegRoute();
+  d.num_stops = kMaxStops + 1;
+  CHECK(plan.build(d) == PlanError::kTooManyStops);
+  d = twoLegRoute();
+  d.stop[1].x = NAN;
+  CHECK(plan.build(d) == PlanError::kNotFinite);
+  d = twoLegRoute();
+  d.limits.cruise_speed_mps = -5;
+  CHECK(plan.build(d) == PlanError::kBadLimit);
+  d = twoLegRoute();
+  d.stop[2] = d.stop[1];
+  CHECK(plan.build(d) == PlanError::kDuplicateStop);
+  d = twoLegRoute();
+  d.num_via[1] = kMaxViaPerLeg + 1;
+  CHECK(plan.build(d) == PlanError::kTooManyViaPoints);
+  CHECK(std::string(toString(PlanError::kDuplicateStop)).find("coincide") != std::string::npos);
+  // An empty plan samples the first stop instead of reading garbage.
+  CHECK(plan.sample(5).position_m.x == 0);
+}
+
+TEST_CASE("a plan that needs more primitives than the capacity is refused", "[route]") {
+  static RoutePlan plan;
+  RouteDescription d;
+  d.num_stops = kMaxStops;
+  for (int i = 0; i < kMaxStops; ++i) {
+    d.stop[i] = {i * 10000.0, 0, 0};
+    d.num_via[i] = i == 0 ? 0 : kMaxViaPerLeg;
+    for (int v = 0; v < kMaxViaPerLeg; ++v) {
+      d.via[i][v] = {(i - 1) * 10000.0 + (v + 1) * 500.0, (v % 2) * 300.0, 100};
+    }
+  }
+  CHECK(plan.build(d) == PlanError::kTooManyPrimitives);
+}

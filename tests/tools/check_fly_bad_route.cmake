@@ -1,0 +1,17 @@
+# airtube-fly on a route file with a bad latitude: exits with 2 and names the file, key and value.
+file(MAKE_DIRECTORY ${OUT})
+file(WRITE ${OUT}/bad.toml "name = \"bad\"\n[[stop]]\nname = \"A\"\nlat_deg = 95.0\nlon_deg = 0.0\n[[stop]]\nname = \"B\"\nlat_deg = 1.0\nlon_deg = 0.0\n")
+execute_process(COMMAND ${PROGRAM} --route ${OUT}/bad.toml --out ${OUT}/run --no-plots --quiet
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "expected exit code 2, got ${rc}: ${err}")
+endif()
+foreach(word bad.toml lat_deg 95)
+  string(FIND "${err}" "${word}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "the error does not name '${word}': ${err}")
+  endif()
+endforeach()
+if(EXISTS ${OUT}/run)
+  message(FATAL_ERROR "a run folder was written for a bad route")
+endif()

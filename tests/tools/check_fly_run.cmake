@@ -1,0 +1,18 @@
+# airtube-fly on the short route: a run folder with report, CSVs and all seven plots.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${PROGRAM} --route ${ROUTE} --out ${OUT} --quiet RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "airtube-fly exited with ${rc}")
+endif()
+foreach(name report.json trajectory.csv reference.csv fig3_map.png fig4_path3d.png
+             fig5_closeup.png motor_forces.png attitude.png deviation.png solve_times.png)
+  if(NOT EXISTS ${OUT}/${name})
+    message(FATAL_ERROR "missing ${name}")
+  endif()
+endforeach()
+file(READ ${OUT}/report.json report)
+string(JSON completed GET "${report}" completed)
+string(JSON violations GET "${report}" tube_violation_steps)
+if(NOT completed STREQUAL "ON" OR NOT violations EQUAL 0)
+  message(FATAL_ERROR "flight not clean: completed=${completed} violations=${violations}")
+endif()

@@ -1,0 +1,166 @@
+// Short routes flown in one process on both plants: completion, the tube, the stops in order,
+// and a report whose numbers agree with the recorded trajectory.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "airtube/route/flight_plan.hpp"
+#include "airtube/sim/linear_plant.hpp"
+#include "airtube/sim/nonlinear_plant.hpp"
+#include "flight.hpp"
+#include "flight_report.hpp"
+
+using namespace airtube;
+
+namespace {
+
+struct Flown {
+  fly::FlightLog log;
+  fly::FlightReport report;
+  fly::ReportContext ctx;
+};
+
+route::RoutePlan g_plan;
+control::MpcController<double> g_controller;
+
+Flown flyRoute(const std::string& route_name, const std::string& plant_name, double tube_radius_m,
+          const std::string& profile = "default") {
+  const std::string file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/" + route_name;
+  const route::LocalRoute local = route::projectRoute(route::readRouteFile(file));
+  route::buildPlan(local, file, g_plan);
+  const model::VehicleParams<double> params;
+  control::MpcConfig config;
+  config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
+  config.tube_radius_m = tube_radius_m;
+  REQUIRE(g_controller.setup(params, config) == control::SetupError::kOk);
+  Flown f;
+  f.ctx.route_name = local.spec.name;
+  f.ctx.plant = plant_name;
+  f.ctx.profile = profile;
+  f.ctx.tube_radius_m = tube_radius_m;
+  if (plant_name == "linear") {
+    sim::LinearPlant plant(params, 0.1);
+    f.log = fly::runFlight(g_plan, f.ctx.options, plant, g_controller);
+  } else {
+    sim::NonlinearPlant plant(params, sim::PlantConfig{});
+    f.log = fly::runFlight(g_plan, f.ctx.options, plant, g_controller);
+  }
+  f.report = fly::computeReport(f.log, g_plan, f.ctx);
+  return f;
+}
+
+void checkGoodFlight(const Flown& f, const std::vector<std::string>& stops) {
+  const fly::FlightReport& r = f.report;
+  CHECK(r.completed);
+  CHECK(r.stops_reached == stops);
+  CHECK(r.tube_violation_steps == 0);
+  CHECK(r.max_box_deviation_m < r.box_half_width_m);
+  CHECK(r.fallbacks == 0);
+  CHECK_FALSE(r.entered_hold);
+  CHECK(r.max_roll_deg < 30.5);
+  CHECK(r.max_pitch_deg < 30.5);
+  // The flight follows the plan: about its length and its duration.
+  CHECK(r.distance_flown_m == Approx(r.plan_length_m).epsilon(0.02));
+  CHECK(r.flight_time_s >= r.plan_duration_s - 0.1);
+  CHECK(r.flight_time_s <= r.plan_duration_s + 30);
+}
+
+}  // namespace
+
+TEST_CASE("the short route is flown inside a 10 m tube on both plants", "[flight]") {
+  for (const char* plant : {"linear", "nonlinear"}) {
+    INFO("plant " << plant);
+    const Flown f = flyRoute("short_test.toml", plant, 10.0);
+    checkGoodFlight(f, {"A", "B"});
+  }
+}
+
+TEST_CASE("the two-leg route lands, dwells and takes off again, stops in order", "[flight]") {
+  for (const char* plant : {"linear", "nonlinear"}) {
+    INFO("plant " << plant);
+    const Flown f = flyRoute("short_two_legs.toml", plant, 5.0);
+    checkGoodFlight(f, {"A", "B", "C"});
+    // During B's dwell the vehicle sits at B.
+    const double tb = g_plan.landingTimeS(1);
+    for (const auto& s : f.log.steps) {
+      if (s.t_s > tb + 1 && s.t_s < tb + 4) {
+        CHECK((s.x.head<2>() - Eigen::Vector2d(g_plan.stop(1).x, g_plan.stop(1).y)).norm() < 2.0);
+      }
+    }
+  }
+}
+
+TEST_CASE("the report's numbers agree with the recorded trajectory", "[flight][report]") {
+  const Flown f = flyRoute("short_test.toml", "nonlinear", 10.0);
+  const fly::FlightReport& r = f.report;
+  REQUIRE(f.log.steps.size() > 100);
+  CHECK(r.steps == static_cast<int>(f.log.steps.size()));
+  CHECK(r.flight_time_s == Approx(f.log.steps.back().t_s));
+  double box = 0, roll = 0, cost = 0;
+  int misses = 0;
+  for (std::size_t i = 0; i + 1 < f.log.steps.size(); ++i) {
+    const auto& s = f.log.steps[i];
+    box = std::max(box, (s.x.head<3>() - s.ref_position_m).cwiseAbs().maxCoeff());
+    roll = std::max(roll, std::fabs(s.x(6)) * 180 / M_PI);
+    cost += 10.0 * s.u_n.squaredNorm() * 0.1;
+    misses += s.solve_us > 1e5 ? 1 : 0;
+  }
+  const auto& last = f.log.steps.back();
+  box = std::max(box, (last.x.head<3>() - last.ref_position_m).cwiseAbs().maxCoeff());
+  CHECK(r.max_box_deviation_m == Approx(box));
+  CHECK(r.max_roll_deg == Approx(std::max(roll, std::fabs(last.x(6)) * 180 / M_PI)));
+  CHECK(r.input_cost == Approx(cost));
+  CHECK(r.deadline_misses == misses);
+  // Path distance is never more than the box deviation's 3-D diagonal, and the sag is part of
+  // the box deviation.
+  CHECK(r.max_path_distance_m <= std::sqrt(3.0) * r.max_box_deviation_m + 1e-9);
+  CHECK(r.max_below_reference_m <= r.max_box_deviation_m + 1e-12);
+  // Energy: at least hover power for the flight time (momentum theory, 4 rotors of 12.566 m^2),
+  // and not much more on this gentle route.
+  const double hover_w = 4 * std::pow(800 * 9.81 / 4, 1.5) / std::sqrt(2 * 1.225 * 12.566);
+  const double hover_kwh = hover_w * r.flight_time_s / 3.6e6;
+  CHECK(r.energy_kwh > 0.98 * hover_kwh);
+  CHECK(r.energy_kwh < 1.15 * hover_kwh);
+  CHECK(r.solve_us.median <= r.solve_us.p99);
+  CHECK(r.solve_us.p99 <= r.solve_us.max);
+  CHECK(r.iterations_max >= r.iterations_mean);
+}
+
+TEST_CASE("the run folder holds the report fields and one CSV row a step", "[flight][report]") {
+  const Flown f = flyRoute("short_test.toml", "linear", 10.0);
+  const std::string dir = "flight_test_run";
+  fly::writeRunFolder(dir, f.report, f.log, g_plan, f.ctx);
+  std::ifstream in(dir + "/report.json");
+  REQUIRE(in);
+  nlohmann::json j;
+  in >> j;
+  for (const char* key :
+       {"route", "plant", "profile", "completed", "steps", "flight_time_s", "distance_flown_m",
+        "stops_reached", "max_box_deviation_m", "max_path_distance_m", "tube_violation_steps",
+        "max_roll_deg", "max_pitch_deg", "input_cost", "energy_kwh", "solve_us", "qp_iterations",
+        "fallbacks", "deadline_misses"}) {
+    CHECK(j.contains(key));
+  }
+  CHECK(j["solve_us"].contains("median"));
+  CHECK(j["solve_us"].contains("p99"));
+  CHECK(j["qp_iterations"].contains("mean"));
+  CHECK(j["plant"] == "linear");
+  CHECK(j["steps"].get<int>() == f.report.steps);
+  std::ifstream csv(dir + "/trajectory.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(csv, line)) ++rows;
+  CHECK(rows == f.report.steps);
+}
+
+TEST_CASE("the seed profile stays in the 50 m tube on the linear plant but rides low",
+          "[flight][seed]") {
+  const Flown f = flyRoute("short_test.toml", "linear", 50.0, "seed");
+  // The paper's R = 10 on the absolute forces makes every newton expensive: the vehicle sinks
+  // toward the tube's floor instead of tracking the reference, and does not land within 2 m.
+  CHECK(f.report.tube_violation_steps == 0);
+  CHECK(f.report.max_below_reference_m > 10.0);
+  CHECK_FALSE(f.report.completed);
+}
