@@ -6,13 +6,13 @@ find_package(nlohmann_json 3.11 REQUIRED)
 add_subdirectory(route)
 
 # The one-process flight: the study library (runner and report) and the program.
-add_library(airtube_flight STATIC fly/flight.cpp fly/flight_report.cpp)
-target_include_directories(airtube_flight PUBLIC fly)
+add_library(airtube_flight STATIC flight/flight.cpp flight/flight_report.cpp)
+target_include_directories(airtube_flight PUBLIC flight)
 target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route
                                      PRIVATE nlohmann_json::nlohmann_json)
 airtube_strict_warnings(airtube_flight)
 
-add_executable(airtube-fly fly/main.cpp)
+add_executable(airtube-fly flight/main.cpp)
 target_link_libraries(airtube-fly PRIVATE airtube_flight CLI11::CLI11)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
