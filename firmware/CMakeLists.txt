@@ -3,6 +3,8 @@ add_library(airtube_firmware STATIC
   src/model/linear_model.cpp
   src/solver/flight_solver_instances.cpp
   src/route/route_plan.cpp
+  src/esc/dshot.cpp
+  src/esc/esc_commander.cpp
   src/control/mpc_controller_double.cpp
   src/control/mpc_controller_float.cpp
 )

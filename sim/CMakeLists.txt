@@ -8,3 +8,8 @@ add_library(airtube_sim STATIC
 target_include_directories(airtube_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_sim PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_sim)
+
+# airtube-sim: the plant over LCM.
+add_executable(airtube-sim apps/airtube_sim.cpp)
+target_link_libraries(airtube-sim PRIVATE airtube_sim airtube_lcm_bus CLI11::CLI11)
+airtube_strict_warnings(airtube-sim)

@@ -8,7 +8,7 @@ add_subdirectory(route)
 # The one-process flight: the study library (runner and report) and the program.
 add_library(airtube_flight STATIC flight/flight.cpp flight/flight_report.cpp)
 target_include_directories(airtube_flight PUBLIC flight)
-target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route
+target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route airtube_hil
                                      PRIVATE nlohmann_json::nlohmann_json)
 airtube_strict_warnings(airtube_flight)
 
@@ -16,6 +16,12 @@ add_executable(airtube-fly flight/main.cpp)
 target_link_libraries(airtube-fly PRIVATE airtube_flight CLI11::CLI11)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
+
+# The flight computer over LCM: the firmware behind a thin adapter.
+add_executable(airtube-fc fc/airtube_fc.cpp)
+target_link_libraries(airtube-fc PRIVATE airtube_flight airtube_lcm_bus CLI11::CLI11)
+target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+airtube_strict_warnings(airtube-fc)
 
 add_executable(airtube-model-compare model_compare/main.cpp)
 target_link_libraries(airtube-model-compare PRIVATE airtube_sim CLI11::CLI11)
@@ -29,3 +35,9 @@ if(NOT AIRTUBE_SANITIZE)
   target_link_libraries(airtube-bench PRIVATE airtube_firmware CLI11::CLI11)
   airtube_strict_warnings(airtube-bench)
 endif()
+
+# The report of an LCM log (the same files as airtube-fly).
+add_executable(airtube-report report/airtube_report.cpp)
+target_link_libraries(airtube-report PRIVATE airtube_flight airtube_lcm_bus CLI11::CLI11)
+target_compile_definitions(airtube-report PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+airtube_strict_warnings(airtube-report)

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "airtube/firmware/esc/esc_commander.hpp"
+
 namespace airtube::fly {
 
 bool landedAt(const route::Point3& stop, const Eigen::Matrix<double, 12, 1>& x,
@@ -27,6 +29,8 @@ FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, 
   const route::Point3& last_stop = plan.stop(plan.numStops() - 1);
   const double last_landing_s = plan.landingTimeS(plan.numStops() - 1);
   log.steps.reserve(static_cast<std::size_t>(max_steps) + 1);
+  esc::EscCommander commander;
+  hil::EscBridgeModel escs(options.esc);
   int next_progress = 0;
   for (int k = 0; k <= max_steps; ++k) {
     StepRecord rec;
@@ -49,6 +53,12 @@ FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, 
     const auto t1 = std::chrono::steady_clock::now();
     rec.solve_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     rec.u_n = out.motor_force_n;
+    if (options.esc_chain) {
+      const esc::EscCommander::Frames frames = commander.command(out.motor_force_n, rec.t_s);
+      escs.onFrames({frames.word[0], frames.word[1], frames.word[2], frames.word[3]}, rec.t_s);
+      const std::array<double, 4> f = escs.advance(rec.t_s, options.period_s);
+      rec.u_n = Eigen::Vector4d(f[0], f[1], f[2], f[3]);
+    }
     rec.iterations = out.iterations;
     rec.status = static_cast<int>(out.status);
     rec.fallback = out.fallback;

@@ -10,6 +10,7 @@
 
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
+#include "airtube/hil/esc_model.hpp"
 #include "airtube/sim/plant.hpp"
 
 namespace airtube::fly {
@@ -19,6 +20,10 @@ struct FlightOptions {
   double landing_tolerance_m = 2.0;  ///< landed: within this of the stop, slower than 0.5 m/s
   double landed_speed_mps = 0.5;
   double extra_time_s = 120.0;  ///< the flight is given up this long after the plan's end
+  /// Drive the plant through the DShot chain (EscCommander -> frames -> the bridge's ESC model)
+  /// instead of applying the commanded forces directly: what the LCM flight does, in one process.
+  bool esc_chain = false;
+  hil::EscConfig esc;
 };
 
 /// One control period: the state measured at t_s, the reference at t_s, the command applied
@@ -28,7 +33,7 @@ struct StepRecord {
   Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
   Eigen::Vector3d ref_position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d ref_velocity_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector4d u_n = Eigen::Vector4d::Zero();
+  Eigen::Vector4d u_n = Eigen::Vector4d::Zero();  ///< forces applied over the period (N)
   double solve_us = 0;
   int iterations = 0;
   int status = 0;  ///< solver::SolveStatus

@@ -22,7 +22,7 @@ double percentile(std::vector<double> v, double p) {
 std::ofstream openOrThrow(const std::filesystem::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path.string());
-  out.precision(10);
+  out.precision(17);  // round-trip exact doubles: runs are compared to 1e-9
   return out;
 }
 

@@ -92,6 +92,8 @@ int main(int argc, char** argv) {
   app.add_option("--tube-weight", tube_weight,
                  "L1 penalty per m outside the tube (default: the profile's, 1e4 or 1e7 seed)")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--esc-chain", ctx.options.esc_chain,
+               "fly through the DShot frames and the ESC model, as the LCM flight does");
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);

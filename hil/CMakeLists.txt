@@ -1,0 +1,36 @@
+# The ESC bridge and the LCM side of the system (host only).
+
+# --- LCM message types: generated with lcm-gen at build time into the build tree -------------
+file(GLOB AIRTUBE_LCM_DEFS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lcmtypes/*.lcm)
+set(AIRTUBE_LCM_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/lcmgen)
+set(AIRTUBE_LCM_HEADERS)
+foreach(def ${AIRTUBE_LCM_DEFS})
+  get_filename_component(stem ${def} NAME_WE)          # airtube_vehicle_state_t
+  string(REGEX REPLACE "^airtube_" "" type ${stem})    # vehicle_state_t
+  list(APPEND AIRTUBE_LCM_HEADERS ${AIRTUBE_LCM_GEN_DIR}/airtube/${type}.hpp)
+endforeach()
+add_custom_command(
+  OUTPUT ${AIRTUBE_LCM_HEADERS}
+  COMMAND lcm-gen -x --cpp-std c++11 --cpp-hpath ${AIRTUBE_LCM_GEN_DIR} ${AIRTUBE_LCM_DEFS}
+  DEPENDS ${AIRTUBE_LCM_DEFS}
+  COMMENT "lcm-gen: airtube message types")
+add_custom_target(airtube_lcmtypes_gen DEPENDS ${AIRTUBE_LCM_HEADERS})
+add_library(airtube_lcmtypes INTERFACE)
+target_include_directories(airtube_lcmtypes SYSTEM INTERFACE ${AIRTUBE_LCM_GEN_DIR})
+target_link_libraries(airtube_lcmtypes INTERFACE PkgConfig::LCM)
+add_dependencies(airtube_lcmtypes airtube_lcmtypes_gen)
+
+# --- the ESC model (no LCM) ---------------------------------------------------------------------
+add_library(airtube_hil STATIC src/esc_model.cpp)
+target_include_directories(airtube_hil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airtube_hil PUBLIC airtube_firmware)
+airtube_strict_warnings(airtube_hil)
+
+# --- the LCM side ------------------------------------------------------------------------------
+add_library(airtube_lcm_bus INTERFACE)
+target_include_directories(airtube_lcm_bus INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airtube_lcm_bus INTERFACE airtube_lcmtypes)
+
+add_executable(airtube-hil apps/airtube_hil.cpp)
+target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus CLI11::CLI11)
+airtube_strict_warnings(airtube-hil)

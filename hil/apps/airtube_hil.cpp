@@ -1,0 +1,269 @@
+// airtube-hil: the ESC bridge over LCM. Decodes the flight computer's four DShot600 words as four
+// ESCs would (checksum, arming, signal loss, thrust curve with a first-order lag), publishes the
+// motor forces to the simulator and KISS-style telemetry back. Faults can be injected.
+#include <CLI/CLI.hpp>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <thread>
+
+#include "airtube/esc_command_t.hpp"
+#include "airtube/esc_telemetry_t.hpp"
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/esc_model.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/motor_forces_t.hpp"
+
+namespace {
+
+using namespace airtube;
+
+struct Options {
+  std::string url = hil::kDefaultLcmUrl;
+  std::string prefix = hil::kDefaultPrefix;
+  double period_s = 0.1;
+  double drop_rate = 0;     ///< share of messages dropped, in and out
+  double corrupt_rate = 0;  ///< share of DShot words with one bit flipped
+  double latency_ms = 0;    ///< added before every publication
+  int stop_motor = 0;       ///< 1..4: this motor stops at stop_at_s (0: none)
+  double stop_at_s = 0;
+  std::uint64_t seed = 1;
+  double idle_timeout_s = 30;
+  bool quiet = false;
+};
+
+class Bridge {
+ public:
+  Bridge(lcm::LCM& lcm, const Options& o) : lcm_(lcm), o_(o), rng_(o.seed) {
+    const hil::Channels ch{o.prefix};
+    lcm_.subscribe(ch.escCommand(), &Bridge::onCommand, this);
+    lcm_.subscribe(ch.heartbeat("SIM"), &Bridge::onSimHeartbeat, this);
+    forces_channel_ = ch.motorForces();
+    telemetry_channel_ = ch.escTelemetry();
+    heartbeat_channel_ = ch.heartbeat("HIL");
+    boot_id_ = hil::wallUtime();
+  }
+
+  int run() {
+    auto last_traffic = std::chrono::steady_clock::now();
+    auto last_beat = last_traffic - std::chrono::seconds(2);
+    while (!done_) {
+      const int handled = lcm_.handleTimeout(100);
+      if (handled < 0) {
+        std::cerr << "airtube-hil: LCM error on " << o_.url << "\n";
+        return 3;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (handled > 0) last_traffic = now;
+      if (now - last_beat > std::chrono::seconds(1)) {
+        heartbeat(hil::ProcessState::kRunning);
+        last_beat = now;
+      }
+      if (std::chrono::duration<double>(now - last_traffic).count() > o_.idle_timeout_s) {
+        std::cerr << "airtube-hil: no message for " << o_.idle_timeout_s
+                  << " s; is airtube-sim running on " << o_.url << "?\n";
+        heartbeat(hil::ProcessState::kFailed);
+        return 3;
+      }
+    }
+    heartbeat(hil::ProcessState::kFinished);
+    if (!o_.quiet) {
+      const auto& c = totals();
+      std::fprintf(stderr,
+                   "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
+                   "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
+                   "messages dropped (%lld undecodable), %lld injected drops\n",
+                   static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
+                   static_cast<long long>(c.commands_ignored),
+                   static_cast<long long>(c.throttle_disarmed),
+                   static_cast<long long>(c.signal_loss_cuts),
+                   static_cast<long long>(dropped_ + stale_), static_cast<long long>(dropped_),
+                   static_cast<long long>(injected_drops_));
+    }
+    return 0;
+  }
+
+ private:
+  bool chance(double p) { return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
+
+  hil::EscCounters totals() const {
+    hil::EscCounters t;
+    for (int i = 0; i < 4; ++i) {
+      const auto& c = escs_.esc(i).counters();
+      t.frames_ok += c.frames_ok;
+      t.bad_checksum += c.bad_checksum;
+      t.commands_ignored += c.commands_ignored;
+      t.throttle_disarmed += c.throttle_disarmed;
+      t.signal_loss_cuts += c.signal_loss_cuts;
+      t.telemetry_requests += c.telemetry_requests;
+    }
+    return t;
+  }
+
+  template <typename Msg>
+  void publishWithFaults(const std::string& channel, const Msg& msg) {
+    if (o_.latency_ms > 0) {
+      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(o_.latency_ms * 1e3)));
+    }
+    if (chance(o_.drop_rate)) {
+      ++injected_drops_;
+      return;
+    }
+    lcm_.publish(channel, &msg);
+  }
+
+  void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (chance(o_.drop_rate)) {
+      ++injected_drops_;
+      return;
+    }
+    airtube::esc_command_t cmd;
+    if (!hil::decodeChecked(rbuf, cmd)) {
+      ++dropped_;
+      return;
+    }
+    if (have_last_ && cmd.seq == last_seq_) {  // a retry: the same answer, the ESCs not advanced
+      publishWithFaults(forces_channel_, last_forces_);
+      return;
+    }
+    if (have_last_ && cmd.seq < last_seq_) {
+      ++stale_;
+      return;
+    }
+    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
+      ++dropped_;  // not on the control grid: not a command of this system
+      return;
+    }
+    const double t_s = static_cast<double>(cmd.state_utime / period_us) * o_.period_s;
+    std::array<std::uint16_t, 4> words{};
+    for (int i = 0; i < 4; ++i) {
+      words[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cmd.dshot[i]);
+      if (chance(o_.corrupt_rate)) {
+        const int bit = std::uniform_int_distribution<int>(0, 15)(rng_);
+        words[static_cast<std::size_t>(i)] ^= static_cast<std::uint16_t>(1u << bit);
+      }
+    }
+    escs_.onFrames(words, t_s);
+    const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
+    ++commands_;
+    airtube::motor_forces_t out{};
+    out.utime = cmd.state_utime;
+    out.seq = out_seq_++;
+    out.command_seq = cmd.seq;
+    for (int i = 0; i < 4; ++i) {
+      const bool stopped = o_.stop_motor == i + 1 && t_s >= o_.stop_at_s;
+      out.force_n[i] = stopped ? 0.0 : f[static_cast<std::size_t>(i)];
+      out.motor_running[i] = !stopped && escs_.esc(i).armed();
+    }
+    last_forces_ = out;
+    last_seq_ = cmd.seq;
+    have_last_ = true;
+    publishWithFaults(forces_channel_, out);
+    publishTelemetry(cmd.state_utime);
+  }
+
+  void publishTelemetry(std::int64_t utime) {
+    airtube::esc_telemetry_t t{};
+    t.utime = utime;
+    t.seq = telemetry_seq_++;
+    for (int i = 0; i < 4; ++i) {
+      hil::Esc& esc = escs_.esc(i);
+      esc.takeTelemetryRequest();
+      const hil::EscTelemetry v = esc.telemetry();
+      t.erpm[i] = v.erpm_hundreds * 100;
+      t.temperature_c[i] = v.temperature_c;
+      t.voltage_v[i] = v.voltage_cv / 100.0;
+      t.current_a[i] = v.current_ca / 100.0;
+      t.consumption_mah[i] = v.consumption_mah;
+      t.armed[i] = esc.armed();
+    }
+    const hil::EscCounters c = totals();
+    t.frames_ok = c.frames_ok;
+    t.bad_checksum = c.bad_checksum;
+    t.commands_ignored = c.commands_ignored;
+    t.throttle_disarmed = c.throttle_disarmed;
+    t.signal_loss_cuts = c.signal_loss_cuts;
+    t.messages_dropped = dropped_ + stale_;
+    lcm_.publish(telemetry_channel_, &t);
+  }
+
+  void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::heartbeat_t hb;
+    if (!hil::decodeChecked(rbuf, hb)) {
+      ++dropped_;
+      return;
+    }
+    if (hb.state == static_cast<std::int8_t>(hil::ProcessState::kFinished) ||
+        hb.state == static_cast<std::int8_t>(hil::ProcessState::kFailed)) {
+      done_ = true;
+    }
+  }
+
+  void heartbeat(hil::ProcessState state) {
+    airtube::heartbeat_t hb{};
+    hb.utime = last_forces_.utime;
+    hb.wall_utime = hil::wallUtime();
+    hb.seq = heartbeat_seq_++;
+    hb.process = static_cast<std::int8_t>(hil::Process::kBridge);
+    hb.state = static_cast<std::int8_t>(state);
+    hb.boot_id = boot_id_;
+    lcm_.publish(heartbeat_channel_, &hb);
+  }
+
+  lcm::LCM& lcm_;
+  Options o_;
+  std::mt19937_64 rng_;
+  hil::EscBridgeModel escs_;
+  std::string forces_channel_, telemetry_channel_, heartbeat_channel_;
+  airtube::motor_forces_t last_forces_{};
+  std::int64_t last_seq_ = -1, out_seq_ = 0, telemetry_seq_ = 0, heartbeat_seq_ = 0;
+  std::int64_t commands_ = 0, dropped_ = 0, stale_ = 0, injected_drops_ = 0, boot_id_ = 0;
+  bool have_last_ = false;
+  bool done_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"airtube-hil: the ESC bridge. Decodes the flight computer's DShot600 words as "
+               "four ESCs (arming, signal loss, thrust curve, lag), publishes motor forces and "
+               "telemetry over LCM."};
+  Options o;
+  std::string stop_motor;
+  app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
+  app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
+  app.add_option("--drop-rate", o.drop_rate, "share of messages dropped (in and out)")
+      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
+  app.add_option("--corrupt-rate", o.corrupt_rate, "share of DShot words with one bit flipped")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--latency-ms", o.latency_ms, "delay added before every publication")
+      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
+  app.add_option("--stop-motor", stop_motor, "MOTOR@SECONDS: motor 1..4 stops at that time");
+  app.add_option("--seed", o.seed, "seed of the fault injection")->capture_default_str();
+  app.add_option("--idle-timeout", o.idle_timeout_s, "exit when nothing arrives for this long (s)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--quiet", o.quiet, "no summary");
+  CLI11_PARSE(app, argc, argv);
+  if (!stop_motor.empty()) {
+    int motor = 0;
+    double at = 0;
+    if (std::sscanf(stop_motor.c_str(), "%d@%lf", &motor, &at) != 2 || motor < 1 || motor > 4 ||
+        at < 0) {
+      std::cerr << "airtube-hil: --stop-motor wants MOTOR@SECONDS with MOTOR 1..4, got '"
+                << stop_motor << "'\n";
+      return 2;
+    }
+    o.stop_motor = motor;
+    o.stop_at_s = at;
+  }
+  lcm::LCM lcm(o.url);
+  if (!lcm.good()) {
+    std::cerr << "airtube-hil: cannot open LCM at " << o.url << "\n";
+    return 3;
+  }
+  Bridge bridge(lcm, o);
+  return bridge.run();
+}

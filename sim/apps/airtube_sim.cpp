@@ -1,0 +1,266 @@
+// airtube-sim: the nonlinear plant over LCM. Publishes the vehicle state every control period and,
+// in lockstep (the default), advances by one period only after the ESC bridge's motor forces for
+// that state have arrived: deterministic and as fast as the machine allows.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/motor_forces_t.hpp"
+#include "airtube/sim/nonlinear_plant.hpp"
+#include "airtube/vehicle_state_t.hpp"
+
+namespace {
+
+using namespace airtube;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string url = hil::kDefaultLcmUrl;
+  std::string prefix = hil::kDefaultPrefix;
+  double period_s = 0.1;
+  double max_time_s = 3600;
+  double step_timeout_s = 10;   ///< wall time to wait for the forces of one state
+  double retry_ms = 50;         ///< the state is published again after this long without forces
+  double start_timeout_s = 20;  ///< wall time to wait for the other two processes
+  std::string inertia = "table1";
+  bool quiet = false;
+};
+
+class Simulator {
+ public:
+  Simulator(lcm::LCM& lcm, const Options& o, const sim::Params& params)
+      : lcm_(lcm), o_(o), plant_(params, sim::PlantConfig{}) {
+    const hil::Channels ch{o.prefix};
+    state_channel_ = ch.state();
+    heartbeat_channel_ = ch.heartbeat("SIM");
+    lcm_.subscribe(ch.motorForces(), &Simulator::onForces, this);
+    lcm_.subscribe(ch.heartbeat("FC"), &Simulator::onFcHeartbeat, this);
+    lcm_.subscribe(ch.heartbeat("HIL"), &Simulator::onHilHeartbeat, this);
+    period_us_ = static_cast<std::int64_t>(o.period_s * 1e6 + 0.5);
+    boot_id_ = hil::wallUtime();
+  }
+
+  int run() {
+    if (!waitForPeers()) return 3;
+    plant_.reset(sim::State::Zero(), 0.0);
+    const auto wall_start = Clock::now();
+    std::int64_t k = 0;
+    const auto max_steps = static_cast<std::int64_t>(std::ceil(o_.max_time_s / o_.period_s));
+    int result = 0;
+    for (; k <= max_steps; ++k) {
+      const std::int64_t utime = hil::stepUtime(k, period_us_);
+      publishState(utime);
+      if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
+        heartbeat(hil::ProcessState::kRunning, utime);
+      }
+      if (!waitForForces(utime)) {
+        result = 3;
+        break;
+      }
+      if (fc_finished_) break;
+      plant_.advance(forces_, o_.period_s);
+    }
+    if (result == 0 && !fc_finished_) {
+      std::cerr << "airtube-sim: stopped at the time limit of " << o_.max_time_s
+                << " s without the flight computer finishing\n";
+      result = 4;
+    }
+    const std::int64_t end_utime = hil::stepUtime(k, period_us_);
+    for (int i = 0; i < 3; ++i) {  // repeated: a heartbeat may be dropped
+      heartbeat(result == 0 ? hil::ProcessState::kFinished : hil::ProcessState::kFailed, end_utime);
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    if (!o_.quiet) {
+      std::fprintf(stderr,
+                   "airtube-sim: %lld steps, %.1f s simulated in %.2f s wall (x%.0f real time), "
+                   "%lld state retries, %lld messages dropped\n",
+                   static_cast<long long>(k), k * o_.period_s, wall,
+                   wall > 0 ? k * o_.period_s / wall : 0.0, static_cast<long long>(retries_),
+                   static_cast<long long>(dropped_));
+    }
+    return result;
+  }
+
+ private:
+  bool waitForPeers() {
+    const auto start = Clock::now();
+    while (!(fc_seen_ && hil_seen_)) {
+      heartbeat(hil::ProcessState::kStarting, 0);
+      lcm_.handleTimeout(100);
+      if (std::chrono::duration<double>(Clock::now() - start).count() > o_.start_timeout_s) {
+        std::cerr << "airtube-sim: no heartbeat within " << o_.start_timeout_s << " s from "
+                  << (fc_seen_ ? "" : "airtube-fc ") << (hil_seen_ ? "" : "airtube-hil ")
+                  << "on " << o_.url << " (prefix " << o_.prefix << ")\n";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool waitForForces(std::int64_t utime) {
+    const auto start = Clock::now();
+    auto last_send = start;
+    have_forces_ = false;
+    wanted_utime_ = utime;
+    while (!have_forces_ && !fc_finished_) {
+      lcm_.handleTimeout(static_cast<int>(o_.retry_ms / 4) + 1);
+      if (have_forces_ || fc_finished_) break;
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - start).count() > o_.step_timeout_s) {
+        std::cerr << "airtube-sim: no motor forces for t = " << utime * 1e-6 << " s within "
+                  << o_.step_timeout_s << " s; is airtube-hil running?\n";
+        return false;
+      }
+      if (std::chrono::duration<double, std::milli>(now - last_send).count() > o_.retry_ms) {
+        publishState(utime);  // the state or its answer was lost: ask again
+        ++retries_;
+        last_send = now;
+      }
+    }
+    return true;
+  }
+
+  void publishState(std::int64_t utime) {
+    const sim::State& x = plant_.state();
+    airtube::vehicle_state_t m{};
+    m.utime = utime;
+    m.seq = state_seq_++;
+    for (int i = 0; i < 3; ++i) {
+      m.position_m[i] = x(i);
+      m.velocity_mps[i] = x(3 + i);
+      m.euler_rad[i] = x(6 + i);
+      m.body_rate_radps[i] = x(9 + i);
+    }
+    m.on_ground = plant_.onGround();
+    lcm_.publish(state_channel_, &m);
+  }
+
+  void onForces(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::motor_forces_t m;
+    if (!hil::decodeChecked(rbuf, m)) {
+      ++dropped_;
+      return;
+    }
+    if (m.utime != wanted_utime_ || have_forces_) return;  // an old answer or a duplicate
+    sim::Forces f;
+    for (int i = 0; i < 4; ++i) f(i) = m.force_n[i];
+    if (!f.allFinite() || f.minCoeff() < 0 || f.maxCoeff() > plant_.params().motor_force_max_n + 1) {
+      ++dropped_;  // never applied: the plant's boundary would refuse it
+      return;
+    }
+    forces_ = f;
+    have_forces_ = true;
+  }
+
+  void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::heartbeat_t hb;
+    if (!hil::decodeChecked(rbuf, hb)) {
+      ++dropped_;
+      return;
+    }
+    fc_seen_ = true;
+    if (hb.state == static_cast<std::int8_t>(hil::ProcessState::kFinished) &&
+        hb.utime == wanted_utime_) {
+      fc_finished_ = true;
+    }
+  }
+
+  void onHilHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::heartbeat_t hb;
+    if (!hil::decodeChecked(rbuf, hb)) {
+      ++dropped_;
+      return;
+    }
+    hil_seen_ = true;
+  }
+
+  void heartbeat(hil::ProcessState state, std::int64_t utime) {
+    airtube::heartbeat_t hb{};
+    hb.utime = utime;
+    hb.wall_utime = hil::wallUtime();
+    hb.seq = heartbeat_seq_++;
+    hb.process = static_cast<std::int8_t>(hil::Process::kSim);
+    hb.state = static_cast<std::int8_t>(state);
+    hb.boot_id = boot_id_;
+    lcm_.publish(heartbeat_channel_, &hb);
+  }
+
+  lcm::LCM& lcm_;
+  Options o_;
+  sim::NonlinearPlant plant_;
+  std::string state_channel_, heartbeat_channel_;
+  std::int64_t period_us_ = 100000, wanted_utime_ = -1;
+  std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
+  sim::Forces forces_ = sim::Forces::Zero();
+  bool have_forces_ = false, fc_finished_ = false, fc_seen_ = false, hil_seen_ = false;
+};
+
+std::string multicastHint() {
+  return "\n  UDP multicast does not work here. As root, route it over loopback:\n"
+         "    ip route add 224.0.0.0/4 dev lo\n"
+         "  (or use another LCM URL, e.g. --lcm-url memq:// inside one process).";
+}
+
+/// Publishes a heartbeat on a private channel and waits up to 2 s for it to come back.
+bool checkLoopback(lcm::LCM& lcm, const Options& o) {
+  struct Catcher {
+    bool got = false;
+    void on(const lcm::ReceiveBuffer*, const std::string&) { got = true; }
+  } catcher;
+  const std::string channel = o.prefix + "LCM_CHECK";
+  lcm::Subscription* sub = lcm.subscribe(channel, &Catcher::on, &catcher);
+  airtube::heartbeat_t hb{};
+  const auto start = Clock::now();
+  while (!catcher.got && std::chrono::duration<double>(Clock::now() - start).count() < 2.0) {
+    lcm.publish(channel, &hb);
+    lcm.handleTimeout(100);
+  }
+  lcm.unsubscribe(sub);
+  if (!catcher.got) {
+    std::cerr << "airtube-sim: a message published on " << o.url << " did not come back."
+              << multicastHint() << "\n";
+  }
+  return catcher.got;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"airtube-sim: the nonlinear plant over LCM, in lockstep with the flight computer "
+               "and the ESC bridge."};
+  Options o;
+  app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
+  app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
+  app.add_option("--max-time", o.max_time_s, "simulated seconds at most")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--step-timeout", o.step_timeout_s, "wall seconds to wait for one step's forces")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--retry-ms", o.retry_ms, "publish the state again after this long")
+      ->check(CLI::Range(1.0, 10000.0))->capture_default_str();
+  app.add_option("--start-timeout", o.start_timeout_s, "wall seconds to wait for the peers")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--inertia", o.inertia, "table1 or point-masses")
+      ->check(CLI::IsMember({"table1", "point-masses"}))->capture_default_str();
+  app.add_flag("--quiet", o.quiet, "no summary");
+  bool check_only = false;
+  app.add_flag("--check-lcm", check_only,
+               "only check that a message published on the URL comes back (multicast on this "
+               "machine works), then exit");
+  CLI11_PARSE(app, argc, argv);
+  lcm::LCM lcm(o.url);
+  if (!lcm.good()) {
+    std::cerr << "airtube-sim: cannot open LCM at " << o.url
+              << (o.url.rfind("udpm", 0) == 0 ? multicastHint() : std::string()) << "\n";
+    return 3;
+  }
+  if (check_only) return checkLoopback(lcm, o) ? 0 : 5;
+  const auto params = sim::Params::withInertia(o.inertia == "table1"
+                                                   ? model::InertiaSet::kTable1
+                                                   : model::InertiaSet::kMotorPointMasses);
+  Simulator simulator(lcm, o, params);
+  return simulator.run();
+}

@@ -1,0 +1,179 @@
+// airtube-report: the report of a flight recorded by lcm-logger (every channel of one prefix):
+// report.json, trajectory.csv, reference.csv and the plots, the same files as airtube-fly.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <lcm/lcm-cpp.hpp>
+#include <map>
+
+#include "airtube/controller_status_t.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/motor_forces_t.hpp"
+#include "airtube/route/flight_plan.hpp"
+#include "airtube/vehicle_state_t.hpp"
+#include "flight.hpp"
+#include "flight_report.hpp"
+
+namespace {
+
+using namespace airtube;
+route::RoutePlan g_plan;
+
+template <typename Msg>
+bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
+  const int size = static_cast<int>(ev->datalen);
+  return ev->data != nullptr && msg.decode(ev->data, 0, size) == size;
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"airtube-report: report.json, trajectory.csv, reference.csv and plots of a flight "
+               "recorded by lcm-logger."};
+  std::string log_path, out_dir;
+  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  std::string prefix = hil::kDefaultPrefix;
+  fly::ReportContext ctx;
+  ctx.plant = "nonlinear";
+  ctx.profile = "default";
+  double tube_radius_m = NAN;
+  bool no_plots = false;
+  app.add_option("log", log_path, "LCM log file")->required()->check(CLI::ExistingFile);
+  app.add_option("--route", route_file, "the route flown")->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--out", out_dir, "run folder (default: LOG.report)");
+  app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
+  app.add_option("--profile", ctx.profile, "the weight profile flown (for the report)")
+      ->capture_default_str();
+  app.add_option("--tube-radius", tube_radius_m, "the tube radius flown (default: the route's)");
+  app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
+      ->capture_default_str();
+  app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  CLI11_PARSE(app, argc, argv);
+
+  route::LocalRoute local;
+  try {
+    local = route::projectRoute(route::readRouteFile(route_file));
+    route::buildPlan(local, route_file, g_plan);
+  } catch (const route::RouteError& e) {
+    std::cerr << "airtube-report: " << e.what() << "\n";
+    return 2;
+  }
+  ctx.route_name = local.spec.name;
+  ctx.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
+  if (out_dir.empty()) out_dir = log_path + ".report";
+
+  lcm::LogFile log(log_path, "r");
+  if (!log.good()) {
+    std::cerr << "airtube-report: cannot read LCM log " << log_path << "\n";
+    return 2;
+  }
+  const hil::Channels ch{prefix};
+  const auto period_us = static_cast<std::int64_t>(ctx.period_s * 1e6 + 0.5);
+  std::map<std::int64_t, airtube::vehicle_state_t> states;
+  std::map<std::int64_t, airtube::controller_status_t> statuses;
+  std::map<std::int64_t, airtube::motor_forces_t> forces;
+  long events = 0, undecodable = 0;
+  std::int64_t first_wall = -1, last_wall = -1;
+  for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
+    ++events;
+    if (first_wall < 0) first_wall = ev->timestamp;
+    last_wall = ev->timestamp;
+    if (ev->channel == ch.state()) {
+      airtube::vehicle_state_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        states.emplace(m.utime, m);  // first copy wins (retries repeat the same state)
+      }
+    } else if (ev->channel == ch.controllerStatus()) {
+      airtube::controller_status_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        statuses.emplace(m.state_utime, m);
+      }
+    } else if (ev->channel == ch.motorForces()) {
+      airtube::motor_forces_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        forces.emplace(m.utime, m);
+      }
+    }
+  }
+  if (states.empty()) {
+    std::cerr << "airtube-report: " << log_path << " holds no " << ch.state()
+              << " messages (wrong prefix?)\n";
+    return 2;
+  }
+  fly::FlightLog flight;
+  Eigen::Vector4d last_u = Eigen::Vector4d::Zero();
+  for (const auto& [utime, s] : states) {
+    const auto st = statuses.find(utime);
+    if (st == statuses.end()) continue;  // not answered (the flight ended before it)
+    fly::StepRecord r;
+    r.t_s = static_cast<double>(utime / period_us) * ctx.period_s;
+    for (int i = 0; i < 3; ++i) {
+      r.x(i) = s.position_m[i];
+      r.x(3 + i) = s.velocity_mps[i];
+      r.x(6 + i) = s.euler_rad[i];
+      r.x(9 + i) = s.body_rate_radps[i];
+    }
+    const route::ReferenceSample ref = g_plan.sample(r.t_s);
+    r.ref_position_m = Eigen::Vector3d(ref.position_m.x, ref.position_m.y, ref.position_m.z);
+    r.ref_velocity_mps = Eigen::Vector3d(ref.velocity_mps.x, ref.velocity_mps.y, ref.velocity_mps.z);
+    r.leg = ref.leg;
+    const airtube::controller_status_t& c = st->second;
+    if (c.landed) {
+      r.u_n = last_u;
+      flight.steps.push_back(r);
+      flight.completed = true;
+      break;
+    }
+    r.solve_us = c.solve_us;
+    r.iterations = c.iterations;
+    r.status = c.solver_status;
+    r.fallback = c.fallback;
+    r.holding = c.holding;
+    r.active_state_bounds = c.active_state_bounds;
+    const auto f = forces.find(utime);
+    if (f != forces.end()) {
+      for (int i = 0; i < 4; ++i) r.u_n(i) = f->second.force_n[i];
+    }
+    last_u = r.u_n;
+    flight.steps.push_back(r);
+  }
+  flight.wall_time_s = (last_wall - first_wall) * 1e-6;
+  const fly::FlightReport report = fly::computeReport(flight, g_plan, ctx);
+  try {
+    fly::writeRunFolder(out_dir, report, flight, g_plan, ctx);
+  } catch (const std::exception& e) {
+    std::cerr << "airtube-report: " << e.what() << "\n";
+    return 3;
+  }
+  std::printf("%s: %ld log events (%ld undecodable), %d steps, %s, max box deviation %.2f m, %d "
+              "tube-violation steps, %d fallbacks, wall %.2f s (x%.0f real time)\n",
+              out_dir.c_str(), events, undecodable, report.steps,
+              report.completed ? "landed" : "NOT COMPLETED", report.max_box_deviation_m,
+              report.tube_violation_steps, report.fallbacks, report.wall_time_s,
+              report.real_time_factor);
+  std::fflush(stdout);
+  if (!no_plots) {
+    const std::string cmd = "/usr/bin/python3 " +
+                            shellQuote(std::string(AIRTUBE_SOURCE_DIR) + "/tools/plot_flight.py") +
+                            " " + shellQuote(out_dir);
+    if (std::system(cmd.c_str()) != 0) {
+      std::cerr << "airtube-report: plotting failed; command: " << cmd << "\n";
+      return 4;
+    }
+  }
+  return 0;
+}
