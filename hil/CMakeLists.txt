@@ -34,3 +34,8 @@ target_link_libraries(airtube_lcm_bus INTERFACE airtube_lcmtypes)
 add_executable(airtube-hil apps/airtube_hil.cpp)
 target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus CLI11::CLI11)
 airtube_strict_warnings(airtube-hil)
+
+# A fault injector for the tests: garbage on every channel.
+add_executable(airtube-lcm-noise apps/airtube_lcm_noise.cpp)
+target_link_libraries(airtube-lcm-noise PRIVATE airtube_lcm_bus CLI11::CLI11)
+airtube_strict_warnings(airtube-lcm-noise)

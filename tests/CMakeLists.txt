@@ -28,4 +28,6 @@ endfunction()
 
 add_subdirectory(firmware)
 add_subdirectory(sim)
+add_subdirectory(hil)
+add_subdirectory(lcm)
 add_subdirectory(tools)

@@ -5,6 +5,7 @@ airtube_add_test(airtube_firmware_tests
     test_no_allocation.cpp
     test_route_plan.cpp
     test_mpc_controller.cpp
+    test_dshot.cpp
   LIBS airtube_firmware airtube_alloc_counter
 )
 # Only fixed-size Eigen in these tests: make any Eigen heap use assert as well.

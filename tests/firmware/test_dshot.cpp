@@ -1,0 +1,94 @@
+// DShot frames: hand-computed vectors, every one of the 65536 words, and the thrust curve.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "airtube/firmware/esc/dshot.hpp"
+#include "airtube/firmware/esc/esc_commander.hpp"
+
+using namespace airtube::esc;
+
+TEST_CASE("DShot words match hand-computed vectors", "[dshot]") {
+  // value 1046, no telemetry: v = 1046 << 1 = 0x82C; crc = (0x82C ^ 0x82 ^ 0x8) & 0xF = 0x6.
+  CHECK(encodeDshot(1046, false) == 0x82C6);
+  // value 48 (lowest throttle): v = 0x060; crc = (0x060 ^ 0x006 ^ 0x000) & 0xF = 0x6.
+  CHECK(encodeDshot(48, false) == 0x0606);
+  // value 0 (stop): all zero.
+  CHECK(encodeDshot(0, false) == 0x0000);
+  // value 2047 with telemetry: v = 0xFFF; crc = (0xFFF ^ 0x0FF ^ 0x00F) & 0xF = 0xF.
+  CHECK(encodeDshot(2047, true) == 0xFFFF);
+  // value 1 (a command) with telemetry: v = 0x003; crc = 0x3.
+  CHECK(encodeDshot(1, true) == 0x0033);
+  // Values above 11 bits are clamped, never wrapped into a command.
+  CHECK(encodeDshot(5000, false) == encodeDshot(2047, false));
+  DshotFrame f;
+  REQUIRE(decodeDshot(0x82C6, f));
+  CHECK(f.value == 1046);
+  CHECK_FALSE(f.telemetry);
+  CHECK(f.kind == DshotKind::kThrottle);
+  REQUIRE(decodeDshot(0x0033, f));
+  CHECK(f.value == 1);
+  CHECK(f.telemetry);
+  CHECK(f.kind == DshotKind::kCommand);
+  REQUIRE(decodeDshot(0x0000, f));
+  CHECK(f.kind == DshotKind::kStop);
+}
+
+TEST_CASE("every DShot word decodes iff its checksum holds; one flipped bit is always caught",
+          "[dshot]") {
+  int valid = 0;
+  for (unsigned w = 0; w <= 0xFFFF; ++w) {
+    DshotFrame f;
+    const bool ok = decodeDshot(static_cast<std::uint16_t>(w), f);
+    if (ok) {
+      ++valid;
+      REQUIRE(encodeDshot(f.value, f.telemetry) == w);  // decode and encode are inverse
+      for (int bit = 0; bit < 16; ++bit) {
+        DshotFrame g;
+        REQUIRE_FALSE(decodeDshot(static_cast<std::uint16_t>(w ^ (1u << bit)), g));
+      }
+    }
+  }
+  CHECK(valid == 4096);  // 2048 values x telemetry bit
+}
+
+TEST_CASE("the thrust curve and its inverse", "[dshot]") {
+  const ThrustCurve curve;
+  CHECK(curve.forceAt(48) == 0.0);
+  CHECK(curve.forceAt(2047) == Approx(9000));
+  CHECK(curve.forceAt(0) == 0.0);
+  double previous = -1;
+  for (int v = 48; v <= 2047; ++v) {
+    const auto value = static_cast<std::uint16_t>(v);
+    REQUIRE(curve.throttleFor(curve.forceAt(value)) == value);
+    REQUIRE(curve.forceAt(value) > previous);
+    previous = curve.forceAt(value);
+  }
+  // Nearest step in force: hover 1962 N lands within half a step of force.
+  const std::uint16_t hover = curve.throttleFor(1962.0);
+  const double step = curve.forceAt(static_cast<std::uint16_t>(hover + 1)) - curve.forceAt(hover);
+  CHECK(std::fabs(curve.forceAt(hover) - 1962.0) <= step);
+  CHECK(curve.throttleFor(NAN) == 48);
+  CHECK(curve.throttleFor(-5) == 48);
+  CHECK(curve.throttleFor(1e9) == 2047);
+}
+
+TEST_CASE("the commander sends the arming sequence before any throttle", "[dshot]") {
+  EscCommander commander(0.5);
+  const Eigen::Vector4d hover = Eigen::Vector4d::Constant(1962);
+  for (int k = 0; k < 5; ++k) {
+    const auto f = commander.command(hover, k * 0.1);
+    CHECK_FALSE(f.armed);
+    for (auto w : f.word) CHECK(w == encodeDshot(kDshotStop, false));
+  }
+  const auto f = commander.command(hover, 0.5);
+  CHECK(f.armed);
+  DshotFrame d;
+  REQUIRE(decodeDshot(f.word[0], d));
+  CHECK(d.value == ThrustCurve{}.throttleFor(1962));
+  const auto stop = commander.stop(true);
+  DshotFrame s;
+  REQUIRE(decodeDshot(stop.word[2], s));
+  CHECK(s.kind == DshotKind::kStop);
+  CHECK(s.telemetry);
+  CHECK_FALSE(commander.command(hover, 0.6).armed);  // stopped: arms again from scratch
+}

@@ -1,0 +1,1 @@
+airtube_add_test(airtube_hil_tests SOURCES test_esc_model.cpp LIBS airtube_hil)

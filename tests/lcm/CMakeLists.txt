@@ -1,0 +1,10 @@
+# Integration tests over LCM (UDP multicast on loopback): the three programs in lockstep.
+foreach(mode lockstep determinism corruption drops_latency garbage startup_timeout)
+  add_test(NAME lcm:${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400)
+endforeach()
+foreach(program airtube-sim airtube-fc airtube-hil airtube-report airtube-lcm-noise)
+  add_test(NAME lcm:${program}_help COMMAND ${program} --help)
+endforeach()

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# LCM integration tests: three processes over UDP multicast in lockstep. Each mode uses its own
+# channel prefix, so tests may run in parallel on one LCM network.
+#   lcm_test.sh MODE SOURCE_DIR BUILD_DIR
+set -euo pipefail
+mode=$1 src=$2 bin=$3
+work="$bin/lcm-tests/$mode"
+rm -rf "$work"
+mkdir -p "$work"
+route="$src/tools/routes/short_test.toml"
+prefix="AIRTUBE_TEST_${mode^^}_"
+fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" --prefix "$prefix" --no-plots \
+          --quiet --sim-timeout 300 "$@"; }
+report() { python3 -c "import json,sys; r=json.load(open('$1/report.json')); print(r$2)"; }
+fail() { echo "FAILED: $*" >&2; exit 1; }
+clean_flight() {  # completed, no violation, no fallback
+  [[ $(report "$1" "['completed']") == True ]] || fail "$1: not completed"
+  [[ $(report "$1" "['tube_violation_steps']") == 0 ]] || fail "$1: tube violations"
+  [[ $(report "$1" "['stops_reached']") == "['A', 'B']" ]] || fail "$1: stops"
+}
+
+case "$mode" in
+  lockstep)
+    fly --out "$work/run"
+    clean_flight "$work/run"
+    [[ -s "$work/run/flight.lcmlog" ]] || fail "no log"
+    steps=$(report "$work/run" "['steps']")
+    [[ $steps -gt 1000 ]] || fail "only $steps steps"
+    grep -q "0 DShot words with bad checksum" "$work/run/hil.log" || fail "bridge counters"
+    ;;
+  determinism)
+    fly --out "$work/a"
+    fly --out "$work/b"
+    "$src/tools/compare-runs" "$work/a" "$work/b" --tol 0 || fail "two lockstep runs differ"
+    "$bin/tools/airtube-fly" --route "$route" --esc-chain --out "$work/inproc" --no-plots --quiet
+    "$src/tools/compare-runs" "$work/inproc" "$work/a" --tol 1e-9 ||
+      fail "lockstep differs from the in-process flight"
+    ;;
+  corruption)
+    fly --out "$work/run" --corrupt-rate 0.02 --seed 3
+    clean_flight "$work/run"
+    bad=$(sed -n 's/.* \([0-9]*\) DShot words with bad checksum.*/\1/p' "$work/run/hil.log")
+    [[ ${bad:-0} -gt 50 ]] || fail "expected corrupted words to be counted, got '${bad:-}'"
+    ;;
+  drops_latency)
+    fly --out "$work/run" --drop-rate 0.05 --latency-ms 20 --seed 5 --tube-radius 50
+    clean_flight "$work/run"
+    drops=$(sed -n 's/.* \([0-9]*\) injected drops.*/\1/p' "$work/run/hil.log")
+    [[ ${drops:-0} -gt 50 ]] || fail "expected injected drops, got '${drops:-}'"
+    retries=$(sed -n 's/.*, \([0-9]*\) state retries.*/\1/p' "$work/run/sim.log")
+    [[ ${retries:-0} -gt 0 ]] || fail "the simulator never retried"
+    ;;
+  garbage)
+    "$bin/hil/airtube-lcm-noise" --prefix "$prefix" --duration 8 --rate 100 \
+      2>"$work/noise.log" &
+    noise=$!
+    fly --out "$work/run"
+    wait "$noise" || true
+    clean_flight "$work/run"
+    for p in sim fc hil; do
+      d=$(sed -n 's/.* \([0-9]*\) messages dropped.*/\1/p' "$work/run/$p.log")
+      [[ ${d:-0} -gt 0 ]] || fail "$p counted no dropped messages: $(cat "$work/run/$p.log")"
+    done
+    ;;
+  startup_timeout)
+    rc=0
+    "$bin/sim/airtube-sim" --prefix "$prefix" --start-timeout 1 2>"$work/err" || rc=$?
+    [[ $rc -eq 3 ]] || fail "expected exit 3, got $rc"
+    grep -q "no heartbeat within 1 s from airtube-fc airtube-hil" "$work/err" ||
+      fail "message: $(cat "$work/err")"
+    ;;
+  *) fail "unknown mode $mode" ;;
+esac
+echo "lcm test $mode: passed"
