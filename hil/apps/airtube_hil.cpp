@@ -161,8 +161,10 @@ class Bridge {
     last_forces_ = out;
     last_seq_ = cmd.seq;
     have_last_ = true;
-    publishWithFaults(forces_channel_, out);
+    // Telemetry first: on loopback it then reaches the flight computer before the next state,
+    // which the simulator sends only after these forces (so re-arming stays deterministic).
     publishTelemetry(cmd.state_utime);
+    publishWithFaults(forces_channel_, out);
   }
 
   void publishTelemetry(std::int64_t utime) {
@@ -196,6 +198,14 @@ class Bridge {
       ++dropped_;
       return;
     }
+    if (sim_boot_id_ != 0 && hb.boot_id != sim_boot_id_) {
+      // The simulator restarted: its flight starts again, with ESCs that are off.
+      escs_ = hil::EscBridgeModel();
+      have_last_ = false;
+      ++sim_restarts_;
+      std::fprintf(stderr, "airtube-hil: the simulator restarted; ESCs reset\n");
+    }
+    sim_boot_id_ = hb.boot_id;
     if (hb.state == static_cast<std::int8_t>(hil::ProcessState::kFinished) ||
         hb.state == static_cast<std::int8_t>(hil::ProcessState::kFailed)) {
       done_ = true;
@@ -221,6 +231,7 @@ class Bridge {
   airtube::motor_forces_t last_forces_{};
   std::int64_t last_seq_ = -1, out_seq_ = 0, telemetry_seq_ = 0, heartbeat_seq_ = 0;
   std::int64_t commands_ = 0, dropped_ = 0, stale_ = 0, injected_drops_ = 0, boot_id_ = 0;
+  std::int64_t sim_boot_id_ = 0, sim_restarts_ = 0;
   bool have_last_ = false;
   bool done_ = false;
 };

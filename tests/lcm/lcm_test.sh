@@ -62,6 +62,21 @@ case "$mode" in
       [[ ${d:-0} -gt 0 ]] || fail "$p counted no dropped messages: $(cat "$work/run/$p.log")"
     done
     ;;
+  bridge_restart)
+    # Kill the bridge mid-flight and start a new one: the flight computer sees unarmed ESCs in
+    # the telemetry, sends the arming sequence again, and the flight completes.
+    fly --out "$work/run" --latency-ms 4 --tube-radius 50 >"$work/fly.out" 2>&1 &
+    flight=$!
+    sleep 2.5
+    pkill -f "airtube-hil --lcm-url .* --prefix $prefix" || fail "no bridge to kill"
+    sleep 0.5
+    "$bin/hil/airtube-hil" --prefix "$prefix" --latency-ms 4 >"$work/hil2.log" 2>&1 &
+    wait "$flight" || true  # the first bridge's exit is reported as a failure: it was killed
+    wait || true
+    clean_flight "$work/run"
+    rearms=$(sed -n 's/.*, \([0-9]*\) re-arms.*/\1/p' "$work/run/fc.log")
+    [[ ${rearms:-0} -ge 1 ]] || fail "the flight computer did not re-arm: $(cat "$work/run/fc.log")"
+    ;;
   startup_timeout)
     rc=0
     "$bin/sim/airtube-sim" --prefix "$prefix" --start-timeout 1 2>"$work/err" || rc=$?

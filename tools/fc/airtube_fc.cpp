@@ -75,10 +75,11 @@ class FlightComputer {
     if (!o_.quiet) {
       std::fprintf(stderr,
                    "airtube-fc: %s after %lld steps, %lld fallbacks, %lld messages dropped, "
-                   "%lld state retries answered\n",
+                   "%lld state retries answered, %lld re-arms, %lld simulator restarts\n",
                    finished_ ? "landed" : "stopped", static_cast<long long>(steps_),
                    static_cast<long long>(fallbacks_), static_cast<long long>(dropped_),
-                   static_cast<long long>(repeats_));
+                   static_cast<long long>(repeats_), static_cast<long long>(rearms_),
+                   static_cast<long long>(sim_restarts_));
     }
     return finished_ ? 0 : 4;
   }
@@ -106,7 +107,7 @@ class FlightComputer {
       return;
     }
     if (k < last_step_) {
-      ++dropped_;  // older than what was already answered
+      ++dropped_;  // older than what was already answered (a restarted simulator says so first)
       return;
     }
     last_step_ = k;
@@ -131,6 +132,11 @@ class FlightComputer {
       heartbeat(hil::ProcessState::kFinished, m.utime);
       done_after_linger_ = Clock::now();
       return;
+    }
+    if (rearm_) {
+      g_commander.reset();
+      rearm_ = false;
+      ++rearms_;
     }
     const auto t0 = Clock::now();
     const control::ControlOutput out = g_controller.step(x, t_s, g_plan);
@@ -182,7 +188,17 @@ class FlightComputer {
 
   void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     airtube::esc_telemetry_t t;
-    if (!hil::decodeChecked(rbuf, t)) ++dropped_;
+    if (!hil::decodeChecked(rbuf, t)) {
+      ++dropped_;
+      return;
+    }
+    // An ESC that is not armed although it was sent throttle has lost its arming (the bridge
+    // restarted, or cut a motor on signal loss): send the arming sequence again.
+    if (t.utime == last_command_.state_utime && last_command_.armed) {
+      for (int i = 0; i < 4; ++i) {
+        if (!t.armed[i]) rearm_ = true;
+      }
+    }
   }
 
   void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
@@ -191,6 +207,16 @@ class FlightComputer {
       ++dropped_;
       return;
     }
+    if (sim_boot_id_ != 0 && hb.boot_id != sim_boot_id_) {
+      // The simulator restarted: the flight starts again from its new state.
+      g_controller.reset();
+      g_commander.reset();
+      last_step_ = -1;
+      finished_ = false;
+      ++sim_restarts_;
+      std::fprintf(stderr, "airtube-fc: the simulator restarted; the flight starts again\n");
+    }
+    sim_boot_id_ = hb.boot_id;
     if (hb.state == static_cast<std::int8_t>(hil::ProcessState::kFinished) ||
         hb.state == static_cast<std::int8_t>(hil::ProcessState::kFailed)) {
       done_ = true;
@@ -217,7 +243,8 @@ class FlightComputer {
   std::int64_t period_us_ = 100000, last_step_ = -1;
   std::int64_t command_seq_ = 0, status_seq_ = 0, heartbeat_seq_ = 0;
   std::int64_t steps_ = 0, fallbacks_ = 0, dropped_ = 0, repeats_ = 0, boot_id_ = 0;
-  bool finished_ = false, done_ = false;
+  std::int64_t rearms_ = 0, sim_boot_id_ = 0, sim_restarts_ = 0;
+  bool finished_ = false, done_ = false, rearm_ = false;
   Clock::time_point done_after_linger_{};
 };
 

@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
   std::map<std::int64_t, airtube::vehicle_state_t> states;
   std::map<std::int64_t, airtube::controller_status_t> statuses;
   std::map<std::int64_t, airtube::motor_forces_t> forces;
-  long events = 0, undecodable = 0;
+  long events = 0, undecodable = 0, restarts = 0;
+  std::int64_t last_state_utime = -1;
   std::int64_t first_wall = -1, last_wall = -1;
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;
@@ -91,6 +92,15 @@ int main(int argc, char** argv) {
       if (!decodeEvent(ev, m)) {
         ++undecodable;
       } else {
+        if (m.utime < last_state_utime) {
+          // The simulator restarted and the flight began again: report the last flight (the
+          // log keeps both).
+          ++restarts;
+          states.clear();
+          statuses.clear();
+          forces.clear();
+        }
+        last_state_utime = m.utime;
         states.emplace(m.utime, m);  // first copy wins (retries repeat the same state)
       }
     } else if (ev->channel == ch.controllerStatus()) {
@@ -159,9 +169,10 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-report: " << e.what() << "\n";
     return 3;
   }
-  std::printf("%s: %ld log events (%ld undecodable), %d steps, %s, max box deviation %.2f m, %d "
-              "tube-violation steps, %d fallbacks, wall %.2f s (x%.0f real time)\n",
-              out_dir.c_str(), events, undecodable, report.steps,
+  std::printf("%s: %ld log events (%ld undecodable, %ld simulator restarts), %d steps, %s, max "
+              "box deviation %.2f m, %d tube-violation steps, %d fallbacks, wall %.2f s (x%.0f "
+              "real time)\n",
+              out_dir.c_str(), events, undecodable, restarts, report.steps,
               report.completed ? "landed" : "NOT COMPLETED", report.max_box_deviation_m,
               report.tube_violation_steps, report.fallbacks, report.wall_time_s,
               report.real_time_factor);
