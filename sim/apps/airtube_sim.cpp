@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <iostream>
+#include <vector>
 
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_bus.hpp"
@@ -27,6 +29,7 @@ struct Options {
   double retry_ms = 50;         ///< the state is published again after this long without forces
   double start_timeout_s = 20;  ///< wall time to wait for the other two processes
   std::string inertia = "table1";
+  bool realtime = false;  ///< run on the wall clock instead of lockstep
   bool quiet = false;
 };
 
@@ -51,6 +54,7 @@ class Simulator {
     std::int64_t k = 0;
     const auto max_steps = static_cast<std::int64_t>(std::ceil(o_.max_time_s / o_.period_s));
     int result = 0;
+    if (o_.realtime) return runRealtime(wall_start, max_steps);
     for (; k <= max_steps; ++k) {
       const std::int64_t utime = hil::stepUtime(k, period_us_);
       publishState(utime);
@@ -86,6 +90,65 @@ class Simulator {
   }
 
  private:
+  /// Real time: one period of wall clock per step; the forces applied are the latest that have
+  /// arrived (as ESCs hold their last command); a step whose own answer is late counts as a miss.
+  int runRealtime(Clock::time_point wall_start, std::int64_t max_steps) {
+    std::int64_t k = 0, misses = 0, clock_resets = 0;
+    std::vector<double> latency_ms;
+    const auto period = std::chrono::duration<double>(o_.period_s);
+    for (; k <= max_steps && !fc_finished_; ++k) {
+      const std::int64_t utime = hil::stepUtime(k, period_us_);
+      wanted_utime_ = utime;
+      answered_ = false;
+      state_sent_ = Clock::now();
+      publishState(utime);
+      if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
+        heartbeat(hil::ProcessState::kRunning, utime);
+      }
+      auto tick_end = wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
+      if (Clock::now() > tick_end) {
+        // Behind by more than a period (the process was paused or starved): start the clock
+        // again from now instead of bursting through the missed periods.
+        ++clock_resets;
+        wall_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(period * double(k));
+        tick_end = wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
+      }
+      while (!fc_finished_) {
+        const auto left = std::chrono::duration<double, std::milli>(tick_end - Clock::now()).count();
+        if (left <= 0) break;
+        lcm_.handleTimeout(static_cast<int>(left) + 1);
+      }
+      if (answered_) {
+        latency_ms.push_back(answer_latency_ms_);
+      } else {
+        ++misses;
+      }
+      if (fc_finished_) break;
+      plant_.advance(forces_, o_.period_s);
+    }
+    const std::int64_t end_utime = hil::stepUtime(k, period_us_);
+    const int result = fc_finished_ ? 0 : 4;
+    for (int i = 0; i < 3; ++i) {
+      heartbeat(result == 0 ? hil::ProcessState::kFinished : hil::ProcessState::kFailed, end_utime);
+    }
+    std::sort(latency_ms.begin(), latency_ms.end());
+    auto pct = [&](double p) {
+      return latency_ms.empty() ? 0.0
+                                : latency_ms[static_cast<std::size_t>(p * (latency_ms.size() - 1))];
+    };
+    if (!o_.quiet) {
+      std::fprintf(stderr,
+                   "airtube-sim: real time: %lld steps (%.1f s), %s; state-to-forces latency "
+                   "median %.2f ms, p99 %.2f ms, max %.2f ms; %lld steps without their own "
+                   "answer within the period; %lld clock resets; %lld messages dropped\n",
+                   static_cast<long long>(k), k * o_.period_s,
+                   fc_finished_ ? "the flight computer finished" : "time limit",
+                   pct(0.5), pct(0.99), pct(1.0), static_cast<long long>(misses),
+                   static_cast<long long>(clock_resets), static_cast<long long>(dropped_));
+    }
+    return result;
+  }
+
   bool waitForPeers() {
     const auto start = Clock::now();
     while (!(fc_seen_ && hil_seen_)) {
@@ -145,7 +208,12 @@ class Simulator {
       ++dropped_;
       return;
     }
-    if (m.utime != wanted_utime_ || have_forces_) return;  // an old answer or a duplicate
+    if (o_.realtime) {
+      // The latest command holds, as on real ESCs; only an older one is ignored.
+      if (m.utime < last_forces_utime_) return;
+    } else if (m.utime != wanted_utime_ || have_forces_) {
+      return;  // an old answer or a duplicate
+    }
     sim::Forces f;
     for (int i = 0; i < 4; ++i) f(i) = m.force_n[i];
     if (!f.allFinite() || f.minCoeff() < 0 || f.maxCoeff() > plant_.params().motor_force_max_n + 1) {
@@ -154,6 +222,12 @@ class Simulator {
     }
     forces_ = f;
     have_forces_ = true;
+    last_forces_utime_ = m.utime;
+    if (o_.realtime && m.utime == wanted_utime_ && !answered_) {
+      answered_ = true;
+      answer_latency_ms_ =
+          std::chrono::duration<double, std::milli>(Clock::now() - state_sent_).count();
+    }
   }
 
   void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
@@ -164,7 +238,7 @@ class Simulator {
     }
     fc_seen_ = true;
     if (hb.state == static_cast<std::int8_t>(hil::ProcessState::kFinished) &&
-        hb.utime == wanted_utime_) {
+        (hb.utime == wanted_utime_ || (o_.realtime && hb.utime >= 0 && hb.utime <= wanted_utime_))) {
       fc_finished_ = true;
     }
   }
@@ -197,6 +271,10 @@ class Simulator {
   std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
   sim::Forces forces_ = sim::Forces::Zero();
   bool have_forces_ = false, fc_finished_ = false, fc_seen_ = false, hil_seen_ = false;
+  std::int64_t last_forces_utime_ = -1;
+  bool answered_ = false;
+  double answer_latency_ms_ = 0;
+  Clock::time_point state_sent_{};
 };
 
 std::string multicastHint() {
@@ -245,6 +323,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--inertia", o.inertia, "table1 or point-masses")
       ->check(CLI::IsMember({"table1", "point-masses"}))->capture_default_str();
+  app.add_flag("--realtime", o.realtime,
+               "run on the wall clock (one period per 100 ms) instead of lockstep");
   app.add_flag("--quiet", o.quiet, "no summary");
   bool check_only = false;
   app.add_flag("--check-lcm", check_only,

@@ -77,6 +77,24 @@ case "$mode" in
     rearms=$(sed -n 's/.*, \([0-9]*\) re-arms.*/\1/p' "$work/run/fc.log")
     [[ ${rearms:-0} -ge 1 ]] || fail "the flight computer did not re-arm: $(cat "$work/run/fc.log")"
     ;;
+  realtime_failsafe)
+    # Real time for 8 s; the simulator is paused for 1 s: the flight computer sees stale state,
+    # enters the failsafe, and resumes when the state is fresh again.
+    fly --out "$work/run" --realtime --max-time 8 >"$work/fly.out" 2>&1 &
+    flight=$!
+    sleep 3
+    pkill -STOP -f "airtube-sim --lcm-url .* --prefix $prefix" || fail "no simulator to pause"
+    sleep 1
+    pkill -CONT -f "airtube-sim --lcm-url .* --prefix $prefix"
+    wait "$flight" || true  # the time limit ends the flight: not completed by design
+    grep -q "1 failsafe entries, 1 recoveries" "$work/run/fc.log" ||
+      fail "failsafe not entered and left once: $(cat "$work/run/fc.log")"
+    fs=$(report "$work/run" "['loop_timing']['failsafe_commands']")
+    [[ $fs -ge 5 ]] || fail "expected failsafe commands in the log, got $fs"
+    lat=$(report "$work/run" "['loop_timing']['latency_ms']['median']")
+    python3 -c "import sys; sys.exit(0 if 0 < $lat < 100 else 1)" || fail "latency median $lat ms"
+    [[ $(report "$work/run" "['tube_violation_steps']") == 0 ]] || fail "left the tube"
+    ;;
   startup_timeout)
     rc=0
     "$bin/sim/airtube-sim" --prefix "$prefix" --start-timeout 1 2>"$work/err" || rc=$?

@@ -33,6 +33,10 @@ struct Options {
   std::string prefix = hil::kDefaultPrefix;
   double period_s = 0.1;
   double idle_timeout_s = 30;
+  bool realtime = false;        ///< own 10 Hz timer on the latest state (else: on each state)
+  double stale_limit_s = 0.3;   ///< real time: a state older than this triggers the failsafe
+  double failsafe_hold_s = 2.0; ///< failsafe: hover trim this long, then the descent trim
+  double descent_thrust_share = 0.97;  ///< failsafe descent: this share of m g, level
   bool quiet = false;
 };
 
@@ -54,8 +58,24 @@ class FlightComputer {
   int run() {
     auto last_traffic = Clock::now();
     auto last_beat = last_traffic - std::chrono::seconds(2);
+    auto next_tick = Clock::now();
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(o_.period_s));
     while (!done_) {
-      const int handled = lcm_.handleTimeout(100);
+      int wait_ms = 100;
+      if (o_.realtime) {
+        const auto now = Clock::now();
+        if (now >= next_tick) {
+          tick();
+          next_tick += period;
+          if (next_tick < now) next_tick = now + period;  // fell behind: skip, never burst
+        }
+        wait_ms = static_cast<int>(
+                      std::chrono::duration<double, std::milli>(next_tick - Clock::now()).count()) +
+                  1;
+        if (wait_ms < 1) wait_ms = 1;
+      }
+      const int handled = lcm_.handleTimeout(wait_ms);
       if (handled < 0) {
         std::cerr << "airtube-fc: LCM error on " << o_.url << "\n";
         return 3;
@@ -75,11 +95,14 @@ class FlightComputer {
     if (!o_.quiet) {
       std::fprintf(stderr,
                    "airtube-fc: %s after %lld steps, %lld fallbacks, %lld messages dropped, "
-                   "%lld state retries answered, %lld re-arms, %lld simulator restarts\n",
+                   "%lld state retries answered, %lld re-arms, %lld simulator restarts, "
+                   "%lld failsafe entries, %lld recoveries\n",
                    finished_ ? "landed" : "stopped", static_cast<long long>(steps_),
                    static_cast<long long>(fallbacks_), static_cast<long long>(dropped_),
                    static_cast<long long>(repeats_), static_cast<long long>(rearms_),
-                   static_cast<long long>(sim_restarts_));
+                   static_cast<long long>(sim_restarts_),
+                   static_cast<long long>(failsafe_entries_),
+                   static_cast<long long>(failsafe_recoveries_));
     }
     return finished_ ? 0 : 4;
   }
@@ -95,6 +118,68 @@ class FlightComputer {
       ++dropped_;
       return;
     }
+    if (o_.realtime) {  // the timer uses it
+      latest_ = m;
+      latest_rx_ = Clock::now();
+      have_latest_ = true;
+      return;
+    }
+    stepOn(m);
+  }
+
+  /// Real time: every period, the latest state if it is fresh; the failsafe if it is stale.
+  void tick() {
+    if (!have_latest_ || finished_) return;
+    const double age = std::chrono::duration<double>(Clock::now() - latest_rx_).count();
+    if (age > o_.stale_limit_s) {
+      failsafeCommand();
+      return;
+    }
+    if (in_failsafe_) {
+      in_failsafe_ = false;
+      ++failsafe_recoveries_;
+      g_controller.reset();  // the warm start is from before the gap
+      std::fprintf(stderr, "airtube-fc: fresh state again after the failsafe; resuming\n");
+    }
+    if (latest_.utime / period_us_ == last_step_) {
+      lcm_.publish(command_channel_, &last_command_);  // no new state yet: keep the ESCs fed
+      return;
+    }
+    stepOn(latest_);
+  }
+
+  /// Stale state: hold with the hover trim, then sink slowly with a level, reduced thrust, until
+  /// fresh state returns. Open loop: without a state nothing better is known.
+  void failsafeCommand() {
+    const auto now = Clock::now();
+    if (!in_failsafe_) {
+      in_failsafe_ = true;
+      failsafe_start_ = now;
+      ++failsafe_entries_;
+      std::fprintf(stderr, "airtube-fc: state older than %.2f s: failsafe (hold, then descent)\n",
+                   o_.stale_limit_s);
+    }
+    const double in_s = std::chrono::duration<double>(now - failsafe_start_).count();
+    const double share = in_s < o_.failsafe_hold_s ? 1.0 : o_.descent_thrust_share;
+    const model::VehicleParams<double> params;
+    const Eigen::Vector4d f = Eigen::Vector4d::Constant(share * params.hoverForcePerMotorN());
+    const double t_s = static_cast<double>(latest_.utime / period_us_) * o_.period_s;
+    const esc::EscCommander::Frames frames = g_commander.command(f, t_s + in_s);
+    airtube::esc_command_t c = last_command_;
+    c.utime = latest_.utime;
+    c.seq = command_seq_++;
+    for (int i = 0; i < 4; ++i) c.dshot[i] = static_cast<std::int16_t>(frames.word[i]);
+    c.armed = frames.armed;
+    lcm_.publish(command_channel_, &c);
+    airtube::controller_status_t st = last_status_;
+    st.seq = status_seq_++;
+    st.failsafe = true;
+    st.holding = in_s < o_.failsafe_hold_s;
+    for (int i = 0; i < 4; ++i) st.motor_force_cmd_n[i] = f(i);
+    lcm_.publish(status_channel_, &st);
+  }
+
+  void stepOn(const airtube::vehicle_state_t& m) {
     const std::int64_t k = m.utime / period_us_;
     if (k == last_step_) {  // the simulator asks again: same answer, no second solve
       ++repeats_;
@@ -245,6 +330,10 @@ class FlightComputer {
   std::int64_t steps_ = 0, fallbacks_ = 0, dropped_ = 0, repeats_ = 0, boot_id_ = 0;
   std::int64_t rearms_ = 0, sim_boot_id_ = 0, sim_restarts_ = 0;
   bool finished_ = false, done_ = false, rearm_ = false;
+  airtube::vehicle_state_t latest_{};
+  Clock::time_point latest_rx_{}, failsafe_start_{};
+  bool have_latest_ = false, in_failsafe_ = false;
+  std::int64_t failsafe_entries_ = 0, failsafe_recoveries_ = 0;
   Clock::time_point done_after_linger_{};
 };
 
@@ -271,6 +360,10 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
   app.add_option("--idle-timeout", o.idle_timeout_s, "exit when nothing arrives for this long (s)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--realtime", o.realtime, "run on an own 10 Hz timer with the latest state");
+  app.add_option("--stale-limit", o.stale_limit_s,
+                 "real time: state older than this (s) triggers the failsafe")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--quiet", o.quiet, "no summary");
   CLI11_PARSE(app, argc, argv);

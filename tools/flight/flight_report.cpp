@@ -138,6 +138,15 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["wall_time_s"] = r.wall_time_s;
   j["real_time_factor"] = r.real_time_factor;
   j["rotor_disk_area_m2"] = ctx.rotor_disk_area_m2;
+  if (r.has_loop_timing) {
+    auto stats = [](const Stats& st) {
+      return nlohmann::ordered_json{{"median", st.median}, {"p99", st.p99}, {"max", st.max}};
+    };
+    j["loop_timing"] = {{"latency_ms", stats(r.latency_ms)},
+                        {"period_jitter_ms", stats(r.period_jitter_ms)},
+                        {"late_answers", r.late_answers},
+                        {"failsafe_commands", r.failsafe_commands}};
+  }
   j["landing_tolerance_m"] = ctx.options.landing_tolerance_m;
   nlohmann::ordered_json stops = nlohmann::ordered_json::array();
   for (int i = 0; i < plan.numStops(); ++i) {

@@ -55,6 +55,12 @@ struct FlightReport {
   double tube_radius_m = 0, box_half_width_m = 0, attitude_limit_deg = 0;
   double plan_duration_s = 0, plan_length_m = 0;
   double wall_time_s = 0, real_time_factor = 0;
+  /// Set from an LCM log (airtube-report): the loop as the logger heard it.
+  bool has_loop_timing = false;
+  Stats latency_ms;        ///< state published -> forces answering it
+  Stats period_jitter_ms;  ///< |interval between states - period|
+  int late_answers = 0;    ///< states answered after more than one period, or never
+  int failsafe_commands = 0;
 };
 
 FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,

@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
+#include <algorithm>
 #include <map>
+#include <vector>
 
 #include "airtube/controller_status_t.hpp"
 #include "airtube/hil/lcm_bus.hpp"
@@ -80,6 +82,9 @@ int main(int argc, char** argv) {
   std::map<std::int64_t, airtube::vehicle_state_t> states;
   std::map<std::int64_t, airtube::controller_status_t> statuses;
   std::map<std::int64_t, airtube::motor_forces_t> forces;
+  // Wall-clock arrival at the logger of the first copy of each state and of its answer.
+  std::map<std::int64_t, std::int64_t> state_heard_us, forces_heard_us;
+  int failsafe_commands = 0;
   long events = 0, undecodable = 0, restarts = 0;
   std::int64_t last_state_utime = -1;
   std::int64_t first_wall = -1, last_wall = -1;
@@ -99,9 +104,12 @@ int main(int argc, char** argv) {
           states.clear();
           statuses.clear();
           forces.clear();
+          state_heard_us.clear();
+          forces_heard_us.clear();
         }
         last_state_utime = m.utime;
         states.emplace(m.utime, m);  // first copy wins (retries repeat the same state)
+        state_heard_us.emplace(m.utime, ev->timestamp);
       }
     } else if (ev->channel == ch.controllerStatus()) {
       airtube::controller_status_t m;
@@ -109,6 +117,7 @@ int main(int argc, char** argv) {
         ++undecodable;
       } else {
         statuses.emplace(m.state_utime, m);
+        if (m.failsafe) ++failsafe_commands;
       }
     } else if (ev->channel == ch.motorForces()) {
       airtube::motor_forces_t m;
@@ -116,6 +125,7 @@ int main(int argc, char** argv) {
         ++undecodable;
       } else {
         forces.emplace(m.utime, m);
+        forces_heard_us.emplace(m.utime, ev->timestamp);
       }
     }
   }
@@ -162,7 +172,36 @@ int main(int argc, char** argv) {
     flight.steps.push_back(r);
   }
   flight.wall_time_s = (last_wall - first_wall) * 1e-6;
-  const fly::FlightReport report = fly::computeReport(flight, g_plan, ctx);
+  fly::FlightReport report = fly::computeReport(flight, g_plan, ctx);
+  {
+    std::vector<double> latency, jitter;
+    std::int64_t previous = -1;
+    for (const auto& [utime, heard] : state_heard_us) {
+      if (previous >= 0) jitter.push_back(std::fabs((heard - previous) * 1e-3 - ctx.period_s * 1e3));
+      previous = heard;
+      const auto f = forces_heard_us.find(utime);
+      if (f == forces_heard_us.end()) {
+        if (statuses.count(utime) && !statuses[utime].landed) ++report.late_answers;
+        continue;
+      }
+      const double ms = (f->second - heard) * 1e-3;
+      latency.push_back(ms);
+      if (ms > ctx.period_s * 1e3) ++report.late_answers;
+    }
+    auto stats = [](std::vector<double> v) {
+      fly::Stats st;
+      if (v.empty()) return st;
+      std::sort(v.begin(), v.end());
+      st.median = v[v.size() / 2];
+      st.p99 = v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
+      st.max = v.back();
+      return st;
+    };
+    report.has_loop_timing = true;
+    report.latency_ms = stats(latency);
+    report.period_jitter_ms = stats(jitter);
+    report.failsafe_commands = failsafe_commands;
+  }
   try {
     fly::writeRunFolder(out_dir, report, flight, g_plan, ctx);
   } catch (const std::exception& e) {
