@@ -3,6 +3,7 @@ add_library(airtube_sim STATIC
   src/nonlinear_dynamics.cpp
   src/nonlinear_plant.cpp
   src/linear_plant.cpp
+  src/wind.cpp
   src/model_comparison.cpp
 )
 target_include_directories(airtube_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -13,6 +13,7 @@
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
+#include "airtube/sim/wind.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
 namespace {
@@ -30,13 +31,14 @@ struct Options {
   double start_timeout_s = 20;  ///< wall time to wait for the other two processes
   std::string inertia = "table1";
   bool realtime = false;  ///< run on the wall clock instead of lockstep
+  sim::WindConfig wind;
   bool quiet = false;
 };
 
 class Simulator {
  public:
   Simulator(lcm::LCM& lcm, const Options& o, const sim::Params& params)
-      : lcm_(lcm), o_(o), plant_(params, sim::PlantConfig{}) {
+      : lcm_(lcm), o_(o), plant_(params, sim::PlantConfig{}), wind_(o.wind) {
     const hil::Channels ch{o.prefix};
     state_channel_ = ch.state();
     heartbeat_channel_ = ch.heartbeat("SIM");
@@ -66,6 +68,7 @@ class Simulator {
         break;
       }
       if (fc_finished_) break;
+      if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
       plant_.advance(forces_, o_.period_s);
     }
     if (result == 0 && !fc_finished_) {
@@ -124,6 +127,7 @@ class Simulator {
         ++misses;
       }
       if (fc_finished_) break;
+      if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
       plant_.advance(forces_, o_.period_s);
     }
     const std::int64_t end_utime = hil::stepUtime(k, period_us_);
@@ -266,6 +270,7 @@ class Simulator {
   lcm::LCM& lcm_;
   Options o_;
   sim::NonlinearPlant plant_;
+  sim::Wind wind_;
   std::string state_channel_, heartbeat_channel_;
   std::int64_t period_us_ = 100000, wanted_utime_ = -1;
   std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
@@ -323,6 +328,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--inertia", o.inertia, "table1 or point-masses")
       ->check(CLI::IsMember({"table1", "point-masses"}))->capture_default_str();
+  app.add_option("--wind-east", o.wind.mean_east_mps, "mean wind toward east, m/s");
+  app.add_option("--wind-north", o.wind.mean_north_mps, "mean wind toward north, m/s");
+  app.add_option("--gust-std", o.wind.gust_std_mps, "gust standard deviation, m/s")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--gust-tau", o.wind.gust_tau_s, "gust correlation time, s")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--wind-seed", o.wind.seed, "seed of the gusts")->capture_default_str();
   app.add_flag("--realtime", o.realtime,
                "run on the wall clock (one period per 100 ms) instead of lockstep");
   app.add_flag("--quiet", o.quiet, "no summary");

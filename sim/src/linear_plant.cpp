@@ -44,6 +44,7 @@ void LinearPlant::advance(const Forces& forces_n, double duration_s) {
     }
   }
   state_ = model_.a * state_ + model_.b * forces_n + model_.c;
+  state_.segment<3>(3) += external_force_n_ / params_.mass_kg * duration_s;  // Euler, as the rest
   time_s_ += duration_s;
 }
 

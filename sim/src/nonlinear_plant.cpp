@@ -72,8 +72,13 @@ void NonlinearPlant::advance(const Forces& forces_n, double duration_s) {
   // Whole sub-steps of equal length (the period is not always a multiple of the sub-step).
   const int steps = static_cast<int>(std::ceil(duration_s / config_.substep_s - 1e-9));
   const double dt_s = duration_s / steps;
+  // A constant external acceleration enters only dv = ... + a (nothing depends on position or
+  // velocity), so adding its exact effect after each RK4 step is exact superposition.
+  const Eigen::Vector3d a_ext = external_force_n_ / params_.mass_kg;
   for (int i = 0; i < steps; ++i) {
     state_ = rk4Step(params_, state_, forces_n, dt_s);
+    state_.head<3>() += 0.5 * a_ext * dt_s * dt_s;
+    state_.segment<3>(3) += a_ext * dt_s;
     if (config_.ground_contact) applyGroundContact(forces_n);
   }
   time_s_ += duration_s;

@@ -26,7 +26,7 @@ route::RoutePlan g_plan;
 control::MpcController<double> g_controller;
 
 Flown flyRoute(const std::string& route_name, const std::string& plant_name, double tube_radius_m,
-          const std::string& profile = "default") {
+          const std::string& profile = "default", const sim::WindConfig& wind = {}) {
   const std::string file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/" + route_name;
   const route::LocalRoute local = route::projectRoute(route::readRouteFile(file));
   route::buildPlan(local, file, g_plan);
@@ -40,6 +40,7 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   f.ctx.plant = plant_name;
   f.ctx.profile = profile;
   f.ctx.tube_radius_m = tube_radius_m;
+  f.ctx.options.wind = wind;
   if (plant_name == "linear") {
     sim::LinearPlant plant(params, 0.1);
     f.log = fly::runFlight(g_plan, f.ctx.options, plant, g_controller);
@@ -163,4 +164,17 @@ TEST_CASE("the seed profile stays in the 50 m tube on the linear plant but rides
   CHECK(f.report.tube_violation_steps == 0);
   CHECK(f.report.max_below_reference_m > 10.0);
   CHECK_FALSE(f.report.completed);
+}
+
+TEST_CASE("a 10 m/s crosswind with 2 m/s gusts: the short route still holds the 10 m tube",
+          "[flight][wind]") {
+  sim::WindConfig wind;
+  wind.mean_east_mps = 10;
+  wind.gust_std_mps = 2;
+  wind.seed = 11;
+  const Flown calm = flyRoute("short_test.toml", "nonlinear", 10.0);
+  const Flown windy = flyRoute("short_test.toml", "nonlinear", 10.0, "default", wind);
+  checkGoodFlight(windy, {"A", "B"});
+  // The wind is felt: without a disturbance model the vehicle sits off the reference.
+  CHECK(windy.report.max_box_deviation_m > calm.report.max_box_deviation_m);
 }

@@ -31,6 +31,7 @@ FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, 
   log.steps.reserve(static_cast<std::size_t>(max_steps) + 1);
   esc::EscCommander commander;
   hil::EscBridgeModel escs(options.esc);
+  sim::Wind wind(options.wind);
   int next_progress = 0;
   for (int k = 0; k <= max_steps; ++k) {
     StepRecord rec;
@@ -65,6 +66,7 @@ FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, 
     rec.holding = out.holding;
     rec.active_state_bounds = out.active_state_bounds;
     rec.predicted_soft_violation = out.max_soft_violation_m;
+    if (options.wind.enabled()) plant.setExternalForce(wind.force(wind.next(options.period_s)));
     plant.advance(rec.u_n, options.period_s);
     log.steps.push_back(rec);
     if (progress && k >= next_progress) {

@@ -12,6 +12,7 @@
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/esc_model.hpp"
 #include "airtube/sim/plant.hpp"
+#include "airtube/sim/wind.hpp"
 
 namespace airtube::fly {
 
@@ -24,6 +25,7 @@ struct FlightOptions {
   /// instead of applying the commanded forces directly: what the LCM flight does, in one process.
   bool esc_chain = false;
   hil::EscConfig esc;
+  sim::WindConfig wind;  ///< off unless a mean or gusts are set
 };
 
 /// One control period: the state measured at t_s, the reference at t_s, the command applied

@@ -94,6 +94,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--esc-chain", ctx.options.esc_chain,
                "fly through the DShot frames and the ESC model, as the LCM flight does");
+  app.add_option("--wind-east", ctx.options.wind.mean_east_mps, "mean wind toward east, m/s");
+  app.add_option("--wind-north", ctx.options.wind.mean_north_mps, "mean wind toward north, m/s");
+  app.add_option("--gust-std", ctx.options.wind.gust_std_mps, "gust standard deviation, m/s")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--gust-tau", ctx.options.wind.gust_tau_s, "gust correlation time, s")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--wind-seed", ctx.options.wind.seed, "seed of the gusts")->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);

@@ -49,6 +49,7 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
 
   const auto lin = model::discretize(model::continuousLinearModel(params), config.ts_s,
                                      model::Discretization::kForwardEuler);
+  model_ = lin;
   qp_ = Qp::unconstrained();
   qp_.a = lin.a.template cast<Scalar>();
   qp_.b = lin.b.template cast<Scalar>();
@@ -102,6 +103,8 @@ void MpcController<Scalar>::reset() {
   plan_age_ = -1;
   consecutive_fallbacks_ = 0;
   holding_ = false;
+  disturbance_.setZero();
+  have_prediction_ = false;
 }
 
 template <typename Scalar>
@@ -174,6 +177,7 @@ ControlOutput MpcController<Scalar>::fallback(ControlOutput out) {
   warm_ = false;
   out.holding = holding_;
   out.consecutive_fallbacks = consecutive_fallbacks_;
+  have_prediction_ = false;  // the state may be bad: no estimate from it
   return out;
 }
 
@@ -191,7 +195,20 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
     out.input_rejected = true;
     return fallback(out);
   }
+  // Disturbance estimate from what the model predicted for this state (the command applied was
+  // the one returned last step). Positions are absolute here; the model is translation-invariant.
+  if (have_prediction_ && config_.disturbance_gain > 0) {
+    const Eigen::Vector3d error_mps2 = (x.segment<3>(3) - predicted_next_.segment<3>(3)) / config_.ts_s;
+    disturbance_ += config_.disturbance_gain * (error_mps2 - disturbance_);
+    disturbance_ = disturbance_.cwiseMax(-config_.disturbance_max_mps2)
+                       .cwiseMin(config_.disturbance_max_mps2);
+  }
   buildQp(x, t_s, plan);
+  for (int k = 0; k < kHorizon; ++k) {
+    for (int a = 0; a < 3; ++a) {
+      qp_.c(3 + a, k) = Scalar(model_.c(3 + a) + config_.ts_s * disturbance_(a));
+    }
+  }
   if (warm_) solver_.shiftWarmStart();
   solver::SolverSettings<Scalar> settings;
   settings.max_iterations = config_.max_iterations;
@@ -222,7 +239,15 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
                           .cwiseMin(params_.motor_force_max_n);
   out.holding = holding_;
   out.consecutive_fallbacks = 0;
+  predictNext(x, out.motor_force_n);
   return out;
+}
+
+template <typename Scalar>
+void MpcController<Scalar>::predictNext(const State& x, const Eigen::Vector4d& u) {
+  predicted_next_ = model_.a * x + model_.b * u + model_.c;
+  predicted_next_.segment<3>(3) += config_.ts_s * disturbance_;
+  have_prediction_ = true;
 }
 
 template <typename Scalar>

@@ -19,6 +19,12 @@ class Plant {
   virtual double timeS() const = 0;
   /// Short name for reports: "linear" or "nonlinear".
   virtual const char* name() const = 0;
+  /// An external force (N, world frame: wind) held from now on, until set again.
+  void setExternalForce(const Eigen::Vector3d& force_n) { external_force_n_ = force_n; }
+  const Eigen::Vector3d& externalForce() const { return external_force_n_; }
+
+ protected:
+  Eigen::Vector3d external_force_n_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace airtube::sim

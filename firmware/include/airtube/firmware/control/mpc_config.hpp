@@ -66,6 +66,11 @@ struct MpcConfig {
   double attitude_limit_deg = 30.0; ///< |roll|, |pitch| bound; <= 0: none
   double attitude_weight_per_rad = 1e5;
   int max_iterations = 300;            ///< solver passes per step
+  /// Offset-free tracking: a constant acceleration disturbance (wind, the lift lost when
+  /// tilted, model error) is estimated from the one-step prediction error of the velocity,
+  /// d <- d + gain (error / Ts - d), and added to every stage's affine term. 0 turns it off.
+  double disturbance_gain = 0.1;
+  double disturbance_max_mps2 = 3.0;  ///< the estimate is clamped to this per axis
   /// Consecutive failed solves after which the controller holds position (1 s at 10 Hz; the
   /// shifted plan has 34 inputs left, so every fallback up to the hold has a planned input).
   int max_consecutive_fallbacks = 10;

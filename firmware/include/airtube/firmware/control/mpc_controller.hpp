@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "airtube/firmware/control/mpc_config.hpp"
+#include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/vehicle_params.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/firmware/solver/flight_solver.hpp"
@@ -74,11 +75,14 @@ class MpcController {
   /// Reference point of stage k of the last step, absolute (m).
   Eigen::Vector3d referencePosition(int k) const { return ref_position_.col(k); }
   bool holding() const { return holding_; }
+  /// Estimated acceleration disturbance (m/s^2, world frame).
+  const Eigen::Vector3d& disturbance() const { return disturbance_; }
   const MpcConfig& config() const { return config_; }
 
  private:
   void buildQp(const State& x, double t_s, const route::RoutePlan& plan);
   ControlOutput fallback(ControlOutput out);
+  void predictNext(const State& x, const Eigen::Vector4d& u);
   bool stateAcceptable(const State& x, double t_s) const;
 
   Solver solver_;
@@ -92,6 +96,10 @@ class MpcController {
   Eigen::Matrix<double, 3, kHorizon + 1> plan_position_ =
       Eigen::Matrix<double, 3, kHorizon + 1>::Zero();
   Eigen::Vector3d hold_point_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d disturbance_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 12, 1> predicted_next_ = Eigen::Matrix<double, 12, 1>::Zero();
+  bool have_prediction_ = false;
+  model::DiscreteLinearModel<double> model_{};
   Eigen::Vector4d hover_n_ = Eigen::Vector4d::Zero();
   int plan_age_ = -1;  ///< steps since the stored plan was computed; -1: none
   int consecutive_fallbacks_ = 0;
