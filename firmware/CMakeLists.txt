@@ -5,6 +5,9 @@ add_library(airtube_firmware STATIC
   src/route/route_plan.cpp
   src/esc/dshot.cpp
   src/esc/esc_commander.cpp
+  src/link/serial_frame.cpp
+  src/link/link_messages.cpp
+  src/app/flight_computer.cpp
   src/control/mpc_controller_double.cpp
   src/control/mpc_controller_float.cpp
 )
@@ -12,3 +15,27 @@ target_include_directories(airtube_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)
 airtube_strict_warnings(airtube_firmware)
 airtube_firmware_rules(airtube_firmware)
+
+# --- the Cortex-M7 image (cortex-m7 preset only) -------------------------------------------------
+if(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m7")
+  # Any allocation fails the link: malloc & co. are wrapped to symbols that nobody defines.
+  set(AIRTUBE_NO_HEAP_LINK
+      -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=_sbrk
+      -Wl,--wrap=_malloc_r,--wrap=_calloc_r,--wrap=_realloc_r,--wrap=_free_r,--wrap=_sbrk_r)
+  foreach(variant double float)
+    set(image airtube-fw-${variant})
+    add_executable(${image} board/mps2_an500/startup.cpp board/mps2_an500/main.cpp)
+    set_target_properties(${image} PROPERTIES SUFFIX ".elf")
+    target_compile_definitions(${image} PRIVATE AIRTUBE_FW_SCALAR=${variant})
+    target_link_libraries(${image} PRIVATE airtube_firmware)
+    airtube_strict_warnings(${image})
+    airtube_firmware_rules(${image})
+    target_link_options(${image} PRIVATE
+      -T${PROJECT_SOURCE_DIR}/toolchain/mps2-an500.ld -nostartfiles
+      -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${image}.map ${AIRTUBE_NO_HEAP_LINK})
+    # The size report of every build (text, data, bss).
+    add_custom_command(TARGET ${image} POST_BUILD
+      COMMAND arm-none-eabi-size $<TARGET_FILE:${image}>
+      COMMENT "size of ${image}")
+  endforeach()
+endif()

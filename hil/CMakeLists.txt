@@ -31,8 +31,9 @@ add_library(airtube_lcm_bus INTERFACE)
 target_include_directories(airtube_lcm_bus INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_lcm_bus INTERFACE airtube_lcmtypes)
 
-add_executable(airtube-hil apps/airtube_hil.cpp)
-target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus CLI11::CLI11)
+add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp)
+target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route CLI11::CLI11)
+target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-hil)
 
 # A fault injector for the tests: garbage on every channel.

@@ -3,6 +3,7 @@
 // motor forces to the simulator and KISS-style telemetry back. Faults can be injected.
 #include <CLI/CLI.hpp>
 #include <array>
+#include <functional>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "airtube/hil/esc_model.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "serial_bridge.hpp"
 
 namespace {
 
@@ -50,7 +52,11 @@ class Bridge {
     auto last_traffic = std::chrono::steady_clock::now();
     auto last_beat = last_traffic - std::chrono::seconds(2);
     while (!done_) {
-      const int handled = lcm_.handleTimeout(100);
+      if (poll_ && !poll_()) {
+        heartbeat(hil::ProcessState::kFailed);
+        return 3;
+      }
+      const int handled = lcm_.handleTimeout(poll_ ? 1 : 100);
       if (handled < 0) {
         std::cerr << "airtube-hil: LCM error on " << o_.url << "\n";
         return 3;
@@ -124,6 +130,13 @@ class Bridge {
       ++dropped_;
       return;
     }
+    processCommand(cmd);
+  }
+
+ public:
+  /// Runs one command through the ESCs and publishes the forces (and telemetry). Used for LCM
+  /// commands and, in serial mode, for the firmware's commands.
+  void processCommand(const airtube::esc_command_t& cmd) {
     if (have_last_ && cmd.seq == last_seq_) {  // a retry: the same answer, the ESCs not advanced
       publishWithFaults(forces_channel_, last_forces_);
       return;
@@ -164,8 +177,22 @@ class Bridge {
     // Telemetry first: on loopback it then reaches the flight computer before the next state,
     // which the simulator sends only after these forces (so re-arming stays deterministic).
     publishTelemetry(cmd.state_utime);
+    if (before_forces_) before_forces_(cmd.state_utime, armedMask());
     publishWithFaults(forces_channel_, out);
   }
+
+  std::uint8_t armedMask() const {
+    int m = 0;
+    for (int i = 0; i < 4; ++i) m |= escs_.esc(i).armed() ? (1 << i) : 0;
+    return static_cast<std::uint8_t>(m);
+  }
+  /// Serial mode: called with the ESCs' arming before the forces go out.
+  std::function<void(std::int64_t, std::uint8_t)> before_forces_;
+  /// Serial mode: polled every loop turn with the LCM wait; returns false to stop with an error.
+  std::function<bool()> poll_;
+  lcm::LCM& lcm() { return lcm_; }
+
+ private:
 
   void publishTelemetry(std::int64_t utime) {
     airtube::esc_telemetry_t t{};
@@ -257,6 +284,22 @@ int main(int argc, char** argv) {
   app.add_option("--idle-timeout", o.idle_timeout_s, "exit when nothing arrives for this long (s)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--quiet", o.quiet, "no summary");
+  airtube::hil::SerialOptions serial;
+  app.add_option("--serial", serial.endpoint,
+                 "processor in the loop: the firmware's UART at tcp:HOST:PORT (QEMU's -serial "
+                 "tcp server); the bridge then speaks for the flight computer on LCM");
+  app.add_option("--route", serial.route_file, "serial mode: the route sent to the firmware")
+      ->check(CLI::ExistingFile);
+  app.add_option("--profile", serial.profile, "serial mode: default or seed")
+      ->check(CLI::IsMember({"default", "seed"}))->capture_default_str();
+  app.add_option("--tube-radius", serial.tube_radius_m, "serial mode: tube radius (m)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--attitude-limit-deg", serial.attitude_limit_deg, "serial mode")
+      ->check(CLI::Range(0.0, 89.0))->capture_default_str();
+  app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
+  app.add_option("--cycles-per-instruction", serial.cycles_per_instruction,
+                 "serial mode: for the M7 time estimate")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (!stop_motor.empty()) {
     int motor = 0;
@@ -276,5 +319,17 @@ int main(int argc, char** argv) {
     return 3;
   }
   Bridge bridge(lcm, o);
+  if (!serial.endpoint.empty()) {
+    airtube::hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix});
+    if (!link.start()) return 3;
+    bridge.before_forces_ = [&](std::int64_t utime, std::uint8_t mask) {
+      link.sendTelemetry(utime, mask);
+    };
+    link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.processCommand(cmd); };
+    bridge.poll_ = [&]() { return link.poll(); };
+    const int rc = bridge.run();
+    link.printSummary();
+    return rc;
+  }
   return bridge.run();
 }

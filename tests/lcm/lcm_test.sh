@@ -17,6 +17,7 @@ clean_flight() {  # completed, no violation, no fallback
   [[ $(report "$1" "['completed']") == True ]] || fail "$1: not completed"
   [[ $(report "$1" "['tube_violation_steps']") == 0 ]] || fail "$1: tube violations"
   [[ $(report "$1" "['stops_reached']") == "['A', 'B']" ]] || fail "$1: stops"
+  [[ $(report "$1" "['loop_timing']['log_missing_steps']") == 0 ]] || fail "$1: the log lost steps"
 }
 
 case "$mode" in

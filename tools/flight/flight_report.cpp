@@ -145,7 +145,8 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
     j["loop_timing"] = {{"latency_ms", stats(r.latency_ms)},
                         {"period_jitter_ms", stats(r.period_jitter_ms)},
                         {"late_answers", r.late_answers},
-                        {"failsafe_commands", r.failsafe_commands}};
+                        {"failsafe_commands", r.failsafe_commands},
+                        {"log_missing_steps", r.log_gaps}};
   }
   j["landing_tolerance_m"] = ctx.options.landing_tolerance_m;
   nlohmann::ordered_json stops = nlohmann::ordered_json::array();

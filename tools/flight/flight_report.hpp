@@ -61,6 +61,7 @@ struct FlightReport {
   Stats period_jitter_ms;  ///< |interval between states - period|
   int late_answers = 0;    ///< states answered after more than one period, or never
   int failsafe_commands = 0;
+  int log_gaps = 0;  ///< steps missing from the log
 };
 
 FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
 #include <algorithm>
+#include <iterator>
 #include <map>
 #include <vector>
 
@@ -172,6 +173,23 @@ int main(int argc, char** argv) {
     flight.steps.push_back(r);
   }
   flight.wall_time_s = (last_wall - first_wall) * 1e-6;
+  // Steps the log misses: a state between the first and the last without its status or forces
+  // (the logger lost them), or a step number skipped altogether.
+  long log_gaps = 0;
+  {
+    std::int64_t expected = -1;
+    for (const auto& [utime, s] : states) {
+      (void)s;
+      const std::int64_t k = utime / period_us;
+      if (expected >= 0 && k > expected) log_gaps += k - expected;
+      expected = k + 1;
+      const auto st = statuses.find(utime);
+      const bool landed = st != statuses.end() && st->second.landed;
+      if (st == statuses.end() || (!landed && forces.find(utime) == forces.end())) {
+        if (std::next(states.find(utime)) != states.end()) ++log_gaps;
+      }
+    }
+  }
   fly::FlightReport report = fly::computeReport(flight, g_plan, ctx);
   {
     std::vector<double> latency, jitter;
@@ -201,6 +219,7 @@ int main(int argc, char** argv) {
     report.latency_ms = stats(latency);
     report.period_jitter_ms = stats(jitter);
     report.failsafe_commands = failsafe_commands;
+    report.log_gaps = static_cast<int>(log_gaps);
   }
   try {
     fly::writeRunFolder(out_dir, report, flight, g_plan, ctx);
@@ -208,10 +227,14 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-report: " << e.what() << "\n";
     return 3;
   }
-  std::printf("%s: %ld log events (%ld undecodable, %ld simulator restarts), %d steps, %s, max "
+  if (log_gaps > 0) {
+    std::fprintf(stderr, "airtube-report: the log misses %ld steps (the logger lost messages)\n",
+                 log_gaps);
+  }
+  std::printf("%s: %ld log events (%ld undecodable, %ld simulator restarts, %ld steps missing), %d steps, %s, max "
               "box deviation %.2f m, %d tube-violation steps, %d fallbacks, wall %.2f s (x%.0f "
               "real time)\n",
-              out_dir.c_str(), events, undecodable, restarts, report.steps,
+              out_dir.c_str(), events, undecodable, restarts, log_gaps, report.steps,
               report.completed ? "landed" : "NOT COMPLETED", report.max_box_deviation_m,
               report.tube_violation_steps, report.fallbacks, report.wall_time_s,
               report.real_time_factor);

@@ -47,8 +47,14 @@ class RiccatiFactorization {
       const Eigen::LLT<MatU> llt(re);
       if (llt.info() != Eigen::Success) return false;
       // The explicit inverse (NU x NU) turns every later pass's two triangular solves into one
-      // small product; R + B'PB is well conditioned here (R positive definite).
-      re_inverse_[k] = llt.solve(MatU::Identity());
+      // small product; R + B'PB is well conditioned here (R positive definite). It is computed
+      // from the Cholesky factor column by column with vector solves: Eigen's matrix-RHS
+      // triangular solve carries a heap fallback that the firmware's link-time check rejects.
+      for (int c = 0; c < NU; ++c) {
+        VecU e = VecU::Zero();
+        e(c) = Scalar(1);
+        re_inverse_[k].col(c) = llt.solve(e);
+      }
       gain_[k] = -re_inverse_[k] * cross;
       if (!gain_[k].allFinite()) return false;
       MatX p_k = qp.q_weight + a_.transpose() * p_next * a_ + cross.transpose() * gain_[k];

@@ -1,0 +1,51 @@
+#pragma once
+// The few peripherals the image uses on mps2-an500: CMSDK APB UART0 (the serial link) and CMSDK
+// timer 0 (the clock of the control step; QEMU has no DWT cycle counter). Register layouts from
+// the CMSDK APB peripheral documentation.
+#include <cstdint>
+
+namespace airtube::board {
+
+inline volatile std::uint32_t& reg(std::uintptr_t address) {
+  return *reinterpret_cast<volatile std::uint32_t*>(address);
+}
+
+/// CMSDK APB UART0 at 0x40004000: DATA, STATE (bit 0 TX full, bit 1 RX full), CTRL (bit 0 TX
+/// enable, bit 1 RX enable), BAUDDIV (>= 16).
+struct Uart {
+  static constexpr std::uintptr_t kBase = 0x40004000;
+  static void init() {
+    reg(kBase + 0x10) = 16;   // BAUDDIV: any value >= 16 (QEMU does not time the line)
+    reg(kBase + 0x08) = 0xB;  // TX and RX enabled, RX interrupt enabled
+  }
+  static void clearRxInterrupt() { reg(kBase + 0x0C) = 0x2; }
+  static bool readable() { return (reg(kBase + 0x04) & 0x2u) != 0; }
+  static std::uint8_t read() { return static_cast<std::uint8_t>(reg(kBase + 0x00) & 0xFFu); }
+  static void write(std::uint8_t byte) {
+    while ((reg(kBase + 0x04) & 0x1u) != 0) {
+    }
+    reg(kBase + 0x00) = byte;
+  }
+};
+
+/// Nested vectored interrupt controller: enable one external interrupt.
+struct Nvic {
+  static void enable(int irq) { reg(0xE000E100 + 4 * (irq / 32)) = 1u << (irq % 32); }
+};
+inline constexpr int kUart0RxIrq = 0;  ///< mps2-an500: UART0 RX is IRQ 0 (TX is 1)
+
+/// CMSDK timer 0 at 0x40000000: a 32-bit down counter at the 25 MHz system clock.
+struct Timer {
+  static constexpr std::uintptr_t kBase = 0x40000000;
+  static constexpr std::uint32_t kHz = 25000000;
+  static void init() {
+    reg(kBase + 0x00) = 0;           // CTRL: stop
+    reg(kBase + 0x08) = 0xFFFFFFFF;  // RELOAD
+    reg(kBase + 0x04) = 0xFFFFFFFF;  // VALUE
+    reg(kBase + 0x00) = 0x1;         // CTRL: enable
+  }
+  /// Counts up (the complement of the down counter); differences are exact modulo 2^32.
+  static std::uint32_t ticks() { return ~reg(kBase + 0x04); }
+};
+
+}  // namespace airtube::board

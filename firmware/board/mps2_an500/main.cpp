@@ -1,0 +1,57 @@
+// The flight computer image: the firmware's FlightComputer application on UART0, timed by
+// CMSDK timer 0. Everything static; no heap (the link fails if anything asks for one).
+#include "airtube/firmware/app/flight_computer.hpp"
+#include "board.hpp"
+
+#ifndef AIRTUBE_FW_SCALAR
+#define AIRTUBE_FW_SCALAR double
+#endif
+
+extern "C" std::uint32_t airtubeStackPeakBytes();
+
+namespace {
+airtube::app::FlightComputer<AIRTUBE_FW_SCALAR> g_fc;
+std::uint8_t g_tx[1024];
+std::uint32_t ticks() { return airtube::board::Timer::ticks(); }
+
+// Received bytes: filled by the UART interrupt, emptied by the main loop (single producer,
+// single consumer; indices only ever grow, modulo the power-of-two size).
+constexpr std::uint32_t kRxSize = 1024;
+volatile std::uint8_t g_rx[kRxSize];
+volatile std::uint32_t g_rx_head = 0, g_rx_tail = 0;
+volatile std::uint32_t g_rx_overflow = 0;
+}  // namespace
+
+/// UART0 RX interrupt: move the byte into the ring.
+extern "C" void Uart0RxHandler() {
+  airtube::board::Uart::clearRxInterrupt();
+  while (airtube::board::Uart::readable()) {
+    const std::uint8_t byte = airtube::board::Uart::read();
+    if (g_rx_head - g_rx_tail < kRxSize) {
+      g_rx[g_rx_head % kRxSize] = byte;
+      g_rx_head = g_rx_head + 1;
+    } else {
+      g_rx_overflow = g_rx_overflow + 1;  // the link decoder will see a broken frame
+    }
+  }
+}
+
+extern "C" int airtubeMain() {
+  airtube::board::Uart::init();
+  airtube::board::Timer::init();
+  airtube::board::Nvic::enable(airtube::board::kUart0RxIrq);
+  g_fc.init(airtube::app::Clock{&ticks, airtube::board::Timer::kHz}, &airtubeStackPeakBytes);
+  for (;;) {
+    // Sleep until a byte arrives (interrupts masked around the check, so none is missed):
+    // on the board this saves power, under QEMU it lets the emulator service the UART.
+    __asm volatile("cpsid i" ::: "memory");
+    if (g_rx_head == g_rx_tail) __asm volatile("wfi" ::: "memory");
+    __asm volatile("cpsie i" ::: "memory");
+    while (g_rx_tail != g_rx_head) {
+      const std::uint8_t byte = g_rx[g_rx_tail % kRxSize];
+      g_rx_tail = g_rx_tail + 1;
+      const std::size_t n = g_fc.onBytes(&byte, 1, g_tx, sizeof g_tx);
+      for (std::size_t i = 0; i < n; ++i) airtube::board::Uart::write(g_tx[i]);
+    }
+  }
+}

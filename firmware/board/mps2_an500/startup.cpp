@@ -1,0 +1,93 @@
+// Start-up of the Cortex-M7 image on QEMU's mps2-an500 (and the shape of it on an STM32H7):
+// vector table, reset handler (FPU on, .data copied, .bss zeroed, the stack painted for the
+// high-water mark), static constructors, main. No heap, no stdio.
+#include <cstdint>
+
+extern "C" {
+// From the linker script (toolchain/mps2-an500.ld).
+extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack;
+extern void (*__preinit_array_start[])();
+extern void (*__preinit_array_end[])();
+extern void (*__init_array_start[])();
+extern void (*__init_array_end[])();
+int airtubeMain();  // the application (C++ may not call main)
+void Reset_Handler();
+void Default_Handler();
+void Uart0RxHandler();
+// Static objects register destructors with __cxa_atexit; the image never exits, so recording
+// them is pointless, and newlib's version could allocate. This one does nothing.
+int __cxa_atexit(void (*)(void*), void*, void*) { return 0; }
+void* __dso_handle = nullptr;
+}
+
+namespace {
+constexpr std::uint32_t kStackPaint = 0xA5A5A5A5u;
+}
+
+/// Bytes of stack ever used: the painted words overwritten, counted from the top.
+extern "C" std::uint32_t airtubeStackPeakBytes() {
+  const std::uint32_t* p = &_sstack;
+  while (p < &_estack && *p == kStackPaint) ++p;
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&_estack) -
+                                    reinterpret_cast<std::uintptr_t>(p));
+}
+
+extern "C" void Default_Handler() {
+  for (;;) {
+  }
+}
+
+extern "C" __attribute__((naked, noreturn)) void Reset_Handler() {
+  // Enable CP10/CP11 (the FPU) before any floating-point instruction; then continue in C++.
+  __asm volatile(
+      "ldr r0, =0xE000ED88\n"
+      "ldr r1, [r0]\n"
+      "orr r1, r1, #(0xF << 20)\n"
+      "str r1, [r0]\n"
+      "dsb\n"
+      "isb\n"
+      "b airtubeStart\n");
+}
+
+extern "C" __attribute__((noreturn, used)) void airtubeStart() {
+  volatile std::uint32_t* src = &_sidata;
+  for (volatile std::uint32_t* dst = &_sdata; dst < &_edata;) *dst++ = *src++;
+  for (volatile std::uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;
+  // Paint the stack below the current frame (leave 256 bytes for this function).
+  std::uint32_t sp;
+  __asm volatile("mov %0, sp" : "=r"(sp));
+  for (volatile std::uint32_t* p = &_sstack; reinterpret_cast<std::uint32_t>(p) < sp - 256;) {
+    *p++ = kStackPaint;
+  }
+  for (auto f = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();
+  for (auto f = __init_array_start; f < __init_array_end; ++f) (*f)();
+  airtubeMain();
+  for (;;) {
+  }
+}
+
+// The Cortex-M7 vector table: initial stack pointer, the exception handlers, then the external
+// interrupts of mps2-an500 (only UART0 RX, IRQ 0, is used).
+__attribute__((section(".isr_vector"), used)) void (*const g_vectors[16 + 32])() = {
+    reinterpret_cast<void (*)()>(&_estack),
+    Reset_Handler,
+    Default_Handler,  // NMI
+    Default_Handler,  // HardFault
+    Default_Handler,  // MemManage
+    Default_Handler,  // BusFault
+    Default_Handler,  // UsageFault
+    nullptr, nullptr, nullptr, nullptr,
+    Default_Handler,  // SVCall
+    Default_Handler,  // DebugMonitor
+    nullptr,
+    Default_Handler,  // PendSV
+    Default_Handler,  // SysTick
+    Uart0RxHandler,   // IRQ 0: UART0 RX
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler,
+};

@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// The payloads of the serial link (hil/PROTOCOL.md), little-endian, fixed size. decode()
+/// checks the id, the exact size and that every number is finite; a payload that fails is
+/// dropped by the caller and counted.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "airtube/firmware/link/serial_frame.hpp"
+
+namespace airtube::link {
+
+/// Bridge -> firmware: the vehicle state (105 bytes).
+struct StateMsg {
+  static constexpr MessageId kId = MessageId::kState;
+  std::int64_t utime = 0;  ///< simulated time, us
+  double x[12] = {};       ///< position, velocity, Euler angles, body rates (SI)
+  std::uint8_t on_ground = 0;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Firmware -> bridge: the four DShot words (17 bytes).
+struct CommandMsg {
+  static constexpr MessageId kId = MessageId::kCommand;
+  std::int64_t state_utime = 0;
+  std::uint16_t dshot[4] = {};
+  std::uint8_t armed = 0;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Firmware -> bridge: what the step cost and did (40 bytes).
+struct StatusMsg {
+  static constexpr MessageId kId = MessageId::kStatus;
+  enum Flags : std::uint8_t { kFallback = 1, kHolding = 2, kLanded = 4, kInputRejected = 8 };
+  std::int64_t state_utime = 0;
+  std::uint32_t step_ticks = 0;   ///< SysTick ticks of the control step (QP build + solve)
+  std::uint32_t tick_hz = 0;      ///< SysTick clock
+  std::uint16_t iterations = 0;
+  std::uint8_t solver_status = 0;
+  std::uint8_t flags = 0;
+  std::uint32_t stack_peak_bytes = 0;  ///< painted-stack high-water mark
+  std::uint32_t rx_dropped = 0;        ///< bad frames and payloads seen by the firmware
+  std::uint16_t active_state_bounds = 0;
+  std::uint8_t leg = 0;
+  std::uint8_t precision_bytes = 8;    ///< 8: double controller, 4: float
+  std::uint32_t reserved = 0;
+  std::uint32_t rx_frames_ok = 0;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Bridge -> firmware: the ESCs' arming, as telemetry reports it (9 bytes).
+struct TelemetryMsg {
+  static constexpr MessageId kId = MessageId::kTelemetry;
+  std::int64_t utime = 0;
+  std::uint8_t armed_mask = 0;  ///< bit i: ESC i+1 armed
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Bridge -> firmware: the route's limits (40 bytes).
+struct RouteLimitsMsg {
+  static constexpr MessageId kId = MessageId::kRouteLimits;
+  double cruise_altitude_m = 100, cruise_speed_mps = 50, max_accel_mps2 = 2, max_climb_mps = 5,
+         dwell_s = 30;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Bridge -> firmware: one stop (66 bytes: index, x, y, name length, 48 name bytes).
+struct RouteStopMsg {
+  static constexpr MessageId kId = MessageId::kRouteStop;
+  std::uint8_t index = 0;
+  double x_m = 0, y_m = 0;
+  char name[48] = {};  ///< zero-terminated
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Bridge -> firmware: via point `via` on the way to stop `stop` (26 bytes).
+struct RouteViaMsg {
+  static constexpr MessageId kId = MessageId::kRouteVia;
+  std::uint8_t stop = 0, via = 0;
+  double x_m = 0, y_m = 0, z_m = 0;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Bridge -> firmware: build the plan of the stops sent and set up the controller (26 bytes).
+struct RouteCommitMsg {
+  static constexpr MessageId kId = MessageId::kRouteCommit;
+  std::uint8_t num_stops = 0;
+  std::uint8_t profile = 0;  ///< 0 default, 1 seed
+  double tube_radius_m = 50, attitude_limit_deg = 30, landing_tolerance_m = 2;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Firmware -> bridge: the plan and controller set-up result (11 bytes).
+struct RouteAckMsg {
+  static constexpr MessageId kId = MessageId::kRouteAck;
+  std::uint8_t plan_error = 0, setup_error = 0;  ///< route::PlanError, control::SetupError
+  double plan_duration_s = 0;
+  std::uint8_t precision_bytes = 8;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+}  // namespace airtube::link

@@ -1,0 +1,123 @@
+#pragma once
+/// @file
+/// The framed binary protocol of the serial link between the flight computer and the ESC bridge
+/// (specified byte by byte in hil/PROTOCOL.md): sync 0xA5 0x5A, payload length, message id,
+/// sequence number, payload, CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF) over length..payload,
+/// sent high byte first. Shared by the firmware image and the host bridge. No heap.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace airtube::link {
+
+inline constexpr std::uint8_t kSync0 = 0xA5;
+inline constexpr std::uint8_t kSync1 = 0x5A;
+inline constexpr std::size_t kMaxPayload = 200;
+inline constexpr std::size_t kOverhead = 7;  ///< sync (2), length, id, seq, CRC (2)
+inline constexpr std::size_t kMaxFrame = kMaxPayload + kOverhead;
+
+/// Message ids (PROTOCOL.md lists their payloads).
+enum class MessageId : std::uint8_t {
+  kState = 0x01,        ///< bridge -> firmware: the vehicle state
+  kCommand = 0x02,      ///< firmware -> bridge: four DShot words
+  kStatus = 0x03,       ///< firmware -> bridge: timing and controller figures
+  kTelemetry = 0x04,    ///< bridge -> firmware: which ESCs are armed
+  kRouteLimits = 0x10,  ///< bridge -> firmware: the route's limits
+  kRouteStop = 0x11,    ///< bridge -> firmware: one stop
+  kRouteVia = 0x12,     ///< bridge -> firmware: one via point
+  kRouteCommit = 0x13,  ///< bridge -> firmware: build the plan, set up the controller
+  kRouteAck = 0x14,     ///< firmware -> bridge: the result
+};
+bool isKnownId(std::uint8_t id);
+
+std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
+
+/// Writes one frame into out (capacity `capacity`); returns its size, 0 if it does not fit.
+std::size_t encodeFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
+                        std::size_t payload_size, std::uint8_t* out, std::size_t capacity);
+
+struct Frame {
+  std::uint8_t id = 0;
+  std::uint8_t seq = 0;
+  std::uint8_t size = 0;
+  std::uint8_t payload[kMaxPayload] = {};
+};
+
+struct LinkCounters {
+  std::uint32_t frames_ok = 0;
+  std::uint32_t bad_crc = 0;
+  std::uint32_t bad_length = 0;   ///< length above kMaxPayload
+  std::uint32_t unknown_id = 0;
+  std::uint32_t out_of_order = 0; ///< a sequence number not newer than the last accepted
+  std::uint32_t bytes_skipped = 0;  ///< bytes outside any frame (resynchronisation)
+};
+
+/// Byte-stream parser: push bytes as they arrive; a complete, checked, in-order frame is
+/// returned once. Bad frames are dropped and counted, never returned.
+class FrameDecoder {
+ public:
+  /// True when `byte` completed a good frame, now in `out`.
+  bool push(std::uint8_t byte, Frame& out);
+  const LinkCounters& counters() const { return counters_; }
+  /// Forget the sequence history (the other side restarted).
+  void resetSequence() { have_seq_ = false; }
+
+ private:
+  enum class Stage : std::uint8_t {
+    kWaitSync0,
+    kWaitSync1,
+    kLength,
+    kId,
+    kSeq,
+    kPayload,
+    kCrcHigh,
+    kCrcLow
+  };
+  Stage stage_ = Stage::kWaitSync0;
+  Frame frame_;
+  std::size_t filled_ = 0;
+  std::uint16_t crc_received_ = 0;
+  std::uint8_t last_seq_ = 0;
+  bool have_seq_ = false;
+  LinkCounters counters_;
+};
+
+/// Little-endian field writer and reader over a payload buffer (no alignment assumptions).
+class PayloadWriter {
+ public:
+  PayloadWriter(std::uint8_t* buf, std::size_t capacity) : buf_(buf), capacity_(capacity) {}
+  void u8(std::uint8_t v);
+  void u16(std::uint16_t v);
+  void u32(std::uint32_t v);
+  void i64(std::int64_t v);
+  void f64(double v);
+  std::size_t size() const { return size_; }
+  bool ok() const { return ok_; }
+
+ private:
+  void put(std::uint64_t v, int bytes);
+  std::uint8_t* buf_;
+  std::size_t capacity_, size_ = 0;
+  bool ok_ = true;
+};
+
+class PayloadReader {
+ public:
+  PayloadReader(const std::uint8_t* buf, std::size_t size) : buf_(buf), size_(size) {}
+  std::uint8_t u8();
+  std::uint16_t u16();
+  std::uint32_t u32();
+  std::int64_t i64();
+  double f64();
+  /// True when every read was inside the payload and the payload is used up exactly.
+  bool done() const { return ok_ && pos_ == size_; }
+  bool ok() const { return ok_; }
+
+ private:
+  std::uint64_t get(int bytes);
+  const std::uint8_t* buf_;
+  std::size_t size_, pos_ = 0;
+  bool ok_ = true;
+};
+
+}  // namespace airtube::link

@@ -1,0 +1,322 @@
+#include "serial_bridge.hpp"
+
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <thread>
+
+#include "airtube/controller_status_t.hpp"
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/route/flight_plan.hpp"
+#include "airtube/vehicle_state_t.hpp"
+
+namespace airtube::hil {
+namespace {
+
+double nowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+int connectTcp(const std::string& endpoint, double timeout_s) {
+  // tcp:HOST:PORT
+  if (endpoint.rfind("tcp:", 0) != 0) return -2;
+  const std::string rest = endpoint.substr(4);
+  const auto colon = rest.rfind(':');
+  if (colon == std::string::npos) return -2;
+  const std::string host = rest.substr(0, colon), port = rest.substr(colon + 1);
+  const double start = nowS();
+  while (nowS() - start < timeout_s) {
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_STREAM;
+    addrinfo* res = nullptr;
+    if (getaddrinfo(host.c_str(), port.c_str(), &hints, &res) == 0 && res != nullptr) {
+      const int fd = socket(res->ai_family, res->ai_socktype, res->ai_protocol);
+      if (fd >= 0 && connect(fd, res->ai_addr, res->ai_addrlen) == 0) {
+        freeaddrinfo(res);
+        const int one = 1;
+        setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+        return fd;
+      }
+      if (fd >= 0) close(fd);
+      freeaddrinfo(res);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return -1;
+}
+
+}  // namespace
+
+SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels)
+    : o_(options), lcm_(lcm), ch_(channels) {
+  boot_id_ = wallUtime();
+}
+
+SerialBridge::~SerialBridge() {
+  if (fd_ >= 0) close(fd_);
+  if (step_log_ != nullptr) std::fclose(step_log_);
+}
+
+void SerialBridge::send(link::MessageId id, const std::uint8_t* payload, std::size_t size) {
+  std::uint8_t frame[link::kMaxFrame];
+  const std::size_t n = link::encodeFrame(id, tx_seq_++, payload, size, frame, sizeof frame);
+  std::size_t done = 0;
+  while (done < n) {
+    const ssize_t w = ::send(fd_, frame + done, n - done, MSG_NOSIGNAL);
+    if (w <= 0) return;  // a broken link shows up in poll()
+    done += static_cast<std::size_t>(w);
+  }
+}
+
+bool SerialBridge::start() {
+  fd_ = connectTcp(o_.endpoint, o_.connect_timeout_s);
+  if (fd_ == -2) {
+    std::cerr << "airtube-hil: --serial wants tcp:HOST:PORT, got '" << o_.endpoint << "'\n";
+    return false;
+  }
+  if (fd_ < 0) {
+    std::cerr << "airtube-hil: cannot connect to the firmware's UART at " << o_.endpoint
+              << " within " << o_.connect_timeout_s << " s (is qemu-system-arm running?)\n";
+    return false;
+  }
+  if (!o_.step_log.empty()) {
+    step_log_ = std::fopen(o_.step_log.c_str(), "w");
+    if (step_log_ == nullptr) {
+      std::cerr << "airtube-hil: cannot write " << o_.step_log << "\n";
+      return false;
+    }
+    std::fprintf(step_log_, "state_utime,ticks,tick_hz,instructions,estimated_us,iterations,"
+                            "solver_status,flags,stack_peak_bytes,precision_bytes\n");
+  }
+  route::LocalRoute local;
+  route::RouteDescription d;
+  try {
+    local = route::projectRoute(route::readRouteFile(o_.route_file));
+    d = route::makeRouteDescription(local, o_.route_file);
+  } catch (const route::RouteError& e) {
+    std::cerr << "airtube-hil: " << e.what() << "\n";
+    return false;
+  }
+  link::RouteLimitsMsg limits;
+  limits.cruise_altitude_m = d.limits.cruise_altitude_m;
+  limits.cruise_speed_mps = d.limits.cruise_speed_mps;
+  limits.max_accel_mps2 = d.limits.max_accel_mps2;
+  limits.max_climb_mps = d.limits.max_climb_mps;
+  limits.dwell_s = d.limits.dwell_s;
+  sendMsg(limits);
+  for (int i = 0; i < d.num_stops; ++i) {
+    link::RouteStopMsg stop;
+    stop.index = static_cast<std::uint8_t>(i);
+    stop.x_m = d.stop[i].x;
+    stop.y_m = d.stop[i].y;
+    std::memcpy(stop.name, d.stop_name[i], sizeof stop.name);
+    sendMsg(stop);
+    for (int v = 0; v < d.num_via[i]; ++v) {
+      link::RouteViaMsg via;
+      via.stop = static_cast<std::uint8_t>(i);
+      via.via = static_cast<std::uint8_t>(v);
+      via.x_m = d.via[i][v].x;
+      via.y_m = d.via[i][v].y;
+      via.z_m = d.via[i][v].z;
+      sendMsg(via);
+    }
+  }
+  link::RouteCommitMsg commit;
+  commit.num_stops = static_cast<std::uint8_t>(d.num_stops);
+  commit.profile = o_.profile == "seed" ? 1 : 0;
+  commit.tube_radius_m = std::isnan(o_.tube_radius_m) ? local.spec.tube_radius_m : o_.tube_radius_m;
+  commit.attitude_limit_deg = o_.attitude_limit_deg;
+  commit.landing_tolerance_m = o_.landing_tolerance_m;
+  sendMsg(commit);
+  last_rx_s_ = nowS();
+  while (!have_ack_) {
+    if (!poll()) return false;
+    if (nowS() - last_rx_s_ > 20) {
+      std::cerr << "airtube-hil: the firmware did not acknowledge the route within 20 s\n";
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (!ack_ok_) return false;
+  lcm_.subscribe(ch_.state(), &SerialBridge::onState, this);
+  heartbeat(ProcessState::kRunning, 0);
+  return true;
+}
+
+bool SerialBridge::poll() {
+  std::uint8_t buf[4096];
+  for (;;) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) break;
+    const ssize_t n = recv(fd_, buf, sizeof buf, 0);
+    // QEMU writes the UART a byte at a time, and its socket may delay small writes until they
+    // are acknowledged (Nagle); acknowledging at once keeps a step from waiting 40 ms for the
+    // delayed ACK.
+    const int one = 1;
+    setsockopt(fd_, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
+    if (n <= 0) {
+      std::cerr << "airtube-hil: the serial link to the firmware closed\n";
+      return false;
+    }
+    last_rx_s_ = nowS();
+    for (ssize_t i = 0; i < n; ++i) {
+      if (decoder_.push(buf[i], frame_)) handleFrame(frame_);
+    }
+  }
+  static double last_beat = 0;
+  if (nowS() - last_beat > 1.0) {
+    heartbeat(landed_ ? ProcessState::kFinished : ProcessState::kRunning, last_utime_);
+    last_beat = nowS();
+  }
+  if (have_ack_ && !landed_ && states_sent_ > 0 && nowS() - last_rx_s_ > o_.link_timeout_s) {
+    std::cerr << "airtube-hil: no byte from the firmware for " << o_.link_timeout_s << " s\n";
+    return false;
+  }
+  return true;
+}
+
+void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  airtube::vehicle_state_t m;
+  if (!decodeChecked(rbuf, m)) {
+    ++bad_payloads_;
+    return;
+  }
+  link::StateMsg s;
+  s.utime = m.utime;
+  for (int i = 0; i < 3; ++i) {
+    s.x[i] = m.position_m[i];
+    s.x[3 + i] = m.velocity_mps[i];
+    s.x[6 + i] = m.euler_rad[i];
+    s.x[9 + i] = m.body_rate_radps[i];
+  }
+  s.on_ground = m.on_ground ? 1 : 0;
+  for (double v : s.x) {
+    if (!std::isfinite(v)) {
+      ++bad_payloads_;  // never sent down the wire: the firmware would refuse it anyway
+      return;
+    }
+  }
+  sendMsg(s);
+  ++states_sent_;
+}
+
+void SerialBridge::sendTelemetry(std::int64_t utime, std::uint8_t armed_mask) {
+  link::TelemetryMsg t;
+  t.utime = utime;
+  t.armed_mask = armed_mask;
+  sendMsg(t);
+}
+
+void SerialBridge::handleFrame(const link::Frame& f) {
+  switch (static_cast<link::MessageId>(f.id)) {
+    case link::MessageId::kRouteAck: {
+      link::RouteAckMsg ack;
+      if (!ack.decode(f)) break;
+      have_ack_ = true;
+      ack_ok_ = ack.plan_error == 0 && ack.setup_error == 0;
+      if (!ack_ok_) {
+        std::cerr << "airtube-hil: the firmware refused the route: plan error "
+                  << int(ack.plan_error) << ", controller set-up error " << int(ack.setup_error)
+                  << "\n";
+      } else {
+        std::fprintf(stderr,
+                     "airtube-hil: firmware ready (%s controller), plan of %.0f s\n",
+                     ack.precision_bytes == 4 ? "float" : "double", ack.plan_duration_s);
+      }
+      return;
+    }
+    case link::MessageId::kCommand: {
+      link::CommandMsg c;
+      if (!c.decode(f)) break;
+      airtube::esc_command_t cmd{};
+      cmd.utime = c.state_utime;
+      cmd.seq = c.state_utime / 100000;  // one per step: a repeat is recognised by the bridge
+      cmd.state_utime = c.state_utime;
+      for (int i = 0; i < 4; ++i) cmd.dshot[i] = static_cast<std::int16_t>(c.dshot[i]);
+      cmd.armed = c.armed != 0;
+      ++commands_;
+      if (on_command_) on_command_(cmd);
+      return;
+    }
+    case link::MessageId::kStatus: {
+      link::StatusMsg st;
+      if (!st.decode(f)) break;
+      const double ns_per_tick = 1e9 / static_cast<double>(st.tick_hz ? st.tick_hz : 1);
+      const double instructions = st.step_ticks * ns_per_tick / static_cast<double>(1 << o_.icount_shift);
+      const double estimated_us = instructions * o_.cycles_per_instruction / o_.cpu_hz * 1e6;
+      airtube::controller_status_t s{};
+      s.utime = st.state_utime;
+      s.seq = status_seq_++;
+      s.state_utime = st.state_utime;
+      s.solve_us = estimated_us;
+      s.iterations = st.iterations;
+      s.solver_status = static_cast<std::int8_t>(st.solver_status);
+      s.fallback = (st.flags & link::StatusMsg::kFallback) != 0;
+      s.holding = (st.flags & link::StatusMsg::kHolding) != 0;
+      s.landed = (st.flags & link::StatusMsg::kLanded) != 0;
+      s.leg = st.leg;
+      s.active_state_bounds = st.active_state_bounds;
+      s.messages_dropped = st.rx_dropped;
+      s.step_instructions = static_cast<std::int64_t>(instructions);
+      s.stack_peak_bytes = static_cast<std::int32_t>(st.stack_peak_bytes);
+      if (st.state_utime != last_utime_) {
+        if (step_log_ != nullptr && !s.landed) {
+          std::fprintf(step_log_, "%lld,%u,%u,%.0f,%.3f,%u,%u,%u,%u,%u\n",
+                       static_cast<long long>(st.state_utime), st.step_ticks, st.tick_hz,
+                       instructions, estimated_us, st.iterations, st.solver_status, st.flags,
+                       st.stack_peak_bytes, st.precision_bytes);
+        }
+        if (static_cast<std::int64_t>(instructions) > max_instructions_ && !s.landed) {
+          max_instructions_ = static_cast<std::int64_t>(instructions);
+        }
+        if (st.stack_peak_bytes > max_stack_) max_stack_ = st.stack_peak_bytes;
+      }
+      last_utime_ = st.state_utime;
+      lcm_.publish(ch_.controllerStatus(), &s);
+      if (s.landed) {
+        landed_ = true;
+        heartbeat(ProcessState::kFinished, st.state_utime);
+      }
+      return;
+    }
+    default:
+      break;
+  }
+  ++bad_payloads_;
+}
+
+void SerialBridge::heartbeat(ProcessState state, std::int64_t utime) {
+  airtube::heartbeat_t hb{};
+  hb.utime = utime;
+  hb.wall_utime = wallUtime();
+  hb.seq = heartbeat_seq_++;
+  hb.process = static_cast<std::int8_t>(Process::kFlightComputer);
+  hb.state = static_cast<std::int8_t>(state);
+  hb.boot_id = boot_id_;
+  lcm_.publish(ch_.heartbeat("FC"), &hb);
+}
+
+void SerialBridge::printSummary() const {
+  const link::LinkCounters& c = decoder_.counters();
+  std::fprintf(stderr,
+               "airtube-hil: serial link: %lld states sent, %lld commands, %u frames ok, %u bad "
+               "CRC, %u bad length, %u unknown id, %u out of order, %lld bad payloads; worst step "
+               "%lld instructions (%.2f ms at %.0f MHz, %.1f cycles/instruction: an estimate), "
+               "stack peak %u bytes\n",
+               static_cast<long long>(states_sent_), static_cast<long long>(commands_),
+               c.frames_ok, c.bad_crc, c.bad_length, c.unknown_id, c.out_of_order,
+               static_cast<long long>(bad_payloads_), static_cast<long long>(max_instructions_),
+               max_instructions_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3, o_.cpu_hz / 1e6,
+               o_.cycles_per_instruction, max_stack_);
+}
+
+}  // namespace airtube::hil

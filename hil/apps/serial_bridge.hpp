@@ -1,0 +1,79 @@
+#pragma once
+// Processor in the loop: the bridge's side of the serial link to the firmware image (QEMU's
+// UART as a TCP server). It sends the route, forwards each LCM state down the wire, runs the
+// firmware's DShot commands through the ESC model, and speaks for the flight computer on LCM
+// (its heartbeat and controller status, with the step's instruction count).
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <lcm/lcm-cpp.hpp>
+#include <string>
+
+#include "airtube/esc_command_t.hpp"
+#include "airtube/firmware/link/link_messages.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+
+namespace airtube::hil {
+
+struct SerialOptions {
+  std::string endpoint;  ///< tcp:HOST:PORT
+  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  std::string profile = "default";
+  double tube_radius_m = NAN;
+  double attitude_limit_deg = 30;
+  double landing_tolerance_m = 2;
+  double connect_timeout_s = 20;
+  double link_timeout_s = 30;  ///< no byte from the firmware for this long: the link is dead
+  /// Instructions to time on a 480 MHz Cortex-M7: QEMU's -icount shift=S gives 2^S ns of
+  /// virtual time per instruction; the M7 is dual-issue, but double-precision FP (3-cycle
+  /// multiply-add latency) and flash wait states make 1.5 cycles per instruction a conservative
+  /// figure. The result is an estimate, not a measurement of silicon.
+  int icount_shift = 0;
+  double cycles_per_instruction = 1.5;
+  double cpu_hz = 480e6;
+  std::string step_log;  ///< CSV of every step's timing (optional)
+};
+
+class SerialBridge {
+ public:
+  SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels);
+  ~SerialBridge();
+  /// Connects, sends the route, waits for the firmware's acknowledgement. Prints why on failure.
+  bool start();
+  /// Reads what the firmware sent; false when the link is broken or silent too long.
+  bool poll();
+  void sendTelemetry(std::int64_t utime, std::uint8_t armed_mask);
+  void printSummary() const;
+
+  std::function<void(const airtube::esc_command_t&)> on_command_;
+
+ private:
+  void send(link::MessageId id, const std::uint8_t* payload, std::size_t size);
+  template <typename Msg>
+  void sendMsg(const Msg& m) {
+    std::uint8_t payload[link::kMaxPayload];
+    const std::size_t n = m.encode(payload, sizeof payload);
+    send(Msg::kId, payload, n);
+  }
+  void onState(const lcm::ReceiveBuffer* rbuf, const std::string&);
+  void handleFrame(const link::Frame& f);
+  void heartbeat(ProcessState state, std::int64_t utime);
+
+  SerialOptions o_;
+  lcm::LCM& lcm_;
+  Channels ch_;
+  int fd_ = -1;
+  link::FrameDecoder decoder_;
+  link::Frame frame_;
+  std::uint8_t tx_seq_ = 0;
+  std::int64_t command_seq_ = 0, status_seq_ = 0, heartbeat_seq_ = 0, boot_id_ = 0;
+  std::int64_t states_sent_ = 0, commands_ = 0, bad_payloads_ = 0, last_utime_ = -1;
+  double last_rx_s_ = 0;
+  bool landed_ = false, ack_ok_ = false, have_ack_ = false;
+  std::FILE* step_log_ = nullptr;
+  std::int64_t max_instructions_ = 0;
+  std::uint32_t max_stack_ = 0;
+};
+
+}  // namespace airtube::hil

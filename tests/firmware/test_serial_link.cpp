@@ -1,0 +1,135 @@
+// The serial link: CRC check value, byte-exact frames from hil/PROTOCOL.md, and every kind of
+// bad frame dropped and counted.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "airtube/firmware/link/link_messages.hpp"
+
+using namespace airtube::link;
+
+namespace {
+
+std::vector<std::uint8_t> frameOf(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
+                                  std::size_t n) {
+  std::vector<std::uint8_t> out(kMaxFrame);
+  out.resize(encodeFrame(id, seq, payload, n, out.data(), out.size()));
+  return out;
+}
+
+template <typename Msg>
+std::vector<std::uint8_t> frameOf(const Msg& m, std::uint8_t seq) {
+  std::uint8_t payload[kMaxPayload];
+  const std::size_t n = m.encode(payload, sizeof payload);
+  return frameOf(Msg::kId, seq, payload, n);
+}
+
+int feed(FrameDecoder& d, const std::vector<std::uint8_t>& bytes, Frame& last) {
+  int frames = 0;
+  for (std::uint8_t b : bytes) frames += d.push(b, last) ? 1 : 0;
+  return frames;
+}
+
+}  // namespace
+
+TEST_CASE("CRC-16/CCITT-FALSE check value", "[link]") {
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  CHECK(crc16Ccitt(check, sizeof check) == 0x29B1);
+}
+
+TEST_CASE("frames match the byte-exact examples of PROTOCOL.md", "[link]") {
+  TelemetryMsg t;
+  t.utime = 1234500000;
+  t.armed_mask = 0x0F;
+  CHECK(frameOf(t, 7) == std::vector<std::uint8_t>{0xA5, 0x5A, 0x09, 0x04, 0x07, 0xA0, 0xF9, 0x94,
+                                                   0x49, 0x00, 0x00, 0x00, 0x00, 0x0F, 0x53, 0x0A});
+  CommandMsg c;
+  c.state_utime = 100000;
+  c.dshot[0] = 0x82C6;
+  c.dshot[1] = 0x0606;
+  c.dshot[2] = 0x0000;
+  c.dshot[3] = 0xFFFF;
+  c.armed = 1;
+  CHECK(frameOf(c, 0) ==
+        std::vector<std::uint8_t>{0xA5, 0x5A, 0x11, 0x02, 0x00, 0xA0, 0x86, 0x01, 0x00, 0x00, 0x00,
+                                  0x00, 0x00, 0xC6, 0x82, 0x06, 0x06, 0x00, 0x00, 0xFF, 0xFF, 0x01,
+                                  0x96, 0xC6});
+  StateMsg s;
+  s.utime = 2500000;
+  const double x[12] = {1, -2, 100, 50, 0, 0, 0.01, -0.02, 0, 0, 0, 0};
+  for (int i = 0; i < 12; ++i) s.x[i] = x[i];
+  const std::vector<std::uint8_t> sf = frameOf(s, 200);
+  REQUIRE(sf.size() == 112);
+  CHECK(sf[2] == 0x69);
+  CHECK(sf[4] == 0xC8);
+  CHECK(sf[110] == 0x1B);
+  CHECK(sf[111] == 0x16);
+  // Round trip.
+  FrameDecoder d;
+  Frame f;
+  REQUIRE(feed(d, sf, f) == 1);
+  StateMsg back;
+  REQUIRE(back.decode(f));
+  CHECK(back.utime == 2500000);
+  CHECK(back.x[7] == -0.02);
+}
+
+TEST_CASE("bad frames are dropped and counted, the stream resynchronises", "[link]") {
+  TelemetryMsg t;
+  t.utime = 5;
+  t.armed_mask = 3;
+  FrameDecoder d;
+  Frame f;
+  std::vector<std::uint8_t> good = frameOf(t, 1);
+  // Noise before a frame.
+  std::vector<std::uint8_t> stream = {0x00, 0xA5, 0x13, 0x5A};
+  stream.insert(stream.end(), good.begin(), good.end());
+  CHECK(feed(d, stream, f) == 1);
+  CHECK(d.counters().bytes_skipped == 3);  // 00, 13, 5A (the lone A5 was taken for a sync)
+  // A flipped payload bit: bad CRC.
+  std::vector<std::uint8_t> bad = frameOf(t, 2);
+  bad[8] ^= 0x10;
+  CHECK(feed(d, bad, f) == 0);
+  CHECK(d.counters().bad_crc == 1);
+  // A length above 200.
+  CHECK(feed(d, {0xA5, 0x5A, 0xF0, 0x04, 0x03}, f) == 0);
+  CHECK(d.counters().bad_length == 1);
+  // An unknown id with a correct CRC.
+  const std::uint8_t payload[1] = {0};
+  std::vector<std::uint8_t> unknown = frameOf(static_cast<MessageId>(0x7E), 3, payload, 1);
+  CHECK(feed(d, unknown, f) == 0);
+  CHECK(d.counters().unknown_id == 1);
+  // A repeat and a frame from the past: out of order.
+  CHECK(feed(d, frameOf(t, 4), f) == 1);
+  CHECK(feed(d, frameOf(t, 4), f) == 0);
+  CHECK(feed(d, frameOf(t, 200), f) == 0);  // 196 ahead = 60 behind
+  CHECK(d.counters().out_of_order == 2);
+  // Wrap-around is in order.
+  FrameDecoder w;
+  CHECK(feed(w, frameOf(t, 255), f) == 1);
+  CHECK(feed(w, frameOf(t, 0), f) == 1);
+  CHECK(d.counters().frames_ok == 2);
+}
+
+TEST_CASE("payloads of the wrong size or with NaN are refused", "[link]") {
+  FrameDecoder d;
+  Frame f;
+  const std::uint8_t short_payload[4] = {1, 2, 3, 4};
+  REQUIRE(feed(d, frameOf(MessageId::kState, 1, short_payload, 4), f) == 1);
+  StateMsg s;
+  CHECK_FALSE(s.decode(f));
+  StateMsg nan_state;
+  nan_state.x[3] = NAN;
+  REQUIRE(feed(d, frameOf(nan_state, 2), f) == 1);
+  CHECK_FALSE(s.decode(f));
+  CommandMsg c;
+  CHECK_FALSE(c.decode(f));  // a STATE frame is not a COMMAND
+  RouteStopMsg stop;
+  stop.index = 1;
+  stop.name[0] = 'A';
+  REQUIRE(feed(d, frameOf(stop, 3), f) == 1);
+  RouteStopMsg back;
+  REQUIRE(back.decode(f));
+  CHECK(back.name[0] == 'A');
+  CHECK(back.name[1] == '\0');
+}

@@ -1,0 +1,55 @@
+/* Memory of QEMU's mps2-an500 (Cortex-M7): code at 0x0 (4 MiB), RAM at 0x20000000 (4 MiB).
+   No heap: nothing here defines `end` for an sbrk, and the link wraps malloc & co. to nothing.
+   The stack is the last 64 KiB of RAM, painted at start for the high-water mark. */
+ENTRY(Reset_Handler)
+
+MEMORY
+{
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
+}
+
+_stack_size = 64K;
+
+SECTIONS
+{
+  .isr_vector : { KEEP(*(.isr_vector)) } > FLASH
+  .text : {
+    *(.text*)
+    *(.rodata*)
+    KEEP(*(.init))
+    KEEP(*(.fini))
+  } > FLASH
+  .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+  .preinit_array : {
+    __preinit_array_start = .;
+    KEEP(*(.preinit_array*))
+    __preinit_array_end = .;
+  } > FLASH
+  .init_array : {
+    __init_array_start = .;
+    KEEP(*(SORT(.init_array.*)))
+    KEEP(*(.init_array*))
+    __init_array_end = .;
+  } > FLASH
+  _sidata = LOADADDR(.data);
+  .data : ALIGN(8) {
+    _sdata = .;
+    *(.data*)
+    . = ALIGN(8);
+    _edata = .;
+  } > RAM AT > FLASH
+  .bss (NOLOAD) : ALIGN(8) {
+    _sbss = .;
+    *(.bss*)
+    *(COMMON)
+    . = ALIGN(8);
+    _ebss = .;
+  } > RAM
+  .stack (NOLOAD) : ALIGN(8) {
+    _sstack = .;
+    . = . + _stack_size;
+    . = ALIGN(8);
+    _estack = .;
+  } > RAM
+}
