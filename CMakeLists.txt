@@ -29,6 +29,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)
 
+# A cross build that can run its binaries (aarch64 under qemu-aarch64) also builds and runs the
+# firmware's unit tests.
+if(AIRTUBE_FIRMWARE_ONLY AND CMAKE_CROSSCOMPILING_EMULATOR AND AIRTUBE_BUILD_TESTS)
+  set(AIRTUBE_FIRMWARE_TESTS_ONLY ON)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
 if(NOT AIRTUBE_FIRMWARE_ONLY)
   # Host-only libraries. Debian's GeographicLib ships a find module, not a config file.
   list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

@@ -27,6 +27,9 @@ function(airtube_add_test name)
 endfunction()
 
 add_subdirectory(firmware)
+if(AIRTUBE_FIRMWARE_TESTS_ONLY)
+  return()  # cross build: the firmware's tests only
+endif()
 add_subdirectory(sim)
 add_subdirectory(hil)
 add_subdirectory(lcm)

@@ -14,6 +14,10 @@ airtube_add_test(airtube_firmware_tests
 target_compile_definitions(airtube_firmware_tests PRIVATE EIGEN_NO_MALLOC)
 
 # The QP solver: random problems against a dense reference, degenerate cases, warm starts.
+# (Not in the aarch64 cross build: its template instantiations take minutes to compile twice.)
+if(AIRTUBE_FIRMWARE_TESTS_ONLY)
+  return()
+endif()
 add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp
                                                ../support/dense_ocp.cpp)
 target_include_directories(airtube_solver_test_support PUBLIC ../support solver)

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <limits>
 
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/matrix_exponential.hpp"
@@ -34,7 +35,10 @@ TEMPLATE_TEST_CASE("forward Euler is z + Ts dz", "[model][linear]", float, doubl
   const auto d = discretize(c, S(0.1), Discretization::kForwardEuler);
   CHECK(d.dt_s == S(0.1));
   CHECK((d.a - (StateMatrix<S>::Identity() + S(0.1) * c.a)).cwiseAbs().maxCoeff() == 0);
-  CHECK((d.b - S(0.1) * c.b).cwiseAbs().maxCoeff() == 0);
+  // Within one rounding of the product: targets with fused multiply-add (aarch64, the M7) may
+  // contract this difference into an FMA that keeps the product's rounding error.
+  const S tol = std::numeric_limits<S>::epsilon() * S(0.1) * c.b.cwiseAbs().maxCoeff();
+  CHECK((d.b - S(0.1) * c.b).cwiseAbs().maxCoeff() <= tol);
   CHECK(d.c(kVelZ) == Approx(-0.981));
 }
 

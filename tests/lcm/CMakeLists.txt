@@ -8,3 +8,12 @@ endforeach()
 foreach(program airtube-sim airtube-fc airtube-hil airtube-report airtube-lcm-noise)
   add_test(NAME lcm:${program}_help COMMAND ${program} --help)
 endforeach()
+
+# Processor in the loop (needs qemu-system-arm and the cortex-m7 image, built first by tools/test).
+find_program(AIRTUBE_QEMU_ARM qemu-system-arm)
+if(AIRTUBE_QEMU_ARM)
+  add_test(NAME pil:short_route
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh pil ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(pil:short_route PROPERTIES TIMEOUT 300)
+endif()

@@ -96,6 +96,21 @@ case "$mode" in
     python3 -c "import sys; sys.exit(0 if 0 < $lat < 100 else 1)" || fail "latency median $lat ms"
     [[ $(report "$work/run" "['tube_violation_steps']") == 0 ]] || fail "left the tube"
     ;;
+  pil)
+    # Processor in the loop: the Cortex-M7 image in QEMU flies the short route; it must agree
+    # with the host's lockstep flight (measured: identical, because the only path from the
+    # controller to the plant is the quantised DShot word).
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    fly --out "$work/pil" --pil --fw-image "$image"
+    clean_flight "$work/pil"
+    [[ -s "$work/pil/m7_steps.csv" ]] || fail "no step timing"
+    grep -q "0 bad CRC, 0 bad length, 0 unknown id, 0 out of order" "$work/pil/hil.log" ||
+      fail "link errors: $(cat "$work/pil/hil.log")"
+    fly --out "$work/host"
+    "$src/tools/compare-runs" "$work/host" "$work/pil" --tol 1e-6 ||
+      fail "the M7 flight differs from the host flight"
+    ;;
   startup_timeout)
     rc=0
     "$bin/sim/airtube-sim" --prefix "$prefix" --start-timeout 1 2>"$work/err" || rc=$?
