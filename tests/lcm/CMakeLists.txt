@@ -1,5 +1,5 @@
 # Integration tests over LCM (UDP multicast on loopback): the three programs in lockstep.
-foreach(mode lockstep determinism corruption drops_latency garbage bridge_restart realtime_failsafe startup_timeout)
+foreach(mode lockstep determinism corruption drops_latency garbage bridge_restart sim_restart realtime_failsafe startup_timeout)
   add_test(NAME lcm:${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})

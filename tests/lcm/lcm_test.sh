@@ -111,6 +111,27 @@ case "$mode" in
     "$src/tools/compare-runs" "$work/host" "$work/pil" --tol 1e-6 ||
       fail "the M7 flight differs from the host flight"
     ;;
+  sim_restart)
+    # The simulator dies mid-flight and a new one starts: the flight computer and the bridge see
+    # its new boot id, reset, and the flight is flown again from the start to the landing.
+    common=(--prefix "$prefix")
+    "$bin/hil/airtube-hil" "${common[@]}" --latency-ms 2 --idle-timeout 60 >"$work/hil.log" 2>&1 &
+    hil=$!
+    "$bin/tools/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
+    fc=$!
+    "$bin/sim/airtube-sim" "${common[@]}" >"$work/sim1.log" 2>&1 &
+    sim=$!
+    sleep 2
+    kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
+    wait "$sim" 2>/dev/null || true
+    timeout 120 "$bin/sim/airtube-sim" "${common[@]}" >"$work/sim2.log" 2>&1 ||
+      fail "the second simulator failed: $(cat "$work/sim2.log")"
+    fc_rc=0; wait "$fc" || fc_rc=$?
+    hil_rc=0; wait "$hil" || hil_rc=$?
+    [[ $fc_rc -eq 0 && $hil_rc -eq 0 ]] || fail "fc $fc_rc, hil $hil_rc: $(cat "$work/fc.log" "$work/hil.log")"
+    grep -q "landed after .* 1 simulator restarts" "$work/fc.log" || fail "$(cat "$work/fc.log")"
+    grep -q "the simulator restarted; ESCs reset" "$work/hil.log" || fail "$(cat "$work/hil.log")"
+    ;;
   startup_timeout)
     rc=0
     "$bin/sim/airtube-sim" --prefix "$prefix" --start-timeout 1 2>"$work/err" || rc=$?
