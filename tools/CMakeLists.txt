@@ -10,6 +10,7 @@ add_library(airtube_flight STATIC flight/flight.cpp flight/flight_report.cpp)
 target_include_directories(airtube_flight PUBLIC flight)
 target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route airtube_hil
                                      PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube_flight)
 
 add_executable(airtube-fly flight/main.cpp)

@@ -176,7 +176,11 @@ class Bridge {
     have_last_ = true;
     // Telemetry first: on loopback it then reaches the flight computer before the next state,
     // which the simulator sends only after these forces (so re-arming stays deterministic).
-    publishTelemetry(cmd.state_utime);
+    // KISS telemetry answers a request (the telemetry bit of a frame); the flight computer asks
+    // every tenth command, which keeps the message rate down for the logger.
+    bool requested = false;
+    for (int i = 0; i < 4; ++i) requested = escs_.esc(i).takeTelemetryRequest() || requested;
+    if (requested) publishTelemetry(cmd.state_utime);
     if (before_forces_) before_forces_(cmd.state_utime, armedMask());
     publishWithFaults(forces_channel_, out);
   }
@@ -200,7 +204,6 @@ class Bridge {
     t.seq = telemetry_seq_++;
     for (int i = 0; i < 4; ++i) {
       hil::Esc& esc = escs_.esc(i);
-      esc.takeTelemetryRequest();
       const hil::EscTelemetry v = esc.telemetry();
       t.erpm[i] = v.erpm_hundreds * 100;
       t.temperature_c[i] = v.temperature_c;
@@ -240,14 +243,8 @@ class Bridge {
   }
 
   void heartbeat(hil::ProcessState state) {
-    airtube::heartbeat_t hb{};
-    hb.utime = last_forces_.utime;
-    hb.wall_utime = hil::wallUtime();
-    hb.seq = heartbeat_seq_++;
-    hb.process = static_cast<std::int8_t>(hil::Process::kBridge);
-    hb.state = static_cast<std::int8_t>(state);
-    hb.boot_id = boot_id_;
-    lcm_.publish(heartbeat_channel_, &hb);
+    hil::publishHeartbeat(lcm_, heartbeat_channel_, hil::Process::kBridge, state,
+                          last_forces_.utime, heartbeat_seq_, boot_id_);
   }
 
   lcm::LCM& lcm_;

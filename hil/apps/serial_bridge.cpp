@@ -295,14 +295,8 @@ void SerialBridge::handleFrame(const link::Frame& f) {
 }
 
 void SerialBridge::heartbeat(ProcessState state, std::int64_t utime) {
-  airtube::heartbeat_t hb{};
-  hb.utime = utime;
-  hb.wall_utime = wallUtime();
-  hb.seq = heartbeat_seq_++;
-  hb.process = static_cast<std::int8_t>(Process::kFlightComputer);
-  hb.state = static_cast<std::int8_t>(state);
-  hb.boot_id = boot_id_;
-  lcm_.publish(ch_.heartbeat("FC"), &hb);
+  publishHeartbeat(lcm_, ch_.heartbeat("FC"), Process::kFlightComputer, state, utime,
+                   heartbeat_seq_, boot_id_);
 }
 
 void SerialBridge::printSummary() const {

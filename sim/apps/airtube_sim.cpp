@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <algorithm>
 #include <iostream>
+#include <thread>
 #include <vector>
 
 #include "airtube/heartbeat_t.hpp"
@@ -31,6 +32,7 @@ struct Options {
   double start_timeout_s = 20;  ///< wall time to wait for the other two processes
   std::string inertia = "table1";
   bool realtime = false;  ///< run on the wall clock instead of lockstep
+  double max_rate_hz = 0;  ///< lockstep: at most this many steps a wall second (0: no limit)
   sim::WindConfig wind;
   bool quiet = false;
 };
@@ -70,6 +72,12 @@ class Simulator {
       if (fc_finished_) break;
       if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
       plant_.advance(forces_, o_.period_s);
+      if (o_.max_rate_hz > 0) {
+        // Pace the lockstep so that lcm-logger, which nobody waits for, keeps up.
+        const auto due = wall_start + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>((k + 1) / o_.max_rate_hz));
+        std::this_thread::sleep_until(due);
+      }
     }
     if (result == 0 && !fc_finished_) {
       std::cerr << "airtube-sim: stopped at the time limit of " << o_.max_time_s
@@ -257,14 +265,8 @@ class Simulator {
   }
 
   void heartbeat(hil::ProcessState state, std::int64_t utime) {
-    airtube::heartbeat_t hb{};
-    hb.utime = utime;
-    hb.wall_utime = hil::wallUtime();
-    hb.seq = heartbeat_seq_++;
-    hb.process = static_cast<std::int8_t>(hil::Process::kSim);
-    hb.state = static_cast<std::int8_t>(state);
-    hb.boot_id = boot_id_;
-    lcm_.publish(heartbeat_channel_, &hb);
+    hil::publishHeartbeat(lcm_, heartbeat_channel_, hil::Process::kSim, state, utime,
+                          heartbeat_seq_, boot_id_);
   }
 
   lcm::LCM& lcm_;
@@ -288,14 +290,18 @@ std::string multicastHint() {
          "  (or use another LCM URL, e.g. --lcm-url memq:// inside one process).";
 }
 
+/// Receives the loopback check's message (at namespace scope: LCM's subscription template and
+/// UBSan's vptr check disagree about classes local to a function).
+struct LoopbackCatcher {
+  bool got = false;
+  void on(const lcm::ReceiveBuffer*, const std::string&) { got = true; }
+};
+
 /// Publishes a heartbeat on a private channel and waits up to 2 s for it to come back.
 bool checkLoopback(lcm::LCM& lcm, const Options& o) {
-  struct Catcher {
-    bool got = false;
-    void on(const lcm::ReceiveBuffer*, const std::string&) { got = true; }
-  } catcher;
+  LoopbackCatcher catcher;
   const std::string channel = o.prefix + "LCM_CHECK";
-  lcm::Subscription* sub = lcm.subscribe(channel, &Catcher::on, &catcher);
+  lcm::Subscription* sub = lcm.subscribe(channel, &LoopbackCatcher::on, &catcher);
   airtube::heartbeat_t hb{};
   const auto start = Clock::now();
   while (!catcher.got && std::chrono::duration<double>(Clock::now() - start).count() < 2.0) {
@@ -335,6 +341,9 @@ int main(int argc, char** argv) {
   app.add_option("--gust-tau", o.wind.gust_tau_s, "gust correlation time, s")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--wind-seed", o.wind.seed, "seed of the gusts")->capture_default_str();
+  app.add_option("--max-rate", o.max_rate_hz,
+                 "lockstep: at most this many steps a wall second (0: as fast as possible)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_flag("--realtime", o.realtime,
                "run on the wall clock (one period per 100 ms) instead of lockstep");
   app.add_flag("--quiet", o.quiet, "no summary");

@@ -15,7 +15,9 @@ target_compile_definitions(airtube_firmware_tests PRIVATE EIGEN_NO_MALLOC)
 
 # The QP solver: random problems against a dense reference, degenerate cases, warm starts.
 # (Not in the aarch64 cross build: its template instantiations take minutes to compile twice.)
-if(AIRTUBE_FIRMWARE_TESTS_ONLY)
+# Nor in the sanitizer build: they take ten minutes to compile instrumented, and the solver runs
+# under the sanitizers anyway inside the controller, flight, application and no-allocation tests.
+if(AIRTUBE_FIRMWARE_TESTS_ONLY OR AIRTUBE_SANITIZE)
   return()
 endif()
 add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp

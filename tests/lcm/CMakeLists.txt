@@ -1,9 +1,19 @@
 # Integration tests over LCM (UDP multicast on loopback): the three programs in lockstep.
-foreach(mode lockstep determinism corruption drops_latency garbage bridge_restart sim_restart realtime_failsafe startup_timeout)
+# Under the sanitizers only the flights that feed every decoder (clean, corrupted, garbage) run
+# again: the timing- and restart-tests exercise no other code and take minutes there.
+if(AIRTUBE_SANITIZE)
+  set(AIRTUBE_LCM_MODES lockstep corruption garbage startup_timeout)
+else()
+  set(AIRTUBE_LCM_MODES lockstep determinism corruption drops_latency garbage bridge_restart
+      sim_restart realtime_failsafe startup_timeout)
+endif()
+foreach(mode ${AIRTUBE_LCM_MODES})
   add_test(NAME lcm:${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400)
+  # One at a time and alone: lcm-logger must keep up with thousands of messages a second, and
+  # it loses bursts when the solver tests hold both cores (the report then counts the gaps).
+  set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 endforeach()
 foreach(program airtube-sim airtube-fc airtube-hil airtube-report airtube-lcm-noise)
   add_test(NAME lcm:${program}_help COMMAND ${program} --help)
@@ -11,9 +21,9 @@ endforeach()
 
 # Processor in the loop (needs qemu-system-arm and the cortex-m7 image, built first by tools/test).
 find_program(AIRTUBE_QEMU_ARM qemu-system-arm)
-if(AIRTUBE_QEMU_ARM)
+if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
   add_test(NAME pil:short_route
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh pil ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  set_tests_properties(pil:short_route PROPERTIES TIMEOUT 300)
+  set_tests_properties(pil:short_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

@@ -8,6 +8,10 @@ work="$bin/lcm-tests/$mode"
 rm -rf "$work"
 mkdir -p "$work"
 route="$src/tools/routes/short_test.toml"
+# Behaviour, not speed, is tested here: pace the lockstep at x100 real time so that lcm-logger
+# keeps every message even while the machine is busy (measured: it then loses nothing with both
+# cores saturated by other work; at full speed it lost bursts of steps).
+export AIRTUBE_MAX_STEP_RATE=1000
 prefix="AIRTUBE_TEST_${mode^^}_"
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" --prefix "$prefix" --no-plots \
           --quiet --sim-timeout 300 "$@"; }
@@ -44,10 +48,11 @@ case "$mode" in
     [[ ${bad:-0} -gt 50 ]] || fail "expected corrupted words to be counted, got '${bad:-}'"
     ;;
   drops_latency)
+    route="$src/tools/routes/hop_test.toml"  # short: every step waits 20 ms
     fly --out "$work/run" --drop-rate 0.05 --latency-ms 20 --seed 5 --tube-radius 50
     clean_flight "$work/run"
     drops=$(sed -n 's/.* \([0-9]*\) injected drops.*/\1/p' "$work/run/hil.log")
-    [[ ${drops:-0} -gt 50 ]] || fail "expected injected drops, got '${drops:-}'"
+    [[ ${drops:-0} -gt 20 ]] || fail "expected injected drops, got '${drops:-}'"
     retries=$(sed -n 's/.*, \([0-9]*\) state retries.*/\1/p' "$work/run/sim.log")
     [[ ${retries:-0} -gt 0 ]] || fail "the simulator never retried"
     ;;

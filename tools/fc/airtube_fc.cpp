@@ -309,14 +309,8 @@ class FlightComputer {
   }
 
   void heartbeat(hil::ProcessState state, std::int64_t utime = -1) {
-    airtube::heartbeat_t hb{};
-    hb.utime = utime >= 0 ? utime : last_step_ * period_us_;
-    hb.wall_utime = hil::wallUtime();
-    hb.seq = heartbeat_seq_++;
-    hb.process = static_cast<std::int8_t>(hil::Process::kFlightComputer);
-    hb.state = static_cast<std::int8_t>(state);
-    hb.boot_id = boot_id_;
-    lcm_.publish(heartbeat_channel_, &hb);
+    hil::publishHeartbeat(lcm_, heartbeat_channel_, hil::Process::kFlightComputer, state,
+                          utime >= 0 ? utime : last_step_ * period_us_, heartbeat_seq_, boot_id_);
   }
 
   lcm::LCM& lcm_;
@@ -369,8 +363,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   route::LocalRoute local;
   try {
-    local = route::projectRoute(route::readRouteFile(route_file));
-    route::buildPlan(local, route_file, g_plan);
+    local = route::loadRoute(route_file, g_plan);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fc: " << e.what() << "\n";
     return 2;

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <cstdlib>
+#include <iostream>
 #include <stdexcept>
 
 namespace airtube::fly {
@@ -190,6 +192,23 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
     }
     if (!out) throw std::runtime_error("cannot write " + (root / "reference.csv").string());
   }
+}
+
+bool drawPlots(const std::string& dir, const std::string& program) {
+  auto quote = [](const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+  };
+  const std::string cmd = "/usr/bin/python3 " +
+                          quote(std::string(AIRTUBE_SOURCE_DIR) + "/tools/plot_flight.py") + " " +
+                          quote(dir);
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << program << ": plotting failed (the data in " << dir
+              << " is complete); command: " << cmd << "\n";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace airtube::fly

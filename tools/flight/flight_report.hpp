@@ -72,4 +72,8 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
 void writeRunFolder(const std::string& dir, const FlightReport& report, const FlightLog& log,
                     const route::RoutePlan& plan, const ReportContext& context);
 
+/// Draws the PNG plots of a run folder with tools/plot_flight.py (Debian's python3 and
+/// matplotlib). Returns false, after saying why on stderr, when that fails.
+bool drawPlots(const std::string& dir, const std::string& program);
+
 }  // namespace airtube::fly

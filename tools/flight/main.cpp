@@ -26,18 +26,6 @@ using namespace airtube;
 control::MpcController<double> g_controller;
 route::RoutePlan g_plan;
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
 void printProgress(const fly::StepRecord& s, double plan_duration_s, const route::RoutePlan& plan,
                    double distance_m, double wall_s, bool tty) {
   const double share = std::min(1.0, s.t_s / plan_duration_s);
@@ -107,8 +95,7 @@ int main(int argc, char** argv) {
 
   route::LocalRoute local;
   try {
-    local = route::projectRoute(route::readRouteFile(route_file));
-    route::buildPlan(local, route_file, g_plan);
+    local = route::loadRoute(route_file, g_plan);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fly: " << e.what() << "\n";
     return 2;
@@ -187,15 +174,6 @@ int main(int argc, char** argv) {
       report.max_pitch_deg, report.energy_kwh, report.solve_us.median, report.solve_us.max,
       report.fallbacks, report.wall_time_s);
   std::fflush(stdout);
-  if (!no_plots) {
-    const std::string cmd = "/usr/bin/python3 " +
-                            shellQuote(std::string(AIRTUBE_SOURCE_DIR) + "/tools/plot_flight.py") +
-                            " " + shellQuote(out_dir);
-    if (std::system(cmd.c_str()) != 0) {
-      std::cerr << "airtube-fly: plotting failed (the data in " << out_dir
-                << " is complete); command: " << cmd << "\n";
-      return 4;
-    }
-  }
+  if (!no_plots && !fly::drawPlots(out_dir, "airtube-fly")) return 4;
   return 0;
 }

@@ -29,12 +29,6 @@ bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
   return ev->data != nullptr && msg.decode(ev->data, 0, size) == size;
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,8 +57,7 @@ int main(int argc, char** argv) {
 
   route::LocalRoute local;
   try {
-    local = route::projectRoute(route::readRouteFile(route_file));
-    route::buildPlan(local, route_file, g_plan);
+    local = route::loadRoute(route_file, g_plan);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-report: " << e.what() << "\n";
     return 2;
@@ -239,14 +232,6 @@ int main(int argc, char** argv) {
               report.tube_violation_steps, report.fallbacks, report.wall_time_s,
               report.real_time_factor);
   std::fflush(stdout);
-  if (!no_plots) {
-    const std::string cmd = "/usr/bin/python3 " +
-                            shellQuote(std::string(AIRTUBE_SOURCE_DIR) + "/tools/plot_flight.py") +
-                            " " + shellQuote(out_dir);
-    if (std::system(cmd.c_str()) != 0) {
-      std::cerr << "airtube-report: plotting failed; command: " << cmd << "\n";
-      return 4;
-    }
-  }
+  if (!no_plots && !fly::drawPlots(out_dir, "airtube-report")) return 4;
   return 0;
 }

@@ -43,4 +43,10 @@ void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& pl
   if (e != PlanError::kOk) throw RouteError(source + ": cannot build the flight plan: " + toString(e));
 }
 
+LocalRoute loadRoute(const std::string& file, RoutePlan& plan) {
+  LocalRoute local = projectRoute(readRouteFile(file));
+  buildPlan(local, file, plan);
+  return local;
+}
+
 }  // namespace airtube::route

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "airtube/heartbeat_t.hpp"
+
 namespace airtube::hil {
 
 /// UDP multicast on loopback with ttl = 0: nothing leaves the machine.
@@ -46,6 +48,20 @@ inline std::int64_t wallUtime() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
+}
+
+/// Publishes one heartbeat of `process` (seq is the sender's counter, advanced here).
+inline void publishHeartbeat(lcm::LCM& lcm, const std::string& channel, Process process,
+                             ProcessState state, std::int64_t utime, std::int64_t& seq,
+                             std::int64_t boot_id) {
+  airtube::heartbeat_t hb{};
+  hb.utime = utime;
+  hb.wall_utime = wallUtime();
+  hb.seq = seq++;
+  hb.process = static_cast<std::int8_t>(process);
+  hb.state = static_cast<std::int8_t>(state);
+  hb.boot_id = boot_id;
+  lcm.publish(channel, &hb);
 }
 
 /// Waits for LCM traffic for at most timeout_ms; returns false on error.

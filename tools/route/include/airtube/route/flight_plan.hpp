@@ -17,4 +17,7 @@ RouteDescription makeRouteDescription(const LocalRoute& route, const std::string
 /// Builds the plan of `route` into `plan`. Throws RouteError with the plan's error.
 void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& plan);
 
+/// Reads, checks and projects a route file and builds its plan. Throws RouteError.
+LocalRoute loadRoute(const std::string& file, RoutePlan& plan);
+
 }  // namespace airtube::route
