@@ -30,6 +30,12 @@ airtube_strict_warnings(airtube_hil)
 add_library(airtube_lcm_bus INTERFACE)
 target_include_directories(airtube_lcm_bus INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_lcm_bus INTERFACE airtube_lcmtypes)
+if(AIRTUBE_SANITIZE)
+  # LCM 1.3's C++ header hands its subscription objects through the C library as void*; UBSan's
+  # vptr check then reports them as having an invalid vptr in every callback. Everything else
+  # (ASan and the rest of UBSan) stays on for the LCM programs.
+  target_compile_options(airtube_lcm_bus INTERFACE -fno-sanitize=vptr)
+endif()
 
 add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp)
 target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route CLI11::CLI11)
