@@ -142,3 +142,11 @@ TEST_CASE("a plan that needs more primitives than the capacity is refused", "[ro
   }
   CHECK(plan.build(d) == PlanError::kTooManyPrimitives);
 }
+
+TEST_CASE("landed: within the tolerance of the stop and slower than 0.5 m/s", "[route]") {
+  const Point3 stop{100, 200, 0};
+  CHECK(landedAt(stop, {101, 200, 0.5}, {0.1, 0, 0}, 2.0));
+  CHECK_FALSE(landedAt(stop, {102, 201, 0}, {0, 0, 0}, 2.0));   // 2.24 m away
+  CHECK_FALSE(landedAt(stop, {100, 200, 0}, {0, 0, -0.6}, 2.0));  // still sinking
+  CHECK(landedAt(stop, {100, 200, 0}, {0, 0, -0.6}, 2.0, 1.0));
+}

@@ -10,9 +10,8 @@ namespace airtube::fly {
 
 bool landedAt(const route::Point3& stop, const Eigen::Matrix<double, 12, 1>& x,
               const FlightOptions& options) {
-  const Eigen::Vector3d d(x(0) - stop.x, x(1) - stop.y, x(2) - stop.z);
-  return d.norm() <= options.landing_tolerance_m &&
-         x.segment<3>(3).norm() <= options.landed_speed_mps;
+  return route::landedAt(stop, {x(0), x(1), x(2)}, {x(3), x(4), x(5)},
+                         options.landing_tolerance_m, options.landed_speed_mps);
 }
 
 FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, sim::Plant& plant,

@@ -19,7 +19,7 @@ namespace airtube::fly {
 struct FlightOptions {
   double period_s = 0.1;
   double landing_tolerance_m = 2.0;  ///< landed: within this of the stop, slower than 0.5 m/s
-  double landed_speed_mps = 0.5;
+  double landed_speed_mps = route::kLandedSpeedMps;
   double extra_time_s = 120.0;  ///< the flight is given up this long after the plan's end
   /// Drive the plant through the DShot chain (EscCommander -> frames -> the bridge's ESC model)
   /// instead of applying the commanded forces directly: what the LCM flight does, in one process.

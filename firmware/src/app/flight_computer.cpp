@@ -139,11 +139,9 @@ std::size_t FlightComputer<Scalar>::onState(const link::StateMsg& m, std::uint8_
   status.precision_bytes = sizeof(Scalar);
   link::CommandMsg command;
   command.state_utime = m.utime;
-  const route::Point3& last = plan_.stop(plan_.numStops() - 1);
-  const double dx = x(0) - last.x, dy = x(1) - last.y, dz = x(2) - last.z;
-  const double speed = std::sqrt(x(3) * x(3) + x(4) * x(4) + x(5) * x(5));
   if (t_s >= plan_.landingTimeS(plan_.numStops() - 1) &&
-      std::sqrt(dx * dx + dy * dy + dz * dz) <= landing_tolerance_m_ && speed <= 0.5) {
+      route::landedAt(plan_.stop(plan_.numStops() - 1), {m.x[0], m.x[1], m.x[2]},
+                      {m.x[3], m.x[4], m.x[5]}, landing_tolerance_m_)) {
     landed_ = true;
     const esc::EscCommander::Frames frames = commander_.stop();
     for (int i = 0; i < 4; ++i) command.dshot[i] = frames.word[i];

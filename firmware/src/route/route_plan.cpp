@@ -31,6 +31,11 @@ double lineSpeedLimit(const Point3& d, const PlanLimits& limits) {
 
 }  // namespace
 
+bool landedAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
+              double tolerance_m, double max_speed_mps) {
+  return norm(sub(position_m, stop)) <= tolerance_m && norm(velocity_mps) <= max_speed_mps;
+}
+
 const char* toString(PlanError error) {
   switch (error) {
     case PlanError::kOk: return "ok";

@@ -48,6 +48,14 @@ struct Point3 {
   double x = 0, y = 0, z = 0;
 };
 
+/// Speed below which a vehicle on a stop counts as landed (m/s).
+inline constexpr double kLandedSpeedMps = 0.5;
+
+/// True when `position_m` is within `tolerance_m` of `stop` and `velocity_mps` is slower than
+/// `max_speed_mps`: the one landing test of the flight computer, the flights and the reports.
+bool landedAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
+              double tolerance_m, double max_speed_mps = kLandedSpeedMps);
+
 /// The route as the controller receives it: stops on the ground (z ignored, taken as 0) and the
 /// via points (with their height) on the way to each stop.
 struct RouteDescription {
