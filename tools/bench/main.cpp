@@ -3,13 +3,15 @@
 // Each scenario flies the documented route of reference_path.hpp with the linear model as the
 // plant; every control period builds the N-stage QP (the "update": reference window, tube and
 // attitude bounds, linear terms) and solves it, warm-started from the previous step's working
-// set shifted by one stage, or cold. The timing covers update + solve.
+// set shifted by one stage, or cold. The timing covers update + solve. Every case is flown
+// several times (rounds, one after the other); a step's time is its minimum over the rounds.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -35,17 +37,22 @@ struct Scenario {
   double tube_half_m;   ///< per-axis bound around the reference: radius - width / 2
   double attitude_deg;  ///< |roll|, |pitch| bound (soft), <= 0: none
   double tube_weight;   ///< L1 weight per metre outside the tube
+  /// The seed code's convex extras (as in control::seedWeights()): every stage also pulled
+  /// toward the horizon's last reference point with this weight, and the terminal position held
+  /// at the last reference point (an L1 penalty with tube_weight).
+  double pull_to_last = 0.0;
+  bool terminal_equality = false;
 };
 
 const Scenario kScenarios[] = {
     {"cruise", 1.0, 1.0, 1e-4, true, 9.0, 30.0, 1e3},
     {"tight", 1e-5, 1.0, 1e-4, true, 3.0, 20.0, 1e3},
-    {"seed", 1.0, 1.0, 10.0, false, 49.0, 30.0, 1e5},
+    {"seed", 1.0, 1.0, 10.0, false, 49.0, 30.0, 1e7, 1.0, true},
 };
 
 struct CaseResult {
   std::string scenario, precision, start;
-  int horizon = 0, steps = 0;
+  int horizon = 0, steps = 0, rounds = 1;
   double median_us = 0, p90_us = 0, p99_us = 0, max_us = 0;
   double iters_mean = 0;
   int iters_max = 0;
@@ -56,14 +63,25 @@ struct CaseResult {
   double max_box_deviation_m = 0;
 };
 
+/// What the rounds of one case accumulate: the per-step minimum time, and what the first round
+/// did at each step (to check that later rounds do the same work).
+struct CaseRun {
+  CaseResult result;
+  std::vector<double> step_min_us;
+  std::vector<int> iterations;
+  std::vector<double> first_input;
+  int rounds = 0;
+};
+
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
   return v[i];
 }
 
+/// One round of a case: flies the whole route once, updating `run`.
 template <typename S, int N>
-CaseResult runCase(const Scenario& sc, bool warm, const bench::ReferencePath& path) {
+void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, CaseRun& run) {
   using Qp = solver::OcpQp<S, 12, 4, N, 5>;
   using Solver = solver::DualActiveSetSolver<S, 12, 4, N, 5, solver::kFlightMaxActive>;
   static Solver solver;
@@ -80,6 +98,7 @@ CaseResult runCase(const Scenario& sc, bool warm, const bench::ReferencePath& pa
   qp.q_weight.diagonal().template head<3>().setConstant(S(sc.q_position));
   qp.q_weight.diagonal().template segment<3>(3).setConstant(S(sc.q_velocity));
   qp.p_terminal = qp.q_weight;
+  qp.q_weight.diagonal().template head<3>().array() += S(sc.pull_to_last);
   qp.r_weight = S(sc.r_weight) * Eigen::Matrix<S, 4, 4>::Identity();
   const S hover = S(params.hoverForcePerMotorN());
   for (int k = 0; k < N; ++k) {
@@ -108,66 +127,101 @@ CaseResult runCase(const Scenario& sc, bool warm, const bench::ReferencePath& pa
   solver.clearWarmStart();
 
   const int steps = static_cast<int>(std::ceil((path.durationS() + 5.0) / kTs));
-  model::StateVector<double> x = model::StateVector<double>::Zero();
-  std::vector<double> times;
-  times.reserve(static_cast<std::size_t>(steps));
-  CaseResult res;
+  const bool first_round = run.rounds == 0;
+  if (first_round) {
+    run.step_min_us.assign(static_cast<std::size_t>(steps), 1e300);
+    run.iterations.assign(static_cast<std::size_t>(steps), 0);
+    run.first_input.assign(static_cast<std::size_t>(steps), 0.0);
+  }
+  ++run.rounds;
+  CaseResult& res = run.result;
   res.scenario = sc.name;
   res.precision = std::is_same<S, float>::value ? "float" : "double";
   res.start = warm ? "warm" : "cold";
   res.horizon = N;
   res.steps = steps;
+  res.rounds = run.rounds;
   long iter_sum = 0;
   int with_state = 0, with_input = 0;
   solver::SolverSettings<S> settings;
   settings.max_iterations = 1000;
-  for (int step = 0; step < steps; ++step) {
-    const double t = step * kTs;
-    const auto start = std::chrono::steady_clock::now();
-    // --- update: the QP of this step, positions relative to the vehicle ---
-    const Eigen::Vector3d origin = x.head<3>();
-    model::StateVector<double> x_rel = x;
-    x_rel.head<3>().setZero();
-    qp.x0 = x_rel.cast<S>();
-    for (int k = 1; k <= N; ++k) {
-      const auto ref = path.at(t + k * kTs);
-      const Eigen::Vector3d p = ref.position_m - origin;
-      Eigen::Matrix<S, 12, 1> xref = Eigen::Matrix<S, 12, 1>::Zero();
-      xref.template head<3>() = p.cast<S>();
-      xref.template segment<3>(3) = ref.velocity_mps.cast<S>();
-      qp.q_linear.col(k) = -(qp.q_weight * xref);
-      for (int a = 0; a < 3; ++a) {
-        qp.x_lower(a, k - 1) = S(p(a) - sc.tube_half_m);
-        qp.x_upper(a, k - 1) = S(p(a) + sc.tube_half_m);
+  {
+    const int replay = run.rounds - 1;
+    solver.clearWarmStart();
+    model::StateVector<double> x = model::StateVector<double>::Zero();
+    for (int step = 0; step < steps; ++step) {
+      const double t = step * kTs;
+      const auto start = std::chrono::steady_clock::now();
+      // --- update: the QP of this step, positions relative to the vehicle ---
+      const Eigen::Vector3d origin = x.head<3>();
+      model::StateVector<double> x_rel = x;
+      x_rel.head<3>().setZero();
+      qp.x0 = x_rel.cast<S>();
+      const Eigen::Vector3d last = path.at(t + N * kTs).position_m - origin;
+      for (int k = 1; k <= N; ++k) {
+        const auto ref = path.at(t + k * kTs);
+        const Eigen::Vector3d p = ref.position_m - origin;
+        auto q = qp.q_linear.col(k);
+        q.setZero();
+        const bool terminal_point = sc.terminal_equality && k == N;
+        for (int a = 0; a < 3; ++a) {
+          q(a) = -S(sc.q_position * p(a));
+          if (k < N) q(a) -= S(sc.pull_to_last * last(a));
+          q(3 + a) = -S(sc.q_velocity * ref.velocity_mps(a));
+          const double half = terminal_point ? 0.0 : sc.tube_half_m;
+          qp.x_lower(a, k - 1) = S(p(a) - half);
+          qp.x_upper(a, k - 1) = S(p(a) + half);
+        }
+      }
+      if (warm) solver.shiftWarmStart();
+      const auto status = solver.solve(qp, warm, settings);
+      const auto end = std::chrono::steady_clock::now();
+      const std::size_t i = static_cast<std::size_t>(step);
+      run.step_min_us[i] = std::min(run.step_min_us[i],
+                                    std::chrono::duration<double, std::micro>(end - start).count());
+
+      const auto& info = solver.info();
+      Eigen::Vector4d u = solver.solution().u.col(0).template cast<double>();
+      if (replay > 0) {
+        if (run.iterations[i] != info.iterations || run.first_input[i] != u(0)) {
+          std::cerr << "airtube-bench: round " << replay + 1 << " of " << sc.name
+                    << " differs at step " << step << " (the solver is not deterministic)\n";
+          std::exit(1);
+        }
+      } else {
+        run.iterations[i] = info.iterations;
+        run.first_input[i] = u(0);
+        if (status != solver::SolveStatus::kOptimal) ++res.not_optimal;
+        iter_sum += info.iterations;
+        res.iters_max = std::max(res.iters_max, info.iterations);
+        res.kkt_max = std::max({res.kkt_max, double(info.kkt.stationarity), double(info.kkt.primal),
+                                double(info.kkt.complementarity)});
+        with_state += info.active_state_bounds > 0 ? 1 : 0;
+        with_input += info.active_input_bounds > 0 ? 1 : 0;
+      }
+      // --- plant: the linear model, first input applied ---
+      u = u.cwiseMax(0.0).cwiseMin(9000.0);
+      x = lin_d.a * x + lin_d.b * u + lin_d.c;
+      const Eigen::Vector3d dev = x.head<3>() - path.at(t + kTs).position_m;
+      if (replay == 0) {
+        res.max_box_deviation_m = std::max(res.max_box_deviation_m, dev.cwiseAbs().maxCoeff());
       }
     }
-    if (warm) solver.shiftWarmStart();
-    const auto status = solver.solve(qp, warm, settings);
-    const auto end = std::chrono::steady_clock::now();
-    times.push_back(std::chrono::duration<double, std::micro>(end - start).count());
-
-    const auto& info = solver.info();
-    if (status != solver::SolveStatus::kOptimal) ++res.not_optimal;
-    iter_sum += info.iterations;
-    res.iters_max = std::max(res.iters_max, info.iterations);
-    res.kkt_max = std::max({res.kkt_max, double(info.kkt.stationarity), double(info.kkt.primal),
-                            double(info.kkt.complementarity)});
-    with_state += info.active_state_bounds > 0 ? 1 : 0;
-    with_input += info.active_input_bounds > 0 ? 1 : 0;
-    // --- plant: the linear model, first input applied ---
-    Eigen::Vector4d u = solver.solution().u.col(0).template cast<double>();
-    u = u.cwiseMax(0.0).cwiseMin(9000.0);
-    x = lin_d.a * x + lin_d.b * u + lin_d.c;
-    const Eigen::Vector3d dev = x.head<3>() - path.at(t + kTs).position_m;
-    res.max_box_deviation_m = std::max(res.max_box_deviation_m, dev.cwiseAbs().maxCoeff());
   }
-  res.median_us = percentile(times, 0.5);
-  res.p90_us = percentile(times, 0.9);
-  res.p99_us = percentile(times, 0.99);
-  res.max_us = percentile(times, 1.0);
-  res.iters_mean = double(iter_sum) / steps;
-  res.active_state_share = double(with_state) / steps;
-  res.active_input_share = double(with_input) / steps;
+  if (first_round) {
+    res.iters_mean = double(iter_sum) / steps;
+    res.active_state_share = double(with_state) / steps;
+    res.active_input_share = double(with_input) / steps;
+  }
+}
+
+/// The timing figures of a case after its rounds.
+CaseResult finishCase(const CaseRun& run) {
+  CaseResult res = run.result;
+  res.median_us = percentile(run.step_min_us, 0.5);
+  res.p90_us = percentile(run.step_min_us, 0.9);
+  res.p99_us = percentile(run.step_min_us, 0.99);
+  res.max_us = percentile(run.step_min_us, 1.0);
   res.worst_over_period = res.max_us * 1e-6 / kTs;
   return res;
 }
@@ -218,41 +272,62 @@ int main(int argc, char** argv) {
   std::string json_path;
   std::vector<std::string> only;
   bool skip_scaling = false;
+  int rounds = 5;
   app.add_option("--json", json_path, "also write the results as JSON to this file");
   app.add_option("--scenario", only, "run only these scenarios")
       ->check(CLI::IsMember({"cruise", "tight", "seed"}));
   app.add_flag("--no-scaling", skip_scaling, "skip the horizon study (N = 10, 20, 35, 70)");
+  app.add_option("--rounds", rounds,
+                 "fly every case this many times, one after the other; a step's time is its "
+                 "minimum over the rounds (default 5)")
+      ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
 
   const bench::ReferencePath path;
-  std::vector<CaseResult> results;
   std::printf("route: %.0f s, corner radius %.0f m, Ts = %.1f s\n", path.durationS(),
               path.cornerRadiusM(), kTs);
   std::printf("%-7s %-6s %-4s %3s %5s %8s %8s %8s %8s %7s %5s %9s %7s %7s %9s %4s %7s\n", "case",
               "prec", "strt", "N", "steps", "med_us", "p90_us", "p99_us", "max_us", "it_mean",
               "itmax", "kkt_max", "state", "input", "max/Ts", "nopt", "dev_m");
+  // The cases, then the horizon study; every round flies each of them once, so that a slow
+  // period of the machine (a shared VM: its speed varies by tens of percent over seconds) only
+  // costs the rounds it falls in.
+  struct Case {
+    std::function<void(CaseRun&)> fly;
+    bool scaling;
+  };
+  std::vector<Case> cases;
   for (const auto& sc : kScenarios) {
     if (!only.empty() && std::find(only.begin(), only.end(), sc.name) == only.end()) continue;
     for (bool warm : {true, false}) {
-      results.push_back(runCase<double, 35>(sc, warm, path));
-      printRow(results.back());
-      results.push_back(runCase<float, 35>(sc, warm, path));
-      printRow(results.back());
-      std::fflush(stdout);
+      cases.push_back(
+          {[&sc, warm, &path](CaseRun& r) { flyCase<double, 35>(sc, warm, path, r); }, false});
+      cases.push_back(
+          {[&sc, warm, &path](CaseRun& r) { flyCase<float, 35>(sc, warm, path, r); }, false});
     }
   }
-  std::vector<CaseResult> scaling;
   if (!skip_scaling) {
-    std::printf("horizon study (cruise, double, warm):\n");
     const Scenario& cruise = kScenarios[0];
-    scaling.push_back(runCase<double, 10>(cruise, true, path));
-    printRow(scaling.back());
-    scaling.push_back(runCase<double, 20>(cruise, true, path));
-    printRow(scaling.back());
-    scaling.push_back(runCase<double, 35>(cruise, true, path));
-    printRow(scaling.back());
-    scaling.push_back(runCase<double, 70>(cruise, true, path));
-    printRow(scaling.back());
+    cases.push_back({[&](CaseRun& r) { flyCase<double, 10>(cruise, true, path, r); }, true});
+    cases.push_back({[&](CaseRun& r) { flyCase<double, 20>(cruise, true, path, r); }, true});
+    cases.push_back({[&](CaseRun& r) { flyCase<double, 35>(cruise, true, path, r); }, true});
+    cases.push_back({[&](CaseRun& r) { flyCase<double, 70>(cruise, true, path, r); }, true});
+  }
+  std::vector<CaseRun> runs(cases.size());
+  for (int round = 0; round < rounds; ++round) {
+    std::fprintf(stderr, "\rround %d of %d ...", round + 1, rounds);
+    for (std::size_t c = 0; c < cases.size(); ++c) cases[c].fly(runs[c]);
+  }
+  std::fprintf(stderr, "\r%-30s\r", "");
+  std::vector<CaseResult> results, scaling;
+  bool scaling_header = false;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    if (cases[c].scaling && !scaling_header) {
+      std::printf("horizon study (cruise, double, warm):\n");
+      scaling_header = true;
+    }
+    (cases[c].scaling ? scaling : results).push_back(finishCase(runs[c]));
+    printRow(cases[c].scaling ? scaling.back() : results.back());
   }
   double factor_us = 0, pass_us = 0;
   riccatiFloor(factor_us, pass_us);
@@ -276,11 +351,11 @@ int main(int argc, char** argv) {
     auto write_case = [&](const CaseResult& r) {
       out << "{\"scenario\": \"" << r.scenario << "\", \"precision\": \"" << r.precision
           << "\", \"start\": \"" << r.start << "\", \"N\": " << r.horizon
-          << ", \"steps\": " << r.steps << ", \"median_us\": " << r.median_us
-          << ", \"p90_us\": " << r.p90_us << ", \"p99_us\": " << r.p99_us
-          << ", \"max_us\": " << r.max_us << ", \"iters_mean\": " << r.iters_mean
-          << ", \"iters_max\": " << r.iters_max << ", \"kkt_max\": " << r.kkt_max
-          << ", \"active_state_share\": " << r.active_state_share
+          << ", \"steps\": " << r.steps << ", \"rounds\": " << r.rounds
+          << ", \"median_us\": " << r.median_us << ", \"p90_us\": " << r.p90_us
+          << ", \"p99_us\": " << r.p99_us << ", \"max_us\": " << r.max_us
+          << ", \"iters_mean\": " << r.iters_mean << ", \"iters_max\": " << r.iters_max
+          << ", \"kkt_max\": " << r.kkt_max << ", \"active_state_share\": " << r.active_state_share
           << ", \"active_input_share\": " << r.active_input_share
           << ", \"worst_over_period\": " << r.worst_over_period
           << ", \"not_optimal_steps\": " << r.not_optimal

@@ -48,6 +48,7 @@ class DualActiveSetSolver {
   /// freely between solves. Returns false on a non-positive-definite R + B'PB.
   bool setup(const Qp& qp) {
     factored_ = factorization_.factor(qp);
+    has_cross_ = !qp.s_cross.isZero(Scalar(0));
     clearWarmStart();
     return factored_;
   }
@@ -131,15 +132,18 @@ class DualActiveSetSolver {
   /// out = response of z to a unit multiplier on `row` minus sum r_i on the working set rows.
   void directionPass(const Qp& qp, int row, const Scalar* r, bool with_working_set, Traj& out);
   void removeFromWorkingSet(int position, RowStatus new_status, Scalar new_lambda);
-  /// One step of iterative refinement: z exactly from the multipliers, then the working-set
-  /// multipliers corrected by M^-1 (z_W - b_W) and z recomputed.
-  void refine(const Qp& qp);
+  /// One step of iterative refinement: z exactly from the multipliers; if a working-set row
+  /// then misses its bound by more than the feasibility tolerance, the working-set multipliers
+  /// are corrected by M^-1 (z_W - b_W) and z recomputed (in double the drift of the incremental
+  /// steps is far below the tolerance, so the second pass is rarely needed).
+  void refine(const Qp& qp, const SolverSettings<Scalar>& settings);
   void computeKkt(const Qp& qp);
   void sanitizeOnFailure();
   SolveStatus finish(const Qp& qp, SolveStatus status);
 
   RiccatiFactorization<Scalar, NX, NU, N> factorization_;
   bool factored_ = false;
+  bool has_cross_ = true;                // S != 0 (set by setup)
   Traj z_;                               // current primal iterate
   Traj col_;                             // response to the entering row
   Traj dir_;                             // primal step direction
@@ -265,16 +269,19 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::removeFromWorkingSe
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
-void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(const Qp& qp) {
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
+    const Qp& qp, const SolverSettings<Scalar>& settings) {
   const int nw = chol_.size();
-  if (z_exact_ && nw == 0) return;  // nothing has moved since z was computed exactly
-  primalFromMultipliers(qp, z_);
+  if (!z_exact_) primalFromMultipliers(qp, z_);  // else nothing has moved since
   if (nw == 0) return;
+  bool off_bound = false;
   for (int i = 0; i < nw; ++i) {
     const int row = working_[i];
     const Scalar bound = (status_[row] == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
     vec_r_[i] = value(qp, z_, row) - bound;
+    if (std::abs(vec_r_[i]) > settings.feasibility_tol * (1 + std::abs(bound))) off_bound = true;
   }
+  if (!off_bound) return;
   chol_.forwardSolve(vec_r_);
   chol_.backwardSolve(vec_r_);
   for (int i = 0; i < nw; ++i) {
@@ -391,7 +398,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     if (p < 0) {
       // Nothing moved since z was computed exactly from the multipliers: already refined.
       if (refined || (z_exact_ && chol_.size() == 0)) return finish(qp, SolveStatus::kOptimal);
-      refine(qp);
+      refine(qp, settings);
       refined = true;
       continue;
     }
@@ -465,8 +472,12 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       if (info_.iterations >= settings.max_iterations) {
         return finish(qp, SolveStatus::kIterationLimit);
       }
-      directionPass(qp, p, vec_r_, true, dir_);
-      ++info_.iterations;
+      if (nw == 0) {
+        dir_ = col_;  // no working set: the direction is the response itself (no pass)
+      } else {
+        directionPass(qp, p, vec_r_, true, dir_);
+        ++info_.iterations;
+      }
       const Scalar step = sigma * t;
       z_.x += step * dir_.x;
       z_.u += step * dir_.u;
@@ -588,22 +599,29 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
   // Stationarity in u with the costates of the dynamics, computed backwards:
   //   pi_N = P x_N + q_N + lam_N,  pi_k = Q x_k + S'u_k + q_k + A'pi_{k+1} + lam_k,
   //   R u_k + S x_k + r_k + B'pi_{k+1} + lam_u,k = 0.
-  qx_.setZero();
-  ru_.setZero();
-  addMultipliersToLinearTerms(qp);
+  // The multipliers are added stage by stage where they act (no scratch matrices); S is skipped
+  // when it is zero (the usual case), which halves the work.
   using VecX = Eigen::Matrix<Scalar, NX, 1>;
   using VecU = Eigen::Matrix<Scalar, NU, 1>;
-  VecX pi = qp.p_terminal.lazyProduct(z_.x.col(N)) + qp.q_linear.col(N) + qx_.col(N);
+  auto add_state_multipliers = [&](int k, VecX& v) {
+    const Scalar* lam = lambda_ + kInputRows + (k - 1) * NXB;
+    for (int j = 0; j < NXB; ++j) v(qp.state_bound_index[j]) += lam[j];
+  };
+  VecX pi = qp.p_terminal.lazyProduct(z_.x.col(N)) + qp.q_linear.col(N);
+  add_state_multipliers(N, pi);
   for (int k = N - 1; k >= 0; --k) {
-    VecU res = qp.r_weight.lazyProduct(z_.u.col(k)) + qp.s_cross.lazyProduct(z_.x.col(k)) +
-               qp.r_linear.col(k) + ru_.col(k);
+    VecU res = qp.r_weight.lazyProduct(z_.u.col(k)) + qp.r_linear.col(k) +
+               Eigen::Map<const VecU>(lambda_ + k * NU);
+    if (has_cross_) res.noalias() += qp.s_cross.lazyProduct(z_.x.col(k));
     factorization_.addBTransposeTimes(pi, res);
     const Scalar m = res.cwiseAbs().maxCoeff();
     if (m > kkt.stationarity) kkt.stationarity = m;
     if (k > 0) {
       VecX next;
       factorization_.qTimes(z_.x.col(k), next, qp.q_weight);
-      next += qp.s_cross.transpose().lazyProduct(z_.u.col(k)) + qp.q_linear.col(k) + qx_.col(k);
+      next += qp.q_linear.col(k);
+      if (has_cross_) next.noalias() += qp.s_cross.transpose().lazyProduct(z_.u.col(k));
+      add_state_multipliers(k, next);
       factorization_.addATransposeTimes(pi, next);
       pi = next;
     }

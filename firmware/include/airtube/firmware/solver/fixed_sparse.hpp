@@ -2,7 +2,9 @@
 /// @file
 /// A fixed-size matrix kept as a list of its nonzeros (no heap), for the
 /// products with A and B in every Riccati pass: the quadcopter's A = I + Ts Ac has 20 nonzeros of
-/// 144 and B 16 of 48, so the lists do a fraction of the dense work.
+/// 144 and B 16 of 48, so the lists do a fraction of the dense work. A square matrix keeps its
+/// diagonal as a dense vector (one vectorised product) and lists only the off-diagonal nonzeros:
+/// A's list is then 8 entries instead of 20.
 
 #include <Eigen/Core>
 
@@ -18,8 +20,10 @@ class FixedSparse {
   /// than kCapacity.
   bool assign(const Eigen::Matrix<Scalar, Rows, Cols>& m) {
     count_ = 0;
+    if constexpr (kSquare) diagonal_ = m.diagonal();
     for (int i = 0; i < Rows; ++i) {
       for (int j = 0; j < Cols; ++j) {
+        if (kSquare && i == j) continue;
         if (m(i, j) != Scalar(0)) {
           if (count_ == kCapacity) {
             count_ = 0;
@@ -34,21 +38,29 @@ class FixedSparse {
     }
     return true;
   }
+  /// Nonzeros in the list (the off-diagonal ones of a square matrix).
   int nonzeros() const { return count_; }
 
   /// out = M v
   template <typename In, typename Out>
   void multiply(const In& v, Out& out) const {
-    out.setZero();
+    if constexpr (kSquare) {
+      out = diagonal_.cwiseProduct(v);
+    } else {
+      out.setZero();
+    }
     for (int n = 0; n < count_; ++n) out(row_[n]) += value_[n] * v(col_[n]);
   }
   /// out += M' v
   template <typename In, typename Out>
   void addTransposeMultiply(const In& v, Out& out) const {
+    if constexpr (kSquare) out += diagonal_.cwiseProduct(v);
     for (int n = 0; n < count_; ++n) out(col_[n]) += value_[n] * v(row_[n]);
   }
 
  private:
+  static constexpr bool kSquare = Rows == Cols;
+  Eigen::Matrix<Scalar, kSquare ? Rows : 1, 1> diagonal_;
   static_assert(Rows <= 256 && Cols <= 256, "indices are stored in one byte");
   unsigned char row_[kCapacity];
   unsigned char col_[kCapacity];

@@ -75,7 +75,7 @@ class RiccatiFactorization {
     for (int k = N - 1; k > first; --k) d.col(k).setZero();
     for (int k = first; k >= 0; --k) {
       VecX w = s;
-      if (c != nullptr) addPackedTimes(k, c->col(k), w);
+      if (c != nullptr) addAffineTerm(k, c->col(k), w);
       VecU g = ru.col(k);
       if (use_sparse_) {
         b_sparse_.addTransposeMultiply(w, g);
@@ -158,6 +158,30 @@ class RiccatiFactorization {
     int idx = 0;
     for (int i = 0; i < NX; ++i) {
       for (int j = 0; j <= i; ++j) packed_[k][idx++] = p(i, j);
+    }
+  }
+
+  /// w += P_{k+1} v. The affine terms of a flight model are mostly zero (gravity and the
+  /// disturbance estimate act on the three velocities only), so a sparse v is multiplied column
+  /// by column: 3 of 12 columns is a quarter of the work of the full packed product.
+  template <typename Derived>
+  void addAffineTerm(int k, const Eigen::MatrixBase<Derived>& v, VecX& w) const {
+    int nonzero[NX];
+    int count = 0;
+    for (int j = 0; j < NX; ++j) {
+      if (v(j) != Scalar(0)) nonzero[count++] = j;
+    }
+    if (3 * count > NX) {
+      addPackedTimes(k, v, w);
+      return;
+    }
+    const Scalar* p = packed_[k];
+    for (int n = 0; n < count; ++n) {
+      const int j = nonzero[n];
+      const Scalar vj = v(j);
+      const Scalar* row_j = p + j * (j + 1) / 2;  // P(j, 0..j)
+      for (int i = 0; i <= j; ++i) w(i) += row_j[i] * vj;
+      for (int i = j + 1; i < NX; ++i) w(i) += p[i * (i + 1) / 2 + j] * vj;  // P(i, j), i > j
     }
   }
 
