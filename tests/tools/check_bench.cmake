@@ -1,7 +1,8 @@
 # Runs airtube-bench on one scenario and checks the JSON it writes: the cases, their fields,
 # that the solves were optimal and certified, and the workspace sizes.
 file(REMOVE ${OUT})
-execute_process(COMMAND ${PROGRAM} --scenario cruise --no-scaling --json ${OUT} RESULT_VARIABLE rc)
+execute_process(COMMAND ${PROGRAM} --scenario cruise --no-scaling --rounds 1 --json ${OUT}
+                RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "airtube-bench exited with ${rc}")
 endif()

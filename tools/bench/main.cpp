@@ -61,6 +61,10 @@ struct CaseResult {
   double worst_over_period = 0;
   int not_optimal = 0;
   double max_box_deviation_m = 0;
+  // Where the passes go (means per step): factoring the warm start, entering rows (one
+  // response pass each; the rest of `iterations` are direction passes), primal passes.
+  double warm_passes_mean = 0, entering_mean = 0, primal_passes_mean = 0;
+  double max_working_set = 0;
 };
 
 /// What the rounds of one case accumulate: the per-step minimum time, and what the first round
@@ -141,7 +145,7 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
   res.horizon = N;
   res.steps = steps;
   res.rounds = run.rounds;
-  long iter_sum = 0;
+  long iter_sum = 0, warm_sum = 0, enter_sum = 0, primal_sum = 0;
   int with_state = 0, with_input = 0;
   solver::SolverSettings<S> settings;
   settings.max_iterations = 1000;
@@ -193,6 +197,10 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
         run.first_input[i] = u(0);
         if (status != solver::SolveStatus::kOptimal) ++res.not_optimal;
         iter_sum += info.iterations;
+        warm_sum += info.warm_start_passes;
+        enter_sum += info.entering_rows;
+        primal_sum += info.primal_passes;
+        res.max_working_set = std::max(res.max_working_set, double(info.working_set_size));
         res.iters_max = std::max(res.iters_max, info.iterations);
         res.kkt_max = std::max({res.kkt_max, double(info.kkt.stationarity), double(info.kkt.primal),
                                 double(info.kkt.complementarity)});
@@ -210,6 +218,9 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
   }
   if (first_round) {
     res.iters_mean = double(iter_sum) / steps;
+    res.warm_passes_mean = double(warm_sum) / steps;
+    res.entering_mean = double(enter_sum) / steps;
+    res.primal_passes_mean = double(primal_sum) / steps;
     res.active_state_share = double(with_state) / steps;
     res.active_input_share = double(with_input) / steps;
   }
@@ -329,6 +340,17 @@ int main(int argc, char** argv) {
     (cases[c].scaling ? scaling : results).push_back(finishCase(runs[c]));
     printRow(cases[c].scaling ? scaling.back() : results.back());
   }
+  std::printf(
+      "passes per step (means): warm = factoring the warm start, enter = rows moved "
+      "(one response each), dir = directions, primal = iterate from the multipliers\n");
+  std::printf("%-7s %-6s %-4s %7s %7s %7s %7s %6s\n", "case", "prec", "strt", "warm", "enter",
+              "dir", "primal", "ws_max");
+  for (const auto& r : results) {
+    std::printf("%-7s %-6s %-4s %7.2f %7.2f %7.2f %7.2f %6.0f\n", r.scenario.c_str(),
+                r.precision.c_str(), r.start.c_str(), r.warm_passes_mean, r.entering_mean,
+                r.iters_mean - r.warm_passes_mean - r.entering_mean, r.primal_passes_mean,
+                r.max_working_set);
+  }
   double factor_us = 0, pass_us = 0;
   riccatiFloor(factor_us, pass_us);
   const std::size_t ws_double =
@@ -359,7 +381,11 @@ int main(int argc, char** argv) {
           << ", \"active_input_share\": " << r.active_input_share
           << ", \"worst_over_period\": " << r.worst_over_period
           << ", \"not_optimal_steps\": " << r.not_optimal
-          << ", \"max_box_deviation_m\": " << r.max_box_deviation_m << "}";
+          << ", \"max_box_deviation_m\": " << r.max_box_deviation_m
+          << ", \"warm_start_passes_mean\": " << r.warm_passes_mean
+          << ", \"entering_rows_mean\": " << r.entering_mean
+          << ", \"primal_passes_mean\": " << r.primal_passes_mean
+          << ", \"working_set_max\": " << r.max_working_set << "}";
     };
     out << "{\"cases\": [";
     for (std::size_t i = 0; i < results.size(); ++i) {

@@ -207,6 +207,52 @@ TEST_CASE("warm start from the solution gives the cold solution", "[solver][warm
   }
 }
 
+TEST_CASE("MPC warm start: an active set anchored to the horizon's end is kept, not shifted",
+          "[solver][warm]") {
+  // The same problem every period, with a terminal point (an equality at stage N) that needs the
+  // input bounds at the start: the active set does not move with time, so the shifted guess is
+  // wrong and the unshifted one exact. The solver learns that from one solve.
+  Di qp = doubleIntegrator();
+  qp.x0 << 0.0, 0.0;
+  qp.x_lower(0, 19) = 4.0;
+  qp.x_upper(0, 19) = 4.0;
+  static DiSolver warm, cold;
+  REQUIRE(warm.setup(qp));
+  REQUIRE(cold.setup(qp));
+  REQUIRE(cold.solve(qp, false) == solver::SolveStatus::kOptimal);
+  REQUIRE(cold.info().active_input_bounds > 3);
+  REQUIRE(cold.info().active_input_bounds < 18);  // only part of the horizon: a shift matters
+  INFO("active input bounds " << cold.info().active_input_bounds);
+  REQUIRE(warm.solve(qp, false) == solver::SolveStatus::kOptimal);
+  for (int period = 1; period <= 5; ++period) {
+    warm.shiftWarmStart();
+    REQUIRE(warm.solve(qp, true) == solver::SolveStatus::kOptimal);
+    CHECK((warm.solution().u - cold.solution().u).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(kktOf(warm, qp).worst() < 1e-8);
+    if (period == 1) {
+      // The shifted guess (accelerate one stage less, brake one stage more) held a row too many.
+      CHECK(warm.info().warm_start_passes > warm.info().working_set_size);
+    } else {
+      // The kept working set was the answer: one pass per row to factor it, nothing else.
+      CHECK(warm.info().entering_rows == 0);
+      CHECK(warm.info().iterations == warm.info().working_set_size);
+    }
+  }
+  // A problem that moves with time again (the state advances along the plan): the solver goes
+  // back to shifting and still reaches the cold answers.
+  qp.x_lower(0, 19) = -kInf;
+  qp.x_upper(0, 19) = kInf;
+  qp.x_upper.row(0).setConstant(1.0);
+  qp.q_linear.row(0).setConstant(-3.0);
+  for (int period = 0; period < 8; ++period) {
+    REQUIRE(cold.solve(qp, false) == solver::SolveStatus::kOptimal);
+    warm.shiftWarmStart();
+    REQUIRE(warm.solve(qp, true) == solver::SolveStatus::kOptimal);
+    CHECK((warm.solution().u - cold.solution().u).cwiseAbs().maxCoeff() < 1e-9);
+    qp.x0 = cold.solution().x.col(1);
+  }
+}
+
 TEST_CASE("the iteration cap is respected and the iterate is usable", "[solver]") {
   auto qp = testing::randomProblem<double, 6, 3, 20, 3>(5);
   static solver::DualActiveSetSolver<double, 6, 3, 20, 3, 60> s;
@@ -241,6 +287,16 @@ TEST_CASE("bad input is rejected, never NaN out", "[solver]") {
   bad = qp;
   bad.state_bound_index[0] = 7;
   CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  bad = qp;
+  bad.x_lower(0, 4) = std::nan("");  // a NaN bound, also when the solve is warm
+  CHECK(s.solve(bad, true) == solver::SolveStatus::kInvalidProblem);
+  bad = qp;
+  bad.u_upper(0, 2) = -kInf;  // no value can meet it
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  bad = qp;
+  bad.x_soft_weight(0, 7) = std::nan("");
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  CHECK(s.solve(qp, true) == solver::SolveStatus::kOptimal);  // and it recovers
   Di indefinite = qp;
   indefinite.r_weight << -1.0;
   CHECK_FALSE(s.setup(indefinite));

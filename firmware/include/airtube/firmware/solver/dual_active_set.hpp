@@ -57,10 +57,16 @@ class DualActiveSetSolver {
   /// statuses left by the last solve (or by shiftWarmStart); otherwise from no active bound.
   SolveStatus solve(const Qp& qp, bool warm, const SolverSettings<Scalar>& settings = {});
 
-  /// Moves every row status one stage earlier (MPC: the next problem starts one period later).
+  /// Prepares the warm start of the next MPC problem (which starts one period later): every row
+  /// status moves one stage earlier (the last stage keeps its own), unless the last solve's
+  /// active set stayed where it was in the horizon rather than moving with time (a terminal
+  /// point, the tube's floor near the horizon's end); then the statuses stay as they are. The
+  /// solver learns which of the two guesses was right from each solve (DESIGN.md, "Warm start").
   void shiftWarmStart();
   void clearWarmStart() {
     for (int i = 0; i < kRows; ++i) status_[i] = RowStatus::kInactive;
+    have_previous_ = false;
+    prefer_unshifted_ = false;
   }
 
   const Traj& solution() const { return z_; }
@@ -115,6 +121,18 @@ class DualActiveSetSolver {
     hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
   }
   bool validate(const Qp& qp) const;
+  /// Calls visit(row, from) for every row, in increasing order, with the row whose status it
+  /// takes in shiftWarmStart.
+  template <typename Visit>
+  static void forEachShift(Visit visit);
+  /// After an optimal solve that followed shiftWarmStart: which guess predicted it better.
+  void learnShiftPreference();
+  bool isEquality(int row) const { return (row_memory_[row] & kEqualityBit) != 0; }
+  void setEquality(int row, bool equality) {
+    row_memory_[row] = static_cast<std::uint8_t>(equality ? (row_memory_[row] | kEqualityBit)
+                                                          : (row_memory_[row] & ~kEqualityBit));
+  }
+  RowStatus previousStatus(int row) const { return static_cast<RowStatus>(row_memory_[row] & 7); }
   /// qx_ += lambda on state rows, ru_ += lambda on input rows (stage by stage, no division).
   void addMultipliersToLinearTerms(const Qp& qp) {
     const Scalar* lam = lambda_;
@@ -152,6 +170,12 @@ class DualActiveSetSolver {
   Eigen::Matrix<Scalar, NU, N> d_scratch_;
   Scalar lambda_[kRows];
   RowStatus status_[kRows];
+  // Per row: bits 0-2 the status of the last solve before shiftWarmStart; bit 3 the row had
+  // lower == upper (in the problem its status is for).
+  std::uint8_t row_memory_[kRows] = {};
+  static constexpr std::uint8_t kEqualityBit = 8;
+  bool have_previous_ = false;
+  bool prefer_unshifted_ = false;    // the last solve was predicted better without the shift
   std::int16_t working_[MaxActive];  // rows in the working set, in factor order
   PackedCholesky<Scalar, MaxActive> chol_;
   Scalar vec_m_[MaxActive];
@@ -171,13 +195,7 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& 
   for (int j = 0; j < NXB; ++j) {
     if (qp.state_bound_index[j] < 0 || qp.state_bound_index[j] >= NX) return false;
   }
-  // Written as whole-array comparisons: each is false for NaN, so NaN bounds are rejected too.
-  const Scalar inf = Inf::infinity();
-  if (!(qp.u_lower.array() <= qp.u_upper.array()).all()) return false;
-  if (!(qp.x_lower.array() <= qp.x_upper.array()).all()) return false;
-  if (!(qp.u_lower.array() < inf).all() || !(qp.u_upper.array() > -inf).all()) return false;
-  if (!(qp.x_lower.array() < inf).all() || !(qp.x_upper.array() > -inf).all()) return false;
-  if (!(qp.x_soft_weight.array() > Scalar(0)).all()) return false;
+  // The bounds and soft weights are checked row by row where solve reads them (step 1).
   return true;
 }
 
@@ -237,6 +255,7 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::primalFromMultiplie
   addMultipliersToLinearTerms(qp);
   factorization_.solve(qx_, ru_, &qp.c, &qp.x0, N, d_scratch_, out);
   z_exact_ = (&out == &z_);
+  ++info_.primal_passes;
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -296,19 +315,51 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
-void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::shiftWarmStart() {
-  // Input rows: stage k takes stage k+1's status; the last stage starts inactive.
+template <typename Visit>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::forEachShift(Visit visit) {
+  // Stage k takes stage k+1's row; the last stage keeps its own: the stage appended at the end
+  // of the horizon is guessed to be like the one before it. Rows in increasing order, so that
+  // an in-place shift reads each source before it is overwritten.
+  int row = 0;
   for (int k = 0; k < N; ++k) {
-    for (int i = 0; i < NU; ++i) {
-      status_[k * NU + i] = (k + 1 < N) ? status_[(k + 1) * NU + i] : RowStatus::kInactive;
-    }
+    for (int i = 0; i < NU; ++i, ++row) visit(row, k + 1 < N ? row + NU : row);
   }
   for (int k = 1; k <= N; ++k) {
-    for (int j = 0; j < NXB; ++j) {
-      const int row = kInputRows + (k - 1) * NXB + j;
-      status_[row] = (k < N) ? status_[row + NXB] : RowStatus::kInactive;
-    }
+    for (int j = 0; j < NXB; ++j, ++row) visit(row, k < N ? row + NXB : row);
   }
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::shiftWarmStart() {
+  have_previous_ = true;
+  const bool shift = !prefer_unshifted_;  // see DESIGN.md, "Warm start"
+  forEachShift([this, shift](int row, int from) {
+    const std::uint8_t unshifted = static_cast<std::uint8_t>(status_[row]);
+    const std::uint8_t equality = row_memory_[shift ? from : row] & kEqualityBit;
+    row_memory_[row] = static_cast<std::uint8_t>(unshifted | equality);
+    if (shift) status_[row] = status_[from];
+  });
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::learnShiftPreference() {
+  if (!have_previous_) return;
+  have_previous_ = false;
+  // How many rows each guess got wrong (flat loops over bytes: the shifted guess of a row is the
+  // previous status NU or NXB rows on, except on the last stage, which kept its own).
+  auto previous = [this](int row) { return static_cast<int>(row_memory_[row] & 7); };
+  auto now = [this](int row) { return static_cast<int>(status_[row]); };
+  int wrong_shifted = 0, wrong_unshifted = 0;
+  for (int row = 0; row < kRows; ++row) wrong_unshifted += previous(row) != now(row);
+  constexpr int kLastInputStage = kInputRows - NU, kLastStateStage = kRows - NXB;
+  for (int row = 0; row < kLastInputStage; ++row) wrong_shifted += previous(row + NU) != now(row);
+  for (int row = kInputRows; row < kLastStateStage; ++row) {
+    wrong_shifted += previous(row + NXB) != now(row);
+  }
+  for (int row = kLastInputStage; row < kInputRows; ++row)
+    wrong_shifted += previous(row) != now(row);
+  for (int row = kLastStateStage; row < kRows; ++row) wrong_shifted += previous(row) != now(row);
+  prefer_unshifted_ = wrong_unshifted < wrong_shifted;
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -319,23 +370,41 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
   if (!factored_) return finish(qp, SolveStatus::kNumericalFailure);
   if (!validate(qp)) return finish(qp, SolveStatus::kInvalidProblem);
 
-  // 1. Multipliers of the start: saturated soft rows keep their weight, all else zero.
-  for (int row = 0; row < kRows; ++row) {
+  // 1. Multipliers of the start: saturated soft rows keep their weight, all else zero. A warm
+  //    status is dropped when its row changed kind (an equality, e.g. a terminal point, became
+  //    an interval, or back): it was a guess for a different bound.
+  //    The rows' data is checked here too: every comparison is false for NaN, so a NaN bound or
+  //    weight is rejected with lower > upper, an infinite bound on the wrong side and w <= 0.
+  bool rows_valid = true;
+  const Scalar inf = Inf::infinity();
+  auto start_row = [&](int row, Scalar lo, Scalar hi, Scalar w) {
+    if (!(lo <= hi) || !(lo < inf) || !(hi > -inf) || !(w > Scalar(0))) rows_valid = false;
     lambda_[row] = Scalar(0);
-    if (!warm) status_[row] = RowStatus::kInactive;
+    const bool equality = lo == hi;
+    if (!warm || equality != isEquality(row)) status_[row] = RowStatus::kInactive;
+    setEquality(row, equality);
     const RowStatus st = status_[row];
-    const Scalar w = softWeight(qp, row);
     if (st == RowStatus::kSaturatedUpper || st == RowStatus::kSaturatedLower) {
-      const bool ok =
-          std::isfinite(w) &&
-          std::isfinite(st == RowStatus::kSaturatedUpper ? upper(qp, row) : lower(qp, row));
-      if (ok) {
-        lambda_[row] = (st == RowStatus::kSaturatedUpper) ? w : -w;
+      const bool upper_side = st == RowStatus::kSaturatedUpper;
+      if (std::isfinite(w) && std::isfinite(upper_side ? hi : lo)) {
+        lambda_[row] = upper_side ? w : -w;
       } else {
         status_[row] = RowStatus::kInactive;
       }
     }
+  };
+  {
+    int row = 0;
+    for (int k = 0; k < N; ++k) {
+      for (int i = 0; i < NU; ++i, ++row) start_row(row, qp.u_lower(i, k), qp.u_upper(i, k), inf);
+    }
+    for (int k = 0; k < N; ++k) {
+      for (int j = 0; j < NXB; ++j, ++row) {
+        start_row(row, qp.x_lower(j, k), qp.x_upper(j, k), qp.x_soft_weight(j, k));
+      }
+    }
   }
+  if (!rows_valid) return finish(qp, SolveStatus::kInvalidProblem);
   primalFromMultipliers(qp, z_);
 
   // 2. Warm start: factor the previous working set, solve for its multipliers, and drop rows
@@ -349,6 +418,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       if (!std::isfinite(bound) || chol_.size() >= MaxActive) continue;
       directionPass(qp, row, nullptr, false, col_);
       ++info_.iterations;
+      ++info_.warm_start_passes;
       const Scalar m_pp = -value(qp, col_, row);
       for (int i = 0; i < chol_.size(); ++i) vec_m_[i] = -value(qp, col_, working_[i]);
       chol_.forwardSolve(vec_m_);
@@ -418,6 +488,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     }
     directionPass(qp, p, nullptr, false, col_);
     ++info_.iterations;
+    ++info_.entering_rows;
     const Scalar m_pp = -value(qp, col_, p);
 
     // Inner loop: full step (p joins), partial step (a working row leaves), or p saturates.
@@ -536,6 +607,8 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(const
   }
   computeKkt(qp);
   info_.working_set_size = chol_.size();
+  if (status == SolveStatus::kOptimal) learnShiftPreference();
+  have_previous_ = false;
   return info_.status;
 }
 

@@ -45,9 +45,12 @@ struct KktResiduals {
 template <typename Scalar>
 struct SolveInfo {
   SolveStatus status = SolveStatus::kInvalidProblem;
-  int iterations = 0;        ///< Riccati direction passes (each add or drop of a bound)
-  int working_set_size = 0;  ///< bounds held with equality at the end
-  int saturated_soft = 0;    ///< soft bounds violated (multiplier at its weight)
+  int iterations = 0;         ///< Riccati direction passes (each add or drop of a bound)
+  int warm_start_passes = 0;  ///< of those, to factor the warm start's working set
+  int entering_rows = 0;      ///< rows moved toward their bound (each costs a response pass)
+  int primal_passes = 0;      ///< full passes computing the iterate from the multipliers
+  int working_set_size = 0;   ///< bounds held with equality at the end
+  int saturated_soft = 0;     ///< soft bounds violated (multiplier at its weight)
   int active_input_bounds = 0;
   int active_state_bounds = 0;  ///< in the working set or saturated
   Scalar max_soft_violation = 0;
