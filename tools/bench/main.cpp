@@ -63,7 +63,7 @@ struct CaseResult {
   double max_box_deviation_m = 0;
   // Where the passes go (means per step): factoring the warm start, entering rows (one
   // response pass each; the rest of `iterations` are direction passes), primal passes.
-  double warm_passes_mean = 0, entering_mean = 0, primal_passes_mean = 0;
+  double warm_passes_mean = 0, warm_sweeps_mean = 0, entering_mean = 0, primal_passes_mean = 0;
   double max_working_set = 0;
 };
 
@@ -74,6 +74,7 @@ struct CaseRun {
   std::vector<double> step_min_us;
   std::vector<int> iterations;
   std::vector<double> first_input;
+  std::vector<solver::SolveInfo<double>> step_info;  // first round: what each step did
   int rounds = 0;
 };
 
@@ -136,6 +137,7 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
     run.step_min_us.assign(static_cast<std::size_t>(steps), 1e300);
     run.iterations.assign(static_cast<std::size_t>(steps), 0);
     run.first_input.assign(static_cast<std::size_t>(steps), 0.0);
+    run.step_info.assign(static_cast<std::size_t>(steps), solver::SolveInfo<double>{});
   }
   ++run.rounds;
   CaseResult& res = run.result;
@@ -145,7 +147,7 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
   res.horizon = N;
   res.steps = steps;
   res.rounds = run.rounds;
-  long iter_sum = 0, warm_sum = 0, enter_sum = 0, primal_sum = 0;
+  long iter_sum = 0, warm_sum = 0, sweep_sum = 0, enter_sum = 0, primal_sum = 0;
   int with_state = 0, with_input = 0;
   solver::SolverSettings<S> settings;
   settings.max_iterations = 1000;
@@ -194,10 +196,19 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
         }
       } else {
         run.iterations[i] = info.iterations;
+        solver::SolveInfo<double>& kept = run.step_info[i];
+        kept.iterations = info.iterations;
+        kept.warm_start_rows = info.warm_start_rows;
+        kept.warm_start_passes = info.warm_start_passes;
+        kept.entering_rows = info.entering_rows;
+        kept.primal_passes = info.primal_passes;
+        kept.working_set_size = info.working_set_size;
+        kept.saturated_soft = info.saturated_soft;
         run.first_input[i] = u(0);
         if (status != solver::SolveStatus::kOptimal) ++res.not_optimal;
         iter_sum += info.iterations;
-        warm_sum += info.warm_start_passes;
+        warm_sum += info.warm_start_rows;
+        sweep_sum += info.warm_start_passes;
         enter_sum += info.entering_rows;
         primal_sum += info.primal_passes;
         res.max_working_set = std::max(res.max_working_set, double(info.working_set_size));
@@ -219,6 +230,7 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
   if (first_round) {
     res.iters_mean = double(iter_sum) / steps;
     res.warm_passes_mean = double(warm_sum) / steps;
+    res.warm_sweeps_mean = double(sweep_sum) / steps;
     res.entering_mean = double(enter_sum) / steps;
     res.primal_passes_mean = double(primal_sum) / steps;
     res.active_state_share = double(with_state) / steps;
@@ -284,6 +296,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   bool skip_scaling = false;
   int rounds = 5;
+  int worst = 0;
   app.add_option("--json", json_path, "also write the results as JSON to this file");
   app.add_option("--scenario", only, "run only these scenarios")
       ->check(CLI::IsMember({"cruise", "tight", "seed"}));
@@ -292,6 +305,8 @@ int main(int argc, char** argv) {
                  "fly every case this many times, one after the other; a step's time is its "
                  "minimum over the rounds (default 5)")
       ->check(CLI::Range(1, 100));
+  app.add_option("--worst", worst, "also list each case's slowest steps and what they did")
+      ->check(CLI::Range(0, 100));
   CLI11_PARSE(app, argc, argv);
 
   const bench::ReferencePath path;
@@ -341,15 +356,38 @@ int main(int argc, char** argv) {
     printRow(cases[c].scaling ? scaling.back() : results.back());
   }
   std::printf(
-      "passes per step (means): warm = factoring the warm start, enter = rows moved "
-      "(one response each), dir = directions, primal = iterate from the multipliers\n");
-  std::printf("%-7s %-6s %-4s %7s %7s %7s %7s %6s\n", "case", "prec", "strt", "warm", "enter",
-              "dir", "primal", "ws_max");
+      "work per step (means): warm = responses of the warm start's rows, computed in "
+      "`sweeps` batched passes; enter = rows moved (one response pass each); dir = direction "
+      "passes; primal = passes for the iterate from the multipliers\n");
+  std::printf("%-7s %-6s %-4s %7s %7s %7s %7s %7s %6s\n", "case", "prec", "strt", "warm", "sweeps",
+              "enter", "dir", "primal", "ws_max");
   for (const auto& r : results) {
-    std::printf("%-7s %-6s %-4s %7.2f %7.2f %7.2f %7.2f %6.0f\n", r.scenario.c_str(),
-                r.precision.c_str(), r.start.c_str(), r.warm_passes_mean, r.entering_mean,
-                r.iters_mean - r.warm_passes_mean - r.entering_mean, r.primal_passes_mean,
-                r.max_working_set);
+    std::printf("%-7s %-6s %-4s %7.2f %7.2f %7.2f %7.2f %7.2f %6.0f\n", r.scenario.c_str(),
+                r.precision.c_str(), r.start.c_str(), r.warm_passes_mean, r.warm_sweeps_mean,
+                r.entering_mean, r.iters_mean - r.warm_passes_mean - r.entering_mean,
+                r.primal_passes_mean, r.max_working_set);
+  }
+  for (std::size_t c = 0; c < cases.size() && worst > 0; ++c) {
+    const CaseRun& run = runs[c];
+    std::vector<std::size_t> order(run.step_min_us.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const std::size_t shown = std::min<std::size_t>(static_cast<std::size_t>(worst), order.size());
+    std::partial_sort(
+        order.begin(), order.begin() + static_cast<long>(shown), order.end(),
+        [&](std::size_t a, std::size_t b) { return run.step_min_us[a] > run.step_min_us[b]; });
+    std::printf("slowest steps of %s %s %s N = %d:\n", run.result.scenario.c_str(),
+                run.result.precision.c_str(), run.result.start.c_str(), run.result.horizon);
+    for (std::size_t n = 0; n < shown; ++n) {
+      const std::size_t i = order[n];
+      const auto& info = run.step_info[i];
+      std::printf(
+          "  step %5zu (t = %6.1f s) %7.1f us: responses %3d (warm %d in %d sweeps, enter %d, "
+          "dir %d) + %d primal, working set %d, saturated %d\n",
+          i, static_cast<double>(i) * kTs, run.step_min_us[i], info.iterations,
+          info.warm_start_rows, info.warm_start_passes, info.entering_rows,
+          info.iterations - info.warm_start_rows - info.entering_rows, info.primal_passes,
+          info.working_set_size, info.saturated_soft);
+    }
   }
   double factor_us = 0, pass_us = 0;
   riccatiFloor(factor_us, pass_us);
@@ -382,7 +420,8 @@ int main(int argc, char** argv) {
           << ", \"worst_over_period\": " << r.worst_over_period
           << ", \"not_optimal_steps\": " << r.not_optimal
           << ", \"max_box_deviation_m\": " << r.max_box_deviation_m
-          << ", \"warm_start_passes_mean\": " << r.warm_passes_mean
+          << ", \"warm_start_rows_mean\": " << r.warm_passes_mean
+          << ", \"warm_start_sweeps_mean\": " << r.warm_sweeps_mean
           << ", \"entering_rows_mean\": " << r.entering_mean
           << ", \"primal_passes_mean\": " << r.primal_passes_mean
           << ", \"working_set_max\": " << r.max_working_set << "}";

@@ -231,7 +231,7 @@ TEST_CASE("MPC warm start: an active set anchored to the horizon's end is kept, 
     CHECK(kktOf(warm, qp).worst() < 1e-8);
     if (period == 1) {
       // The shifted guess (accelerate one stage less, brake one stage more) held a row too many.
-      CHECK(warm.info().warm_start_passes > warm.info().working_set_size);
+      CHECK(warm.info().warm_start_rows > warm.info().working_set_size);
     } else {
       // The kept working set was the answer: one pass per row to factor it, nothing else.
       CHECK(warm.info().entering_rows == 0);

@@ -145,6 +145,9 @@ class DualActiveSetSolver {
   }
   /// Scans every row not in the working set for the largest violation (see solve, step 3).
   int mostViolatedRow(const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma) const;
+  /// Step 2 of solve: the previous working set's rows (those with a finite bound), re-factored in
+  /// row order with their responses computed kBatch at a time; dependent rows are left out.
+  void factorWarmStart(const Qp& qp, const SolverSettings<Scalar>& settings);
   /// z = z(lambda): one full pass with every multiplier as a linear cost.
   void primalFromMultipliers(const Qp& qp, Traj& out);
   /// out = response of z to a unit multiplier on `row` minus sum r_i on the working set rows.
@@ -245,6 +248,81 @@ int DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::mostViolatedRow(
     }
   }
   return p;
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
+    const Qp& qp, const SolverSettings<Scalar>& settings) {
+  using Factorization = RiccatiFactorization<Scalar, NX, NU, N>;
+  constexpr int kBatch = Factorization::kBatch;
+  // Scratch while the working set is re-factored: the responses' feedforward terms live in
+  // col_.x, their values at the candidate rows in qx_ (neither is in use here).
+  static_assert(kBatch * NU <= NX, "a stage's feedforward terms must fit a state column");
+  Scalar* values = qx_.data();  // values[b * count + i]: response b at candidate i
+  constexpr int kRoom = NX * (N + 1);
+  constexpr int kMaxCandidates = MaxActive < kRoom ? MaxActive : kRoom;
+
+  // Candidates in row order: input rows by stage, then state rows by stage.
+  std::int16_t candidate[MaxActive];
+  RowStatus candidate_status[MaxActive];
+  int count = 0, input_count = 0;
+  for (int row = 0; row < kRows; ++row) {
+    const RowStatus st = status_[row];
+    if (st != RowStatus::kUpper && st != RowStatus::kLower) continue;
+    status_[row] = RowStatus::kInactive;
+    const Scalar bound = (st == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
+    if (!std::isfinite(bound) || count >= kMaxCandidates) continue;  // left out: only a guess
+    candidate[count] = static_cast<std::int16_t>(row);
+    candidate_status[count] = st;
+    input_count += isInputRow(row) ? 1 : 0;
+    ++count;
+  }
+  if (count == 0) return;
+  // As many responses a sweep as kBatch and the room for their values in qx_ allow.
+  const int per_sweep = kRoom / count < kBatch ? (kRoom / count < 1 ? 1 : kRoom / count) : kBatch;
+  std::int16_t working_candidate[MaxActive];  // candidate index of each working-set entry
+  typename Factorization::UnitRow unit[kBatch];
+  for (int first = 0; first < count; first += per_sweep) {
+    const int batch = count - first < per_sweep ? count - first : per_sweep;
+    for (int b = 0; b < batch; ++b) {
+      const int row = candidate[first + b];
+      unit[b].stage = rowStage(row);
+      unit[b].input = isInputRow(row);
+      unit[b].comp = unit[b].input ? row % NU : qp.state_bound_index[(row - kInputRows) % NXB];
+    }
+    // Walk the candidates with the stages: inputs of stage k and states of stage k + 1.
+    int next_input = 0, next_state = input_count;
+    factorization_.solveUnitBatch(
+        unit, batch, col_.x.data(), [&](int k, const auto& u, const auto& x) {
+          for (; next_input < input_count && rowStage(candidate[next_input]) == k; ++next_input) {
+            const int i = candidate[next_input] % NU;
+            for (int b = 0; b < batch; ++b) values[b * count + next_input] = u(i, b);
+          }
+          for (; next_state < count && rowStage(candidate[next_state]) == k + 1; ++next_state) {
+            const int j = qp.state_bound_index[(candidate[next_state] - kInputRows) % NXB];
+            for (int b = 0; b < batch; ++b) values[b * count + next_state] = x(j, b);
+          }
+        });
+    info_.iterations += batch;
+    info_.warm_start_rows += batch;
+    ++info_.warm_start_passes;
+    // Append the batch's rows one by one, as single passes would have.
+    for (int b = 0; b < batch; ++b) {
+      const int c = first + b;
+      const Scalar* response = values + b * count;
+      const int nw = chol_.size();
+      const Scalar m_pp = -response[c];
+      for (int i = 0; i < nw; ++i) vec_m_[i] = -response[working_candidate[i]];
+      chol_.forwardSolve(vec_m_);
+      Scalar schur = m_pp;
+      for (int i = 0; i < nw; ++i) schur -= vec_m_[i] * vec_m_[i];
+      if (!(schur > settings.dependency_tol * m_pp)) continue;  // dependent: leave it out
+      working_[nw] = candidate[c];
+      working_candidate[nw] = static_cast<std::int16_t>(c);
+      chol_.append(vec_m_, std::sqrt(schur));
+      status_[candidate[c]] = candidate_status[c];
+    }
+  }
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -409,26 +487,8 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
 
   // 2. Warm start: factor the previous working set, solve for its multipliers, and drop rows
   //    whose multiplier leaves its box until the start is dual feasible.
+  if (warm) factorWarmStart(qp, settings);
   if (warm) {
-    for (int row = 0; row < kRows; ++row) {
-      const RowStatus st = status_[row];
-      if (st != RowStatus::kUpper && st != RowStatus::kLower) continue;
-      status_[row] = RowStatus::kInactive;
-      const Scalar bound = (st == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
-      if (!std::isfinite(bound) || chol_.size() >= MaxActive) continue;
-      directionPass(qp, row, nullptr, false, col_);
-      ++info_.iterations;
-      ++info_.warm_start_passes;
-      const Scalar m_pp = -value(qp, col_, row);
-      for (int i = 0; i < chol_.size(); ++i) vec_m_[i] = -value(qp, col_, working_[i]);
-      chol_.forwardSolve(vec_m_);
-      Scalar schur = m_pp;
-      for (int i = 0; i < chol_.size(); ++i) schur -= vec_m_[i] * vec_m_[i];
-      if (!(schur > settings.dependency_tol * m_pp)) continue;  // dependent: leave it out
-      working_[chol_.size()] = static_cast<std::int16_t>(row);
-      chol_.append(vec_m_, std::sqrt(schur));
-      status_[row] = st;
-    }
     for (int guard = 0; guard <= MaxActive && chol_.size() > 0; ++guard) {
       for (int i = 0; i < chol_.size(); ++i) {
         const int row = working_[i];

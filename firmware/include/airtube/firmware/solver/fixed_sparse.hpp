@@ -58,6 +58,23 @@ class FixedSparse {
     for (int n = 0; n < count_; ++n) out(col_[n]) += value_[n] * v(row_[n]);
   }
 
+  /// out = M V for a block of columns V (Cols x K).
+  template <typename In, typename Out>
+  void multiplyBlock(const In& v, Out& out) const {
+    if constexpr (kSquare) {
+      out = diagonal_.asDiagonal() * v;
+    } else {
+      out.setZero();
+    }
+    for (int n = 0; n < count_; ++n) out.row(row_[n]) += value_[n] * v.row(col_[n]);
+  }
+  /// out += M' V for a block of columns V (Rows x K).
+  template <typename In, typename Out>
+  void addTransposeMultiplyBlock(const In& v, Out& out) const {
+    if constexpr (kSquare) out += diagonal_.asDiagonal() * v;
+    for (int n = 0; n < count_; ++n) out.row(col_[n]) += value_[n] * v.row(row_[n]);
+  }
+
  private:
   static constexpr bool kSquare = Rows == Cols;
   Eigen::Matrix<Scalar, kSquare ? Rows : 1, 1> diagonal_;

@@ -112,6 +112,78 @@ class RiccatiFactorization {
     }
   }
 
+  /// How many unit responses solveUnitBatch computes at once: as many as fit their feedforward
+  /// terms (NU each) in one state column (NX), so that a trajectory's x block can hold them.
+  static constexpr int kBatch = NX / NU < 1 ? 1 : (NX / NU > 4 ? 4 : NX / NU);
+
+  /// One unit linear term on a row: an input u_k[comp] (k = 0..N-1) or a state x_k[comp]
+  /// (k = 1..N).
+  struct UnitRow {
+    int stage;
+    int comp;
+    bool input;
+  };
+
+  /// The responses of the trajectory (x_0 = 0, c = 0) to a unit linear term on each of `count`
+  /// rows (count <= kBatch), in one backward and one forward sweep. A pass is a chain of
+  /// dependent operations through the stages, so carrying several right-hand sides costs little
+  /// more than one. `d_store` is scratch of NU x kBatch per stage (NX x N numbers suffice, e.g.
+  /// a trajectory's x block). After each forward stage, on_stage(k, U, X) is called with U the
+  /// inputs of stage k and X the states of stage k + 1 (column b: response to row b).
+  template <typename OnStage>
+  void solveUnitBatch(const UnitRow* rows, int count, Scalar* d_store, OnStage on_stage) const {
+    using MatXB = Eigen::Matrix<Scalar, NX, kBatch>;
+    using MatUB = Eigen::Matrix<Scalar, NU, kBatch>;
+    int last = 0;
+    for (int b = 0; b < count; ++b) last = rows[b].stage > last ? rows[b].stage : last;
+    MatXB s = MatXB::Zero();
+    for (int b = 0; b < count; ++b) {
+      if (!rows[b].input && rows[b].stage == N) s(rows[b].comp, b) = Scalar(1);
+    }
+    const int first = last >= N ? N - 1 : last;
+    for (int k = N - 1; k > first; --k) Eigen::Map<MatUB>(d_store + k * NU * kBatch).setZero();
+    for (int k = first; k >= 0; --k) {
+      const MatXB w = s;
+      MatUB g = MatUB::Zero();
+      for (int b = 0; b < count; ++b) {
+        if (rows[b].input && rows[b].stage == k) g(rows[b].comp, b) = Scalar(1);
+      }
+      if (use_sparse_) {
+        b_sparse_.addTransposeMultiplyBlock(w, g);
+      } else {
+        g.noalias() += b_.transpose().lazyProduct(w);
+      }
+      Eigen::Map<MatUB>(d_store + k * NU * kBatch).noalias() = -(re_inverse_[k].lazyProduct(g));
+      s.setZero();
+      for (int b = 0; b < count; ++b) {
+        if (!rows[b].input && rows[b].stage == k) s(rows[b].comp, b) = Scalar(1);
+      }
+      if (use_sparse_) {
+        a_sparse_.addTransposeMultiplyBlock(w, s);
+      } else {
+        s.noalias() += a_.transpose().lazyProduct(w);
+      }
+      s.noalias() += gain_[k].transpose().lazyProduct(g);
+    }
+    MatXB x = MatXB::Zero();
+    for (int k = 0; k < N; ++k) {
+      MatUB u = Eigen::Map<const MatUB>(d_store + k * NU * kBatch);
+      u.noalias() += gain_[k].lazyProduct(x);
+      MatXB next;
+      if (use_sparse_) {
+        MatXB bu;
+        a_sparse_.multiplyBlock(x, next);
+        b_sparse_.multiplyBlock(u, bu);
+        next += bu;
+      } else {
+        next.noalias() = a_.lazyProduct(x);
+        next.noalias() += b_.lazyProduct(u);
+      }
+      x = next;
+      on_stage(k, u, x);
+    }
+  }
+
   const MatUX& gain(int k) const { return gain_[k]; }
 
   /// out += A' v and out += B' v through the nonzero lists when they are used (KKT residuals).

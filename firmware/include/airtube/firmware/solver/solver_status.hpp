@@ -46,7 +46,8 @@ template <typename Scalar>
 struct SolveInfo {
   SolveStatus status = SolveStatus::kInvalidProblem;
   int iterations = 0;         ///< Riccati direction passes (each add or drop of a bound)
-  int warm_start_passes = 0;  ///< of those, to factor the warm start's working set
+  int warm_start_rows = 0;    ///< of those, responses of the warm start's working set ...
+  int warm_start_passes = 0;  ///< ... computed in this many sweeps (several rows a sweep)
   int entering_rows = 0;      ///< rows moved toward their bound (each costs a response pass)
   int primal_passes = 0;      ///< full passes computing the iterate from the multipliers
   int working_set_size = 0;   ///< bounds held with equality at the end
