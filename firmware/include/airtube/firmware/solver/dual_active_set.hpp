@@ -685,17 +685,30 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
   KktResiduals<Scalar> kkt;
   int saturated = 0, active_u = 0, active_x = 0;
   Scalar soft_violation = 0;
-  // One row: primal, dual and complementarity residuals, and the activity counts.
-  auto check = [&](int row, Scalar v, Scalar lo, Scalar hi, Scalar w, bool input_row) {
-    const Scalar lam = lambda_[row];
-    const Scalar above = v - hi, below = lo - v;
-    const Scalar viol = above > below ? above : below;
-    if (!std::isfinite(w)) {
-      if (viol > kkt.primal) kkt.primal = viol;
-    } else if (viol > soft_violation) {
-      soft_violation = viol;
+  // Primal feasibility, as whole-array operations (most rows have no multiplier): the largest
+  // violation of a hard bound, and of a soft one (reported, not a residual).
+  const Scalar inf = Inf::infinity();
+  {
+    const Scalar input_violation =
+        (z_.u.array() - qp.u_upper.array()).max(qp.u_lower.array() - z_.u.array()).maxCoeff();
+    kkt.primal = input_violation > kkt.primal ? input_violation : kkt.primal;
+    for (int j = 0; j < NXB; ++j) {
+      const auto v = z_.x.row(qp.state_bound_index[j]).template segment<N>(1).array();
+      const auto violation = (v - qp.x_upper.row(j).array()).max(qp.x_lower.row(j).array() - v);
+      const auto hard = qp.x_soft_weight.row(j).array() == inf;
+      const Scalar worst_hard = hard.select(violation, -inf).maxCoeff();
+      const Scalar worst_soft = hard.select(-inf, violation).maxCoeff();
+      kkt.primal = worst_hard > kkt.primal ? worst_hard : kkt.primal;
+      soft_violation = worst_soft > soft_violation ? worst_soft : soft_violation;
     }
-    if (lam == Scalar(0)) return;
+  }
+  // Dual feasibility and complementarity on the rows with a multiplier, and the counts.
+  for (int row = 0; row < kRows; ++row) {
+    const Scalar lam = lambda_[row];
+    if (lam == Scalar(0)) continue;
+    const Scalar v = value(qp, z_, row);
+    const Scalar w = softWeight(qp, row);
+    const Scalar above = v - upper(qp, row), below = lower(qp, row) - v;
     // Dual feasibility: lambda > 0 only at the upper side, < 0 at the lower, |lambda| <= w.
     const Scalar dual = std::abs(lam) > w ? std::abs(lam) - w : Scalar(0);
     if (dual > kkt.dual) kkt.dual = dual;
@@ -707,26 +720,13 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
       comp = (-lam < w) ? std::abs(lam * below) : (below < 0 ? -lam * -below : Scalar(0));
     }
     if (comp > kkt.complementarity) kkt.complementarity = comp;
-    if (input_row) {
+    if (isInputRow(row)) {
       ++active_u;
     } else {
       ++active_x;
     }
     if (status_[row] == RowStatus::kSaturatedUpper || status_[row] == RowStatus::kSaturatedLower) {
       ++saturated;
-    }
-  };
-  const Scalar inf = Inf::infinity();
-  int row = 0;
-  for (int k = 0; k < N; ++k) {
-    for (int i = 0; i < NU; ++i, ++row) {
-      check(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k), inf, true);
-    }
-  }
-  for (int k = 1; k <= N; ++k) {
-    for (int j = 0; j < NXB; ++j, ++row) {
-      check(row, z_.x(qp.state_bound_index[j], k), qp.x_lower(j, k - 1), qp.x_upper(j, k - 1),
-            qp.x_soft_weight(j, k - 1), false);
     }
   }
   // Stationarity in u with the costates of the dynamics, computed backwards:

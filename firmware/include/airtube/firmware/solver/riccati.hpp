@@ -33,10 +33,11 @@ class RiccatiFactorization {
   bool factor(const OcpQp<Scalar, NX, NU, N, NXB>& qp) {
     a_ = qp.a;
     b_ = qp.b;
-    // Lists pay off when at most a third of the entries are nonzero (index loads cost).
-    const bool a_fits = a_sparse_.assign(qp.a);
-    const bool b_fits = b_sparse_.assign(qp.b);
-    use_sparse_ = a_fits && b_fits;
+    // Lists pay off when at most a quarter of the entries are nonzero: each listed entry costs
+    // two index loads and a scalar update, a dense product is vectorised (measured: the
+    // quadcopter's B, 16 of 48, is faster dense; A's 8 off-diagonal entries of 132 in a list).
+    use_sparse_a_ = a_sparse_.assign(qp.a) && 4 * a_sparse_.nonzeros() <= NX * NX;
+    use_sparse_b_ = b_sparse_.assign(qp.b) && 4 * b_sparse_.nonzeros() <= NX * NU;
     q_fits_ = q_sparse_.assign(qp.q_weight);
     MatX p_next = qp.p_terminal;
     for (int k = N - 1; k >= 0; --k) {
@@ -77,18 +78,10 @@ class RiccatiFactorization {
       VecX w = s;
       if (c != nullptr) addAffineTerm(k, c->col(k), w);
       VecU g = ru.col(k);
-      if (use_sparse_) {
-        b_sparse_.addTransposeMultiply(w, g);
-      } else {
-        g.noalias() += b_.transpose().lazyProduct(w);
-      }
+      addBTransposeTimes(w, g);
       d.col(k) = -(re_inverse_[k] * g);
       s = qx.col(k);
-      if (use_sparse_) {
-        a_sparse_.addTransposeMultiply(w, s);
-      } else {
-        s.noalias() += a_.transpose().lazyProduct(w);
-      }
+      addATransposeTimes(w, s);
       s.noalias() += gain_[k].transpose() * g;
     }
     VecX x = (x0 != nullptr) ? *x0 : VecX::Zero();
@@ -97,15 +90,8 @@ class RiccatiFactorization {
       const VecU u = gain_[k] * x + d.col(k);
       out.u.col(k) = u;
       VecX next;
-      if (use_sparse_) {
-        VecX bu;
-        a_sparse_.multiply(x, next);
-        b_sparse_.multiply(u, bu);
-        next += bu;
-      } else {
-        next.noalias() = a_.lazyProduct(x);
-        next.noalias() += b_.lazyProduct(u);
-      }
+      productA(x, next);
+      addProductB(u, next);
       if (c != nullptr) next += c->col(k);
       out.x.col(k + 1) = next;
       x = next;
@@ -148,21 +134,13 @@ class RiccatiFactorization {
       for (int b = 0; b < count; ++b) {
         if (rows[b].input && rows[b].stage == k) g(rows[b].comp, b) = Scalar(1);
       }
-      if (use_sparse_) {
-        b_sparse_.addTransposeMultiplyBlock(w, g);
-      } else {
-        g.noalias() += b_.transpose().lazyProduct(w);
-      }
+      addBTransposeTimes(w, g);
       Eigen::Map<MatUB>(d_store + k * NU * kBatch).noalias() = -(re_inverse_[k].lazyProduct(g));
       s.setZero();
       for (int b = 0; b < count; ++b) {
         if (!rows[b].input && rows[b].stage == k) s(rows[b].comp, b) = Scalar(1);
       }
-      if (use_sparse_) {
-        a_sparse_.addTransposeMultiplyBlock(w, s);
-      } else {
-        s.noalias() += a_.transpose().lazyProduct(w);
-      }
+      addATransposeTimes(w, s);
       s.noalias() += gain_[k].transpose().lazyProduct(g);
     }
     MatXB x = MatXB::Zero();
@@ -170,15 +148,8 @@ class RiccatiFactorization {
       MatUB u = Eigen::Map<const MatUB>(d_store + k * NU * kBatch);
       u.noalias() += gain_[k].lazyProduct(x);
       MatXB next;
-      if (use_sparse_) {
-        MatXB bu;
-        a_sparse_.multiplyBlock(x, next);
-        b_sparse_.multiplyBlock(u, bu);
-        next += bu;
-      } else {
-        next.noalias() = a_.lazyProduct(x);
-        next.noalias() += b_.lazyProduct(u);
-      }
+      productA(x, next);
+      addProductB(u, next);
       x = next;
       on_stage(k, u, x);
     }
@@ -186,12 +157,40 @@ class RiccatiFactorization {
 
   const MatUX& gain(int k) const { return gain_[k]; }
 
-  /// out += A' v and out += B' v through the nonzero lists when they are used (KKT residuals).
-  void addATransposeTimes(const VecX& v, VecX& out) const {
-    if (use_sparse_) {
-      a_sparse_.addTransposeMultiply(v, out);
+  /// out += A' v, out += B' v, out = A v, out += B v (v a vector or a block of columns), through
+  /// the nonzero lists when they are used; also for the KKT residuals.
+  template <typename In, typename Out>
+  void addATransposeTimes(const In& v, Out& out) const {
+    if (use_sparse_a_) {
+      a_sparse_.addTransposeMultiplyBlock(v, out);
     } else {
       out.noalias() += a_.transpose().lazyProduct(v);
+    }
+  }
+  template <typename In, typename Out>
+  void addBTransposeTimes(const In& v, Out& out) const {
+    if (use_sparse_b_) {
+      b_sparse_.addTransposeMultiplyBlock(v, out);
+    } else {
+      out.noalias() += b_.transpose().lazyProduct(v);
+    }
+  }
+  template <typename In, typename Out>
+  void productA(const In& v, Out& out) const {
+    if (use_sparse_a_) {
+      a_sparse_.multiplyBlock(v, out);
+    } else {
+      out.noalias() = a_.lazyProduct(v);
+    }
+  }
+  template <typename In, typename Out>
+  void addProductB(const In& v, Out& out) const {
+    if (use_sparse_b_) {
+      Out bv;
+      b_sparse_.multiplyBlock(v, bv);
+      out += bv;
+    } else {
+      out.noalias() += b_.lazyProduct(v);
     }
   }
   /// out = Q v (Q of the problem given to factor; usually diagonal).
@@ -201,13 +200,6 @@ class RiccatiFactorization {
       q_sparse_.multiply(v, out);
     } else {
       out.noalias() = q.lazyProduct(v);
-    }
-  }
-  void addBTransposeTimes(const VecX& v, VecU& out) const {
-    if (use_sparse_) {
-      b_sparse_.addTransposeMultiply(v, out);
-    } else {
-      out.noalias() += b_.transpose().lazyProduct(v);
     }
   }
 
@@ -276,7 +268,8 @@ class RiccatiFactorization {
   Eigen::Matrix<Scalar, NX, NU> b_;
   FixedSparse<Scalar, NX, NX> a_sparse_;
   FixedSparse<Scalar, NX, NU> b_sparse_;
-  bool use_sparse_ = false;
+  bool use_sparse_a_ = false;
+  bool use_sparse_b_ = false;
   FixedSparse<Scalar, NX, NX> q_sparse_;
   bool q_fits_ = false;
   MatUX gain_[N];
