@@ -295,7 +295,7 @@ int main(int argc, char** argv) {
   std::string json_path;
   std::vector<std::string> only;
   bool skip_scaling = false;
-  int rounds = 5;
+  int rounds = 10;
   int worst = 0;
   app.add_option("--json", json_path, "also write the results as JSON to this file");
   app.add_option("--scenario", only, "run only these scenarios")
@@ -303,7 +303,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-scaling", skip_scaling, "skip the horizon study (N = 10, 20, 35, 70)");
   app.add_option("--rounds", rounds,
                  "fly every case this many times, one after the other; a step's time is its "
-                 "minimum over the rounds (default 5)")
+                 "minimum over the rounds (default 10)")
       ->check(CLI::Range(1, 100));
   app.add_option("--worst", worst, "also list each case's slowest steps and what they did")
       ->check(CLI::Range(0, 100));
