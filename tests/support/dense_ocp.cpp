@@ -47,14 +47,15 @@ std::vector<DenseRow> denseRows(const DenseOcp& qp) {
   for (int k = 0; k < N; ++k) {
     for (int i = 0; i < NU; ++i) {
       rows.push_back({k * NU + i, true, k * NU + i, double(qp.u_lower(i, k)),
-                      double(qp.u_upper(i, k)), INFINITY});
+                      double(qp.u_upper(i, k)), INFINITY, 0.0});
     }
   }
   for (int k = 1; k <= N; ++k) {
     for (int j = 0; j < NXB; ++j) {
       rows.push_back({N * NU + (k - 1) * NXB + j, false, k * NX + qp.state_bound_index[j],
                       double(qp.x_lower(j, k - 1)), double(qp.x_upper(j, k - 1)),
-                      double(qp.x_soft_weight(j, k - 1))});
+                      double(qp.x_soft_weight(j, k - 1)),
+                      std::isfinite(qp.x_soft_weight(j, k - 1)) ? qp.x_soft_quadratic[j] : 0.0});
     }
   }
   return rows;
@@ -113,7 +114,9 @@ Eigen::VectorXd referenceSolution(const DenseOcp& qp, bool* converged) {
   f.head(nu) = c.gradient;
   soft_index = 0;
   for (const auto& r : rows) {
-    if (std::isfinite(r.weight)) f(nu + soft_index++) = r.weight;
+    if (!std::isfinite(r.weight)) continue;
+    hess(nu + soft_index, nu + soft_index) = r.weight2;  // the optional L2 part
+    f(nu + soft_index++) = r.weight;
   }
   const DenseQpResult res = solveDenseQp(hess, f, g, h);
   if (converged) *converged = res.converged && res.polished;
@@ -156,6 +159,18 @@ KktCheck checkKkt(const DenseOcp& qp, const Eigen::MatrixXd& xs, const Eigen::Ma
     // Dual: lambda > 0 needs a finite upper bound, < 0 a finite lower, |lambda| <= weight.
     if (lam > 0 && !std::isfinite(r.hi)) out.dual = std::max(out.dual, 1.0);
     if (lam < 0 && !std::isfinite(r.lo)) out.dual = std::max(out.dual, 1.0);
+    const double past = lam > 0 ? above : below;
+    if (soft && r.weight2 > 0 && lam != 0 && past > 0) {
+      // Past the bound with an L2 part: the multiplier must be the penalty's slope there, or,
+      // if the row is only past it by rounding, be a multiplier of the bound held. The residual
+      // is the smaller of the two readings.
+      const double slope = r.weight + r.weight2 * past;
+      const double as_stretched = std::abs(std::abs(lam) - slope) / (1.0 + slope);
+      const double as_held = std::max((std::abs(lam) - r.weight) / (1.0 + r.weight),
+                                      std::abs(lam) * past / ((1.0 + std::abs(lam)) * bscale));
+      out.complementarity = std::max(out.complementarity, std::min(as_stretched, as_held));
+      continue;
+    }
     if (soft) out.dual = std::max(out.dual, (std::abs(lam) - r.weight) / (1.0 + r.weight));
     // Complementarity, with the soft cases: |lambda| < weight needs the bound held exactly,
     // |lambda| = weight needs the bound reached or violated; lambda = 0 needs no violation

@@ -20,6 +20,7 @@ struct DenseOcp {
   Eigen::MatrixXd c, q_linear, r_linear, u_lower, u_upper, x_lower, x_upper, x_soft_weight;
   Eigen::VectorXd x0;
   std::vector<int> state_bound_index;
+  std::vector<double> x_soft_quadratic;  ///< L2 weight per bounded component
 };
 
 template <typename Qp>
@@ -45,6 +46,9 @@ DenseOcp toDense(const Qp& qp) {
   d.x_soft_weight = qp.x_soft_weight.template cast<double>();
   d.x0 = qp.x0.template cast<double>();
   d.state_bound_index.assign(qp.state_bound_index, qp.state_bound_index + Qp::kNumStateBounds);
+  for (int j = 0; j < Qp::kNumStateBounds; ++j) {
+    d.x_soft_quadratic.push_back(double(qp.x_soft_quadratic[j]));
+  }
   return d;
 }
 
@@ -62,14 +66,15 @@ struct DenseRow {
   bool input;
   int var;  ///< index into stacked u (input) or stacked x (state)
   double lo, hi, weight;
+  double weight2;  ///< L2 weight of the violation (soft rows), 0 = none
 };
 
 Condensed condense(const DenseOcp& qp);
 std::vector<DenseRow> denseRows(const DenseOcp& qp);
 
 /// The reference solution: u stacked, through the interior-point method with one slack per
-/// soft row (x - hi <= s, lo - x <= s, s >= 0, cost weight * s). `converged`: the interior point
-/// converged and its crossover found the exact solution.
+/// soft row (x - hi <= s, lo - x <= s, s >= 0, cost weight * s + weight2 / 2 * s^2). `converged`:
+/// the interior point converged and its crossover found the exact solution.
 Eigen::VectorXd referenceSolution(const DenseOcp& qp, bool* converged = nullptr);
 
 template <typename Qp>

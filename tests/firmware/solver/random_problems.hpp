@@ -12,7 +12,9 @@
 namespace airtube::testing {
 
 struct RandomProblemOptions {
-  bool soft_states = false;        ///< state bounds soft (weight 1e3) instead of hard
+  bool soft_states = false;        ///< state bounds soft instead of hard, with ...
+  double soft_weight = 1e3;        ///< ... this L1 weight per unit ...
+  double soft_quadratic = 0.0;     ///< ... and this L2 weight per unit squared
   double infinite_share = 0.2;     ///< share of bounds left infinite
   double equality_share = 0.0;     ///< share of input bounds with lower == upper
   double zero_weight_share = 0.3;  ///< share of states with no weight in Q
@@ -70,9 +72,10 @@ solver::OcpQp<Scalar, NX, NU, N, NXB> randomProblem(unsigned seed,
       const double v = x(qp.state_bound_index[j]);
       qp.x_lower(j, k) = unit(rng) < opt.infinite_share ? -inf : Scalar(v - 0.3 * unit(rng));
       qp.x_upper(j, k) = unit(rng) < opt.infinite_share ? inf : Scalar(v + 0.3 * unit(rng));
-      qp.x_soft_weight(j, k) = opt.soft_states ? Scalar(1e3) : inf;
+      qp.x_soft_weight(j, k) = opt.soft_states ? Scalar(opt.soft_weight) : inf;
     }
   }
+  for (int j = 0; j < NXB; ++j) qp.x_soft_quadratic[j] = Scalar(opt.soft_quadratic);
   return qp;
 }
 

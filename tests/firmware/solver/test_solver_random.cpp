@@ -24,7 +24,7 @@ void runRandomSuite(int full_count, unsigned seed0, const testing::RandomProblem
   using Solver = solver::DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>;
   static Solver solver;  // large: keep it off the stack
   const int count = full_count / kScaleDown;
-  int total_active_u = 0, total_active_x = 0, compared = 0;
+  int total_active_u = 0, total_active_x = 0, total_violated_soft = 0, compared = 0;
   for (int i = 0; i < count; ++i) {
     const unsigned seed = seed0 + static_cast<unsigned>(i);
     const auto qp = testing::randomProblem<Scalar, NX, NU, N, NXB>(seed, opt);
@@ -51,6 +51,7 @@ void runRandomSuite(int full_count, unsigned seed0, const testing::RandomProblem
     CHECK(testing::relativeDistance(u, ref) < ref_tol);
     total_active_u += solver.info().active_input_bounds;
     total_active_x += solver.info().active_state_bounds;
+    total_violated_soft += solver.info().saturated_soft;
   }
   // The dense interior point (with crossover) fails on a few strongly degenerate problems; the
   // KKT certificate above still covers those. It must succeed on nearly all.
@@ -60,6 +61,8 @@ void runRandomSuite(int full_count, unsigned seed0, const testing::RandomProblem
   INFO("active input bounds " << total_active_u << ", active state bounds " << total_active_x);
   CHECK(total_active_u > count);
   CHECK(total_active_x > count);
+  // With light soft weights the suite must also see violated soft bounds.
+  if (opt.soft_states && opt.soft_weight < 10) CHECK(total_violated_soft > count);
 }
 
 }  // namespace
@@ -84,6 +87,22 @@ TEST_CASE("random problems with soft state bounds and equalities (double)", "[so
   runRandomSuite<double, 6, 3, 20, 3, 60>(100, 4500, opt, 1e-8, 1e-6);
   opt.equality_share = 0.0;  // (equalities make the dense reference slow at this size)
   runRandomSuite<double, 12, 4, 35, 5, 140>(10, 5000, opt, 1e-8, 1e-6);
+}
+
+TEST_CASE("random problems with L1 + L2 soft state bounds", "[solver][random][l2]") {
+  // Light L1 weights, so that many soft bounds are violated: with the L2 part the multiplier of
+  // a violated row is w1 + w2 * violation (stretched), checked by the KKT certificate and by
+  // the dense reference (whose slacks carry the same w1 s + w2 / 2 s^2).
+  testing::RandomProblemOptions opt;
+  opt.soft_states = true;
+  opt.soft_weight = 0.5;
+  opt.soft_quadratic = 4.0;
+  // A stretched row stays in the working set (it is held at bound + (|lambda| - w1) / w2), so
+  // the capacity is every row here.
+  runRandomSuite<double, 4, 2, 10, 2, 40>(150, 8000, opt, 1e-8, 1e-6);
+  runRandomSuite<float, 4, 2, 10, 2, 40>(60, 9000, opt, 1e-4, 1e-3);
+  opt.soft_quadratic = 0.0;  // pure L1 with the same light weights: saturated rows
+  runRandomSuite<double, 4, 2, 10, 2, 40>(100, 8700, opt, 1e-8, 1e-6);
 }
 
 TEST_CASE("random problems in float", "[solver][random][float]") {

@@ -23,7 +23,17 @@ enum class RowStatus : std::uint8_t {
   kLower = 2,           ///< in the working set, held at its lower bound
   kSaturatedUpper = 3,  ///< soft, violated above: multiplier = +weight
   kSaturatedLower = 4,  ///< soft, violated below: multiplier = -weight
+  /// Soft with an L2 part, violated above: in the working set with multiplier
+  /// w1 + w2 (x - upper), i.e. held at upper + (lambda - w1) / w2.
+  kStretchedUpper = 5,
+  kStretchedLower = 6,  ///< the same below: multiplier -w1 - w2 (lower - x)
 };
+
+/// Statuses of rows in the working set (held with equality, at a bound or stretched past it).
+inline bool inWorkingSet(RowStatus st) {
+  return st == RowStatus::kUpper || st == RowStatus::kLower || st == RowStatus::kStretchedUpper ||
+         st == RowStatus::kStretchedLower;
+}
 
 template <typename Scalar>
 struct SolverSettings {
@@ -112,14 +122,51 @@ class DualActiveSetSolver {
     }
   }
 
+  /// L2 weight of a row's violation (0 for input rows, hard rows and rows without one).
+  Scalar quadraticWeight(const Qp& qp, int row) const {
+    if (isInputRow(row) || !std::isfinite(softWeight(qp, row))) return Scalar(0);
+    return qp.x_soft_quadratic[(row - kInputRows) % NXB];
+  }
+  /// The value a working-set row is held at: its bound, or for a stretched row its bound moved
+  /// by w1 / w2 (so that value - bound = (|lambda| - w1) / w2 with the 1 / w2 on M's diagonal).
+  Scalar workingTarget(const Qp& qp, int row) const {
+    switch (status_[row]) {
+      case RowStatus::kUpper:
+        return upper(qp, row);
+      case RowStatus::kStretchedUpper:
+        return upper(qp, row) - softWeight(qp, row) / quadraticWeight(qp, row);
+      case RowStatus::kStretchedLower:
+        return lower(qp, row) + softWeight(qp, row) / quadraticWeight(qp, row);
+      default:
+        return lower(qp, row);
+    }
+  }
+  /// What a working-set row adds to the diagonal of M: 1 / w2 when stretched, else 0.
+  Scalar workingDiagonal(const Qp& qp, int row) const {
+    const RowStatus st = status_[row];
+    const bool stretched = st == RowStatus::kStretchedUpper || st == RowStatus::kStretchedLower;
+    return stretched ? Scalar(1) / quadraticWeight(qp, row) : Scalar(0);
+  }
+
   /// The interval a working-set row's multiplier may take: [0, w] held at its upper bound,
-  /// [-w, 0] at its lower, [-w, w] for an equality (w = soft weight, +inf if hard).
+  /// [-w, 0] at its lower, [-w, w] for an equality (w = soft weight, +inf if hard); stretched:
+  /// [w, inf) above, (-inf, -w] below.
   void multiplierBox(const Qp& qp, int row, Scalar& lo_box, Scalar& hi_box) const {
     const Scalar w = softWeight(qp, row);
+    const RowStatus st = status_[row];
+    if (st == RowStatus::kStretchedUpper || st == RowStatus::kStretchedLower) {
+      lo_box = st == RowStatus::kStretchedUpper ? w : -Inf::infinity();
+      hi_box = st == RowStatus::kStretchedUpper ? Inf::infinity() : -w;
+      return;
+    }
     const bool equality = lower(qp, row) == upper(qp, row);
-    lo_box = (status_[row] == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
-    hi_box = (status_[row] == RowStatus::kLower && !equality) ? Scalar(0) : w;
+    lo_box = (st == RowStatus::kUpper && !equality) ? Scalar(0) : -w;
+    hi_box = (st == RowStatus::kLower && !equality) ? Scalar(0) : w;
   }
+  /// A working-set row that changes between held at its bound and stretched past it (its
+  /// multiplier reached the L1 weight): its column of M is rebuilt from the factor (M = L L'),
+  /// the row removed and appended again with the new diagonal. O(|W|^2), no pass.
+  void changeStretch(const Qp& qp, int position, RowStatus new_status);
   bool validate(const Qp& qp) const;
   /// Calls visit(row, from) for every row, in increasing order, with the row whose status it
   /// takes in shiftWarmStart.
@@ -197,6 +244,8 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& 
   }
   for (int j = 0; j < NXB; ++j) {
     if (qp.state_bound_index[j] < 0 || qp.state_bound_index[j] >= NX) return false;
+    const Scalar w2 = qp.x_soft_quadratic[j];
+    if (!(w2 >= Scalar(0)) || !std::isfinite(w2)) return false;  // NaN fails the first
   }
   // The bounds and soft weights are checked row by row where solve reads them (step 1).
   return true;
@@ -268,9 +317,9 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
   int count = 0, input_count = 0;
   for (int row = 0; row < kRows; ++row) {
     const RowStatus st = status_[row];
-    if (st != RowStatus::kUpper && st != RowStatus::kLower) continue;
+    if (!inWorkingSet(st)) continue;
+    const Scalar bound = workingTarget(qp, row);
     status_[row] = RowStatus::kInactive;
-    const Scalar bound = (st == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
     if (!std::isfinite(bound) || count >= kMaxCandidates) continue;  // left out: only a guess
     candidate[count] = static_cast<std::int16_t>(row);
     candidate_status[count] = st;
@@ -311,7 +360,10 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
       const int c = first + b;
       const Scalar* response = values + b * count;
       const int nw = chol_.size();
-      const Scalar m_pp = -response[c];
+      const bool stretched = candidate_status[c] == RowStatus::kStretchedUpper ||
+                             candidate_status[c] == RowStatus::kStretchedLower;
+      const Scalar m_pp =
+          -response[c] + (stretched ? Scalar(1) / quadraticWeight(qp, candidate[c]) : Scalar(0));
       for (int i = 0; i < nw; ++i) vec_m_[i] = -response[working_candidate[i]];
       chol_.forwardSolve(vec_m_);
       Scalar schur = m_pp;
@@ -323,6 +375,35 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
       status_[candidate[c]] = candidate_status[c];
     }
   }
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::changeStretch(const Qp& qp,
+                                                                           int position,
+                                                                           RowStatus new_status) {
+  const int row = working_[position];
+  const int n = chol_.size();
+  Scalar column[MaxActive];
+  chol_.productColumn(position, column);  // column of M + D in the current order
+  const RowStatus old_status = status_[row];
+  const Scalar old_diagonal = workingDiagonal(qp, row);
+  chol_.remove(position);
+  for (int i = position; i + 1 < n; ++i) working_[i] = working_[i + 1];
+  int idx = 0;
+  for (int r = 0; r < n; ++r) {
+    if (r != position) vec_m_[idx++] = column[r];
+  }
+  chol_.forwardSolve(vec_m_);
+  Scalar l_squared = 0;
+  for (int i = 0; i + 1 < n; ++i) l_squared += vec_m_[i] * vec_m_[i];
+  status_[row] = new_status;
+  Scalar schur = column[position] - old_diagonal + workingDiagonal(qp, row) - l_squared;
+  if (!(schur > Scalar(0))) {  // held at the bound it would be dependent: stay stretched
+    status_[row] = old_status;
+    schur = column[position] - l_squared;
+  }
+  working_[n - 1] = static_cast<std::int16_t>(row);
+  chol_.append(vec_m_, std::sqrt(schur));
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -374,8 +455,8 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
   bool off_bound = false;
   for (int i = 0; i < nw; ++i) {
     const int row = working_[i];
-    const Scalar bound = (status_[row] == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
-    vec_r_[i] = value(qp, z_, row) - bound;
+    const Scalar bound = workingTarget(qp, row);
+    vec_r_[i] = value(qp, z_, row) - bound - workingDiagonal(qp, row) * lambda_[row];
     if (std::abs(vec_r_[i]) > settings.feasibility_tol * (1 + std::abs(bound))) off_bound = true;
   }
   if (!off_bound) return;
@@ -455,12 +536,21 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
   //    weight is rejected with lower > upper, an infinite bound on the wrong side and w <= 0.
   bool rows_valid = true;
   const Scalar inf = Inf::infinity();
-  auto start_row = [&](int row, Scalar lo, Scalar hi, Scalar w) {
+  auto start_row = [&](int row, Scalar lo, Scalar hi, Scalar w, Scalar w2) {
     if (!(lo <= hi) || !(lo < inf) || !(hi > -inf) || !(w > Scalar(0))) rows_valid = false;
     lambda_[row] = Scalar(0);
     const bool equality = lo == hi;
     if (!warm || equality != isEquality(row)) status_[row] = RowStatus::kInactive;
     setEquality(row, equality);
+    // A saturated status needs a pure L1 penalty, a stretched one an L2 part.
+    const bool quadratic = std::isfinite(w) && w2 > Scalar(0);
+    const RowStatus prior = status_[row];
+    if (((prior == RowStatus::kSaturatedUpper || prior == RowStatus::kSaturatedLower) &&
+         quadratic) ||
+        ((prior == RowStatus::kStretchedUpper || prior == RowStatus::kStretchedLower) &&
+         !quadratic)) {
+      status_[row] = RowStatus::kInactive;
+    }
     const RowStatus st = status_[row];
     if (st == RowStatus::kSaturatedUpper || st == RowStatus::kSaturatedLower) {
       const bool upper_side = st == RowStatus::kSaturatedUpper;
@@ -474,11 +564,14 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
   {
     int row = 0;
     for (int k = 0; k < N; ++k) {
-      for (int i = 0; i < NU; ++i, ++row) start_row(row, qp.u_lower(i, k), qp.u_upper(i, k), inf);
+      for (int i = 0; i < NU; ++i, ++row) {
+        start_row(row, qp.u_lower(i, k), qp.u_upper(i, k), inf, Scalar(0));
+      }
     }
     for (int k = 0; k < N; ++k) {
       for (int j = 0; j < NXB; ++j, ++row) {
-        start_row(row, qp.x_lower(j, k), qp.x_upper(j, k), qp.x_soft_weight(j, k));
+        start_row(row, qp.x_lower(j, k), qp.x_upper(j, k), qp.x_soft_weight(j, k),
+                  qp.x_soft_quadratic[j]);
       }
     }
   }
@@ -492,7 +585,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     for (int guard = 0; guard <= MaxActive && chol_.size() > 0; ++guard) {
       for (int i = 0; i < chol_.size(); ++i) {
         const int row = working_[i];
-        const Scalar bound = (status_[row] == RowStatus::kUpper) ? upper(qp, row) : lower(qp, row);
+        const Scalar bound = workingTarget(qp, row);
         vec_r_[i] = value(qp, z_, row) - bound;
       }
       chol_.forwardSolve(vec_r_);
@@ -549,14 +642,20 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     directionPass(qp, p, nullptr, false, col_);
     ++info_.iterations;
     ++info_.entering_rows;
-    const Scalar m_pp = -value(qp, col_, p);
+    const Scalar m_pp_bare = -value(qp, col_, p);
+    // With an L2 part p does not saturate at its L1 weight: from there on it is stretched, its
+    // target moves by w1 / w2 and its diagonal in M gains 1 / w2 (see workingTarget).
+    const Scalar w2_p = quadraticWeight(qp, p);
+    bool p_stretched = false;
 
-    // Inner loop: full step (p joins), partial step (a working row leaves), or p saturates.
+    // Inner loop: full step (p joins), partial step (a working row leaves or changes between
+    // held and stretched), or p saturates (pure L1) or becomes stretched (with an L2 part).
     bool done_with_p = false;
     while (!done_with_p) {
       const int nw = chol_.size();
       for (int i = 0; i < nw; ++i) vec_m_[i] = -value(qp, col_, working_[i]);
       chol_.forwardSolve(vec_m_);  // l = L^-1 m
+      const Scalar m_pp = m_pp_bare + (p_stretched ? Scalar(1) / w2_p : Scalar(0));
       Scalar schur = m_pp;
       for (int i = 0; i < nw; ++i) schur -= vec_m_[i] * vec_m_[i];
       for (int i = 0; i < nw; ++i) vec_r_[i] = vec_m_[i];
@@ -565,12 +664,15 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
 
       // Step limits.
       const Scalar v_now = value(qp, z_, p);
-      const Scalar viol = std::abs(v_now - target);
-      Scalar t_full = dependent ? Inf::infinity() : viol / schur;
+      // Stretched, p is done when its violation equals (|lambda| - w1) / w2; the gap shrinks at
+      // rate schur (the value moves at the bare rate, the allowed violation grows at 1 / w2).
+      const Scalar viol = std::abs(v_now - target) -
+                          (p_stretched ? (std::abs(lambda_[p]) - w_p) / w2_p : Scalar(0));
+      Scalar t_full = dependent ? Inf::infinity() : (viol > 0 ? viol : Scalar(0)) / schur;
       // p's own multiplier: from 0 it may grow to the weight (or, for an equality, cross to
       // the other side); from saturation it may shrink to zero (equality: to -weight).
       Scalar t_self = Inf::infinity();
-      if (std::isfinite(w_p)) {
+      if (std::isfinite(w_p) && !p_stretched) {
         const Scalar end = (sigma > 0) ? w_p : -w_p;
         const Scalar stop = (start_status == RowStatus::kInactive || equality_p) ? end : Scalar(0);
         t_self = (stop - lambda_[p]) / sigma;
@@ -617,6 +719,21 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       for (int i = 0; i < nw; ++i) lambda_[working_[i]] -= step * vec_r_[i];
 
       if (t == t_block && block >= 0 && t_block <= t_full && t_block <= t_self) {
+        const int row = working_[block];
+        const RowStatus st = status_[row];
+        const bool stretched = st == RowStatus::kStretchedUpper || st == RowStatus::kStretchedLower;
+        lambda_[row] = block_value;
+        if (stretched) {
+          // Back to its L1 weight: held at the bound again.
+          changeStretch(qp, block,
+                        st == RowStatus::kStretchedUpper ? RowStatus::kUpper : RowStatus::kLower);
+          continue;
+        }
+        if (block_value != Scalar(0) && quadraticWeight(qp, row) > Scalar(0)) {
+          changeStretch(qp, block,
+                        block_value > 0 ? RowStatus::kStretchedUpper : RowStatus::kStretchedLower);
+          continue;
+        }
         RowStatus next = RowStatus::kInactive;
         if (block_value != Scalar(0)) {
           next = block_value > 0 ? RowStatus::kSaturatedUpper : RowStatus::kSaturatedLower;
@@ -629,6 +746,11 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
         const Scalar end = (start_status == RowStatus::kInactive || equality_p)
                                ? ((sigma > 0) ? w_p : -w_p)
                                : Scalar(0);
+        if (w2_p > Scalar(0) && end != Scalar(0)) {
+          lambda_[p] = end;
+          p_stretched = true;  // keeps moving, now past its bound
+          continue;
+        }
         lambda_[p] = end;
         status_[p] = end == Scalar(0) ? RowStatus::kInactive
                      : end > 0        ? RowStatus::kSaturatedUpper
@@ -640,7 +762,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       if (nw >= MaxActive) return finish(qp, SolveStatus::kWorkingSetFull);
       working_[nw] = static_cast<std::int16_t>(p);
       chol_.append(vec_m_, std::sqrt(schur));
-      status_[p] = to_upper ? RowStatus::kUpper : RowStatus::kLower;
+      status_[p] = p_stretched
+                       ? (to_upper ? RowStatus::kStretchedUpper : RowStatus::kStretchedLower)
+                       : (to_upper ? RowStatus::kUpper : RowStatus::kLower);
       done_with_p = true;
     }
   }
@@ -709,23 +833,32 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
     const Scalar v = value(qp, z_, row);
     const Scalar w = softWeight(qp, row);
     const Scalar above = v - upper(qp, row), below = lower(qp, row) - v;
-    // Dual feasibility: lambda > 0 only at the upper side, < 0 at the lower, |lambda| <= w.
-    const Scalar dual = std::abs(lam) > w ? std::abs(lam) - w : Scalar(0);
-    if (dual > kkt.dual) kkt.dual = dual;
-    // Complementarity: a positive multiplier needs v >= hi (== for non-saturated), etc.
-    Scalar comp = 0;
-    if (lam > 0) {
-      comp = (lam < w) ? std::abs(lam * above) : (above < 0 ? lam * -above : Scalar(0));
+    const RowStatus row_status = status_[row];
+    Scalar dual = 0, comp = 0;
+    if (row_status == RowStatus::kStretchedUpper || row_status == RowStatus::kStretchedLower) {
+      // Stretched: the multiplier must be the penalty's slope w1 + w2 * violation.
+      const Scalar past = lam > 0 ? above : below;  // violation on the multiplier's side
+      comp = std::abs(std::abs(lam) - w - quadraticWeight(qp, row) * past);
     } else {
-      comp = (-lam < w) ? std::abs(lam * below) : (below < 0 ? -lam * -below : Scalar(0));
+      // Dual feasibility: lambda > 0 only at the upper side, < 0 at the lower, |lambda| <= w.
+      dual = std::abs(lam) > w ? std::abs(lam) - w : Scalar(0);
+      // Complementarity: a positive multiplier needs v >= hi (== for non-saturated), etc.
+      if (lam > 0) {
+        comp = (lam < w) ? std::abs(lam * above) : (above < 0 ? lam * -above : Scalar(0));
+      } else {
+        comp = (-lam < w) ? std::abs(lam * below) : (below < 0 ? -lam * -below : Scalar(0));
+      }
     }
+    if (dual > kkt.dual) kkt.dual = dual;
     if (comp > kkt.complementarity) kkt.complementarity = comp;
     if (isInputRow(row)) {
       ++active_u;
     } else {
       ++active_x;
     }
-    if (status_[row] == RowStatus::kSaturatedUpper || status_[row] == RowStatus::kSaturatedLower) {
+    const RowStatus st = status_[row];
+    if (st == RowStatus::kSaturatedUpper || st == RowStatus::kSaturatedLower ||
+        st == RowStatus::kStretchedUpper || st == RowStatus::kStretchedLower) {
       ++saturated;
     }
   }

@@ -3,7 +3,7 @@
 /// The optimal-control QP solved every control period, with all sizes fixed at compile time.
 ///
 ///   min  sum_{k=0}^{N-1} [ 1/2 x_k'Q x_k + 1/2 u_k'R u_k + u_k'S x_k + q_k'x_k + r_k'u_k ]
-///        + 1/2 x_N'P x_N + q_N'x_N  + sum_soft rho |violation|
+///        + 1/2 x_N'P x_N + q_N'x_N  + sum_soft [rho |violation| + 1/2 rho2 violation^2]
 ///   s.t. x_{k+1} = A x_k + B u_k + c_k,   x_0 given,
 ///        u_lo(k) <= u_k <= u_hi(k)                       (hard, k = 0..N-1)
 ///        x_lo(k) <= x_k[idx_j] <= x_hi(k), j < NXB       (hard or L1-soft, k = 1..N)
@@ -11,7 +11,9 @@
 /// Q, P positive semidefinite, R positive definite. Infinite bounds are allowed (the row is
 /// then never active); lower == upper is an equality. A soft state bound with weight rho costs
 /// rho per unit of violation: an exact penalty, so the solution equals the hard one whenever
-/// that one exists and rho exceeds its multiplier.
+/// that one exists and rho exceeds its multiplier. The optional quadratic part rho2 (per state
+/// component, 0 = none) makes a violation cost more the larger it is; the L1 part keeps the
+/// penalty exact.
 
 #include <Eigen/Core>
 #include <limits>
@@ -41,7 +43,9 @@ struct OcpQp {
   Eigen::Matrix<Scalar, NXB, N> x_lower;  ///< column k-1: bounds of x_k, k = 1..N
   Eigen::Matrix<Scalar, NXB, N> x_upper;
   Eigen::Matrix<Scalar, NXB, N> x_soft_weight;  ///< L1 weight per unit; +inf = hard bound
-  int state_bound_index[NXB];                   ///< which state component row j bounds
+  /// L2 weight per unit squared of each bounded component's violation (soft rows only), >= 0.
+  Scalar x_soft_quadratic[NXB];
+  int state_bound_index[NXB];  ///< which state component row j bounds
 
   /// A problem with zero data, identity weights, no bounds (all infinite), hard state rows on
   /// the first NXB state components.
@@ -63,7 +67,10 @@ struct OcpQp {
     qp.x_lower.setConstant(-inf);
     qp.x_upper.setConstant(inf);
     qp.x_soft_weight.setConstant(inf);
-    for (int j = 0; j < NXB; ++j) qp.state_bound_index[j] = j;
+    for (int j = 0; j < NXB; ++j) {
+      qp.state_bound_index[j] = j;
+      qp.x_soft_quadratic[j] = Scalar(0);
+    }
     return qp;
   }
 };

@@ -33,6 +33,18 @@ class PackedCholesky {
     }
   }
 
+  /// Column q of M = L L': out[r] = sum_k L(r, k) L(q, k), r < size().
+  void productColumn(int q, Scalar* out) const {
+    const Scalar* lq = rowPtr(q);
+    for (int r = 0; r < n_; ++r) {
+      const Scalar* lr = rowPtr(r);
+      const int last = r < q ? r : q;
+      Scalar sum = 0;
+      for (int k = 0; k <= last; ++k) sum += lr[k] * lq[k];
+      out[r] = sum;
+    }
+  }
+
   /// Appends a row: `l` is L^-1 m (from forwardSolve of the new column m), diag the square root
   /// of the Schur complement. Returns false when full.
   bool append(const Scalar* l, Scalar diag) {

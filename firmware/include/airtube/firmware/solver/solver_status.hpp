@@ -51,7 +51,7 @@ struct SolveInfo {
   int entering_rows = 0;      ///< rows moved toward their bound (each costs a response pass)
   int primal_passes = 0;      ///< full passes computing the iterate from the multipliers
   int working_set_size = 0;   ///< bounds held with equality at the end
-  int saturated_soft = 0;     ///< soft bounds violated (multiplier at its weight)
+  int saturated_soft = 0;  ///< soft bounds violated (multiplier at its weight, or past it with L2)
   int active_input_bounds = 0;
   int active_state_bounds = 0;  ///< in the working set or saturated
   Scalar max_soft_violation = 0;
