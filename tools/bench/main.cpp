@@ -67,6 +67,17 @@ struct CaseResult {
   double max_working_set = 0;
 };
 
+/// What one solve did (the counters of SolveInfo, whatever the precision).
+struct StepWork {
+  int iterations = 0, warm_start_rows = 0, warm_start_passes = 0, entering_rows = 0;
+  int primal_passes = 0, working_set_size = 0, saturated_soft = 0;
+  template <typename S>
+  static StepWork of(const solver::SolveInfo<S>& info) {
+    return {info.iterations,    info.warm_start_rows,  info.warm_start_passes, info.entering_rows,
+            info.primal_passes, info.working_set_size, info.saturated_soft};
+  }
+};
+
 /// What the rounds of one case accumulate: the per-step minimum time, and what the first round
 /// did at each step (to check that later rounds do the same work).
 struct CaseRun {
@@ -74,7 +85,7 @@ struct CaseRun {
   std::vector<double> step_min_us;
   std::vector<int> iterations;
   std::vector<double> first_input;
-  std::vector<solver::SolveInfo<double>> step_info;  // first round: what each step did
+  std::vector<StepWork> step_info;  // first round: what each step did
   int rounds = 0;
 };
 
@@ -137,7 +148,7 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
     run.step_min_us.assign(static_cast<std::size_t>(steps), 1e300);
     run.iterations.assign(static_cast<std::size_t>(steps), 0);
     run.first_input.assign(static_cast<std::size_t>(steps), 0.0);
-    run.step_info.assign(static_cast<std::size_t>(steps), solver::SolveInfo<double>{});
+    run.step_info.assign(static_cast<std::size_t>(steps), StepWork{});
   }
   ++run.rounds;
   CaseResult& res = run.result;
@@ -196,14 +207,7 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
         }
       } else {
         run.iterations[i] = info.iterations;
-        solver::SolveInfo<double>& kept = run.step_info[i];
-        kept.iterations = info.iterations;
-        kept.warm_start_rows = info.warm_start_rows;
-        kept.warm_start_passes = info.warm_start_passes;
-        kept.entering_rows = info.entering_rows;
-        kept.primal_passes = info.primal_passes;
-        kept.working_set_size = info.working_set_size;
-        kept.saturated_soft = info.saturated_soft;
+        run.step_info[i] = StepWork::of(info);
         run.first_input[i] = u(0);
         if (status != solver::SolveStatus::kOptimal) ++res.not_optimal;
         iter_sum += info.iterations;
