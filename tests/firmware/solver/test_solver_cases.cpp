@@ -253,6 +253,36 @@ TEST_CASE("MPC warm start: an active set anchored to the horizon's end is kept, 
   }
 }
 
+TEST_CASE("more inputs than states (one response a sweep), warm and cold", "[solver][warm]") {
+  // 1 state, 2 inputs: the warm start's responses do not fit a state column, so they are
+  // computed one at a time in the response's input block.
+  using Qp = solver::OcpQp<double, 1, 2, 8, 1>;
+  static solver::DualActiveSetSolver<double, 1, 2, 8, 1, 24> s;
+  Qp qp = Qp::unconstrained();
+  qp.a << 1.0;
+  qp.b << 0.1, 0.05;
+  qp.r_weight << 1.0, 0.2, 0.2, 2.0;
+  qp.x0 << 0.0;
+  qp.q_linear.setConstant(-4.0);  // pushes the state up ...
+  qp.x_upper.setConstant(0.3);    // ... against its bound
+  qp.u_lower.setConstant(-1.0);
+  qp.u_upper.setConstant(1.0);
+  REQUIRE(s.setup(qp));
+  REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
+  const auto cold = s.solution();
+  CHECK(s.info().active_state_bounds + s.info().active_input_bounds > 3);
+  CHECK(kktOf(s, qp).worst() < 1e-8);
+  bool converged = false;
+  const Eigen::VectorXd ref = testing::referenceSolution(qp, &converged);
+  REQUIRE(converged);
+  Eigen::VectorXd u(16);
+  for (int k = 0; k < 8; ++k) u.segment<2>(2 * k) = cold.u.col(k);
+  CHECK(testing::relativeDistance(u, ref) < 1e-6);
+  REQUIRE(s.solve(qp, true) == solver::SolveStatus::kOptimal);
+  CHECK(s.info().warm_start_passes == s.info().warm_start_rows);  // one a sweep
+  CHECK((s.solution().u - cold.u).cwiseAbs().maxCoeff() < 1e-9);
+}
+
 TEST_CASE("the iteration cap is respected and the iterate is usable", "[solver]") {
   auto qp = testing::randomProblem<double, 6, 3, 20, 3>(5);
   static solver::DualActiveSetSolver<double, 6, 3, 20, 3, 60> s;

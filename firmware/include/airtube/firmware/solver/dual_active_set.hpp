@@ -306,7 +306,10 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
   constexpr int kBatch = Factorization::kBatch;
   // Scratch while the working set is re-factored: the responses' feedforward terms live in
   // col_.x, their values at the candidate rows in qx_ (neither is in use here).
-  static_assert(kBatch * NU <= NX, "a stage's feedforward terms must fit a state column");
+  // kBatch * NU <= NX, or kBatch = 1 when NU > NX: then the response's u block (NU x N) holds
+  // the terms.
+  static_assert(kBatch * NU <= NX || kBatch == 1, "the feedforward terms must fit col_");
+  Scalar* const d_store = kBatch * NU <= NX ? col_.x.data() : col_.u.data();
   Scalar* values = qx_.data();  // values[b * count + i]: response b at candidate i
   constexpr int kRoom = NX * (N + 1);
   constexpr int kMaxCandidates = MaxActive < kRoom ? MaxActive : kRoom;
@@ -341,17 +344,16 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
     }
     // Walk the candidates with the stages: inputs of stage k and states of stage k + 1.
     int next_input = 0, next_state = input_count;
-    factorization_.solveUnitBatch(
-        unit, batch, col_.x.data(), [&](int k, const auto& u, const auto& x) {
-          for (; next_input < input_count && rowStage(candidate[next_input]) == k; ++next_input) {
-            const int i = candidate[next_input] % NU;
-            for (int b = 0; b < batch; ++b) values[b * count + next_input] = u(i, b);
-          }
-          for (; next_state < count && rowStage(candidate[next_state]) == k + 1; ++next_state) {
-            const int j = qp.state_bound_index[(candidate[next_state] - kInputRows) % NXB];
-            for (int b = 0; b < batch; ++b) values[b * count + next_state] = x(j, b);
-          }
-        });
+    factorization_.solveUnitBatch(unit, batch, d_store, [&](int k, const auto& u, const auto& x) {
+      for (; next_input < input_count && rowStage(candidate[next_input]) == k; ++next_input) {
+        const int i = candidate[next_input] % NU;
+        for (int b = 0; b < batch; ++b) values[b * count + next_input] = u(i, b);
+      }
+      for (; next_state < count && rowStage(candidate[next_state]) == k + 1; ++next_state) {
+        const int j = qp.state_bound_index[(candidate[next_state] - kInputRows) % NXB];
+        for (int b = 0; b < batch; ++b) values[b * count + next_state] = x(j, b);
+      }
+    });
     info_.iterations += batch;
     info_.warm_start_rows += batch;
     ++info_.warm_start_passes;
