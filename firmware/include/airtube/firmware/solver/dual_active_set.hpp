@@ -506,20 +506,17 @@ template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::learnShiftPreference() {
   if (!have_previous_) return;
   have_previous_ = false;
-  // How many rows each guess got wrong (flat loops over bytes: the shifted guess of a row is the
-  // previous status NU or NXB rows on, except on the last stage, which kept its own).
-  auto previous = [this](int row) { return static_cast<int>(row_memory_[row] & 7); };
-  auto now = [this](int row) { return static_cast<int>(status_[row]); };
+  // How many rows each guess got wrong (flat loops: the shifted guess of a row is the previous
+  // status NU or NXB rows on, except on the last stage, which kept its own).
+  // The last stage's rows are the same in both guesses, so only the others are compared.
   int wrong_shifted = 0, wrong_unshifted = 0;
-  for (int row = 0; row < kRows; ++row) wrong_unshifted += previous(row) != now(row);
+  auto count = [&](int row, int next_row) {
+    wrong_unshifted += previousStatus(row) != status_[row] ? 1 : 0;
+    wrong_shifted += previousStatus(next_row) != status_[row] ? 1 : 0;
+  };
   constexpr int kLastInputStage = kInputRows - NU, kLastStateStage = kRows - NXB;
-  for (int row = 0; row < kLastInputStage; ++row) wrong_shifted += previous(row + NU) != now(row);
-  for (int row = kInputRows; row < kLastStateStage; ++row) {
-    wrong_shifted += previous(row + NXB) != now(row);
-  }
-  for (int row = kLastInputStage; row < kInputRows; ++row)
-    wrong_shifted += previous(row) != now(row);
-  for (int row = kLastStateStage; row < kRows; ++row) wrong_shifted += previous(row) != now(row);
+  for (int row = 0; row < kLastInputStage; ++row) count(row, row + NU);
+  for (int row = kInputRows; row < kLastStateStage; ++row) count(row, row + NXB);
   prefer_unshifted_ = wrong_unshifted < wrong_shifted;
 }
 

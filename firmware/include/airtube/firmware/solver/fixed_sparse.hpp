@@ -41,26 +41,9 @@ class FixedSparse {
   /// Nonzeros in the list (the off-diagonal ones of a square matrix).
   int nonzeros() const { return count_; }
 
-  /// out = M v
+  /// out = M V, V a vector or a block of columns (Cols x K).
   template <typename In, typename Out>
   void multiply(const In& v, Out& out) const {
-    if constexpr (kSquare) {
-      out = diagonal_.cwiseProduct(v);
-    } else {
-      out.setZero();
-    }
-    for (int n = 0; n < count_; ++n) out(row_[n]) += value_[n] * v(col_[n]);
-  }
-  /// out += M' v
-  template <typename In, typename Out>
-  void addTransposeMultiply(const In& v, Out& out) const {
-    if constexpr (kSquare) out += diagonal_.cwiseProduct(v);
-    for (int n = 0; n < count_; ++n) out(col_[n]) += value_[n] * v(row_[n]);
-  }
-
-  /// out = M V for a block of columns V (Cols x K).
-  template <typename In, typename Out>
-  void multiplyBlock(const In& v, Out& out) const {
     if constexpr (kSquare) {
       out = diagonal_.asDiagonal() * v;
     } else {
@@ -68,9 +51,9 @@ class FixedSparse {
     }
     for (int n = 0; n < count_; ++n) out.row(row_[n]) += value_[n] * v.row(col_[n]);
   }
-  /// out += M' V for a block of columns V (Rows x K).
+  /// out += M' V, V a vector or a block of columns (Rows x K).
   template <typename In, typename Out>
-  void addTransposeMultiplyBlock(const In& v, Out& out) const {
+  void addTransposeMultiply(const In& v, Out& out) const {
     if constexpr (kSquare) out += diagonal_.asDiagonal() * v;
     for (int n = 0; n < count_; ++n) out.row(col_[n]) += value_[n] * v.row(row_[n]);
   }

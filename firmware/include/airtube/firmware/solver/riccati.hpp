@@ -111,11 +111,12 @@ class RiccatiFactorization {
   };
 
   /// The responses of the trajectory (x_0 = 0, c = 0) to a unit linear term on each of `count`
-  /// rows (count <= kBatch), in one backward and one forward sweep. A pass is a chain of
-  /// dependent operations through the stages, so carrying several right-hand sides costs little
-  /// more than one. `d_store` is scratch of NU x kBatch per stage (NX x N numbers suffice, e.g.
-  /// a trajectory's x block). After each forward stage, on_stage(k, U, X) is called with U the
-  /// inputs of stage k and X the states of stage k + 1 (column b: response to row b).
+  /// rows (count <= kBatch), in one backward and one forward sweep. (Measured: a sweep with
+  /// three right-hand sides costs about three single passes; it saves the per-pass overhead.)
+  /// `d_store` is scratch of NU x kBatch numbers per stage: a trajectory's x block when
+  /// kBatch NU <= NX, else (kBatch = 1) its u block. After each forward stage,
+  /// on_stage(k, U, X) is called with U the inputs of stage k and X the states of stage k + 1
+  /// (column b: response to row b).
   template <typename OnStage>
   void solveUnitBatch(const UnitRow* rows, int count, Scalar* d_store, OnStage on_stage) const {
     using MatXB = Eigen::Matrix<Scalar, NX, kBatch>;
@@ -162,7 +163,7 @@ class RiccatiFactorization {
   template <typename In, typename Out>
   void addATransposeTimes(const In& v, Out& out) const {
     if (use_sparse_a_) {
-      a_sparse_.addTransposeMultiplyBlock(v, out);
+      a_sparse_.addTransposeMultiply(v, out);
     } else {
       out.noalias() += a_.transpose().lazyProduct(v);
     }
@@ -170,7 +171,7 @@ class RiccatiFactorization {
   template <typename In, typename Out>
   void addBTransposeTimes(const In& v, Out& out) const {
     if (use_sparse_b_) {
-      b_sparse_.addTransposeMultiplyBlock(v, out);
+      b_sparse_.addTransposeMultiply(v, out);
     } else {
       out.noalias() += b_.transpose().lazyProduct(v);
     }
@@ -178,7 +179,7 @@ class RiccatiFactorization {
   template <typename In, typename Out>
   void productA(const In& v, Out& out) const {
     if (use_sparse_a_) {
-      a_sparse_.multiplyBlock(v, out);
+      a_sparse_.multiply(v, out);
     } else {
       out.noalias() = a_.lazyProduct(v);
     }
@@ -187,7 +188,7 @@ class RiccatiFactorization {
   void addProductB(const In& v, Out& out) const {
     if (use_sparse_b_) {
       Out bv;
-      b_sparse_.multiplyBlock(v, bv);
+      b_sparse_.multiply(v, bv);
       out += bv;
     } else {
       out.noalias() += b_.lazyProduct(v);
