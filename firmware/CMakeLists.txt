@@ -7,7 +7,12 @@ add_library(airtube_firmware STATIC
   src/esc/esc_commander.cpp
   src/link/serial_frame.cpp
   src/link/link_messages.cpp
+  src/link/route_transfer.cpp
+  src/app/state_intake.cpp
+  src/app/flight_core_double.cpp
+  src/app/flight_core_float.cpp
   src/app/flight_computer.cpp
+  src/control/descent_controller.cpp
   src/control/mpc_controller_double.cpp
   src/control/mpc_controller_float.cpp
 )

@@ -37,6 +37,15 @@ if(AIRTUBE_SANITIZE)
   target_compile_options(airtube_lcm_bus INTERFACE -fno-sanitize=vptr)
 endif()
 
+# The flight computer's LCM node (a library, tested in one process over memq://) and program.
+add_library(airtube_fc_node STATIC src/fc_node.cpp)
+target_link_libraries(airtube_fc_node PUBLIC airtube_firmware airtube_lcm_bus)
+airtube_strict_warnings(airtube_fc_node)
+add_executable(airtube-fc apps/airtube_fc.cpp)
+target_link_libraries(airtube-fc PRIVATE airtube_fc_node airtube_route CLI11::CLI11)
+target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+airtube_strict_warnings(airtube-fc)
+
 add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp)
 target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route CLI11::CLI11)
 target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

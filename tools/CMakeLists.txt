@@ -18,12 +18,6 @@ target_link_libraries(airtube-fly PRIVATE airtube_flight CLI11::CLI11)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
 
-# The flight computer over LCM: the firmware behind a thin adapter.
-add_executable(airtube-fc fc/airtube_fc.cpp)
-target_link_libraries(airtube-fc PRIVATE airtube_flight airtube_lcm_bus CLI11::CLI11)
-target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-airtube_strict_warnings(airtube-fc)
-
 add_executable(airtube-model-compare model_compare/main.cpp)
 target_link_libraries(airtube-model-compare PRIVATE airtube_sim CLI11::CLI11)
 airtube_strict_warnings(airtube-model-compare)

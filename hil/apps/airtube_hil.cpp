@@ -3,9 +3,9 @@
 // motor forces to the simulator and KISS-style telemetry back. Faults can be injected.
 #include <CLI/CLI.hpp>
 #include <array>
-#include <functional>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <thread>
@@ -34,7 +34,16 @@ struct Options {
   std::uint64_t seed = 1;
   double idle_timeout_s = 30;
   bool quiet = false;
+  /// Real time: the ESCs run on the bridge's own clock. Frames are taken at their wall time,
+  /// forces go out with every command and, when commands stop, every period on the bridge's
+  /// timer, so the 250 ms signal-loss cut happens whether or not anything arrives.
+  bool realtime = false;
 };
+
+using WallClock = std::chrono::steady_clock;
+double wallS() {
+  return std::chrono::duration<double>(WallClock::now().time_since_epoch()).count();
+}
 
 class Bridge {
  public:
@@ -56,7 +65,8 @@ class Bridge {
         heartbeat(hil::ProcessState::kFailed);
         return 3;
       }
-      const int handled = lcm_.handleTimeout(poll_ ? 1 : 100);
+      const int handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime ? 10 : 100));
+      if (o_.realtime) clockTick(wallS());
       if (handled < 0) {
         std::cerr << "airtube-hil: LCM error on " << o_.url << "\n";
         return 3;
@@ -77,16 +87,16 @@ class Bridge {
     heartbeat(hil::ProcessState::kFinished);
     if (!o_.quiet) {
       const auto& c = totals();
-      std::fprintf(stderr,
-                   "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
-                   "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
-                   "messages dropped (%lld undecodable), %lld injected drops\n",
-                   static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
-                   static_cast<long long>(c.commands_ignored),
-                   static_cast<long long>(c.throttle_disarmed),
-                   static_cast<long long>(c.signal_loss_cuts),
-                   static_cast<long long>(dropped_ + stale_), static_cast<long long>(dropped_),
-                   static_cast<long long>(injected_drops_));
+      std::fprintf(
+          stderr,
+          "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
+          "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
+          "messages dropped (%lld undecodable), %lld injected drops; worst cut %.3f s "
+          "after the last valid frame (wall clock)\n",
+          static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
+          static_cast<long long>(c.commands_ignored), static_cast<long long>(c.throttle_disarmed),
+          static_cast<long long>(c.signal_loss_cuts), static_cast<long long>(dropped_ + stale_),
+          static_cast<long long>(dropped_), static_cast<long long>(injected_drops_), worst_cut_s_);
     }
     return 0;
   }
@@ -111,7 +121,8 @@ class Bridge {
   template <typename Msg>
   void publishWithFaults(const std::string& channel, const Msg& msg) {
     if (o_.latency_ms > 0) {
-      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(o_.latency_ms * 1e3)));
+      std::this_thread::sleep_for(
+          std::chrono::microseconds(static_cast<long>(o_.latency_ms * 1e3)));
     }
     if (chance(o_.drop_rate)) {
       ++injected_drops_;
@@ -137,6 +148,10 @@ class Bridge {
   /// Runs one command through the ESCs and publishes the forces (and telemetry). Used for LCM
   /// commands and, in serial mode, for the firmware's commands.
   void processCommand(const airtube::esc_command_t& cmd) {
+    if (o_.realtime) {
+      realtimeCommand(cmd);
+      return;
+    }
     if (have_last_ && cmd.seq == last_seq_) {  // a retry: the same answer, the ESCs not advanced
       publishWithFaults(forces_channel_, last_forces_);
       return;
@@ -197,6 +212,76 @@ class Bridge {
   lcm::LCM& lcm() { return lcm_; }
 
  private:
+  /// Real time: the frames are taken at their wall time (a command sent again for the same
+  /// state is a new frame on the wire too); the forces of the next period go out at once.
+  void realtimeCommand(const airtube::esc_command_t& cmd) {
+    if (have_last_ && cmd.seq < last_seq_) {
+      ++stale_;
+      return;
+    }
+    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
+      ++dropped_;
+      return;
+    }
+    const double now = wallS();
+    if (clock_start_s_ < 0) clock_start_s_ = now;
+    std::array<std::uint16_t, 4> words{};
+    for (int i = 0; i < 4; ++i) {
+      words[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cmd.dshot[i]);
+      if (chance(o_.corrupt_rate)) {
+        const int bit = std::uniform_int_distribution<int>(0, 15)(rng_);
+        words[static_cast<std::size_t>(i)] ^= static_cast<std::uint16_t>(1u << bit);
+      }
+    }
+    const double t = now - clock_start_s_;
+    for (int i = 0; i < 4; ++i) {
+      if (escs_.esc(i).onFrame(words[static_cast<std::size_t>(i)], t)) last_valid_frame_s_[i] = t;
+    }
+    ++commands_;
+    last_seq_ = cmd.seq;
+    have_last_ = true;
+    latest_utime_ = cmd.state_utime;
+    bool requested = false;
+    for (int i = 0; i < 4; ++i) requested = escs_.esc(i).takeTelemetryRequest() || requested;
+    if (requested) publishTelemetry(cmd.state_utime);
+    advanceAndPublish(t, cmd.seq);
+  }
+
+  /// Real time: the bridge's own clock. A period without commands still advances the ESCs (and
+  /// so cuts a motor whose frames stopped) and publishes the forces.
+  void clockTick(double now) {
+    if (clock_start_s_ < 0) return;  // nothing commanded yet
+    const double t = now - clock_start_s_;
+    if (t >= model_until_s_) advanceAndPublish(model_until_s_, last_seq_);
+  }
+
+  void advanceAndPublish(double t, std::int64_t command_seq) {
+    std::array<bool, 4> armed_before{};
+    for (int i = 0; i < 4; ++i) armed_before[static_cast<std::size_t>(i)] = escs_.esc(i).armed();
+    const std::array<double, 4> f = escs_.advance(t, o_.period_s);
+    model_until_s_ = t + o_.period_s;
+    airtube::motor_forces_t out{};
+    out.utime = latest_utime_;
+    out.seq = out_seq_++;
+    out.command_seq = command_seq;
+    for (int i = 0; i < 4; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const bool stopped = o_.stop_motor == i + 1 && latest_utime_ * 1e-6 >= o_.stop_at_s;
+      out.force_n[i] = stopped ? 0.0 : f[u];
+      out.motor_running[i] = !stopped && escs_.esc(i).armed();
+      if (armed_before[u] && !escs_.esc(i).armed()) {
+        // Cut on signal loss: measured from the last valid frame to these zero forces.
+        const double since = t - last_valid_frame_s_[i];
+        if (since > worst_cut_s_) worst_cut_s_ = since;
+        std::fprintf(stderr, "airtube-hil: ESC %d cut %.3f s after its last valid frame\n", i + 1,
+                     since);
+        out.force_n[i] = 0.0;  // the cut is at the start of this period
+      }
+    }
+    last_forces_ = out;
+    publishWithFaults(forces_channel_, out);
+  }
 
   void publishTelemetry(std::int64_t utime) {
     airtube::esc_telemetry_t t{};
@@ -258,29 +343,41 @@ class Bridge {
   std::int64_t sim_boot_id_ = 0, sim_restarts_ = 0;
   bool have_last_ = false;
   bool done_ = false;
+  // Real time (own clock): wall seconds since the first command.
+  double clock_start_s_ = -1, model_until_s_ = 0, worst_cut_s_ = 0;
+  double last_valid_frame_s_[4] = {0, 0, 0, 0};
+  std::int64_t latest_utime_ = 0;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"airtube-hil: the ESC bridge. Decodes the flight computer's DShot600 words as "
-               "four ESCs (arming, signal loss, thrust curve, lag), publishes motor forces and "
-               "telemetry over LCM."};
+  CLI::App app{
+      "airtube-hil: the ESC bridge. Decodes the flight computer's DShot600 words as "
+      "four ESCs (arming, signal loss, thrust curve, lag), publishes motor forces and "
+      "telemetry over LCM."};
   Options o;
   std::string stop_motor;
   app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
   app.add_option("--drop-rate", o.drop_rate, "share of messages dropped (in and out)")
-      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   app.add_option("--corrupt-rate", o.corrupt_rate, "share of DShot words with one bit flipped")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--latency-ms", o.latency_ms, "delay added before every publication")
-      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   app.add_option("--stop-motor", stop_motor, "MOTOR@SECONDS: motor 1..4 stops at that time");
   app.add_option("--seed", o.seed, "seed of the fault injection")->capture_default_str();
   app.add_option("--idle-timeout", o.idle_timeout_s, "exit when nothing arrives for this long (s)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--quiet", o.quiet, "no summary");
+  app.add_flag("--realtime", o.realtime,
+               "run the ESCs on the bridge's own clock (real-time flights): the 250 ms "
+               "signal-loss cut happens even when nothing arrives");
   airtube::hil::SerialOptions serial;
   app.add_option("--serial", serial.endpoint,
                  "processor in the loop: the firmware's UART at tcp:HOST:PORT (QEMU's -serial "
@@ -288,15 +385,18 @@ int main(int argc, char** argv) {
   app.add_option("--route", serial.route_file, "serial mode: the route sent to the firmware")
       ->check(CLI::ExistingFile);
   app.add_option("--profile", serial.profile, "serial mode: default or seed")
-      ->check(CLI::IsMember({"default", "seed"}))->capture_default_str();
+      ->check(CLI::IsMember({"default", "seed"}))
+      ->capture_default_str();
   app.add_option("--tube-radius", serial.tube_radius_m, "serial mode: tube radius (m)")
       ->check(CLI::PositiveNumber);
   app.add_option("--attitude-limit-deg", serial.attitude_limit_deg, "serial mode")
-      ->check(CLI::Range(0.0, 89.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 89.0))
+      ->capture_default_str();
   app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
   app.add_option("--cycles-per-instruction", serial.cycles_per_instruction,
                  "serial mode: for the M7 time estimate")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (!stop_motor.empty()) {
     int motor = 0;

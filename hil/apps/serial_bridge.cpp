@@ -1,6 +1,7 @@
 #include "serial_bridge.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -8,13 +9,18 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <iostream>
 #include <thread>
 
 #include "airtube/controller_status_t.hpp"
+#include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/firmware/link/route_transfer.hpp"
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/lcm_translate.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
@@ -23,6 +29,23 @@ namespace {
 
 double nowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// connect() that gives up after timeout_s (a blocking connect can wait minutes for a SYN).
+bool connectWithin(int fd, const sockaddr* addr, socklen_t len, double timeout_s) {
+  const int flags = fcntl(fd, F_GETFL, 0);
+  fcntl(fd, F_SETFL, flags | O_NONBLOCK);
+  bool ok = connect(fd, addr, len) == 0;
+  if (!ok && errno == EINPROGRESS) {
+    pollfd p{fd, POLLOUT, 0};
+    const int ms = timeout_s > 0 ? static_cast<int>(timeout_s * 1000) : 0;
+    int err = 0;
+    socklen_t err_len = sizeof err;
+    ok = ::poll(&p, 1, ms) == 1 && getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &err_len) == 0 &&
+         err == 0;
+  }
+  fcntl(fd, F_SETFL, flags);  // blocking again; every later wait has its own timeout
+  return ok;
 }
 
 int connectTcp(const std::string& endpoint, double timeout_s) {
@@ -40,7 +63,7 @@ int connectTcp(const std::string& endpoint, double timeout_s) {
     addrinfo* res = nullptr;
     if (getaddrinfo(host.c_str(), port.c_str(), &hints, &res) == 0 && res != nullptr) {
       const int fd = socket(res->ai_family, res->ai_socktype, res->ai_protocol);
-      if (fd >= 0 && connect(fd, res->ai_addr, res->ai_addrlen) == 0) {
+      if (fd >= 0 && connectWithin(fd, res->ai_addr, res->ai_addrlen, start + timeout_s - nowS())) {
         freeaddrinfo(res);
         const int one = 1;
         setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
@@ -70,11 +93,29 @@ void SerialBridge::send(link::MessageId id, const std::uint8_t* payload, std::si
   std::uint8_t frame[link::kMaxFrame];
   const std::size_t n = link::encodeFrame(id, tx_seq_++, payload, size, frame, sizeof frame);
   std::size_t done = 0;
+  const double deadline = nowS() + o_.send_timeout_s;
   while (done < n) {
-    const ssize_t w = ::send(fd_, frame + done, n - done, MSG_NOSIGNAL);
+    // Wait until the socket takes bytes, never longer than the send timeout in all.
+    pollfd p{fd_, POLLOUT, 0};
+    const int left_ms = static_cast<int>((deadline - nowS()) * 1000);
+    if (left_ms <= 0 || ::poll(&p, 1, left_ms) <= 0) {
+      ++send_timeouts_;
+      return;  // the frame is lost; a lost state is asked for again by the simulator
+    }
+    const ssize_t w = ::send(fd_, frame + done, n - done, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
     if (w <= 0) return;  // a broken link shows up in poll()
     done += static_cast<std::size_t>(w);
   }
+}
+
+void SerialBridge::sendRoute(const route::RouteDescription& d, const link::RouteCommitMsg& commit) {
+  sendMsg(link::limitsMessage(d));
+  for (int i = 0; i < d.num_stops; ++i) {
+    sendMsg(link::stopMessage(d, i));
+    for (int v = 0; v < d.num_via[i]; ++v) sendMsg(link::viaMessage(d, i, v));
+  }
+  sendMsg(commit);
 }
 
 bool SerialBridge::start() {
@@ -94,8 +135,9 @@ bool SerialBridge::start() {
       std::cerr << "airtube-hil: cannot write " << o_.step_log << "\n";
       return false;
     }
-    std::fprintf(step_log_, "state_utime,ticks,tick_hz,instructions,estimated_us,iterations,"
-                            "solver_status,flags,stack_peak_bytes,precision_bytes\n");
+    std::fprintf(step_log_,
+                 "state_utime,ticks,tick_hz,instructions,estimated_us,iterations,"
+                 "solver_status,flags,stack_peak_bytes,precision_bytes\n");
   }
   route::LocalRoute local;
   route::RouteDescription d;
@@ -106,45 +148,38 @@ bool SerialBridge::start() {
     std::cerr << "airtube-hil: " << e.what() << "\n";
     return false;
   }
-  link::RouteLimitsMsg limits;
-  limits.cruise_altitude_m = d.limits.cruise_altitude_m;
-  limits.cruise_speed_mps = d.limits.cruise_speed_mps;
-  limits.max_accel_mps2 = d.limits.max_accel_mps2;
-  limits.max_climb_mps = d.limits.max_climb_mps;
-  limits.dwell_s = d.limits.dwell_s;
-  sendMsg(limits);
-  for (int i = 0; i < d.num_stops; ++i) {
-    link::RouteStopMsg stop;
-    stop.index = static_cast<std::uint8_t>(i);
-    stop.x_m = d.stop[i].x;
-    stop.y_m = d.stop[i].y;
-    std::memcpy(stop.name, d.stop_name[i], sizeof stop.name);
-    sendMsg(stop);
-    for (int v = 0; v < d.num_via[i]; ++v) {
-      link::RouteViaMsg via;
-      via.stop = static_cast<std::uint8_t>(i);
-      via.via = static_cast<std::uint8_t>(v);
-      via.x_m = d.via[i][v].x;
-      via.y_m = d.via[i][v].y;
-      via.z_m = d.via[i][v].z;
-      sendMsg(via);
-    }
-  }
   link::RouteCommitMsg commit;
   commit.num_stops = static_cast<std::uint8_t>(d.num_stops);
   commit.profile = o_.profile == "seed" ? 1 : 0;
   commit.tube_radius_m = std::isnan(o_.tube_radius_m) ? local.spec.tube_radius_m : o_.tube_radius_m;
   commit.attitude_limit_deg = o_.attitude_limit_deg;
   commit.landing_tolerance_m = o_.landing_tolerance_m;
-  sendMsg(commit);
-  last_rx_s_ = nowS();
-  while (!have_ack_) {
-    if (!poll()) return false;
-    if (nowS() - last_rx_s_ > 20) {
-      std::cerr << "airtube-hil: the firmware did not acknowledge the route within 20 s\n";
+  commit.route_crc = link::routeCrc32(d, commit);
+  route_crc_ = commit.route_crc;
+  // Send the route until the firmware's CRC of what it received matches ours; the whole
+  // hand-over has one deadline (a stream of unrelated bytes does not extend it).
+  const double deadline = nowS() + o_.ack_timeout_s;
+  for (int attempt = 1; !ack_ok_; ++attempt) {
+    if (attempt > o_.route_attempts) {
+      std::cerr << "airtube-hil: the firmware's route CRC did not match ours after "
+                << o_.route_attempts << " transfers\n";
       return false;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    have_ack_ = false;
+    sendRoute(d, commit);
+    const double attempt_deadline =
+        std::min(deadline, nowS() + o_.ack_timeout_s / o_.route_attempts);
+    while (!have_ack_ && nowS() < attempt_deadline) {
+      if (!poll()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (nowS() >= deadline && !have_ack_) {
+      std::cerr << "airtube-hil: the firmware did not acknowledge the route within "
+                << o_.ack_timeout_s << " s\n";
+      return false;
+    }
+    if (have_ack_ && ack_refused_) return false;  // a refusal that another transfer cannot fix
+    if (have_ack_ && !ack_ok_) ++route_resends_;
   }
   if (!ack_ok_) return false;
   lcm_.subscribe(ch_.state(), &SerialBridge::onState, this);
@@ -192,6 +227,7 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   }
   link::StateMsg s;
   s.utime = m.utime;
+  s.boot_id = runId(m.boot_id);
   for (int i = 0; i < 3; ++i) {
     s.x[i] = m.position_m[i];
     s.x[3 + i] = m.velocity_mps[i];
@@ -222,15 +258,27 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       link::RouteAckMsg ack;
       if (!ack.decode(f)) break;
       have_ack_ = true;
-      ack_ok_ = ack.plan_error == 0 && ack.setup_error == 0;
-      if (!ack_ok_) {
-        std::cerr << "airtube-hil: the firmware refused the route: plan error "
-                  << int(ack.plan_error) << ", controller set-up error " << int(ack.setup_error)
-                  << "\n";
+      ack_ok_ = ack.result == link::RouteAckMsg::kAccepted && ack.route_crc == route_crc_;
+      ack_refused_ = ack.result != link::RouteAckMsg::kAccepted &&
+                     ack.result != link::RouteAckMsg::kCrcMismatch;
+      if (ack.result == link::RouteAckMsg::kCrcMismatch ||
+          (ack.result == link::RouteAckMsg::kAccepted && ack.route_crc != route_crc_)) {
+        std::fprintf(stderr,
+                     "airtube-hil: route CRC %08X at the firmware, %08X sent: sending "
+                     "it again\n",
+                     ack.route_crc, route_crc_);
+      } else if (ack_refused_) {
+        std::cerr << "airtube-hil: the firmware refused the route: result " << int(ack.result)
+                  << (ack.result == link::RouteAckMsg::kLocked ? " (locked: armed or airborne)"
+                                                               : "")
+                  << ", plan error " << int(ack.plan_error) << ", controller set-up error "
+                  << int(ack.setup_error) << "\n";
       } else {
         std::fprintf(stderr,
-                     "airtube-hil: firmware ready (%s controller), plan of %.0f s\n",
-                     ack.precision_bytes == 4 ? "float" : "double", ack.plan_duration_s);
+                     "airtube-hil: firmware ready (%s controller), plan of %.0f s, route CRC "
+                     "%08X\n",
+                     ack.precision_bytes == 4 ? "float" : "double", ack.plan_duration_s,
+                     ack.route_crc);
       }
       return;
     }
@@ -251,7 +299,8 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       link::StatusMsg st;
       if (!st.decode(f)) break;
       const double ns_per_tick = 1e9 / static_cast<double>(st.tick_hz ? st.tick_hz : 1);
-      const double instructions = st.step_ticks * ns_per_tick / static_cast<double>(1 << o_.icount_shift);
+      const double instructions =
+          st.step_ticks * ns_per_tick / static_cast<double>(1 << o_.icount_shift);
       const double estimated_us = instructions * o_.cycles_per_instruction / o_.cpu_hz * 1e6;
       airtube::controller_status_t s{};
       s.utime = st.state_utime;
@@ -263,12 +312,21 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       s.fallback = (st.flags & link::StatusMsg::kFallback) != 0;
       s.holding = (st.flags & link::StatusMsg::kHolding) != 0;
       s.landed = (st.flags & link::StatusMsg::kLanded) != 0;
+      s.from_tick = (st.flags & link::StatusMsg::kFromTick) != 0;
+      s.rung = static_cast<std::int8_t>(st.rung);
+      s.phase = static_cast<std::int8_t>(st.phase);
+      s.failsafe = st.rung >= static_cast<std::uint8_t>(app::Rung::kDescent) &&
+                   st.phase == static_cast<std::uint8_t>(app::Phase::kFlying);
+      s.states_refused = st.states_refused;
+      const bool finished = (st.flags & link::StatusMsg::kFinished) != 0;
+      if (s.rung > max_rung_) max_rung_ = s.rung;
       s.leg = st.leg;
       s.active_state_bounds = st.active_state_bounds;
       s.messages_dropped = st.rx_dropped;
       s.step_instructions = static_cast<std::int64_t>(instructions);
       s.stack_peak_bytes = static_cast<std::int32_t>(st.stack_peak_bytes);
-      if (st.state_utime != last_utime_) {
+      if (s.from_tick) ++tick_statuses_;
+      if (st.state_utime != last_utime_ && !s.from_tick) {
         if (step_log_ != nullptr && !s.landed) {
           std::fprintf(step_log_, "%lld,%u,%u,%.0f,%.3f,%u,%u,%u,%u,%u\n",
                        static_cast<long long>(st.state_utime), st.step_ticks, st.tick_hz,
@@ -282,7 +340,7 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       }
       last_utime_ = st.state_utime;
       lcm_.publish(ch_.controllerStatus(), &s);
-      if (s.landed) {
+      if (finished) {
         landed_ = true;
         heartbeat(ProcessState::kFinished, st.state_utime);
       }
@@ -303,12 +361,16 @@ void SerialBridge::printSummary() const {
   const link::LinkCounters& c = decoder_.counters();
   std::fprintf(stderr,
                "airtube-hil: serial link: %lld states sent, %lld commands, %u frames ok, %u bad "
-               "CRC, %u bad length, %u unknown id, %u out of order, %lld bad payloads; worst step "
+               "CRC, %u bad length, %u unknown id, %u out of order, %u resyncs, %lld bad payloads, "
+               "%lld route resends, %lld send timeouts, %lld statuses on the firmware's own "
+               "clock, highest rung %d; worst step "
                "%lld instructions (%.2f ms at %.0f MHz, %.1f cycles/instruction: an estimate), "
                "stack peak %u bytes\n",
-               static_cast<long long>(states_sent_), static_cast<long long>(commands_),
-               c.frames_ok, c.bad_crc, c.bad_length, c.unknown_id, c.out_of_order,
-               static_cast<long long>(bad_payloads_), static_cast<long long>(max_instructions_),
+               static_cast<long long>(states_sent_), static_cast<long long>(commands_), c.frames_ok,
+               c.bad_crc, c.bad_length, c.unknown_id, c.out_of_order, c.resyncs,
+               static_cast<long long>(bad_payloads_), static_cast<long long>(route_resends_),
+               static_cast<long long>(send_timeouts_), static_cast<long long>(tick_statuses_),
+               static_cast<int>(max_rung_), static_cast<long long>(max_instructions_),
                max_instructions_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3, o_.cpu_hz / 1e6,
                o_.cycles_per_instruction, max_stack_);
 }

@@ -12,6 +12,7 @@
 
 #include "airtube/esc_command_t.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
+#include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 
 namespace airtube::hil {
@@ -24,6 +25,9 @@ struct SerialOptions {
   double attitude_limit_deg = 30;
   double landing_tolerance_m = 2;
   double connect_timeout_s = 20;
+  double ack_timeout_s = 20;   ///< the whole route hand-over (all resends), absolute
+  int route_attempts = 5;      ///< route transfers until the CRCs match
+  double send_timeout_s = 1;   ///< one frame into the socket
   double link_timeout_s = 30;  ///< no byte from the firmware for this long: the link is dead
   /// Instructions to time on a 480 MHz Cortex-M7: QEMU's -icount shift=S gives 2^S ns of
   /// virtual time per instruction; the M7 is dual-issue, but double-precision FP (3-cycle
@@ -50,6 +54,7 @@ class SerialBridge {
 
  private:
   void send(link::MessageId id, const std::uint8_t* payload, std::size_t size);
+  void sendRoute(const route::RouteDescription& d, const link::RouteCommitMsg& commit);
   template <typename Msg>
   void sendMsg(const Msg& m) {
     std::uint8_t payload[link::kMaxPayload];
@@ -70,7 +75,10 @@ class SerialBridge {
   std::int64_t command_seq_ = 0, status_seq_ = 0, heartbeat_seq_ = 0, boot_id_ = 0;
   std::int64_t states_sent_ = 0, commands_ = 0, bad_payloads_ = 0, last_utime_ = -1;
   double last_rx_s_ = 0;
-  bool landed_ = false, ack_ok_ = false, have_ack_ = false;
+  bool landed_ = false, ack_ok_ = false, have_ack_ = false, ack_refused_ = false;
+  std::uint32_t route_crc_ = 0;
+  std::int64_t route_resends_ = 0, send_timeouts_ = 0, tick_statuses_ = 0;
+  std::int8_t max_rung_ = 0;
   std::FILE* step_log_ = nullptr;
   std::int64_t max_instructions_ = 0;
   std::uint32_t max_stack_ = 0;

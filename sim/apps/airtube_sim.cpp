@@ -2,16 +2,17 @@
 // in lockstep (the default), advances by one period only after the ESC bridge's motor forces for
 // that state have arrived: deterministic and as fast as the machine allows.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <iostream>
 #include <thread>
 #include <vector>
 
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/lcm_translate.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
 #include "airtube/sim/wind.hpp"
@@ -31,7 +32,7 @@ struct Options {
   double retry_ms = 50;         ///< the state is published again after this long without forces
   double start_timeout_s = 20;  ///< wall time to wait for the other two processes
   std::string inertia = "table1";
-  bool realtime = false;  ///< run on the wall clock instead of lockstep
+  bool realtime = false;   ///< run on the wall clock instead of lockstep
   double max_rate_hz = 0;  ///< lockstep: at most this many steps a wall second (0: no limit)
   sim::WindConfig wind;
   bool quiet = false;
@@ -116,7 +117,8 @@ class Simulator {
       if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
         heartbeat(hil::ProcessState::kRunning, utime);
       }
-      auto tick_end = wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
+      auto tick_end =
+          wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
       if (Clock::now() > tick_end) {
         // Behind by more than a period (the process was paused or starved): start the clock
         // again from now instead of bursting through the missed periods.
@@ -125,7 +127,8 @@ class Simulator {
         tick_end = wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
       }
       while (!fc_finished_) {
-        const auto left = std::chrono::duration<double, std::milli>(tick_end - Clock::now()).count();
+        const auto left =
+            std::chrono::duration<double, std::milli>(tick_end - Clock::now()).count();
         if (left <= 0) break;
         lcm_.handleTimeout(static_cast<int>(left) + 1);
       }
@@ -154,8 +157,8 @@ class Simulator {
                    "median %.2f ms, p99 %.2f ms, max %.2f ms; %lld steps without their own "
                    "answer within the period; %lld clock resets; %lld messages dropped\n",
                    static_cast<long long>(k), k * o_.period_s,
-                   fc_finished_ ? "the flight computer finished" : "time limit",
-                   pct(0.5), pct(0.99), pct(1.0), static_cast<long long>(misses),
+                   fc_finished_ ? "the flight computer finished" : "time limit", pct(0.5),
+                   pct(0.99), pct(1.0), static_cast<long long>(misses),
                    static_cast<long long>(clock_resets), static_cast<long long>(dropped_));
     }
     return result;
@@ -168,8 +171,8 @@ class Simulator {
       lcm_.handleTimeout(100);
       if (std::chrono::duration<double>(Clock::now() - start).count() > o_.start_timeout_s) {
         std::cerr << "airtube-sim: no heartbeat within " << o_.start_timeout_s << " s from "
-                  << (fc_seen_ ? "" : "airtube-fc ") << (hil_seen_ ? "" : "airtube-hil ")
-                  << "on " << o_.url << " (prefix " << o_.prefix << ")\n";
+                  << (fc_seen_ ? "" : "airtube-fc ") << (hil_seen_ ? "" : "airtube-hil ") << "on "
+                  << o_.url << " (prefix " << o_.prefix << ")\n";
         return false;
       }
     }
@@ -204,12 +207,8 @@ class Simulator {
     airtube::vehicle_state_t m{};
     m.utime = utime;
     m.seq = state_seq_++;
-    for (int i = 0; i < 3; ++i) {
-      m.position_m[i] = x(i);
-      m.velocity_mps[i] = x(3 + i);
-      m.euler_rad[i] = x(6 + i);
-      m.body_rate_radps[i] = x(9 + i);
-    }
+    m.boot_id = boot_id_;  // the flight computer recognises a restart by it
+    hil::fillState(x, m);
     m.on_ground = plant_.onGround();
     lcm_.publish(state_channel_, &m);
   }
@@ -228,7 +227,8 @@ class Simulator {
     }
     sim::Forces f;
     for (int i = 0; i < 4; ++i) f(i) = m.force_n[i];
-    if (!f.allFinite() || f.minCoeff() < 0 || f.maxCoeff() > plant_.params().motor_force_max_n + 1) {
+    if (!f.allFinite() || f.minCoeff() < 0 ||
+        f.maxCoeff() > plant_.params().motor_force_max_n + 1) {
       ++dropped_;  // never applied: the plant's boundary would refuse it
       return;
     }
@@ -250,7 +250,8 @@ class Simulator {
     }
     fc_seen_ = true;
     if (hb.state == static_cast<std::int8_t>(hil::ProcessState::kFinished) &&
-        (hb.utime == wanted_utime_ || (o_.realtime && hb.utime >= 0 && hb.utime <= wanted_utime_))) {
+        (hb.utime == wanted_utime_ ||
+         (o_.realtime && hb.utime >= 0 && hb.utime <= wanted_utime_))) {
       fc_finished_ = true;
     }
   }
@@ -319,31 +320,39 @@ bool checkLoopback(lcm::LCM& lcm, const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"airtube-sim: the nonlinear plant over LCM, in lockstep with the flight computer "
-               "and the ESC bridge."};
+  CLI::App app{
+      "airtube-sim: the nonlinear plant over LCM, in lockstep with the flight computer "
+      "and the ESC bridge."};
   Options o;
   app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
   app.add_option("--max-time", o.max_time_s, "simulated seconds at most")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--step-timeout", o.step_timeout_s, "wall seconds to wait for one step's forces")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--retry-ms", o.retry_ms, "publish the state again after this long")
-      ->check(CLI::Range(1.0, 10000.0))->capture_default_str();
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
   app.add_option("--start-timeout", o.start_timeout_s, "wall seconds to wait for the peers")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--inertia", o.inertia, "table1 or point-masses")
-      ->check(CLI::IsMember({"table1", "point-masses"}))->capture_default_str();
+      ->check(CLI::IsMember({"table1", "point-masses"}))
+      ->capture_default_str();
   app.add_option("--wind-east", o.wind.mean_east_mps, "mean wind toward east, m/s");
   app.add_option("--wind-north", o.wind.mean_north_mps, "mean wind toward north, m/s");
   app.add_option("--gust-std", o.wind.gust_std_mps, "gust standard deviation, m/s")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--gust-tau", o.wind.gust_tau_s, "gust correlation time, s")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--wind-seed", o.wind.seed, "seed of the gusts")->capture_default_str();
   app.add_option("--max-rate", o.max_rate_hz,
                  "lockstep: at most this many steps a wall second (0: as fast as possible)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--realtime", o.realtime,
                "run on the wall clock (one period per 100 ms) instead of lockstep");
   app.add_flag("--quiet", o.quiet, "no summary");
@@ -359,9 +368,8 @@ int main(int argc, char** argv) {
     return 3;
   }
   if (check_only) return checkLoopback(lcm, o) ? 0 : 5;
-  const auto params = sim::Params::withInertia(o.inertia == "table1"
-                                                   ? model::InertiaSet::kTable1
-                                                   : model::InertiaSet::kMotorPointMasses);
+  const auto params = sim::Params::withInertia(
+      o.inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
   Simulator simulator(lcm, o, params);
   return simulator.run();
 }

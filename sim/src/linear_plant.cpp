@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "airtube/firmware/model/state_layout.hpp"
+
 namespace airtube::sim {
 
 LinearPlant::LinearPlant(const Params& params, double period_s) : params_(params) {
@@ -45,6 +47,18 @@ void LinearPlant::advance(const Forces& forces_n, double duration_s) {
   }
   state_ = model_.a * state_ + model_.b * forces_n + model_.c;
   state_.segment<3>(3) += external_force_n_ / params_.mass_kg * duration_s;  // Euler, as the rest
+  // Ground contact, as in the nonlinear plant: the vehicle cannot sink below z = 0, and on the
+  // ground with the thrust not above its weight it rests (yaw kept).
+  if (state_(model::kPosZ) <= 0.0) {
+    state_(model::kPosZ) = 0.0;
+    if (state_(model::kVelZ) < 0) state_(model::kVelZ) = 0.0;
+    if (forces_n.sum() <= params_.mass_kg * params_.gravity_mps2) {
+      state_.segment<3>(model::kVelX).setZero();
+      state_(model::kRoll) = 0.0;
+      state_(model::kPitch) = 0.0;
+      state_.segment<3>(model::kRateP).setZero();
+    }
+  }
   time_s_ += duration_s;
 }
 

@@ -1,18 +1,26 @@
-// The flight computer application over the serial link, on buffers: route set-up, a state
-// answered with a DShot command and a status, repeats, refusals.
+// The flight computer over the serial link, on buffers: route hand-over with its CRC, states
+// answered with a DShot command and a status, repeats, refusals, the route lock in flight, a
+// forged far-future state, a restart of the state source, and the failsafe on the firmware's
+// own clock when states stop.
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <vector>
 
 #include "airtube/firmware/app/flight_computer.hpp"
 #include "airtube/firmware/esc/dshot.hpp"
+#include "airtube/firmware/link/route_transfer.hpp"
 
 using namespace airtube;
 
 namespace {
 
+// The board's 25 MHz tick counter: every read advances it by 1000 ticks (40 us), and a test can
+// jump it forward (time passing without states).
 std::uint32_t g_ticks = 0;
-std::uint32_t fakeTicks() { return g_ticks += 1000; }
+std::uint32_t fakeTicks() {
+  return g_ticks += 1000;
+}
+constexpr std::uint32_t kHz = 25000000;
 
 template <typename Msg>
 std::vector<std::uint8_t> frameOf(const Msg& m, std::uint8_t seq) {
@@ -23,91 +31,210 @@ std::vector<std::uint8_t> frameOf(const Msg& m, std::uint8_t seq) {
   return out;
 }
 
-std::vector<link::Frame> run(app::FlightComputer<double>& fc, const std::vector<std::uint8_t>& in) {
-  std::vector<std::uint8_t> out(4096);
-  const std::size_t n = fc.onBytes(in.data(), in.size(), out.data(), out.size());
+std::vector<link::Frame> decodeAll(const std::vector<std::uint8_t>& bytes, std::size_t n) {
   link::FrameDecoder d;
   std::vector<link::Frame> frames;
   link::Frame f;
   for (std::size_t i = 0; i < n; ++i) {
-    if (d.push(out[i], f)) frames.push_back(f);
+    if (d.push(bytes[i], f)) frames.push_back(f);
   }
   return frames;
+}
+
+std::vector<link::Frame> run(app::FlightComputer<double>& fc, const std::vector<std::uint8_t>& in) {
+  std::vector<std::uint8_t> out(4096);
+  const std::size_t n = fc.onBytes(in.data(), in.size(), out.data(), out.size());
+  return decodeAll(out, n);
+}
+
+std::vector<link::Frame> tick(app::FlightComputer<double>& fc) {
+  std::vector<std::uint8_t> out(4096);
+  const std::size_t n = fc.onTick(out.data(), out.size());
+  return decodeAll(out, n);
+}
+
+/// The bridge's side of the route: A -> B, 2 km east, 10 m tube.
+struct Route {
+  route::RouteDescription d;
+  link::RouteCommitMsg commit;
+  Route() {
+    d.num_stops = 2;
+    d.limits.cruise_speed_mps = 30;
+    d.stop[1].x = 2000;
+    std::strcpy(d.stop_name[0], "A");
+    std::strcpy(d.stop_name[1], "B");
+    commit.num_stops = 2;
+    commit.tube_radius_m = 10;
+    commit.route_crc = link::routeCrc32(d, commit);
+  }
+  /// Every frame of the hand-over; `skip_stop` leaves one ROUTE_STOP out (a lost frame).
+  std::vector<std::uint8_t> frames(std::uint8_t& seq, int skip_stop = -1) const {
+    std::vector<std::uint8_t> in = frameOf(link::limitsMessage(d), seq++);
+    for (int i = 0; i < d.num_stops; ++i) {
+      const std::vector<std::uint8_t> f = frameOf(link::stopMessage(d, i), seq++);
+      if (i != skip_stop) in.insert(in.end(), f.begin(), f.end());
+    }
+    const std::vector<std::uint8_t> c = frameOf(commit, seq++);
+    in.insert(in.end(), c.begin(), c.end());
+    return in;
+  }
+};
+
+link::RouteAckMsg ackOf(const std::vector<link::Frame>& frames) {
+  REQUIRE(frames.size() == 1);
+  link::RouteAckMsg ack;
+  REQUIRE(ack.decode(frames[0]));
+  return ack;
+}
+
+struct Answer {
+  link::CommandMsg command;
+  link::StatusMsg status;
+};
+
+Answer answerOf(const std::vector<link::Frame>& frames) {
+  REQUIRE(frames.size() == 2);
+  Answer a;
+  REQUIRE(a.command.decode(frames[0]));
+  REQUIRE(a.status.decode(frames[1]));
+  return a;
+}
+
+link::StateMsg stateAt(std::int64_t k, std::uint32_t boot_id = 7) {
+  link::StateMsg s;
+  s.utime = k * 100000;
+  s.boot_id = boot_id;
+  return s;
 }
 
 }  // namespace
 
 TEST_CASE("the flight computer takes a route over the link and answers states", "[app]") {
   static app::FlightComputer<double> fc;
-  fc.init(app::Clock{&fakeTicks, 25000000});
+  fc.init(app::Clock{&fakeTicks, kHz});
   std::uint8_t seq = 0;
-  // A state before any route: refused.
-  link::StateMsg s;
-  s.utime = 0;
-  CHECK(run(fc, frameOf(s, seq++)).empty());
-  CHECK(fc.payloadsRejected() == 1);
+  // A state before any route: refused and counted.
+  CHECK(run(fc, frameOf(stateAt(0), seq++)).empty());
+  CHECK(fc.core().counters().no_route_states == 1);
 
-  link::RouteLimitsMsg limits;
-  limits.cruise_speed_mps = 30;
-  link::RouteStopMsg a, b;
-  a.index = 0;
-  std::strcpy(a.name, "A");
-  b.index = 1;
-  b.x_m = 2000;
-  std::strcpy(b.name, "B");
-  link::RouteCommitMsg commit;
-  commit.num_stops = 2;
-  commit.tube_radius_m = 10;
-  std::vector<std::uint8_t> in = frameOf(limits, seq++);
-  for (const auto& part : {frameOf(a, seq++), frameOf(b, seq++), frameOf(commit, seq++)}) {
-    in.insert(in.end(), part.begin(), part.end());
-  }
-  const std::vector<link::Frame> ack_frames = run(fc, in);
-  REQUIRE(ack_frames.size() == 1);
-  link::RouteAckMsg ack;
-  REQUIRE(ack.decode(ack_frames[0]));
+  // A hand-over that lost a ROUTE_STOP frame: the CRCs differ, the route is not taken.
+  const Route r;
+  link::RouteAckMsg ack = ackOf(run(fc, r.frames(seq, /*skip_stop=*/1)));
+  CHECK(ack.result == link::RouteAckMsg::kCrcMismatch);
+  CHECK(ack.route_crc != r.commit.route_crc);
+  CHECK_FALSE(fc.routeReady());
+  // Sent again whole: the CRCs match, the plan is built and the controller set up.
+  ack = ackOf(run(fc, r.frames(seq)));
+  CHECK(ack.result == link::RouteAckMsg::kAccepted);
+  CHECK(ack.route_crc == r.commit.route_crc);
   CHECK(ack.plan_error == 0);
   CHECK(ack.setup_error == 0);
   CHECK(ack.plan_duration_s > 60);
   CHECK(ack.precision_bytes == 8);
+  REQUIRE(fc.routeReady());
 
   // First states: the arming sequence (stop frames), then throttle near hover.
+  link::StateMsg s;
   for (int k = 0; k < 6; ++k) {
-    s.utime = k * 100000;
-    const std::vector<link::Frame> out = run(fc, frameOf(s, seq++));
-    REQUIRE(out.size() == 2);
-    link::CommandMsg c;
-    link::StatusMsg st;
-    REQUIRE(c.decode(out[0]));
-    REQUIRE(st.decode(out[1]));
-    CHECK(c.state_utime == s.utime);
-    CHECK(st.step_ticks == 1000);  // one fakeTicks() call before and after the step
-    CHECK(st.tick_hz == 25000000);
+    s = stateAt(k);
+    const Answer a = answerOf(run(fc, frameOf(s, seq++)));
+    CHECK(a.command.state_utime == s.utime);
+    CHECK(a.status.step_ticks == 1000);  // one fakeTicks() call before and after the step
+    CHECK(a.status.tick_hz == kHz);
+    CHECK(a.status.rung == static_cast<std::uint8_t>(app::Rung::kNominal));
+    CHECK(a.status.phase == static_cast<std::uint8_t>(app::Phase::kFlying));
     esc::DshotFrame d;
-    REQUIRE(esc::decodeDshot(c.dshot[0], d));
+    REQUIRE(esc::decodeDshot(a.command.dshot[0], d));
     if (k < 5) {
       CHECK(d.kind == esc::DshotKind::kStop);
-      CHECK(c.armed == 0);
+      CHECK(a.command.armed == 0);
     } else {
       CHECK(d.kind == esc::DshotKind::kThrottle);
-      CHECK(c.armed == 1);
-      // Take-off: a little more than hover.
-      CHECK(esc::ThrustCurve{}.forceAt(d.value) > 1900);
+      CHECK(a.command.armed == 1);
+      CHECK(esc::ThrustCurve{}.forceAt(d.value) > 1900);  // take-off: a little over hover
     }
   }
-  // A repeated state gets the same answer; an older one is refused.
-  const std::vector<link::Frame> again = run(fc, frameOf(s, seq++));
-  REQUIRE(again.size() == 2);
-  link::CommandMsg c1;
-  REQUIRE(c1.decode(again[0]));
-  CHECK(c1.state_utime == s.utime);
+  // A repeated state gets the same answer without a second solve; an older one is refused.
+  const Answer again = answerOf(run(fc, frameOf(s, seq++)));
+  CHECK(again.command.state_utime == s.utime);
   CHECK(fc.steps() == 6);
-  link::StateMsg old = s;
-  old.utime = 100000;
-  CHECK(run(fc, frameOf(old, seq++)).empty());
+  CHECK(run(fc, frameOf(stateAt(1), seq++)).empty());
+  CHECK(fc.core().intakeCounters().old == 1);
+
+  // Routes are locked while armed: a new hand-over is refused, the flight goes on.
+  ack = ackOf(run(fc, r.frames(seq)));
+  CHECK(ack.result == link::RouteAckMsg::kLocked);
+  CHECK(fc.routeMessagesRefused() >= 3);
+  CHECK(fc.core().phase() == app::Phase::kFlying);
+
+  // One forged state an hour ahead: refused; the next real state is flown.
+  CHECK(run(fc, frameOf(stateAt(36000), seq++)).empty());
+  CHECK(fc.core().intakeCounters().ahead == 1);
+  const Answer next = answerOf(run(fc, frameOf(stateAt(6), seq++)));
+  CHECK(next.command.state_utime == 600000);
+  CHECK(next.command.armed == 1);
+  CHECK(fc.steps() == 7);
+
   // A corrupted frame never reaches the application.
-  std::vector<std::uint8_t> bad = frameOf(s, seq++);
+  std::vector<std::uint8_t> bad = frameOf(stateAt(7), seq++);
   bad[10] ^= 1;
   CHECK(run(fc, bad).empty());
   CHECK(fc.linkCounters().bad_crc == 1);
+}
+
+TEST_CASE("the firmware's own clock runs the failsafe when states stop", "[app][failsafe]") {
+  static app::FlightComputer<double> fc;
+  fc.init(app::Clock{&fakeTicks, kHz});
+  std::uint8_t seq = 0;
+  const Route r;
+  REQUIRE(ackOf(run(fc, r.frames(seq))).result == link::RouteAckMsg::kAccepted);
+  for (int k = 0; k < 20; ++k) answerOf(run(fc, frameOf(stateAt(k), seq++)));
+  // Ticks while states arrive: nothing to send.
+  CHECK(tick(fc).empty());
+  // 0.4 s without a state: the tick answers with the open-loop descent, flagged as from the
+  // firmware's clock, below m g.
+  g_ticks += kHz / 10 * 4;
+  const Answer a = answerOf(tick(fc));
+  CHECK(a.status.rung == static_cast<std::uint8_t>(app::Rung::kOpenLoopDescent));
+  CHECK((a.status.flags & link::StatusMsg::kFromTick) != 0);
+  CHECK(a.command.state_utime == 19 * 100000);
+  esc::DshotFrame d;
+  REQUIRE(esc::decodeDshot(a.command.dshot[0], d));
+  const double force_n = esc::ThrustCurve{}.forceAt(d.value);
+  CHECK(force_n < 800 * 9.81 / 4);
+  CHECK(force_n > 0.9 * 800 * 9.81 / 4);
+  // States back within 2 s: the route is flown again.
+  const Answer back = answerOf(run(fc, frameOf(stateAt(20), seq++)));
+  CHECK(back.status.rung == static_cast<std::uint8_t>(app::Rung::kNominal));
+  CHECK(fc.core().counters().stale_recoveries == 1);
+  // States stop for good: after the open-loop limit (30 s) the motors are stopped.
+  for (int i = 0; i < 320; ++i) {
+    g_ticks += kHz / 10;
+    tick(fc);
+  }
+  CHECK(fc.core().rung() == app::Rung::kDisarmed);
+  CHECK(fc.core().phase() == app::Phase::kDisarmed);
+  CHECK(fc.core().counters().open_loop_descents == 2);
+  CHECK(tick(fc).empty());  // disarmed: nothing more from the clock
+}
+
+TEST_CASE("a restarted state source is flown again from the start after its run id confirms",
+          "[app]") {
+  static app::FlightComputer<double> fc;
+  fc.init(app::Clock{&fakeTicks, kHz});
+  std::uint8_t seq = 0;
+  const Route r;
+  REQUIRE(ackOf(run(fc, r.frames(seq))).result == link::RouteAckMsg::kAccepted);
+  for (int k = 0; k < 30; ++k) answerOf(run(fc, frameOf(stateAt(k, 7), seq++)));
+  // The simulator restarts: run id 8, time from 0. Two states are refused (a forged message
+  // with another id cannot take over), the third starts the flight again: arming first.
+  CHECK(run(fc, frameOf(stateAt(0, 8), seq++)).empty());
+  CHECK(run(fc, frameOf(stateAt(0, 8), seq++)).empty());  // a retry of the same state counts
+  const Answer a = answerOf(run(fc, frameOf(stateAt(1, 8), seq++)));
+  CHECK(fc.core().counters().restarts == 1);
+  CHECK(a.command.armed == 0);  // the arming sequence again
+  CHECK(a.command.state_utime == 100000);
+  // The old run's states are now refused.
+  CHECK(run(fc, frameOf(stateAt(31, 7), seq++)).empty());
+  CHECK(fc.core().intakeCounters().other_run == 3);
 }

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <vector>
 
+#include <cstring>
+
 #include "airtube/firmware/link/link_messages.hpp"
+#include "airtube/firmware/link/route_transfer.hpp"
 
 using namespace airtube::link;
 
@@ -50,20 +53,26 @@ TEST_CASE("frames match the byte-exact examples of PROTOCOL.md", "[link]") {
   c.dshot[2] = 0x0000;
   c.dshot[3] = 0xFFFF;
   c.armed = 1;
-  CHECK(frameOf(c, 0) ==
-        std::vector<std::uint8_t>{0xA5, 0x5A, 0x11, 0x02, 0x00, 0xA0, 0x86, 0x01, 0x00, 0x00, 0x00,
-                                  0x00, 0x00, 0xC6, 0x82, 0x06, 0x06, 0x00, 0x00, 0xFF, 0xFF, 0x01,
-                                  0x96, 0xC6});
+  CHECK(frameOf(c, 0) == std::vector<std::uint8_t>{0xA5, 0x5A, 0x11, 0x02, 0x00, 0xA0, 0x86, 0x01,
+                                                   0x00, 0x00, 0x00, 0x00, 0x00, 0xC6, 0x82, 0x06,
+                                                   0x06, 0x00, 0x00, 0xFF, 0xFF, 0x01, 0x96, 0xC6});
   StateMsg s;
   s.utime = 2500000;
+  s.boot_id = 0x2A2B2C2D;
   const double x[12] = {1, -2, 100, 50, 0, 0, 0.01, -0.02, 0, 0, 0, 0};
   for (int i = 0; i < 12; ++i) s.x[i] = x[i];
   const std::vector<std::uint8_t> sf = frameOf(s, 200);
-  REQUIRE(sf.size() == 112);
-  CHECK(sf[2] == 0x69);
-  CHECK(sf[4] == 0xC8);
-  CHECK(sf[110] == 0x1B);
-  CHECK(sf[111] == 0x16);
+  // Computed independently (Python struct + a bitwise CRC-16), as printed in PROTOCOL.md.
+  CHECK(sf == std::vector<std::uint8_t>{
+                  0xA5, 0x5A, 0x6D, 0x01, 0xC8, 0xA0, 0x25, 0x26, 0x00, 0x00, 0x00, 0x00, 0x00,
+                  0x2D, 0x2C, 0x2B, 0x2A, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xF0, 0x3F, 0x00,
+                  0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                  0x59, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x49, 0x40, 0x00, 0x00, 0x00,
+                  0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                  0x7B, 0x14, 0xAE, 0x47, 0xE1, 0x7A, 0x84, 0x3F, 0x7B, 0x14, 0xAE, 0x47, 0xE1,
+                  0x7A, 0x94, 0xBF, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                  0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                  0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x5E, 0x94});
   // Round trip.
   FrameDecoder d;
   Frame f;
@@ -71,7 +80,60 @@ TEST_CASE("frames match the byte-exact examples of PROTOCOL.md", "[link]") {
   StateMsg back;
   REQUIRE(back.decode(f));
   CHECK(back.utime == 2500000);
+  CHECK(back.boot_id == 0x2A2B2C2Du);
   CHECK(back.x[7] == -0.02);
+}
+
+TEST_CASE("CRC-32 check value and the route CRC of PROTOCOL.md", "[link]") {
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  CHECK(crc32(check, sizeof check) == 0xCBF43926u);
+  // Chained calls equal one call over the concatenation.
+  CHECK(crc32(check + 4, 5, crc32(check, 4)) == 0xCBF43926u);
+  airtube::route::RouteDescription d;
+  d.num_stops = 2;
+  d.limits.cruise_speed_mps = 30;
+  d.stop[1].x = 2000;
+  std::strcpy(d.stop_name[0], "A");
+  std::strcpy(d.stop_name[1], "B");
+  RouteCommitMsg commit;
+  commit.num_stops = 2;
+  commit.tube_radius_m = 10;
+  commit.route_crc = routeCrc32(d, commit);
+  CHECK(commit.route_crc == 0x5183CE7Cu);  // zlib.crc32 over the same payloads
+  CHECK(frameOf(commit, 3) ==
+        std::vector<std::uint8_t>{0xA5, 0x5A, 0x1E, 0x13, 0x03, 0x02, 0x00, 0x00, 0x00, 0x00,
+                                  0x00, 0x00, 0x00, 0x24, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00,
+                                  0x00, 0x3E, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                                  0x40, 0x7C, 0xCE, 0x83, 0x51, 0x70, 0xEA});
+  // The CRC does not depend on route_crc itself, and any change of content changes it.
+  RouteCommitMsg other = commit;
+  other.route_crc = 1;
+  CHECK(routeCrc32(d, other) == commit.route_crc);
+  d.stop[1].y = 1e-9;
+  CHECK(routeCrc32(d, commit) != commit.route_crc);
+  d.stop[1].y = 0;
+  d.num_via[1] = 1;
+  d.via[1][0] = airtube::route::Point3{1000, 0, 100};
+  CHECK(routeCrc32(d, commit) != commit.route_crc);
+}
+
+TEST_CASE("the decoder resynchronises after the other side restarts its sequence", "[link]") {
+  TelemetryMsg t;
+  t.utime = 1;
+  FrameDecoder d;
+  Frame f;
+  for (int seq = 0; seq < 100; ++seq)
+    REQUIRE(feed(d, frameOf(t, static_cast<std::uint8_t>(seq)), f) == 1);
+  // The sender restarts at 0: 157 behind. One frame is refused, the next in order re-anchors.
+  CHECK(feed(d, frameOf(t, 0), f) == 0);
+  CHECK(feed(d, frameOf(t, 1), f) == 1);
+  CHECK(feed(d, frameOf(t, 2), f) == 1);
+  CHECK(d.counters().resyncs == 1);
+  CHECK(d.counters().out_of_order == 1);
+  // A single stale frame (a replay) does not re-anchor: the next in-order frame is taken.
+  CHECK(feed(d, frameOf(t, 200), f) == 0);
+  CHECK(feed(d, frameOf(t, 3), f) == 1);
+  CHECK(d.counters().resyncs == 1);
 }
 
 TEST_CASE("bad frames are dropped and counted, the stream resynchronises", "[link]") {

@@ -122,7 +122,7 @@ case "$mode" in
     common=(--prefix "$prefix")
     "$bin/hil/airtube-hil" "${common[@]}" --latency-ms 2 --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
-    "$bin/tools/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
+    "$bin/hil/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
     fc=$!
     "$bin/sim/airtube-sim" "${common[@]}" >"$work/sim1.log" 2>&1 &
     sim=$!

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "airtube/firmware/control/mpc_config.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/mixer.hpp"
 #include "airtube/firmware/solver/flight_solver.hpp"
@@ -161,7 +162,8 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
   long iter_sum = 0, warm_sum = 0, sweep_sum = 0, enter_sum = 0, primal_sum = 0;
   int with_state = 0, with_input = 0;
   solver::SolverSettings<S> settings;
-  settings.max_iterations = 1000;
+  // The controller's own cap: the benchmark measures what the flight computer would do.
+  settings.max_iterations = control::MpcConfig{}.max_iterations;
   {
     const int replay = run.rounds - 1;
     solver.clearWarmStart();

@@ -4,35 +4,58 @@
 #include <chrono>
 #include <cmath>
 
-#include "airtube/firmware/esc/esc_commander.hpp"
-
 namespace airtube::fly {
 
 bool landedAt(const route::Point3& stop, const Eigen::Matrix<double, 12, 1>& x,
               const FlightOptions& options) {
-  return route::landedAt(stop, {x(0), x(1), x(2)}, {x(3), x(4), x(5)},
-                         options.landing_tolerance_m, options.landed_speed_mps);
+  return route::landedAt(stop, {x(0), x(1), x(2)}, {x(3), x(4), x(5)}, options.landing_tolerance_m,
+                         options.landed_speed_mps);
 }
 
-FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, sim::Plant& plant,
-                    control::MpcController<double>& controller, const ProgressFn& progress) {
+namespace {
+
+app::StateSample sampleOf(const sim::State& x, std::int64_t utime_us) {
+  app::StateSample s;
+  s.utime_us = utime_us;
+  s.boot_id = 1;  // one run of the in-process plant
+  for (int i = 0; i < 12; ++i) s.x[i] = x(i);
+  return s;
+}
+
+}  // namespace
+
+FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options, sim::Plant& plant,
+                    const ProgressFn& progress) {
   FlightLog log;
+  const route::RoutePlan& plan = core.plan();
   const auto wall_start = std::chrono::steady_clock::now();
   sim::State x0 = sim::State::Zero();
   x0(0) = plan.stop(0).x;
   x0(1) = plan.stop(0).y;
   plant.reset(x0, 0.0);
-  controller.reset();
   const double t_end = plan.durationS() + options.extra_time_s;
   const int max_steps = static_cast<int>(std::ceil(t_end / options.period_s));
-  const route::Point3& last_stop = plan.stop(plan.numStops() - 1);
-  const double last_landing_s = plan.landingTimeS(plan.numStops() - 1);
+  const auto period_us = static_cast<std::int64_t>(std::llround(options.period_s * 1e6));
   log.steps.reserve(static_cast<std::size_t>(max_steps) + 1);
-  esc::EscCommander commander;
   hil::EscBridgeModel escs(options.esc);
   sim::Wind wind(options.wind);
   int next_progress = 0;
-  for (int k = 0; k <= max_steps; ++k) {
+  app::CoreCommand cmd;
+  Eigen::Vector4d applied = Eigen::Vector4d::Zero();
+  auto applyCommand = [&](const app::CoreCommand& c, double t_s) {
+    if (!options.esc_chain) return c.force_n;
+    escs.onFrames({c.dshot[0], c.dshot[1], c.dshot[2], c.dshot[3]}, t_s);
+    const std::array<double, 4> f = escs.advance(t_s, options.period_s);
+    if (c.telemetry_request) {
+      std::uint8_t mask = 0;
+      for (int i = 0; i < 4; ++i)
+        mask = static_cast<std::uint8_t>(mask | (escs.esc(i).armed() ? 1u << i : 0u));
+      core.onTelemetry(c.state_utime, mask);
+    }
+    return Eigen::Vector4d(f[0], f[1], f[2], f[3]);
+  };
+  int k = 0;
+  for (; k <= max_steps; ++k) {
     StepRecord rec;
     rec.t_s = k * options.period_s;
     rec.x = plant.state();
@@ -41,30 +64,42 @@ FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, 
     rec.ref_velocity_mps =
         Eigen::Vector3d(ref.velocity_mps.x, ref.velocity_mps.y, ref.velocity_mps.z);
     rec.leg = ref.leg;
-    if (rec.t_s >= last_landing_s && landedAt(last_stop, rec.x, options)) {
-      // Landed: the last record is the state on the ground, with the motors' last command.
-      rec.u_n = log.steps.empty() ? Eigen::Vector4d::Zero() : log.steps.back().u_n;
+    // The transport's clock is the simulated one here: every state arrives on time, unless a
+    // gap is injected, when only the core's own clock ticks.
+    const auto now_us = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(period_us);
+    const bool gap = options.stale_from_s >= 0 && rec.t_s >= options.stale_from_s &&
+                     rec.t_s < options.stale_from_s + options.stale_gap_s;
+    const auto t0 = std::chrono::steady_clock::now();
+    bool have = false;
+    if (gap) {
+      have = core.onTick(now_us, cmd);
+    } else {
+      have = core.onState(sampleOf(rec.x, k * period_us), now_us, cmd);
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    if (core.finished() && !gap) {
+      // Disarmed: the last record is the state on the ground, with the motors' last forces.
+      rec.u_n = applied;
+      rec.rung = static_cast<int>(cmd.rung);
+      rec.phase = static_cast<int>(cmd.phase);
       log.steps.push_back(rec);
-      log.completed = true;
+      log.disarmed = true;
+      log.completed = core.missionComplete();
       break;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    const control::ControlOutput out = controller.step(rec.x, rec.t_s, plan);
-    const auto t1 = std::chrono::steady_clock::now();
-    rec.solve_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-    rec.u_n = out.motor_force_n;
-    if (options.esc_chain) {
-      const esc::EscCommander::Frames frames = commander.command(out.motor_force_n, rec.t_s);
-      escs.onFrames({frames.word[0], frames.word[1], frames.word[2], frames.word[3]}, rec.t_s);
-      const std::array<double, 4> f = escs.advance(rec.t_s, options.period_s);
-      rec.u_n = Eigen::Vector4d(f[0], f[1], f[2], f[3]);
-    }
-    rec.iterations = out.iterations;
-    rec.status = static_cast<int>(out.status);
-    rec.fallback = out.fallback;
-    rec.holding = out.holding;
-    rec.active_state_bounds = out.active_state_bounds;
-    rec.predicted_soft_violation = out.max_soft_violation_m;
+    if (have) applied = applyCommand(cmd, rec.t_s);
+    // No command (a refused state): the ESCs hold their last one.
+    rec.u_n = applied;
+    rec.solve_us = cmd.solved ? std::chrono::duration<double, std::micro>(t1 - t0).count() : 0;
+    rec.iterations = cmd.solved ? cmd.control.iterations : 0;
+    rec.status = cmd.solved ? static_cast<int>(cmd.control.status) : 0;
+    rec.fallback = cmd.control.fallback;
+    rec.holding = cmd.rung == app::Rung::kPositionHold;
+    rec.active_state_bounds = cmd.solved ? cmd.control.active_state_bounds : 0;
+    rec.predicted_soft_violation = cmd.solved ? cmd.control.max_soft_violation_m : 0;
+    rec.rung = static_cast<int>(cmd.rung);
+    rec.phase = static_cast<int>(cmd.phase);
+    log.max_iterations = std::max(log.max_iterations, rec.iterations);
     if (options.wind.enabled()) plant.setExternalForce(wind.force(wind.next(options.period_s)));
     plant.advance(rec.u_n, options.period_s);
     log.steps.push_back(rec);
@@ -73,6 +108,25 @@ FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, 
       next_progress = k + std::max(1, static_cast<int>(plan.durationS() / options.period_s / 100));
     }
   }
+  if (log.disarmed && options.after_landing_s > 0) {
+    // The vehicle after the disarm, in the same wind: it must stay where it is.
+    const Eigen::Vector3d at = plant.state().head<3>();
+    log.has_after_landing = true;
+    const int after = static_cast<int>(std::ceil(options.after_landing_s / options.period_s));
+    for (int j = 1; j <= after; ++j) {
+      const auto now_us = static_cast<std::uint64_t>(k + j) * static_cast<std::uint64_t>(period_us);
+      if (core.onState(sampleOf(plant.state(), (k + j) * period_us), now_us, cmd)) {
+        applied = applyCommand(cmd, (k + j) * options.period_s);
+      }
+      if (options.wind.enabled()) plant.setExternalForce(wind.force(wind.next(options.period_s)));
+      plant.advance(applied, options.period_s);
+      const Eigen::Vector3d p = plant.state().head<3>();
+      log.after_landing_max_distance_m =
+          std::max(log.after_landing_max_distance_m, (p - at).head<2>().norm());
+      log.after_landing_max_height_m = std::max(log.after_landing_max_height_m, p(2));
+    }
+  }
+  log.core = core.counters();
   log.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return log;

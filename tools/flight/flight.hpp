@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/esc_model.hpp"
@@ -26,6 +27,12 @@ struct FlightOptions {
   bool esc_chain = false;
   hil::EscConfig esc;
   sim::WindConfig wind;  ///< off unless a mean or gusts are set
+  /// After the flight computer has disarmed, the plant keeps running this long (motors as
+  /// commanded, i.e. stopped) to show that the vehicle stays where it landed.
+  double after_landing_s = 20.0;
+  /// Fault injection for studies and tests: from this mission time on, no state reaches the
+  /// flight computer for stale_gap_s (its own clock still runs: the failsafe).
+  double stale_from_s = -1, stale_gap_s = 0;
 };
 
 /// One control period: the state measured at t_s, the reference at t_s, the command applied
@@ -44,21 +51,32 @@ struct StepRecord {
   int leg = 0;
   int active_state_bounds = 0;
   double predicted_soft_violation = 0;
+  int rung = 0;   ///< app::Rung of the command
+  int phase = 0;  ///< app::Phase
 };
 
 struct FlightLog {
   std::vector<StepRecord> steps;
-  bool completed = false;  ///< landed at the final stop within the tolerance
+  bool completed = false;  ///< the flight computer disarmed after landing at the final stop
+  bool disarmed = false;   ///< the flight computer disarmed (completed or not)
   double wall_time_s = 0;
+  /// After the disarm (FlightOptions::after_landing_s): the largest horizontal distance from
+  /// where it was disarmed and the largest height (m). A vehicle that stays on the ground: 0.
+  bool has_after_landing = false;
+  double after_landing_max_distance_m = 0;
+  double after_landing_max_height_m = 0;
+  int max_iterations = 0;  ///< largest QP iteration count of the flight
+  app::CoreCounters core;  ///< what the flight computer counted
 };
 
 /// Progress: called about every 1 % of the plan's duration with the step just taken.
 using ProgressFn = std::function<void(const StepRecord&, double plan_duration_s)>;
 
-/// Flies the plan from rest on the ground at its first stop until the vehicle has landed at the
-/// last stop, or until extra_time_s after the plan's end.
-FlightLog runFlight(const route::RoutePlan& plan, const FlightOptions& options, sim::Plant& plant,
-                    control::MpcController<double>& controller, const ProgressFn& progress = {});
+/// Flies the route loaded into `core` from rest on the ground at its first stop, one state a
+/// period into the flight computer's core and its command onto the plant, until the core has
+/// disarmed, or until extra_time_s after the plan's end.
+FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options, sim::Plant& plant,
+                    const ProgressFn& progress = {});
 
 /// True when x is on (or within the tolerance of) the ground point of `stop` and slow.
 bool landedAt(const route::Point3& stop, const Eigen::Matrix<double, 12, 1>& x,

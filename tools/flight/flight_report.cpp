@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
-#include <cstdlib>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace airtube::fly {
@@ -73,11 +73,15 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
     }
     for (int st = 0; st < plan.numStops(); ++st) {
       if (!reached[static_cast<std::size_t>(st)] && s.t_s >= plan.landingTimeS(st) &&
-          landedAt(plan.stop(st), s.x, ctx.options)) {
+          route::touchedDownAt(plan.stop(st), {s.x(0), s.x(1), s.x(2)}, {s.x(3), s.x(4), s.x(5)},
+                               ctx.options.landing_tolerance_m, r.box_half_width_m,
+                               ctx.options.landed_speed_mps)) {
         reached[static_cast<std::size_t>(st)] = true;
       }
     }
-    const bool last_record = log.completed && i + 1 == log.steps.size();
+    if (s.phase == static_cast<int>(app::Phase::kFlying)) r.max_rung = std::max(r.max_rung, s.rung);
+    if (s.phase == static_cast<int>(app::Phase::kGroundIdle)) ++r.ground_idle_steps;
+    const bool last_record = log.disarmed && i + 1 == log.steps.size();
     if (last_record) continue;  // landed: no solve, no command applied
     r.input_cost += ctx.input_cost_r * s.u_n.squaredNorm() * ctx.period_s;
     for (int m = 0; m < 4; ++m) {
@@ -99,6 +103,9 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   r.solve_us.p99 = percentile(solve_times, 0.99);
   r.solve_us.max = percentile(solve_times, 1.0);
   r.iterations_mean = solves > 0 ? double(iteration_sum) / solves : 0;
+  r.has_after_landing = log.has_after_landing;
+  r.after_landing_max_distance_m = log.after_landing_max_distance_m;
+  r.after_landing_max_height_m = log.after_landing_max_height_m;
   return r;
 }
 
@@ -132,6 +139,13 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["fallbacks"] = r.fallbacks;
   j["deadline_misses"] = r.deadline_misses;
   j["entered_hold"] = r.entered_hold;
+  j["max_rung"] = app::toString(static_cast<app::Rung>(r.max_rung));
+  j["ground_idle_steps"] = r.ground_idle_steps;
+  if (r.has_after_landing) {
+    j["after_landing"] = {{"seconds", ctx.options.after_landing_s},
+                          {"max_distance_m", r.after_landing_max_distance_m},
+                          {"max_height_m", r.after_landing_max_height_m}};
+  }
   j["tube_radius_m"] = r.tube_radius_m;
   j["box_half_width_m"] = r.box_half_width_m;
   j["attitude_limit_deg"] = r.attitude_limit_deg;
@@ -187,8 +201,8 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
     for (double t = 0; t <= plan.durationS() + 0.25; t += 0.5) {
       const route::ReferenceSample s = plan.sample(t);
       out << t << ',' << s.position_m.x << ',' << s.position_m.y << ',' << s.position_m.z << ','
-          << s.velocity_mps.x << ',' << s.velocity_mps.y << ',' << s.velocity_mps.z << ','
-          << s.leg << '\n';
+          << s.velocity_mps.x << ',' << s.velocity_mps.y << ',' << s.velocity_mps.z << ',' << s.leg
+          << '\n';
     }
     if (!out) throw std::runtime_error("cannot write " + (root / "reference.csv").string());
   }

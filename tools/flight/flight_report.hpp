@@ -39,10 +39,10 @@ struct FlightReport {
   double flight_time_s = 0;
   double distance_flown_m = 0;
   std::vector<std::string> stops_reached;
-  double max_box_deviation_m = 0;  ///< largest per-axis distance from the step's reference
-  double max_path_distance_m = 0;  ///< largest distance from the planned path
+  double max_box_deviation_m = 0;    ///< largest per-axis distance from the step's reference
+  double max_path_distance_m = 0;    ///< largest distance from the planned path
   double max_below_reference_m = 0;  ///< largest sag under the reference
-  int tube_violation_steps = 0;  ///< vehicle outside the box by more than 1 mm
+  int tube_violation_steps = 0;      ///< vehicle outside the box by more than 1 mm
   double max_roll_deg = 0, max_pitch_deg = 0;
   double input_cost = 0;  ///< sum of u' R u Ts with the paper's R
   double energy_kwh = 0;
@@ -61,7 +61,11 @@ struct FlightReport {
   Stats period_jitter_ms;  ///< |interval between states - period|
   int late_answers = 0;    ///< states answered after more than one period, or never
   int failsafe_commands = 0;
-  int log_gaps = 0;  ///< steps missing from the log
+  int log_gaps = 0;                ///< steps missing from the log
+  bool has_after_landing = false;  ///< in-process flights: the plant after the disarm
+  double after_landing_max_distance_m = 0, after_landing_max_height_m = 0;
+  int max_rung = 0;           ///< highest failsafe rung reached (app::Rung)
+  int ground_idle_steps = 0;  ///< steps at ground idle (dwell)
 };
 
 FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,

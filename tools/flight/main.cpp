@@ -1,6 +1,7 @@
 // airtube-fly: flies a route in one process, the firmware MPC controller against the linear or
 // the nonlinear plant, and writes a run folder (report.json, trajectory.csv, reference.csv,
 // PNG plots).
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -9,8 +10,8 @@
 #include <iostream>
 #include <memory>
 #include <string>
-#include <unistd.h>
 
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/sim/linear_plant.hpp"
@@ -22,9 +23,8 @@ namespace {
 
 using namespace airtube;
 
-// Large objects with static storage: the controller is built the way the firmware holds it.
-control::MpcController<double> g_controller;
-route::RoutePlan g_plan;
+// The flight computer's core in static storage, as the firmware holds it.
+app::FlightCore<double> g_core;
 
 void printProgress(const fly::StepRecord& s, double plan_duration_s, const route::RoutePlan& plan,
                    double distance_m, double wall_s, bool tty) {
@@ -56,26 +56,33 @@ int main(int argc, char** argv) {
   double attitude_limit_deg = 30.0;
   fly::ReportContext ctx;
   bool no_plots = false, quiet = false;
-  app.add_option("--route", route_file, "route file (TOML)")->check(CLI::ExistingFile)
+  app.add_option("--route", route_file, "route file (TOML)")
+      ->check(CLI::ExistingFile)
       ->capture_default_str();
   app.add_option("--out", out_dir, "run folder (default runs/ROUTE-PLANT-PROFILE)");
   app.add_option("--plant", plant_name, "plant: nonlinear (the simulator) or linear (the paper's)")
-      ->check(CLI::IsMember({"linear", "nonlinear"}))->capture_default_str();
+      ->check(CLI::IsMember({"linear", "nonlinear"}))
+      ->capture_default_str();
   app.add_option("--profile", profile, "weight profile: default or seed (the paper's weights)")
-      ->check(CLI::IsMember({"default", "seed"}))->capture_default_str();
+      ->check(CLI::IsMember({"default", "seed"}))
+      ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
       ->check(CLI::PositiveNumber);
   app.add_option("--attitude-limit-deg", attitude_limit_deg,
                  "|roll|, |pitch| limit in degrees; 0 turns it off")
-      ->check(CLI::Range(0.0, 89.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 89.0))
+      ->capture_default_str();
   app.add_option("--landing-tolerance", ctx.options.landing_tolerance_m,
                  "landed when within this many metres of the stop")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--inertia", inertia, "inertia set: table1 (paper Table 1) or point-masses")
-      ->check(CLI::IsMember({"table1", "point-masses"}))->capture_default_str();
+      ->check(CLI::IsMember({"table1", "point-masses"}))
+      ->capture_default_str();
   app.add_option("--rotor-disk-area", ctx.rotor_disk_area_m2,
                  "rotor disk area in m^2 for the momentum-theory energy")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   double tube_weight = NAN;
   app.add_option("--tube-weight", tube_weight,
                  "L1 penalty per m outside the tube (default: the profile's, 1e4 or 1e7 seed)")
@@ -87,15 +94,26 @@ int main(int argc, char** argv) {
   app.add_option("--gust-std", ctx.options.wind.gust_std_mps, "gust standard deviation, m/s")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--gust-tau", ctx.options.wind.gust_tau_s, "gust correlation time, s")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--wind-seed", ctx.options.wind.seed, "seed of the gusts")->capture_default_str();
+  app.add_option("--after-landing", ctx.options.after_landing_s,
+                 "seconds the plant keeps running after the disarm (fly-away check)")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
+  app.add_option("--stale-from", ctx.options.stale_from_s,
+                 "fault: from this mission time (s) no state reaches the flight computer ...");
+  app.add_option("--stale-gap", ctx.options.stale_gap_s, "... for this long (s)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
 
   route::LocalRoute local;
+  route::RouteDescription description;
   try {
-    local = route::loadRoute(route_file, g_plan);
+    local = route::projectRoute(route::readRouteFile(route_file));
+    description = route::makeRouteDescription(local, route_file);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fly: " << e.what() << "\n";
     return 2;
@@ -107,12 +125,16 @@ int main(int argc, char** argv) {
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   config.attitude_limit_deg = attitude_limit_deg;
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
-  const control::SetupError setup = g_controller.setup(params, config);
-  if (setup != control::SetupError::kOk) {
-    std::cerr << "airtube-fly: controller set-up failed: " << control::toString(setup)
+  const app::RouteLoad load =
+      g_core.loadRoute(description, config, ctx.options.landing_tolerance_m, params);
+  if (load != app::RouteLoad::kOk) {
+    std::cerr << "airtube-fly: " << route_file << ": " << app::toString(load) << ": "
+              << (load == app::RouteLoad::kPlanError ? route::toString(g_core.planError())
+                                                     : control::toString(g_core.setupError()))
               << " (tube radius " << config.tube_radius_m << " m)\n";
     return 2;
   }
+  const route::RoutePlan& g_plan = g_core.plan();
   std::unique_ptr<sim::Plant> plant;
   if (plant_name == "linear") {
     plant = std::make_unique<sim::LinearPlant>(params, ctx.options.period_s);
@@ -151,7 +173,7 @@ int main(int argc, char** argv) {
   }
   fly::FlightLog log;
   try {
-    log = fly::runFlight(g_plan, ctx.options, *plant, g_controller, progress);
+    log = fly::runFlight(g_core, ctx.options, *plant, progress);
   } catch (const std::invalid_argument& e) {
     std::cerr << "\nairtube-fly: the plant rejected a value: " << e.what() << "\n";
     return 3;
@@ -167,12 +189,15 @@ int main(int argc, char** argv) {
   std::printf(
       "%s: %s after %.0f s (%d steps, %.1f km flown); max box deviation %.2f m (box %.1f m), "
       "%d tube-violation steps, max roll %.1f / pitch %.1f deg, energy %.1f kWh, solve median "
-      "%.0f us / max %.0f us, %d fallbacks; wall %.1f s\n",
+      "%.0f us / max %.0f us (%d iterations at most), %d fallbacks, highest rung %s; after the "
+      "disarm %.2f m moved, %.2f m high at most; wall %.1f s\n",
       out_dir.c_str(), report.completed ? "landed" : "NOT COMPLETED", report.flight_time_s,
       report.steps, report.distance_flown_m / 1000, report.max_box_deviation_m,
       report.box_half_width_m, report.tube_violation_steps, report.max_roll_deg,
       report.max_pitch_deg, report.energy_kwh, report.solve_us.median, report.solve_us.max,
-      report.fallbacks, report.wall_time_s);
+      report.iterations_max, report.fallbacks,
+      app::toString(static_cast<app::Rung>(report.max_rung)), report.after_landing_max_distance_m,
+      report.after_landing_max_height_m, report.wall_time_s);
   std::fflush(stdout);
   if (!no_plots && !fly::drawPlots(out_dir, "airtube-fly")) return 4;
   return 0;

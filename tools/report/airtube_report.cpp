@@ -1,12 +1,12 @@
 // airtube-report: the report of a flight recorded by lcm-logger (every channel of one prefix):
 // report.json, trajectory.csv, reference.csv and the plots, the same files as airtube-fly.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <lcm/lcm-cpp.hpp>
-#include <algorithm>
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <vector>
 
@@ -32,8 +32,9 @@ bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"airtube-report: report.json, trajectory.csv, reference.csv and plots of a flight "
-               "recorded by lcm-logger."};
+  CLI::App app{
+      "airtube-report: report.json, trajectory.csv, reference.csv and plots of a flight "
+      "recorded by lcm-logger."};
   std::string log_path, out_dir;
   std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   std::string prefix = hil::kDefaultPrefix;
@@ -43,7 +44,8 @@ int main(int argc, char** argv) {
   double tube_radius_m = NAN;
   bool no_plots = false;
   app.add_option("log", log_path, "LCM log file")->required()->check(CLI::ExistingFile);
-  app.add_option("--route", route_file, "the route flown")->check(CLI::ExistingFile)
+  app.add_option("--route", route_file, "the route flown")
+      ->check(CLI::ExistingFile)
       ->capture_default_str();
   app.add_option("--out", out_dir, "run folder (default: LOG.report)");
   app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
@@ -143,13 +145,15 @@ int main(int argc, char** argv) {
     }
     const route::ReferenceSample ref = g_plan.sample(r.t_s);
     r.ref_position_m = Eigen::Vector3d(ref.position_m.x, ref.position_m.y, ref.position_m.z);
-    r.ref_velocity_mps = Eigen::Vector3d(ref.velocity_mps.x, ref.velocity_mps.y, ref.velocity_mps.z);
+    r.ref_velocity_mps =
+        Eigen::Vector3d(ref.velocity_mps.x, ref.velocity_mps.y, ref.velocity_mps.z);
     r.leg = ref.leg;
     const airtube::controller_status_t& c = st->second;
     if (c.landed) {
       r.u_n = last_u;
       flight.steps.push_back(r);
       flight.completed = true;
+      flight.disarmed = true;
       break;
     }
     r.solve_us = c.solve_us;
@@ -158,6 +162,8 @@ int main(int argc, char** argv) {
     r.fallback = c.fallback;
     r.holding = c.holding;
     r.active_state_bounds = c.active_state_bounds;
+    r.rung = c.rung;
+    r.phase = c.phase;
     const auto f = forces.find(utime);
     if (f != forces.end()) {
       for (int i = 0; i < 4; ++i) r.u_n(i) = f->second.force_n[i];
@@ -188,7 +194,8 @@ int main(int argc, char** argv) {
     std::vector<double> latency, jitter;
     std::int64_t previous = -1;
     for (const auto& [utime, heard] : state_heard_us) {
-      if (previous >= 0) jitter.push_back(std::fabs((heard - previous) * 1e-3 - ctx.period_s * 1e3));
+      if (previous >= 0)
+        jitter.push_back(std::fabs((heard - previous) * 1e-3 - ctx.period_s * 1e3));
       previous = heard;
       const auto f = forces_heard_us.find(utime);
       if (f == forces_heard_us.end()) {
@@ -224,13 +231,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "airtube-report: the log misses %ld steps (the logger lost messages)\n",
                  log_gaps);
   }
-  std::printf("%s: %ld log events (%ld undecodable, %ld simulator restarts, %ld steps missing), %d steps, %s, max "
-              "box deviation %.2f m, %d tube-violation steps, %d fallbacks, wall %.2f s (x%.0f "
-              "real time)\n",
-              out_dir.c_str(), events, undecodable, restarts, log_gaps, report.steps,
-              report.completed ? "landed" : "NOT COMPLETED", report.max_box_deviation_m,
-              report.tube_violation_steps, report.fallbacks, report.wall_time_s,
-              report.real_time_factor);
+  std::printf(
+      "%s: %ld log events (%ld undecodable, %ld simulator restarts, %ld steps missing), %d steps, "
+      "%s, max "
+      "box deviation %.2f m, %d tube-violation steps, %d fallbacks, wall %.2f s (x%.0f "
+      "real time)\n",
+      out_dir.c_str(), events, undecodable, restarts, log_gaps, report.steps,
+      report.completed ? "landed" : "NOT COMPLETED", report.max_box_deviation_m,
+      report.tube_violation_steps, report.fallbacks, report.wall_time_s, report.real_time_factor);
   std::fflush(stdout);
   if (!no_plots && !fly::drawPlots(out_dir, "airtube-report")) return 4;
   return 0;

@@ -21,10 +21,16 @@ struct Uart {
   static void clearRxInterrupt() { reg(kBase + 0x0C) = 0x2; }
   static bool readable() { return (reg(kBase + 0x04) & 0x2u) != 0; }
   static std::uint8_t read() { return static_cast<std::uint8_t>(reg(kBase + 0x00) & 0xFFu); }
-  static void write(std::uint8_t byte) {
-    while ((reg(kBase + 0x04) & 0x1u) != 0) {
+  /// Sends one byte; false (byte dropped) when the transmitter stays full for `max_polls`
+  /// status reads. A wait without a bound would let a stuck line stop the flight computer.
+  static bool write(std::uint8_t byte, std::uint32_t max_polls = 100000) {
+    for (std::uint32_t i = 0; i < max_polls; ++i) {
+      if ((reg(kBase + 0x04) & 0x1u) == 0) {
+        reg(kBase + 0x00) = byte;
+        return true;
+      }
     }
-    reg(kBase + 0x00) = byte;
+    return false;
   }
 };
 
@@ -33,6 +39,7 @@ struct Nvic {
   static void enable(int irq) { reg(0xE000E100 + 4 * (irq / 32)) = 1u << (irq % 32); }
 };
 inline constexpr int kUart0RxIrq = 0;  ///< mps2-an500: UART0 RX is IRQ 0 (TX is 1)
+inline constexpr int kTimer1Irq = 9;   ///< mps2-an500: CMSDK timer 1 is IRQ 9 (timer 0 is 8)
 
 /// CMSDK timer 0 at 0x40000000: a 32-bit down counter at the 25 MHz system clock.
 struct Timer {
@@ -46,6 +53,19 @@ struct Timer {
   }
   /// Counts up (the complement of the down counter); differences are exact modulo 2^32.
   static std::uint32_t ticks() { return ~reg(kBase + 0x04); }
+};
+
+/// CMSDK timer 1 at 0x40001000: the control-period interrupt that drives the firmware's own
+/// clock (the failsafe runs on it when states stop arriving).
+struct PeriodTimer {
+  static constexpr std::uintptr_t kBase = 0x40001000;
+  static void init(std::uint32_t period_ticks) {
+    reg(kBase + 0x00) = 0;             // CTRL: stop
+    reg(kBase + 0x08) = period_ticks;  // RELOAD
+    reg(kBase + 0x04) = period_ticks;  // VALUE
+    reg(kBase + 0x00) = 0x9;           // CTRL: enable, interrupt enable
+  }
+  static void clearInterrupt() { reg(kBase + 0x0C) = 0x1; }
 };
 
 }  // namespace airtube::board

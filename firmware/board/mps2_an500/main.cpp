@@ -1,5 +1,6 @@
 // The flight computer image: the firmware's FlightComputer application on UART0, timed by
-// CMSDK timer 0. Everything static; no heap (the link fails if anything asks for one).
+// CMSDK timer 0, its own clock ticked every control period by CMSDK timer 1. Everything static;
+// no heap (the link fails if anything asks for one).
 #include "airtube/firmware/app/flight_computer.hpp"
 #include "board.hpp"
 
@@ -12,7 +13,9 @@ extern "C" std::uint32_t airtubeStackPeakBytes();
 namespace {
 airtube::app::FlightComputer<AIRTUBE_FW_SCALAR> g_fc;
 std::uint8_t g_tx[1024];
-std::uint32_t ticks() { return airtube::board::Timer::ticks(); }
+std::uint32_t ticks() {
+  return airtube::board::Timer::ticks();
+}
 
 // Received bytes: filled by the UART interrupt, emptied by the main loop (single producer,
 // single consumer; indices only ever grow, modulo the power-of-two size).
@@ -20,7 +23,21 @@ constexpr std::uint32_t kRxSize = 1024;
 volatile std::uint8_t g_rx[kRxSize];
 volatile std::uint32_t g_rx_head = 0, g_rx_tail = 0;
 volatile std::uint32_t g_rx_overflow = 0;
+volatile std::uint32_t g_tick_pending = 0;  // set by the period timer, taken by the main loop
+std::uint32_t g_tx_dropped = 0;             // bytes the UART would not take in time
+
+void transmit(std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!airtube::board::Uart::write(g_tx[i])) ++g_tx_dropped;
+  }
+}
 }  // namespace
+
+/// Control-period timer interrupt: the main loop runs the core's clock (the failsafe).
+extern "C" void Timer1Handler() {
+  airtube::board::PeriodTimer::clearInterrupt();
+  g_tick_pending = 1;
+}
 
 /// UART0 RX interrupt: move the byte into the ring.
 extern "C" void Uart0RxHandler() {
@@ -39,19 +56,24 @@ extern "C" void Uart0RxHandler() {
 extern "C" int airtubeMain() {
   airtube::board::Uart::init();
   airtube::board::Timer::init();
+  airtube::board::PeriodTimer::init(airtube::board::Timer::kHz / 10);  // 100 ms
   airtube::board::Nvic::enable(airtube::board::kUart0RxIrq);
+  airtube::board::Nvic::enable(airtube::board::kTimer1Irq);
   g_fc.init(airtube::app::Clock{&ticks, airtube::board::Timer::kHz}, &airtubeStackPeakBytes);
   for (;;) {
     // Sleep until a byte arrives (interrupts masked around the check, so none is missed):
     // on the board this saves power, under QEMU it lets the emulator service the UART.
     __asm volatile("cpsid i" ::: "memory");
-    if (g_rx_head == g_rx_tail) __asm volatile("wfi" ::: "memory");
+    if (g_rx_head == g_rx_tail && g_tick_pending == 0) __asm volatile("wfi" ::: "memory");
     __asm volatile("cpsie i" ::: "memory");
     while (g_rx_tail != g_rx_head) {
       const std::uint8_t byte = g_rx[g_rx_tail % kRxSize];
       g_rx_tail = g_rx_tail + 1;
-      const std::size_t n = g_fc.onBytes(&byte, 1, g_tx, sizeof g_tx);
-      for (std::size_t i = 0; i < n; ++i) airtube::board::Uart::write(g_tx[i]);
+      transmit(g_fc.onBytes(&byte, 1, g_tx, sizeof g_tx));
+    }
+    if (g_tick_pending != 0) {
+      g_tick_pending = 0;
+      transmit(g_fc.onTick(g_tx, sizeof g_tx));
     }
   }
 }

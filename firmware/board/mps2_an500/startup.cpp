@@ -14,9 +14,12 @@ int airtubeMain();  // the application (C++ may not call main)
 void Reset_Handler();
 void Default_Handler();
 void Uart0RxHandler();
+void Timer1Handler();
 // Static objects register destructors with __cxa_atexit; the image never exits, so recording
 // them is pointless, and newlib's version could allocate. This one does nothing.
-int __cxa_atexit(void (*)(void*), void*, void*) { return 0; }
+int __cxa_atexit(void (*)(void*), void*, void*) {
+  return 0;
+}
 void* __dso_handle = nullptr;
 }
 
@@ -67,7 +70,7 @@ extern "C" __attribute__((noreturn, used)) void airtubeStart() {
 }
 
 // The Cortex-M7 vector table: initial stack pointer, the exception handlers, then the external
-// interrupts of mps2-an500 (only UART0 RX, IRQ 0, is used).
+// interrupts of mps2-an500 (UART0 RX, IRQ 0, and timer 1, IRQ 9, are used).
 __attribute__((section(".isr_vector"), used)) void (*const g_vectors[16 + 32])() = {
     reinterpret_cast<void (*)()>(&_estack),
     Reset_Handler,
@@ -76,18 +79,45 @@ __attribute__((section(".isr_vector"), used)) void (*const g_vectors[16 + 32])()
     Default_Handler,  // MemManage
     Default_Handler,  // BusFault
     Default_Handler,  // UsageFault
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     Default_Handler,  // SVCall
     Default_Handler,  // DebugMonitor
     nullptr,
     Default_Handler,  // PendSV
     Default_Handler,  // SysTick
     Uart0RxHandler,   // IRQ 0: UART0 RX
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // 1-5
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // 6-8
+    Timer1Handler,    // IRQ 9: CMSDK timer 1, the control-period clock
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
     Default_Handler,
 };

@@ -19,7 +19,9 @@ constexpr double kMaxSpeedMps = 1e3;
 constexpr double kMaxAngleRad = 10.0;
 constexpr double kMaxRateRadps = 100.0;
 
-inline bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0; }
+inline bool finiteNonNegative(double v) {
+  return std::isfinite(v) && v >= 0;
+}
 }  // namespace detail
 
 template <typename Scalar>
@@ -30,8 +32,7 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
   const MpcWeights& w = config.weights;
   if (!detail::finiteNonNegative(w.q_position) || !detail::finiteNonNegative(w.q_velocity) ||
       !detail::finiteNonNegative(w.q_attitude) || !detail::finiteNonNegative(w.q_rate) ||
-      !detail::finiteNonNegative(w.pull_to_last) || !std::isfinite(w.r_force) ||
-      !(w.r_force > 0)) {
+      !detail::finiteNonNegative(w.pull_to_last) || !std::isfinite(w.r_force) || !(w.r_force > 0)) {
     return SetupError::kBadWeights;
   }
   if (!std::isfinite(config.tube_radius_m) ||
@@ -109,14 +110,7 @@ void MpcController<Scalar>::reset() {
 
 template <typename Scalar>
 bool MpcController<Scalar>::stateAcceptable(const State& x, double t_s) const {
-  if (!std::isfinite(t_s) || !x.allFinite()) return false;
-  for (int i = 0; i < 3; ++i) {
-    if (std::fabs(x(model::kPosX + i)) > detail::kMaxPositionM) return false;
-    if (std::fabs(x(model::kVelX + i)) > detail::kMaxSpeedMps) return false;
-    if (std::fabs(x(model::kRoll + i)) > detail::kMaxAngleRad) return false;
-    if (std::fabs(x(model::kRateP + i)) > detail::kMaxRateRadps) return false;
-  }
-  return true;
+  return std::isfinite(t_s) && stateInRange(x);
 }
 
 template <typename Scalar>
@@ -170,11 +164,14 @@ ControlOutput MpcController<Scalar>::fallback(ControlOutput out) {
   if (consecutive_fallbacks_ > config_.max_consecutive_fallbacks && !holding_) {
     holding_ = true;
     // Hold where the last plan put the vehicle now (or at the last reference if none).
-    hold_point_ = plan_age_ >= 0 && plan_age_ <= kHorizon ? Eigen::Vector3d(plan_position_.col(plan_age_))
-                                                           : Eigen::Vector3d(ref_position_.col(0));
+    hold_point_ = plan_age_ >= 0 && plan_age_ <= kHorizon
+                      ? Eigen::Vector3d(plan_position_.col(plan_age_))
+                      : Eigen::Vector3d(ref_position_.col(0));
   }
-  // The solver's warm start came from a failed solve: start the next one cold.
-  warm_ = false;
+  // A failed solve keeps the warm start it was given (the last optimal solve's, shifted on):
+  // the failed iterate is a worse guess, and a cold start makes the next failure likelier.
+  // (A rejected state never reached the solver: its statuses are still the last optimal ones.)
+  if (warm_ && !out.input_rejected) solver_.restoreWarmStart();
   out.holding = holding_;
   out.consecutive_fallbacks = consecutive_fallbacks_;
   have_prediction_ = false;  // the state may be bad: no estimate from it
@@ -198,10 +195,11 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
   // Disturbance estimate from what the model predicted for this state (the command applied was
   // the one returned last step). Positions are absolute here; the model is translation-invariant.
   if (have_prediction_ && config_.disturbance_gain > 0) {
-    const Eigen::Vector3d error_mps2 = (x.segment<3>(3) - predicted_next_.segment<3>(3)) / config_.ts_s;
+    const Eigen::Vector3d error_mps2 =
+        (x.segment<3>(3) - predicted_next_.segment<3>(3)) / config_.ts_s;
     disturbance_ += config_.disturbance_gain * (error_mps2 - disturbance_);
-    disturbance_ = disturbance_.cwiseMax(-config_.disturbance_max_mps2)
-                       .cwiseMin(config_.disturbance_max_mps2);
+    disturbance_ =
+        disturbance_.cwiseMax(-config_.disturbance_max_mps2).cwiseMin(config_.disturbance_max_mps2);
   }
   buildQp(x, t_s, plan);
   for (int k = 0; k < kHorizon; ++k) {
@@ -221,7 +219,8 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
   out.max_soft_violation_m = double(info.max_soft_violation);
   out.kkt_max = double(info.kkt.stationarity);
   if (double(info.kkt.primal) > out.kkt_max) out.kkt_max = double(info.kkt.primal);
-  if (double(info.kkt.complementarity) > out.kkt_max) out.kkt_max = double(info.kkt.complementarity);
+  if (double(info.kkt.complementarity) > out.kkt_max)
+    out.kkt_max = double(info.kkt.complementarity);
   if (out.status != solver::SolveStatus::kOptimal) return fallback(out);
 
   const auto& z = solver_.solution();
@@ -234,9 +233,8 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
   warm_ = true;
   consecutive_fallbacks_ = 0;
   // The solver's bounds are hard on the inputs; clamp only against rounding in float.
-  out.motor_force_n = plan_u_.col(0)
-                          .cwiseMax(params_.motor_force_min_n)
-                          .cwiseMin(params_.motor_force_max_n);
+  out.motor_force_n =
+      plan_u_.col(0).cwiseMax(params_.motor_force_min_n).cwiseMin(params_.motor_force_max_n);
   out.holding = holding_;
   out.consecutive_fallbacks = 0;
   predictNext(x, out.motor_force_n);

@@ -5,14 +5,19 @@
 namespace airtube::link {
 namespace {
 
-bool finite(double v) { return std::isfinite(v); }
-bool opened(const Frame& f, MessageId id) { return f.id == static_cast<std::uint8_t>(id); }
+bool finite(double v) {
+  return std::isfinite(v);
+}
+bool opened(const Frame& f, MessageId id) {
+  return f.id == static_cast<std::uint8_t>(id);
+}
 
 }  // namespace
 
 std::size_t StateMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   PayloadWriter w(buf, capacity);
   w.i64(utime);
+  w.u32(boot_id);
   for (double v : x) w.f64(v);
   w.u8(on_ground);
   return w.ok() ? w.size() : 0;
@@ -22,6 +27,7 @@ bool StateMsg::decode(const Frame& f) {
   PayloadReader r(f.payload, f.size);
   StateMsg m;
   m.utime = r.i64();
+  m.boot_id = r.u32();
   for (double& v : m.x) v = r.f64();
   m.on_ground = r.u8();
   if (!r.done()) return false;
@@ -64,7 +70,9 @@ std::size_t StatusMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   w.u16(active_state_bounds);
   w.u8(leg);
   w.u8(precision_bytes);
-  w.u32(reserved);
+  w.u8(rung);
+  w.u8(phase);
+  w.u16(states_refused);
   w.u32(rx_frames_ok);
   return w.ok() ? w.size() : 0;
 }
@@ -83,7 +91,9 @@ bool StatusMsg::decode(const Frame& f) {
   m.active_state_bounds = r.u16();
   m.leg = r.u8();
   m.precision_bytes = r.u8();
-  m.reserved = r.u32();
+  m.rung = r.u8();
+  m.phase = r.u8();
+  m.states_refused = r.u16();
   m.rx_frames_ok = r.u32();
   if (!r.done()) return false;
   *this = m;
@@ -191,6 +201,7 @@ std::size_t RouteCommitMsg::encode(std::uint8_t* buf, std::size_t capacity) cons
   w.f64(tube_radius_m);
   w.f64(attitude_limit_deg);
   w.f64(landing_tolerance_m);
+  w.u32(route_crc);
   return w.ok() ? w.size() : 0;
 }
 bool RouteCommitMsg::decode(const Frame& f) {
@@ -202,6 +213,7 @@ bool RouteCommitMsg::decode(const Frame& f) {
   m.tube_radius_m = r.f64();
   m.attitude_limit_deg = r.f64();
   m.landing_tolerance_m = r.f64();
+  m.route_crc = r.u32();
   if (!r.done() || m.profile > 1 || !finite(m.tube_radius_m) || !finite(m.attitude_limit_deg) ||
       !finite(m.landing_tolerance_m)) {
     return false;
@@ -212,21 +224,25 @@ bool RouteCommitMsg::decode(const Frame& f) {
 
 std::size_t RouteAckMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   PayloadWriter w(buf, capacity);
+  w.u8(result);
   w.u8(plan_error);
   w.u8(setup_error);
   w.f64(plan_duration_s);
   w.u8(precision_bytes);
+  w.u32(route_crc);
   return w.ok() ? w.size() : 0;
 }
 bool RouteAckMsg::decode(const Frame& f) {
   if (!opened(f, kId)) return false;
   PayloadReader r(f.payload, f.size);
   RouteAckMsg m;
+  m.result = r.u8();
   m.plan_error = r.u8();
   m.setup_error = r.u8();
   m.plan_duration_s = r.f64();
   m.precision_bytes = r.u8();
-  if (!r.done()) return false;
+  m.route_crc = r.u32();
+  if (!r.done() || m.result > kSetupError) return false;
   *this = m;
   return true;
 }

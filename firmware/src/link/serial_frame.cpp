@@ -19,6 +19,17 @@ std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16
   return crc;
 }
 
+std::uint32_t crc32(const std::uint8_t* data, std::size_t size, std::uint32_t crc) {
+  // Reflected, polynomial 0x04C11DB7 (0xEDB88320 reversed); callers start from 0 and get the
+  // standard value (initial and final xor with 0xFFFFFFFF are applied here).
+  crc = ~crc;
+  for (std::size_t i = 0; i < size; ++i) {
+    crc ^= data[i];
+    for (int b = 0; b < 8; ++b) crc = (crc & 1u) ? (crc >> 1) ^ 0xEDB88320u : crc >> 1;
+  }
+  return ~crc;
+}
+
 std::size_t encodeFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
                         std::size_t payload_size, std::uint8_t* out, std::size_t capacity) {
   if (payload_size > kMaxPayload || capacity < payload_size + kOverhead) return 0;
@@ -94,9 +105,19 @@ bool FrameDecoder::push(std::uint8_t byte, Frame& out) {
       // Newer means 1..127 ahead (modulo 256); anything else is a repeat or from the past.
       const auto ahead = static_cast<std::uint8_t>(frame_.seq - last_seq_);
       if (have_seq_ && (ahead == 0 || ahead > 127)) {
-        ++counters_.out_of_order;
-        return false;
+        // Two good frames in a row outside the window, the second right after the first: the
+        // other side restarted its counter. Re-anchor on them instead of refusing up to 128.
+        const bool follows =
+            have_candidate_ && frame_.seq == static_cast<std::uint8_t>(candidate_seq_ + 1);
+        if (!follows) {
+          have_candidate_ = true;
+          candidate_seq_ = frame_.seq;
+          ++counters_.out_of_order;
+          return false;
+        }
+        ++counters_.resyncs;
       }
+      have_candidate_ = false;
       have_seq_ = true;
       last_seq_ = frame_.seq;
       ++counters_.frames_ok;
@@ -117,10 +138,18 @@ void PayloadWriter::put(std::uint64_t v, int bytes) {
   }
   for (int i = 0; i < bytes; ++i) buf_[size_++] = static_cast<std::uint8_t>(v >> (8 * i));
 }
-void PayloadWriter::u8(std::uint8_t v) { put(v, 1); }
-void PayloadWriter::u16(std::uint16_t v) { put(v, 2); }
-void PayloadWriter::u32(std::uint32_t v) { put(v, 4); }
-void PayloadWriter::i64(std::int64_t v) { put(static_cast<std::uint64_t>(v), 8); }
+void PayloadWriter::u8(std::uint8_t v) {
+  put(v, 1);
+}
+void PayloadWriter::u16(std::uint16_t v) {
+  put(v, 2);
+}
+void PayloadWriter::u32(std::uint32_t v) {
+  put(v, 4);
+}
+void PayloadWriter::i64(std::int64_t v) {
+  put(static_cast<std::uint64_t>(v), 8);
+}
 void PayloadWriter::f64(double v) {
   std::uint64_t bits = 0;
   std::memcpy(&bits, &v, sizeof bits);
@@ -136,10 +165,18 @@ std::uint64_t PayloadReader::get(int bytes) {
   for (int i = 0; i < bytes; ++i) v |= static_cast<std::uint64_t>(buf_[pos_++]) << (8 * i);
   return v;
 }
-std::uint8_t PayloadReader::u8() { return static_cast<std::uint8_t>(get(1)); }
-std::uint16_t PayloadReader::u16() { return static_cast<std::uint16_t>(get(2)); }
-std::uint32_t PayloadReader::u32() { return static_cast<std::uint32_t>(get(4)); }
-std::int64_t PayloadReader::i64() { return static_cast<std::int64_t>(get(8)); }
+std::uint8_t PayloadReader::u8() {
+  return static_cast<std::uint8_t>(get(1));
+}
+std::uint16_t PayloadReader::u16() {
+  return static_cast<std::uint16_t>(get(2));
+}
+std::uint32_t PayloadReader::u32() {
+  return static_cast<std::uint32_t>(get(4));
+}
+std::int64_t PayloadReader::i64() {
+  return static_cast<std::int64_t>(get(8));
+}
 double PayloadReader::f64() {
   const std::uint64_t bits = get(8);
   double v = 0;

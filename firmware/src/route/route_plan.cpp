@@ -9,16 +9,30 @@ constexpr double kPi = 3.14159265358979323846;
 /// Points closer than this are the same point (a zero-length leg or segment).
 constexpr double kSamePointM = 1.0;
 
-Point3 add(const Point3& a, const Point3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Point3 sub(const Point3& a, const Point3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Point3 scale(const Point3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(const Point3& a, const Point3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
+Point3 add(const Point3& a, const Point3& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+Point3 sub(const Point3& a, const Point3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+Point3 scale(const Point3& a, double s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+double dot(const Point3& a, const Point3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+double norm(const Point3& a) {
+  return std::sqrt(dot(a, a));
+}
 bool finite(const Point3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
-double minOf(double a, double b) { return a < b ? a : b; }
-double maxOf(double a, double b) { return a > b ? a : b; }
+double minOf(double a, double b) {
+  return a < b ? a : b;
+}
+double maxOf(double a, double b) {
+  return a > b ? a : b;
+}
 
 /// Speed limit of a straight piece with unit direction d: the cruise speed, and the climb limit
 /// on its vertical component.
@@ -36,16 +50,32 @@ bool landedAt(const Point3& stop, const Point3& position_m, const Point3& veloci
   return norm(sub(position_m, stop)) <= tolerance_m && norm(velocity_mps) <= max_speed_mps;
 }
 
+bool touchedDownAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
+                   double tolerance_m, double box_half_m, double max_speed_mps) {
+  if (landedAt(stop, position_m, velocity_mps, tolerance_m, max_speed_mps)) return true;
+  return position_m.z <= kTouchdownHeightM && norm(velocity_mps) <= max_speed_mps &&
+         std::fabs(position_m.x - stop.x) <= box_half_m &&
+         std::fabs(position_m.y - stop.y) <= box_half_m;
+}
+
 const char* toString(PlanError error) {
   switch (error) {
-    case PlanError::kOk: return "ok";
-    case PlanError::kTooFewStops: return "a route needs at least two stops";
-    case PlanError::kTooManyStops: return "more stops than the firmware's capacity (16)";
-    case PlanError::kTooManyViaPoints: return "more via points on one leg than the capacity (16)";
-    case PlanError::kNotFinite: return "a coordinate or limit is not finite";
-    case PlanError::kBadLimit: return "a speed, acceleration, altitude or time is not positive";
-    case PlanError::kDuplicateStop: return "two consecutive points of the route coincide";
-    case PlanError::kTooManyPrimitives: return "the plan needs more than 256 primitives";
+    case PlanError::kOk:
+      return "ok";
+    case PlanError::kTooFewStops:
+      return "a route needs at least two stops";
+    case PlanError::kTooManyStops:
+      return "more stops than the firmware's capacity (16)";
+    case PlanError::kTooManyViaPoints:
+      return "more via points on one leg than the capacity (16)";
+    case PlanError::kNotFinite:
+      return "a coordinate or limit is not finite";
+    case PlanError::kBadLimit:
+      return "a speed, acceleration, altitude or time is not positive";
+    case PlanError::kDuplicateStop:
+      return "two consecutive points of the route coincide";
+    case PlanError::kTooManyPrimitives:
+      return "the plan needs more than 256 primitives";
   }
   return "unknown plan error";
 }
@@ -179,9 +209,14 @@ PlanError RoutePlan::build(const RouteDescription& route) {
   const PlanLimits& lim = route.limits;
   if (route.num_stops < 2) return PlanError::kTooFewStops;
   if (route.num_stops > kMaxStops) return PlanError::kTooManyStops;
-  const double limit_values[] = {lim.cruise_altitude_m,   lim.cruise_speed_mps, lim.max_accel_mps2,
-                                 lim.max_climb_mps,       lim.vertical_accel_mps2,
-                                 lim.bank_angle_deg,      lim.gravity_mps2,     lim.settle_s,
+  const double limit_values[] = {lim.cruise_altitude_m,
+                                 lim.cruise_speed_mps,
+                                 lim.max_accel_mps2,
+                                 lim.max_climb_mps,
+                                 lim.vertical_accel_mps2,
+                                 lim.bank_angle_deg,
+                                 lim.gravity_mps2,
+                                 lim.settle_s,
                                  lim.dwell_s};
   for (double value : limit_values) {
     if (!std::isfinite(value)) return PlanError::kNotFinite;
@@ -202,9 +237,8 @@ PlanError RoutePlan::build(const RouteDescription& route) {
     }
   }
 
-  const double corner_radius_m =
-      lim.cruise_speed_mps * lim.cruise_speed_mps /
-      (lim.gravity_mps2 * std::tan(lim.bank_angle_deg * kPi / 180));
+  const double corner_radius_m = lim.cruise_speed_mps * lim.cruise_speed_mps /
+                                 (lim.gravity_mps2 * std::tan(lim.bank_angle_deg * kPi / 180));
   for (int i = 0; i + 1 < route.num_stops; ++i) {
     const Point3 ground_a{route.stop[i].x, route.stop[i].y, 0};
     const Point3 ground_b{route.stop[i + 1].x, route.stop[i + 1].y, 0};
@@ -225,6 +259,7 @@ PlanError RoutePlan::build(const RouteDescription& route) {
     if (e == PlanError::kOk) e = addPiece(descent, 2, 0, lim.vertical_accel_mps2, i, lim);
     landing_time_s_[i + 1] = duration_s_;
     if (e == PlanError::kOk && i + 2 < route.num_stops) e = addHold(ground_b, lim.dwell_s, i);
+    takeoff_time_s_[i + 1] = duration_s_;
     if (e != PlanError::kOk) {
       count_ = 0;
       duration_s_ = 0;
@@ -234,6 +269,7 @@ PlanError RoutePlan::build(const RouteDescription& route) {
   }
   num_stops_ = route.num_stops;
   landing_time_s_[0] = 0;
+  takeoff_time_s_[0] = 0;
   for (int i = 0; i < num_stops_; ++i) {
     stops_[i] = Point3{route.stop[i].x, route.stop[i].y, 0};
     for (int c = 0; c <= kMaxStopNameLength; ++c) names_[i][c] = route.stop_name[i][c];
@@ -299,7 +335,8 @@ ReferenceSample RoutePlan::sample(double t_s) const {
   } else {
     const double phi = s / p.radius_m;
     const double c = std::cos(phi), sn = std::sin(phi);
-    out.position_m = add(p.center, add(scale(p.normal, -p.radius_m * c), scale(p.dir, p.radius_m * sn)));
+    out.position_m =
+        add(p.center, add(scale(p.normal, -p.radius_m * c), scale(p.dir, p.radius_m * sn)));
     out.velocity_mps = scale(add(scale(p.dir, c), scale(p.normal, sn)), v);
   }
   return out;

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The seed paper's plant: its linear hover model discretised with forward Euler at the control
-/// period, z(k+1) = A z(k) + B u(k) + c. No ground: the paper's plant has none, so a controller
-/// that lets the vehicle sink is seen sinking.
+/// period, z(k+1) = A z(k) + B u(k) + c, with the ground the flight computer now lands on (at
+/// z = 0, as in the nonlinear plant: ground idle at the stops would otherwise be a fall; the
+/// paper's plant had none).
 
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/sim/plant.hpp"

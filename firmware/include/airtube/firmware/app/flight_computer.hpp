@@ -1,21 +1,21 @@
 #pragma once
 /// @file
-/// The flight computer's application over the serial link, independent of the board: bytes in
-/// (route, state, telemetry), bytes out (route acknowledgement, DShot command, status). The
-/// Cortex-M7 image runs it on its UART with SysTick as the clock; the host tests run it on
-/// buffers. No heap; one object, constructed statically.
+/// The flight computer over the serial link (hil/PROTOCOL.md): a thin transport around the
+/// FlightCore. Bytes in (route, state, telemetry) become core calls; the core's commands go out
+/// as COMMAND and STATUS frames. The board calls onTick() from its own timer so that the
+/// failsafe runs when states stop arriving. The Cortex-M7 image runs it on its UART; the host
+/// tests run it on buffers. No heap; one object, constructed statically.
 
 #include <cstddef>
 #include <cstdint>
 
-#include "airtube/firmware/control/mpc_controller.hpp"
-#include "airtube/firmware/esc/esc_commander.hpp"
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 
 namespace airtube::app {
 
-/// A monotonic tick counter (SysTick on the board) and its frequency.
+/// A monotonic 32-bit tick counter (a hardware timer on the board) and its frequency.
 struct Clock {
   std::uint32_t (*ticks)() = nullptr;  ///< counts up, wraps
   std::uint32_t hz = 1;
@@ -32,35 +32,39 @@ class FlightComputer {
   /// that feeds a byte at a time sees every answer.
   std::size_t onBytes(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
                       std::size_t capacity);
+  /// The board's timer (at least once a control period): when states have stopped, the
+  /// failsafe command and status frames are written to `out`.
+  std::size_t onTick(std::uint8_t* out, std::size_t capacity);
 
   const link::LinkCounters& linkCounters() const { return decoder_.counters(); }
   std::uint32_t payloadsRejected() const { return payloads_rejected_; }
-  bool routeReady() const { return route_ready_; }
-  bool landed() const { return landed_; }
-  std::uint32_t steps() const { return steps_; }
+  std::uint32_t routeMessagesRefused() const { return route_refused_; }
+  bool routeReady() const { return core_.phase() != Phase::kNoRoute; }
+  bool landed() const { return core_.missionComplete(); }
+  std::uint32_t steps() const { return core_.counters().steps; }
+  const FlightCore<Scalar>& core() const { return core_; }
+  /// Microseconds of the board's clock (the 32-bit tick counter extended to 64 bits).
+  std::uint64_t nowUs();
 
  private:
   std::size_t handle(const link::Frame& f, std::uint8_t* out, std::size_t capacity);
-  std::size_t onState(const link::StateMsg& m, std::uint8_t* out, std::size_t capacity);
   std::size_t onCommit(const link::RouteCommitMsg& m, std::uint8_t* out, std::size_t capacity);
+  std::size_t answer(const CoreCommand& c, std::uint32_t step_ticks, std::uint8_t* out,
+                     std::size_t capacity);
   template <typename Msg>
   std::size_t send(const Msg& m, std::uint8_t* out, std::size_t capacity);
+  bool routeMessageAllowed();
 
   Clock clock_;
   std::uint32_t (*stack_peak_)() = nullptr;
+  std::uint32_t last_ticks_ = 0;
+  std::uint64_t elapsed_ticks_ = 0;
   link::FrameDecoder decoder_;
   link::Frame frame_;
-  route::RouteDescription route_;
-  route::RoutePlan plan_;
-  control::MpcController<Scalar> controller_;
-  esc::EscCommander commander_;
-  link::CommandMsg last_command_;
-  link::StatusMsg last_status_;
-  double landing_tolerance_m_ = 2.0;
-  std::int64_t last_utime_ = -1;
-  std::uint32_t payloads_rejected_ = 0, steps_ = 0;
+  route::RouteDescription staged_;  ///< the route being received
+  FlightCore<Scalar> core_;
+  std::uint32_t payloads_rejected_ = 0, route_refused_ = 0;
   std::uint8_t tx_seq_ = 0;
-  bool route_ready_ = false, landed_ = false, rearm_ = false;
 };
 
 extern template class FlightComputer<double>;

@@ -12,9 +12,9 @@ namespace airtube::control {
 struct MpcWeights {
   double q_position = 1.0;
   double q_velocity = 1.0;
-  double q_attitude = 0.0;  ///< roll, pitch, yaw
-  double q_rate = 0.0;      ///< body rates
-  double r_force = 1e-4;    ///< each motor force ...
+  double q_attitude = 0.0;     ///< roll, pitch, yaw
+  double q_rate = 0.0;         ///< body rates
+  double r_force = 1e-4;       ///< each motor force ...
   bool r_on_deviation = true;  ///< ... on its deviation from hover (else the absolute force)
   /// Seed code: every stage also pulled toward the horizon's last reference point.
   double pull_to_last = 0.0;
@@ -61,11 +61,15 @@ inline MpcWeights defaultWeights() {
 
 struct MpcConfig {
   MpcWeights weights = defaultWeights();
-  double ts_s = 0.1;                ///< control period
-  double tube_radius_m = 50.0;      ///< the box half-width is tube_radius - vehicle width / 2
-  double attitude_limit_deg = 30.0; ///< |roll|, |pitch| bound; <= 0: none
+  double ts_s = 0.1;                 ///< control period
+  double tube_radius_m = 50.0;       ///< the box half-width is tube_radius - vehicle width / 2
+  double attitude_limit_deg = 30.0;  ///< |roll|, |pitch| bound; <= 0: none
   double attitude_weight_per_rad = 1e5;
-  int max_iterations = 300;            ///< solver passes per step
+  /// Solver passes per step. The largest count a flight's QPs needed in the wind campaign
+  /// (README "The failsafe ladder") was 159 passes; the cap leaves three times that. A pass is
+  /// about 2.5 us on the host and 40k instructions on the Cortex-M7, so the capped worst case
+  /// still fits the period many times over.
+  int max_iterations = 500;
   /// Offset-free tracking: a constant acceleration disturbance (wind, the lift lost when
   /// tilted, model error) is estimated from the one-step prediction error of the velocity,
   /// d <- d + gain (error / Ts - d), and added to every stage's affine term. 0 turns it off.

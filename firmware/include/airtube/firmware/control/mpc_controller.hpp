@@ -27,13 +27,17 @@ namespace airtube::control {
 
 enum class SetupError : std::uint8_t {
   kOk = 0,
-  kBadParams,      ///< vehicle parameters invalid
-  kBadWeights,     ///< a weight negative or not finite, or r_force not positive
-  kBadTube,        ///< tube radius not above half the vehicle width, or weights not positive
-  kBadPeriod,      ///< ts_s not positive
-  kFactorFailed,   ///< the Riccati factorisation failed
+  kBadParams,     ///< vehicle parameters invalid
+  kBadWeights,    ///< a weight negative or not finite, or r_force not positive
+  kBadTube,       ///< tube radius not above half the vehicle width, or weights not positive
+  kBadPeriod,     ///< ts_s not positive
+  kFactorFailed,  ///< the Riccati factorisation failed
 };
 const char* toString(SetupError error);
+
+/// Bounds on a measured state that the boundary accepts (beyond them the estimate is broken):
+/// |position| <= 1e7 m, |velocity| <= 1e3 m/s, |angle| <= 10 rad, |rate| <= 100 rad/s, all finite.
+bool stateInRange(const Eigen::Matrix<double, 12, 1>& x);
 
 /// What one step produced.
 struct ControlOutput {
@@ -89,7 +93,7 @@ class MpcController {
   Qp qp_;
   MpcConfig config_;
   model::VehicleParams<double> params_;
-  Eigen::Matrix<Scalar, 12, 1> q_diag_;    ///< diagonal of Q
+  Eigen::Matrix<Scalar, 12, 1> q_diag_;  ///< diagonal of Q
   Eigen::Matrix<double, 4, kHorizon> plan_u_ = Eigen::Matrix<double, 4, kHorizon>::Zero();
   Eigen::Matrix<double, 3, kHorizon + 1> ref_position_ =
       Eigen::Matrix<double, 3, kHorizon + 1>::Zero();

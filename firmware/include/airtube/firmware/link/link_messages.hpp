@@ -11,11 +11,12 @@
 
 namespace airtube::link {
 
-/// Bridge -> firmware: the vehicle state (105 bytes).
+/// Bridge -> firmware: the vehicle state (109 bytes).
 struct StateMsg {
   static constexpr MessageId kId = MessageId::kState;
-  std::int64_t utime = 0;  ///< simulated time, us
-  double x[12] = {};       ///< position, velocity, Euler angles, body rates (SI)
+  std::int64_t utime = 0;     ///< simulated time, us
+  std::uint32_t boot_id = 0;  ///< the state source's run id (new at each start of the simulator)
+  double x[12] = {};          ///< position, velocity, Euler angles, body rates (SI)
   std::uint8_t on_ground = 0;
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
   bool decode(const Frame& f);
@@ -34,10 +35,17 @@ struct CommandMsg {
 /// Firmware -> bridge: what the step cost and did (40 bytes).
 struct StatusMsg {
   static constexpr MessageId kId = MessageId::kStatus;
-  enum Flags : std::uint8_t { kFallback = 1, kHolding = 2, kLanded = 4, kInputRejected = 8 };
+  enum Flags : std::uint8_t {
+    kFallback = 1,
+    kHolding = 2,
+    kLanded = 4,  ///< disarmed after landing at the route's last stop: the flight is over
+    kInputRejected = 8,
+    kFromTick = 16,  ///< sent on the firmware's own timer: no new state arrived (failsafe)
+    kFinished = 32,  ///< disarmed, whether the route was completed or not
+  };
   std::int64_t state_utime = 0;
-  std::uint32_t step_ticks = 0;   ///< SysTick ticks of the control step (QP build + solve)
-  std::uint32_t tick_hz = 0;      ///< SysTick clock
+  std::uint32_t step_ticks = 0;  ///< SysTick ticks of the control step (QP build + solve)
+  std::uint32_t tick_hz = 0;     ///< SysTick clock
   std::uint16_t iterations = 0;
   std::uint8_t solver_status = 0;
   std::uint8_t flags = 0;
@@ -45,8 +53,10 @@ struct StatusMsg {
   std::uint32_t rx_dropped = 0;        ///< bad frames and payloads seen by the firmware
   std::uint16_t active_state_bounds = 0;
   std::uint8_t leg = 0;
-  std::uint8_t precision_bytes = 8;    ///< 8: double controller, 4: float
-  std::uint32_t reserved = 0;
+  std::uint8_t precision_bytes = 8;  ///< 8: double controller, 4: float
+  std::uint8_t rung = 0;             ///< app::Rung of the failsafe ladder
+  std::uint8_t phase = 0;            ///< app::Phase
+  std::uint16_t states_refused = 0;  ///< states refused by time, sequence or run (saturates)
   std::uint32_t rx_frames_ok = 0;
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
   bool decode(const Frame& f);
@@ -89,22 +99,32 @@ struct RouteViaMsg {
   bool decode(const Frame& f);
 };
 
-/// Bridge -> firmware: build the plan of the stops sent and set up the controller (26 bytes).
+/// Bridge -> firmware: build the plan of the stops sent and set up the controller (30 bytes).
 struct RouteCommitMsg {
   static constexpr MessageId kId = MessageId::kRouteCommit;
   std::uint8_t num_stops = 0;
   std::uint8_t profile = 0;  ///< 0 default, 1 seed
   double tube_radius_m = 50, attitude_limit_deg = 30, landing_tolerance_m = 2;
+  std::uint32_t route_crc = 0;  ///< routeCrc32() of everything sent, this message included
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
   bool decode(const Frame& f);
 };
 
-/// Firmware -> bridge: the plan and controller set-up result (11 bytes).
+/// Firmware -> bridge: the plan and controller set-up result (16 bytes).
 struct RouteAckMsg {
   static constexpr MessageId kId = MessageId::kRouteAck;
+  enum Result : std::uint8_t {
+    kAccepted = 0,
+    kLocked = 1,       ///< refused: armed or airborne (routes are locked in flight)
+    kCrcMismatch = 2,  ///< the route received differs from the one sent: send it again
+    kPlanError = 3,    ///< see plan_error
+    kSetupError = 4,   ///< see setup_error
+  };
+  std::uint8_t result = kAccepted;
   std::uint8_t plan_error = 0, setup_error = 0;  ///< route::PlanError, control::SetupError
   double plan_duration_s = 0;
   std::uint8_t precision_bytes = 8;
+  std::uint32_t route_crc = 0;  ///< routeCrc32() of what the firmware received
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
   bool decode(const Frame& f);
 };

@@ -31,6 +31,9 @@ enum class MessageId : std::uint8_t {
 bool isKnownId(std::uint8_t id);
 
 std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
+/// CRC-32 (IEEE 802.3 / zlib: reflected 0xEDB88320, init and final xor 0xFFFFFFFF). Chain calls
+/// by passing the previous result as `crc`; "123456789" gives 0xCBF43926.
+std::uint32_t crc32(const std::uint8_t* data, std::size_t size, std::uint32_t crc = 0);
 
 /// Writes one frame into out (capacity `capacity`); returns its size, 0 if it does not fit.
 std::size_t encodeFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
@@ -46,9 +49,10 @@ struct Frame {
 struct LinkCounters {
   std::uint32_t frames_ok = 0;
   std::uint32_t bad_crc = 0;
-  std::uint32_t bad_length = 0;   ///< length above kMaxPayload
+  std::uint32_t bad_length = 0;  ///< length above kMaxPayload
   std::uint32_t unknown_id = 0;
-  std::uint32_t out_of_order = 0; ///< a sequence number not newer than the last accepted
+  std::uint32_t out_of_order = 0;   ///< a sequence number not newer than the last accepted
+  std::uint32_t resyncs = 0;        ///< re-anchored on two consecutive frames (a restart)
   std::uint32_t bytes_skipped = 0;  ///< bytes outside any frame (resynchronisation)
 };
 
@@ -60,7 +64,10 @@ class FrameDecoder {
   bool push(std::uint8_t byte, Frame& out);
   const LinkCounters& counters() const { return counters_; }
   /// Forget the sequence history (the other side restarted).
-  void resetSequence() { have_seq_ = false; }
+  void resetSequence() {
+    have_seq_ = false;
+    have_candidate_ = false;
+  }
 
  private:
   enum class Stage : std::uint8_t {
@@ -79,6 +86,8 @@ class FrameDecoder {
   std::uint16_t crc_received_ = 0;
   std::uint8_t last_seq_ = 0;
   bool have_seq_ = false;
+  std::uint8_t candidate_seq_ = 0;  ///< the last frame refused as out of order
+  bool have_candidate_ = false;
   LinkCounters counters_;
 };
 

@@ -25,22 +25,22 @@
 namespace airtube::route {
 
 /// Capacities of the fixed storage.
-inline constexpr int kMaxStops = 16;            ///< stops in a route
-inline constexpr int kMaxViaPerLeg = 16;        ///< via points on the way to one stop
-inline constexpr int kMaxPrimitives = 256;      ///< lines, arcs and holds of the whole plan
-inline constexpr int kMaxStopNameLength = 47;   ///< characters (plus the terminating zero)
+inline constexpr int kMaxStops = 16;           ///< stops in a route
+inline constexpr int kMaxViaPerLeg = 16;       ///< via points on the way to one stop
+inline constexpr int kMaxPrimitives = 256;     ///< lines, arcs and holds of the whole plan
+inline constexpr int kMaxStopNameLength = 47;  ///< characters (plus the terminating zero)
 
 /// Limits and shape parameters of the reference.
 struct PlanLimits {
   double cruise_altitude_m = 100;  ///< height of the cruise above the ground
   double cruise_speed_mps = 50;
-  double max_accel_mps2 = 2.0;           ///< along the track, cruise pieces
-  double max_climb_mps = 5.0;            ///< vertical speed limit
-  double vertical_accel_mps2 = 1.0;      ///< along the track of take-off and landing
-  double bank_angle_deg = 20.0;          ///< corners: radius v^2 / (g tan(bank)), a_lat = g tan
+  double max_accel_mps2 = 2.0;       ///< along the track, cruise pieces
+  double max_climb_mps = 5.0;        ///< vertical speed limit
+  double vertical_accel_mps2 = 1.0;  ///< along the track of take-off and landing
+  double bank_angle_deg = 20.0;      ///< corners: radius v^2 / (g tan(bank)), a_lat = g tan
   double gravity_mps2 = 9.81;
-  double settle_s = 2.0;                 ///< hover between climb, cruise and descent
-  double dwell_s = 30.0;                 ///< on the ground at each intermediate stop
+  double settle_s = 2.0;  ///< hover between climb, cruise and descent
+  double dwell_s = 30.0;  ///< on the ground at each intermediate stop
 };
 
 /// A point in the local frame.
@@ -56,6 +56,16 @@ inline constexpr double kLandedSpeedMps = 0.5;
 bool landedAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
               double tolerance_m, double max_speed_mps = kLandedSpeedMps);
 
+/// Height above the ground (m) below which a slow vehicle is on the ground.
+inline constexpr double kTouchdownHeightM = 0.3;
+
+/// The landing test at a stop: landedAt() within `tolerance_m`, or on the ground (below
+/// kTouchdownHeightM, slower than max_speed_mps) within `box_half_m` of the stop on each
+/// horizontal axis: a gust may set the vehicle down off the point but inside the tube, and it
+/// has landed there. Used by the flight computer's core and the reports alike.
+bool touchedDownAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
+                   double tolerance_m, double box_half_m, double max_speed_mps = kLandedSpeedMps);
+
 /// The route as the controller receives it: stops on the ground (z ignored, taken as 0) and the
 /// via points (with their height) on the way to each stop.
 struct RouteDescription {
@@ -69,13 +79,13 @@ struct RouteDescription {
 
 enum class PlanError : std::uint8_t {
   kOk = 0,
-  kTooFewStops,         ///< fewer than two stops
-  kTooManyStops,        ///< more than kMaxStops
-  kTooManyViaPoints,    ///< more than kMaxViaPerLeg on one leg
-  kNotFinite,           ///< a coordinate or limit is NaN or infinite
-  kBadLimit,            ///< a speed, acceleration, altitude or time is not positive
-  kDuplicateStop,       ///< two consecutive stops (or points of a leg) coincide
-  kTooManyPrimitives,   ///< the plan needs more than kMaxPrimitives
+  kTooFewStops,        ///< fewer than two stops
+  kTooManyStops,       ///< more than kMaxStops
+  kTooManyViaPoints,   ///< more than kMaxViaPerLeg on one leg
+  kNotFinite,          ///< a coordinate or limit is NaN or infinite
+  kBadLimit,           ///< a speed, acceleration, altitude or time is not positive
+  kDuplicateStop,      ///< two consecutive stops (or points of a leg) coincide
+  kTooManyPrimitives,  ///< the plan needs more than kMaxPrimitives
 };
 const char* toString(PlanError error);
 
@@ -118,6 +128,9 @@ class RoutePlan {
   const char* stopName(int i) const { return names_[i]; }
   /// Time at which the reference lands at stop i (0 for the first stop).
   double landingTimeS(int i) const { return landing_time_s_[i]; }
+  /// Time at which the reference leaves the ground at stop i (after its dwell; 0 for the first
+  /// stop; the plan's end for the last).
+  double takeoffTimeS(int i) const { return takeoff_time_s_[i]; }
   int numPrimitives() const { return count_; }
   const Primitive& primitive(int i) const { return primitives_[i]; }
   /// Length of the path of all primitives (m).
@@ -145,6 +158,7 @@ class RoutePlan {
   Point3 stops_[kMaxStops];
   char names_[kMaxStops][kMaxStopNameLength + 1] = {};
   double landing_time_s_[kMaxStops] = {};
+  double takeoff_time_s_[kMaxStops] = {};
 };
 
 }  // namespace airtube::route

@@ -73,6 +73,11 @@ class DualActiveSetSolver {
   /// point, the tube's floor near the horizon's end); then the statuses stay as they are. The
   /// solver learns which of the two guesses was right from each solve (DESIGN.md, "Warm start").
   void shiftWarmStart();
+  /// After a solve that did not end optimal: the row statuses it started from come back, so
+  /// the next warm start is the last good guess (shifted on) rather than the failed iterate.
+  void restoreWarmStart() {
+    for (int i = 0; i < kRows; ++i) status_[i] = start_status_[i];
+  }
   void clearWarmStart() {
     for (int i = 0; i < kRows; ++i) status_[i] = RowStatus::kInactive;
     have_previous_ = false;
@@ -220,6 +225,7 @@ class DualActiveSetSolver {
   Eigen::Matrix<Scalar, NU, N> d_scratch_;
   Scalar lambda_[kRows];
   RowStatus status_[kRows];
+  RowStatus start_status_[kRows] = {};  // the statuses the last solve started from
   // Per row: bits 0-2 the status of the last solve before shiftWarmStart; bit 3 the row had
   // lower == upper (in the problem its status is for).
   std::uint8_t row_memory_[kRows] = {};
@@ -525,6 +531,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     const Qp& qp, bool warm, const SolverSettings<Scalar>& settings) {
   info_ = SolveInfo<Scalar>{};
   chol_.clear();
+  for (int i = 0; i < kRows; ++i) start_status_[i] = warm ? status_[i] : RowStatus::kInactive;
   if (!factored_) return finish(qp, SolveStatus::kNumericalFailure);
   if (!validate(qp)) return finish(qp, SolveStatus::kInvalidProblem);
 
@@ -711,6 +718,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
         ++info_.iterations;
       }
       const Scalar step = sigma * t;
+      if (t == Scalar(0)) ++info_.zero_steps;
       z_.x += step * dir_.x;
       z_.u += step * dir_.u;
       z_exact_ = false;
@@ -722,6 +730,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
         const RowStatus st = status_[row];
         const bool stretched = st == RowStatus::kStretchedUpper || st == RowStatus::kStretchedLower;
         lambda_[row] = block_value;
+        ++info_.drops;
         if (stretched) {
           // Back to its L1 weight: held at the bound again.
           changeStretch(qp, block,

@@ -50,6 +50,8 @@ struct SolveInfo {
   int warm_start_passes = 0;  ///< ... computed in this many sweeps (several rows a sweep)
   int entering_rows = 0;      ///< rows moved toward their bound (each costs a response pass)
   int primal_passes = 0;      ///< full passes computing the iterate from the multipliers
+  int zero_steps = 0;         ///< steps of length zero (degenerate: a row changed, z did not)
+  int drops = 0;              ///< rows that left the working set (or changed held/stretched)
   int working_set_size = 0;   ///< bounds held with equality at the end
   int saturated_soft = 0;  ///< soft bounds violated (multiplier at its weight, or past it with L2)
   int active_input_bounds = 0;

@@ -1,0 +1,379 @@
+#pragma once
+// Definitions of FlightCore<Scalar>; included by one translation unit per scalar type.
+
+#include <cmath>
+
+#include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/firmware/model/mixer.hpp"
+#include "airtube/firmware/model/state_layout.hpp"
+
+namespace airtube::app {
+
+template <typename Scalar>
+double FlightCore<Scalar>::groundIdleForceN() const {
+  const double share = config_.ground_idle_throttle;
+  return commander_.curve().max_force_n * share * share;  // force = max x^2 (dshot.hpp)
+}
+
+template <typename Scalar>
+RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
+                                        const control::MpcConfig& mpc, double landing_tolerance_m,
+                                        const model::VehicleParams<double>& params) {
+  if (!routeUnlocked()) {
+    ++counters_.routes_refused;
+    return RouteLoad::kLocked;
+  }
+  phase_ = Phase::kNoRoute;
+  rung_ = Rung::kDisarmed;
+  setup_error_ = control::SetupError::kOk;
+  plan_error_ = plan_.build(route);
+  if (plan_error_ != route::PlanError::kOk) return RouteLoad::kPlanError;
+  setup_error_ = controller_.setup(params, mpc);
+  if (setup_error_ != control::SetupError::kOk) return RouteLoad::kSetupError;
+  params_ = params;
+  landing_tolerance_m_ = landing_tolerance_m > 0 ? landing_tolerance_m : 2.0;
+  tube_half_m_ = mpc.tube_radius_m - params.vehicle_width_m / 2;
+  intake_.reset();
+  commander_.reset();
+  phase_ = Phase::kReady;
+  route_complete_ = false;
+  flown_ = false;
+  stale_ = false;
+  last_valid_t_s_ = -1;
+  last_ = CoreCommand{};
+  last_.phase = phase_;
+  return RouteLoad::kOk;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::startFlight() {
+  controller_.reset();
+  commander_.reset();
+  phase_ = Phase::kFlying;
+  phase_since_s_ = last_t_s_;
+  rung_ = Rung::kNominal;
+  rung_since_s_ = last_t_s_;
+  route_complete_ = false;
+  flown_ = true;
+  stale_ = false;
+  open_loop_s_ = 0;
+  for (int i = 0; i < 4; ++i) {
+    unarmed_frames_[i] = 0;
+    rearm_pending_[i] = false;
+  }
+}
+
+template <typename Scalar>
+bool FlightCore<Scalar>::stateValid(const Eigen::Matrix<double, 12, 1>& x) const {
+  return control::stateInRange(x);
+}
+
+template <typename Scalar>
+bool FlightCore<Scalar>::onGround(const Eigen::Matrix<double, 12, 1>& x) const {
+  return x(model::kPosZ) <= config_.touchdown_height_m &&
+         x.segment<3>(model::kVelX).norm() <= config_.touchdown_speed_mps;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::enterRung(Rung r) {
+  if (r == rung_) return;
+  rung_ = r;
+  rung_since_s_ = last_t_s_;
+  if (r == Rung::kPositionHold) ++counters_.holds;
+  if (r == Rung::kDescent) ++counters_.descents;
+  if (r == Rung::kOpenLoopDescent) {
+    ++counters_.open_loop_descents;
+    open_loop_s_ = 0;
+  }
+}
+
+template <typename Scalar>
+bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, CoreCommand& out) {
+  if (phase_ == Phase::kNoRoute) {
+    ++counters_.no_route_states;
+    return false;
+  }
+  const IntakeVerdict v = intake_.offer(s.utime_us, s.boot_id);
+  last_verdict_ = v;
+  if (v == IntakeVerdict::kRepeat) {
+    last_rx_us_ = now_us;
+    out = last_;
+    out.from_tick = false;
+    return true;
+  }
+  if (!isNewState(v)) return false;
+  if (v == IntakeVerdict::kRestart) {
+    // A new run of the state source: the flight starts again from its first state.
+    ++counters_.restarts;
+    phase_ = Phase::kReady;
+    route_complete_ = false;
+    flown_ = false;
+    last_valid_t_s_ = -1;
+  }
+  const std::uint64_t previous_rx_us = last_rx_us_;
+  last_rx_us_ = now_us;
+  const double t_s =
+      static_cast<double>((s.utime_us - intake_.runStartUtime()) / kControlPeriodUs) *
+      kControlPeriodS;
+  Eigen::Matrix<double, 12, 1> x;
+  for (int i = 0; i < 12; ++i) x(i) = s.x[i];
+  const bool valid = stateValid(x);
+  if (!valid) ++counters_.invalid_states;
+  if (stale_) {
+    // States are back after a gap: a short one resumes what was flown, a long one descends.
+    stale_ = false;
+    const double gap_s = static_cast<double>(now_us - previous_rx_us) * 1e-6;
+    if (rung_ == Rung::kOpenLoopDescent) {
+      if (valid && gap_s <= config_.stale_resume_s &&
+          (rung_before_stale_ == Rung::kNominal || rung_before_stale_ == Rung::kShiftedPlan)) {
+        rung_ = rung_before_stale_;
+        rung_since_s_ = t_s;
+        controller_.reset();  // its prediction and warm start are from before the gap
+        ++counters_.stale_recoveries;
+      } else {
+        enterRung(Rung::kDescent);
+      }
+    }
+  }
+  step(x, t_s, valid, s.utime_us, out);
+  last_ = out;
+  return true;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s, bool valid,
+                              std::int64_t utime_us, CoreCommand& out) {
+  out = CoreCommand{};
+  out.state_utime = utime_us;
+  out.t_s = t_s;
+  bool doubt = false;
+  for (int i = 0; i < 4; ++i) doubt = doubt || unarmed_frames_[i] > 0;
+  telemetry_ = doubt || counters_.steps % static_cast<std::uint32_t>(config_.telemetry_every > 0
+                                                                         ? config_.telemetry_every
+                                                                         : 1) ==
+                            0;
+  ++counters_.steps;
+  last_t_s_ = t_s;
+  if (valid) {
+    last_valid_x_ = x;
+    last_valid_t_s_ = t_s;
+  }
+  if (phase_ == Phase::kReady) startFlight();
+  switch (phase_) {
+    case Phase::kFlying:
+      if (rung_ == Rung::kDescent || rung_ == Rung::kOpenLoopDescent) {
+        descend(x, t_s, valid, out);
+      } else {
+        flyRoute(x, t_s, valid, out);
+      }
+      break;
+    case Phase::kGroundIdle:
+      if (t_s >= plan_.takeoffTimeS(idle_stop_) - config_.spool_up_s) {
+        // Spool up: the MPC takes the vehicle off the ground from a cold start (whatever it
+        // estimated on the ground is not a disturbance of the flight).
+        phase_ = Phase::kFlying;
+        phase_since_s_ = t_s;
+        controller_.reset();
+        rung_ = Rung::kNominal;
+        rung_since_s_ = t_s;
+        flyRoute(x, t_s, valid, out);
+      } else {
+        idleFrames(t_s, out);
+      }
+      break;
+    case Phase::kLanded:
+      if (t_s - phase_since_s_ >= config_.landed_idle_s - 1e-9) {
+        phase_ = Phase::kDisarmed;
+        rung_ = Rung::kDisarmed;
+        stopFrames(out);
+      } else {
+        idleFrames(t_s, out);
+      }
+      break;
+    case Phase::kNoRoute:
+    case Phase::kReady:
+    case Phase::kDisarmed:
+      rung_ = Rung::kDisarmed;
+      stopFrames(out);
+      break;
+  }
+  out.phase = phase_;
+  out.rung = rung_;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double t_s, bool valid,
+                                  CoreCommand& out) {
+  const int last = plan_.numStops() - 1;
+  out.leg = plan_.sample(t_s).leg;
+  if (valid && (rung_ == Rung::kNominal || rung_ == Rung::kShiftedPlan)) {
+    auto touchedDown = [&](int stop) {
+      return route::touchedDownAt(plan_.stop(stop), {x(0), x(1), x(2)}, {x(3), x(4), x(5)},
+                                  landing_tolerance_m_, tube_half_m_, config_.touchdown_speed_mps);
+    };
+    if (t_s >= plan_.landingTimeS(last) && touchedDown(last)) {
+      phase_ = Phase::kLanded;
+      phase_since_s_ = t_s;
+      route_complete_ = true;
+      enterRung(Rung::kLanded);
+      idleFrames(t_s, out);
+      return;
+    }
+    for (int i = 1; i < last; ++i) {
+      if (t_s >= plan_.landingTimeS(i) && t_s < plan_.takeoffTimeS(i) - config_.spool_up_s &&
+          touchedDown(i)) {
+        phase_ = Phase::kGroundIdle;
+        phase_since_s_ = t_s;
+        idle_stop_ = i;
+        idleFrames(t_s, out);
+        return;
+      }
+    }
+  }
+  const control::ControlOutput c = controller_.step(x, t_s, plan_);
+  out.solved = !c.input_rejected;
+  out.control = c;
+  if (c.fallback) ++counters_.fallbacks;
+  enterRung(c.holding ? Rung::kPositionHold : c.fallback ? Rung::kShiftedPlan : Rung::kNominal);
+  bool descend_now = last_valid_t_s_ < 0 || t_s - last_valid_t_s_ > config_.stale_limit_s;
+  if (rung_ == Rung::kPositionHold) {
+    const int failures_allowed =
+        controller_.config().max_consecutive_fallbacks + config_.hold_failures_to_descent;
+    descend_now = descend_now || c.consecutive_fallbacks > failures_allowed ||
+                  t_s - rung_since_s_ >= config_.hold_max_s - 1e-9;
+  }
+  if (descend_now) {
+    enterRung(Rung::kDescent);
+    descend(x, t_s, valid, out);
+    return;
+  }
+  frames(c.motor_force_n, t_s, out);
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::descend(const Eigen::Matrix<double, 12, 1>& x, double t_s, bool valid,
+                                 CoreCommand& out) {
+  const bool fresh_last =
+      last_valid_t_s_ >= 0 && t_s - last_valid_t_s_ <= config_.stale_limit_s + 1e-9;
+  if (valid || fresh_last) {
+    const Eigen::Matrix<double, 12, 1>& xs = valid ? x : last_valid_x_;
+    if (rung_ == Rung::kOpenLoopDescent) enterRung(Rung::kDescent);
+    if (valid && onGround(xs)) {
+      phase_ = Phase::kLanded;
+      phase_since_s_ = t_s;
+      ++counters_.failsafe_landings;
+      enterRung(Rung::kLanded);
+      idleFrames(t_s, out);
+      return;
+    }
+    frames(control::descentForces(params_, config_.descent, xs), t_s, out);
+    return;
+  }
+  enterRung(Rung::kOpenLoopDescent);
+  open_loop_s_ += kControlPeriodS;
+  openLoop(t_s, out);
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::openLoop(double t_s, CoreCommand& out) {
+  if (open_loop_s_ > config_.open_loop_max_s + 1e-9) {
+    phase_ = Phase::kDisarmed;
+    rung_ = Rung::kDisarmed;
+    stopFrames(out);
+    return;
+  }
+  const Eigen::Vector4d f =
+      Eigen::Vector4d::Constant(config_.open_loop_share * params_.hoverForcePerMotorN());
+  frames(f, t_s, out);
+}
+
+template <typename Scalar>
+bool FlightCore<Scalar>::onTick(std::uint64_t now_us, CoreCommand& out) {
+  if (phase_ == Phase::kNoRoute || phase_ == Phase::kReady || phase_ == Phase::kDisarmed) {
+    return false;
+  }
+  const auto stale_us = static_cast<std::uint64_t>(config_.stale_limit_s * 1e6);
+  if (now_us < last_rx_us_ + stale_us) return false;
+  if (!stale_) {
+    stale_ = true;
+    stale_since_us_ = now_us;
+    rung_before_stale_ = rung_;
+    ++counters_.stale_entries;
+  }
+  const double gap_s = static_cast<double>(now_us - last_rx_us_) * 1e-6;
+  const double t_s = last_t_s_ + gap_s;  // the commander's clock runs on
+  out = CoreCommand{};
+  out.state_utime = last_.state_utime;
+  out.t_s = last_.t_s;
+  out.from_tick = true;
+  telemetry_ = false;
+  if (phase_ == Phase::kFlying) {
+    enterRung(Rung::kOpenLoopDescent);
+    open_loop_s_ = static_cast<double>(now_us - stale_since_us_) * 1e-6;
+    openLoop(t_s, out);
+  } else if (gap_s > config_.ground_disarm_s) {  // on the ground, nobody talking: disarm
+    phase_ = Phase::kDisarmed;
+    rung_ = Rung::kDisarmed;
+    stopFrames(out);
+  } else {
+    idleFrames(t_s, out);
+  }
+  out.phase = phase_;
+  out.rung = rung_;
+  return true;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::onTelemetry(std::int64_t utime, std::uint8_t armed_mask) {
+  if (phase_ != Phase::kFlying && phase_ != Phase::kGroundIdle && phase_ != Phase::kLanded) return;
+  if (utime != last_.state_utime) {
+    ++counters_.stale_telemetry;
+    return;
+  }
+  for (int i = 0; i < 4; ++i) {
+    const unsigned bit = 1u << i;
+    if ((last_.throttle_mask & bit) == 0) continue;  // in its arming sequence: nothing to judge
+    if ((armed_mask & bit) != 0) {
+      unarmed_frames_[i] = 0;
+    } else if (++unarmed_frames_[i] >= config_.rearm_confirm_frames) {
+      rearm_pending_[i] = true;  // this ESC alone, at the next command
+      unarmed_frames_[i] = 0;
+    }
+  }
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::frames(const Eigen::Vector4d& f, double t_s, CoreCommand& out) {
+  for (int i = 0; i < 4; ++i) {
+    if (rearm_pending_[i]) {
+      commander_.rearm(i, t_s);
+      rearm_pending_[i] = false;
+      ++counters_.rearms;
+    }
+  }
+  const esc::EscCommander::Frames fr = commander_.command(f, t_s, telemetry_);
+  for (int i = 0; i < 4; ++i) {
+    out.dshot[i] = fr.word[i];
+    out.force_n(i) = (fr.throttle_mask & (1u << i)) != 0 ? f(i) : 0.0;
+  }
+  out.armed = fr.armed;
+  out.throttle_mask = fr.throttle_mask;
+  out.telemetry_request = telemetry_;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::idleFrames(double t_s, CoreCommand& out) {
+  frames(Eigen::Vector4d::Constant(groundIdleForceN()), t_s, out);
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::stopFrames(CoreCommand& out) {
+  const esc::EscCommander::Frames fr = commander_.stop(telemetry_);
+  for (int i = 0; i < 4; ++i) out.dshot[i] = fr.word[i];
+  out.armed = false;
+  out.throttle_mask = 0;
+  out.force_n.setZero();
+  out.telemetry_request = telemetry_;
+}
+
+}  // namespace airtube::app

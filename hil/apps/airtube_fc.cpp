@@ -1,0 +1,142 @@
+// airtube-fc: the flight computer as a process. The firmware's FlightCore (route plan, MPC,
+// ESC arming, failsafe ladder) behind the thin LCM node of hil/fc_node.hpp. It lives beside
+// the serial bridge, the other transport that speaks for the flight computer.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/hil/fc_node.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/route/flight_plan.hpp"
+
+namespace {
+
+using namespace airtube;
+using Clock = std::chrono::steady_clock;
+
+// The firmware's core, in static storage as on the flight computer.
+app::FlightCore<double> g_core;
+
+std::uint64_t monotonicUs() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
+          .count());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "airtube-fc: the flight computer over LCM: the firmware's flight core (route "
+      "plan, MPC controller, ESC arming, failsafe ladder) behind a thin LCM node."};
+  std::string url = hil::kDefaultLcmUrl, prefix = hil::kDefaultPrefix;
+  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  std::string profile = "default";
+  double tube_radius_m = NAN, attitude_limit_deg = 30.0, landing_tolerance_m = 2.0;
+  double idle_timeout_s = 30, stale_limit_s = 0.3;
+  bool quiet = false, realtime = false;
+  app.add_option("--route", route_file, "route file (TOML)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--profile", profile, "default or seed")
+      ->check(CLI::IsMember({"default", "seed"}))
+      ->capture_default_str();
+  app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--attitude-limit-deg", attitude_limit_deg, "0 turns it off")
+      ->check(CLI::Range(0.0, 89.0))
+      ->capture_default_str();
+  app.add_option("--landing-tolerance", landing_tolerance_m, "m")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--lcm-url", url, "LCM URL")->capture_default_str();
+  app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
+  app.add_option("--idle-timeout", idle_timeout_s, "exit when nothing arrives for this long (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--stale-limit", stale_limit_s,
+                 "no state for this long (s, wall clock) starts the failsafe descent")
+      ->check(CLI::Range(0.05, 10.0))
+      ->capture_default_str();
+  app.add_flag("--realtime", realtime,
+               "accepted for the launcher; the node answers every state and runs the core's "
+               "clock in both modes");
+  app.add_flag("--quiet", quiet, "no summary");
+  CLI11_PARSE(app, argc, argv);
+  (void)realtime;
+
+  route::RouteDescription description;
+  route::LocalRoute local;
+  try {
+    local = route::projectRoute(route::readRouteFile(route_file));
+    description = route::makeRouteDescription(local, route_file);
+  } catch (const route::RouteError& e) {
+    std::cerr << "airtube-fc: " << e.what() << "\n";
+    return 2;
+  }
+  app::CoreConfig core_config;
+  core_config.stale_limit_s = stale_limit_s;
+  g_core.configure(core_config);
+  control::MpcConfig config;
+  config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
+  config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
+  config.attitude_limit_deg = attitude_limit_deg;
+  const app::RouteLoad load = g_core.loadRoute(description, config, landing_tolerance_m);
+  if (load != app::RouteLoad::kOk) {
+    std::cerr << "airtube-fc: route " << route_file << ": " << app::toString(load) << " ("
+              << route::toString(g_core.planError()) << "; "
+              << control::toString(g_core.setupError()) << ")\n";
+    return 2;
+  }
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::cerr << "airtube-fc: cannot open LCM at " << url << "\n";
+    return 3;
+  }
+  hil::FlightComputerNode node(lcm, prefix, g_core);
+  auto last_traffic = Clock::now();
+  auto last_beat = last_traffic - std::chrono::seconds(2);
+  int rc = 0;
+  while (!node.simulatorDone()) {
+    // 10 ms waits: the core's clock runs at ten times the control rate.
+    const int handled = node.spinOnce(10, monotonicUs());
+    if (handled < 0) {
+      std::cerr << "airtube-fc: LCM error on " << url << "\n";
+      rc = 3;
+      break;
+    }
+    const auto now = Clock::now();
+    if (handled > 0) last_traffic = now;
+    if (now - last_beat > std::chrono::seconds(1)) {
+      node.heartbeat();
+      last_beat = now;
+    }
+    if (std::chrono::duration<double>(now - last_traffic).count() > idle_timeout_s) {
+      std::cerr << "airtube-fc: no message for " << idle_timeout_s
+                << " s; is airtube-sim running on " << url << "?\n";
+      rc = 3;
+      break;
+    }
+  }
+  const app::CoreCounters& c = g_core.counters();
+  const app::IntakeCounters& in = g_core.intakeCounters();
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "airtube-fc: %s after %u steps, %u fallbacks, %lld messages dropped, %lld "
+                 "state retries answered, %u re-arms, %u simulator restarts, %u failsafe "
+                 "entries, %u recoveries; states refused: %u old, %u ahead, %u other run, %u "
+                 "resyncs; ladder: %u holds, %u descents, %u open-loop descents, %u failsafe "
+                 "landings; final rung %s\n",
+                 g_core.missionComplete() ? "landed" : (g_core.finished() ? "disarmed" : "stopped"),
+                 c.steps, c.fallbacks, static_cast<long long>(node.messagesDropped()),
+                 static_cast<long long>(node.counters().repeats), c.rearms, c.restarts,
+                 c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run, in.resyncs,
+                 c.holds, c.descents, c.open_loop_descents, c.failsafe_landings,
+                 app::toString(g_core.rung()));
+  }
+  if (rc != 0) return rc;
+  return g_core.finished() ? 0 : 4;
+}

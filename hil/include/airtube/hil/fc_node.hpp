@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The flight computer's LCM node: a thin transport around the firmware's FlightCore. States
+/// in (AIRTUBE_STATE) become core calls, the core's commands go out as ESC_COMMAND and
+/// CONTROLLER_STATUS, ESC telemetry goes to the core, and the core's own clock is ticked from
+/// the node's loop (the failsafe when states stop). All flight behaviour is in the core; this
+/// file only translates (lcm_translate.hpp) and keeps the heartbeat. A library, so that its
+/// restart, repeat, stale and re-arm handling is tested in one process over memq://.
+
+#include <chrono>
+#include <cstdint>
+#include <lcm/lcm-cpp.hpp>
+#include <string>
+
+#include "airtube/controller_status_t.hpp"
+#include "airtube/esc_command_t.hpp"
+#include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+
+namespace airtube::hil {
+
+struct FcNodeCounters {
+  std::int64_t decode_errors = 0;  ///< undecodable messages on any channel
+  std::int64_t off_grid = 0;       ///< states whose time is not on the control grid
+  std::int64_t answers = 0, repeats = 0, tick_commands = 0, sim_restarts_seen = 0;
+};
+
+class FlightComputerNode {
+ public:
+  FlightComputerNode(lcm::LCM& lcm, const std::string& prefix, app::FlightCore<double>& core);
+
+  /// Handles LCM traffic for at most wait_ms, then runs the core's clock at now_us (a
+  /// monotonic clock of the caller's). Returns the number of messages handled, -1 on error.
+  int spinOnce(int wait_ms, std::uint64_t now_us);
+  /// Publishes the heartbeat (running, or finished once the core is disarmed after flying).
+  void heartbeat();
+
+  bool simulatorDone() const { return sim_done_; }
+  const FcNodeCounters& counters() const { return counters_; }
+  std::int64_t messagesDropped() const;
+  const app::FlightCore<double>& core() const { return core_; }
+  std::int64_t bootId() const { return boot_id_; }
+
+ private:
+  void onState(const lcm::ReceiveBuffer* rbuf, const std::string&);
+  void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&);
+  void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&);
+  void publish(const app::CoreCommand& c, double solve_us);
+
+  lcm::LCM& lcm_;
+  app::FlightCore<double>& core_;
+  Channels ch_;
+  std::uint64_t now_us_ = 0;
+  std::int64_t status_seq_ = 0, heartbeat_seq_ = 0, boot_id_ = 0, sim_boot_id_ = 0;
+  std::int64_t last_utime_ = 0;
+  bool sim_done_ = false;
+  FcNodeCounters counters_;
+};
+
+}  // namespace airtube::hil

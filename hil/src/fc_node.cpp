@@ -1,0 +1,121 @@
+#include "airtube/hil/fc_node.hpp"
+
+#include "airtube/esc_telemetry_t.hpp"
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/lcm_translate.hpp"
+#include "airtube/vehicle_state_t.hpp"
+
+namespace airtube::hil {
+
+FlightComputerNode::FlightComputerNode(lcm::LCM& lcm, const std::string& prefix,
+                                       app::FlightCore<double>& core)
+    : lcm_(lcm), core_(core), ch_{prefix} {
+  lcm_.subscribe(ch_.state(), &FlightComputerNode::onState, this);
+  lcm_.subscribe(ch_.escTelemetry(), &FlightComputerNode::onTelemetry, this);
+  lcm_.subscribe(ch_.heartbeat("SIM"), &FlightComputerNode::onSimHeartbeat, this);
+  boot_id_ = wallUtime();
+}
+
+std::int64_t FlightComputerNode::messagesDropped() const {
+  return counters_.decode_errors + counters_.off_grid + core_.intakeCounters().refused() +
+         core_.counters().no_route_states;
+}
+
+int FlightComputerNode::spinOnce(int wait_ms, std::uint64_t now_us) {
+  now_us_ = now_us;
+  const int handled = lcm_.handleTimeout(wait_ms);
+  if (handled < 0) return -1;
+  app::CoreCommand c;
+  if (core_.onTick(now_us, c)) {
+    ++counters_.tick_commands;
+    publish(c, 0);
+  }
+  return handled;
+}
+
+void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  airtube::vehicle_state_t m;
+  if (!decodeChecked(rbuf, m)) {
+    ++counters_.decode_errors;
+    return;
+  }
+  if (m.utime % app::kControlPeriodUs != 0) {
+    ++counters_.off_grid;  // not on the control grid: not a state of this system
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  app::CoreCommand c;
+  if (!core_.onState(toStateSample(m), now_us_, c)) return;  // refused, counted by the core
+  const double solve_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  if (core_.lastVerdict() == app::IntakeVerdict::kRepeat) {
+    ++counters_.repeats;
+  } else {
+    ++counters_.answers;
+  }
+  last_utime_ = c.state_utime;
+  publish(c, solve_us);
+  if (core_.finished()) heartbeat();
+}
+
+void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
+  const airtube::esc_command_t cmd = toEscCommand(c, app::kControlPeriodUs);
+  lcm_.publish(ch_.escCommand(), &cmd);
+  airtube::controller_status_t s{};
+  fillStatus(c, s);
+  s.seq = status_seq_++;
+  s.solve_us = c.solved ? solve_us : 0;
+  s.landed = core_.missionComplete();
+  s.fallbacks_total = static_cast<std::int32_t>(core_.counters().fallbacks);
+  s.messages_dropped = messagesDropped();
+  s.states_refused = core_.intakeCounters().refused();
+  const route::ReferenceSample ref = core_.plan().sample(c.t_s);
+  s.reference_position_m[0] = ref.position_m.x;
+  s.reference_position_m[1] = ref.position_m.y;
+  s.reference_position_m[2] = ref.position_m.z;
+  s.reference_velocity_mps[0] = ref.velocity_mps.x;
+  s.reference_velocity_mps[1] = ref.velocity_mps.y;
+  s.reference_velocity_mps[2] = ref.velocity_mps.z;
+  if (c.solved) {
+    for (int k = 0; k <= solver::kFlightHorizon; ++k) {
+      const Eigen::Vector3d p = core_.controller().predictedPosition(k);
+      for (int i = 0; i < 3; ++i) s.predicted_position_m[k][i] = p(i);
+    }
+  }
+  lcm_.publish(ch_.controllerStatus(), &s);
+}
+
+void FlightComputerNode::onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  airtube::esc_telemetry_t t;
+  if (!decodeChecked(rbuf, t)) {
+    ++counters_.decode_errors;
+    return;
+  }
+  std::uint8_t mask = 0;
+  for (int i = 0; i < 4; ++i) mask = static_cast<std::uint8_t>(mask | (t.armed[i] ? 1u << i : 0u));
+  core_.onTelemetry(t.utime, mask);
+}
+
+void FlightComputerNode::onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  airtube::heartbeat_t hb;
+  if (!decodeChecked(rbuf, hb)) {
+    ++counters_.decode_errors;
+    return;
+  }
+  // A restart is recognised by the boot id in the states themselves (the core); this only
+  // counts it for the summary.
+  if (sim_boot_id_ != 0 && hb.boot_id != sim_boot_id_) ++counters_.sim_restarts_seen;
+  sim_boot_id_ = hb.boot_id;
+  if (hb.state == static_cast<std::int8_t>(ProcessState::kFinished) ||
+      hb.state == static_cast<std::int8_t>(ProcessState::kFailed)) {
+    sim_done_ = true;
+  }
+}
+
+void FlightComputerNode::heartbeat() {
+  publishHeartbeat(lcm_, ch_.heartbeat("FC"), Process::kFlightComputer,
+                   core_.finished() ? ProcessState::kFinished : ProcessState::kRunning, last_utime_,
+                   heartbeat_seq_, boot_id_);
+}
+
+}  // namespace airtube::hil
