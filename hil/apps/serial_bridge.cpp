@@ -292,7 +292,10 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       for (int i = 0; i < 4; ++i) cmd.dshot[i] = static_cast<std::int16_t>(c.dshot[i]);
       cmd.armed = c.armed != 0;
       ++commands_;
-      if (on_command_) on_command_(cmd);
+      // Held until its STATUS (sent right after it) tells whether the flight is over: then the
+      // heartbeat goes out before the forces (see handleFrame, kStatus).
+      pending_command_ = cmd;
+      have_pending_command_ = true;
       return;
     }
     case link::MessageId::kStatus: {
@@ -319,7 +322,9 @@ void SerialBridge::handleFrame(const link::Frame& f) {
                    st.phase == static_cast<std::uint8_t>(app::Phase::kFlying);
       s.states_refused = st.states_refused;
       const bool finished = (st.flags & link::StatusMsg::kFinished) != 0;
-      if (s.rung > max_rung_) max_rung_ = s.rung;
+      if (st.phase == static_cast<std::uint8_t>(app::Phase::kFlying) && s.rung > max_rung_) {
+        max_rung_ = s.rung;
+      }
       s.leg = st.leg;
       s.active_state_bounds = st.active_state_bounds;
       s.messages_dropped = st.rx_dropped;
@@ -343,6 +348,10 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       if (finished) {
         landed_ = true;
         heartbeat(ProcessState::kFinished, st.state_utime);
+      }
+      if (have_pending_command_ && pending_command_.state_utime == st.state_utime) {
+        have_pending_command_ = false;
+        if (on_command_) on_command_(pending_command_);
       }
       return;
     }

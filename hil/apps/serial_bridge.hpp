@@ -79,6 +79,8 @@ class SerialBridge {
   std::uint32_t route_crc_ = 0;
   std::int64_t route_resends_ = 0, send_timeouts_ = 0, tick_statuses_ = 0;
   std::int8_t max_rung_ = 0;
+  airtube::esc_command_t pending_command_{};
+  bool have_pending_command_ = false;
   std::FILE* step_log_ = nullptr;
   std::int64_t max_instructions_ = 0;
   std::uint32_t max_stack_ = 0;

@@ -54,8 +54,10 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
     ++counters_.answers;
   }
   last_utime_ = c.state_utime;
-  publish(c, solve_us);
+  // Finished: the heartbeat goes before the command, so that a lockstep simulator hears that
+  // the flight is over before the forces that would let it take another step.
   if (core_.finished()) heartbeat();
+  publish(c, solve_us);
 }
 
 void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
