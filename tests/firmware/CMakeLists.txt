@@ -8,6 +8,7 @@ airtube_add_test(airtube_firmware_tests
     test_dshot.cpp
     test_serial_link.cpp
     test_flight_computer_app.cpp
+    test_flight_core.cpp
   LIBS airtube_firmware airtube_alloc_counter
 )
 # Only fixed-size Eigen in these tests: make any Eigen heap use assert as well.

@@ -34,6 +34,7 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   control::MpcConfig config;
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = tube_radius_m;
+  g_core.powerOnReset();
   REQUIRE(g_core.loadRoute(route::makeRouteDescription(local, file), config, 2.0, params) ==
           app::RouteLoad::kOk);
   Flown f;

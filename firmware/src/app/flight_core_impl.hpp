@@ -235,7 +235,7 @@ void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double 
   out.control = c;
   if (c.fallback) ++counters_.fallbacks;
   enterRung(c.holding ? Rung::kPositionHold : c.fallback ? Rung::kShiftedPlan : Rung::kNominal);
-  bool descend_now = last_valid_t_s_ < 0 || t_s - last_valid_t_s_ > config_.stale_limit_s;
+  bool descend_now = last_valid_t_s_ < 0 || t_s - last_valid_t_s_ > config_.stale_limit_s + 1e-6;
   if (rung_ == Rung::kPositionHold) {
     const int failures_allowed =
         controller_.config().max_consecutive_fallbacks + config_.hold_failures_to_descent;

@@ -132,6 +132,18 @@ class FlightCore {
     intake_ = StateIntake(config.intake);
   }
 
+  /// Back to the power-on state (no route, disarmed): what a reboot of the flight computer
+  /// does. No transport calls it; tests and the in-process flight between flights do.
+  void powerOnReset() {
+    phase_ = Phase::kNoRoute;
+    rung_ = Rung::kDisarmed;
+    intake_.reset();
+    commander_.reset();
+    last_ = CoreCommand{};
+    stale_ = false;
+    route_complete_ = flown_ = false;
+  }
+
   /// Loads a route and the controller's configuration; refused while armed or airborne.
   RouteLoad loadRoute(const route::RouteDescription& route, const control::MpcConfig& mpc,
                       double landing_tolerance_m,

@@ -1,0 +1,379 @@
+// The flight computer's core on the host: the state gate, the route's phases (arming, ground
+// idle at a dwell, the last landing, disarmed), the route lock, per-ESC re-arming, and every
+// rung of the failsafe ladder forced in turn (a tiny iteration cap, a full working set, NaN
+// states, stale states), with the time to reach each rung and the descent rate.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/firmware/app/state_intake.hpp"
+#include "airtube/firmware/esc/dshot.hpp"
+#include "airtube/firmware/model/linear_model.hpp"
+
+using namespace airtube;
+using app::Phase;
+using app::Rung;
+
+namespace {
+
+constexpr std::int64_t kPeriodUs = app::kControlPeriodUs;
+
+/// The linear hover model as the plant, with the ground at z = 0 (resting below its weight).
+struct GroundPlant {
+  model::DiscreteLinearModel<double> m =
+      model::discretize(model::continuousLinearModel(model::VehicleParams<double>()), 0.1,
+                        model::Discretization::kForwardEuler);
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+  void step(const Eigen::Vector4d& u) {
+    x = m.a * x + m.b * u + m.c;
+    if (x(2) <= 0) {
+      x(2) = 0;
+      if (x(5) < 0) x(5) = 0;
+      if (u.sum() <= 800 * 9.81) {
+        x.segment<3>(3).setZero();
+        x(6) = x(7) = 0;
+        x.tail<3>().setZero();
+      }
+    }
+  }
+};
+
+/// A -> B (2 km east) -> C (1.5 km north of B), 60 m cruise at 30 m/s, 5 s dwell at B.
+route::RouteDescription threeStops() {
+  route::RouteDescription d;
+  d.num_stops = 3;
+  d.limits.cruise_altitude_m = 60;
+  d.limits.cruise_speed_mps = 30;
+  d.limits.dwell_s = 5;
+  d.stop[1] = {2000, 0, 0};
+  d.stop[2] = {2000, 1500, 0};
+  std::strcpy(d.stop_name[0], "A");
+  std::strcpy(d.stop_name[1], "B");
+  std::strcpy(d.stop_name[2], "C");
+  return d;
+}
+
+control::MpcConfig config(int max_iterations = 500) {
+  control::MpcConfig c;
+  c.tube_radius_m = 10;
+  c.max_iterations = max_iterations;
+  return c;
+}
+
+app::StateSample sampleOf(const Eigen::Matrix<double, 12, 1>& x, std::int64_t k,
+                          std::uint32_t boot = 1) {
+  app::StateSample s;
+  s.utime_us = k * kPeriodUs;
+  s.boot_id = boot;
+  for (int i = 0; i < 12; ++i) s.x[i] = x(i);
+  return s;
+}
+
+/// One step of the closed loop at step k: the state (possibly altered) into the core, the
+/// command onto the plant. Returns the command.
+app::CoreCommand stepLoop(app::FlightCore<double>& core, GroundPlant& plant, std::int64_t k,
+                          const app::StateSample* replace = nullptr) {
+  app::CoreCommand c;
+  const app::StateSample s = replace ? *replace : sampleOf(plant.x, k);
+  REQUIRE(core.onState(s, static_cast<std::uint64_t>(k * kPeriodUs), c));
+  plant.step(c.force_n);
+  return c;
+}
+
+app::FlightCore<double> g_core;
+
+void load(app::FlightCore<double>& core, const control::MpcConfig& c) {
+  core.powerOnReset();
+  core.configure(app::CoreConfig{});
+  REQUIRE(core.loadRoute(threeStops(), c, 2.0) == app::RouteLoad::kOk);
+}
+
+/// Flies until step `until` or the core disarms; returns the last step flown.
+std::int64_t flyTo(app::FlightCore<double>& core, GroundPlant& plant, std::int64_t from,
+                   std::int64_t until) {
+  std::int64_t k = from;
+  for (; k < until && !core.finished(); ++k) stepLoop(core, plant, k);
+  return k;
+}
+
+}  // namespace
+
+TEST_CASE("the state gate: window, repeats, resync and restarts that cannot lock it",
+          "[core][intake]") {
+  app::StateIntake gate;  // 1 s window, 3 states to confirm
+  using V = app::IntakeVerdict;
+  CHECK(gate.offer(0, 5) == V::kAccepted);
+  CHECK(gate.offer(100000, 5) == V::kAccepted);
+  CHECK(gate.offer(100000, 5) == V::kRepeat);
+  CHECK(gate.offer(0, 5) == V::kOld);
+  CHECK(gate.offer(-1, 5) == V::kBadTime);
+  // A forged state an hour ahead is refused; the next real one is flown.
+  CHECK(gate.offer(3600000000, 5) == V::kAhead);
+  CHECK(gate.offer(200000, 5) == V::kAccepted);
+  // Inside the window (a few lost states) is accepted; 1 s is the edge.
+  CHECK(gate.offer(1200000, 5) == V::kAccepted);
+  CHECK(gate.offer(2200001, 5) == V::kAhead);
+  // The source's clock really jumped: three consistent states re-anchor the gate.
+  CHECK(gate.offer(9000000, 5) == V::kAhead);
+  CHECK(gate.offer(9100000, 5) == V::kAhead);
+  CHECK(gate.offer(9200000, 5) == V::kResync);
+  CHECK(gate.offer(9300000, 5) == V::kAccepted);
+  // A forged state inside the window moved the anchor ahead: the real states, refused as old,
+  // re-anchor after three (no lock-out beyond that).
+  CHECK(gate.offer(10200000, 5) == V::kAccepted);  // forged, 0.9 s ahead
+  CHECK(gate.offer(9400000, 5) == V::kOld);
+  CHECK(gate.offer(9500000, 5) == V::kOld);
+  CHECK(gate.offer(9600000, 5) == V::kResync);
+  // Another run id: refused until three of its states agree (a retry counts), then a restart
+  // whose mission time starts at its first state.
+  CHECK(gate.offer(0, 6) == V::kOtherRun);
+  CHECK(gate.offer(0, 6) == V::kOtherRun);
+  CHECK(gate.offer(100000, 6) == V::kRestart);
+  CHECK(gate.runStartUtime() == 0);
+  CHECK(gate.bootId() == 6u);
+  CHECK(gate.offer(9700000, 5) == V::kOtherRun);  // the old run is now the other one
+  const app::IntakeCounters& c = gate.counters();
+  CHECK(c.ahead == 4);
+  CHECK(c.old == 3);
+  CHECK(c.other_run == 3);
+  CHECK(c.resyncs == 2);
+  CHECK(c.restarts == 1);
+  CHECK(c.bad_time == 1);
+}
+
+TEST_CASE("a route's phases: arming, ground idle at the dwell, the last landing, disarmed",
+          "[core]") {
+  load(g_core, config());
+  // Locked out of nothing on the ground: a new route loads before the first state.
+  REQUIRE(g_core.loadRoute(threeStops(), config(), 2.0) == app::RouteLoad::kOk);
+  GroundPlant plant;
+  const route::RoutePlan& plan = g_core.plan();
+  std::vector<Phase> phases;
+  int idle_steps = 0;
+  bool locked_seen = false;
+  std::int64_t k = 0;
+  for (; k < 6000 && !g_core.finished(); ++k) {
+    const app::CoreCommand c = stepLoop(g_core, plant, k);
+    if (phases.empty() || phases.back() != c.phase) phases.push_back(c.phase);
+    if (k < 5) CHECK_FALSE(c.armed);  // 0.5 s of arming frames
+    if (k == 5) CHECK(c.armed);
+    if (c.phase == Phase::kGroundIdle) {
+      ++idle_steps;
+      // Ground idle: every ESC at the documented idle throttle, the vehicle on the ground at B.
+      CHECK(c.force_n(0) == Approx(g_core.groundIdleForceN()));
+      CHECK(std::fabs(plant.x(0) - 2000) < 2.0);
+      CHECK(plant.x(2) == 0.0);
+    }
+    if (k == 300 && c.phase == Phase::kFlying) {
+      // In flight the route is locked.
+      CHECK(g_core.loadRoute(threeStops(), config(), 2.0) == app::RouteLoad::kLocked);
+      locked_seen = true;
+    }
+  }
+  CHECK(locked_seen);
+  CHECK(g_core.counters().routes_refused == 1);
+  REQUIRE(g_core.finished());
+  CHECK(g_core.missionComplete());
+  CHECK(phases == std::vector<Phase>{Phase::kFlying, Phase::kGroundIdle, Phase::kFlying,
+                                     Phase::kLanded, Phase::kDisarmed});
+  // 5 s dwell minus the 1 s spool-up, at 10 Hz.
+  CHECK(idle_steps == Approx(40).margin(2));
+  CHECK(k * 0.1 >= plan.durationS());
+  CHECK(std::fabs(plant.x(1) - 1500) < 2.0);
+  // Disarmed: stop frames, no force; a new route may be loaded again.
+  app::CoreCommand c = stepLoop(g_core, plant, k);
+  CHECK(c.rung == Rung::kDisarmed);
+  CHECK(c.force_n.isZero());
+  esc::DshotFrame d;
+  REQUIRE(esc::decodeDshot(c.dshot[0], d));
+  CHECK(d.kind == esc::DshotKind::kStop);
+  CHECK(g_core.loadRoute(threeStops(), config(), 2.0) == app::RouteLoad::kOk);
+}
+
+TEST_CASE("an ESC that reports unarmed is re-armed alone, after three frames", "[core][esc]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 200);  // climbing
+  const app::CoreCommand before = stepLoop(g_core, plant, k++);
+  REQUIRE(before.armed);
+  // One frame showing ESC 2 unarmed: not enough; telemetry is asked for every step now.
+  g_core.onTelemetry(before.state_utime, 0x0D);
+  app::CoreCommand c = stepLoop(g_core, plant, k++);
+  CHECK(c.armed);
+  CHECK(c.telemetry_request);
+  g_core.onTelemetry(c.state_utime, 0x0F);  // it was a glitch: armed again
+  c = stepLoop(g_core, plant, k++);
+  g_core.onTelemetry(c.state_utime, 0x0D);
+  c = stepLoop(g_core, plant, k++);
+  g_core.onTelemetry(c.state_utime, 0x0D);
+  c = stepLoop(g_core, plant, k++);
+  CHECK(c.armed);
+  g_core.onTelemetry(c.state_utime, 0x0D);  // the third in a row
+  // Telemetry for an older command does not count.
+  g_core.onTelemetry(c.state_utime - kPeriodUs, 0x00);
+  CHECK(g_core.counters().stale_telemetry == 1);
+  c = stepLoop(g_core, plant, k++);
+  CHECK(g_core.counters().rearms == 1);
+  CHECK(c.throttle_mask == 0x0D);  // ESC 2 gets its arming sequence, the others keep flying
+  CHECK_FALSE(c.armed);
+  esc::DshotFrame d;
+  REQUIRE(esc::decodeDshot(c.dshot[1], d));
+  CHECK(d.kind == esc::DshotKind::kStop);
+  REQUIRE(esc::decodeDshot(c.dshot[0], d));
+  CHECK(d.kind == esc::DshotKind::kThrottle);
+  for (int i = 0; i < 5; ++i) c = stepLoop(g_core, plant, k++);
+  CHECK(c.throttle_mask == 0x0F);  // 0.5 s later: all four again
+}
+
+TEST_CASE("ladder: a tiny iteration cap goes shifted plan, hold, descent, landed, disarmed",
+          "[core][failsafe]") {
+  load(g_core, config(/*max_iterations=*/1));
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);  // cruising toward B
+  REQUIRE(g_core.rung() == Rung::kNominal);
+  REQUIRE(plant.x(2) > 50);
+  // The vehicle is pushed 30 m off the route: the QP needs many passes, the cap allows one.
+  plant.x(1) += 30;
+  const std::int64_t k0 = k;
+  std::int64_t at[7] = {-1, -1, -1, -1, -1, -1, -1};
+  double descent_z0 = 0, descent_t0 = 0, rate_sum = 0;
+  int rate_n = 0;
+  for (; k < k0 + 3000 && !g_core.finished(); ++k) {
+    const app::CoreCommand c = stepLoop(g_core, plant, k);
+    const int r = static_cast<int>(c.rung);
+    if (at[r] < 0) at[r] = k - k0;
+    if (c.rung == Rung::kShiftedPlan)
+      CHECK(c.control.status == solver::SolveStatus::kIterationLimit);
+    if (c.rung == Rung::kDescent) {
+      if (descent_t0 == 0) {
+        descent_t0 = k * 0.1;
+        descent_z0 = plant.x(2);
+      }
+      if (plant.x(2) > 10 && k * 0.1 > descent_t0 + 15) {
+        rate_sum += plant.x(5);
+        ++rate_n;
+      }
+    }
+  }
+  INFO("steps to each rung: shifted " << at[1] << ", hold " << at[2] << ", descent " << at[3]
+                                      << ", landed " << at[5] << ", disarmed " << at[6]);
+  std::printf(
+      "ladder from a tiny iteration cap at %.0f m: shifted plan +%.1f s, hold +%.1f s, "
+      "descent +%.1f s (%.2f m/s), landed +%.1f s, disarmed +%.1f s\n",
+      descent_z0, at[1] * 0.1, at[2] * 0.1, at[3] * 0.1, rate_n ? rate_sum / rate_n : 0.0,
+      at[5] * 0.1, at[6] * 0.1);
+  CHECK(at[1] == 0);   // at once
+  CHECK(at[2] == 10);  // after 10 fallbacks in a row (1 s)
+  CHECK(at[3] == 20);  // after 10 more in the hold (2 s in all)
+  CHECK(at[4] < 0);    // fresh state all along: never open loop
+  REQUIRE(at[5] > at[3]);
+  CHECK(at[6] == at[5] + 10);  // 1 s of ground idle
+  REQUIRE(rate_n > 10);
+  CHECK(rate_sum / rate_n == Approx(-1.5).margin(0.1));  // the documented descent rate
+  CHECK(descent_z0 > 50);
+  CHECK(g_core.finished());
+  CHECK_FALSE(g_core.missionComplete());
+  CHECK(plant.x(2) == 0.0);
+  CHECK(g_core.counters().failsafe_landings == 1);
+}
+
+TEST_CASE("ladder: a full working set falls back to the shifted plan, never to hover trim",
+          "[core][failsafe]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  // 300 m above the reference: every motor wants 0 N on most stages: more bounds than the
+  // working set holds.
+  plant.x(2) += 300;
+  const app::CoreCommand c = stepLoop(g_core, plant, k++);
+  CHECK(c.control.status == solver::SolveStatus::kWorkingSetFull);
+  CHECK(c.rung == Rung::kShiftedPlan);
+  const double hover = 800 * 9.81 / 4;
+  int steps = 0;
+  for (; steps < 4000 && !g_core.finished(); ++steps, ++k) {
+    const app::CoreCommand s = stepLoop(g_core, plant, k);
+    CHECK(s.rung != Rung::kOpenLoopDescent);
+    if (s.control.fallback) {
+      // A fallback is the last plan's input, not the hover trim the controller keeps for
+      // when no plan is left (the core descends long before).
+      CHECK_FALSE(s.force_n.isApprox(Eigen::Vector4d::Constant(hover)));
+      CHECK(s.control.consecutive_fallbacks <= 21);
+    }
+  }
+  CHECK(g_core.finished());
+  CHECK(plant.x(2) == 0.0);
+}
+
+TEST_CASE("ladder: NaN states are flown on the shifted plan, then open loop, then recovered",
+          "[core][failsafe]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  Eigen::Matrix<double, 12, 1> bad = plant.x;
+  bad(4) = NAN;
+  // 0.2 s of NaN: the shifted plan; then valid states: back to nominal.
+  for (int i = 0; i < 2; ++i, ++k) {
+    app::StateSample s = sampleOf(bad, k);
+    const app::CoreCommand c = stepLoop(g_core, plant, k, &s);
+    CHECK(c.rung == Rung::kShiftedPlan);
+    CHECK(c.control.input_rejected);
+  }
+  CHECK(stepLoop(g_core, plant, k++).rung == Rung::kNominal);
+  CHECK(g_core.counters().invalid_states == 2);
+  // NaN for 1 s: after 0.3 s without a valid state the descent is open loop, level, < m g.
+  int first_open = -1;
+  for (int i = 0; i < 10; ++i, ++k) {
+    app::StateSample s = sampleOf(bad, k);
+    const app::CoreCommand c = stepLoop(g_core, plant, k, &s);
+    if (c.rung == Rung::kOpenLoopDescent && first_open < 0) {
+      first_open = i;
+      CHECK(c.force_n.sum() == Approx(0.97 * 800 * 9.81));
+      CHECK(c.force_n.maxCoeff() == Approx(c.force_n.minCoeff()));
+    }
+  }
+  CHECK(first_open == 3);  // the fourth NaN state: 0.4 s after the last valid one (> 0.3 s)
+  // Valid states again: the descent goes on, closed loop (the route is not resumed).
+  const app::CoreCommand c = stepLoop(g_core, plant, k++);
+  CHECK(c.rung == Rung::kDescent);
+  flyTo(g_core, plant, k, k + 3000);
+  CHECK(g_core.finished());
+  CHECK(plant.x(2) == 0.0);
+}
+
+TEST_CASE("ladder: stale states on the core's clock, a short gap resumes, a long one descends",
+          "[core][failsafe]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  const std::uint64_t last_us = static_cast<std::uint64_t>((k - 1) * kPeriodUs);
+  app::CoreCommand c;
+  // Ticks every 10 ms: nothing until 0.3 s without a state.
+  int first_us = -1;
+  for (int ms = 10; ms <= 1000; ms += 10) {
+    if (g_core.onTick(last_us + static_cast<std::uint64_t>(ms) * 1000, c) && first_us < 0) {
+      first_us = ms;
+      CHECK(c.rung == Rung::kOpenLoopDescent);
+      CHECK(c.from_tick);
+      CHECK(c.force_n.sum() == Approx(0.97 * 800 * 9.81));
+    }
+  }
+  CHECK(first_us == 300);
+  // States back after 1 s (< 2 s; a paused source goes on with its next state): the route is
+  // flown again.
+  c = app::CoreCommand{};
+  REQUIRE(g_core.onState(sampleOf(plant.x, k), last_us + 1000000 + kPeriodUs, c));
+  CHECK(c.rung == Rung::kNominal);
+  CHECK(g_core.counters().stale_recoveries == 1);
+  ++k;
+  // A 3 s gap: the states that come back are flown by the closed-loop descent.
+  const std::uint64_t t1 = last_us + 1100000;
+  for (int ms = 10; ms <= 3000; ms += 10)
+    g_core.onTick(t1 + static_cast<std::uint64_t>(ms) * 1000, c);
+  REQUIRE(g_core.onState(sampleOf(plant.x, k), t1 + 3010000, c));
+  CHECK(c.rung == Rung::kDescent);
+  CHECK(g_core.counters().stale_entries == 2);
+  CHECK(g_core.counters().stale_recoveries == 1);
+}
