@@ -1,1 +1,4 @@
 airtube_add_test(airtube_hil_tests SOURCES test_esc_model.cpp LIBS airtube_hil)
+
+# The flight computer's LCM node in one process over memq:// (no network).
+airtube_add_test(airtube_fc_node_tests SOURCES test_fc_node.cpp LIBS airtube_fc_node)

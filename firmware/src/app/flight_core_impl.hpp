@@ -299,7 +299,10 @@ bool FlightCore<Scalar>::onTick(std::uint64_t now_us, CoreCommand& out) {
     stale_since_us_ = now_us;
     rung_before_stale_ = rung_;
     ++counters_.stale_entries;
+  } else if (now_us < last_tick_us_ + static_cast<std::uint64_t>(kControlPeriodUs)) {
+    return false;  // one failsafe command a control period, however often the clock ticks
   }
+  last_tick_us_ = now_us;
   const double gap_s = static_cast<double>(now_us - last_rx_us_) * 1e-6;
   const double t_s = last_t_s_ + gap_s;  // the commander's clock runs on
   out = CoreCommand{};

@@ -157,7 +157,8 @@ class FlightCore {
   /// holds a command to send: a new state flown, or a repeat answered again.
   bool onState(const StateSample& s, std::uint64_t now_us, CoreCommand& out);
   /// The transport's own clock, at least once a period. Returns true when `out` holds a command
-  /// to send because states have stopped (the failsafe on the core's clock).
+  /// to send because states have stopped (the failsafe on the core's clock): at most one a
+  /// control period.
   bool onTick(std::uint64_t now_us, CoreCommand& out);
   /// ESC telemetry answering the command for state utime: which ESCs report armed.
   void onTelemetry(std::int64_t utime, std::uint8_t armed_mask);
@@ -217,6 +218,7 @@ class FlightCore {
   double last_t_s_ = 0;           ///< mission time of the last state flown
   std::uint64_t last_rx_us_ = 0;  ///< transport time of the last state (new or repeat)
   std::uint64_t stale_since_us_ = 0;
+  std::uint64_t last_tick_us_ = 0;  ///< transport time of the last failsafe command
   bool stale_ = false;
   double rung_since_s_ = 0;   ///< mission time the current rung began
   double open_loop_s_ = 0;    ///< open-loop descent time used (bounded)
