@@ -51,6 +51,11 @@ target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_ro
 target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-hil)
 
+# A fault injector for the tests: one forged far-future state.
+add_executable(airtube-lcm-forge apps/airtube_lcm_forge.cpp)
+target_link_libraries(airtube-lcm-forge PRIVATE airtube_lcm_bus CLI11::CLI11)
+airtube_strict_warnings(airtube-lcm-forge)
+
 # A fault injector for the tests: garbage on every channel.
 add_executable(airtube-lcm-noise apps/airtube_lcm_noise.cpp)
 target_link_libraries(airtube-lcm-noise PRIVATE airtube_lcm_bus CLI11::CLI11)

@@ -156,10 +156,7 @@ class Bridge {
       publishWithFaults(forces_channel_, last_forces_);
       return;
     }
-    if (have_last_ && cmd.seq < last_seq_) {
-      ++stale_;
-      return;
-    }
+    if (olderThanLast(cmd)) return;
     const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
     if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
       ++dropped_;  // not on the control grid: not a command of this system
@@ -212,13 +209,31 @@ class Bridge {
   lcm::LCM& lcm() { return lcm_; }
 
  private:
+  /// A command older than the last one taken is dropped and counted; but three in a row that
+  /// agree among themselves (not decreasing) re-anchor the sequence, so that a stray newer
+  /// command (e.g. the flight computer's failsafe for a simulator run that has just ended)
+  /// cannot lock the bridge out.
+  bool olderThanLast(const airtube::esc_command_t& cmd) {
+    if (!have_last_ || cmd.seq >= last_seq_) {
+      older_streak_ = 0;
+      return false;
+    }
+    older_streak_ = (older_streak_ > 0 && cmd.seq >= older_last_seq_) ? older_streak_ + 1 : 1;
+    older_last_seq_ = cmd.seq;
+    if (older_streak_ >= 3) {
+      older_streak_ = 0;
+      have_last_ = false;
+      ++resyncs_;
+      return false;
+    }
+    ++stale_;
+    return true;
+  }
+
   /// Real time: the frames are taken at their wall time (a command sent again for the same
   /// state is a new frame on the wire too); the forces of the next period go out at once.
   void realtimeCommand(const airtube::esc_command_t& cmd) {
-    if (have_last_ && cmd.seq < last_seq_) {
-      ++stale_;
-      return;
-    }
+    if (olderThanLast(cmd)) return;
     const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
     if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
       ++dropped_;
@@ -272,7 +287,8 @@ class Bridge {
       out.motor_running[i] = !stopped && escs_.esc(i).armed();
       if (armed_before[u] && !escs_.esc(i).armed()) {
         // Cut on signal loss: measured from the last valid frame to these zero forces.
-        const double since = t - last_valid_frame_s_[i];
+        // Measured on the wall clock at the publication of the zero forces.
+        const double since = (wallS() - clock_start_s_) - last_valid_frame_s_[i];
         if (since > worst_cut_s_) worst_cut_s_ = since;
         std::fprintf(stderr, "airtube-hil: ESC %d cut %.3f s after its last valid frame\n", i + 1,
                      since);
@@ -346,6 +362,8 @@ class Bridge {
   // Real time (own clock): wall seconds since the first command.
   double clock_start_s_ = -1, model_until_s_ = 0, worst_cut_s_ = 0;
   double last_valid_frame_s_[4] = {0, 0, 0, 0};
+  int older_streak_ = 0;
+  std::int64_t older_last_seq_ = 0, resyncs_ = 0;
   std::int64_t latest_utime_ = 0;
 };
 

@@ -243,6 +243,7 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
   }
   sendMsg(s);
   ++states_sent_;
+  last_state_sent_s_ = nowS();
 }
 
 void SerialBridge::sendTelemetry(std::int64_t utime, std::uint8_t armed_mask) {
@@ -321,6 +322,7 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       s.failsafe = st.rung >= static_cast<std::uint8_t>(app::Rung::kDescent) &&
                    st.phase == static_cast<std::uint8_t>(app::Phase::kFlying);
       s.states_refused = st.states_refused;
+      if (st.states_refused > max_states_refused_) max_states_refused_ = st.states_refused;
       const bool finished = (st.flags & link::StatusMsg::kFinished) != 0;
       if (st.phase == static_cast<std::uint8_t>(app::Phase::kFlying) && s.rung > max_rung_) {
         max_rung_ = s.rung;
@@ -330,7 +332,19 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       s.messages_dropped = st.rx_dropped;
       s.step_instructions = static_cast<std::int64_t>(instructions);
       s.stack_peak_bytes = static_cast<std::int32_t>(st.stack_peak_bytes);
-      if (s.from_tick) ++tick_statuses_;
+      if (s.from_tick) {
+        ++tick_statuses_;
+        if (!in_firmware_failsafe_) {
+          in_firmware_failsafe_ = true;
+          std::fprintf(stderr,
+                       "airtube-hil: the firmware's own clock: rung %d (%s) %.2f s after the "
+                       "last state sent\n",
+                       st.rung, app::toString(static_cast<app::Rung>(st.rung)),
+                       nowS() - last_state_sent_s_);
+        }
+      } else {
+        in_firmware_failsafe_ = false;
+      }
       if (st.state_utime != last_utime_ && !s.from_tick) {
         if (step_log_ != nullptr && !s.landed) {
           std::fprintf(step_log_, "%lld,%u,%u,%.0f,%.3f,%u,%u,%u,%u,%u\n",
@@ -372,14 +386,15 @@ void SerialBridge::printSummary() const {
                "airtube-hil: serial link: %lld states sent, %lld commands, %u frames ok, %u bad "
                "CRC, %u bad length, %u unknown id, %u out of order, %u resyncs, %lld bad payloads, "
                "%lld route resends, %lld send timeouts, %lld statuses on the firmware's own "
-               "clock, highest rung %d; worst step "
+               "clock, highest rung %d, the firmware refused %u states; worst step "
                "%lld instructions (%.2f ms at %.0f MHz, %.1f cycles/instruction: an estimate), "
                "stack peak %u bytes\n",
                static_cast<long long>(states_sent_), static_cast<long long>(commands_), c.frames_ok,
                c.bad_crc, c.bad_length, c.unknown_id, c.out_of_order, c.resyncs,
                static_cast<long long>(bad_payloads_), static_cast<long long>(route_resends_),
                static_cast<long long>(send_timeouts_), static_cast<long long>(tick_statuses_),
-               static_cast<int>(max_rung_), static_cast<long long>(max_instructions_),
+               static_cast<int>(max_rung_), max_states_refused_,
+               static_cast<long long>(max_instructions_),
                max_instructions_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3, o_.cpu_hz / 1e6,
                o_.cycles_per_instruction, max_stack_);
 }

@@ -81,6 +81,9 @@ class SerialBridge {
   std::int8_t max_rung_ = 0;
   airtube::esc_command_t pending_command_{};
   bool have_pending_command_ = false;
+  double last_state_sent_s_ = 0;
+  std::uint32_t max_states_refused_ = 0;
+  bool in_firmware_failsafe_ = false;
   std::FILE* step_log_ = nullptr;
   std::int64_t max_instructions_ = 0;
   std::uint32_t max_stack_ = 0;

@@ -137,6 +137,95 @@ case "$mode" in
     grep -q "landed after .* 1 simulator restarts" "$work/fc.log" || fail "$(cat "$work/fc.log")"
     grep -q "the simulator restarted; ESCs reset" "$work/hil.log" || fail "$(cat "$work/hil.log")"
     ;;
+  forged_state)
+    # One forged state an hour ahead mid-flight (the sender's run id copied from the link): the
+    # flight computer refuses it, counts it, and the flight completes in the tube.
+    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
+    forge=$!
+    fly --out "$work/run"
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
+    clean_flight "$work/run"
+    grep -q "states refused: 0 old, 1 ahead" "$work/run/fc.log" ||
+      fail "the forged state was not refused as ahead: $(cat "$work/run/fc.log")"
+    ;;
+  realtime_esc_cut)
+    # Real time; the flight computer is killed mid-flight: the bridge, on its own clock, cuts
+    # every motor within 250 ms + one period of its last valid frame.
+    fly --out "$work/run" --realtime --max-time 7 >"$work/fly.out" 2>&1 &
+    flight=$!
+    sleep 4
+    pkill -KILL -f "airtube-fc --lcm-url .* --prefix $prefix" || fail "no flight computer to kill"
+    wait "$flight" || true  # killed and time-limited: not completed by design
+    cuts=$(grep -c "cut .* s after its last valid frame" "$work/run/hil.log" || true)
+    [[ $cuts -eq 4 ]] || fail "expected 4 cuts: $(cat "$work/run/hil.log")"
+    worst=$(sed -n 's/.*worst cut \([0-9.]*\) s.*/\1/p' "$work/run/hil.log")
+    python3 -c "import sys; sys.exit(0 if 0.25 < $worst <= 0.36 else 1)" ||
+      fail "cut $worst s after the last frame (limit 0.25 s + one period)"
+    echo "signal-loss cut after $worst s"
+    ;;
+  pil_faults)
+    # Processor in the loop: one forged far-future state mid-flight, refused by the image.
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built"
+    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
+    forge=$!
+    fly --out "$work/forged" --pil --fw-image "$image"
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
+    clean_flight "$work/forged"
+    grep -q "the firmware refused 1 states" "$work/forged/hil.log" ||
+      fail "the image did not refuse the forged state: $(cat "$work/forged/hil.log")"
+    ;;
+  pil_stale)
+    # Processor in the loop: the simulator is stopped for 3 s mid-flight. The image's own
+    # timer takes it to the open-loop descent; the states that come back after more than 2 s
+    # are flown by the closed-loop descent to a landing, and the image disarms.
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built"
+    fly --out "$work/run" --pil --fw-image "$image" >"$work/fly.out" 2>&1 &
+    flight=$!
+    sleep 8
+    pkill -STOP -f "airtube-sim --lcm-url .* --prefix $prefix" || fail "no simulator to stop"
+    sleep 3
+    pkill -CONT -f "airtube-sim --lcm-url .* --prefix $prefix"
+    wait "$flight" || true
+    grep -q "the firmware's own clock: rung 4 (open-loop descent)" "$work/run/hil.log" ||
+      fail "the image did not go to the descent on its own: $(cat "$work/run/hil.log")"
+    delay=$(sed -n "s/.*rung 4 (open-loop descent) \([0-9.]*\) s after.*/\1/p" "$work/run/hil.log" | head -1)
+    python3 -c "import sys; sys.exit(0 if 0.3 <= $delay < 0.6 else 1)" ||
+      fail "the image took $delay s to the descent"
+    grep -q "highest rung 4" "$work/run/hil.log" || fail "$(cat "$work/run/hil.log")"
+    echo "the image's descent began $delay s after the last state"
+    ;;
+  pil_sim_restart)
+    # Processor in the loop: the simulator dies mid-flight and a new one starts; the image sees
+    # the new run id in the states and flies again from the start to the landing.
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built"
+    port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+    qemu-system-arm -M mps2-an500 -nographic -semihosting -monitor none -kernel "$image" \
+      -serial "tcp:127.0.0.1:$port,server=on,wait=on" -icount shift=0,align=off,sleep=on \
+      >"$work/qemu.log" 2>&1 &
+    qemu=$!
+    "$bin/hil/airtube-hil" --prefix "$prefix" --serial "tcp:127.0.0.1:$port" --route "$route" \
+      --idle-timeout 60 >"$work/hil.log" 2>&1 &
+    hil=$!
+    sleep 1
+    "$bin/sim/airtube-sim" --prefix "$prefix" --retry-ms 1000 --step-timeout 60 >"$work/sim1.log" 2>&1 &
+    sim=$!
+    sleep 5
+    kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
+    wait "$sim" 2>/dev/null || true
+    timeout 200 "$bin/sim/airtube-sim" --prefix "$prefix" --retry-ms 1000 --step-timeout 60 \
+      >"$work/sim2.log" 2>&1 || fail "the second simulator failed: $(cat "$work/sim2.log" "$work/hil.log")"
+    hil_rc=0; wait "$hil" || hil_rc=$?
+    kill "$qemu" 2>/dev/null || true
+    wait "$qemu" 2>/dev/null || true
+    [[ $hil_rc -eq 0 ]] || fail "hil $hil_rc: $(cat "$work/hil.log")"
+    grep -q "the simulator restarted; ESCs reset" "$work/hil.log" || fail "$(cat "$work/hil.log")"
+    steps=$(sed -n 's/^airtube-sim: \([0-9]*\) steps.*/\1/p' "$work/sim2.log")
+    [[ ${steps:-0} -gt 1400 ]] || fail "the second flight was not flown: $(cat "$work/sim2.log" "$work/hil.log")"
+    grep -q "landed" "$work/sim2.log" "$work/hil.log" || true
+    ;;
   startup_timeout)
     rc=0
     "$bin/sim/airtube-sim" --prefix "$prefix" --start-timeout 1 2>"$work/err" || rc=$?

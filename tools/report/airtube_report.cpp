@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   std::map<std::int64_t, std::int64_t> state_heard_us, forces_heard_us;
   int failsafe_commands = 0;
   long events = 0, undecodable = 0, restarts = 0;
-  std::int64_t last_state_utime = -1;
+  std::int64_t last_state_utime = -1, last_boot_id = 0;
   std::int64_t first_wall = -1, last_wall = -1;
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;
@@ -93,9 +93,10 @@ int main(int argc, char** argv) {
       if (!decodeEvent(ev, m)) {
         ++undecodable;
       } else {
-        if (m.utime < last_state_utime) {
-          // The simulator restarted and the flight began again: report the last flight (the
-          // log keeps both).
+        if (last_state_utime >= 0 && m.boot_id != last_boot_id) {
+          // The simulator restarted (a new run id) and the flight began again: report the last
+          // flight (the log keeps both). A time jump alone is not a restart: a forged state
+          // far ahead is refused by the flight computer and never answered.
           ++restarts;
           states.clear();
           statuses.clear();
@@ -104,6 +105,7 @@ int main(int argc, char** argv) {
           forces_heard_us.clear();
         }
         last_state_utime = m.utime;
+        last_boot_id = m.boot_id;
         states.emplace(m.utime, m);  // first copy wins (retries repeat the same state)
         state_heard_us.emplace(m.utime, ev->timestamp);
       }
@@ -174,19 +176,23 @@ int main(int argc, char** argv) {
   flight.wall_time_s = (last_wall - first_wall) * 1e-6;
   // Steps the log misses: a state between the first and the last without its status or forces
   // (the logger lost them), or a step number skipped altogether.
-  long log_gaps = 0;
+  long log_gaps = 0, unanswered = 0;
   {
+    // Among the answered states (a refused state, e.g. a forged one, has no answer and is only
+    // counted): a step number skipped, or an answered state whose forces are missing.
     std::int64_t expected = -1;
     for (const auto& [utime, s] : states) {
       (void)s;
+      const auto st = statuses.find(utime);
+      if (st == statuses.end()) {
+        ++unanswered;
+        continue;
+      }
       const std::int64_t k = utime / period_us;
       if (expected >= 0 && k > expected) log_gaps += k - expected;
       expected = k + 1;
-      const auto st = statuses.find(utime);
-      const bool landed = st != statuses.end() && st->second.landed;
-      if (st == statuses.end() || (!landed && forces.find(utime) == forces.end())) {
-        if (std::next(states.find(utime)) != states.end()) ++log_gaps;
-      }
+      if (!st->second.landed && forces.find(utime) == forces.end()) ++log_gaps;
+      if (st->second.landed) expected = -1;  // the flight is over; later states are not steps
     }
   }
   fly::FlightReport report = fly::computeReport(flight, g_plan, ctx);
