@@ -45,3 +45,19 @@ add_test(NAME tools:fly_writes_run_folder
                  -DROUTE=${PROJECT_SOURCE_DIR}/tools/routes/short_test.toml
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fly_run
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fly_run.cmake)
+
+# Strong wind from eight directions on the two-leg route, 5 m tube: every flight lands at every
+# stop, ends disarmed, and nothing moves after the disarm (the script exits 1 otherwise).
+add_test(NAME tools:wind_campaign_two_legs
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign
+                 --route ${PROJECT_SOURCE_DIR}/tools/routes/short_two_legs.toml --speeds 15
+                 --directions 8 --out ${CMAKE_CURRENT_BINARY_DIR}/wind_campaign
+                 --program $<TARGET_FILE:airtube-fly>)
+add_test(NAME tools:wind_campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign --help)
+# A state gap injected mid-flight: the in-process flight goes to the descent, lands, disarms.
+add_test(NAME tools:fly_stale_gap_lands
+         COMMAND ${CMAKE_COMMAND}
+                 -DPROGRAM=$<TARGET_FILE:airtube-fly>
+                 -DROUTE=${PROJECT_SOURCE_DIR}/tools/routes/short_test.toml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fly_stale
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fly_stale.cmake)

@@ -126,6 +126,7 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["flight_time_s"] = r.flight_time_s;
   j["distance_flown_m"] = r.distance_flown_m;
   j["stops_reached"] = r.stops_reached;
+  j["stops_total"] = plan.numStops();
   j["max_box_deviation_m"] = r.max_box_deviation_m;
   j["max_path_distance_m"] = r.max_path_distance_m;
   j["max_below_reference_m"] = r.max_below_reference_m;
