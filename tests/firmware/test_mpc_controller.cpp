@@ -73,13 +73,13 @@ TEMPLATE_TEST_CASE("the controller tracks the plan on its own linear model", "[c
     CHECK(out.motor_force_n.maxCoeff() <= 9000);
     x = lin.a * x + lin.b * out.motor_force_n + lin.c;
     const route::ReferenceSample r = plan.sample((k + 1) * 0.1);
-    worst = std::max(worst, (x.head<3>() - Eigen::Vector3d(r.position_m.x, r.position_m.y,
-                                                            r.position_m.z))
-                                .cwiseAbs()
-                                .maxCoeff());
+    worst = std::max(worst,
+                     (x.head<3>() - Eigen::Vector3d(r.position_m.x, r.position_m.y, r.position_m.z))
+                         .cwiseAbs()
+                         .maxCoeff());
   }
   CHECK(fallbacks == 0);
-  CHECK(worst < 9.0);  // inside the 10 m tube's box
+  CHECK(worst < 9.0);                                               // inside the 10 m tube's box
   CHECK((x.head<3>() - Eigen::Vector3d(2000, 0, 0)).norm() < 0.5);  // landed at the stop
 }
 
@@ -124,4 +124,47 @@ TEST_CASE("bad state is rejected, the shifted plan flies on, and the controller 
   CHECK((c.referencePosition(solver::kFlightHorizon) - c.referencePosition(0)).norm() < 1e-9);
   c.reset();
   CHECK_FALSE(c.holding());
+}
+
+#include "airtube/firmware/solver/flight_solver.hpp"
+
+TEST_CASE("a solve that fails keeps the warm start it was given", "[solver][warm]") {
+  using Qp = airtube::solver::FlightQp<double>;
+  static airtube::solver::FlightSolver<double> solver;
+  static Qp qp = Qp::unconstrained();
+  const auto lin = airtube::model::discretize(
+      airtube::model::continuousLinearModel(airtube::model::VehicleParams<double>()), 0.1,
+      airtube::model::Discretization::kForwardEuler);
+  qp.a = lin.a;
+  qp.b = lin.b;
+  for (int k = 0; k < 35; ++k) qp.c.col(k) = lin.c;
+  qp.r_weight *= 1e-4;
+  qp.u_lower.setConstant(0);
+  qp.u_upper.setConstant(9000);
+  qp.x_upper.row(0).setConstant(5);
+  qp.x_soft_weight.setConstant(100);
+  REQUIRE(solver.setup(qp));
+  auto firstSolve = [&]() {
+    solver.clearWarmStart();
+    qp.q_linear.row(0).setConstant(-20);  // pull east against the 5 m bound
+    REQUIRE(solver.solve(qp, false) == airtube::solver::SolveStatus::kOptimal);
+    solver.shiftWarmStart();
+    qp.q_linear.row(0).setConstant(-40);  // the next problem pulls harder: work for the solver
+  };
+  // Reference: the warm solve of the second problem.
+  firstSolve();
+  REQUIRE(solver.solve(qp, true) == airtube::solver::SolveStatus::kOptimal);
+  const int reference_iterations = solver.info().iterations;
+  const Eigen::Vector4d reference_u = solver.solution().u.col(0);
+  REQUIRE(reference_iterations > 1);
+  // The same, but first a solve with a cap of one pass fails; with its warm start restored the
+  // retry does exactly what the reference did.
+  firstSolve();
+  airtube::solver::SolverSettings<double> capped;
+  capped.max_iterations = 1;
+  REQUIRE(solver.solve(qp, true, capped) == airtube::solver::SolveStatus::kIterationLimit);
+  solver.restoreWarmStart();
+  REQUIRE(solver.solve(qp, true) == airtube::solver::SolveStatus::kOptimal);
+  CHECK(solver.info().iterations == reference_iterations);
+  CHECK((solver.solution().u.col(0) - reference_u).norm() == 0.0);
 }

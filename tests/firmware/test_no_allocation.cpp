@@ -91,3 +91,58 @@ TEMPLATE_TEST_CASE("the route plan and the controller step do not allocate", "[a
   CHECK(setup == airtube::control::SetupError::kOk);
   CHECK(force_sum > 0);
 }
+
+#include "airtube/firmware/app/flight_computer.hpp"
+#include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/firmware/link/route_transfer.hpp"
+
+TEMPLATE_TEST_CASE("the flight core and its serial application do not allocate", "[alloc][core]",
+                   float, double) {
+  static airtube::app::FlightCore<TestType> core;
+  static airtube::route::RouteDescription route;
+  route.num_stops = 2;
+  route.stop[1] = {1500, 0, 0};
+  airtube::testing::AllocationCounter counter;
+  core.powerOnReset();
+  const auto load = core.loadRoute(route, airtube::control::MpcConfig{}, 2.0);
+  airtube::app::CoreCommand c;
+  airtube::app::StateSample s;
+  int answered = 0;
+  for (int k = 0; k < 30; ++k) {
+    s.utime_us = k * 100000;
+    s.x[2] = 0.1 * k;
+    answered += core.onState(s, static_cast<std::uint64_t>(k) * 100000, c) ? 1 : 0;
+    core.onTelemetry(s.utime_us, 0x0B);  // one ESC unarmed: the re-arm path too
+  }
+  // States stop: the failsafe on the core's clock.
+  int ticks = 0;
+  for (int i = 1; i <= 10; ++i) ticks += core.onTick(3000000 + i * 100000, c) ? 1 : 0;
+  // The serial application: a route hand-over with its CRC.
+  static airtube::app::FlightComputer<TestType> fc;
+  fc.init(airtube::app::Clock{});
+  std::uint8_t buf[airtube::link::kMaxFrame], out[1024], payload[airtube::link::kMaxPayload];
+  std::size_t sent = 0;
+  std::uint8_t seq = 0;
+  auto feed = [&](airtube::link::MessageId id, std::size_t n) {
+    const std::size_t f = airtube::link::encodeFrame(id, seq++, payload, n, buf, sizeof buf);
+    sent += fc.onBytes(buf, f, out, sizeof out);
+  };
+  feed(airtube::link::MessageId::kRouteLimits,
+       airtube::link::limitsMessage(route).encode(payload, sizeof payload));
+  for (int i = 0; i < 2; ++i) {
+    feed(airtube::link::MessageId::kRouteStop,
+         airtube::link::stopMessage(route, i).encode(payload, sizeof payload));
+  }
+  airtube::link::RouteCommitMsg commit;
+  commit.num_stops = 2;
+  commit.route_crc = airtube::link::routeCrc32(route, commit);
+  feed(airtube::link::MessageId::kRouteCommit, commit.encode(payload, sizeof payload));
+  const std::size_t allocations = counter.count();
+  CHECK(allocations == 0);
+  CHECK(load == airtube::app::RouteLoad::kOk);
+  CHECK(answered == 30);
+  CHECK(ticks > 0);
+  CHECK(core.counters().rearms > 0);
+  CHECK(fc.routeReady());
+  CHECK(sent > 0);
+}

@@ -76,7 +76,7 @@ class DualActiveSetSolver {
   /// After a solve that did not end optimal: the row statuses it started from come back, so
   /// the next warm start is the last good guess (shifted on) rather than the failed iterate.
   void restoreWarmStart() {
-    for (int i = 0; i < kRows; ++i) status_[i] = start_status_[i];
+    for (int i = 0; i < kRows; ++i) status_[i] = static_cast<RowStatus>((row_memory_[i] >> 4) & 7);
   }
   void clearWarmStart() {
     for (int i = 0; i < kRows; ++i) status_[i] = RowStatus::kInactive;
@@ -225,9 +225,9 @@ class DualActiveSetSolver {
   Eigen::Matrix<Scalar, NU, N> d_scratch_;
   Scalar lambda_[kRows];
   RowStatus status_[kRows];
-  RowStatus start_status_[kRows] = {};  // the statuses the last solve started from
   // Per row: bits 0-2 the status of the last solve before shiftWarmStart; bit 3 the row had
-  // lower == upper (in the problem its status is for).
+  // lower == upper (in the problem its status is for); bits 4-6 the status the last solve
+  // started from (what restoreWarmStart brings back after a failed solve).
   std::uint8_t row_memory_[kRows] = {};
   static constexpr std::uint8_t kEqualityBit = 8;
   bool have_previous_ = false;
@@ -531,7 +531,11 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     const Qp& qp, bool warm, const SolverSettings<Scalar>& settings) {
   info_ = SolveInfo<Scalar>{};
   chol_.clear();
-  for (int i = 0; i < kRows; ++i) start_status_[i] = warm ? status_[i] : RowStatus::kInactive;
+  // Bits 4-6 of each row's memory keep the status this solve starts from (restoreWarmStart).
+  for (int i = 0; i < kRows; ++i) {
+    const auto start = static_cast<std::uint8_t>(warm ? status_[i] : RowStatus::kInactive);
+    row_memory_[i] = static_cast<std::uint8_t>((row_memory_[i] & 0x0F) | (start << 4));
+  }
   if (!factored_) return finish(qp, SolveStatus::kNumericalFailure);
   if (!validate(qp)) return finish(qp, SolveStatus::kInvalidProblem);
 
