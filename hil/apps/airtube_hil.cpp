@@ -163,15 +163,7 @@ class Bridge {
       return;
     }
     const double t_s = static_cast<double>(cmd.state_utime / period_us) * o_.period_s;
-    std::array<std::uint16_t, 4> words{};
-    for (int i = 0; i < 4; ++i) {
-      words[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cmd.dshot[i]);
-      if (chance(o_.corrupt_rate)) {
-        const int bit = std::uniform_int_distribution<int>(0, 15)(rng_);
-        words[static_cast<std::size_t>(i)] ^= static_cast<std::uint16_t>(1u << bit);
-      }
-    }
-    escs_.onFrames(words, t_s);
+    escs_.onFrames(wordsOnTheWire(cmd), t_s);
     const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
     ++commands_;
     airtube::motor_forces_t out{};
@@ -209,6 +201,19 @@ class Bridge {
   lcm::LCM& lcm() { return lcm_; }
 
  private:
+  /// The four DShot words as the ESCs receive them: with --corrupt-rate, one bit flipped.
+  std::array<std::uint16_t, 4> wordsOnTheWire(const airtube::esc_command_t& cmd) {
+    std::array<std::uint16_t, 4> words{};
+    for (int i = 0; i < 4; ++i) {
+      words[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cmd.dshot[i]);
+      if (chance(o_.corrupt_rate)) {
+        const int bit = std::uniform_int_distribution<int>(0, 15)(rng_);
+        words[static_cast<std::size_t>(i)] ^= static_cast<std::uint16_t>(1u << bit);
+      }
+    }
+    return words;
+  }
+
   /// A command older than the last one taken is dropped and counted; but three in a row that
   /// agree among themselves (not decreasing) re-anchor the sequence, so that a stray newer
   /// command (e.g. the flight computer's failsafe for a simulator run that has just ended)
@@ -241,14 +246,7 @@ class Bridge {
     }
     const double now = wallS();
     if (clock_start_s_ < 0) clock_start_s_ = now;
-    std::array<std::uint16_t, 4> words{};
-    for (int i = 0; i < 4; ++i) {
-      words[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cmd.dshot[i]);
-      if (chance(o_.corrupt_rate)) {
-        const int bit = std::uniform_int_distribution<int>(0, 15)(rng_);
-        words[static_cast<std::size_t>(i)] ^= static_cast<std::uint16_t>(1u << bit);
-      }
-    }
+    const std::array<std::uint16_t, 4> words = wordsOnTheWire(cmd);
     const double t = now - clock_start_s_;
     for (int i = 0; i < 4; ++i) {
       if (escs_.esc(i).onFrame(words[static_cast<std::size_t>(i)], t)) last_valid_frame_s_[i] = t;

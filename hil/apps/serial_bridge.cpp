@@ -225,16 +225,13 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     ++bad_payloads_;
     return;
   }
+  // The LCM message through the one translation (lcm_translate.hpp) into the frame's fields.
+  const app::StateSample sample = toStateSample(m);
   link::StateMsg s;
-  s.utime = m.utime;
-  s.boot_id = runId(m.boot_id);
-  for (int i = 0; i < 3; ++i) {
-    s.x[i] = m.position_m[i];
-    s.x[3 + i] = m.velocity_mps[i];
-    s.x[6 + i] = m.euler_rad[i];
-    s.x[9 + i] = m.body_rate_radps[i];
-  }
-  s.on_ground = m.on_ground ? 1 : 0;
+  s.utime = sample.utime_us;
+  s.boot_id = sample.boot_id;
+  for (int i = 0; i < 12; ++i) s.x[i] = sample.x[i];
+  s.on_ground = sample.on_ground ? 1 : 0;
   for (double v : s.x) {
     if (!std::isfinite(v)) {
       ++bad_payloads_;  // never sent down the wire: the firmware would refuse it anyway

@@ -194,7 +194,17 @@ case "$mode" in
     python3 -c "import sys; sys.exit(0 if 0.3 <= $delay < 0.6 else 1)" ||
       fail "the image took $delay s to the descent"
     grep -q "highest rung 4" "$work/run/hil.log" || fail "$(cat "$work/run/hil.log")"
-    echo "the image's descent began $delay s after the last state"
+    # The closed-loop descent's rate above 10 m, and the end: disarmed on the ground.
+    read -r rate last_phase last_z < <(python3 -c "
+import csv
+rows = list(csv.DictReader(open('$work/run/trajectory.csv')))
+d = [float(r['vz_mps']) for r in rows if r['rung'] == '3' and float(r['z_m']) > 10]
+print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
+    python3 -c "import sys; sys.exit(0 if -1.7 < $rate < -1.3 else 1)" ||
+      fail "closed-loop descent at $rate m/s"
+    [[ $last_phase == 5 ]] || fail "the image did not end disarmed (phase $last_phase)"
+    python3 -c "import sys; sys.exit(0 if $last_z < 0.5 else 1)" || fail "ended at $last_z m"
+    echo "the image's descent began $delay s after the last state; closed loop at $rate m/s; disarmed on the ground"
     ;;
   pil_sim_restart)
     # Processor in the loop: the simulator dies mid-flight and a new one starts; the image sees

@@ -183,7 +183,7 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
     std::ofstream out = openOrThrow(root / "trajectory.csv");
     out << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad,p_radps,q_radps,"
            "r_radps,ref_x_m,ref_y_m,ref_z_m,ref_vx_mps,ref_vy_mps,ref_vz_mps,u1_n,u2_n,u3_n,u4_n,"
-           "solve_us,iterations,status,fallback,holding,leg,active_state_bounds\n";
+           "solve_us,iterations,status,fallback,holding,leg,active_state_bounds,rung,phase\n";
     for (const StepRecord& s : log.steps) {
       out << s.t_s;
       for (int i = 0; i < 12; ++i) out << ',' << s.x(i);
@@ -192,7 +192,7 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
       for (int i = 0; i < 4; ++i) out << ',' << s.u_n(i);
       out << ',' << s.solve_us << ',' << s.iterations << ',' << s.status << ','
           << (s.fallback ? 1 : 0) << ',' << (s.holding ? 1 : 0) << ',' << s.leg << ','
-          << s.active_state_bounds << '\n';
+          << s.active_state_bounds << ',' << s.rung << ',' << s.phase << '\n';
     }
     if (!out) throw std::runtime_error("cannot write " + (root / "trajectory.csv").string());
   }
