@@ -135,13 +135,39 @@ TEST_CASE("the state gate: window, repeats, resync and restarts that cannot lock
   CHECK(gate.runStartUtime() == 0);
   CHECK(gate.bootId() == 6u);
   CHECK(gate.offer(9700000, 5) == V::kOtherRun);  // the old run is now the other one
+  // The caller's veto: a new run is never confirmed while it is withheld.
+  for (int i = 0; i < 5; ++i) CHECK(gate.offer(200000 + i * 100000, 7, false) == V::kOtherRun);
+  CHECK(gate.bootId() == 6u);
   const app::IntakeCounters& c = gate.counters();
   CHECK(c.ahead == 4);
   CHECK(c.old == 3);
-  CHECK(c.other_run == 3);
+  CHECK(c.other_run == 8);
   CHECK(c.resyncs == 2);
   CHECK(c.restarts == 1);
   CHECK(c.bad_time == 1);
+}
+
+TEST_CASE("states of another run id do not restart a flight in the air", "[core][intake]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 300);
+  REQUIRE(plant.x(2) > 50);
+  // Forged: a new run id, airborne, consistent times: refused however many.
+  app::CoreCommand c;
+  for (int i = 0; i < 5; ++i) {
+    CHECK_FALSE(g_core.onState(sampleOf(plant.x, k + i, /*boot=*/99), k * kPeriodUs, c));
+  }
+  CHECK(g_core.counters().restarts == 0);
+  CHECK(g_core.intakeCounters().other_run == 5);
+  // The real run goes on.
+  c = stepLoop(g_core, plant, k);
+  CHECK(c.rung == Rung::kNominal);
+  CHECK(c.armed);
+  // A new run whose states are on the ground (a restarted simulator) is taken.
+  Eigen::Matrix<double, 12, 1> ground = Eigen::Matrix<double, 12, 1>::Zero();
+  for (int i = 0; i < 3; ++i) g_core.onState(sampleOf(ground, i, 100), (k + 1 + i) * kPeriodUs, c);
+  CHECK(g_core.counters().restarts == 1);
+  CHECK_FALSE(c.armed);  // the flight begins again: arming
 }
 
 TEST_CASE("a route's phases: arming, ground idle at the dwell, the last landing, disarmed",

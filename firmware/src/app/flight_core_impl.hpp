@@ -93,7 +93,13 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
     ++counters_.no_route_states;
     return false;
   }
-  const IntakeVerdict v = intake_.offer(s.utime_us, s.boot_id);
+  // A new run of the state source restarts the flight only on the ground: in the air a run id
+  // change with an airborne state is refused (a restarted simulator starts on the ground; three
+  // forged states must not restart a flight in the air, whose first act is the arming sequence).
+  Eigen::Matrix<double, 12, 1> xs;
+  for (int i = 0; i < 12; ++i) xs(i) = s.x[i];
+  const bool restart_allowed = phase_ != Phase::kFlying || (stateValid(xs) && onGround(xs));
+  const IntakeVerdict v = intake_.offer(s.utime_us, s.boot_id, restart_allowed);
   last_verdict_ = v;
   if (v == IntakeVerdict::kRepeat) {
     last_rx_us_ = now_us;

@@ -44,7 +44,8 @@ bool StateIntake::extend(Streak& s, std::int64_t utime_us, std::uint32_t boot_id
   return s.count >= config_.confirm_count;
 }
 
-IntakeVerdict StateIntake::offer(std::int64_t utime_us, std::uint32_t boot_id) {
+IntakeVerdict StateIntake::offer(std::int64_t utime_us, std::uint32_t boot_id,
+                                 bool restart_allowed) {
   if (utime_us < 0) {
     ++counters_.bad_time;
     return IntakeVerdict::kBadTime;
@@ -84,7 +85,7 @@ IntakeVerdict StateIntake::offer(std::int64_t utime_us, std::uint32_t boot_id) {
     ++counters_.ahead;
     return IntakeVerdict::kAhead;
   }
-  if (extend(streak_, utime_us, boot_id)) {
+  if (extend(streak_, utime_us, boot_id) && restart_allowed) {
     boot_id_ = boot_id;
     last_utime_ = utime_us;
     run_start_utime_ = streak_.first_utime;  // the new run's mission time starts at its first state

@@ -53,8 +53,10 @@ class StateIntake {
   StateIntake() = default;
   explicit StateIntake(const Config& c) : config_(c) {}
 
-  /// Judges one state's time and run id; updates the gate.
-  IntakeVerdict offer(std::int64_t utime_us, std::uint32_t boot_id);
+  /// Judges one state's time and run id; updates the gate. With `restart_allowed` false a new
+  /// run id is never confirmed (the caller's veto: e.g. airborne, with a state that is not on
+  /// the ground, which no restarted simulator sends).
+  IntakeVerdict offer(std::int64_t utime_us, std::uint32_t boot_id, bool restart_allowed = true);
   /// Forgets everything: the next state is accepted as the first of its run.
   void reset();
 
