@@ -205,8 +205,10 @@ TEST_CASE("a route's phases: arming, ground idle at the dwell, the last landing,
   CHECK(g_core.missionComplete());
   CHECK(phases == std::vector<Phase>{Phase::kFlying, Phase::kGroundIdle, Phase::kFlying,
                                      Phase::kLanded, Phase::kDisarmed});
-  // 5 s dwell minus the 1 s spool-up, at 10 Hz.
-  CHECK(idle_steps == Approx(40).margin(2));
+  // From the touchdown (counted from 2 s before the plan's landing) to 1 s before the take-off
+  // (the spool-up): the 5 s dwell less 1 s, plus up to 2 s of an early touchdown, at 10 Hz.
+  CHECK(idle_steps >= 40);
+  CHECK(idle_steps <= 60);
   CHECK(k * 0.1 >= plan.durationS());
   CHECK(std::fabs(plant.x(1) - 1500) < 2.0);
   // Disarmed: stop frames, no force; a new route may be loaded again.

@@ -72,7 +72,8 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
       r.distance_flown_m += (log.steps[i + 1].x.head<3>() - pos).norm();
     }
     for (int st = 0; st < plan.numStops(); ++st) {
-      if (!reached[static_cast<std::size_t>(st)] && s.t_s >= plan.landingTimeS(st) &&
+      if (!reached[static_cast<std::size_t>(st)] &&
+          s.t_s >= plan.landingTimeS(st) - route::kTouchdownEarlyS &&
           route::touchedDownAt(plan.stop(st), {s.x(0), s.x(1), s.x(2)}, {s.x(3), s.x(4), s.x(5)},
                                ctx.options.landing_tolerance_m, r.box_half_width_m,
                                ctx.options.landed_speed_mps)) {

@@ -217,7 +217,7 @@ void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double 
       return route::touchedDownAt(plan_.stop(stop), {x(0), x(1), x(2)}, {x(3), x(4), x(5)},
                                   landing_tolerance_m_, tube_half_m_, config_.touchdown_speed_mps);
     };
-    if (t_s >= plan_.landingTimeS(last) && touchedDown(last)) {
+    if (t_s >= plan_.landingTimeS(last) - route::kTouchdownEarlyS && touchedDown(last)) {
       phase_ = Phase::kLanded;
       phase_since_s_ = t_s;
       route_complete_ = true;
@@ -226,8 +226,8 @@ void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double 
       return;
     }
     for (int i = 1; i < last; ++i) {
-      if (t_s >= plan_.landingTimeS(i) && t_s < plan_.takeoffTimeS(i) - config_.spool_up_s &&
-          touchedDown(i)) {
+      if (t_s >= plan_.landingTimeS(i) - route::kTouchdownEarlyS &&
+          t_s < plan_.takeoffTimeS(i) - config_.spool_up_s && touchedDown(i)) {
         phase_ = Phase::kGroundIdle;
         phase_since_s_ = t_s;
         idle_stop_ = i;

@@ -65,10 +65,10 @@ struct MpcConfig {
   double tube_radius_m = 50.0;       ///< the box half-width is tube_radius - vehicle width / 2
   double attitude_limit_deg = 30.0;  ///< |roll|, |pitch| bound; <= 0: none
   double attitude_weight_per_rad = 1e5;
-  /// Solver passes per step. The largest count a flight's QPs needed in the wind campaign
-  /// (README "The failsafe ladder") was 159 passes; the cap leaves three times that. A pass is
-  /// about 2.5 us on the host and 40k instructions on the Cortex-M7, so the capped worst case
-  /// still fits the period many times over.
+  /// Solver passes per step. The largest count a flight's QPs needed in the wind campaigns
+  /// (README "The solver on the failure path") was 327 passes (15 m/s, gusts, at a corner);
+  /// the cap leaves 1.5 times that. A pass is about 2.2 us on the host; a 500-pass step is
+  /// estimated at about 72 ms on a 480 MHz Cortex-M7, still inside the 100 ms period.
   int max_iterations = 500;
   /// Offset-free tracking: a constant acceleration disturbance (wind, the lift lost when
   /// tilted, model error) is estimated from the one-step prediction error of the velocity,

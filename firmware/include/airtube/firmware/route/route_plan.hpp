@@ -58,6 +58,9 @@ bool landedAt(const Point3& stop, const Point3& position_m, const Point3& veloci
 
 /// Height above the ground (m) below which a slow vehicle is on the ground.
 inline constexpr double kTouchdownHeightM = 0.3;
+/// A touchdown counts from this long before the plan's landing time (s): the reference is then
+/// within about a metre of the ground, and a vehicle that a gust set down early has landed.
+inline constexpr double kTouchdownEarlyS = 2.0;
 
 /// The landing test at a stop: landedAt() within `tolerance_m`, or on the ground (below
 /// kTouchdownHeightM, slower than max_speed_mps) within `box_half_m` of the stop on each
