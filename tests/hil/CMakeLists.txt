@@ -2,3 +2,7 @@ airtube_add_test(airtube_hil_tests SOURCES test_esc_model.cpp LIBS airtube_hil)
 
 # The flight computer's LCM node in one process over memq:// (no network).
 airtube_add_test(airtube_fc_node_tests SOURCES test_fc_node.cpp LIBS airtube_fc_node)
+
+# The ESC bridge's LCM node in one process over memq://.
+airtube_add_test(airtube_bridge_node_tests SOURCES test_bridge_node.cpp
+                 LIBS airtube_hil airtube_lcm_bus)

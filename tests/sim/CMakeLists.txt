@@ -6,3 +6,6 @@ airtube_add_test(airtube_sim_tests
     test_wind.cpp
   LIBS airtube_sim
 )
+
+# The simulator's LCM node in one process over memq://.
+airtube_add_test(airtube_sim_node_tests SOURCES test_sim_node.cpp LIBS airtube_sim airtube_lcm_bus)

@@ -1,0 +1,385 @@
+#pragma once
+/// @file
+/// The ESC bridge's LCM node: decodes the flight computer's four DShot600 words as four ESCs
+/// would (checksum, arming, signal loss, thrust curve with a first-order lag), publishes the
+/// motor forces to the simulator and KISS-style telemetry back; faults can be injected. In
+/// lockstep a command sent again for the same step gets the same forces without advancing the
+/// ESCs; in real time the ESCs run on the bridge's own clock. A library (header only), so that
+/// its repeat, stale, restart and arming handling is tested in one process over memq://.
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <lcm/lcm-cpp.hpp>
+#include <random>
+#include <string>
+#include <thread>
+
+#include "airtube/esc_command_t.hpp"
+#include "airtube/esc_telemetry_t.hpp"
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/esc_model.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/motor_forces_t.hpp"
+
+namespace airtube::hil {
+
+struct BridgeOptions {
+  std::string url = kDefaultLcmUrl;
+  std::string prefix = kDefaultPrefix;
+  double period_s = 0.1;
+  double drop_rate = 0;     ///< share of messages dropped, in and out
+  double corrupt_rate = 0;  ///< share of DShot words with one bit flipped
+  double latency_ms = 0;    ///< added before every publication
+  int stop_motor = 0;       ///< 1..4: this motor stops at stop_at_s (0: none)
+  double stop_at_s = 0;
+  std::uint64_t seed = 1;
+  double idle_timeout_s = 30;
+  bool quiet = false;
+  /// Real time: the ESCs run on the bridge's own clock. Frames are taken at their wall time,
+  /// forces go out with every command and, when commands stop, every period on the bridge's
+  /// timer, so the 250 ms signal-loss cut happens whether or not anything arrives.
+  bool realtime = false;
+};
+
+using WallClock = std::chrono::steady_clock;
+inline double wallS() {
+  return std::chrono::duration<double>(WallClock::now().time_since_epoch()).count();
+}
+
+class EscBridgeNode {
+ public:
+  EscBridgeNode(lcm::LCM& lcm, const BridgeOptions& o) : lcm_(lcm), o_(o), rng_(o.seed) {
+    const Channels ch{o.prefix};
+    lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
+    lcm_.subscribe(ch.heartbeat("SIM"), &EscBridgeNode::onSimHeartbeat, this);
+    forces_channel_ = ch.motorForces();
+    telemetry_channel_ = ch.escTelemetry();
+    heartbeat_channel_ = ch.heartbeat("HIL");
+    boot_id_ = wallUtime();
+  }
+
+  /// One turn of the loop without the idle timeout (tests drive the node with it): LCM for at
+  /// most wait_ms, then the bridge's own clock in real time. Returns the messages handled.
+  int spinOnce(int wait_ms) {
+    const int handled = lcm_.handleTimeout(wait_ms);
+    if (o_.realtime) clockTick(wallS());
+    return handled;
+  }
+  const EscBridgeModel& escs() const { return escs_; }
+  std::int64_t staleCommands() const { return stale_; }
+  std::int64_t droppedCommands() const { return dropped_; }
+  std::int64_t commandResyncs() const { return resyncs_; }
+  std::int64_t simulatorRestarts() const { return sim_restarts_; }
+
+  int run() {
+    auto last_traffic = std::chrono::steady_clock::now();
+    auto last_beat = last_traffic - std::chrono::seconds(2);
+    while (!done_) {
+      if (poll_ && !poll_()) {
+        heartbeat(ProcessState::kFailed);
+        return 3;
+      }
+      const int handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime ? 10 : 100));
+      if (o_.realtime) clockTick(wallS());
+      if (handled < 0) {
+        std::cerr << "airtube-hil: LCM error on " << o_.url << "\n";
+        return 3;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (handled > 0) last_traffic = now;
+      if (now - last_beat > std::chrono::seconds(1)) {
+        heartbeat(ProcessState::kRunning);
+        last_beat = now;
+      }
+      if (std::chrono::duration<double>(now - last_traffic).count() > o_.idle_timeout_s) {
+        std::cerr << "airtube-hil: no message for " << o_.idle_timeout_s
+                  << " s; is airtube-sim running on " << o_.url << "?\n";
+        heartbeat(ProcessState::kFailed);
+        return 3;
+      }
+    }
+    heartbeat(ProcessState::kFinished);
+    if (!o_.quiet) {
+      const auto& c = totals();
+      std::fprintf(
+          stderr,
+          "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
+          "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
+          "messages dropped (%lld undecodable), %lld injected drops; worst cut %.3f s "
+          "after the last valid frame (wall clock)\n",
+          static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
+          static_cast<long long>(c.commands_ignored), static_cast<long long>(c.throttle_disarmed),
+          static_cast<long long>(c.signal_loss_cuts), static_cast<long long>(dropped_ + stale_),
+          static_cast<long long>(dropped_), static_cast<long long>(injected_drops_), worst_cut_s_);
+    }
+    return 0;
+  }
+
+ private:
+  bool chance(double p) { return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
+
+  EscCounters totals() const {
+    EscCounters t;
+    for (int i = 0; i < 4; ++i) {
+      const auto& c = escs_.esc(i).counters();
+      t.frames_ok += c.frames_ok;
+      t.bad_checksum += c.bad_checksum;
+      t.commands_ignored += c.commands_ignored;
+      t.throttle_disarmed += c.throttle_disarmed;
+      t.signal_loss_cuts += c.signal_loss_cuts;
+      t.telemetry_requests += c.telemetry_requests;
+    }
+    return t;
+  }
+
+  template <typename Msg>
+  void publishWithFaults(const std::string& channel, const Msg& msg) {
+    if (o_.latency_ms > 0) {
+      std::this_thread::sleep_for(
+          std::chrono::microseconds(static_cast<long>(o_.latency_ms * 1e3)));
+    }
+    if (chance(o_.drop_rate)) {
+      ++injected_drops_;
+      return;
+    }
+    lcm_.publish(channel, &msg);
+  }
+
+  void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (chance(o_.drop_rate)) {
+      ++injected_drops_;
+      return;
+    }
+    airtube::esc_command_t cmd;
+    if (!decodeChecked(rbuf, cmd)) {
+      ++dropped_;
+      return;
+    }
+    processCommand(cmd);
+  }
+
+ public:
+  /// Runs one command through the ESCs and publishes the forces (and telemetry). Used for LCM
+  /// commands and, in serial mode, for the firmware's commands.
+  void processCommand(const airtube::esc_command_t& cmd) {
+    if (o_.realtime) {
+      realtimeCommand(cmd);
+      return;
+    }
+    if (have_last_ && cmd.seq == last_seq_) {  // a retry: the same answer, the ESCs not advanced
+      publishWithFaults(forces_channel_, last_forces_);
+      return;
+    }
+    if (olderThanLast(cmd)) return;
+    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
+      ++dropped_;  // not on the control grid: not a command of this system
+      return;
+    }
+    const double t_s = static_cast<double>(cmd.state_utime / period_us) * o_.period_s;
+    escs_.onFrames(wordsOnTheWire(cmd), t_s);
+    const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
+    ++commands_;
+    airtube::motor_forces_t out{};
+    out.utime = cmd.state_utime;
+    out.seq = out_seq_++;
+    out.command_seq = cmd.seq;
+    for (int i = 0; i < 4; ++i) {
+      const bool stopped = o_.stop_motor == i + 1 && t_s >= o_.stop_at_s;
+      out.force_n[i] = stopped ? 0.0 : f[static_cast<std::size_t>(i)];
+      out.motor_running[i] = !stopped && escs_.esc(i).armed();
+    }
+    last_forces_ = out;
+    last_seq_ = cmd.seq;
+    have_last_ = true;
+    // Telemetry first: on loopback it then reaches the flight computer before the next state,
+    // which the simulator sends only after these forces (so re-arming stays deterministic).
+    // KISS telemetry answers a request (the telemetry bit of a frame); the flight computer asks
+    // every tenth command, which keeps the message rate down for the logger.
+    bool requested = false;
+    for (int i = 0; i < 4; ++i) requested = escs_.esc(i).takeTelemetryRequest() || requested;
+    if (requested) publishTelemetry(cmd.state_utime);
+    if (before_forces_) before_forces_(cmd.state_utime, armedMask());
+    publishWithFaults(forces_channel_, out);
+  }
+
+  std::uint8_t armedMask() const {
+    int m = 0;
+    for (int i = 0; i < 4; ++i) m |= escs_.esc(i).armed() ? (1 << i) : 0;
+    return static_cast<std::uint8_t>(m);
+  }
+  /// Serial mode: called with the ESCs' arming before the forces go out.
+  std::function<void(std::int64_t, std::uint8_t)> before_forces_;
+  /// Serial mode: polled every loop turn with the LCM wait; returns false to stop with an error.
+  std::function<bool()> poll_;
+  lcm::LCM& lcm() { return lcm_; }
+
+ private:
+  /// The four DShot words as the ESCs receive them: with --corrupt-rate, one bit flipped.
+  std::array<std::uint16_t, 4> wordsOnTheWire(const airtube::esc_command_t& cmd) {
+    std::array<std::uint16_t, 4> words{};
+    for (int i = 0; i < 4; ++i) {
+      words[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cmd.dshot[i]);
+      if (chance(o_.corrupt_rate)) {
+        const int bit = std::uniform_int_distribution<int>(0, 15)(rng_);
+        words[static_cast<std::size_t>(i)] ^= static_cast<std::uint16_t>(1u << bit);
+      }
+    }
+    return words;
+  }
+
+  /// A command older than the last one taken is dropped and counted; but three in a row that
+  /// agree among themselves (not decreasing) re-anchor the sequence, so that a stray newer
+  /// command (e.g. the flight computer's failsafe for a simulator run that has just ended)
+  /// cannot lock the bridge out.
+  bool olderThanLast(const airtube::esc_command_t& cmd) {
+    if (!have_last_ || cmd.seq >= last_seq_) {
+      older_streak_ = 0;
+      return false;
+    }
+    older_streak_ = (older_streak_ > 0 && cmd.seq >= older_last_seq_) ? older_streak_ + 1 : 1;
+    older_last_seq_ = cmd.seq;
+    if (older_streak_ >= 3) {
+      older_streak_ = 0;
+      have_last_ = false;
+      ++resyncs_;
+      return false;
+    }
+    ++stale_;
+    return true;
+  }
+
+  /// Real time: the frames are taken at their wall time (a command sent again for the same
+  /// state is a new frame on the wire too); the forces of the next period go out at once.
+  void realtimeCommand(const airtube::esc_command_t& cmd) {
+    if (olderThanLast(cmd)) return;
+    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
+      ++dropped_;
+      return;
+    }
+    const double now = wallS();
+    if (clock_start_s_ < 0) clock_start_s_ = now;
+    const std::array<std::uint16_t, 4> words = wordsOnTheWire(cmd);
+    const double t = now - clock_start_s_;
+    for (int i = 0; i < 4; ++i) {
+      if (escs_.esc(i).onFrame(words[static_cast<std::size_t>(i)], t)) last_valid_frame_s_[i] = t;
+    }
+    ++commands_;
+    last_seq_ = cmd.seq;
+    have_last_ = true;
+    latest_utime_ = cmd.state_utime;
+    bool requested = false;
+    for (int i = 0; i < 4; ++i) requested = escs_.esc(i).takeTelemetryRequest() || requested;
+    if (requested) publishTelemetry(cmd.state_utime);
+    advanceAndPublish(t, cmd.seq);
+  }
+
+  /// Real time: the bridge's own clock. A period without commands still advances the ESCs (and
+  /// so cuts a motor whose frames stopped) and publishes the forces.
+  void clockTick(double now) {
+    if (clock_start_s_ < 0) return;  // nothing commanded yet
+    const double t = now - clock_start_s_;
+    if (t >= model_until_s_) advanceAndPublish(model_until_s_, last_seq_);
+  }
+
+  void advanceAndPublish(double t, std::int64_t command_seq) {
+    std::array<bool, 4> armed_before{};
+    for (int i = 0; i < 4; ++i) armed_before[static_cast<std::size_t>(i)] = escs_.esc(i).armed();
+    const std::array<double, 4> f = escs_.advance(t, o_.period_s);
+    model_until_s_ = t + o_.period_s;
+    airtube::motor_forces_t out{};
+    out.utime = latest_utime_;
+    out.seq = out_seq_++;
+    out.command_seq = command_seq;
+    for (int i = 0; i < 4; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const bool stopped = o_.stop_motor == i + 1 && latest_utime_ * 1e-6 >= o_.stop_at_s;
+      out.force_n[i] = stopped ? 0.0 : f[u];
+      out.motor_running[i] = !stopped && escs_.esc(i).armed();
+      if (armed_before[u] && !escs_.esc(i).armed()) {
+        // Cut on signal loss: measured from the last valid frame to these zero forces.
+        // Measured on the wall clock at the publication of the zero forces.
+        const double since = (wallS() - clock_start_s_) - last_valid_frame_s_[i];
+        if (since > worst_cut_s_) worst_cut_s_ = since;
+        std::fprintf(stderr, "airtube-hil: ESC %d cut %.3f s after its last valid frame\n", i + 1,
+                     since);
+        out.force_n[i] = 0.0;  // the cut is at the start of this period
+      }
+    }
+    last_forces_ = out;
+    publishWithFaults(forces_channel_, out);
+  }
+
+  void publishTelemetry(std::int64_t utime) {
+    airtube::esc_telemetry_t t{};
+    t.utime = utime;
+    t.seq = telemetry_seq_++;
+    for (int i = 0; i < 4; ++i) {
+      Esc& esc = escs_.esc(i);
+      const EscTelemetry v = esc.telemetry();
+      t.erpm[i] = v.erpm_hundreds * 100;
+      t.temperature_c[i] = v.temperature_c;
+      t.voltage_v[i] = v.voltage_cv / 100.0;
+      t.current_a[i] = v.current_ca / 100.0;
+      t.consumption_mah[i] = v.consumption_mah;
+      t.armed[i] = esc.armed();
+    }
+    const EscCounters c = totals();
+    t.frames_ok = c.frames_ok;
+    t.bad_checksum = c.bad_checksum;
+    t.commands_ignored = c.commands_ignored;
+    t.throttle_disarmed = c.throttle_disarmed;
+    t.signal_loss_cuts = c.signal_loss_cuts;
+    t.messages_dropped = dropped_ + stale_;
+    lcm_.publish(telemetry_channel_, &t);
+  }
+
+  void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::heartbeat_t hb;
+    if (!decodeChecked(rbuf, hb)) {
+      ++dropped_;
+      return;
+    }
+    if (sim_boot_id_ != 0 && hb.boot_id != sim_boot_id_) {
+      // The simulator restarted: its flight starts again, with ESCs that are off.
+      escs_ = EscBridgeModel();
+      have_last_ = false;
+      ++sim_restarts_;
+      std::fprintf(stderr, "airtube-hil: the simulator restarted; ESCs reset\n");
+    }
+    sim_boot_id_ = hb.boot_id;
+    if (hb.state == static_cast<std::int8_t>(ProcessState::kFinished) ||
+        hb.state == static_cast<std::int8_t>(ProcessState::kFailed)) {
+      done_ = true;
+    }
+  }
+
+  void heartbeat(ProcessState state) {
+    publishHeartbeat(lcm_, heartbeat_channel_, Process::kBridge, state, last_forces_.utime,
+                     heartbeat_seq_, boot_id_);
+  }
+
+  lcm::LCM& lcm_;
+  BridgeOptions o_;
+  std::mt19937_64 rng_;
+  EscBridgeModel escs_;
+  std::string forces_channel_, telemetry_channel_, heartbeat_channel_;
+  airtube::motor_forces_t last_forces_{};
+  std::int64_t last_seq_ = -1, out_seq_ = 0, telemetry_seq_ = 0, heartbeat_seq_ = 0;
+  std::int64_t commands_ = 0, dropped_ = 0, stale_ = 0, injected_drops_ = 0, boot_id_ = 0;
+  std::int64_t sim_boot_id_ = 0, sim_restarts_ = 0;
+  bool have_last_ = false;
+  bool done_ = false;
+  // Real time (own clock): wall seconds since the first command.
+  double clock_start_s_ = -1, model_until_s_ = 0, worst_cut_s_ = 0;
+  double last_valid_frame_s_[4] = {0, 0, 0, 0};
+  int older_streak_ = 0;
+  std::int64_t older_last_seq_ = 0, resyncs_ = 0;
+  std::int64_t latest_utime_ = 0;
+};
+
+}  // namespace airtube::hil

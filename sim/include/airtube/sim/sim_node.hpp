@@ -1,0 +1,302 @@
+#pragma once
+/// @file
+/// The simulator's LCM node: the nonlinear plant publishing the vehicle state every control
+/// period (with its run id, new at every start) and, in lockstep, advancing only after the
+/// motor forces for that state have arrived (asking again after retry_ms); in real time on the
+/// wall clock with the latest forces. Forces that are NaN, negative or above the motor range
+/// are refused and counted; duplicates and old answers are ignored. A library (header only), so
+/// that it is tested in one process over memq://.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <lcm/lcm-cpp.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/lcm_translate.hpp"
+#include "airtube/motor_forces_t.hpp"
+#include "airtube/sim/nonlinear_plant.hpp"
+#include "airtube/sim/wind.hpp"
+#include "airtube/vehicle_state_t.hpp"
+
+namespace airtube::sim {
+
+using Clock = std::chrono::steady_clock;
+
+struct SimOptions {
+  std::string url = airtube::hil::kDefaultLcmUrl;
+  std::string prefix = airtube::hil::kDefaultPrefix;
+  double period_s = 0.1;
+  double max_time_s = 3600;
+  double step_timeout_s = 10;   ///< wall time to wait for the forces of one state
+  double retry_ms = 50;         ///< the state is published again after this long without forces
+  double start_timeout_s = 20;  ///< wall time to wait for the other two processes
+  std::string inertia = "table1";
+  bool realtime = false;   ///< run on the wall clock instead of lockstep
+  double max_rate_hz = 0;  ///< lockstep: at most this many steps a wall second (0: no limit)
+  WindConfig wind;
+  bool quiet = false;
+};
+
+class SimulatorNode {
+ public:
+  SimulatorNode(lcm::LCM& lcm, const SimOptions& o, const Params& params)
+      : lcm_(lcm), o_(o), plant_(params, PlantConfig{}), wind_(o.wind) {
+    const airtube::hil::Channels ch{o.prefix};
+    state_channel_ = ch.state();
+    heartbeat_channel_ = ch.heartbeat("SIM");
+    lcm_.subscribe(ch.motorForces(), &SimulatorNode::onForces, this);
+    lcm_.subscribe(ch.heartbeat("FC"), &SimulatorNode::onFcHeartbeat, this);
+    lcm_.subscribe(ch.heartbeat("HIL"), &SimulatorNode::onHilHeartbeat, this);
+    period_us_ = static_cast<std::int64_t>(o.period_s * 1e6 + 0.5);
+    boot_id_ = airtube::hil::wallUtime();
+  }
+
+  std::int64_t retries() const { return retries_; }
+  std::int64_t dropped() const { return dropped_; }
+  const NonlinearPlant& plant() const { return plant_; }
+
+  int run() {
+    if (!waitForPeers()) return 3;
+    plant_.reset(State::Zero(), 0.0);
+    const auto wall_start = Clock::now();
+    std::int64_t k = 0;
+    const auto max_steps = static_cast<std::int64_t>(std::ceil(o_.max_time_s / o_.period_s));
+    int result = 0;
+    if (o_.realtime) return runRealtime(wall_start, max_steps);
+    for (; k <= max_steps; ++k) {
+      const std::int64_t utime = airtube::hil::stepUtime(k, period_us_);
+      publishState(utime);
+      if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
+        heartbeat(airtube::hil::ProcessState::kRunning, utime);
+      }
+      if (!waitForForces(utime)) {
+        result = 3;
+        break;
+      }
+      if (fc_finished_) break;
+      if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
+      plant_.advance(forces_, o_.period_s);
+      if (o_.max_rate_hz > 0) {
+        // Pace the lockstep so that lcm-logger, which nobody waits for, keeps up.
+        const auto due = wall_start + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>((k + 1) / o_.max_rate_hz));
+        std::this_thread::sleep_until(due);
+      }
+    }
+    if (result == 0 && !fc_finished_) {
+      std::cerr << "airtube-sim: stopped at the time limit of " << o_.max_time_s
+                << " s without the flight computer finishing\n";
+      result = 4;
+    }
+    const std::int64_t end_utime = airtube::hil::stepUtime(k, period_us_);
+    for (int i = 0; i < 3; ++i) {  // repeated: a heartbeat may be dropped
+      heartbeat(
+          result == 0 ? airtube::hil::ProcessState::kFinished : airtube::hil::ProcessState::kFailed,
+          end_utime);
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    if (!o_.quiet) {
+      std::fprintf(stderr,
+                   "airtube-sim: %lld steps, %.1f s simulated in %.2f s wall (x%.0f real time), "
+                   "%lld state retries, %lld messages dropped\n",
+                   static_cast<long long>(k), k * o_.period_s, wall,
+                   wall > 0 ? k * o_.period_s / wall : 0.0, static_cast<long long>(retries_),
+                   static_cast<long long>(dropped_));
+    }
+    return result;
+  }
+
+ private:
+  /// Real time: one period of wall clock per step; the forces applied are the latest that have
+  /// arrived (as ESCs hold their last command); a step whose own answer is late counts as a miss.
+  int runRealtime(Clock::time_point wall_start, std::int64_t max_steps) {
+    std::int64_t k = 0, misses = 0, clock_resets = 0;
+    std::vector<double> latency_ms;
+    const auto period = std::chrono::duration<double>(o_.period_s);
+    for (; k <= max_steps && !fc_finished_; ++k) {
+      const std::int64_t utime = airtube::hil::stepUtime(k, period_us_);
+      wanted_utime_ = utime;
+      answered_ = false;
+      state_sent_ = Clock::now();
+      publishState(utime);
+      if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
+        heartbeat(airtube::hil::ProcessState::kRunning, utime);
+      }
+      auto tick_end =
+          wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
+      if (Clock::now() > tick_end) {
+        // Behind by more than a period (the process was paused or starved): start the clock
+        // again from now instead of bursting through the missed periods.
+        ++clock_resets;
+        wall_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(period * double(k));
+        tick_end = wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
+      }
+      while (!fc_finished_) {
+        const auto left =
+            std::chrono::duration<double, std::milli>(tick_end - Clock::now()).count();
+        if (left <= 0) break;
+        lcm_.handleTimeout(static_cast<int>(left) + 1);
+      }
+      if (answered_) {
+        latency_ms.push_back(answer_latency_ms_);
+      } else {
+        ++misses;
+      }
+      if (fc_finished_) break;
+      if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
+      plant_.advance(forces_, o_.period_s);
+    }
+    const std::int64_t end_utime = airtube::hil::stepUtime(k, period_us_);
+    const int result = fc_finished_ ? 0 : 4;
+    for (int i = 0; i < 3; ++i) {
+      heartbeat(
+          result == 0 ? airtube::hil::ProcessState::kFinished : airtube::hil::ProcessState::kFailed,
+          end_utime);
+    }
+    std::sort(latency_ms.begin(), latency_ms.end());
+    auto pct = [&](double p) {
+      return latency_ms.empty() ? 0.0
+                                : latency_ms[static_cast<std::size_t>(p * (latency_ms.size() - 1))];
+    };
+    if (!o_.quiet) {
+      std::fprintf(stderr,
+                   "airtube-sim: real time: %lld steps (%.1f s), %s; state-to-forces latency "
+                   "median %.2f ms, p99 %.2f ms, max %.2f ms; %lld steps without their own "
+                   "answer within the period; %lld clock resets; %lld messages dropped\n",
+                   static_cast<long long>(k), k * o_.period_s,
+                   fc_finished_ ? "the flight computer finished" : "time limit", pct(0.5),
+                   pct(0.99), pct(1.0), static_cast<long long>(misses),
+                   static_cast<long long>(clock_resets), static_cast<long long>(dropped_));
+    }
+    return result;
+  }
+
+  bool waitForPeers() {
+    const auto start = Clock::now();
+    while (!(fc_seen_ && hil_seen_)) {
+      heartbeat(airtube::hil::ProcessState::kStarting, 0);
+      lcm_.handleTimeout(100);
+      if (std::chrono::duration<double>(Clock::now() - start).count() > o_.start_timeout_s) {
+        std::cerr << "airtube-sim: no heartbeat within " << o_.start_timeout_s << " s from "
+                  << (fc_seen_ ? "" : "airtube-fc ") << (hil_seen_ ? "" : "airtube-hil ") << "on "
+                  << o_.url << " (prefix " << o_.prefix << ")\n";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool waitForForces(std::int64_t utime) {
+    const auto start = Clock::now();
+    auto last_send = start;
+    have_forces_ = false;
+    wanted_utime_ = utime;
+    while (!have_forces_ && !fc_finished_) {
+      lcm_.handleTimeout(static_cast<int>(o_.retry_ms / 4) + 1);
+      if (have_forces_ || fc_finished_) break;
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - start).count() > o_.step_timeout_s) {
+        std::cerr << "airtube-sim: no motor forces for t = " << utime * 1e-6 << " s within "
+                  << o_.step_timeout_s << " s; is airtube-hil running?\n";
+        return false;
+      }
+      if (std::chrono::duration<double, std::milli>(now - last_send).count() > o_.retry_ms) {
+        publishState(utime);  // the state or its answer was lost: ask again
+        ++retries_;
+        last_send = now;
+      }
+    }
+    return true;
+  }
+
+  void publishState(std::int64_t utime) {
+    const State& x = plant_.state();
+    airtube::vehicle_state_t m{};
+    m.utime = utime;
+    m.seq = state_seq_++;
+    m.boot_id = boot_id_;  // the flight computer recognises a restart by it
+    airtube::hil::fillState(x, m);
+    m.on_ground = plant_.onGround();
+    lcm_.publish(state_channel_, &m);
+  }
+
+  void onForces(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::motor_forces_t m;
+    if (!airtube::hil::decodeChecked(rbuf, m)) {
+      ++dropped_;
+      return;
+    }
+    if (o_.realtime) {
+      // The latest command holds, as on real ESCs; only an older one is ignored.
+      if (m.utime < last_forces_utime_) return;
+    } else if (m.utime != wanted_utime_ || have_forces_) {
+      return;  // an old answer or a duplicate
+    }
+    Forces f;
+    for (int i = 0; i < 4; ++i) f(i) = m.force_n[i];
+    if (!f.allFinite() || f.minCoeff() < 0 ||
+        f.maxCoeff() > plant_.params().motor_force_max_n + 1) {
+      ++dropped_;  // never applied: the plant's boundary would refuse it
+      return;
+    }
+    forces_ = f;
+    have_forces_ = true;
+    last_forces_utime_ = m.utime;
+    if (o_.realtime && m.utime == wanted_utime_ && !answered_) {
+      answered_ = true;
+      answer_latency_ms_ =
+          std::chrono::duration<double, std::milli>(Clock::now() - state_sent_).count();
+    }
+  }
+
+  void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::heartbeat_t hb;
+    if (!airtube::hil::decodeChecked(rbuf, hb)) {
+      ++dropped_;
+      return;
+    }
+    fc_seen_ = true;
+    if (hb.state == static_cast<std::int8_t>(airtube::hil::ProcessState::kFinished) &&
+        (hb.utime == wanted_utime_ ||
+         (o_.realtime && hb.utime >= 0 && hb.utime <= wanted_utime_))) {
+      fc_finished_ = true;
+    }
+  }
+
+  void onHilHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    airtube::heartbeat_t hb;
+    if (!airtube::hil::decodeChecked(rbuf, hb)) {
+      ++dropped_;
+      return;
+    }
+    hil_seen_ = true;
+  }
+
+  void heartbeat(airtube::hil::ProcessState state, std::int64_t utime) {
+    airtube::hil::publishHeartbeat(lcm_, heartbeat_channel_, airtube::hil::Process::kSim, state,
+                                   utime, heartbeat_seq_, boot_id_);
+  }
+
+  lcm::LCM& lcm_;
+  SimOptions o_;
+  NonlinearPlant plant_;
+  Wind wind_;
+  std::string state_channel_, heartbeat_channel_;
+  std::int64_t period_us_ = 100000, wanted_utime_ = -1;
+  std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
+  Forces forces_ = Forces::Zero();
+  bool have_forces_ = false, fc_finished_ = false, fc_seen_ = false, hil_seen_ = false;
+  std::int64_t last_forces_utime_ = -1;
+  bool answered_ = false;
+  double answer_latency_ms_ = 0;
+  Clock::time_point state_sent_{};
+};
+
+}  // namespace airtube::sim

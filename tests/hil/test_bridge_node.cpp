@@ -1,0 +1,110 @@
+// The ESC bridge's LCM node in one process over memq://: arming, a repeated command answered
+// without advancing the ESCs, older commands dropped (and the re-anchoring that keeps a stray
+// newer one from locking the bridge out), and the ESCs reset on a simulator restart.
+#include <catch2/catch.hpp>
+#include <lcm/lcm-cpp.hpp>
+#include <vector>
+
+#include "airtube/firmware/esc/dshot.hpp"
+#include "airtube/hil/esc_bridge_node.hpp"
+
+using namespace airtube;
+
+namespace {
+
+struct Heard {
+  std::vector<airtube::motor_forces_t> forces;
+  void on(const lcm::ReceiveBuffer*, const std::string&, const airtube::motor_forces_t* m) {
+    forces.push_back(*m);
+  }
+};
+
+struct Fixture {
+  lcm::LCM lcm{"memq://"};
+  hil::Channels ch{"BRIDGE_TEST_"};
+  Heard heard;
+  hil::BridgeOptions options;
+  hil::EscBridgeNode* node = nullptr;
+  Fixture() {
+    REQUIRE(lcm.good());
+    options.prefix = ch.prefix;
+    options.quiet = true;
+    lcm.subscribe(ch.motorForces(), &Heard::on, &heard);
+    node = new hil::EscBridgeNode(lcm, options);
+  }
+  ~Fixture() { delete node; }
+  Fixture(const Fixture&) = delete;
+  Fixture& operator=(const Fixture&) = delete;
+  void spin() {
+    for (int i = 0; i < 10; ++i) {
+      if (node->spinOnce(0) <= 0) break;
+    }
+  }
+  /// A command for step k: all four ESCs at `value` (0: stop, 48..2047: throttle).
+  void command(std::int64_t k, std::uint16_t value) {
+    airtube::esc_command_t c{};
+    c.utime = k * 100000;
+    c.state_utime = c.utime;
+    c.seq = k;
+    for (int i = 0; i < 4; ++i)
+      c.dshot[i] = static_cast<std::int16_t>(esc::encodeDshot(value, false));
+    c.armed = value >= esc::kDshotMinThrottle;
+    lcm.publish(ch.escCommand(), &c);
+    spin();
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the bridge arms, answers repeats without advancing, drops older commands", "[bridge]") {
+  Fixture f;
+  // Throttle before arming: ignored. Then 0.3 s of stops arm the ESCs.
+  f.command(0, 1000);
+  REQUIRE(f.heard.forces.size() == 1);
+  CHECK(f.heard.forces[0].force_n[0] == 0.0);
+  CHECK(f.node->escs().esc(0).counters().throttle_disarmed == 1);
+  for (int k = 1; k <= 4; ++k) f.command(k, 0);
+  CHECK(f.node->escs().esc(0).armed());
+  f.command(5, 1500);
+  f.command(6, 1500);
+  REQUIRE(f.heard.forces.size() == 7);
+  const double spun_up = f.heard.forces[6].force_n[0];
+  CHECK(spun_up > f.heard.forces[5].force_n[0]);  // the first-order lag
+  // The same command again (a retry): the same forces, the motors not advanced.
+  f.command(6, 1500);
+  REQUIRE(f.heard.forces.size() == 8);
+  CHECK(f.heard.forces[7].force_n[0] == spun_up);
+  CHECK(f.heard.forces[7].utime == 600000);
+  // An older command: dropped and counted, no answer.
+  f.command(3, 1500);
+  CHECK(f.heard.forces.size() == 8);
+  CHECK(f.node->staleCommands() == 1);
+  // Three older commands that agree (a new run that the bridge has not been told of): the
+  // sequence re-anchors on the third instead of refusing for ever.
+  f.command(3, 1500);
+  f.command(4, 1500);
+  CHECK(f.heard.forces.size() == 9);
+  CHECK(f.node->commandResyncs() == 1);
+}
+
+TEST_CASE("the bridge resets its ESCs when the simulator restarts", "[bridge]") {
+  Fixture f;
+  for (int k = 0; k < 4; ++k) f.command(k, 0);
+  REQUIRE(f.node->escs().esc(2).armed());
+  auto beat = [&](std::int64_t boot) {
+    airtube::heartbeat_t hb{};
+    hb.boot_id = boot;
+    hb.state = static_cast<std::int8_t>(hil::ProcessState::kRunning);
+    f.lcm.publish(f.ch.heartbeat("SIM"), &hb);
+    f.spin();
+  };
+  beat(1);
+  beat(1);
+  CHECK(f.node->simulatorRestarts() == 0);
+  beat(2);  // a new boot id: a new flight, with ESCs that are off
+  CHECK(f.node->simulatorRestarts() == 1);
+  CHECK_FALSE(f.node->escs().esc(2).armed());
+  // The new run's first command (step 0) is taken although the last one was step 3.
+  f.command(0, 0);
+  CHECK(f.heard.forces.back().utime == 0);
+}
