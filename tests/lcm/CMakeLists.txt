@@ -5,7 +5,7 @@ if(AIRTUBE_SANITIZE)
   set(AIRTUBE_LCM_MODES lockstep corruption garbage startup_timeout)
 else()
   set(AIRTUBE_LCM_MODES lockstep determinism corruption drops_latency garbage bridge_restart
-      sim_restart realtime_failsafe forged_state realtime_esc_cut startup_timeout)
+      sim_restart realtime_failsafe realtime_esc_cut startup_timeout)
 endif()
 foreach(mode ${AIRTUBE_LCM_MODES})
   add_test(NAME lcm:${mode}
@@ -26,8 +26,9 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh pil ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
   set_tests_properties(pil:short_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-  # The image's own safety: a forged state, stopped states (its timer), a simulator restart.
-  foreach(mode pil_faults pil_stale pil_sim_restart)
+  # The image's own safety (pil:short_route also refuses a forged state): stopped states (its
+  # own timer), a simulator restart.
+  foreach(mode pil_stale pil_sim_restart)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR})

@@ -26,8 +26,15 @@ clean_flight() {  # completed, no violation, no fallback
 
 case "$mode" in
   lockstep)
+    # With one forged state an hour ahead mid-flight (the sender's run id copied from the link):
+    # the flight computer refuses it, counts it, and the flight completes in the tube.
+    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
+    forge=$!
     fly --out "$work/run"
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
     clean_flight "$work/run"
+    grep -q "states refused: 0 old, 1 ahead" "$work/run/fc.log" ||
+      fail "the forged state was not refused as ahead: $(cat "$work/run/fc.log")"
     [[ -s "$work/run/flight.lcmlog" ]] || fail "no log"
     steps=$(report "$work/run" "['steps']")
     [[ $steps -gt 1000 ]] || fail "only $steps steps"
@@ -107,8 +114,15 @@ case "$mode" in
     # controller to the plant is the quantised DShot word).
     image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
     [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    # With one forged far-future state mid-flight: the image refuses it, and the trajectory is
+    # still the host's to the last bit (a refused state changes nothing).
+    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
+    forge=$!
     fly --out "$work/pil" --pil --fw-image "$image"
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
     clean_flight "$work/pil"
+    grep -q "the firmware refused 1 states" "$work/pil/hil.log" ||
+      fail "the image did not refuse the forged state: $(cat "$work/pil/hil.log")"
     [[ -s "$work/pil/m7_steps.csv" ]] || fail "no step timing"
     grep -q "0 bad CRC, 0 bad length, 0 unknown id, 0 out of order" "$work/pil/hil.log" ||
       fail "link errors: $(cat "$work/pil/hil.log")"
@@ -137,17 +151,6 @@ case "$mode" in
     grep -q "landed after .* 1 simulator restarts" "$work/fc.log" || fail "$(cat "$work/fc.log")"
     grep -q "the simulator restarted; ESCs reset" "$work/hil.log" || fail "$(cat "$work/hil.log")"
     ;;
-  forged_state)
-    # One forged state an hour ahead mid-flight (the sender's run id copied from the link): the
-    # flight computer refuses it, counts it, and the flight completes in the tube.
-    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
-    forge=$!
-    fly --out "$work/run"
-    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
-    clean_flight "$work/run"
-    grep -q "states refused: 0 old, 1 ahead" "$work/run/fc.log" ||
-      fail "the forged state was not refused as ahead: $(cat "$work/run/fc.log")"
-    ;;
   realtime_esc_cut)
     # Real time; the flight computer is killed mid-flight: the bridge, on its own clock, cuts
     # every motor within 250 ms + one period of its last valid frame.
@@ -162,18 +165,6 @@ case "$mode" in
     python3 -c "import sys; sys.exit(0 if 0.25 < $worst <= 0.36 else 1)" ||
       fail "cut $worst s after the last frame (limit 0.25 s + one period)"
     echo "signal-loss cut after $worst s"
-    ;;
-  pil_faults)
-    # Processor in the loop: one forged far-future state mid-flight, refused by the image.
-    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
-    [[ -f "$image" ]] || fail "$image not built"
-    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
-    forge=$!
-    fly --out "$work/forged" --pil --fw-image "$image"
-    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
-    clean_flight "$work/forged"
-    grep -q "the firmware refused 1 states" "$work/forged/hil.log" ||
-      fail "the image did not refuse the forged state: $(cat "$work/forged/hil.log")"
     ;;
   pil_stale)
     # Processor in the loop: the simulator is stopped for 3 s mid-flight. The image's own

@@ -48,11 +48,15 @@ add_test(NAME tools:fly_writes_run_folder
 
 # Strong wind from eight directions on the two-leg route, 5 m tube: every flight lands at every
 # stop, ends disarmed, and nothing moves after the disarm (the script exits 1 otherwise).
+# Release only: under the sanitizers its eight flights take over two minutes and exercise no
+# code the sanitizer build's flight tests do not.
+if(NOT AIRTUBE_SANITIZE)
 add_test(NAME tools:wind_campaign_two_legs
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign
                  --route ${PROJECT_SOURCE_DIR}/tools/routes/short_two_legs.toml --speeds 15
                  --directions 8 --out ${CMAKE_CURRENT_BINARY_DIR}/wind_campaign
                  --program $<TARGET_FILE:airtube-fly>)
+endif()
 add_test(NAME tools:wind_campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign --help)
 # A state gap injected mid-flight: the in-process flight goes to the descent, lands, disarms.
 add_test(NAME tools:fly_stale_gap_lands
