@@ -71,8 +71,7 @@ int main(int argc, char** argv) {
   route::RouteDescription description;
   route::LocalRoute local;
   try {
-    local = route::projectRoute(route::readRouteFile(route_file));
-    description = route::makeRouteDescription(local, route_file);
+    description = route::loadRouteDescription(route_file, local);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fc: " << e.what() << "\n";
     return 2;

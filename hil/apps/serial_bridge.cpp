@@ -142,8 +142,7 @@ bool SerialBridge::start() {
   route::LocalRoute local;
   route::RouteDescription d;
   try {
-    local = route::projectRoute(route::readRouteFile(o_.route_file));
-    d = route::makeRouteDescription(local, o_.route_file);
+    d = route::loadRouteDescription(o_.route_file, local);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-hil: " << e.what() << "\n";
     return false;

@@ -112,8 +112,7 @@ int main(int argc, char** argv) {
   route::LocalRoute local;
   route::RouteDescription description;
   try {
-    local = route::projectRoute(route::readRouteFile(route_file));
-    description = route::makeRouteDescription(local, route_file);
+    description = route::loadRouteDescription(route_file, local);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fly: " << e.what() << "\n";
     return 2;

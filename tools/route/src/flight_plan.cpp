@@ -40,7 +40,13 @@ RouteDescription makeRouteDescription(const LocalRoute& route, const std::string
 void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& plan) {
   const RouteDescription d = makeRouteDescription(route, source);
   const PlanError e = plan.build(d);
-  if (e != PlanError::kOk) throw RouteError(source + ": cannot build the flight plan: " + toString(e));
+  if (e != PlanError::kOk)
+    throw RouteError(source + ": cannot build the flight plan: " + toString(e));
+}
+
+RouteDescription loadRouteDescription(const std::string& file, LocalRoute& local) {
+  local = projectRoute(readRouteFile(file));
+  return makeRouteDescription(local, file);
 }
 
 LocalRoute loadRoute(const std::string& file, RoutePlan& plan) {

@@ -17,6 +17,10 @@ RouteDescription makeRouteDescription(const LocalRoute& route, const std::string
 /// Builds the plan of `route` into `plan`. Throws RouteError with the plan's error.
 void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& plan);
 
+/// Reads, checks and projects a route file into `local` and returns the firmware's description
+/// of it (what the flight computer's core loads). Throws RouteError.
+RouteDescription loadRouteDescription(const std::string& file, LocalRoute& local);
+
 /// Reads, checks and projects a route file and builds its plan. Throws RouteError.
 LocalRoute loadRoute(const std::string& file, RoutePlan& plan);
 
