@@ -93,7 +93,7 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
     ++counters_.no_route_states;
     return false;
   }
-  // A new run of the state source restarts the flight only on the ground: in the air a run id
+  // Another run of the state source restarts the flight only on the ground: in the air a run id
   // change with an airborne state is refused (a restarted simulator starts on the ground; three
   // forged states must not restart a flight in the air, whose first act is the arming sequence).
   Eigen::Matrix<double, 12, 1> xs;
@@ -109,7 +109,7 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   }
   if (!isNewState(v)) return false;
   if (v == IntakeVerdict::kRestart) {
-    // A new run of the state source: the flight starts again from its first state.
+    // Another run of the state source: the flight starts again from its first state.
     ++counters_.restarts;
     phase_ = Phase::kReady;
     route_complete_ = false;

@@ -88,7 +88,7 @@ IntakeVerdict StateIntake::offer(std::int64_t utime_us, std::uint32_t boot_id,
   if (extend(streak_, utime_us, boot_id) && restart_allowed) {
     boot_id_ = boot_id;
     last_utime_ = utime_us;
-    run_start_utime_ = streak_.first_utime;  // the new run's mission time starts at its first state
+    run_start_utime_ = streak_.first_utime;  // that run's mission time starts at its first state
     streak_ = Streak{};
     ++counters_.restarts;
     return IntakeVerdict::kRestart;

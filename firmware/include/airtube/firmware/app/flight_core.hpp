@@ -38,7 +38,7 @@ enum class Phase : std::uint8_t {
   kFlying,       ///< the route (the arming at its start included) or the failsafe ladder
   kGroundIdle,   ///< on the ground at an intermediate stop: idle throttle until the spool-up
   kLanded,       ///< on the ground at the end (route or failsafe): idle, then disarmed
-  kDisarmed,     ///< motors stopped; a new route or a restart of the state source flies again
+  kDisarmed,     ///< motors stopped; another route or a restart of the state source flies again
 };
 const char* toString(Phase p);
 
@@ -57,7 +57,7 @@ const char* toString(Rung r);
 /// A vehicle state as any transport delivers it.
 struct StateSample {
   std::int64_t utime_us = 0;  ///< the source's time of the state
-  std::uint32_t boot_id = 0;  ///< the source's run id (new at each start of the source)
+  std::uint32_t boot_id = 0;  ///< the source's run id (changes at each start of the source)
   double x[12] = {};          ///< position m, velocity m/s, roll pitch yaw rad, rates rad/s
   bool on_ground = false;
 };
@@ -96,14 +96,14 @@ struct CoreCommand {
   Phase phase = Phase::kNoRoute;
   Rung rung = Rung::kDisarmed;
   bool solved = false;     ///< an MPC QP was solved for this command
-  bool from_tick = false;  ///< sent on the core's own clock (no new state)
+  bool from_tick = false;  ///< sent on the core's own clock (no fresh state)
   int leg = 0;
   control::ControlOutput control;  ///< valid when `solved`
 };
 
 /// Counters of everything the core refused or did out of the ordinary.
 struct CoreCounters {
-  std::uint32_t steps = 0;            ///< new states flown
+  std::uint32_t steps = 0;            ///< states flown (not repeats)
   std::uint32_t invalid_states = 0;   ///< NaN or out of range (flown as a fallback)
   std::uint32_t no_route_states = 0;  ///< refused: no route
   std::uint32_t routes_refused = 0;   ///< route loads refused (armed or airborne)
@@ -154,7 +154,7 @@ class FlightCore {
   }
 
   /// A state from the transport, received at now_us (transport clock). Returns true when `out`
-  /// holds a command to send: a new state flown, or a repeat answered again.
+  /// holds a command to send: a fresh state flown, or a repeat answered again.
   bool onState(const StateSample& s, std::uint64_t now_us, CoreCommand& out);
   /// The transport's own clock, at least once a period. Returns true when `out` holds a command
   /// to send because states have stopped (the failsafe on the core's clock): at most one a
@@ -216,7 +216,7 @@ class FlightCore {
   Eigen::Matrix<double, 12, 1> last_valid_x_ = Eigen::Matrix<double, 12, 1>::Zero();
   double last_valid_t_s_ = -1;    ///< mission time of the last valid state; -1: none
   double last_t_s_ = 0;           ///< mission time of the last state flown
-  std::uint64_t last_rx_us_ = 0;  ///< transport time of the last state (new or repeat)
+  std::uint64_t last_rx_us_ = 0;  ///< transport time of the last state (fresh or repeat)
   std::uint64_t stale_since_us_ = 0;
   std::uint64_t last_tick_us_ = 0;  ///< transport time of the last failsafe command
   bool stale_ = false;

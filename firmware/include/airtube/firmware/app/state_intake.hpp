@@ -2,7 +2,7 @@
 /// @file
 /// The flight computer's time and sequence gate for vehicle states, the same on every transport.
 ///
-/// A state carries the source's time (utime, us) and the source's run id (boot id, new at every
+/// A state carries the source's time (utime, us) and the source's run id (boot id, changed at every
 /// start of the simulator or estimator). Rules (README "The flight-computer core"):
 ///  - same run, utime equal to the last accepted: a repeat (answered again, never re-flown);
 ///  - same run, newer than the last and at most `window_ahead_us` ahead of it: accepted;
@@ -20,9 +20,9 @@
 namespace airtube::app {
 
 enum class IntakeVerdict : std::uint8_t {
-  kAccepted = 0,  ///< a new state of the current run
-  kRestart,       ///< a new state that starts a new run (the gate switched to it)
-  kResync,        ///< a new state of the current run after a re-anchoring
+  kAccepted = 0,  ///< a fresh state of the current run
+  kRestart,       ///< a fresh state that starts another run (the gate switched to it)
+  kResync,        ///< a fresh state of the current run after a re-anchoring
   kRepeat,        ///< the last accepted state again
   kOld,           ///< refused: not newer than the last accepted
   kAhead,         ///< refused: further ahead than the window
@@ -53,7 +53,7 @@ class StateIntake {
   StateIntake() = default;
   explicit StateIntake(const Config& c) : config_(c) {}
 
-  /// Judges one state's time and run id; updates the gate. With `restart_allowed` false a new
+  /// Judges one state's time and run id; updates the gate. With `restart_allowed` false another
   /// run id is never confirmed (the caller's veto: e.g. airborne, with a state that is not on
   /// the ground, which no restarted simulator sends).
   IntakeVerdict offer(std::int64_t utime_us, std::uint32_t boot_id, bool restart_allowed = true);

@@ -33,7 +33,7 @@ class EscCommander {
   Frames command(const Eigen::Vector4d& force_n, double t_s, bool telemetry = false);
   /// Frames that stop the motors (landed, disarmed); the next command() arms from scratch.
   Frames stop(bool telemetry = false);
-  /// All four ESCs arm again at the next command (a new flight).
+  /// All four ESCs arm again at the next command (another flight).
   void reset() {
     for (bool& s : started_) s = false;
   }

@@ -15,7 +15,7 @@ namespace airtube::link {
 struct StateMsg {
   static constexpr MessageId kId = MessageId::kState;
   std::int64_t utime = 0;     ///< simulated time, us
-  std::uint32_t boot_id = 0;  ///< the state source's run id (new at each start of the simulator)
+  std::uint32_t boot_id = 0;  ///< the state source's run id (changes at each start of the simulator)
   double x[12] = {};          ///< position, velocity, Euler angles, body rates (SI)
   std::uint8_t on_ground = 0;
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
@@ -40,7 +40,7 @@ struct StatusMsg {
     kHolding = 2,
     kLanded = 4,  ///< disarmed after landing at the route's last stop: the flight is over
     kInputRejected = 8,
-    kFromTick = 16,  ///< sent on the firmware's own timer: no new state arrived (failsafe)
+    kFromTick = 16,  ///< sent on the firmware's own timer: no fresh state arrived (failsafe)
     kFinished = 32,  ///< disarmed, whether the route was completed or not
   };
   std::int64_t state_utime = 0;

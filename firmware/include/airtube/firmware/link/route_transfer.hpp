@@ -15,7 +15,7 @@ RouteLimitsMsg limitsMessage(const route::RouteDescription& d);
 RouteStopMsg stopMessage(const route::RouteDescription& d, int stop);
 RouteViaMsg viaMessage(const route::RouteDescription& d, int stop, int via);
 
-/// Starts a new transfer: the limits, and every stop and via point forgotten.
+/// Starts a transfer: the limits, and every stop and via point forgotten.
 void applyLimits(const RouteLimitsMsg& m, route::RouteDescription& d);
 /// False when the index is outside the firmware's capacity (the message is refused).
 bool applyStop(const RouteStopMsg& m, route::RouteDescription& d);
