@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   std::string profile = "default";
   double tube_radius_m = NAN, attitude_limit_deg = 30.0, landing_tolerance_m = 2.0;
   double idle_timeout_s = 30, stale_limit_s = 0.3;
-  bool quiet = false, realtime = false;
+  bool quiet = false;
   app.add_option("--route", route_file, "route file (TOML)")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
@@ -61,12 +61,8 @@ int main(int argc, char** argv) {
                  "no state for this long (s, wall clock) starts the failsafe descent")
       ->check(CLI::Range(0.05, 10.0))
       ->capture_default_str();
-  app.add_flag("--realtime", realtime,
-               "accepted for the launcher; the node answers every state and runs the core's "
-               "clock in both modes");
   app.add_flag("--quiet", quiet, "no summary");
   CLI11_PARSE(app, argc, argv);
-  (void)realtime;
 
   route::RouteDescription description;
   route::LocalRoute local;

@@ -6,12 +6,6 @@
 
 namespace airtube::fly {
 
-bool landedAt(const route::Point3& stop, const Eigen::Matrix<double, 12, 1>& x,
-              const FlightOptions& options) {
-  return route::landedAt(stop, {x(0), x(1), x(2)}, {x(3), x(4), x(5)}, options.landing_tolerance_m,
-                         options.landed_speed_mps);
-}
-
 namespace {
 
 app::StateSample sampleOf(const sim::State& x, std::int64_t utime_us) {
@@ -53,6 +47,10 @@ FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options,
       core.onTelemetry(c.state_utime, mask);
     }
     return Eigen::Vector4d(f[0], f[1], f[2], f[3]);
+  };
+  auto advancePlant = [&](const Eigen::Vector4d& u) {
+    if (options.wind.enabled()) plant.setExternalForce(wind.force(wind.next(options.period_s)));
+    plant.advance(u, options.period_s);
   };
   int k = 0;
   for (; k <= max_steps; ++k) {
@@ -99,9 +97,7 @@ FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options,
     rec.predicted_soft_violation = cmd.solved ? cmd.control.max_soft_violation_m : 0;
     rec.rung = static_cast<int>(cmd.rung);
     rec.phase = static_cast<int>(cmd.phase);
-    log.max_iterations = std::max(log.max_iterations, rec.iterations);
-    if (options.wind.enabled()) plant.setExternalForce(wind.force(wind.next(options.period_s)));
-    plant.advance(rec.u_n, options.period_s);
+    advancePlant(rec.u_n);
     log.steps.push_back(rec);
     if (progress && k >= next_progress) {
       progress(rec, plan.durationS());
@@ -118,15 +114,13 @@ FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options,
       if (core.onState(sampleOf(plant.state(), (k + j) * period_us), now_us, cmd)) {
         applied = applyCommand(cmd, (k + j) * options.period_s);
       }
-      if (options.wind.enabled()) plant.setExternalForce(wind.force(wind.next(options.period_s)));
-      plant.advance(applied, options.period_s);
+      advancePlant(applied);
       const Eigen::Vector3d p = plant.state().head<3>();
       log.after_landing_max_distance_m =
           std::max(log.after_landing_max_distance_m, (p - at).head<2>().norm());
       log.after_landing_max_height_m = std::max(log.after_landing_max_height_m, p(2));
     }
   }
-  log.core = core.counters();
   log.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return log;

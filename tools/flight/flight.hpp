@@ -65,8 +65,6 @@ struct FlightLog {
   bool has_after_landing = false;
   double after_landing_max_distance_m = 0;
   double after_landing_max_height_m = 0;
-  int max_iterations = 0;  ///< largest QP iteration count of the flight
-  app::CoreCounters core;  ///< what the flight computer counted
 };
 
 /// Progress: called about every 1 % of the plan's duration with the step just taken.
@@ -77,9 +75,5 @@ using ProgressFn = std::function<void(const StepRecord&, double plan_duration_s)
 /// disarmed, or until extra_time_s after the plan's end.
 FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options, sim::Plant& plant,
                     const ProgressFn& progress = {});
-
-/// True when x is on (or within the tolerance of) the ground point of `stop` and slow.
-bool landedAt(const route::Point3& stop, const Eigen::Matrix<double, 12, 1>& x,
-              const FlightOptions& options);
 
 }  // namespace airtube::fly

@@ -137,7 +137,8 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["input_cost"] = r.input_cost;
   j["energy_kwh"] = r.energy_kwh;
   j["solve_us"] = {{"median", r.solve_us.median}, {"p99", r.solve_us.p99}, {"max", r.solve_us.max}};
-  j["qp_iterations"] = {{"mean", r.iterations_mean}, {"max", r.iterations_max}};
+  j["qp_iterations"] = {
+      {"mean", r.iterations_mean}, {"max", r.iterations_max}, {"cap", ctx.iteration_cap}};
   j["fallbacks"] = r.fallbacks;
   j["deadline_misses"] = r.deadline_misses;
   j["entered_hold"] = r.entered_hold;

@@ -25,6 +25,7 @@ struct ReportContext {
   double rotor_disk_area_m2 = 12.566;  ///< a 2 m rotor radius (fits the 3 m arms at 45 deg)
   double air_density_kgpm3 = 1.225;
   double input_cost_r = 10.0;  ///< the paper's R = 10 I on the absolute forces
+  int iteration_cap = control::MpcConfig{}.max_iterations;  ///< the controller's cap (passes)
   FlightOptions options;
 };
 

@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
   ctx.tube_radius_m = config.tube_radius_m;
   ctx.vehicle_width_m = params.vehicle_width_m;
   ctx.attitude_limit_deg = attitude_limit_deg;
+  ctx.iteration_cap = config.max_iterations;
   if (!quiet) {
     std::fprintf(stderr,
                  "airtube-fly: %s, %d stops, %.1f km of path, plan %.0f s; %s plant, %s profile, "

@@ -96,15 +96,15 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   // Another run of the state source restarts the flight only on the ground: in the air a run id
   // change with an airborne state is refused (a restarted simulator starts on the ground; three
   // forged states must not restart a flight in the air, whose first act is the arming sequence).
-  Eigen::Matrix<double, 12, 1> xs;
-  for (int i = 0; i < 12; ++i) xs(i) = s.x[i];
-  const bool restart_allowed = phase_ != Phase::kFlying || (stateValid(xs) && onGround(xs));
+  Eigen::Matrix<double, 12, 1> x;
+  for (int i = 0; i < 12; ++i) x(i) = s.x[i];
+  const bool valid = stateValid(x);
+  const bool restart_allowed = phase_ != Phase::kFlying || (valid && onGround(x));
   const IntakeVerdict v = intake_.offer(s.utime_us, s.boot_id, restart_allowed);
   last_verdict_ = v;
   if (v == IntakeVerdict::kRepeat) {
     last_rx_us_ = now_us;
-    out = last_;
-    out.from_tick = false;
+    out = last_;  // only answers to states are kept there, never the clock's commands
     return true;
   }
   if (!isNewState(v)) return false;
@@ -121,9 +121,6 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   const double t_s =
       static_cast<double>((s.utime_us - intake_.runStartUtime()) / kControlPeriodUs) *
       kControlPeriodS;
-  Eigen::Matrix<double, 12, 1> x;
-  for (int i = 0; i < 12; ++i) x(i) = s.x[i];
-  const bool valid = stateValid(x);
   if (!valid) ++counters_.invalid_states;
   if (stale_) {
     // States are back after a gap: a short one resumes what was flown, a long one descends.

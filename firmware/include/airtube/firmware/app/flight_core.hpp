@@ -65,14 +65,14 @@ struct StateSample {
 /// Tunables of the core (defaults are what every transport flies; README lists them).
 struct CoreConfig {
   StateIntake::Config intake;
-  double stale_limit_s = 0.3;          ///< no state for this long (transport clock): failsafe
-  double stale_resume_s = 2.0;         ///< a shorter gap resumes the route; a longer one descends
-  double hold_max_s = 10.0;            ///< position hold at most this long, then the descent
-  int hold_failures_to_descent = 10;   ///< failed solves in a row in the hold: the descent
-  double open_loop_share = 0.97;       ///< open-loop descent thrust, share of m g (level)
-  double open_loop_max_s = 30.0;       ///< open-loop descent at most this long, then disarmed
-  double touchdown_height_m = 0.3;     ///< on the ground: below this height ...
-  double touchdown_speed_mps = 0.5;    ///< ... and slower than this
+  double stale_limit_s = 0.3;         ///< no state for this long (transport clock): failsafe
+  double stale_resume_s = 2.0;        ///< a shorter gap resumes the route; a longer one descends
+  double hold_max_s = 10.0;           ///< position hold at most this long, then the descent
+  int hold_failures_to_descent = 10;  ///< failed solves in a row in the hold: the descent
+  double open_loop_share = 0.97;      ///< open-loop descent thrust, share of m g (level)
+  double open_loop_max_s = 30.0;      ///< open-loop descent at most this long, then disarmed
+  double touchdown_height_m = route::kTouchdownHeightM;  ///< on the ground: below this ...
+  double touchdown_speed_mps = route::kLandedSpeedMps;   ///< ... and slower than this
   double landed_idle_s = 1.0;          ///< ground idle after the last landing, then disarmed
   double ground_idle_throttle = 0.05;  ///< ground idle: this share of the throttle range
   double spool_up_s = 1.0;             ///< the MPC takes over this long before a take-off
