@@ -5,6 +5,9 @@ add_library(airtube_firmware STATIC
   src/route/route_plan.cpp
   src/esc/dshot.cpp
   src/esc/esc_commander.cpp
+  src/crypto/sha256.cpp
+  src/link/signature.cpp
+  src/link/frame_authenticator.cpp
   src/link/serial_frame.cpp
   src/link/link_messages.cpp
   src/link/route_transfer.cpp

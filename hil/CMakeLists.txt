@@ -27,14 +27,15 @@ target_link_libraries(airtube_hil PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_hil)
 
 # --- the LCM side ------------------------------------------------------------------------------
-add_library(airtube_lcm_bus INTERFACE)
-target_include_directories(airtube_lcm_bus INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(airtube_lcm_bus INTERFACE airtube_lcmtypes)
+add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp)
+target_include_directories(airtube_lcm_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware)
+airtube_strict_warnings(airtube_lcm_bus)
 if(AIRTUBE_SANITIZE)
   # LCM 1.3's C++ header hands its subscription objects through the C library as void*; UBSan's
   # vptr check then reports them as having an invalid vptr in every callback. Everything else
   # (ASan and the rest of UBSan) stays on for the LCM programs.
-  target_compile_options(airtube_lcm_bus INTERFACE -fno-sanitize=vptr)
+  target_compile_options(airtube_lcm_bus PUBLIC -fno-sanitize=vptr)
 endif()
 
 # The flight computer's LCM node (a library, tested in one process over memq://) and program.

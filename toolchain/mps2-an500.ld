@@ -1,15 +1,20 @@
 /* Memory of QEMU's mps2-an500 (Cortex-M7): code at 0x0 (4 MiB), RAM at 0x20000000 (4 MiB).
    No heap: nothing here defines `end` for an sbrk, and the link wraps malloc & co. to nothing.
-   The stack is the last 64 KiB of RAM, painted at start for the high-water mark. */
+   The stack is the last 64 KiB of RAM, painted at start for the high-water mark.
+   The last 4 KiB of code memory is the key slot, written at provisioning (under QEMU by
+   `-device loader`), never by the image: see firmware/board/mps2_an500/key_slot.hpp. */
 ENTRY(Reset_Handler)
 
 MEMORY
 {
-  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M - 4K
+  KEYSLOT (r) : ORIGIN = 0x003FF000, LENGTH = 4K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
 _stack_size = 64K;
+
+_key_slot = ORIGIN(KEYSLOT);
 
 SECTIONS
 {

@@ -10,6 +10,7 @@
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/security_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
 
 namespace {
@@ -62,7 +63,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 10.0))
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary");
+  hil::LinkSecurityOptions security_options;
+  hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
+  static hil::LinkSecurity security;  // static: the keyed hash states stay off the stack
+  if (!hil::resolveLinkSecurity(security_options, "airtube-fc", security)) return 2;
 
   route::RouteDescription description;
   route::LocalRoute local;
@@ -91,7 +96,7 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-fc: cannot open LCM at " << url << "\n";
     return 3;
   }
-  hil::FlightComputerNode node(lcm, prefix, g_core);
+  hil::FlightComputerNode node(lcm, prefix, g_core, hil::keyOrNull(security));
   auto last_traffic = Clock::now();
   auto last_beat = last_traffic - std::chrono::seconds(2);
   int rc = 0;
@@ -131,6 +136,7 @@ int main(int argc, char** argv) {
                  c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run, in.resyncs,
                  c.holds, c.descents, c.open_loop_descents, c.failsafe_landings,
                  app::toString(g_core.rung()));
+    std::fprintf(stderr, "airtube-fc: %s\n", hil::describeAuth(node.bus()).c_str());
   }
   if (rc != 0) return rc;
   return g_core.finished() ? 0 : 4;

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "airtube/hil/esc_bridge_node.hpp"
+#include "airtube/hil/security_cli.hpp"
 #include "serial_bridge.hpp"
 
 using namespace airtube;
@@ -55,7 +56,15 @@ int main(int argc, char** argv) {
                  "serial mode: for the M7 time estimate")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--forge-frames-after", serial.forge_frames_after_s,
+                 "serial mode, for tests: send forged route and state frames (unsigned, "
+                 "another key, a replay) once a second from this many seconds after the route")
+      ->check(CLI::NonNegativeNumber);
+  hil::LinkSecurityOptions security_options;
+  hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
+  hil::LinkSecurity security;
+  if (!hil::resolveLinkSecurity(security_options, "airtube-hil", security)) return 2;
   if (!stop_motor.empty()) {
     int motor = 0;
     double at = 0;
@@ -73,9 +82,10 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-hil: cannot open LCM at " << o.url << "\n";
     return 3;
   }
-  hil::EscBridgeNode bridge(lcm, o);
+  hil::EscBridgeNode bridge(lcm, o, hil::keyOrNull(security));
   if (!serial.endpoint.empty()) {
-    airtube::hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix});
+    airtube::hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix},
+                                    hil::keyOrNull(security));
     if (!link.start()) return 3;
     bridge.before_forces_ = [&](std::int64_t utime, std::uint8_t mask) {
       link.sendTelemetry(utime, mask);

@@ -79,9 +79,16 @@ int connectTcp(const std::string& endpoint, double timeout_s) {
 
 }  // namespace
 
-SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels)
-    : o_(options), lcm_(lcm), ch_(channels) {
+SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels,
+                           const link::SigningKey* key)
+    : o_(options),
+      lcm_(lcm),
+      bus_(lcm, key, link::SenderId::kFlightComputer),
+      ch_(channels),
+      key_(key != nullptr && key->isSet() ? key : nullptr) {
   boot_id_ = wallUtime();
+  auth_.configure(key_, link::SenderId::kFlightComputer);
+  decoder_.setSequenceCheck(key_ == nullptr);
 }
 
 SerialBridge::~SerialBridge() {
@@ -89,9 +96,26 @@ SerialBridge::~SerialBridge() {
   if (step_log_ != nullptr) std::fclose(step_log_);
 }
 
+std::size_t SerialBridge::encode(link::MessageId id, const std::uint8_t* payload, std::size_t size,
+                                 std::uint8_t* frame, std::size_t capacity) {
+  if (key_ == nullptr) return link::encodeFrame(id, tx_seq_++, payload, size, frame, capacity);
+  const std::uint64_t t = tx_time_.next(link::timestampFromUnixUs(wallUtime()));
+  return link::encodeSignedFrame(id, tx_seq_++, payload, size, *key_, link::SenderId::kBridge, t,
+                                 frame, capacity);
+}
+
 void SerialBridge::send(link::MessageId id, const std::uint8_t* payload, std::size_t size) {
   std::uint8_t frame[link::kMaxFrame];
-  const std::size_t n = link::encodeFrame(id, tx_seq_++, payload, size, frame, sizeof frame);
+  const std::size_t n = encode(id, payload, size, frame, sizeof frame);
+  if (id == link::MessageId::kState && captured_size_ == 0 && o_.forge_frames_after_s > 0 &&
+      n <= sizeof captured_) {
+    for (std::size_t i = 0; i < n; ++i) captured_[i] = frame[i];  // the replay's original
+    captured_size_ = n;
+  }
+  write(frame, n);
+}
+
+void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
   std::size_t done = 0;
   const double deadline = nowS() + o_.send_timeout_s;
   while (done < n) {
@@ -137,7 +161,8 @@ bool SerialBridge::start() {
     }
     std::fprintf(step_log_,
                  "state_utime,ticks,tick_hz,instructions,estimated_us,iterations,"
-                 "solver_status,flags,stack_peak_bytes,precision_bytes\n");
+                 "solver_status,flags,stack_peak_bytes,precision_bytes,sign_instructions,"
+                 "step_with_signing_instructions\n");
   }
   route::LocalRoute local;
   route::RouteDescription d;
@@ -181,6 +206,7 @@ bool SerialBridge::start() {
     if (have_ack_ && !ack_ok_) ++route_resends_;
   }
   if (!ack_ok_) return false;
+  accepted_s_ = nowS();
   lcm_.subscribe(ch_.state(), &SerialBridge::onState, this);
   heartbeat(ProcessState::kRunning, 0);
   return true;
@@ -203,13 +229,20 @@ bool SerialBridge::poll() {
     }
     last_rx_s_ = nowS();
     for (ssize_t i = 0; i < n; ++i) {
-      if (decoder_.push(buf[i], frame_)) handleFrame(frame_);
+      if (!decoder_.push(buf[i], frame_)) continue;
+      const link::AuthVerdict v = auth_.check(frame_, link::timestampFromUnixUs(wallUtime()));
+      if (v == link::AuthVerdict::kAccepted) handleFrame(frame_);  // else counted
     }
   }
   static double last_beat = 0;
   if (nowS() - last_beat > 1.0) {
     heartbeat(landed_ ? ProcessState::kFinished : ProcessState::kRunning, last_utime_);
     last_beat = nowS();
+  }
+  if (o_.forge_frames_after_s > 0 && ack_ok_ && !landed_ &&
+      nowS() - accepted_s_ > o_.forge_frames_after_s && nowS() - last_forge_s_ > 1.0) {
+    sendForgedFrames();
+    last_forge_s_ = nowS();
   }
   if (have_ack_ && !landed_ && states_sent_ > 0 && nowS() - last_rx_s_ > o_.link_timeout_s) {
     std::cerr << "airtube-hil: no byte from the firmware for " << o_.link_timeout_s << " s\n";
@@ -218,12 +251,9 @@ bool SerialBridge::poll() {
   return true;
 }
 
-void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   airtube::vehicle_state_t m;
-  if (!decodeChecked(rbuf, m)) {
-    ++bad_payloads_;
-    return;
-  }
+  if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, m)) return;  // counted
   // The LCM message through the one translation (lcm_translate.hpp) into the frame's fields.
   const app::StateSample sample = toStateSample(m);
   link::StateMsg s;
@@ -237,9 +267,52 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
       return;
     }
   }
+  forged_before_state_ = forged_sent_;
+  last_state_utime_sent_ = s.utime;
   sendMsg(s);
   ++states_sent_;
   last_state_sent_s_ = nowS();
+}
+
+void SerialBridge::sendForgedFrames() {
+  // What a rogue device on the wire could send: a route commit and a state that would take the
+  // vehicle elsewhere, unsigned and signed with a key that is not the vehicle's, a state
+  // signed with the vehicle's key but by a sender that is not the bridge, and a replay of the
+  // first real state frame. The firmware must act on none of them.
+  link::RouteCommitMsg commit;
+  commit.num_stops = 2;
+  commit.route_crc = route_crc_;
+  link::StateMsg state;
+  state.utime = last_utime_ + 5000000;  // 5 s ahead
+  state.x[0] = 2000;                    // 2 km east of the vehicle
+  std::uint8_t payload[link::kMaxPayload], frame[link::kMaxFrame];
+  std::uint8_t other_key_bytes[link::kKeyBytes];
+  for (std::size_t i = 0; i < sizeof other_key_bytes; ++i) {
+    other_key_bytes[i] = static_cast<std::uint8_t>(0xA0 + i);
+  }
+  link::SigningKey other_key;
+  other_key.set(other_key_bytes);
+  const std::uint64_t t = tx_time_.last() + 1000;  // newer than anything sent: not a replay
+  auto forge = [&](link::MessageId id, std::size_t n, const link::SigningKey* key,
+                   link::SenderId sender) {
+    const std::size_t size = key == nullptr
+                                 ? link::encodeFrame(id, tx_seq_, payload, n, frame, sizeof frame)
+                                 : link::encodeSignedFrame(id, tx_seq_, payload, n, *key, sender, t,
+                                                           frame, sizeof frame);
+    write(frame, size);
+    ++forged_sent_;
+  };
+  std::size_t n = commit.encode(payload, sizeof payload);
+  forge(link::MessageId::kRouteCommit, n, nullptr, link::SenderId::kBridge);
+  forge(link::MessageId::kRouteCommit, n, &other_key, link::SenderId::kBridge);
+  n = state.encode(payload, sizeof payload);
+  forge(link::MessageId::kState, n, nullptr, link::SenderId::kBridge);
+  forge(link::MessageId::kState, n, &other_key, link::SenderId::kBridge);
+  if (key_ != nullptr) forge(link::MessageId::kState, n, key_, link::SenderId::kTool);
+  if (captured_size_ > 0) {
+    write(captured_, captured_size_);
+    ++forged_sent_;
+  }
 }
 
 void SerialBridge::sendTelemetry(std::int64_t utime, std::uint8_t armed_mask) {
@@ -302,6 +375,8 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       const double instructions =
           st.step_ticks * ns_per_tick / static_cast<double>(1 << o_.icount_shift);
       const double estimated_us = instructions * o_.cycles_per_instruction / o_.cpu_hz * 1e6;
+      const double sign_instructions =
+          st.sign_ticks * ns_per_tick / static_cast<double>(1 << o_.icount_shift);
       airtube::controller_status_t s{};
       s.utime = st.state_utime;
       s.seq = status_seq_++;
@@ -343,18 +418,30 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       }
       if (st.state_utime != last_utime_ && !s.from_tick) {
         if (step_log_ != nullptr && !s.landed) {
-          std::fprintf(step_log_, "%lld,%u,%u,%.0f,%.3f,%u,%u,%u,%u,%u\n",
+          std::fprintf(step_log_, "%lld,%u,%u,%.0f,%.3f,%u,%u,%u,%u,%u,%.0f,%.0f\n",
                        static_cast<long long>(st.state_utime), st.step_ticks, st.tick_hz,
                        instructions, estimated_us, st.iterations, st.solver_status, st.flags,
-                       st.stack_peak_bytes, st.precision_bytes);
+                       st.stack_peak_bytes, st.precision_bytes, sign_instructions,
+                       instructions + sign_instructions);
         }
         if (static_cast<std::int64_t>(instructions) > max_instructions_ && !s.landed) {
           max_instructions_ = static_cast<std::int64_t>(instructions);
         }
+        if (!s.landed) {
+          max_sign_instructions_ =
+              std::max(max_sign_instructions_, static_cast<std::int64_t>(sign_instructions));
+          max_step_with_signing_ = std::max(
+              max_step_with_signing_, static_cast<std::int64_t>(instructions + sign_instructions));
+        }
         if (st.stack_peak_bytes > max_stack_) max_stack_ = st.stack_peak_bytes;
       }
       last_utime_ = st.state_utime;
-      lcm_.publish(ch_.controllerStatus(), &s);
+      firmware_security_ = st.security;
+      firmware_auth_dropped_ = st.auth_dropped;
+      // The firmware reads its bytes in order: every forged frame written before this state
+      // had been judged when it answered.
+      if (st.state_utime == last_state_utime_sent_) forged_covered_ = forged_before_state_;
+      bus_.publish(ch_.controllerStatus(), s);
       if (finished) {
         landed_ = true;
         heartbeat(ProcessState::kFinished, st.state_utime);
@@ -372,7 +459,7 @@ void SerialBridge::handleFrame(const link::Frame& f) {
 }
 
 void SerialBridge::heartbeat(ProcessState state, std::int64_t utime) {
-  publishHeartbeat(lcm_, ch_.heartbeat("FC"), Process::kFlightComputer, state, utime,
+  publishHeartbeat(bus_, ch_.heartbeat("FC"), Process::kFlightComputer, state, utime,
                    heartbeat_seq_, boot_id_);
 }
 
@@ -393,6 +480,28 @@ void SerialBridge::printSummary() const {
                static_cast<long long>(max_instructions_),
                max_instructions_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3, o_.cpu_hz / 1e6,
                o_.cycles_per_instruction, max_stack_);
+  const link::AuthCounters& a = auth_.counters();
+  std::fprintf(stderr,
+               "airtube-hil: serial link %s; the firmware (%s) dropped %u frames for their "
+               "signature, %lld forged frames were sent to it (%lld before its last status); "
+               "the bridge dropped %u of the "
+               "firmware's (%u unsigned, %u bad signature, %u wrong sender, %u replayed); "
+               "signing per step (check the state, sign the answer) at most %lld instructions, "
+               "worst step with signing %lld instructions (%.2f ms, %.2f %% of the period)\n",
+               key_ != nullptr ? "signed" : "UNSIGNED (--insecure)",
+               firmware_security_ == 0   ? "signed"
+               : firmware_security_ == 1 ? "insecure"
+               : firmware_security_ == 2 ? "NO KEY"
+                                         : "unknown",
+               firmware_auth_dropped_, static_cast<long long>(forged_sent_),
+               static_cast<long long>(forged_covered_), a.dropped(), a.unsigned_messages,
+               a.bad_signature, a.wrong_sender, a.replayed,
+               static_cast<long long>(max_sign_instructions_),
+               static_cast<long long>(max_step_with_signing_),
+               max_step_with_signing_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3,
+               max_step_with_signing_ * o_.cycles_per_instruction / o_.cpu_hz / 0.1 * 100);
+  std::fprintf(stderr, "airtube-hil: LCM (for the flight computer): %s\n",
+               describeAuth(bus_).c_str());
 }
 
 }  // namespace airtube::hil

@@ -11,9 +11,11 @@
 #include <string>
 
 #include "airtube/esc_command_t.hpp"
+#include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/signed_bus.hpp"
 
 namespace airtube::hil {
 
@@ -37,11 +39,18 @@ struct SerialOptions {
   double cycles_per_instruction = 1.5;
   double cpu_hz = 480e6;
   std::string step_log;  ///< CSV of every step's timing (optional)
+  /// Test only: during the flight, forged frames (unsigned, signed with another key, and a
+  /// replay of a frame sent earlier) of route and state messages go down the wire among the
+  /// real ones, once a second from this many seconds after the route's acceptance (0: none).
+  double forge_frames_after_s = 0;
 };
 
 class SerialBridge {
  public:
-  SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels);
+  /// `key` null: an explicit insecure run (frames unsigned, the firmware provisioned "AINS").
+  /// On LCM the bridge speaks for the flight computer (signs as SenderId::kFlightComputer).
+  SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels,
+               const link::SigningKey* key);
   ~SerialBridge();
   /// Connects, sends the route, waits for the firmware's acknowledgement. Prints why on failure.
   bool start();
@@ -64,10 +73,27 @@ class SerialBridge {
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string&);
   void handleFrame(const link::Frame& f);
   void heartbeat(ProcessState state, std::int64_t utime);
+  void sendForgedFrames();
+  std::size_t encode(link::MessageId id, const std::uint8_t* payload, std::size_t size,
+                     std::uint8_t* frame, std::size_t capacity);
+  void write(const std::uint8_t* frame, std::size_t n);
 
   SerialOptions o_;
   lcm::LCM& lcm_;
+  SignedBus bus_;
   Channels ch_;
+  const link::SigningKey* key_;
+  link::FrameAuthenticator auth_;  ///< the firmware's frames
+  link::TimestampSource tx_time_;
+  std::uint8_t firmware_security_ = 255;  ///< from the first STATUS
+  std::uint32_t firmware_auth_dropped_ = 0;
+  double accepted_s_ = 0, last_forge_s_ = 0;
+  std::int64_t forged_sent_ = 0;
+  std::int64_t forged_before_state_ = 0;  ///< forged frames written before the last state
+  std::int64_t forged_covered_ = 0;       ///< ... before the state the last status answered
+  std::int64_t last_state_utime_sent_ = -1;
+  std::uint8_t captured_[link::kMaxFrame] = {};  ///< a real signed frame, replayed as a forgery
+  std::size_t captured_size_ = 0;
   int fd_ = -1;
   link::FrameDecoder decoder_;
   link::Frame frame_;
@@ -85,7 +111,7 @@ class SerialBridge {
   std::uint32_t max_states_refused_ = 0;
   bool in_firmware_failsafe_ = false;
   std::FILE* step_log_ = nullptr;
-  std::int64_t max_instructions_ = 0;
+  std::int64_t max_instructions_ = 0, max_sign_instructions_ = 0, max_step_with_signing_ = 0;
   std::uint32_t max_stack_ = 0;
 };
 

@@ -8,8 +8,8 @@
 namespace airtube::hil {
 
 FlightComputerNode::FlightComputerNode(lcm::LCM& lcm, const std::string& prefix,
-                                       app::FlightCore<double>& core)
-    : lcm_(lcm), core_(core), ch_{prefix} {
+                                       app::FlightCore<double>& core, const link::SigningKey* key)
+    : lcm_(lcm), bus_(lcm, key, link::SenderId::kFlightComputer), core_(core), ch_{prefix} {
   lcm_.subscribe(ch_.state(), &FlightComputerNode::onState, this);
   lcm_.subscribe(ch_.escTelemetry(), &FlightComputerNode::onTelemetry, this);
   lcm_.subscribe(ch_.heartbeat("SIM"), &FlightComputerNode::onSimHeartbeat, this);
@@ -17,7 +17,7 @@ FlightComputerNode::FlightComputerNode(lcm::LCM& lcm, const std::string& prefix,
 }
 
 std::int64_t FlightComputerNode::messagesDropped() const {
-  return counters_.decode_errors + counters_.off_grid + core_.intakeCounters().refused() +
+  return bus_.counters().dropped() + counters_.off_grid + core_.intakeCounters().refused() +
          core_.counters().no_route_states;
 }
 
@@ -33,12 +33,9 @@ int FlightComputerNode::spinOnce(int wait_ms, std::uint64_t now_us) {
   return handled;
 }
 
-void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   airtube::vehicle_state_t m;
-  if (!decodeChecked(rbuf, m)) {
-    ++counters_.decode_errors;
-    return;
-  }
+  if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, m)) return;  // counted
   if (m.utime % app::kControlPeriodUs != 0) {
     ++counters_.off_grid;  // not on the control grid: not a state of this system
     return;
@@ -62,7 +59,7 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
 
 void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
   const airtube::esc_command_t cmd = toEscCommand(c, app::kControlPeriodUs);
-  lcm_.publish(ch_.escCommand(), &cmd);
+  bus_.publish(ch_.escCommand(), cmd);
   airtube::controller_status_t s{};
   fillStatus(c, s);
   s.seq = status_seq_++;
@@ -84,26 +81,21 @@ void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
       for (int i = 0; i < 3; ++i) s.predicted_position_m[k][i] = p(i);
     }
   }
-  lcm_.publish(ch_.controllerStatus(), &s);
+  bus_.publish(ch_.controllerStatus(), s);
 }
 
-void FlightComputerNode::onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+void FlightComputerNode::onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   airtube::esc_telemetry_t t;
-  if (!decodeChecked(rbuf, t)) {
-    ++counters_.decode_errors;
-    return;
-  }
+  if (!bus_.receive(rbuf, channel, link::SenderId::kBridge, t)) return;
   std::uint8_t mask = 0;
   for (int i = 0; i < 4; ++i) mask = static_cast<std::uint8_t>(mask | (t.armed[i] ? 1u << i : 0u));
   core_.onTelemetry(t.utime, mask);
 }
 
-void FlightComputerNode::onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+void FlightComputerNode::onSimHeartbeat(const lcm::ReceiveBuffer* rbuf,
+                                        const std::string& channel) {
   airtube::heartbeat_t hb;
-  if (!decodeChecked(rbuf, hb)) {
-    ++counters_.decode_errors;
-    return;
-  }
+  if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, hb)) return;
   // A restart is recognised by the boot id in the states themselves (the core); this only
   // counts it for the summary.
   if (sim_boot_id_ != 0 && hb.boot_id != sim_boot_id_) ++counters_.sim_restarts_seen;
@@ -115,7 +107,7 @@ void FlightComputerNode::onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const st
 }
 
 void FlightComputerNode::heartbeat() {
-  publishHeartbeat(lcm_, ch_.heartbeat("FC"), Process::kFlightComputer,
+  publishHeartbeat(bus_, ch_.heartbeat("FC"), Process::kFlightComputer,
                    core_.finished() ? ProcessState::kFinished : ProcessState::kRunning, last_utime_,
                    heartbeat_seq_, boot_id_);
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "airtube/hil/security_cli.hpp"
 #include "airtube/sim/sim_node.hpp"
 
 namespace {
@@ -87,6 +88,8 @@ int main(int argc, char** argv) {
   app.add_flag("--check-lcm", check_only,
                "only check that a message published on the URL comes back (multicast on this "
                "machine works), then exit");
+  airtube::hil::LinkSecurityOptions security_options;
+  airtube::hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
   lcm::LCM lcm(o.url);
   if (!lcm.good()) {
@@ -97,6 +100,8 @@ int main(int argc, char** argv) {
   if (check_only) return checkLoopback(lcm, o) ? 0 : 5;
   const auto params = sim::Params::withInertia(
       o.inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
-  sim::SimulatorNode simulator(lcm, o, params);
+  airtube::hil::LinkSecurity security;
+  if (!airtube::hil::resolveLinkSecurity(security_options, "airtube-sim", security)) return 2;
+  sim::SimulatorNode simulator(lcm, o, params, airtube::hil::keyOrNull(security));
   return simulator.run();
 }

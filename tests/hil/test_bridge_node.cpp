@@ -7,6 +7,7 @@
 
 #include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/hil/esc_bridge_node.hpp"
+#include "test_key.hpp"
 
 using namespace airtube;
 
@@ -25,12 +26,14 @@ struct Fixture {
   Heard heard;
   hil::BridgeOptions options;
   hil::EscBridgeNode* node = nullptr;
+  hil::SignedBus fc{lcm, &test::testKey(), link::SenderId::kFlightComputer};
+  hil::SignedBus sim{lcm, &test::testKey(), link::SenderId::kSimulator};
   Fixture() {
     REQUIRE(lcm.good());
     options.prefix = ch.prefix;
     options.quiet = true;
     lcm.subscribe(ch.motorForces(), &Heard::on, &heard);
-    node = new hil::EscBridgeNode(lcm, options);
+    node = new hil::EscBridgeNode(lcm, options, &test::testKey());
   }
   ~Fixture() { delete node; }
   Fixture(const Fixture&) = delete;
@@ -49,7 +52,7 @@ struct Fixture {
     for (int i = 0; i < 4; ++i)
       c.dshot[i] = static_cast<std::int16_t>(esc::encodeDshot(value, false));
     c.armed = value >= esc::kDshotMinThrottle;
-    lcm.publish(ch.escCommand(), &c);
+    fc.publish(ch.escCommand(), c);
     spin();
   }
 };
@@ -95,7 +98,7 @@ TEST_CASE("the bridge resets its ESCs when the simulator restarts", "[bridge]") 
     airtube::heartbeat_t hb{};
     hb.boot_id = boot;
     hb.state = static_cast<std::int8_t>(hil::ProcessState::kRunning);
-    f.lcm.publish(f.ch.heartbeat("SIM"), &hb);
+    f.sim.publish(f.ch.heartbeat("SIM"), hb);
     f.spin();
   };
   beat(1);

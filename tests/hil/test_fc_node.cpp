@@ -14,6 +14,7 @@
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/lcm_translate.hpp"
 #include "airtube/vehicle_state_t.hpp"
+#include "test_key.hpp"
 
 using namespace airtube;
 
@@ -60,6 +61,8 @@ struct Fixture {
   Listener heard;
   hil::Channels ch{"NODE_TEST_"};
   hil::FlightComputerNode* node = nullptr;
+  hil::SignedBus sim{lcm, &test::testKey(), link::SenderId::kSimulator};
+  hil::SignedBus bridge{lcm, &test::testKey(), link::SenderId::kBridge};
   std::uint64_t now_us = 0;
 
   Fixture() {
@@ -70,7 +73,7 @@ struct Fixture {
     REQUIRE(g_core.loadRoute(twoStops(), config, 2.0) == app::RouteLoad::kOk);
     lcm.subscribe(ch.escCommand(), &Listener::onCommand, &heard);
     lcm.subscribe(ch.controllerStatus(), &Listener::onStatus, &heard);
-    node = new hil::FlightComputerNode(lcm, ch.prefix, g_core);
+    node = new hil::FlightComputerNode(lcm, ch.prefix, g_core, &test::testKey());
   }
   ~Fixture() { delete node; }
   Fixture(const Fixture&) = delete;
@@ -85,7 +88,7 @@ struct Fixture {
     }
   }
   void sendState(const airtube::vehicle_state_t& m) {
-    lcm.publish(ch.state(), &m);
+    sim.publish(ch.state(), m);
     spin();
   }
 };
@@ -116,7 +119,7 @@ TEST_CASE("the LCM node answers states, repeats and refusals as the core says", 
   f.sendState(stateAt(36000 + 8, boot));
   CHECK(f.heard.commands.size() == 9);
   CHECK(f.node->counters().off_grid == 1);
-  CHECK(f.node->counters().decode_errors == 1);
+  CHECK(f.node->busCounters().decode_errors == 1);
   CHECK(g_core.intakeCounters().ahead == 1);
   CHECK(f.node->messagesDropped() == 3);
   // The next real state is flown.
@@ -171,7 +174,7 @@ TEST_CASE("the LCM node re-arms one ESC from its telemetry, the others keep flyi
     airtube::esc_telemetry_t t{};
     t.utime = f.heard.commands.back().utime;
     t.armed[0] = t.armed[1] = t.armed[3] = true;  // ESC 3 lost its arming
-    f.lcm.publish(f.ch.escTelemetry(), &t);
+    f.bridge.publish(f.ch.escTelemetry(), t);
     f.spin();
     f.sendState(stateAt(k, 9, k * 0.5));
     ++k;

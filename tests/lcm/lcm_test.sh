@@ -8,13 +8,16 @@ work="$bin/lcm-tests/$mode"
 rm -rf "$work"
 mkdir -p "$work"
 route="$src/tools/routes/short_test.toml"
+# Every run is signed, with a fresh key of its own.
+key="$work/link.key"
+"$src/tools/keygen" "$key"
 # Behaviour, not speed, is tested here: pace the lockstep at x100 real time so that lcm-logger
 # keeps every message even while the machine is busy (measured: it then loses nothing with both
 # cores saturated by other work; at full speed it lost bursts of steps).
 export AIRTUBE_MAX_STEP_RATE=1000
 prefix="AIRTUBE_TEST_${mode^^}_"
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" --prefix "$prefix" --no-plots \
-          --quiet --sim-timeout 300 "$@"; }
+          --quiet --sim-timeout 300 --key-file "$key" "$@"; }
 report() { python3 -c "import json,sys; r=json.load(open('$1/report.json')); print(r$2)"; }
 fail() { echo "FAILED: $*" >&2; exit 1; }
 clean_flight() {  # completed, no violation, no fallback
@@ -26,15 +29,42 @@ clean_flight() {  # completed, no violation, no fallback
 
 case "$mode" in
   lockstep)
-    # With one forged state an hour ahead mid-flight (the sender's run id copied from the link):
-    # the flight computer refuses it, counts it, and the flight completes in the tube.
-    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
+    # A rogue publisher mid-flight sends every hostile kind (forged states ahead and elsewhere,
+    # a stop command, finish and restart heartbeats, disarm telemetry, zero forces, replays of
+    # captured signed messages), unsigned, signed with its own key and, as an insider with the
+    # vehicle key, from the wrong sender. Every receiver drops and counts them; nothing they say
+    # is acted on, and the flight completes in its tube.
+    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 300 --every 60 --key-file "$key" \
+      2>"$work/forge.log" &
     forge=$!
     fly --out "$work/run"
     wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
     clean_flight "$work/run"
-    grep -q "states refused: 0 old, 1 ahead" "$work/run/fc.log" ||
-      fail "the forged state was not refused as ahead: $(cat "$work/run/fc.log")"
+    sent=$(sed -n 's/.*sent \([0-9]*\) forged messages.*/\1/p' "$work/forge.log")
+    [[ ${sent:-0} -gt 30 ]] || fail "the forger sent '${sent:-}': $(cat "$work/forge.log")"
+    dropped() {  # PROCESS REASON: the count in its "signed links on" summary
+      sed -n "s/.*signed links on: .* \([0-9]*\) $2.*/\1/p" "$work/run/$1.log" | tail -1
+    }
+    for p in sim fc hil; do
+      for reason in unsigned "bad signature" "wrong sender" replayed; do
+        n=$(dropped "$p" "$reason")
+        [[ ${n:-0} -gt 0 ]] || fail "$p dropped no '$reason' messages: $(cat "$work/run/$p.log")"
+      done
+    done
+    [[ $(report "$work/run" "['link_security']['mode']") == signed ]] || fail "report: not signed"
+    in_log=$(report "$work/run" "['link_security']['log_refused']" |
+      python3 -c "import ast,sys; print(sum(ast.literal_eval(sys.stdin.read()).values()))")
+    [[ $in_log -eq $sent ]] || fail "the report refused $in_log messages of the log, $sent were forged"
+    for p in sim fc hil; do
+      n=$(report "$work/run" "['link_security']['receivers_dropped']['$p']")
+      [[ $n -gt 0 ]] || fail "the report shows no drops at $p"
+    done
+    grep -q "states refused: 0 old, 0 ahead, 0 other run" "$work/run/fc.log" ||
+      fail "a forged state reached the core: $(cat "$work/run/fc.log")"
+    grep -q ", 0 re-arms," "$work/run/fc.log" || fail "forged telemetry re-armed an ESC"
+    ! grep -q "the simulator restarted" "$work/run/hil.log" || fail "a forged restart reset the ESCs"
+    echo "forged: $(cat "$work/forge.log")"
+    grep -h "signed links" "$work/run/"{sim,fc,hil}.log
     [[ -s "$work/run/flight.lcmlog" ]] || fail "no log"
     steps=$(report "$work/run" "['steps']")
     [[ $steps -gt 1000 ]] || fail "only $steps steps"
@@ -83,7 +113,7 @@ case "$mode" in
     sleep 2.5
     pkill -f "airtube-hil --lcm-url .* --prefix $prefix" || fail "no bridge to kill"
     sleep 0.5
-    "$bin/hil/airtube-hil" --prefix "$prefix" --latency-ms 4 >"$work/hil2.log" 2>&1 &
+    "$bin/hil/airtube-hil" --prefix "$prefix" --latency-ms 4 --key-file "$key" >"$work/hil2.log" 2>&1 &
     wait "$flight" || true  # the first bridge's exit is reported as a failure: it was killed
     wait || true
     clean_flight "$work/run"
@@ -114,15 +144,26 @@ case "$mode" in
     # controller to the plant is the quantised DShot word).
     image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
     [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
-    # With one forged far-future state mid-flight: the image refuses it, and the trajectory is
-    # still the host's to the last bit (a refused state changes nothing).
-    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 600 2>"$work/forge.log" &
+    # With forged states on LCM (dropped by the bridge) and forged route and state frames on the
+    # serial link (unsigned, another key, the wrong sender, a replay) once a second from 2 s:
+    # the image drops every one, and the trajectory is still the host's to the last bit.
+    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --kinds state-ahead,state-position,replay \
+      --after 300 --every 100 --key-file "$key" 2>"$work/forge.log" &
     forge=$!
-    fly --out "$work/pil" --pil --fw-image "$image"
+    fly --out "$work/pil" --pil --fw-image "$image" --forge-frames-after 2
     wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
     clean_flight "$work/pil"
-    grep -q "the firmware refused 1 states" "$work/pil/hil.log" ||
-      fail "the image did not refuse the forged state: $(cat "$work/pil/hil.log")"
+    grep -q "the firmware refused 0 states" "$work/pil/hil.log" ||
+      fail "a forged state reached the image's core: $(cat "$work/pil/hil.log")"
+    # Exactly the forged frames the image had read by its last status were dropped, no others.
+    forged=$(sed -n 's/.*(\([0-9]*\) before its last status).*/\1/p' "$work/pil/hil.log")
+    fw_dropped=$(sed -n 's/.*dropped \([0-9]*\) frames for their signature.*/\1/p' "$work/pil/hil.log")
+    [[ ${forged:-0} -ge 6 && ${fw_dropped:-0} -eq ${forged:-0} ]] ||
+      fail "forged frames: $forged sent, $fw_dropped dropped by the image: $(cat "$work/pil/hil.log")"
+    grep -q "the firmware (signed)" "$work/pil/hil.log" || fail "the image did not run signed"
+    grep -q "LCM (for the flight computer): signed links on: .* [1-9][0-9]* bad signature" \
+      "$work/pil/hil.log" || fail "the bridge did not drop the forged LCM states"
+    grep -h "serial link signed\|signed links" "$work/pil/hil.log"
     [[ -s "$work/pil/m7_steps.csv" ]] || fail "no step timing"
     grep -q "0 bad CRC, 0 bad length, 0 unknown id, 0 out of order" "$work/pil/hil.log" ||
       fail "link errors: $(cat "$work/pil/hil.log")"
@@ -133,7 +174,7 @@ case "$mode" in
   sim_restart)
     # The simulator dies mid-flight and a new one starts: the flight computer and the bridge see
     # its new boot id, reset, and the flight is flown again from the start to the landing.
-    common=(--prefix "$prefix")
+    common=(--prefix "$prefix" --key-file "$key")
     "$bin/hil/airtube-hil" "${common[@]}" --latency-ms 2 --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
     "$bin/hil/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
@@ -203,20 +244,23 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
     [[ -f "$image" ]] || fail "$image not built"
     port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+    "$src/tools/keygen" --slot "$key" "$work/key-slot.bin"
     qemu-system-arm -M mps2-an500 -nographic -semihosting -monitor none -kernel "$image" \
+      -device loader,file="$work/key-slot.bin",addr=0x003FF000 \
       -serial "tcp:127.0.0.1:$port,server=on,wait=on" -icount shift=0,align=off,sleep=on \
       >"$work/qemu.log" 2>&1 &
     qemu=$!
-    "$bin/hil/airtube-hil" --prefix "$prefix" --serial "tcp:127.0.0.1:$port" --route "$route" \
-      --idle-timeout 60 >"$work/hil.log" 2>&1 &
+    "$bin/hil/airtube-hil" --prefix "$prefix" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
+      --route "$route" --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
     sleep 1
-    "$bin/sim/airtube-sim" --prefix "$prefix" --retry-ms 1000 --step-timeout 60 >"$work/sim1.log" 2>&1 &
+    "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
+      >"$work/sim1.log" 2>&1 &
     sim=$!
     sleep 5
     kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
     wait "$sim" 2>/dev/null || true
-    timeout 200 "$bin/sim/airtube-sim" --prefix "$prefix" --retry-ms 1000 --step-timeout 60 \
+    timeout 200 "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
       >"$work/sim2.log" 2>&1 || fail "the second simulator failed: $(cat "$work/sim2.log" "$work/hil.log")"
     hil_rc=0; wait "$hil" || hil_rc=$?
     kill "$qemu" 2>/dev/null || true
@@ -229,7 +273,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     ;;
   startup_timeout)
     rc=0
-    "$bin/sim/airtube-sim" --prefix "$prefix" --start-timeout 1 2>"$work/err" || rc=$?
+    "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --start-timeout 1 2>"$work/err" || rc=$?
     [[ $rc -eq 3 ]] || fail "expected exit 3, got $rc"
     grep -q "no heartbeat within 1 s from airtube-fc airtube-hil" "$work/err" ||
       fail "message: $(cat "$work/err")"

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "airtube/sim/sim_node.hpp"
+#include "test_key.hpp"
 
 using namespace airtube;
 
@@ -16,6 +17,8 @@ namespace {
 /// Answers every state with hover forces, except as told; says "finished" at a given step.
 struct Peers {
   lcm::LCM* lcm = nullptr;
+  hil::SignedBus* fc = nullptr;      ///< speaks as the flight computer
+  hil::SignedBus* bridge = nullptr;  ///< speaks as the ESC bridge
   hil::Channels ch{"SIM_TEST_"};
   std::vector<airtube::vehicle_state_t> states;
   std::int64_t finish_at_utime = 1000000;
@@ -30,7 +33,7 @@ struct Peers {
     }
     if (m->utime >= finish_at_utime) {
       // Before the forces, as the flight computer does: the simulator hears it first.
-      hil::publishHeartbeat(*lcm, ch.heartbeat("FC"), hil::Process::kFlightComputer,
+      hil::publishHeartbeat(*fc, ch.heartbeat("FC"), hil::Process::kFlightComputer,
                             hil::ProcessState::kFinished, m->utime, seq, 1);
     }
     airtube::motor_forces_t f{};
@@ -38,19 +41,19 @@ struct Peers {
     if (bad_first) {
       f.force_n[0] = NAN;
       f.seq = seq++;
-      lcm->publish(ch.motorForces(), &f);
+      bridge->publish(ch.motorForces(), f);
       f.force_n[0] = 20000;
       f.seq = seq++;
-      lcm->publish(ch.motorForces(), &f);
+      bridge->publish(ch.motorForces(), f);
       f.force_n[0] = 0;
       f.utime = m->utime - 100000;  // an old step: ignored, not counted
       f.seq = seq++;
-      lcm->publish(ch.motorForces(), &f);
+      bridge->publish(ch.motorForces(), f);
       f.utime = m->utime;
     }
     for (double& v : f.force_n) v = 800 * 9.81 / 4;
     f.seq = seq++;
-    lcm->publish(ch.motorForces(), &f);
+    bridge->publish(ch.motorForces(), f);
   }
 };
 
@@ -63,13 +66,13 @@ int flyWith(Peers& peers, sim::SimulatorNode*& out_node, lcm::LCM& lcm) {
   o.quiet = true;
   static sim::SimulatorNode* node = nullptr;
   delete node;
-  node = new sim::SimulatorNode(lcm, o, sim::Params{});
+  node = new sim::SimulatorNode(lcm, o, sim::Params{}, &test::testKey());
   out_node = node;
   // Both peers are there: their heartbeats are queued before the node starts.
   std::int64_t seq = 0;
-  hil::publishHeartbeat(lcm, peers.ch.heartbeat("FC"), hil::Process::kFlightComputer,
+  hil::publishHeartbeat(*peers.fc, peers.ch.heartbeat("FC"), hil::Process::kFlightComputer,
                         hil::ProcessState::kRunning, 0, seq, 1);
-  hil::publishHeartbeat(lcm, peers.ch.heartbeat("HIL"), hil::Process::kBridge,
+  hil::publishHeartbeat(*peers.bridge, peers.ch.heartbeat("HIL"), hil::Process::kBridge,
                         hil::ProcessState::kRunning, 0, seq, 2);
   return node->run();
 }
@@ -81,6 +84,10 @@ TEST_CASE("the simulator steps in lockstep and asks again for a lost answer", "[
   REQUIRE(lcm.good());
   Peers peers;
   peers.lcm = &lcm;
+  hil::SignedBus fc_bus(lcm, &test::testKey(), link::SenderId::kFlightComputer);
+  hil::SignedBus bridge_bus(lcm, &test::testKey(), link::SenderId::kBridge);
+  peers.fc = &fc_bus;
+  peers.bridge = &bridge_bus;
   peers.drop_once_at = 3;
   lcm.subscribe(peers.ch.state(), &Peers::on, &peers);
   sim::SimulatorNode* node = nullptr;
@@ -104,6 +111,10 @@ TEST_CASE("the simulator refuses NaN and out-of-range forces and ignores old ans
   REQUIRE(lcm.good());
   Peers peers;
   peers.lcm = &lcm;
+  hil::SignedBus fc_bus(lcm, &test::testKey(), link::SenderId::kFlightComputer);
+  hil::SignedBus bridge_bus(lcm, &test::testKey(), link::SenderId::kBridge);
+  peers.fc = &fc_bus;
+  peers.bridge = &bridge_bus;
   peers.bad_first = true;
   peers.finish_at_utime = 300000;
   lcm.subscribe(peers.ch.state(), &Peers::on, &peers);

@@ -167,6 +167,17 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
                         {"failsafe_commands", r.failsafe_commands},
                         {"log_missing_steps", r.log_gaps}};
   }
+  if (r.has_link_security) {
+    j["link_security"] = {
+        {"mode", r.links_signed ? "signed" : "INSECURE (unsigned links)"},
+        {"log_refused",
+         {{"unsigned", r.log_unsigned},
+          {"bad_signature", r.log_bad_signature},
+          {"wrong_sender", r.log_wrong_sender},
+          {"replayed", r.log_replayed}}},
+        {"receivers_dropped",
+         {{"sim", r.sim_auth_dropped}, {"fc", r.fc_auth_dropped}, {"hil", r.hil_auth_dropped}}}};
+  }
   j["landing_tolerance_m"] = ctx.options.landing_tolerance_m;
   nlohmann::ordered_json stops = nlohmann::ordered_json::array();
   for (int i = 0; i < plan.numStops(); ++i) {

@@ -65,6 +65,13 @@ struct FlightReport {
   int log_gaps = 0;                ///< steps missing from the log
   bool has_after_landing = false;  ///< in-process flights: the plant after the disarm
   double after_landing_max_distance_m = 0, after_landing_max_height_m = 0;
+  /// Set from an LCM log: the links' security and what was refused for its signature.
+  bool has_link_security = false;
+  bool links_signed = false;
+  std::int64_t log_unsigned = 0, log_bad_signature = 0, log_wrong_sender = 0, log_replayed = 0;
+  /// Per receiver (simulator, flight computer, bridge), from its last signed heartbeat: messages
+  /// it dropped for their signature (-1: no heartbeat heard).
+  std::int64_t sim_auth_dropped = -1, fc_auth_dropped = -1, hil_auth_dropped = -1;
   int max_rung = 0;           ///< highest failsafe rung reached (app::Rung)
   int ground_idle_steps = 0;  ///< steps at ground idle (dwell)
 };

@@ -8,10 +8,14 @@
 #include <iterator>
 #include <lcm/lcm-cpp.hpp>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "airtube/controller_status_t.hpp"
+#include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/security_cli.hpp"
+#include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/vehicle_state_t.hpp"
@@ -55,7 +59,13 @@ int main(int argc, char** argv) {
   app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  hil::LinkSecurityOptions security_options;
+  hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
+  // With the key, the report believes only what the receivers would have acted on: a forged or
+  // replayed message in the log is counted, never plotted.
+  hil::LinkSecurity security;
+  if (!hil::resolveLinkSecurity(security_options, "airtube-report", security)) return 2;
 
   route::LocalRoute local;
   try {
@@ -84,10 +94,24 @@ int main(int argc, char** argv) {
   long events = 0, undecodable = 0, restarts = 0;
   std::int64_t last_state_utime = -1, last_boot_id = 0;
   std::int64_t first_wall = -1, last_wall = -1;
+  std::optional<hil::LogVerifier> verifier;
+  if (!security.insecure) verifier.emplace(security.key, ch);
+  std::map<std::string, std::int64_t> auth_dropped;  // heartbeat channel -> its last count
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;
     if (first_wall < 0) first_wall = ev->timestamp;
     last_wall = ev->timestamp;
+    if (verifier && hil::allowedSender(ch, ev->channel) != link::SenderId::kNone &&
+        verifier->check(ev->channel, static_cast<const std::uint8_t*>(ev->data),
+                        static_cast<std::size_t>(ev->datalen)) != link::AuthVerdict::kAccepted) {
+      continue;  // counted by the verifier
+    }
+    if (ev->channel == ch.heartbeat("SIM") || ev->channel == ch.heartbeat("FC") ||
+        ev->channel == ch.heartbeat("HIL")) {
+      airtube::heartbeat_t hb;
+      if (decodeEvent(ev, hb)) auth_dropped[ev->channel] = hb.auth_dropped;
+      continue;
+    }
     if (ev->channel == ch.state()) {
       airtube::vehicle_state_t m;
       if (!decodeEvent(ev, m)) {
@@ -227,6 +251,22 @@ int main(int argc, char** argv) {
     report.failsafe_commands = failsafe_commands;
     report.log_gaps = static_cast<int>(log_gaps);
   }
+  report.has_link_security = true;
+  report.links_signed = !security.insecure;
+  if (verifier) {
+    const link::AuthCounters& a = verifier->counters();
+    report.log_unsigned = a.unsigned_messages;
+    report.log_bad_signature = a.bad_signature;
+    report.log_wrong_sender = a.wrong_sender;
+    report.log_replayed = a.replayed + a.out_of_window;
+  }
+  auto dropped = [&](const std::string& process) {
+    const auto it = auth_dropped.find(ch.heartbeat(process));
+    return it == auth_dropped.end() ? std::int64_t{-1} : it->second;
+  };
+  report.sim_auth_dropped = dropped("SIM");
+  report.fc_auth_dropped = dropped("FC");
+  report.hil_auth_dropped = dropped("HIL");
   try {
     fly::writeRunFolder(out_dir, report, flight, g_plan, ctx);
   } catch (const std::exception& e) {
@@ -245,6 +285,19 @@ int main(int argc, char** argv) {
       out_dir.c_str(), events, undecodable, restarts, log_gaps, report.steps,
       report.completed ? "landed" : "NOT COMPLETED", report.max_box_deviation_m,
       report.tube_violation_steps, report.fallbacks, report.wall_time_s, report.real_time_factor);
+  if (verifier) {
+    const link::AuthCounters& a = verifier->counters();
+    std::printf(
+        "%s: signed links; the log holds %u messages not acted on (%u unsigned, %u bad "
+        "signature, %u wrong sender, %u replayed); receivers dropped for the signature: sim "
+        "%lld, fc %lld, hil %lld\n",
+        out_dir.c_str(), a.dropped(), a.unsigned_messages, a.bad_signature, a.wrong_sender,
+        a.replayed + a.out_of_window, static_cast<long long>(report.sim_auth_dropped),
+        static_cast<long long>(report.fc_auth_dropped),
+        static_cast<long long>(report.hil_auth_dropped));
+  } else {
+    std::printf("%s: INSECURE: the links were unsigned (--insecure)\n", out_dir.c_str());
+  }
   std::fflush(stdout);
   if (!no_plots && !fly::drawPlots(out_dir, "airtube-report")) return 4;
   return 0;

@@ -3,6 +3,7 @@
 // no heap (the link fails if anything asks for one).
 #include "airtube/firmware/app/flight_computer.hpp"
 #include "board.hpp"
+#include "key_slot.hpp"
 
 #ifndef AIRTUBE_FW_SCALAR
 #define AIRTUBE_FW_SCALAR double
@@ -60,6 +61,15 @@ extern "C" int airtubeMain() {
   airtube::board::Nvic::enable(airtube::board::kUart0RxIrq);
   airtube::board::Nvic::enable(airtube::board::kTimer1Irq);
   g_fc.init(airtube::app::Clock{&ticks, airtube::board::Timer::kHz}, &airtubeStackPeakBytes);
+  {
+    using Security = airtube::app::FlightComputer<AIRTUBE_FW_SCALAR>::Security;
+    airtube::board::ProvisionedKey k = airtube::board::readKeySlot();
+    g_fc.configureSecurity(k.signed_link ? Security::kSigned
+                           : k.insecure  ? Security::kInsecure
+                                         : Security::kNoKey,
+                           k.signed_link ? k.key : nullptr);
+    for (std::uint8_t& b : k.key) b = 0;  // the keyed hash states are all that is kept
+  }
   for (;;) {
     // Sleep until a byte arrives (interrupts masked around the check, so none is missed):
     // on the board this saves power, under QEMU it lets the emulator service the UART.

@@ -12,6 +12,24 @@ void FlightComputer<Scalar>::init(const Clock& clock, std::uint32_t (*stack_peak
 }
 
 template <typename Scalar>
+void FlightComputer<Scalar>::configureSecurity(Security security, const std::uint8_t* key) {
+  security_ = security == Security::kSigned && key == nullptr ? Security::kNoKey : security;
+  if (security_ == Security::kSigned) key_.set(key);
+  auth_.configure(security_ == Security::kSigned ? &key_ : nullptr, link::SenderId::kBridge);
+  decoder_.setSequenceCheck(security_ == Security::kInsecure);
+}
+
+template <typename Scalar>
+bool FlightComputer<Scalar>::authenticate(const link::Frame& f) {
+  if (security_ == Security::kNoKey) {
+    ++no_key_drops_;
+    return false;
+  }
+  // The board has no calendar clock: replays are refused by the timestamps only growing.
+  return auth_.check(f, 0) == link::AuthVerdict::kAccepted;
+}
+
+template <typename Scalar>
 std::uint64_t FlightComputer<Scalar>::nowUs() {
   // The 32-bit counter wraps (every 171 s at 25 MHz); differences are exact modulo 2^32 as long
   // as it is read more often than that, which the control-period timer guarantees.
@@ -28,7 +46,13 @@ std::size_t FlightComputer<Scalar>::send(const Msg& m, std::uint8_t* out, std::s
   std::uint8_t payload[link::kMaxPayload];
   const std::size_t n = m.encode(payload, sizeof payload);
   if (n == 0) return 0;
-  return link::encodeFrame(Msg::kId, tx_seq_++, payload, n, out, capacity);
+  if (security_ != Security::kSigned) {
+    return link::encodeFrame(Msg::kId, tx_seq_++, payload, n, out, capacity);
+  }
+  // Stamped after everything accepted from the bridge, whose clock is the calendar's.
+  tx_time_.atLeast(auth_.lastAccepted());
+  return link::encodeSignedFrame(Msg::kId, tx_seq_++, payload, n, key_,
+                                 link::SenderId::kFlightComputer, tx_time_.next(0), out, capacity);
 }
 
 template <typename Scalar>
@@ -36,8 +60,13 @@ std::size_t FlightComputer<Scalar>::onBytes(const std::uint8_t* data, std::size_
                                             std::uint8_t* out, std::size_t capacity) {
   std::size_t written = 0;
   for (std::size_t i = 0; i < size; ++i) {
-    if (decoder_.push(data[i], frame_))
-      written += handle(frame_, out + written, capacity - written);
+    if (!decoder_.push(data[i], frame_)) continue;
+    const std::uint32_t t0 = clock_.ticks ? clock_.ticks() : 0;
+    const bool accepted = authenticate(frame_);
+    const std::uint32_t t1 = clock_.ticks ? clock_.ticks() : 0;
+    if (!accepted) continue;  // nothing a dropped frame says is acted on; counted
+    if (frame_.id == static_cast<std::uint8_t>(link::MessageId::kState)) sign_ticks_ = t1 - t0;
+    written += handle(frame_, out + written, capacity - written);
   }
   return written;
 }
@@ -173,11 +202,19 @@ std::size_t FlightComputer<Scalar>::answer(const CoreCommand& c, std::uint32_t s
   const std::uint32_t refused = core_.intakeCounters().refused() + core_.counters().no_route_states;
   status.states_refused = static_cast<std::uint16_t>(refused > 0xFFFF ? 0xFFFF : refused);
   status.rx_frames_ok = lc.frames_ok;
+  const link::AuthCounters& ac = auth_.counters();
+  status.auth_dropped = ac.dropped() + no_key_drops_;
+  status.security = static_cast<std::uint8_t>(security_);
   link::CommandMsg command;
   command.state_utime = c.state_utime;
   for (int i = 0; i < 4; ++i) command.dshot[i] = c.dshot[i];
   command.armed = c.armed ? 1 : 0;
+  // The cost of signing, measured on the command and reported with the next status (the
+  // status cannot carry the time of its own signing).
+  const std::uint32_t t0 = clock_.ticks ? clock_.ticks() : 0;
   std::size_t n = send(command, out, capacity);
+  const std::uint32_t t1 = clock_.ticks ? clock_.ticks() : 0;
+  status.sign_ticks = c.from_tick ? 0 : sign_ticks_ + 2 * (t1 - t0);
   n += send(status, out + n, capacity - n);
   return n;
 }

@@ -74,6 +74,9 @@ std::size_t StatusMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   w.u8(phase);
   w.u16(states_refused);
   w.u32(rx_frames_ok);
+  w.u32(auth_dropped);
+  w.u32(sign_ticks);
+  w.u8(security);
   return w.ok() ? w.size() : 0;
 }
 bool StatusMsg::decode(const Frame& f) {
@@ -95,7 +98,10 @@ bool StatusMsg::decode(const Frame& f) {
   m.phase = r.u8();
   m.states_refused = r.u16();
   m.rx_frames_ok = r.u32();
-  if (!r.done()) return false;
+  m.auth_dropped = r.u32();
+  m.sign_ticks = r.u32();
+  m.security = r.u8();
+  if (!r.done() || m.security > 2) return false;
   *this = m;
   return true;
 }

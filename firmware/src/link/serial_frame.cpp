@@ -45,6 +45,47 @@ std::size_t encodeFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payl
   return payload_size + kOverhead;
 }
 
+std::size_t encodeSignedFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
+                              std::size_t payload_size, const SigningKey& key, SenderId sender,
+                              std::uint64_t timestamp, std::uint8_t* out, std::size_t capacity) {
+  if (payload_size > kMaxPayload || capacity < payload_size + kOverhead + kSignatureBytes) {
+    return 0;
+  }
+  Frame f;
+  f.id = static_cast<std::uint8_t>(id);
+  f.seq = seq;
+  f.size = static_cast<std::uint8_t>(payload_size);
+  for (std::size_t i = 0; i < payload_size; ++i) f.payload[i] = payload[i];
+  f.is_signed = true;
+  f.sender = static_cast<std::uint8_t>(sender);
+  f.timestamp = timestamp & kTimestampMask;
+  frameTag(key, f, f.tag);
+  out[0] = kSync0;
+  out[1] = kSync1;
+  out[2] = f.size;
+  out[3] = static_cast<std::uint8_t>(f.id | kSignedFlag);
+  out[4] = seq;
+  std::size_t n = 5;
+  for (std::size_t i = 0; i < payload_size; ++i) out[n++] = payload[i];
+  out[n++] = f.sender;
+  for (int i = 0; i < 6; ++i) out[n++] = static_cast<std::uint8_t>(f.timestamp >> (8 * i));
+  for (std::size_t i = 0; i < kTagBytes; ++i) out[n++] = f.tag[i];
+  const std::uint16_t crc = crc16Ccitt(out + 2, n - 2);
+  out[n++] = static_cast<std::uint8_t>(crc >> 8);
+  out[n++] = static_cast<std::uint8_t>(crc & 0xFF);
+  return n;
+}
+
+void frameTag(const SigningKey& key, const Frame& f, std::uint8_t tag[kTagBytes]) {
+  TagBuilder b(key);
+  const std::uint8_t head[3] = {f.size, static_cast<std::uint8_t>(f.id | kSignedFlag), f.seq};
+  b.add(head, sizeof head);
+  b.add(f.payload, f.size);
+  b.addU8(f.sender);
+  b.addTimestamp(f.timestamp);
+  b.finish(tag);
+}
+
 bool FrameDecoder::push(std::uint8_t byte, Frame& out) {
   switch (stage_) {
     case Stage::kWaitSync0:
@@ -72,17 +113,29 @@ bool FrameDecoder::push(std::uint8_t byte, Frame& out) {
       stage_ = Stage::kId;
       return false;
     case Stage::kId:
-      frame_.id = byte;
+      frame_.id = static_cast<std::uint8_t>(byte & ~kSignedFlag);
+      frame_.is_signed = (byte & kSignedFlag) != 0;
+      frame_.sender = 0;
+      frame_.timestamp = 0;
       stage_ = Stage::kSeq;
       return false;
     case Stage::kSeq:
       frame_.seq = byte;
       filled_ = 0;
-      stage_ = frame_.size > 0 ? Stage::kPayload : Stage::kCrcHigh;
+      stage_ = frame_.size > 0    ? Stage::kPayload
+               : frame_.is_signed ? Stage::kSignature
+                                  : Stage::kCrcHigh;
       return false;
     case Stage::kPayload:
       frame_.payload[filled_++] = byte;
-      if (filled_ == frame_.size) stage_ = Stage::kCrcHigh;
+      if (filled_ == frame_.size) {
+        filled_ = 0;
+        stage_ = frame_.is_signed ? Stage::kSignature : Stage::kCrcHigh;
+      }
+      return false;
+    case Stage::kSignature:
+      signature_[filled_++] = byte;
+      if (filled_ == kSignatureBytes) stage_ = Stage::kCrcHigh;
       return false;
     case Stage::kCrcHigh:
       crc_received_ = static_cast<std::uint16_t>(byte << 8);
@@ -91,9 +144,12 @@ bool FrameDecoder::push(std::uint8_t byte, Frame& out) {
     case Stage::kCrcLow: {
       stage_ = Stage::kWaitSync0;
       crc_received_ = static_cast<std::uint16_t>(crc_received_ | byte);
-      std::uint8_t head[3] = {frame_.size, frame_.id, frame_.seq};
+      const std::uint8_t id_byte =
+          static_cast<std::uint8_t>(frame_.id | (frame_.is_signed ? kSignedFlag : 0));
+      std::uint8_t head[3] = {frame_.size, id_byte, frame_.seq};
       std::uint16_t crc = crc16Ccitt(head, 3);
       crc = crc16Ccitt(frame_.payload, frame_.size, crc);
+      if (frame_.is_signed) crc = crc16Ccitt(signature_, kSignatureBytes, crc);
       if (crc != crc_received_) {
         ++counters_.bad_crc;
         return false;
@@ -101,6 +157,21 @@ bool FrameDecoder::push(std::uint8_t byte, Frame& out) {
       if (!isKnownId(frame_.id)) {
         ++counters_.unknown_id;
         return false;
+      }
+      if (frame_.is_signed || !check_sequence_) {
+        frame_.sender = signature_[0];
+        frame_.timestamp = 0;
+        for (int i = 0; i < 6; ++i) {
+          frame_.timestamp |= static_cast<std::uint64_t>(signature_[1 + i]) << (8 * i);
+        }
+        for (std::size_t i = 0; i < kTagBytes; ++i) frame_.tag[i] = signature_[7 + i];
+        if (!frame_.is_signed) {
+          frame_.sender = 0;
+          frame_.timestamp = 0;
+        }
+        ++counters_.frames_ok;
+        out = frame_;
+        return true;
       }
       // Newer means 1..127 ahead (modulo 256); anything else is a repeat or from the past.
       const auto ahead = static_cast<std::uint8_t>(frame_.seq - last_seq_);
@@ -121,10 +192,7 @@ bool FrameDecoder::push(std::uint8_t byte, Frame& out) {
       have_seq_ = true;
       last_seq_ = frame_.seq;
       ++counters_.frames_ok;
-      out.id = frame_.id;
-      out.seq = frame_.seq;
-      out.size = frame_.size;
-      for (std::size_t i = 0; i < frame_.size; ++i) out.payload[i] = frame_.payload[i];
+      out = frame_;
       return true;
     }
   }

@@ -22,6 +22,7 @@
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/esc_model.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
 
 namespace airtube::hil {
@@ -51,7 +52,9 @@ inline double wallS() {
 
 class EscBridgeNode {
  public:
-  EscBridgeNode(lcm::LCM& lcm, const BridgeOptions& o) : lcm_(lcm), o_(o), rng_(o.seed) {
+  /// `key` null: an explicit insecure run (nothing signed or checked).
+  EscBridgeNode(lcm::LCM& lcm, const BridgeOptions& o, const link::SigningKey* key)
+      : lcm_(lcm), bus_(lcm, key, link::SenderId::kBridge), o_(o), rng_(o.seed) {
     const Channels ch{o.prefix};
     lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
     lcm_.subscribe(ch.heartbeat("SIM"), &EscBridgeNode::onSimHeartbeat, this);
@@ -71,6 +74,7 @@ class EscBridgeNode {
   const EscBridgeModel& escs() const { return escs_; }
   std::int64_t staleCommands() const { return stale_; }
   std::int64_t droppedCommands() const { return dropped_; }
+  const BusCounters& busCounters() const { return bus_.counters(); }
   std::int64_t commandResyncs() const { return resyncs_; }
   std::int64_t simulatorRestarts() const { return sim_restarts_; }
 
@@ -108,12 +112,13 @@ class EscBridgeNode {
           stderr,
           "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
           "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
-          "messages dropped (%lld undecodable), %lld injected drops; worst cut %.3f s "
-          "after the last valid frame (wall clock)\n",
+          "messages dropped (%lld undecodable or off the grid), %lld injected drops; worst "
+          "cut %.3f s after the last valid frame (wall clock); %s\n",
           static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
           static_cast<long long>(c.commands_ignored), static_cast<long long>(c.throttle_disarmed),
           static_cast<long long>(c.signal_loss_cuts), static_cast<long long>(dropped_ + stale_),
-          static_cast<long long>(dropped_), static_cast<long long>(injected_drops_), worst_cut_s_);
+          static_cast<long long>(dropped_), static_cast<long long>(injected_drops_), worst_cut_s_,
+          describeAuth(bus_).c_str());
     }
     return 0;
   }
@@ -145,19 +150,16 @@ class EscBridgeNode {
       ++injected_drops_;
       return;
     }
-    lcm_.publish(channel, &msg);
+    bus_.publish(channel, msg);
   }
 
-  void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     if (chance(o_.drop_rate)) {
       ++injected_drops_;
       return;
     }
     airtube::esc_command_t cmd;
-    if (!decodeChecked(rbuf, cmd)) {
-      ++dropped_;
-      return;
-    }
+    if (!bus_.receive(rbuf, channel, link::SenderId::kFlightComputer, cmd)) return;  // counted
     processCommand(cmd);
   }
 
@@ -334,16 +336,13 @@ class EscBridgeNode {
     t.commands_ignored = c.commands_ignored;
     t.throttle_disarmed = c.throttle_disarmed;
     t.signal_loss_cuts = c.signal_loss_cuts;
-    t.messages_dropped = dropped_ + stale_;
-    lcm_.publish(telemetry_channel_, &t);
+    t.messages_dropped = dropped_ + stale_ + bus_.counters().dropped();
+    bus_.publish(telemetry_channel_, t);
   }
 
-  void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!decodeChecked(rbuf, hb)) {
-      ++dropped_;
-      return;
-    }
+    if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, hb)) return;  // counted
     if (sim_boot_id_ != 0 && hb.boot_id != sim_boot_id_) {
       // The simulator restarted: its flight starts again, with ESCs that are off.
       escs_ = EscBridgeModel();
@@ -359,11 +358,12 @@ class EscBridgeNode {
   }
 
   void heartbeat(ProcessState state) {
-    publishHeartbeat(lcm_, heartbeat_channel_, Process::kBridge, state, last_forces_.utime,
+    publishHeartbeat(bus_, heartbeat_channel_, Process::kBridge, state, last_forces_.utime,
                      heartbeat_seq_, boot_id_);
   }
 
   lcm::LCM& lcm_;
+  SignedBus bus_;
   BridgeOptions o_;
   std::mt19937_64 rng_;
   EscBridgeModel escs_;

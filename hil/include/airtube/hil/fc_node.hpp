@@ -16,18 +16,20 @@
 #include "airtube/esc_command_t.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/signed_bus.hpp"
 
 namespace airtube::hil {
 
 struct FcNodeCounters {
-  std::int64_t decode_errors = 0;  ///< undecodable messages on any channel
-  std::int64_t off_grid = 0;       ///< states whose time is not on the control grid
+  std::int64_t off_grid = 0;  ///< states whose time is not on the control grid
   std::int64_t answers = 0, repeats = 0, tick_commands = 0, sim_restarts_seen = 0;
 };
 
 class FlightComputerNode {
  public:
-  FlightComputerNode(lcm::LCM& lcm, const std::string& prefix, app::FlightCore<double>& core);
+  /// `key` null: an explicit insecure run (nothing signed or checked).
+  FlightComputerNode(lcm::LCM& lcm, const std::string& prefix, app::FlightCore<double>& core,
+                     const link::SigningKey* key);
 
   /// Handles LCM traffic for at most wait_ms, then runs the core's clock at now_us (a
   /// monotonic clock of the caller's). Returns the number of messages handled, -1 on error.
@@ -39,15 +41,18 @@ class FlightComputerNode {
   const FcNodeCounters& counters() const { return counters_; }
   std::int64_t messagesDropped() const;
   const app::FlightCore<double>& core() const { return core_; }
+  const BusCounters& busCounters() const { return bus_.counters(); }
+  const SignedBus& bus() const { return bus_; }
   std::int64_t bootId() const { return boot_id_; }
 
  private:
-  void onState(const lcm::ReceiveBuffer* rbuf, const std::string&);
-  void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&);
-  void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&);
+  void onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void publish(const app::CoreCommand& c, double solve_us);
 
   lcm::LCM& lcm_;
+  SignedBus bus_;
   app::FlightCore<double>& core_;
   Channels ch_;
   std::uint64_t now_us_ = 0;

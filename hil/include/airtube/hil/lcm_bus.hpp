@@ -3,9 +3,9 @@
 /// What the three LCM programs share: channel names (with a configurable prefix, so several
 /// vehicles can share one network), the default URL, checked decoding, and time conventions.
 
-#include <lcm/lcm-cpp.hpp>
 #include <chrono>
 #include <cstdint>
+#include <lcm/lcm-cpp.hpp>
 #include <string>
 
 #include "airtube/heartbeat_t.hpp"
@@ -19,10 +19,10 @@ inline const char* kDefaultPrefix = "AIRTUBE_";
 /// Channel names: PREFIX + the name. README "Messages" lists who publishes what.
 struct Channels {
   std::string prefix = kDefaultPrefix;
-  std::string state() const { return prefix + "STATE"; }                 // sim -> fc
-  std::string escCommand() const { return prefix + "ESC_COMMAND"; }      // fc -> bridge
-  std::string motorForces() const { return prefix + "MOTOR_FORCES"; }    // bridge -> sim
-  std::string escTelemetry() const { return prefix + "ESC_TELEMETRY"; }  // bridge -> fc
+  std::string state() const { return prefix + "STATE"; }                         // sim -> fc
+  std::string escCommand() const { return prefix + "ESC_COMMAND"; }              // fc -> bridge
+  std::string motorForces() const { return prefix + "MOTOR_FORCES"; }            // bridge -> sim
+  std::string escTelemetry() const { return prefix + "ESC_TELEMETRY"; }          // bridge -> fc
   std::string controllerStatus() const { return prefix + "CONTROLLER_STATUS"; }  // fc -> log
   std::string heartbeat(const std::string& process) const {
     return prefix + "HEARTBEAT_" + process;  // SIM, FC, HIL
@@ -42,7 +42,9 @@ bool decodeChecked(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
 }
 
 /// Simulated time: integer microseconds on the wire; step k of period T is at k T exactly.
-inline std::int64_t stepUtime(std::int64_t step, std::int64_t period_us) { return step * period_us; }
+inline std::int64_t stepUtime(std::int64_t step, std::int64_t period_us) {
+  return step * period_us;
+}
 
 inline std::int64_t wallUtime() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -50,21 +52,9 @@ inline std::int64_t wallUtime() {
       .count();
 }
 
-/// Publishes one heartbeat of `process` (seq is the sender's counter, advanced here).
-inline void publishHeartbeat(lcm::LCM& lcm, const std::string& channel, Process process,
-                             ProcessState state, std::int64_t utime, std::int64_t& seq,
-                             std::int64_t boot_id) {
-  airtube::heartbeat_t hb{};
-  hb.utime = utime;
-  hb.wall_utime = wallUtime();
-  hb.seq = seq++;
-  hb.process = static_cast<std::int8_t>(process);
-  hb.state = static_cast<std::int8_t>(state);
-  hb.boot_id = boot_id;
-  lcm.publish(channel, &hb);
-}
-
 /// Waits for LCM traffic for at most timeout_ms; returns false on error.
-inline bool handleFor(lcm::LCM& lcm, int timeout_ms) { return lcm.handleTimeout(timeout_ms) >= 0; }
+inline bool handleFor(lcm::LCM& lcm, int timeout_ms) {
+  return lcm.handleTimeout(timeout_ms) >= 0;
+}
 
 }  // namespace airtube::hil

@@ -20,6 +20,7 @@
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/lcm_translate.hpp"
+#include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
 #include "airtube/sim/wind.hpp"
@@ -46,8 +47,14 @@ struct SimOptions {
 
 class SimulatorNode {
  public:
-  SimulatorNode(lcm::LCM& lcm, const SimOptions& o, const Params& params)
-      : lcm_(lcm), o_(o), plant_(params, PlantConfig{}), wind_(o.wind) {
+  /// `key` null: an explicit insecure run (nothing signed or checked).
+  SimulatorNode(lcm::LCM& lcm, const SimOptions& o, const Params& params,
+                const airtube::link::SigningKey* key)
+      : lcm_(lcm),
+        bus_(lcm, key, airtube::link::SenderId::kSimulator),
+        o_(o),
+        plant_(params, PlantConfig{}),
+        wind_(o.wind) {
     const airtube::hil::Channels ch{o.prefix};
     state_channel_ = ch.state();
     heartbeat_channel_ = ch.heartbeat("SIM");
@@ -59,7 +66,8 @@ class SimulatorNode {
   }
 
   std::int64_t retries() const { return retries_; }
-  std::int64_t dropped() const { return dropped_; }
+  std::int64_t dropped() const { return dropped_ + bus_.counters().dropped(); }
+  const airtube::hil::BusCounters& busCounters() const { return bus_.counters(); }
   const NonlinearPlant& plant() const { return plant_; }
 
   int run() {
@@ -105,10 +113,10 @@ class SimulatorNode {
     if (!o_.quiet) {
       std::fprintf(stderr,
                    "airtube-sim: %lld steps, %.1f s simulated in %.2f s wall (x%.0f real time), "
-                   "%lld state retries, %lld messages dropped\n",
+                   "%lld state retries, %lld messages dropped; %s\n",
                    static_cast<long long>(k), k * o_.period_s, wall,
                    wall > 0 ? k * o_.period_s / wall : 0.0, static_cast<long long>(retries_),
-                   static_cast<long long>(dropped_));
+                   static_cast<long long>(dropped()), airtube::hil::describeAuth(bus_).c_str());
     }
     return result;
   }
@@ -169,11 +177,12 @@ class SimulatorNode {
       std::fprintf(stderr,
                    "airtube-sim: real time: %lld steps (%.1f s), %s; state-to-forces latency "
                    "median %.2f ms, p99 %.2f ms, max %.2f ms; %lld steps without their own "
-                   "answer within the period; %lld clock resets; %lld messages dropped\n",
+                   "answer within the period; %lld clock resets; %lld messages dropped; %s\n",
                    static_cast<long long>(k), k * o_.period_s,
                    fc_finished_ ? "the flight computer finished" : "time limit", pct(0.5),
                    pct(0.99), pct(1.0), static_cast<long long>(misses),
-                   static_cast<long long>(clock_resets), static_cast<long long>(dropped_));
+                   static_cast<long long>(clock_resets), static_cast<long long>(dropped()),
+                   airtube::hil::describeAuth(bus_).c_str());
     }
     return result;
   }
@@ -224,15 +233,12 @@ class SimulatorNode {
     m.boot_id = boot_id_;  // the flight computer recognises a restart by it
     airtube::hil::fillState(x, m);
     m.on_ground = plant_.onGround();
-    lcm_.publish(state_channel_, &m);
+    bus_.publish(state_channel_, m);
   }
 
-  void onForces(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onForces(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::motor_forces_t m;
-    if (!airtube::hil::decodeChecked(rbuf, m)) {
-      ++dropped_;
-      return;
-    }
+    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kBridge, m)) return;  // counted
     if (o_.realtime) {
       // The latest command holds, as on real ESCs; only an older one is ignored.
       if (m.utime < last_forces_utime_) return;
@@ -256,12 +262,9 @@ class SimulatorNode {
     }
   }
 
-  void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!airtube::hil::decodeChecked(rbuf, hb)) {
-      ++dropped_;
-      return;
-    }
+    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kFlightComputer, hb)) return;
     fc_seen_ = true;
     if (hb.state == static_cast<std::int8_t>(airtube::hil::ProcessState::kFinished) &&
         (hb.utime == wanted_utime_ ||
@@ -270,21 +273,19 @@ class SimulatorNode {
     }
   }
 
-  void onHilHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onHilHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!airtube::hil::decodeChecked(rbuf, hb)) {
-      ++dropped_;
-      return;
-    }
+    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kBridge, hb)) return;
     hil_seen_ = true;
   }
 
   void heartbeat(airtube::hil::ProcessState state, std::int64_t utime) {
-    airtube::hil::publishHeartbeat(lcm_, heartbeat_channel_, airtube::hil::Process::kSim, state,
+    airtube::hil::publishHeartbeat(bus_, heartbeat_channel_, airtube::hil::Process::kSim, state,
                                    utime, heartbeat_seq_, boot_id_);
   }
 
   lcm::LCM& lcm_;
+  airtube::hil::SignedBus bus_;
   SimOptions o_;
   NonlinearPlant plant_;
   Wind wind_;

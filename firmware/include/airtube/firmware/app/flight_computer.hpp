@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 
@@ -26,6 +27,13 @@ class FlightComputer {
  public:
   /// `stack_peak` (may be null) reports the painted-stack high-water mark in bytes.
   void init(const Clock& clock, std::uint32_t (*stack_peak)() = nullptr);
+  /// The link's security, set once at start. kSigned: only frames signed with `key` by the
+  /// bridge are acted on, and every frame sent is signed. kInsecure: an explicit unsigned run.
+  /// kNoKey: no key was provisioned and no insecure run was asked for: every frame is dropped
+  /// (the vehicle cannot be commanded by anyone). Until configured: kInsecure (host tests).
+  enum class Security : std::uint8_t { kSigned, kInsecure, kNoKey };
+  void configureSecurity(Security security, const std::uint8_t* key = nullptr);
+  Security security() const { return security_; }
 
   /// Consumes received bytes; the frames to send are written to `out` (capacity `capacity`).
   /// Returns the number of bytes written. At most one state is answered per call, so a caller
@@ -37,6 +45,9 @@ class FlightComputer {
   std::size_t onTick(std::uint8_t* out, std::size_t capacity);
 
   const link::LinkCounters& linkCounters() const { return decoder_.counters(); }
+  const link::AuthCounters& authCounters() const { return auth_.counters(); }
+  /// Frames dropped because no key was provisioned (Security::kNoKey).
+  std::uint32_t framesWithoutKey() const { return no_key_drops_; }
   std::uint32_t payloadsRejected() const { return payloads_rejected_; }
   std::uint32_t routeMessagesRefused() const { return route_refused_; }
   bool routeReady() const { return core_.phase() != Phase::kNoRoute; }
@@ -54,12 +65,19 @@ class FlightComputer {
   template <typename Msg>
   std::size_t send(const Msg& m, std::uint8_t* out, std::size_t capacity);
   bool routeMessageAllowed();
+  bool authenticate(const link::Frame& f);
 
   Clock clock_;
   std::uint32_t (*stack_peak_)() = nullptr;
   std::uint32_t last_ticks_ = 0;
   std::uint64_t elapsed_ticks_ = 0;
   link::FrameDecoder decoder_;
+  Security security_ = Security::kInsecure;
+  link::SigningKey key_;
+  link::FrameAuthenticator auth_;
+  link::TimestampSource tx_time_;
+  std::uint32_t no_key_drops_ = 0;
+  std::uint32_t sign_ticks_ = 0;  ///< ticks checking the last state frame and signing the answer
   link::Frame frame_;
   route::RouteDescription staged_;  ///< the route being received
   FlightCore<Scalar> core_;

@@ -14,9 +14,10 @@ namespace airtube::link {
 /// Bridge -> firmware: the vehicle state (109 bytes).
 struct StateMsg {
   static constexpr MessageId kId = MessageId::kState;
-  std::int64_t utime = 0;     ///< simulated time, us
-  std::uint32_t boot_id = 0;  ///< the state source's run id (changes at each start of the simulator)
-  double x[12] = {};          ///< position, velocity, Euler angles, body rates (SI)
+  std::int64_t utime = 0;  ///< simulated time, us
+  std::uint32_t boot_id =
+      0;              ///< the state source's run id (changes at each start of the simulator)
+  double x[12] = {};  ///< position, velocity, Euler angles, body rates (SI)
   std::uint8_t on_ground = 0;
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
   bool decode(const Frame& f);
@@ -32,7 +33,7 @@ struct CommandMsg {
   bool decode(const Frame& f);
 };
 
-/// Firmware -> bridge: what the step cost and did (40 bytes).
+/// Firmware -> bridge: what the step cost and did (49 bytes).
 struct StatusMsg {
   static constexpr MessageId kId = MessageId::kStatus;
   enum Flags : std::uint8_t {
@@ -58,6 +59,9 @@ struct StatusMsg {
   std::uint8_t phase = 0;            ///< app::Phase
   std::uint16_t states_refused = 0;  ///< states refused by time, sequence or run (saturates)
   std::uint32_t rx_frames_ok = 0;
+  std::uint32_t auth_dropped = 0;  ///< frames dropped by the signature check (or for no key)
+  std::uint32_t sign_ticks = 0;    ///< ticks checking the state's tag and signing the answer
+  std::uint8_t security = 0;       ///< FlightComputer::Security: 0 signed, 1 insecure, 2 no key
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
   bool decode(const Frame& f);
 };

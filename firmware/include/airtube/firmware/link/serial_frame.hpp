@@ -3,18 +3,24 @@
 /// The framed binary protocol of the serial link between the flight computer and the ESC bridge
 /// (specified byte by byte in hil/PROTOCOL.md): sync 0xA5 0x5A, payload length, message id,
 /// sequence number, payload, CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF) over length..payload,
-/// sent high byte first. Shared by the firmware image and the host bridge. No heap.
+/// sent high byte first. A signed frame sets bit 7 of the id and carries, between the payload
+/// and the CRC, the sender id, a 48-bit timestamp and a 6-byte tag (signature.hpp). Shared by
+/// the firmware image and the host bridge. No heap.
 
 #include <cstddef>
 #include <cstdint>
+
+#include "airtube/firmware/link/signature.hpp"
 
 namespace airtube::link {
 
 inline constexpr std::uint8_t kSync0 = 0xA5;
 inline constexpr std::uint8_t kSync1 = 0x5A;
 inline constexpr std::size_t kMaxPayload = 200;
-inline constexpr std::size_t kOverhead = 7;  ///< sync (2), length, id, seq, CRC (2)
-inline constexpr std::size_t kMaxFrame = kMaxPayload + kOverhead;
+inline constexpr std::size_t kOverhead = 7;        ///< sync (2), length, id, seq, CRC (2)
+inline constexpr std::uint8_t kSignedFlag = 0x80;  ///< on the id byte: a signature follows
+inline constexpr std::size_t kSignatureBytes = 1 + 6 + kTagBytes;  ///< sender, time, tag
+inline constexpr std::size_t kMaxFrame = kMaxPayload + kOverhead + kSignatureBytes;
 
 /// Message ids (PROTOCOL.md lists their payloads).
 enum class MessageId : std::uint8_t {
@@ -35,34 +41,54 @@ std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16
 /// by passing the previous result as `crc`; "123456789" gives 0xCBF43926.
 std::uint32_t crc32(const std::uint8_t* data, std::size_t size, std::uint32_t crc = 0);
 
-/// Writes one frame into out (capacity `capacity`); returns its size, 0 if it does not fit.
+/// Writes one unsigned frame into out (capacity `capacity`); returns its size, 0 if it does not
+/// fit.
 std::size_t encodeFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
                         std::size_t payload_size, std::uint8_t* out, std::size_t capacity);
 
+/// Writes one signed frame: the tag covers length, id (with kSignedFlag), seq, payload, sender
+/// and timestamp. Returns its size, 0 if it does not fit.
+std::size_t encodeSignedFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
+                              std::size_t payload_size, const SigningKey& key, SenderId sender,
+                              std::uint64_t timestamp, std::uint8_t* out, std::size_t capacity);
+
 struct Frame {
-  std::uint8_t id = 0;
+  std::uint8_t id = 0;  ///< without kSignedFlag
   std::uint8_t seq = 0;
   std::uint8_t size = 0;
   std::uint8_t payload[kMaxPayload] = {};
+  bool is_signed = false;
+  std::uint8_t sender = 0;
+  std::uint64_t timestamp = 0;
+  std::uint8_t tag[kTagBytes] = {};
 };
+
+/// The tag a signed frame's fields should carry under `key`.
+void frameTag(const SigningKey& key, const Frame& f, std::uint8_t tag[kTagBytes]);
 
 struct LinkCounters {
   std::uint32_t frames_ok = 0;
   std::uint32_t bad_crc = 0;
   std::uint32_t bad_length = 0;  ///< length above kMaxPayload
   std::uint32_t unknown_id = 0;
-  std::uint32_t out_of_order = 0;   ///< a sequence number not newer than the last accepted
+  std::uint32_t out_of_order = 0;   ///< unsigned: a sequence number not newer than the last
   std::uint32_t resyncs = 0;        ///< re-anchored on two consecutive frames (a restart)
   std::uint32_t bytes_skipped = 0;  ///< bytes outside any frame (resynchronisation)
 };
 
 /// Byte-stream parser: push bytes as they arrive; a complete, checked, in-order frame is
-/// returned once. Bad frames are dropped and counted, never returned.
+/// returned once. Bad frames are dropped and counted, never returned. Signed frames are not
+/// ordered here: their signed timestamp is, once the tag is checked (FrameAuthenticator), so
+/// that a forged frame cannot move the sequence window of the real ones.
 class FrameDecoder {
  public:
   /// True when `byte` completed a good frame, now in `out`.
   bool push(std::uint8_t byte, Frame& out);
   const LinkCounters& counters() const { return counters_; }
+  /// On a signed link the sequence numbers are not checked at all: the signed timestamps order
+  /// the frames once their tag is good, and a forged unsigned frame must not be able to move
+  /// the window either. Unsigned links (an insecure run) keep the check.
+  void setSequenceCheck(bool on) { check_sequence_ = on; }
   /// Forget the sequence history (the other side restarted).
   void resetSequence() {
     have_seq_ = false;
@@ -77,17 +103,20 @@ class FrameDecoder {
     kId,
     kSeq,
     kPayload,
+    kSignature,
     kCrcHigh,
     kCrcLow
   };
   Stage stage_ = Stage::kWaitSync0;
   Frame frame_;
   std::size_t filled_ = 0;
+  std::uint8_t signature_[kSignatureBytes] = {};
   std::uint16_t crc_received_ = 0;
   std::uint8_t last_seq_ = 0;
   bool have_seq_ = false;
   std::uint8_t candidate_seq_ = 0;  ///< the last frame refused as out of order
   bool have_candidate_ = false;
+  bool check_sequence_ = true;
   LinkCounters counters_;
 };
 

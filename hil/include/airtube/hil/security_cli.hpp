@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// The --key-file / --insecure options every LCM program has (README "Signed links").
+
+#include <CLI/CLI.hpp>
+
+#include "airtube/hil/key_file.hpp"
+
+namespace airtube::hil {
+
+inline void addLinkSecurityOptions(CLI::App& app, LinkSecurityOptions& o) {
+  app.add_option("--key-file", o.key_file,
+                 "the vehicle's link key (64 hex digits, mode 600; make one with tools/keygen)");
+  app.add_flag("--insecure", o.insecure,
+               "run with unsigned links (any process on the network can command the vehicle)");
+}
+
+/// The key to hand to the nodes: null for an insecure run.
+inline const link::SigningKey* keyOrNull(const LinkSecurity& s) {
+  return s.insecure ? nullptr : &s.key;
+}
+
+}  // namespace airtube::hil

@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// Signing and checking of LCM messages (README "Signed links"). Every airtube message ends
+/// with an `auth` signature_t, so the tag is the last 6 bytes of its encoding; it covers the
+/// channel name, a zero byte and every byte before it, so a message cannot be moved to another
+/// channel either. The log keeps the signed bytes: it stays decodable and checkable.
+///
+/// One SignedBus per role a process speaks for (its SenderId). receive() is the only way in:
+/// undecodable, unsigned, badly signed, wrong-sender, replayed and out-of-window messages are
+/// dropped and counted, and the caller never sees them.
+
+#include <cstdint>
+#include <lcm/lcm-cpp.hpp>
+#include <string>
+#include <vector>
+
+#include "airtube/firmware/link/signature.hpp"
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+
+namespace airtube::hil {
+
+/// The tag of one encoded message on `channel` (the encoding's last 6 bytes are not covered).
+void lcmTag(const link::SigningKey& key, const std::string& channel, const std::uint8_t* data,
+            std::size_t size, std::uint8_t tag[link::kTagBytes]);
+
+/// Checks an encoded message's tag (its last 6 bytes) under `key`.
+bool lcmTagValid(const link::SigningKey& key, const std::string& channel, const std::uint8_t* data,
+                 std::size_t size);
+
+/// The signature fields of an encoded message, read from its last 15 bytes (sender, timestamp
+/// big-endian as LCM encodes it, tag); false when it is too short to hold them.
+bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& sender,
+                   std::int64_t& timestamp);
+
+/// The one sender allowed on each airtube channel (kNone for a channel of no airtube role).
+link::SenderId allowedSender(const Channels& ch, const std::string& channel);
+
+/// Checks a recorded message as a receiver would, without a clock (an LCM log): signature,
+/// sender, and timestamps that only grow per sender. For airtube-report and the tests.
+class LogVerifier {
+ public:
+  explicit LogVerifier(const link::SigningKey& key, const Channels& ch) : key_(key), ch_(ch) {}
+  link::AuthVerdict check(const std::string& channel, const std::uint8_t* data, std::size_t size);
+  const link::AuthCounters& counters() const { return counters_; }
+
+ private:
+  const link::SigningKey& key_;
+  Channels ch_;
+  link::ReplayGuard guard_;
+  link::AuthCounters counters_;
+};
+
+struct BusCounters {
+  std::int64_t decode_errors = 0;  ///< truncated, wrong type, trailing bytes
+  link::AuthCounters auth;
+  std::int64_t dropped() const { return decode_errors + auth.dropped(); }
+};
+
+class SignedBus {
+ public:
+  /// `key` null: an explicit insecure run (nothing signed, nothing checked).
+  SignedBus(lcm::LCM& lcm, const link::SigningKey* key, link::SenderId self)
+      : lcm_(lcm), key_(key != nullptr && key->isSet() ? key : nullptr), self_(self) {}
+
+  bool secure() const { return key_ != nullptr; }
+  lcm::LCM& lcm() { return lcm_; }
+
+  /// Signs `msg` (its auth field is overwritten) and publishes it.
+  template <typename Msg>
+  void publish(const std::string& channel, Msg msg) {
+    msg.auth = {};
+    if (key_ != nullptr) {
+      msg.auth.sender = static_cast<std::int8_t>(self_);
+      msg.auth.timestamp =
+          static_cast<std::int64_t>(timestamps_.next(link::timestampFromUnixUs(wallUtime())));
+    }
+    const int size = msg.getEncodedSize();
+    buffer_.resize(static_cast<std::size_t>(size));
+    if (msg.encode(buffer_.data(), 0, size) != size) return;
+    if (key_ != nullptr) {
+      lcmTag(*key_, channel, buffer_.data(), buffer_.size(),
+             buffer_.data() + buffer_.size() - link::kTagBytes);
+    }
+    lcm_.publish(channel, buffer_.data(), static_cast<unsigned>(size));
+  }
+
+  /// Decodes and checks a received message; true only when it may be acted on. `from` is the
+  /// one sender allowed on this channel.
+  template <typename Msg>
+  bool receive(const lcm::ReceiveBuffer* rbuf, const std::string& channel, link::SenderId from,
+               Msg& out) {
+    Msg m;
+    if (!decodeChecked(rbuf, m)) {
+      ++counters_.decode_errors;
+      return false;
+    }
+    const link::AuthVerdict v = check(channel, static_cast<const std::uint8_t*>(rbuf->data),
+                                      rbuf->data_size, m.auth.sender, m.auth.timestamp, from);
+    counters_.auth.count(v);
+    if (v != link::AuthVerdict::kAccepted) return false;
+    out = m;
+    return true;
+  }
+
+  const BusCounters& counters() const { return counters_; }
+
+ private:
+  link::AuthVerdict check(const std::string& channel, const std::uint8_t* data, std::size_t size,
+                          std::int8_t sender, std::int64_t timestamp, link::SenderId from);
+
+  lcm::LCM& lcm_;
+  const link::SigningKey* key_;
+  link::SenderId self_;
+  link::TimestampSource timestamps_;
+  link::ReplayGuard guard_;
+  BusCounters counters_;
+  std::vector<std::uint8_t> buffer_;
+};
+
+/// "signed links on: dropped 0 unsigned, ..." for the programs' summaries.
+std::string describeAuth(const SignedBus& bus);
+
+/// Publishes one heartbeat of `process` (seq is the sender's counter, advanced here), with the
+/// bus's security and its count of messages dropped for their signature.
+inline void publishHeartbeat(SignedBus& bus, const std::string& channel, Process process,
+                             ProcessState state, std::int64_t utime, std::int64_t& seq,
+                             std::int64_t boot_id) {
+  airtube::heartbeat_t hb{};
+  hb.utime = utime;
+  hb.wall_utime = wallUtime();
+  hb.seq = seq++;
+  hb.process = static_cast<std::int8_t>(process);
+  hb.state = static_cast<std::int8_t>(state);
+  hb.boot_id = boot_id;
+  hb.auth_dropped = bus.counters().auth.dropped();
+  hb.security = bus.secure() ? 0 : 1;
+  bus.publish(channel, hb);
+}
+
+}  // namespace airtube::hil

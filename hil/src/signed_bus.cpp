@@ -1,0 +1,103 @@
+#include "airtube/hil/signed_bus.hpp"
+
+#include <cstdio>
+
+#include "airtube/firmware/crypto/sha256.hpp"
+
+namespace airtube::hil {
+
+void lcmTag(const link::SigningKey& key, const std::string& channel, const std::uint8_t* data,
+            std::size_t size, std::uint8_t tag[link::kTagBytes]) {
+  link::TagBuilder b(key);
+  b.add(reinterpret_cast<const std::uint8_t*>(channel.data()), channel.size());
+  b.addU8(0);
+  b.add(data, size >= link::kTagBytes ? size - link::kTagBytes : 0);
+  b.finish(tag);
+}
+
+bool lcmTagValid(const link::SigningKey& key, const std::string& channel, const std::uint8_t* data,
+                 std::size_t size) {
+  if (size < link::kTagBytes) return false;
+  std::uint8_t expected[link::kTagBytes];
+  lcmTag(key, channel, data, size, expected);
+  return crypto::equalConstantTime(expected, data + size - link::kTagBytes, link::kTagBytes);
+}
+
+bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& sender,
+                   std::int64_t& timestamp) {
+  constexpr std::size_t kFieldBytes = 1 + 8 + link::kTagBytes;
+  if (data == nullptr || size < kFieldBytes) return false;
+  const std::uint8_t* p = data + size - kFieldBytes;
+  sender = static_cast<std::int8_t>(p[0]);
+  std::uint64_t t = 0;
+  for (int i = 0; i < 8; ++i) t = t << 8 | p[1 + i];
+  timestamp = static_cast<std::int64_t>(t);
+  return true;
+}
+
+link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
+  if (channel == ch.state() || channel == ch.heartbeat("SIM")) return link::SenderId::kSimulator;
+  if (channel == ch.escCommand() || channel == ch.controllerStatus() ||
+      channel == ch.heartbeat("FC")) {
+    return link::SenderId::kFlightComputer;
+  }
+  if (channel == ch.motorForces() || channel == ch.escTelemetry() ||
+      channel == ch.heartbeat("HIL")) {
+    return link::SenderId::kBridge;
+  }
+  return link::SenderId::kNone;
+}
+
+link::AuthVerdict LogVerifier::check(const std::string& channel, const std::uint8_t* data,
+                                     std::size_t size) {
+  std::int8_t sender = 0;
+  std::int64_t timestamp = 0;
+  link::AuthVerdict v = link::AuthVerdict::kAccepted;
+  const link::SenderId from = allowedSender(ch_, channel);
+  if (!readSignature(data, size, sender, timestamp) || sender == 0) {
+    v = link::AuthVerdict::kUnsigned;
+  } else if (!lcmTagValid(key_, channel, data, size)) {
+    v = link::AuthVerdict::kBadSignature;
+  } else if (from == link::SenderId::kNone || sender != static_cast<std::int8_t>(from)) {
+    v = link::AuthVerdict::kWrongSender;
+  } else if (timestamp < 0) {
+    v = link::AuthVerdict::kOutOfWindow;
+  } else {
+    v = guard_.check(from, static_cast<std::uint64_t>(timestamp), 0);
+    if (v == link::AuthVerdict::kAccepted)
+      guard_.accept(from, static_cast<std::uint64_t>(timestamp));
+  }
+  counters_.count(v);
+  return v;
+}
+
+std::string describeAuth(const SignedBus& bus) {
+  const BusCounters& c = bus.counters();
+  char text[256];
+  std::snprintf(
+      text, sizeof text,
+      "signed links %s: %lld accepted, dropped %lld unsigned, %lld bad signature, "
+      "%lld wrong sender, %lld replayed, %lld out of window, %lld undecodable",
+      bus.secure() ? "on" : "OFF (--insecure)", static_cast<long long>(c.auth.accepted),
+      static_cast<long long>(c.auth.unsigned_messages),
+      static_cast<long long>(c.auth.bad_signature), static_cast<long long>(c.auth.wrong_sender),
+      static_cast<long long>(c.auth.replayed), static_cast<long long>(c.auth.out_of_window),
+      static_cast<long long>(c.decode_errors));
+  return text;
+}
+
+link::AuthVerdict SignedBus::check(const std::string& channel, const std::uint8_t* data,
+                                   std::size_t size, std::int8_t sender, std::int64_t timestamp,
+                                   link::SenderId from) {
+  if (key_ == nullptr) return link::AuthVerdict::kAccepted;
+  if (sender == 0) return link::AuthVerdict::kUnsigned;
+  if (!lcmTagValid(*key_, channel, data, size)) return link::AuthVerdict::kBadSignature;
+  if (sender != static_cast<std::int8_t>(from)) return link::AuthVerdict::kWrongSender;
+  if (timestamp < 0) return link::AuthVerdict::kOutOfWindow;
+  const auto t = static_cast<std::uint64_t>(timestamp);
+  const link::AuthVerdict v = guard_.check(from, t, link::timestampFromUnixUs(wallUtime()));
+  if (v == link::AuthVerdict::kAccepted) guard_.accept(from, t);
+  return v;
+}
+
+}  // namespace airtube::hil
