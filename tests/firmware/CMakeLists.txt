@@ -9,6 +9,8 @@ airtube_add_test(airtube_firmware_tests
     test_serial_link.cpp
     test_flight_computer_app.cpp
     test_flight_core.cpp
+    test_sha256.cpp
+    test_signed_link.cpp
   LIBS airtube_firmware airtube_alloc_counter
 )
 # Only fixed-size Eigen in these tests: make any Eigen heap use assert as well.

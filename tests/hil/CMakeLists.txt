@@ -6,3 +6,8 @@ airtube_add_test(airtube_fc_node_tests SOURCES test_fc_node.cpp LIBS airtube_fc_
 # The ESC bridge's LCM node in one process over memq://.
 airtube_add_test(airtube_bridge_node_tests SOURCES test_bridge_node.cpp
                  LIBS airtube_hil airtube_lcm_bus)
+
+# Signing: the firmware's HMAC against OpenSSL's (host only), LCM signatures and SignedBus.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+airtube_add_test(airtube_signing_tests SOURCES test_signing_reference.cpp
+                 LIBS airtube_lcm_bus OpenSSL::Crypto)

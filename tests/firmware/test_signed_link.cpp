@@ -1,0 +1,233 @@
+// The signed serial link: a signed frame byte for byte as hil/PROTOCOL.md gives it (computed
+// independently with Python's hmac module), the receiver's verdict on every kind of bad frame,
+// and the flight computer acting only on frames signed with its key: forged route and state
+// frames dropped and counted, its own answers signed, and nothing acted on without a key.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <vector>
+
+#include "airtube/firmware/app/flight_computer.hpp"
+#include "airtube/firmware/link/frame_authenticator.hpp"
+#include "airtube/firmware/link/route_transfer.hpp"
+
+using namespace airtube;
+
+namespace {
+
+link::SigningKey keyOf(std::uint8_t first) {
+  std::uint8_t bytes[link::kKeyBytes];
+  for (std::size_t i = 0; i < link::kKeyBytes; ++i) bytes[i] = static_cast<std::uint8_t>(first + i);
+  link::SigningKey k;
+  k.set(bytes);
+  return k;
+}
+
+template <typename Msg>
+std::vector<std::uint8_t> signedFrame(const Msg& m, const link::SigningKey& key,
+                                      link::SenderId sender, std::uint64_t timestamp,
+                                      std::uint8_t seq = 0) {
+  std::uint8_t payload[link::kMaxPayload];
+  const std::size_t n = m.encode(payload, sizeof payload);
+  std::vector<std::uint8_t> out(link::kMaxFrame);
+  out.resize(link::encodeSignedFrame(Msg::kId, seq, payload, n, key, sender, timestamp, out.data(),
+                                     out.size()));
+  return out;
+}
+
+template <typename Msg>
+std::vector<std::uint8_t> unsignedFrame(const Msg& m, std::uint8_t seq = 0) {
+  std::uint8_t payload[link::kMaxPayload];
+  const std::size_t n = m.encode(payload, sizeof payload);
+  std::vector<std::uint8_t> out(link::kMaxFrame);
+  out.resize(link::encodeFrame(Msg::kId, seq, payload, n, out.data(), out.size()));
+  return out;
+}
+
+std::vector<link::Frame> decode(const std::vector<std::uint8_t>& bytes, std::size_t n,
+                                bool check_sequence = false) {
+  link::FrameDecoder d;
+  d.setSequenceCheck(check_sequence);
+  std::vector<link::Frame> frames;
+  link::Frame f;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (d.push(bytes[i], f)) frames.push_back(f);
+  }
+  return frames;
+}
+
+std::uint32_t g_ticks = 0;
+std::uint32_t fakeTicks() {
+  return g_ticks += 1000;
+}
+
+}  // namespace
+
+TEST_CASE("a signed frame is byte for byte the protocol's vector", "[link][signing]") {
+  // PROTOCOL.md: TELEMETRY (utime 100000 us, all four armed), seq 5, signed by the bridge at
+  // timestamp 0x0123456789AB with the key 00 01 02 ... 1F.
+  link::TelemetryMsg t;
+  t.utime = 100000;
+  t.armed_mask = 0x0F;
+  const link::SigningKey key = keyOf(0);
+  const std::vector<std::uint8_t> frame =
+      signedFrame(t, key, link::SenderId::kBridge, 0x0123456789ABull, 5);
+  const std::vector<std::uint8_t> expected = {
+      0xA5, 0x5A, 0x09, 0x84, 0x05, 0xA0, 0x86, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x0F, 0x03,
+      0xAB, 0x89, 0x67, 0x45, 0x23, 0x01, 0xDB, 0x0C, 0x65, 0x00, 0x38, 0x02, 0x72, 0x95};
+  CHECK(frame == expected);
+  const std::vector<link::Frame> got = decode(frame, frame.size());
+  REQUIRE(got.size() == 1);
+  CHECK(got[0].is_signed);
+  CHECK(got[0].id == static_cast<std::uint8_t>(link::MessageId::kTelemetry));
+  CHECK(got[0].sender == 3);
+  CHECK(got[0].timestamp == 0x0123456789ABull);
+  link::FrameAuthenticator auth;
+  auth.configure(&key, link::SenderId::kBridge);
+  CHECK(auth.check(got[0], 0) == link::AuthVerdict::kAccepted);
+}
+
+TEST_CASE("the receiver drops unsigned, forged, wrong-sender, replayed and stale frames",
+          "[link][signing]") {
+  const link::SigningKey key = keyOf(1), other = keyOf(2);
+  link::FrameAuthenticator auth;
+  auth.configure(&key, link::SenderId::kBridge);
+  link::StateMsg s;
+  s.utime = 500000;
+  auto verdict = [&](const std::vector<std::uint8_t>& bytes, std::uint64_t now = 0) {
+    const std::vector<link::Frame> f = decode(bytes, bytes.size());
+    REQUIRE(f.size() == 1);
+    return auth.check(f[0], now);
+  };
+  CHECK(verdict(unsignedFrame(s)) == link::AuthVerdict::kUnsigned);
+  CHECK(verdict(signedFrame(s, other, link::SenderId::kBridge, 100)) ==
+        link::AuthVerdict::kBadSignature);
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kTool, 100)) ==
+        link::AuthVerdict::kWrongSender);
+  const std::vector<std::uint8_t> good = signedFrame(s, key, link::SenderId::kBridge, 100);
+  CHECK(verdict(good) == link::AuthVerdict::kAccepted);
+  CHECK(verdict(good) == link::AuthVerdict::kReplay);  // the same frame again
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, 99)) == link::AuthVerdict::kReplay);
+  // One payload bit changed after signing (and the CRC made right again): a bad signature.
+  std::vector<std::uint8_t> tampered = signedFrame(s, key, link::SenderId::kBridge, 200);
+  tampered[10] ^= 0x01;
+  const std::uint16_t crc = link::crc16Ccitt(tampered.data() + 2, tampered.size() - 4);
+  tampered[tampered.size() - 2] = static_cast<std::uint8_t>(crc >> 8);
+  tampered[tampered.size() - 1] = static_cast<std::uint8_t>(crc & 0xFF);
+  CHECK(verdict(tampered) == link::AuthVerdict::kBadSignature);
+  // A receiver with a clock refuses a timestamp a minute and more away from it.
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, 300 + link::kTimestampWindow + 1),
+                300) == link::AuthVerdict::kOutOfWindow);
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, 301), 300) ==
+        link::AuthVerdict::kAccepted);
+  const link::AuthCounters& c = auth.counters();
+  CHECK(c.accepted == 2);
+  CHECK(c.unsigned_messages == 1);
+  CHECK(c.bad_signature == 2);
+  CHECK(c.wrong_sender == 1);
+  CHECK(c.replayed == 2);
+  CHECK(c.out_of_window == 1);
+  CHECK(c.dropped() == 7);
+}
+
+TEST_CASE("the flight computer acts only on frames signed with its key", "[link][signing][app]") {
+  static app::FlightComputer<double> fc;
+  fc.init(app::Clock{&fakeTicks, 25000000});
+  const link::SigningKey key = keyOf(9), rogue = keyOf(10);
+  std::uint8_t key_bytes[link::kKeyBytes];
+  for (std::size_t i = 0; i < link::kKeyBytes; ++i) key_bytes[i] = static_cast<std::uint8_t>(9 + i);
+  fc.configureSecurity(app::FlightComputer<double>::Security::kSigned, key_bytes);
+  REQUIRE(fc.security() == app::FlightComputer<double>::Security::kSigned);
+
+  route::RouteDescription d;
+  d.num_stops = 2;
+  d.limits.cruise_speed_mps = 30;
+  d.stop[1].x = 2000;
+  std::strcpy(d.stop_name[0], "A");
+  std::strcpy(d.stop_name[1], "B");
+  link::RouteCommitMsg commit;
+  commit.num_stops = 2;
+  commit.tube_radius_m = 10;
+  commit.route_crc = link::routeCrc32(d, commit);
+  std::uint64_t t = 1000;
+  auto route = [&](const link::SigningKey* k) {
+    std::vector<std::uint8_t> in;
+    auto add = [&](const std::vector<std::uint8_t>& f) { in.insert(in.end(), f.begin(), f.end()); };
+    if (k == nullptr) {
+      add(unsignedFrame(link::limitsMessage(d)));
+      for (int i = 0; i < 2; ++i) add(unsignedFrame(link::stopMessage(d, i)));
+      add(unsignedFrame(commit));
+    } else {
+      add(signedFrame(link::limitsMessage(d), *k, link::SenderId::kBridge, ++t));
+      for (int i = 0; i < 2; ++i)
+        add(signedFrame(link::stopMessage(d, i), *k, link::SenderId::kBridge, ++t));
+      add(signedFrame(commit, *k, link::SenderId::kBridge, ++t));
+    }
+    std::vector<std::uint8_t> out(4096);
+    out.resize(fc.onBytes(in.data(), in.size(), out.data(), out.size()));
+    return out;
+  };
+  // A forged route, unsigned and under another key: no answer, not loaded, all counted.
+  CHECK(route(nullptr).empty());
+  CHECK(route(&rogue).empty());
+  CHECK_FALSE(fc.routeReady());
+  CHECK(fc.authCounters().unsigned_messages == 4);
+  CHECK(fc.authCounters().bad_signature == 4);
+  // The real one: accepted, and the acknowledgement is signed by the flight computer after the
+  // bridge's last timestamp.
+  const std::vector<std::uint8_t> ack = route(&key);
+  REQUIRE(fc.routeReady());
+  std::vector<link::Frame> frames = decode(ack, ack.size());
+  REQUIRE(frames.size() == 1);
+  link::FrameAuthenticator bridge_side;
+  bridge_side.configure(&key, link::SenderId::kFlightComputer);
+  CHECK(frames[0].is_signed);
+  CHECK(frames[0].timestamp > t);
+  CHECK(bridge_side.check(frames[0], 0) == link::AuthVerdict::kAccepted);
+
+  // States: a forged one (another key) is not answered; a replay of a real one is not either.
+  link::StateMsg s;
+  s.utime = 0;
+  s.boot_id = 7;
+  s.on_ground = 1;
+  const std::vector<std::uint8_t> real = signedFrame(s, key, link::SenderId::kBridge, ++t);
+  std::vector<std::uint8_t> out(4096);
+  CHECK(fc.onBytes(real.data(), real.size(), out.data(), out.size()) > 0);
+  CHECK(fc.onBytes(real.data(), real.size(), out.data(), out.size()) == 0);  // replay
+  link::StateMsg forged = s;
+  forged.utime = 100000;
+  forged.x[0] = 500;
+  const std::vector<std::uint8_t> f = signedFrame(forged, rogue, link::SenderId::kBridge, ++t);
+  CHECK(fc.onBytes(f.data(), f.size(), out.data(), out.size()) == 0);
+  CHECK(fc.steps() == 1);
+  CHECK(fc.authCounters().replayed == 1);
+  CHECK(fc.authCounters().bad_signature == 5);
+  // The answers to the next real state: a command and a status, both signed, and the status
+  // reports the drops and the security.
+  s.utime = 100000;
+  const std::vector<std::uint8_t> next = signedFrame(s, key, link::SenderId::kBridge, ++t);
+  out.resize(fc.onBytes(next.data(), next.size(), out.data(), out.size()));
+  frames = decode(out, out.size());
+  REQUIRE(frames.size() == 2);
+  for (const link::Frame& a : frames)
+    CHECK(bridge_side.check(a, 0) == link::AuthVerdict::kAccepted);
+  link::StatusMsg status;
+  REQUIRE(status.decode(frames[1]));
+  CHECK(status.auth_dropped == fc.authCounters().dropped());
+  CHECK(status.security == 0);
+  CHECK(status.sign_ticks > 0);
+}
+
+TEST_CASE("without a provisioned key the flight computer acts on nothing", "[link][signing][app]") {
+  static app::FlightComputer<double> fc;
+  fc.init(app::Clock{&fakeTicks, 25000000});
+  fc.configureSecurity(app::FlightComputer<double>::Security::kSigned, nullptr);
+  CHECK(fc.security() == app::FlightComputer<double>::Security::kNoKey);
+  link::StateMsg s;
+  const std::vector<std::uint8_t> a = unsignedFrame(s);
+  const std::vector<std::uint8_t> b = signedFrame(s, keyOf(3), link::SenderId::kBridge, 5);
+  std::vector<std::uint8_t> out(4096);
+  CHECK(fc.onBytes(a.data(), a.size(), out.data(), out.size()) == 0);
+  CHECK(fc.onBytes(b.data(), b.size(), out.data(), out.size()) == 0);
+  CHECK(fc.framesWithoutKey() == 2);
+  CHECK(fc.steps() == 0);
+}
