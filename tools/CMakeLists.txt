@@ -29,6 +29,9 @@ if(NOT AIRTUBE_SANITIZE)
   target_include_directories(airtube-bench PRIVATE bench)
   target_link_libraries(airtube-bench PRIVATE airtube_firmware CLI11::CLI11)
   airtube_strict_warnings(airtube-bench)
+  add_executable(airtube-bench-signing bench/signing_bench.cpp)
+  target_link_libraries(airtube-bench-signing PRIVATE airtube_firmware CLI11::CLI11)
+  airtube_strict_warnings(airtube-bench-signing)
 endif()
 
 # The report of an LCM log (the same files as airtube-fly).
