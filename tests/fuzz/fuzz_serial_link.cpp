@@ -1,25 +1,46 @@
-// libFuzzer target: arbitrary bytes into the serial-link frame decoder, and every frame it
-// accepts into every payload decoder. Must never crash, hang or read out of bounds, and a frame
-// it returns must re-encode to the same bytes.
+// libFuzzer target: arbitrary bytes into the serial-link frame decoder (with and without the
+// sequence check), every frame it accepts through the signature check and into every payload
+// decoder. Must never crash, hang or read out of bounds; an unsigned frame it returns must
+// re-encode to the same size, and no forged signed frame may pass the check.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 
+#include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
 
 using namespace airtube::link;
 
+namespace {
+const SigningKey& fuzzKey() {
+  static const SigningKey key = [] {
+    SigningKey k;
+    std::uint8_t bytes[kKeyBytes];
+    for (std::size_t i = 0; i < kKeyBytes; ++i) bytes[i] = static_cast<std::uint8_t>(0x11 * i);
+    k.set(bytes);
+    return k;
+  }();
+  return key;
+}
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FrameDecoder decoder;
+  decoder.setSequenceCheck(size > 0 && (data[0] & 1) != 0);
+  FrameAuthenticator auth;
+  auth.configure(&fuzzKey(), SenderId::kBridge);
   Frame f;
   for (std::size_t i = 0; i < size; ++i) {
     if (!decoder.push(data[i], f)) continue;
     if (f.size > kMaxPayload || !isKnownId(f.id)) std::abort();
     std::uint8_t again[kMaxFrame];
-    if (encodeFrame(static_cast<MessageId>(f.id), f.seq, f.payload, f.size, again,
-                    sizeof again) != f.size + kOverhead) {
+    if (!f.is_signed && encodeFrame(static_cast<MessageId>(f.id), f.seq, f.payload, f.size, again,
+                                    sizeof again) != f.size + kOverhead) {
       std::abort();
     }
+    // The fuzzer does not know the key: a 48-bit tag it made up must not pass (the chance that
+    // one does is 2^-48 an input).
+    if (auth.check(f, 0) == AuthVerdict::kAccepted) std::abort();
     StateMsg state;
     CommandMsg command;
     StatusMsg status;

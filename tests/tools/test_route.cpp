@@ -109,6 +109,18 @@ TEST_CASE("bad route files name the file, line, key and problem", "[route]") {
   dup.replace(dup.find("37.1"), 4, "37.0");
   CHECK_THAT(errorOf(dup), Catch::Contains("same place"));
   CHECK_THAT(errorOf("name = \"x\"\n[[stop]\n"), Catch::Contains("TOML syntax"));
+  // Found by fuzzing (tools/fuzz, route_toml): a table header whose key starts with '.' breaks
+  // an internal check of toml++ 3.3.0 (undefined behaviour in a release build), and code points
+  // near U+FEFF reach an unreachable branch of its Unicode tables. Both are clear errors here.
+  CHECK_THAT(errorOf("name = \"x\"\n[[.4434\nlon_deg = 1\n"),
+             Catch::Contains("test.toml:2: column 3") && Catch::Contains("TOML syntax"));
+  CHECK_THAT(errorOf("name = \"x\"\nlon_d= -122.3\xef\xbb\xb6"
+                     "4\n"),
+             Catch::Contains("test.toml:2: column 14: byte 0xef") && Catch::Contains("ASCII"));
+  CHECK_THAT(errorOf("name = \"x\"\n[ stop .  .x]\n"),
+             Catch::Contains("test.toml:2: column 11") && Catch::Contains("cannot start with '.'"));
+  CHECK_THAT(errorOf("name = \"x\"\n[[\nstop]]\n"), Catch::Contains("on the same line"));
+  CHECK_THAT(errorOf("name = \"x\"\n[stop.]\n"), Catch::Contains("cannot start with ']'"));
   CHECK_THAT(errorOf(std::string("name = \"x\"\n") + kGoodStops +
                      "via = [ { lat_deg = 37.05, lon = -122.0 } ]\n"),
              Catch::Contains("stop[1].via[0].lon") && Catch::Contains("unknown key"));

@@ -2,6 +2,9 @@
 add_library(airtube_route STATIC src/route_file.cpp src/local_route.cpp src/flight_plan.cpp)
 target_include_directories(airtube_route PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(airtube_route SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(airtube_route PUBLIC tomlplusplus::tomlplusplus airtube_firmware
+# toml++ from its headers only (route_file.cpp says why): its include path, not its library.
+target_include_directories(airtube_route SYSTEM PRIVATE
+  $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(airtube_route PUBLIC airtube_firmware
                                     PRIVATE ${GeographicLib_LIBRARIES})
 airtube_strict_warnings(airtube_route)

@@ -1,4 +1,24 @@
+// toml++ 3.3.0 (Debian 12) turns its internal checks into compiler assumptions under NDEBUG
+// (TOML_ASSERT_ASSUME): malformed input that breaks one is undefined behaviour inside the
+// parser (fuzzing found several: a table header without a name, '}' as an array element).
+// So the parser is compiled here from its headers (not Debian's shared library, built with
+// NDEBUG) with its checks kept and made to throw; parseRoute turns that into a clear error.
+// Its Unicode tables also reach an unreachable branch for some code points near U+FEFF, so
+// parseRoute refuses non-ASCII text before the parser sees it (checkTextShape).
+#ifdef NDEBUG
+#undef NDEBUG
+#endif
+#undef TOML_HEADER_ONLY
+#define TOML_HEADER_ONLY 1
+#undef TOML_SHARED_LIB
+#define TOML_SHARED_LIB 0
+#include <string>
+namespace airtube::route {
+[[noreturn]] void tomlCheckFailed(const char* check);
+}
+#define TOML_ASSERT(expr) ((expr) ? static_cast<void>(0) : airtube::route::tomlCheckFailed(#expr))
 #include <toml++/toml.h>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -83,10 +103,82 @@ void requirePositive(const ErrorContext& ctx, const toml::table& t, const std::s
   }
 }
 
+/// A check of the TOML parser failed: the input is malformed in a way it did not report.
+struct TomlCheckFailed {
+  std::string check;
+};
+
+bool bareKeyStart(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '"' ||
+         c == '\'';
+}
+
+/// What the TOML library must never see (see the top of this file): anything but ASCII text,
+/// and a table header whose key, or a part of a dotted key, does not begin with a key
+/// character or a quote.
+void checkTextShape(const std::string& text, const std::string& source) {
+  auto fail = [&](int line, int column, const std::string& problem) {
+    std::ostringstream msg;
+    msg << source << ':' << line << ": column " << column << ": " << problem;
+    throw RouteError(msg.str());
+  };
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i < text.size()) {
+      const auto c = static_cast<unsigned char>(text[i]);
+      if (c >= 0x80 || (c < 0x20 && c != '\t' && c != '\r' && c != '\n') || c == 0x7F) {
+        std::ostringstream what;
+        what << "byte 0x" << std::hex << static_cast<int>(c)
+             << ": route files are ASCII text (names too), without control characters";
+        fail(line, static_cast<int>(i - line_start) + 1, what.str());
+      }
+      if (c != '\n') continue;
+    }
+    // One whole line [line_start, i): a table header's key parts must start well.
+    std::size_t p = line_start;
+    while (p < i && (text[p] == ' ' || text[p] == '\t')) ++p;
+    if (p < i && text[p] == '[') {
+      ++p;
+      if (p < i && text[p] == '[') ++p;
+      for (bool first = true;; first = false) {
+        while (p < i && (text[p] == ' ' || text[p] == '\t')) ++p;
+        if (first && p < i && text[p] == ']') break;  // "[]": the parser reports it itself
+        if (p >= i || text[p] == '\r') {
+          fail(line, static_cast<int>(p - line_start) + 1,
+               "TOML syntax: a table header needs its name on the same line");
+        }
+        if (!bareKeyStart(text[p])) {
+          fail(line, static_cast<int>(p - line_start) + 1,
+               std::string("TOML syntax: a table name cannot start with '") + text[p] + "'");
+        }
+        // Past this part: a quoted one to its closing quote, a bare one to a non-key character.
+        if (text[p] == '"' || text[p] == '\'') {
+          const char q = text[p++];
+          while (p < i && text[p] != q) p += (text[p] == '\\' && q == '"') ? 2 : 1;
+          ++p;
+        } else {
+          while (p < i && bareKeyStart(text[p]) && text[p] != '"' && text[p] != '\'') ++p;
+        }
+        while (p < i && (text[p] == ' ' || text[p] == '\t')) ++p;
+        if (p >= i || text[p] != '.') break;
+        ++p;
+      }
+    }
+    ++line;
+    line_start = i + 1;
+  }
+}
+
 }  // namespace
+
+[[noreturn]] void tomlCheckFailed(const char* check) {
+  throw TomlCheckFailed{check};
+}
 
 RouteSpec parseRoute(const std::string& toml_text, const std::string& source) {
   const ErrorContext ctx(source);
+  checkTextShape(toml_text, source);
   toml::table root;
   try {
     root = toml::parse(toml_text, source);
@@ -94,6 +186,9 @@ RouteSpec parseRoute(const std::string& toml_text, const std::string& source) {
     std::ostringstream msg;
     msg << source << ':' << e.source().begin.line << ": TOML syntax: " << e.description();
     throw RouteError(msg.str());
+  } catch (const TomlCheckFailed& e) {
+    throw RouteError(source + ": TOML syntax: malformed (the parser's check " + e.check +
+                     " failed)");
   }
   rejectUnknownKeys(ctx, root,
                     {"name", "cruise_altitude_m", "cruise_speed_mps", "tube_radius_m", "dwell_s",
