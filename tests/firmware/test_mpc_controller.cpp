@@ -79,7 +79,11 @@ TEMPLATE_TEST_CASE("the controller tracks the plan on its own linear model", "[c
                          .maxCoeff());
   }
   CHECK(fallbacks == 0);
-  CHECK(worst < 9.0);                                               // inside the 10 m tube's box
+  // Measured 1.82 m (float and double) on the controller's own model: the plan's take-off, turn
+  // into cruise and landing, tracked at least force. The 9 m box of the 10 m tube is far looser,
+  // so the tracking itself is what is asserted here.
+  CHECK(worst < 2.5);
+  CHECK(worst > 0.5);  // not trivially exact: the cost trades tracking for rotor force
   CHECK((x.head<3>() - Eigen::Vector3d(2000, 0, 0)).norm() < 0.5);  // landed at the stop
 }
 
@@ -167,4 +171,49 @@ TEST_CASE("a solve that fails keeps the warm start it was given", "[solver][warm
   REQUIRE(solver.solve(qp, true) == airtube::solver::SolveStatus::kOptimal);
   CHECK(solver.info().iterations == reference_iterations);
   CHECK((solver.solution().u.col(0) - reference_u).norm() == 0.0);
+}
+
+TEST_CASE("the controller's failure statuses are forced and each falls back to a safe command",
+          "[control]") {
+  const model::VehicleParams<double> params;
+  const route::RoutePlan& plan = straightPlan();
+  State x = State::Zero();
+  x(2) = 50;
+  x(3) = 8;  // 8 m/s east at 50 m: every bound and weight has work to do
+  auto check_fallback = [&](const control::ControlOutput& out, solver::SolveStatus status) {
+    INFO("status " << solver::toString(out.status));
+    CHECK(out.status == status);
+    CHECK(out.fallback);
+    CHECK(out.motor_force_n.allFinite());
+    CHECK(out.motor_force_n.minCoeff() >= params.motor_force_min_n);
+    CHECK(out.motor_force_n.maxCoeff() <= params.motor_force_max_n);
+  };
+  SECTION("iteration limit") {
+    static control::MpcController<double> c;
+    control::MpcConfig config;
+    config.max_iterations = 1;
+    REQUIRE(c.setup(params, config) == control::SetupError::kOk);
+    check_fallback(c.step(x, 20.0, plan), solver::SolveStatus::kIterationLimit);
+  }
+  SECTION("working set full") {
+    static control::MpcController<double> c;
+    control::MpcConfig config;
+    REQUIRE(c.setup(params, config) == control::SetupError::kOk);
+    State falling = x;
+    falling(5) = -40;  // falling at 40 m/s: every motor at its maximum for most of the horizon
+    const control::ControlOutput out = c.step(falling, 20.0, plan);
+    INFO("working set " << out.working_set_size << " of " << solver::kFlightMaxActive);
+    check_fallback(out, solver::SolveStatus::kWorkingSetFull);
+  }
+  SECTION("a problem the solver refuses") {
+    // (kNumericalFailure, a factorisation that fails, cannot be reached through the controller's
+    // checked set-up; the solver's own test forces it with an indefinite weight, and every
+    // status but kOptimal takes this same fallback path.)
+    static control::MpcController<double> c;
+    control::MpcConfig config;
+    REQUIRE(c.setup(params, config) == control::SetupError::kOk);
+    State huge = x;
+    huge(3) = 1e300;  // finite, but past what the solver's data checks accept
+    check_fallback(c.step(huge, 20.0, plan), solver::SolveStatus::kInvalidProblem);
+  }
 }
