@@ -20,7 +20,7 @@ target_compile_definitions(airtube_firmware_tests PRIVATE EIGEN_NO_MALLOC)
 # (Not in the aarch64 cross build: its template instantiations take minutes to compile twice.)
 # Nor in the sanitizer build: they take ten minutes to compile instrumented, and the solver runs
 # under the sanitizers anyway inside the controller, flight, application and no-allocation tests.
-if(AIRTUBE_FIRMWARE_TESTS_ONLY OR AIRTUBE_SANITIZE)
+if(AIRTUBE_FIRMWARE_TESTS_ONLY)
   return()
 endif()
 add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp
@@ -32,6 +32,16 @@ if(AIRTUBE_SANITIZE)
   # The dense reference is O(n^3) Eigen code: unoptimised it makes the sanitizer run take
   # minutes. Optimise it (still instrumented).
   target_compile_options(airtube_solver_test_support PRIVATE -O2)
+endif()
+
+# The solver at the flight's sizes: the firmware library's own instance, so it is cheap to
+# compile and runs under the sanitizers too (a reduced count there).
+airtube_add_test(airtube_solver_flight_tests
+  SOURCES solver/test_solver_flight_size.cpp
+  LIBS airtube_solver_test_support airtube_alloc_counter
+)
+if(AIRTUBE_SANITIZE)
+  return()
 endif()
 
 airtube_add_test(airtube_solver_tests

@@ -160,14 +160,15 @@ KktCheck checkKkt(const DenseOcp& qp, const Eigen::MatrixXd& xs, const Eigen::Ma
     if (lam > 0 && !std::isfinite(r.hi)) out.dual = std::max(out.dual, 1.0);
     if (lam < 0 && !std::isfinite(r.lo)) out.dual = std::max(out.dual, 1.0);
     const double past = lam > 0 ? above : below;
-    if (soft && r.weight2 > 0 && lam != 0 && past > 0) {
-      // Past the bound with an L2 part: the multiplier must be the penalty's slope there, or,
-      // if the row is only past it by rounding, be a multiplier of the bound held. The residual
-      // is the smaller of the two readings.
+    if (soft && lam != 0 && past > 0) {
+      // Past a soft bound: the multiplier must be the penalty's slope there (weight + weight2 x
+      // violation; weight2 may be 0), or, if the row is only past it by rounding, be a
+      // multiplier of the bound held. The residual is the smaller of the two readings. The
+      // held reading is the violation itself, not scaled by the multiplier: a bound violated by
+      // metres with a tiny multiplier is no optimum.
       const double slope = r.weight + r.weight2 * past;
       const double as_stretched = std::abs(std::abs(lam) - slope) / (1.0 + slope);
-      const double as_held = std::max((std::abs(lam) - r.weight) / (1.0 + r.weight),
-                                      std::abs(lam) * past / ((1.0 + std::abs(lam)) * bscale));
+      const double as_held = std::max((std::abs(lam) - r.weight) / (1.0 + r.weight), past / bscale);
       out.complementarity = std::max(out.complementarity, std::min(as_stretched, as_held));
       continue;
     }

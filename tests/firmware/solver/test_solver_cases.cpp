@@ -122,6 +122,35 @@ TEST_CASE("hard-infeasible bounds are reported; soft ones give the least violati
   CHECK(kktOf(s, qp).worst() < 1e-8);
 }
 
+TEST_CASE("the KKT checker refuses a soft bound violated with the wrong multiplier", "[solver]") {
+  // The least-violation solution above: certified. The same point with the violated row's
+  // multiplier made tiny, or zero, or twice the penalty's slope: refused, each by metres' worth.
+  Di qp = doubleIntegrator();
+  qp.x_upper(0, 4) = -5.0;
+  qp.x_soft_weight.setConstant(1e4);
+  static DiSolver s;
+  REQUIRE(s.setup(qp));
+  REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
+  REQUIRE(s.info().max_soft_violation > 6.0);
+  int violated_row = -1;
+  for (int row = 0; row < DiSolver::kRows; ++row) {
+    const solver::RowStatus st = s.rowStatus(row);
+    if (st == solver::RowStatus::kSaturatedUpper || st == solver::RowStatus::kSaturatedLower) {
+      violated_row = row;
+    }
+  }
+  REQUIRE(violated_row >= 0);
+  auto with = [&](double factor) {
+    return testing::checkKkt(qp, s.solution(), [&](int row) {
+      return row == violated_row ? factor * s.multiplier(row) : s.multiplier(row);
+    });
+  };
+  CHECK(with(1.0).worst() < 1e-8);
+  CHECK(with(1e-6).complementarity > 0.1);
+  CHECK(with(2.0).complementarity > 0.1);
+  CHECK(with(0.0).worst() > 0.1);
+}
+
 TEST_CASE("soft bounds equal hard ones whenever those are feasible", "[solver]") {
   for (unsigned seed = 0; seed < 40; ++seed) {
     auto hard = testing::randomProblem<double, 4, 2, 10, 2>(seed + 900);
