@@ -1,5 +1,6 @@
 // DShot frames: hand-computed vectors, every one of the 65536 words, and the thrust curve.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <cmath>
 
 #include "airtube/firmware/esc/dshot.hpp"
@@ -49,6 +50,34 @@ TEST_CASE("every DShot word decodes iff its checksum holds; one flipped bit is a
     }
   }
   CHECK(valid == 4096);  // 2048 values x telemetry bit
+}
+
+TEST_CASE("two flipped bits: the share that passes the checksum, and as what", "[dshot]") {
+  // Every throttle word (48..2047, telemetry bit either way) with every pair of bits flipped:
+  // the 4-bit XOR checksum misses a pair exactly when both bits sit at the same place in two
+  // of the four nibbles (24 of the 120 pairs). Counted here, not assumed: 20 % of two-bit errors
+  // pass, 19.7 % as another throttle, and 28.9 % of those move it by more than 256 steps.
+  int errors = 0, passed = 0, as_throttle = 0, large = 0;
+  for (int v = kDshotMinThrottle; v <= kDshotMaxThrottle; ++v) {
+    for (bool t : {false, true}) {
+      const std::uint16_t w = encodeDshot(static_cast<std::uint16_t>(v), t);
+      for (int i = 0; i < 16; ++i) {
+        for (int j = i + 1; j < 16; ++j) {
+          ++errors;
+          DshotFrame f;
+          if (!decodeDshot(static_cast<std::uint16_t>(w ^ (1u << i) ^ (1u << j)), f)) continue;
+          ++passed;
+          if (f.value < kDshotMinThrottle) continue;
+          ++as_throttle;
+          if (std::abs(static_cast<int>(f.value) - v) > 256) ++large;
+        }
+      }
+    }
+  }
+  CHECK(errors == 480000);
+  CHECK(passed == 96000);  // exactly 1 in 5
+  CHECK(as_throttle == 94528);
+  CHECK(large == 27296);
 }
 
 TEST_CASE("the thrust curve and its inverse", "[dshot]") {

@@ -33,11 +33,17 @@ const char* kNames[] = {"STATE",         "ESC_COMMAND",       "MOTOR_FORCES",
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const hil::Channels ch{"AIRTUBE_"};
-  const std::string channel = ch.prefix + kNames[data[0] % 8];
+  // Built once: the channel names and a verifier (its replay memory does not matter here, as
+  // nothing the fuzzer makes can be accepted).
+  static const hil::Channels ch{"AIRTUBE_"};
+  static const std::string channels[8] = {ch.prefix + kNames[0], ch.prefix + kNames[1],
+                                          ch.prefix + kNames[2], ch.prefix + kNames[3],
+                                          ch.prefix + kNames[4], ch.prefix + kNames[5],
+                                          ch.prefix + kNames[6], ch.prefix + kNames[7]};
+  static hil::LogVerifier verifier(fuzzKey(), ch);
+  const std::string& channel = channels[data[0] % 8];
   const std::uint8_t* msg = data + 1;
   const std::size_t n = size - 1;
-  hil::LogVerifier verifier(fuzzKey(), ch);
   const link::AuthVerdict verdict = verifier.check(channel, msg, n);
   if (verdict == link::AuthVerdict::kAccepted) std::abort();
   // The verifier computed the tag unless the message claimed no sender; then check it here.
@@ -55,8 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int i = 0; i < 8; ++i) copy[n - 14 + static_cast<std::size_t>(i)] = i == 7 ? 1 : 0;
     hil::lcmTag(fuzzKey(), channel, copy.data(), copy.size(), copy.data() + n - link::kTagBytes);
     hil::LogVerifier fresh(fuzzKey(), ch);
-    if (fresh.check(channel, copy.data(), copy.size()) != link::AuthVerdict::kAccepted)
-      std::abort();
+    if (fresh.check(channel, copy.data(), copy.size()) != link::AuthVerdict::kAccepted) std::abort();
     if (fresh.check(channel, copy.data(), copy.size()) != link::AuthVerdict::kReplay) std::abort();
   }
   // The same bytes as a signed serial frame's fields.
@@ -68,8 +73,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   f.sender = data[0];
   for (std::size_t i = 0; i < link::kTagBytes && i < n; ++i) f.tag[i] = msg[n - 1 - i];
   f.timestamp = n;
-  link::FrameAuthenticator auth;
-  auth.configure(&fuzzKey(), link::SenderId::kBridge);
+  static link::FrameAuthenticator auth = [] {
+    link::FrameAuthenticator a;
+    a.configure(&fuzzKey(), link::SenderId::kBridge);
+    return a;
+  }();
   if (auth.check(f, 0) == link::AuthVerdict::kAccepted) std::abort();
   return 0;
 }

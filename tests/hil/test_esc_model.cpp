@@ -76,6 +76,34 @@ TEST_CASE("bad checksums and commands are dropped, counted and never applied", "
   CHECK(escs.esc(1).counters().commands_ignored == 1);
 }
 
+TEST_CASE("a corrupted word that passes the checksum lasts one frame, no longer", "[esc]") {
+  // Two bits flipped at the same place of two nibbles pass the 4-bit checksum (test_dshot.cpp
+  // counts them): the ESC takes that throttle until the next good frame, and then the right one.
+  // No plausibility limit is put in front of it (README "DShot errors"): a legitimate command
+  // falls by 870 steps in one period at touchdown, which a limit would hold back with the
+  // vehicle on the ground.
+  hil::EscBridgeModel escs;
+  for (int k = 0; k <= 4; ++k) escs.onFrames({kStop, kStop, kStop, kStop}, 0.1 * k);
+  for (int k = 0; k < 40; ++k) {
+    escs.onFrames({throttle(1962), throttle(1962), throttle(1962), throttle(1962)}, 0.5 + 0.05 * k);
+    escs.advance(0.5 + 0.05 * k, 0.05);
+  }
+  const double before = escs.esc(0).forceN();
+  const std::uint16_t good = throttle(1962);
+  const auto bad = static_cast<std::uint16_t>(good ^ (1u << 14) ^ (1u << 10));  // bit 2 of nibbles 3 and 2
+  esc::DshotFrame f;
+  REQUIRE(esc::decodeDshot(bad, f));  // passes the checksum, as another throttle
+  REQUIRE(f.value >= esc::kDshotMinThrottle);
+  CHECK(escs.onFrames({bad, good, good, good}, 2.5) == 0);
+  escs.advance(2.5, 0.05);
+  CHECK(escs.esc(0).forceN() != Approx(before).epsilon(0.01));  // it was taken
+  for (int k = 1; k < 20; ++k) {
+    escs.onFrames({good, good, good, good}, 2.5 + 0.05 * k);
+    escs.advance(2.5 + 0.05 * k, 0.05);
+  }
+  CHECK(escs.esc(0).forceN() == Approx(before).epsilon(0.01));  // and only until the next frame
+}
+
 TEST_CASE("the rotor follows the throttle with the documented first-order lag", "[esc]") {
   hil::EscConfig cfg;
   hil::Esc e(cfg);

@@ -26,7 +26,8 @@ target_include_directories(airtube_route_tests SYSTEM PRIVATE ${GeographicLib_IN
 target_link_libraries(airtube_route_tests PRIVATE ${GeographicLib_LIBRARIES})
 
 airtube_add_test(airtube_flight_tests SOURCES test_flight.cpp LIBS airtube_flight)
-target_compile_definitions(airtube_flight_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(airtube_flight_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 find_package(nlohmann_json 3.11 REQUIRED)
 target_link_libraries(airtube_flight_tests PRIVATE nlohmann_json::nlohmann_json)
 

@@ -133,9 +133,8 @@ TEST_CASE("the report's numbers agree with the recorded trajectory", "[flight][r
 
 TEST_CASE("the run folder holds the report fields and one CSV row a step", "[flight][report]") {
   const Flown f = flyRoute("short_test.toml", "linear", 10.0);
-  // In the build tree's temporary folder: nothing generated lands in the source tree.
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "airtube_flight_test_run").string();
+  // In the build tree: nothing generated lands in the source tree (or outside the build).
+  const std::string dir = std::string(AIRTUBE_TEST_OUTPUT_DIR) + "/flight_test_run";
   fly::writeRunFolder(dir, f.report, f.log, g_plan, f.ctx);
   std::ifstream in(dir + "/report.json");
   REQUIRE(in);
