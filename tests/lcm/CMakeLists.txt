@@ -5,7 +5,7 @@ if(AIRTUBE_SANITIZE)
   set(AIRTUBE_LCM_MODES lockstep corruption garbage startup_timeout)
 else()
   set(AIRTUBE_LCM_MODES lockstep determinism corruption drops_latency garbage bridge_restart
-      sim_restart realtime_failsafe realtime_esc_cut startup_timeout)
+      sim_restart realtime_failsafe realtime_esc_cut startup_timeout insecure)
 endif()
 foreach(mode ${AIRTUBE_LCM_MODES})
   add_test(NAME lcm:${mode}
@@ -17,6 +17,12 @@ foreach(mode ${AIRTUBE_LCM_MODES})
 endforeach()
 foreach(program airtube-sim airtube-fc airtube-hil airtube-report airtube-lcm-noise airtube-lcm-forge)
   add_test(NAME lcm:${program}_help COMMAND ${program} --help)
+endforeach()
+# Without --key-file or --insecure the flight programs refuse to start, and say why.
+foreach(program airtube-sim airtube-fc airtube-hil)
+  add_test(NAME lcm:${program}_needs_a_key COMMAND ${program} --lcm-url memq://)
+  set_tests_properties(lcm:${program}_needs_a_key PROPERTIES
+    PASS_REGULAR_EXPRESSION "no --key-file given \\(make one with tools/keygen\\), and no --insecure")
 endforeach()
 
 # Processor in the loop (needs qemu-system-arm and the cortex-m7 image, built first by tools/test).

@@ -271,6 +271,20 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     [[ ${steps:-0} -gt 1400 ]] || fail "the second flight was not flown: $(cat "$work/sim2.log" "$work/hil.log")"
     grep -q "landed" "$work/sim2.log" "$work/hil.log" || true
     ;;
+  insecure)
+    # An explicit unsigned run: every program says so at start, and the report says so.
+    "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" --prefix "$prefix" --no-plots \
+      --sim-timeout 300 --insecure --out "$work/run" >"$work/fly.out" 2>&1 ||
+      fail "the insecure flight failed: $(cat "$work/fly.out")"
+    clean_flight "$work/run"
+    [[ $(report "$work/run" "['link_security']['mode']") == "INSECURE (unsigned links)" ]] ||
+      fail "the report does not say INSECURE"
+    for p in sim fc hil; do
+      grep -q "INSECURE: links unsigned" "$work/run/$p.log" ||
+        fail "$p did not say it runs insecure: $(cat "$work/run/$p.log")"
+    done
+    grep -q "INSECURE" "$work/fly.out" || fail "the launcher did not say it"
+    ;;
   startup_timeout)
     rc=0
     "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --start-timeout 1 2>"$work/err" || rc=$?
