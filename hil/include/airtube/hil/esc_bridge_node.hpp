@@ -112,11 +112,12 @@ class EscBridgeNode {
           stderr,
           "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
           "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
-          "messages dropped (%lld undecodable or off the grid), %lld injected drops; worst "
+          "messages dropped (%lld off the control grid), %lld injected drops; worst "
           "cut %.3f s after the last valid frame (wall clock); %s\n",
           static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
           static_cast<long long>(c.commands_ignored), static_cast<long long>(c.throttle_disarmed),
-          static_cast<long long>(c.signal_loss_cuts), static_cast<long long>(dropped_ + stale_),
+          static_cast<long long>(c.signal_loss_cuts),
+          static_cast<long long>(dropped_ + stale_ + bus_.counters().dropped()),
           static_cast<long long>(dropped_), static_cast<long long>(injected_drops_), worst_cut_s_,
           describeAuth(bus_).c_str());
     }
