@@ -9,6 +9,7 @@
 #include "airtube/firmware/app/flight_computer.hpp"
 #include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/route_transfer.hpp"
+#include "allocation_counter.hpp"
 
 using namespace airtube;
 
@@ -205,7 +206,15 @@ TEST_CASE("the flight computer acts only on frames signed with its key", "[link]
   // reports the drops and the security.
   s.utime = 100000;
   const std::vector<std::uint8_t> next = signedFrame(s, key, link::SenderId::kBridge, ++t);
-  out.resize(fc.onBytes(next.data(), next.size(), out.data(), out.size()));
+  std::size_t allocations = 1, written = 0;
+  {
+    // The signed path (check the tag, solve, sign two frames) allocates nothing.
+    testing::AllocationCounter counter;
+    written = fc.onBytes(next.data(), next.size(), out.data(), out.size());
+    allocations = counter.count();
+  }
+  CHECK(allocations == 0);
+  out.resize(written);
   frames = decode(out, out.size());
   REQUIRE(frames.size() == 2);
   for (const link::Frame& a : frames)
