@@ -121,6 +121,12 @@ TEST_CASE("bad route files name the file, line, key and problem", "[route]") {
              Catch::Contains("test.toml:2: column 11") && Catch::Contains("cannot start with '.'"));
   CHECK_THAT(errorOf("name = \"x\"\n[[\nstop]]\n"), Catch::Contains("on the same line"));
   CHECK_THAT(errorOf("name = \"x\"\n[stop.]\n"), Catch::Contains("cannot start with ']'"));
+  CHECK_THAT(errorOf("T=3725-0" + std::string(120, '_') + "4-07 8:1\n"),
+             Catch::Contains("test.toml:1: column 67") && Catch::Contains("longer than 64"));
+  CHECK_THAT(errorOf("name = \"\"\"x\n\"\"\"\n"), Catch::Contains("multi-line strings"));
+  // A long name inside quotes is fine for this check (the name's own limit is checked later).
+  CHECK_THAT(errorOf("name = \"" + std::string(80, 'n') + "\"\n"),
+             !Catch::Contains("longer than 64"));
   CHECK_THAT(errorOf(std::string("name = \"x\"\n") + kGoodStops +
                      "via = [ { lat_deg = 37.05, lon = -122.0 } ]\n"),
              Catch::Contains("stop[1].via[0].lon") && Catch::Contains("unknown key"));

@@ -2,7 +2,8 @@
 // (TOML_ASSERT_ASSUME): malformed input that breaks one is undefined behaviour inside the
 // parser (fuzzing found several: a table header without a name, '}' as an array element).
 // So the parser is compiled here from its headers (not Debian's shared library, built with
-// NDEBUG) with its checks kept and made to throw; parseRoute turns that into a clear error.
+// NDEBUG) with its checks kept: a failed one is recorded (some sit in noexcept functions, so it
+// cannot throw there) and parseRoute turns it into a clear error once the parser returns.
 // Its Unicode tables also reach an unreachable branch for some code points near U+FEFF, so
 // parseRoute refuses non-ASCII text before the parser sees it (checkTextShape).
 #ifdef NDEBUG
@@ -14,7 +15,7 @@
 #define TOML_SHARED_LIB 0
 #include <string>
 namespace airtube::route {
-[[noreturn]] void tomlCheckFailed(const char* check);
+void tomlCheckFailed(const char* check) noexcept;
 }
 #define TOML_ASSERT(expr) ((expr) ? static_cast<void>(0) : airtube::route::tomlCheckFailed(#expr))
 #include <toml++/toml.h>
@@ -103,19 +104,19 @@ void requirePositive(const ErrorContext& ctx, const toml::table& t, const std::s
   }
 }
 
-/// A check of the TOML parser failed: the input is malformed in a way it did not report.
-struct TomlCheckFailed {
-  std::string check;
-};
+/// The first of the TOML parser's checks that failed during the current parse (null: none).
+thread_local const char* g_toml_check_failed = nullptr;
 
 bool bareKeyStart(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '"' ||
          c == '\'';
 }
 
-/// What the TOML library must never see (see the top of this file): anything but ASCII text,
-/// and a table header whose key, or a part of a dotted key, does not begin with a key
-/// character or a quote.
+/// What the TOML library must never see (see the top of this file): anything but ASCII text;
+/// a table header whose key, or a part of a dotted key, does not begin with a key character or
+/// a quote; multi-line strings; and a bare word (a key or value outside quotes) longer than 64
+/// characters, which makes the parser scan ahead past its 127-character history (found by
+/// fuzzing: a date-like value of 120 underscores).
 void checkTextShape(const std::string& text, const std::string& source) {
   auto fail = [&](int line, int column, const std::string& problem) {
     std::ostringstream msg;
@@ -135,7 +136,41 @@ void checkTextShape(const std::string& text, const std::string& source) {
       }
       if (c != '\n') continue;
     }
-    // One whole line [line_start, i): a table header's key parts must start well.
+    // One whole line [line_start, i): its bare words, outside strings and comments.
+    {
+      constexpr std::size_t kMaxBareWord = 64;
+      char quote = 0;
+      std::size_t word = 0;
+      for (std::size_t q = line_start; q < i; ++q) {
+        const char ch = text[q];
+        if (quote != 0) {
+          if (ch == '\\' && quote == '"') {
+            ++q;
+          } else if (ch == quote) {
+            quote = 0;
+          }
+          continue;
+        }
+        if (ch == '#') break;
+        if (ch == '"' || ch == '\'') {
+          if (q + 2 < i && text[q + 1] == ch && text[q + 2] == ch) {
+            fail(line, static_cast<int>(q - line_start) + 1,
+                 "multi-line strings are not used in route files");
+          }
+          quote = ch;
+          word = 0;
+          continue;
+        }
+        const bool separator = ch == ' ' || ch == '\t' || ch == '\r' || ch == '=' || ch == ',' ||
+                               ch == '[' || ch == ']' || ch == '{' || ch == '}';
+        word = separator ? 0 : word + 1;
+        if (word > kMaxBareWord) {
+          fail(line, static_cast<int>(q - line_start) + 1,
+               "TOML syntax: a key or value longer than 64 characters");
+        }
+      }
+    }
+    // A table header's key parts must start well.
     std::size_t p = line_start;
     while (p < i && (text[p] == ' ' || text[p] == '\t')) ++p;
     if (p < i && text[p] == '[') {
@@ -172,23 +207,27 @@ void checkTextShape(const std::string& text, const std::string& source) {
 
 }  // namespace
 
-[[noreturn]] void tomlCheckFailed(const char* check) {
-  throw TomlCheckFailed{check};
+void tomlCheckFailed(const char* check) noexcept {
+  if (g_toml_check_failed == nullptr) g_toml_check_failed = check;
 }
 
 RouteSpec parseRoute(const std::string& toml_text, const std::string& source) {
   const ErrorContext ctx(source);
   checkTextShape(toml_text, source);
   toml::table root;
+  g_toml_check_failed = nullptr;
   try {
     root = toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << source << ':' << e.source().begin.line << ": TOML syntax: " << e.description();
-    throw RouteError(msg.str());
-  } catch (const TomlCheckFailed& e) {
-    throw RouteError(source + ": TOML syntax: malformed (the parser's check " + e.check +
-                     " failed)");
+    if (g_toml_check_failed == nullptr) {
+      std::ostringstream msg;
+      msg << source << ':' << e.source().begin.line << ": TOML syntax: " << e.description();
+      throw RouteError(msg.str());
+    }
+  }
+  if (g_toml_check_failed != nullptr) {
+    throw RouteError(source + ": TOML syntax: malformed (the parser's check " +
+                     g_toml_check_failed + " failed)");
   }
   rejectUnknownKeys(ctx, root,
                     {"name", "cruise_altitude_m", "cruise_speed_mps", "tube_radius_m", "dwell_s",
