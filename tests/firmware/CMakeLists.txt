@@ -23,26 +23,33 @@ target_compile_definitions(airtube_firmware_tests PRIVATE EIGEN_NO_MALLOC)
 if(AIRTUBE_FIRMWARE_TESTS_ONLY)
   return()
 endif()
-add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp
-                                               ../support/dense_ocp.cpp)
-target_include_directories(airtube_solver_test_support PUBLIC ../support solver)
-target_link_libraries(airtube_solver_test_support PUBLIC airtube_firmware)
-airtube_strict_warnings(airtube_solver_test_support)
+# The independent KKT checker (condensing the OCP densely).
+add_library(airtube_kkt_check STATIC ../support/dense_ocp.cpp)
+target_include_directories(airtube_kkt_check PUBLIC ../support solver)
+target_link_libraries(airtube_kkt_check PUBLIC airtube_firmware)
+airtube_strict_warnings(airtube_kkt_check)
 if(AIRTUBE_SANITIZE)
-  # The dense reference is O(n^3) Eigen code: unoptimised it makes the sanitizer run take
-  # minutes. Optimise it (still instrumented).
-  target_compile_options(airtube_solver_test_support PRIVATE -O2)
+  # Dense O(n^3) Eigen code: unoptimised it makes the sanitizer run take minutes. Optimise it
+  # (still instrumented).
+  target_compile_options(airtube_kkt_check PRIVATE -O2)
 endif()
 
 # The solver at the flight's sizes: the firmware library's own instance, so it is cheap to
-# compile and runs under the sanitizers too (a reduced count there).
+# compile and runs under the sanitizers too (a reduced count there). Certified by the KKT
+# checker only (the dense reference solver is not compiled for it).
 airtube_add_test(airtube_solver_flight_tests
   SOURCES solver/test_solver_flight_size.cpp
-  LIBS airtube_solver_test_support airtube_alloc_counter
+  LIBS airtube_kkt_check airtube_alloc_counter
 )
 if(AIRTUBE_SANITIZE)
   return()
 endif()
+
+# ... and the dense reference solution, for the suites below.
+add_library(airtube_solver_test_support STATIC ../support/dense_qp_reference.cpp
+                                               ../support/dense_ocp_reference.cpp)
+target_link_libraries(airtube_solver_test_support PUBLIC airtube_kkt_check)
+airtube_strict_warnings(airtube_solver_test_support)
 
 airtube_add_test(airtube_solver_tests
   SOURCES
