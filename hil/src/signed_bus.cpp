@@ -48,25 +48,29 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
   return link::SenderId::kNone;
 }
 
-link::AuthVerdict LogVerifier::check(const std::string& channel, const std::uint8_t* data,
-                                     std::size_t size) {
+link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGuard& guard,
+                                    const std::string& channel, const std::uint8_t* data,
+                                    std::size_t size, link::SenderId from, std::uint64_t now_10us) {
   std::int8_t sender = 0;
   std::int64_t timestamp = 0;
-  link::AuthVerdict v = link::AuthVerdict::kAccepted;
-  const link::SenderId from = allowedSender(ch_, channel);
   if (!readSignature(data, size, sender, timestamp) || sender == 0) {
-    v = link::AuthVerdict::kUnsigned;
-  } else if (!lcmTagValid(key_, channel, data, size)) {
-    v = link::AuthVerdict::kBadSignature;
-  } else if (from == link::SenderId::kNone || sender != static_cast<std::int8_t>(from)) {
-    v = link::AuthVerdict::kWrongSender;
-  } else if (timestamp < 0) {
-    v = link::AuthVerdict::kOutOfWindow;
-  } else {
-    v = guard_.check(from, static_cast<std::uint64_t>(timestamp), 0);
-    if (v == link::AuthVerdict::kAccepted)
-      guard_.accept(from, static_cast<std::uint64_t>(timestamp));
+    return link::AuthVerdict::kUnsigned;
   }
+  if (!lcmTagValid(key, channel, data, size)) return link::AuthVerdict::kBadSignature;
+  if (from == link::SenderId::kNone || sender != static_cast<std::int8_t>(from)) {
+    return link::AuthVerdict::kWrongSender;
+  }
+  if (timestamp < 0) return link::AuthVerdict::kOutOfWindow;
+  const auto t = static_cast<std::uint64_t>(timestamp);
+  const link::AuthVerdict v = guard.check(from, t, now_10us);
+  if (v == link::AuthVerdict::kAccepted) guard.accept(from, t);
+  return v;
+}
+
+link::AuthVerdict LogVerifier::check(const std::string& channel, const std::uint8_t* data,
+                                     std::size_t size) {
+  const link::AuthVerdict v =
+      checkLcmSignature(key_, guard_, channel, data, size, allowedSender(ch_, channel), 0);
   counters_.count(v);
   return v;
 }
@@ -84,20 +88,6 @@ std::string describeAuth(const SignedBus& bus) {
       static_cast<long long>(c.auth.replayed), static_cast<long long>(c.auth.out_of_window),
       static_cast<long long>(c.decode_errors));
   return text;
-}
-
-link::AuthVerdict SignedBus::check(const std::string& channel, const std::uint8_t* data,
-                                   std::size_t size, std::int8_t sender, std::int64_t timestamp,
-                                   link::SenderId from) {
-  if (key_ == nullptr) return link::AuthVerdict::kAccepted;
-  if (sender == 0) return link::AuthVerdict::kUnsigned;
-  if (!lcmTagValid(*key_, channel, data, size)) return link::AuthVerdict::kBadSignature;
-  if (sender != static_cast<std::int8_t>(from)) return link::AuthVerdict::kWrongSender;
-  if (timestamp < 0) return link::AuthVerdict::kOutOfWindow;
-  const auto t = static_cast<std::uint64_t>(timestamp);
-  const link::AuthVerdict v = guard_.check(from, t, link::timestampFromUnixUs(wallUtime()));
-  if (v == link::AuthVerdict::kAccepted) guard_.accept(from, t);
-  return v;
 }
 
 }  // namespace airtube::hil

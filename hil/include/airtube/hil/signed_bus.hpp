@@ -36,6 +36,13 @@ bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& send
 /// The one sender allowed on each airtube channel (kNone for a channel of no airtube role).
 link::SenderId allowedSender(const Channels& ch, const std::string& channel);
 
+/// The one check of a received message's signature: unsigned, tag, sender (`from`; kNone
+/// accepts no sender), then the sender's timestamps through `guard`, with the receiver's clock
+/// `now_10us` (0: none, order only). Records the timestamp when accepted.
+link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGuard& guard,
+                                    const std::string& channel, const std::uint8_t* data,
+                                    std::size_t size, link::SenderId from, std::uint64_t now_10us);
+
 /// Checks a recorded message as a receiver would, without a clock (an LCM log): signature,
 /// sender, and timestamps that only grow per sender. For airtube-report and the tests.
 class LogVerifier {
@@ -95,8 +102,11 @@ class SignedBus {
       ++counters_.decode_errors;
       return false;
     }
-    const link::AuthVerdict v = check(channel, static_cast<const std::uint8_t*>(rbuf->data),
-                                      rbuf->data_size, m.auth.sender, m.auth.timestamp, from);
+    const link::AuthVerdict v =
+        key_ == nullptr ? link::AuthVerdict::kAccepted
+                        : checkLcmSignature(
+                              *key_, guard_, channel, static_cast<const std::uint8_t*>(rbuf->data),
+                              rbuf->data_size, from, link::timestampFromUnixUs(wallUtime()));
     counters_.auth.count(v);
     if (v != link::AuthVerdict::kAccepted) return false;
     out = m;
@@ -106,9 +116,6 @@ class SignedBus {
   const BusCounters& counters() const { return counters_; }
 
  private:
-  link::AuthVerdict check(const std::string& channel, const std::uint8_t* data, std::size_t size,
-                          std::int8_t sender, std::int64_t timestamp, link::SenderId from);
-
   lcm::LCM& lcm_;
   const link::SigningKey* key_;
   link::SenderId self_;
