@@ -27,7 +27,7 @@ target_link_libraries(airtube_hil PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_hil)
 
 # --- the LCM side ------------------------------------------------------------------------------
-add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp)
+add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp src/flight_recorder.cpp)
 target_include_directories(airtube_lcm_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware)
 airtube_strict_warnings(airtube_lcm_bus)
@@ -51,6 +51,11 @@ add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp)
 target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route CLI11::CLI11)
 target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-hil)
+
+# The flight recorder: the lockstep's LCM log.
+add_executable(airtube-recorder apps/airtube_recorder.cpp)
+target_link_libraries(airtube-recorder PRIVATE airtube_lcm_bus CLI11::CLI11)
+airtube_strict_warnings(airtube-recorder)
 
 # A fault injector for the tests: one forged far-future state.
 add_executable(airtube-lcm-forge apps/airtube_lcm_forge.cpp)

@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-hil: cannot open LCM at " << o.url << "\n";
     return 3;
   }
+  o.lcm_commands = serial.endpoint.empty();
   hil::EscBridgeNode bridge(lcm, o, hil::keyOrNull(security));
   if (!serial.endpoint.empty()) {
     airtube::hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix},

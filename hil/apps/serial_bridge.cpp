@@ -448,6 +448,8 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       }
       if (have_pending_command_ && pending_command_.state_utime == st.state_utime) {
         have_pending_command_ = false;
+        // On LCM as airtube-fc would publish it: the record holds the DShot words in PIL too.
+        bus_.publish(ch_.escCommand(), pending_command_);
         if (on_command_) on_command_(pending_command_);
       }
       return;

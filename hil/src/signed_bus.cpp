@@ -45,6 +45,9 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
       channel == ch.heartbeat("HIL")) {
     return link::SenderId::kBridge;
   }
+  if (channel == ch.recorderAck() || channel == ch.heartbeat("REC")) {
+    return link::SenderId::kRecorder;
+  }
   return link::SenderId::kNone;
 }
 

@@ -81,6 +81,20 @@ int main(int argc, char** argv) {
                  "lockstep: at most this many steps a wall second (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--record", o.record_path,
+                 "write the flight record (every message of the prefix, LCM log format) from "
+                 "this process; in lockstep a step ends only once the record holds all of it");
+  app.add_flag(
+      "--record-without-command", [&](std::int64_t) { o.record_expects_command = false; },
+      "a step's record is complete without an ESC_COMMAND message");
+  app.add_flag("--recorder", o.wait_for_recorder,
+               "lockstep: end each step only once airtube-recorder has acknowledged that its "
+               "log holds all of it (the record then loses nothing, whatever the load)");
+  app.add_option("--recorder-retry-ms", o.recorder_retry_ms,
+                 "with --recorder: publish the state again after this long with the forces but "
+                 "no acknowledgement")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--realtime", o.realtime,
                "run on the wall clock (one period per 100 ms) instead of lockstep");
   app.add_flag("--quiet", o.quiet, "no summary");

@@ -405,3 +405,23 @@ TEST_CASE("ladder: stale states on the core's clock, a short gap resumes, a long
   CHECK(g_core.counters().stale_entries == 2);
   CHECK(g_core.counters().stale_recoveries == 1);
 }
+
+TEST_CASE("ladder: a long gap ended by a repeated state still descends", "[core][failsafe]") {
+  // A lockstep source paused for 3 s asks again for the state it was waiting on: the repeat
+  // shows the link is back, but the gap is measured from the last fresh state.
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  const std::uint64_t last_us = static_cast<std::uint64_t>((k - 1) * kPeriodUs);
+  const app::StateSample last_state = sampleOf(plant.x, k - 1);
+  const auto recoveries_before = g_core.counters().stale_recoveries;
+  app::CoreCommand c;
+  for (int ms = 10; ms <= 3000; ms += 10)
+    g_core.onTick(last_us + static_cast<std::uint64_t>(ms) * 1000, c);
+  CHECK(c.rung == Rung::kOpenLoopDescent);
+  REQUIRE(g_core.onState(last_state, last_us + 3010000, c));
+  CHECK(g_core.lastVerdict() == app::IntakeVerdict::kRepeat);
+  REQUIRE(g_core.onState(sampleOf(plant.x, k), last_us + 3020000, c));
+  CHECK(c.rung == Rung::kDescent);
+  CHECK(g_core.counters().stale_recoveries == recoveries_before);
+}

@@ -13,3 +13,8 @@ airtube_add_test(airtube_signing_tests SOURCES test_signing_reference.cpp test_k
                  LIBS airtube_lcm_bus OpenSSL::Crypto)
 target_compile_definitions(airtube_signing_tests PRIVATE
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# The flight recorder in one process over memq:// (its logs go to the build tree).
+airtube_add_test(airtube_recorder_tests SOURCES test_flight_recorder.cpp LIBS airtube_lcm_bus)
+target_compile_definitions(airtube_recorder_tests PRIVATE
+                           AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

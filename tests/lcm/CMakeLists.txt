@@ -5,17 +5,17 @@ if(AIRTUBE_SANITIZE)
   set(AIRTUBE_LCM_MODES lockstep corruption garbage startup_timeout)
 else()
   set(AIRTUBE_LCM_MODES lockstep determinism corruption drops_latency garbage bridge_restart
-      sim_restart realtime_failsafe realtime_esc_cut startup_timeout insecure)
+      sim_restart realtime_failsafe realtime_esc_cut startup_timeout insecure loaded)
 endif()
 foreach(mode ${AIRTUBE_LCM_MODES})
   add_test(NAME lcm:${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  # One at a time and alone: lcm-logger must keep up with thousands of messages a second, and
-  # it loses bursts when the solver tests hold both cores (the report then counts the gaps).
+  # One at a time and alone: the real-time modes measure latency, and `loaded` saturates both
+  # cores itself.
   set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 endforeach()
-foreach(program airtube-sim airtube-fc airtube-hil airtube-report airtube-lcm-noise airtube-lcm-forge)
+foreach(program airtube-sim airtube-fc airtube-hil airtube-recorder airtube-report airtube-lcm-noise airtube-lcm-forge)
   add_test(NAME lcm:${program}_help COMMAND ${program} --help)
 endforeach()
 # Without --key-file or --insecure the flight programs refuse to start, and say why.

@@ -11,10 +11,8 @@ route="$src/tools/routes/short_test.toml"
 # Every run is signed, with a fresh key of its own.
 key="$work/link.key"
 "$src/tools/keygen" "$key"
-# Behaviour, not speed, is tested here: pace the lockstep at x100 real time so that lcm-logger
-# keeps every message even while the machine is busy (measured: it then loses nothing with both
-# cores saturated by other work; at full speed it lost bursts of steps).
-export AIRTUBE_MAX_STEP_RATE=1000
+# Unpaced: the flight record is part of the lockstep (a step ends only once the record holds
+# it), so it keeps every message at any speed and any load.
 prefix="AIRTUBE_TEST_${mode^^}_"
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" --prefix "$prefix" --no-plots \
           --quiet --sim-timeout 300 --key-file "$key" "$@"; }
@@ -69,6 +67,33 @@ case "$mode" in
     steps=$(report "$work/run" "['steps']")
     [[ $steps -gt 1000 ]] || fail "only $steps steps"
     grep -q "0 DShot words with bad checksum" "$work/run/hil.log" || fail "bridge counters"
+    ;;
+  loaded)
+    # The bay route three times: on an idle machine, then with both cores saturated by
+    # stress-ng for the whole flight, with the record written in the simulator and by the
+    # separate airtube-recorder. Not a step may be missing, and the loaded reports must be the
+    # idle one's in every field the wall clock does not measure.
+    command -v stress-ng >/dev/null || fail "stress-ng not installed (tools/setup installs it)"
+    bay="$src/tools/routes/bay_area.toml"
+    fly --route "$bay" --out "$work/idle"
+    stress-ng --cpu 2 --timeout 600s >"$work/stress.log" 2>&1 &
+    load=$!
+    sleep 0.5
+    fly --route "$bay" --out "$work/loaded"
+    fly --route "$bay" --out "$work/loaded-process" --recorder-process
+    kill "$load" 2>/dev/null || true
+    wait "$load" 2>/dev/null || true
+    for run in idle loaded loaded-process; do
+      [[ $(report "$work/$run" "['completed']") == True ]] || fail "$run: not completed"
+      [[ $(report "$work/$run" "['loop_timing']['log_missing_steps']") == 0 ]] ||
+        fail "$run: the record misses steps"
+      echo "$run: $(report "$work/$run" "['steps']") steps, x$(report "$work/$run" "['real_time_factor']") real time"
+    done
+    for run in loaded loaded-process; do
+      "$src/tools/compare-reports" "$work/idle" "$work/$run" || fail "$run: the report differs"
+      "$src/tools/compare-runs" "$work/idle" "$work/$run" --tol 0 || fail "$run: the trajectory differs"
+    done
+    grep -q "0 write errors" "$work/loaded-process/recorder.log" || fail "recorder errors"
     ;;
   determinism)
     fly --out "$work/a"
@@ -208,16 +233,17 @@ case "$mode" in
     echo "signal-loss cut after $worst s"
     ;;
   pil_stale)
-    # Processor in the loop: the simulator is stopped for 3 s mid-flight. The image's own
+    # Processor in the loop: the simulator is stopped for 4 s mid-flight. The image's own
     # timer takes it to the open-loop descent; the states that come back after more than 2 s
     # are flown by the closed-loop descent to a landing, and the image disarms.
     image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
     [[ -f "$image" ]] || fail "$image not built"
-    fly --out "$work/run" --pil --fw-image "$image" >"$work/fly.out" 2>&1 &
+    # Paced at 100 steps a second, so that the flight is mid-air when the simulator stops.
+    fly --out "$work/run" --pil --fw-image "$image" --max-rate 100 >"$work/fly.out" 2>&1 &
     flight=$!
     sleep 8
     pkill -STOP -f "airtube-sim --lcm-url .* --prefix $prefix" || fail "no simulator to stop"
-    sleep 3
+    sleep 4
     pkill -CONT -f "airtube-sim --lcm-url .* --prefix $prefix"
     wait "$flight" || true
     grep -q "the firmware's own clock: rung 4 (open-loop descent)" "$work/run/hil.log" ||
@@ -255,7 +281,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     hil=$!
     sleep 1
     "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
-      >"$work/sim1.log" 2>&1 &
+      --max-rate 100 >"$work/sim1.log" 2>&1 &
     sim=$!
     sleep 5
     kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"

@@ -99,13 +99,17 @@ int main(int argc, char** argv) {
   std::map<std::string, std::int64_t> auth_dropped;  // heartbeat channel -> its last count
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;
-    if (first_wall < 0) first_wall = ev->timestamp;
-    last_wall = ev->timestamp;
     if (verifier && hil::allowedSender(ch, ev->channel) != link::SenderId::kNone &&
         verifier->check(ev->channel, static_cast<const std::uint8_t*>(ev->data),
                         static_cast<std::size_t>(ev->datalen)) != link::AuthVerdict::kAccepted) {
       continue;  // counted by the verifier
     }
+    // The flight's wall time: from the first state to the last step message accepted (the
+    // start-up and shut-down heartbeats are not part of it).
+    const bool step_message = ev->channel == ch.state() || ev->channel == ch.controllerStatus() ||
+                              ev->channel == ch.motorForces();
+    if (step_message && first_wall < 0 && ev->channel == ch.state()) first_wall = ev->timestamp;
+    if (step_message && first_wall >= 0) last_wall = ev->timestamp;
     if (ev->channel == ch.heartbeat("SIM") || ev->channel == ch.heartbeat("FC") ||
         ev->channel == ch.heartbeat("HIL")) {
       airtube::heartbeat_t hb;

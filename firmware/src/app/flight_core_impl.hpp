@@ -116,8 +116,11 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
     flown_ = false;
     last_valid_t_s_ = -1;
   }
-  const std::uint64_t previous_rx_us = last_rx_us_;
+  // The gap is measured from the last fresh state: a repeat (a lockstep source asking again
+  // after a pause) shows that the link is back, but not that the gap was short.
+  const std::uint64_t previous_rx_us = last_fresh_rx_us_;
   last_rx_us_ = now_us;
+  last_fresh_rx_us_ = now_us;
   const double t_s =
       static_cast<double>((s.utime_us - intake_.runStartUtime()) / kControlPeriodUs) *
       kControlPeriodS;

@@ -43,6 +43,9 @@ struct BridgeOptions {
   /// forces go out with every command and, when commands stop, every period on the bridge's
   /// timer, so the 250 ms signal-loss cut happens whether or not anything arrives.
   bool realtime = false;
+  /// Take ESC commands from LCM. Off in processor-in-the-loop: the commands come over the
+  /// serial link, and the bridge itself publishes them on LCM for the record.
+  bool lcm_commands = true;
 };
 
 using WallClock = std::chrono::steady_clock;
@@ -56,7 +59,7 @@ class EscBridgeNode {
   EscBridgeNode(lcm::LCM& lcm, const BridgeOptions& o, const link::SigningKey* key)
       : lcm_(lcm), bus_(lcm, key, link::SenderId::kBridge), o_(o), rng_(o.seed) {
     const Channels ch{o.prefix};
-    lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
+    if (o.lcm_commands) lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
     lcm_.subscribe(ch.heartbeat("SIM"), &EscBridgeNode::onSimHeartbeat, this);
     forces_channel_ = ch.motorForces();
     telemetry_channel_ = ch.escTelemetry();
@@ -108,18 +111,18 @@ class EscBridgeNode {
     heartbeat(ProcessState::kFinished);
     if (!o_.quiet) {
       const auto& c = totals();
-      std::fprintf(
-          stderr,
-          "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
-          "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
-          "messages dropped (%lld off the control grid), %lld injected drops; worst "
-          "cut %.3f s after the last valid frame (wall clock); %s\n",
-          static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
-          static_cast<long long>(c.commands_ignored), static_cast<long long>(c.throttle_disarmed),
-          static_cast<long long>(c.signal_loss_cuts),
-          static_cast<long long>(dropped_ + stale_ + bus_.counters().dropped()),
-          static_cast<long long>(dropped_), static_cast<long long>(injected_drops_), worst_cut_s_,
-          describeAuth(bus_).c_str());
+      std::fprintf(stderr,
+                   "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
+                   "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
+                   "messages dropped (%lld off the control grid), %lld injected drops; worst "
+                   "cut %.3f s after the last valid frame (wall clock); %s\n",
+                   static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
+                   static_cast<long long>(c.commands_ignored),
+                   static_cast<long long>(c.throttle_disarmed),
+                   static_cast<long long>(c.signal_loss_cuts),
+                   static_cast<long long>(dropped_ + stale_ + bus_.counters().dropped()),
+                   static_cast<long long>(dropped_), static_cast<long long>(injected_drops_),
+                   worst_cut_s_, describeAuth(bus_).c_str());
     }
     return 0;
   }

@@ -24,12 +24,13 @@ struct Channels {
   std::string motorForces() const { return prefix + "MOTOR_FORCES"; }            // bridge -> sim
   std::string escTelemetry() const { return prefix + "ESC_TELEMETRY"; }          // bridge -> fc
   std::string controllerStatus() const { return prefix + "CONTROLLER_STATUS"; }  // fc -> log
+  std::string recorderAck() const { return prefix + "RECORDER_ACK"; }            // recorder -> sim
   std::string heartbeat(const std::string& process) const {
-    return prefix + "HEARTBEAT_" + process;  // SIM, FC, HIL
+    return prefix + "HEARTBEAT_" + process;  // SIM, FC, HIL, REC
   }
 };
 
-enum class Process : std::int8_t { kSim = 1, kFlightComputer = 2, kBridge = 3 };
+enum class Process : std::int8_t { kSim = 1, kFlightComputer = 2, kBridge = 3, kRecorder = 5 };
 enum class ProcessState : std::int8_t { kStarting = 0, kRunning = 1, kFinished = 2, kFailed = 3 };
 
 /// Decodes a received buffer into msg; false for a truncated message, a message of another type

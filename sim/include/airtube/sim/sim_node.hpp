@@ -13,11 +13,13 @@
 #include <cstdio>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/lcm_translate.hpp"
 #include "airtube/hil/signed_bus.hpp"
@@ -41,6 +43,14 @@ struct SimOptions {
   std::string inertia = "table1";
   bool realtime = false;   ///< run on the wall clock instead of lockstep
   double max_rate_hz = 0;  ///< lockstep: at most this many steps a wall second (0: no limit)
+  /// Lockstep: a step ends only once the flight recorder (airtube-recorder) has acknowledged
+  /// that its log holds all of it; the recorder's heartbeat is awaited at start too.
+  bool wait_for_recorder = false;
+  double recorder_retry_ms = 500;  ///< the state again after this long with forces but no ack
+  /// Lockstep: the flight recorder inside this process (hil/flight_recorder.hpp) writes this
+  /// LCM log, and a step ends only once it holds all of the step; empty: no log here.
+  std::string record_path;
+  bool record_expects_command = true;  ///< a step's record includes ESC_COMMAND
   WindConfig wind;
   bool quiet = false;
 };
@@ -61,16 +71,46 @@ class SimulatorNode {
     lcm_.subscribe(ch.motorForces(), &SimulatorNode::onForces, this);
     lcm_.subscribe(ch.heartbeat("FC"), &SimulatorNode::onFcHeartbeat, this);
     lcm_.subscribe(ch.heartbeat("HIL"), &SimulatorNode::onHilHeartbeat, this);
+    if (o.wait_for_recorder && !o.realtime) {
+      lcm_.subscribe(ch.recorderAck(), &SimulatorNode::onRecorderAck, this);
+      lcm_.subscribe(ch.heartbeat("REC"), &SimulatorNode::onRecorderHeartbeat, this);
+    }
     period_us_ = static_cast<std::int64_t>(o.period_s * 1e6 + 0.5);
     boot_id_ = airtube::hil::wallUtime();
+    if (!o.record_path.empty()) {
+      airtube::hil::RecorderOptions r;
+      r.prefix = o.prefix;
+      r.log_path = o.record_path;
+      r.expect_command = o.record_expects_command;
+      r.acknowledge = false;  // in this process: the step loop asks it directly
+      r.heartbeat_period_s = 1e9;
+      recorder_ = std::make_unique<airtube::hil::FlightRecorder>(lcm, r, key);
+    }
   }
 
+  /// The in-process recorder (null without record_path).
+  const airtube::hil::FlightRecorder* recorder() const { return recorder_.get(); }
+
   std::int64_t retries() const { return retries_; }
+  std::int64_t recorderRetries() const { return recorder_retries_; }
   std::int64_t dropped() const { return dropped_ + bus_.counters().dropped(); }
   const airtube::hil::BusCounters& busCounters() const { return bus_.counters(); }
   const NonlinearPlant& plant() const { return plant_; }
 
   int run() {
+    if (recorder_ && !recorder_->open()) return 3;
+    const int rc = runFlight();
+    if (recorder_) {
+      recorder_->drain(100);  // the others' last heartbeats
+      recorder_->close();
+      if (!o_.quiet) std::fprintf(stderr, "%s\n", recorder_->summary().c_str());
+      if (recorder_->counters().write_errors > 0 && rc == 0) return 6;
+    }
+    return rc;
+  }
+
+ private:
+  int runFlight() {
     if (!waitForPeers()) return 3;
     plant_.reset(State::Zero(), 0.0);
     const auto wall_start = Clock::now();
@@ -84,7 +124,7 @@ class SimulatorNode {
       if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
         heartbeat(airtube::hil::ProcessState::kRunning, utime);
       }
-      if (!waitForForces(utime)) {
+      if (!waitForStep(utime)) {
         result = 3;
         break;
       }
@@ -92,7 +132,7 @@ class SimulatorNode {
       if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
       plant_.advance(forces_, o_.period_s);
       if (o_.max_rate_hz > 0) {
-        // Pace the lockstep so that lcm-logger, which nobody waits for, keeps up.
+        // Pace the lockstep (a slower study; the recorder needs no pacing).
         const auto due = wall_start + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>((k + 1) / o_.max_rate_hz));
         std::this_thread::sleep_until(due);
@@ -113,15 +153,15 @@ class SimulatorNode {
     if (!o_.quiet) {
       std::fprintf(stderr,
                    "airtube-sim: %lld steps, %.1f s simulated in %.2f s wall (x%.0f real time), "
-                   "%lld state retries, %lld messages dropped; %s\n",
+                   "%lld state retries (%lld for the recorder), %lld messages dropped; %s\n",
                    static_cast<long long>(k), k * o_.period_s, wall,
                    wall > 0 ? k * o_.period_s / wall : 0.0, static_cast<long long>(retries_),
-                   static_cast<long long>(dropped()), airtube::hil::describeAuth(bus_).c_str());
+                   static_cast<long long>(recorder_retries_), static_cast<long long>(dropped()),
+                   airtube::hil::describeAuth(bus_).c_str());
     }
     return result;
   }
 
- private:
   /// Real time: one period of wall clock per step; the forces applied are the latest that have
   /// arrived (as ESCs hold their last command); a step whose own answer is late counts as a miss.
   int runRealtime(Clock::time_point wall_start, std::int64_t max_steps) {
@@ -189,12 +229,19 @@ class SimulatorNode {
 
   bool waitForPeers() {
     const auto start = Clock::now();
-    while (!(fc_seen_ && hil_seen_)) {
-      heartbeat(airtube::hil::ProcessState::kStarting, 0);
-      lcm_.handleTimeout(100);
+    const bool need_recorder = o_.wait_for_recorder && !o_.realtime;
+    auto last_beat = start - std::chrono::seconds(1);
+    while (!(fc_seen_ && hil_seen_ && (recorder_seen_ || !need_recorder))) {
+      // Ten a second, whatever arrives meanwhile (the record hears our own heartbeats too).
+      if (Clock::now() - last_beat >= std::chrono::milliseconds(100)) {
+        heartbeat(airtube::hil::ProcessState::kStarting, 0);
+        last_beat = Clock::now();
+      }
+      lcm_.handleTimeout(20);
       if (std::chrono::duration<double>(Clock::now() - start).count() > o_.start_timeout_s) {
         std::cerr << "airtube-sim: no heartbeat within " << o_.start_timeout_s << " s from "
-                  << (fc_seen_ ? "" : "airtube-fc ") << (hil_seen_ ? "" : "airtube-hil ") << "on "
+                  << (fc_seen_ ? "" : "airtube-fc ") << (hil_seen_ ? "" : "airtube-hil ")
+                  << (recorder_seen_ || !need_recorder ? "" : "airtube-recorder ") << "on "
                   << o_.url << " (prefix " << o_.prefix << ")\n";
         return false;
       }
@@ -202,23 +249,42 @@ class SimulatorNode {
     return true;
   }
 
-  bool waitForForces(std::int64_t utime) {
+  /// Lockstep: waits for the forces that answer the state at `utime` (or the flight computer's
+  /// finish) and, with a recorder, for its acknowledgement that the log holds the step. A lost
+  /// message is asked for again by publishing the state once more: the others answer a repeated
+  /// state with the same messages.
+  bool waitForStep(std::int64_t utime) {
     const auto start = Clock::now();
     auto last_send = start;
     have_forces_ = false;
+    have_ack_ = false;
     wanted_utime_ = utime;
-    while (!have_forces_ && !fc_finished_) {
+    const bool need_ack = o_.wait_for_recorder;
+    auto answered = [&] { return have_forces_ || fc_finished_; };
+    auto recorded = [&] { return !recorder_ || recorder_->lastStepUtime() == utime; };
+    auto done = [&] { return answered() && (have_ack_ || !need_ack) && recorded(); };
+    while (!done()) {
       lcm_.handleTimeout(static_cast<int>(o_.retry_ms / 4) + 1);
-      if (have_forces_ || fc_finished_) break;
+      if (done()) break;
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - start).count() > o_.step_timeout_s) {
-        std::cerr << "airtube-sim: no motor forces for t = " << utime * 1e-6 << " s within "
-                  << o_.step_timeout_s << " s; is airtube-hil running?\n";
+        if (!answered()) {
+          std::cerr << "airtube-sim: no motor forces for t = " << utime * 1e-6 << " s within "
+                    << o_.step_timeout_s << " s; is airtube-hil running?\n";
+        } else if (!recorded()) {
+          std::cerr << "airtube-sim: the flight record does not hold t = " << utime * 1e-6
+                    << " s within " << o_.step_timeout_s << " s; writing " << o_.record_path
+                    << " failed?\n";
+        } else {
+          std::cerr << "airtube-sim: the recorder did not acknowledge t = " << utime * 1e-6
+                    << " s within " << o_.step_timeout_s << " s; is airtube-recorder running?\n";
+        }
         return false;
       }
-      if (std::chrono::duration<double, std::milli>(now - last_send).count() > o_.retry_ms) {
-        publishState(utime);  // the state or its answer was lost: ask again
-        ++retries_;
+      const double since_ms = std::chrono::duration<double, std::milli>(now - last_send).count();
+      if (since_ms > (answered() ? o_.recorder_retry_ms : o_.retry_ms)) {
+        publishState(utime);  // the state or an answer to it was lost: ask again
+        ++(answered() ? recorder_retries_ : retries_);
         last_send = now;
       }
     }
@@ -279,6 +345,18 @@ class SimulatorNode {
     hil_seen_ = true;
   }
 
+  void onRecorderAck(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    airtube::heartbeat_t hb;
+    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kRecorder, hb)) return;
+    if (hb.utime == wanted_utime_) have_ack_ = true;
+  }
+
+  void onRecorderHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    airtube::heartbeat_t hb;
+    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kRecorder, hb)) return;
+    recorder_seen_ = true;
+  }
+
   void heartbeat(airtube::hil::ProcessState state, std::int64_t utime) {
     airtube::hil::publishHeartbeat(bus_, heartbeat_channel_, airtube::hil::Process::kSim, state,
                                    utime, heartbeat_seq_, boot_id_);
@@ -286,12 +364,15 @@ class SimulatorNode {
 
   lcm::LCM& lcm_;
   airtube::hil::SignedBus bus_;
+  std::unique_ptr<airtube::hil::FlightRecorder> recorder_;
   SimOptions o_;
   NonlinearPlant plant_;
   Wind wind_;
   std::string state_channel_, heartbeat_channel_;
   std::int64_t period_us_ = 100000, wanted_utime_ = -1;
   std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
+  std::int64_t recorder_retries_ = 0;
+  bool have_ack_ = false, recorder_seen_ = false;
   Forces forces_ = Forces::Zero();
   bool have_forces_ = false, fc_finished_ = false, fc_seen_ = false, hil_seen_ = false;
   std::int64_t last_forces_utime_ = -1;

@@ -214,9 +214,10 @@ class FlightCore {
   CoreCounters counters_;
   IntakeVerdict last_verdict_ = IntakeVerdict::kAccepted;
   Eigen::Matrix<double, 12, 1> last_valid_x_ = Eigen::Matrix<double, 12, 1>::Zero();
-  double last_valid_t_s_ = -1;    ///< mission time of the last valid state; -1: none
-  double last_t_s_ = 0;           ///< mission time of the last state flown
-  std::uint64_t last_rx_us_ = 0;  ///< transport time of the last state (fresh or repeat)
+  double last_valid_t_s_ = -1;          ///< mission time of the last valid state; -1: none
+  double last_t_s_ = 0;                 ///< mission time of the last state flown
+  std::uint64_t last_rx_us_ = 0;        ///< transport time of the last state (fresh or repeat)
+  std::uint64_t last_fresh_rx_us_ = 0;  ///< transport time of the last fresh state
   std::uint64_t stale_since_us_ = 0;
   std::uint64_t last_tick_us_ = 0;  ///< transport time of the last failsafe command
   bool stale_ = false;

@@ -33,7 +33,8 @@ enum class SenderId : std::uint8_t {
   kSimulator = 1,
   kFlightComputer = 2,
   kBridge = 3,
-  kTool = 4,  ///< launchers and test programs (never accepted by the flight processes)
+  kTool = 4,      ///< launchers and test programs (never accepted by the flight processes)
+  kRecorder = 5,  ///< the flight recorder: only its step acknowledgements are acted on (sim)
 };
 
 /// The vehicle's secret, kept only as the two keyed hash states.

@@ -1,0 +1,99 @@
+#pragma once
+/// @file
+/// The flight recorder: an LCM node that writes every message of one channel prefix into an
+/// LCM log (lcm-logger's format, so lcm-logplayer and airtube-report read it) and takes part in
+/// the lockstep. Once it holds every message of a step (the step's state, the flight
+/// computer's ESC command and controller status, the bridge's motor forces) and has handed
+/// them to the operating system, it acknowledges the step on RECORDER_ACK; a lockstep
+/// simulator started with --recorder advances only then. So the log cannot fall behind the
+/// flight, whatever the machine's load: the flight waits for it instead.
+///
+/// A step message that never reaches the recorder is asked for again by the simulator (it
+/// publishes the state once more; the flight computer and the bridge answer a repeated state
+/// with the same command and forces). Messages outside the per-step set (heartbeats,
+/// telemetry, anything else on the prefix) are written as they come.
+///
+/// With the vehicle key, only messages whose signature checks count towards a step (a forged
+/// message is written, as evidence, but never completes a step); without one (an --insecure
+/// run) every decodable message counts.
+
+#include <cstdint>
+#include <cstdio>
+#include <lcm/lcm-cpp.hpp>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/signed_bus.hpp"
+
+namespace airtube::hil {
+
+struct RecorderOptions {
+  std::string url = kDefaultLcmUrl;
+  std::string prefix = kDefaultPrefix;
+  std::string log_path;           ///< the LCM log written (replaced if it exists)
+  bool expect_command = true;     ///< ESC_COMMAND is part of a step (false: PIL before it had it)
+  bool acknowledge = true;        ///< publish RECORDER_ACK (false: a plain logger)
+  double heartbeat_period_s = 1;  ///< wall time between the recorder's heartbeats
+  bool quiet = false;
+};
+
+/// Counts for the summary and the tests.
+struct RecorderCounters {
+  std::int64_t events = 0;  ///< messages written to the log
+  std::int64_t bytes = 0;   ///< their payload bytes
+  std::int64_t steps_acknowledged = 0;
+  std::int64_t step_messages = 0;  ///< messages that counted towards a step
+  std::int64_t not_counted = 0;    ///< written but refused for a step (undecodable, forged)
+  std::int64_t write_errors = 0;   ///< events the file refused (the recorder then fails)
+};
+
+class FlightRecorder {
+ public:
+  /// `key` null: an insecure run (nothing signed or checked).
+  FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const link::SigningKey* key);
+  ~FlightRecorder();
+  FlightRecorder(const FlightRecorder&) = delete;
+  FlightRecorder& operator=(const FlightRecorder&) = delete;
+
+  /// Opens the log; false, with the reason on stderr, when it cannot be written.
+  bool open();
+  /// Handles traffic for at most `timeout_ms`; false on an LCM or write error.
+  bool spinOnce(int timeout_ms);
+  /// Writes whatever is still queued (a stop): handles until nothing arrives for `quiet_ms`.
+  void drain(int quiet_ms);
+  /// Flushes and closes the log, publishes a finished heartbeat.
+  void close();
+
+  const RecorderCounters& counters() const { return counters_; }
+  /// Utime of the newest step held complete (-1: none yet).
+  std::int64_t lastStepUtime() const { return last_complete_utime_; }
+  std::string summary() const;
+
+ private:
+  enum StepPart : std::uint8_t { kState = 1, kCommand = 2, kStatus = 4, kForces = 8 };
+  void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  /// The step a message belongs to and its part of the step; false for other messages.
+  bool stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel, std::int64_t& utime,
+              StepPart& part) const;
+  bool counts(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void acknowledge(std::int64_t utime);
+  void heartbeat(ProcessState state);
+
+  lcm::LCM& lcm_;
+  RecorderOptions o_;
+  const link::SigningKey* key_;
+  SignedBus bus_;
+  Channels ch_;
+  std::unique_ptr<lcm::LogFile> log_;
+  link::ReplayGuard guard_;
+  std::map<std::int64_t, std::uint8_t> parts_;  ///< utime -> parts held, for open steps only
+  std::uint8_t complete_mask_ = 0;
+  std::int64_t last_complete_utime_ = -1, heartbeat_seq_ = 0, boot_id_ = 0, state_boot_id_ = 0;
+  std::int64_t last_heartbeat_wall_us_ = 0;
+  bool failed_ = false;
+  RecorderCounters counters_;
+};
+
+}  // namespace airtube::hil

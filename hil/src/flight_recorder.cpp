@@ -1,0 +1,213 @@
+#include "airtube/hil/flight_recorder.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <iostream>
+
+#include "airtube/controller_status_t.hpp"
+#include "airtube/esc_command_t.hpp"
+#include "airtube/motor_forces_t.hpp"
+#include "airtube/vehicle_state_t.hpp"
+
+namespace airtube::hil {
+
+namespace {
+/// Escapes a channel prefix for LCM's subscription regex (prefixes are plain names).
+std::string regexQuote(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (std::strchr(".^$|()[]{}*+?\\", c) != nullptr) out += '\\';
+    out += c;
+  }
+  return out;
+}
+}  // namespace
+
+FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const link::SigningKey* key)
+    : lcm_(lcm),
+      o_(o),
+      key_(key != nullptr && key->isSet() ? key : nullptr),
+      bus_(lcm, key, link::SenderId::kRecorder),
+      ch_{o.prefix} {
+  complete_mask_ = kState | kStatus | kForces | (o.expect_command ? kCommand : 0);
+  boot_id_ = wallUtime();
+}
+
+FlightRecorder::~FlightRecorder() {
+  if (log_) close();
+}
+
+bool FlightRecorder::open() {
+  std::FILE* probe = std::fopen(o_.log_path.c_str(), "wb");
+  if (probe == nullptr) {
+    std::cerr << "airtube-recorder: cannot write the log '" << o_.log_path
+              << "': " << std::strerror(errno) << "\n";
+    return false;
+  }
+  std::fclose(probe);
+  log_ = std::make_unique<lcm::LogFile>(o_.log_path, "w");
+  if (!log_->good()) {
+    std::cerr << "airtube-recorder: cannot open the log '" << o_.log_path << "'\n";
+    log_.reset();
+    return false;
+  }
+  lcm_.subscribe(regexQuote(o_.prefix) + ".*", &FlightRecorder::onMessage, this);
+  heartbeat(ProcessState::kRunning);
+  return true;
+}
+
+bool FlightRecorder::spinOnce(int timeout_ms) {
+  if (lcm_.handleTimeout(timeout_ms) < 0) return false;
+  const std::int64_t now = wallUtime();
+  if (now - last_heartbeat_wall_us_ > static_cast<std::int64_t>(o_.heartbeat_period_s * 1e6)) {
+    heartbeat(ProcessState::kRunning);
+  }
+  return !failed_;
+}
+
+void FlightRecorder::drain(int quiet_ms) {
+  while (lcm_.handleTimeout(quiet_ms) > 0) {
+  }
+}
+
+void FlightRecorder::close() {
+  if (!log_) return;
+  heartbeat(failed_ ? ProcessState::kFailed : ProcessState::kFinished);
+  drain(50);  // our own last heartbeat, and anything behind it
+  std::fflush(log_->getFilePtr());
+  log_.reset();
+}
+
+bool FlightRecorder::stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                            std::int64_t& utime, StepPart& part) const {
+  if (channel == ch_.state()) {
+    airtube::vehicle_state_t m;
+    if (!decodeChecked(rbuf, m)) return false;
+    utime = m.utime;
+    part = kState;
+    return true;
+  }
+  if (channel == ch_.escCommand()) {
+    airtube::esc_command_t m;
+    if (!decodeChecked(rbuf, m)) return false;
+    utime = m.state_utime;
+    part = kCommand;
+    return true;
+  }
+  if (channel == ch_.controllerStatus()) {
+    airtube::controller_status_t m;
+    if (!decodeChecked(rbuf, m) || m.from_tick) return false;  // the FC's own clock: no step
+    utime = m.state_utime;
+    part = kStatus;
+    return true;
+  }
+  if (channel == ch_.motorForces()) {
+    airtube::motor_forces_t m;
+    if (!decodeChecked(rbuf, m)) return false;
+    utime = m.utime;
+    part = kForces;
+    return true;
+  }
+  return false;
+}
+
+bool FlightRecorder::counts(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  if (key_ == nullptr) return true;
+  const link::AuthVerdict v = checkLcmSignature(
+      *key_, guard_, channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size,
+      allowedSender(ch_, channel), link::timestampFromUnixUs(wallUtime()));
+  return v == link::AuthVerdict::kAccepted;
+}
+
+void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  if (!log_ || rbuf == nullptr || rbuf->data == nullptr) return;
+  // Written first, whatever it is: the record keeps forged and broken messages too.
+  lcm::LogEvent ev{};
+  ev.timestamp = rbuf->recv_utime;
+  ev.channel = channel;
+  ev.datalen = static_cast<std::int32_t>(rbuf->data_size);
+  ev.data = rbuf->data;
+  if (log_->writeEvent(&ev) != 0) {
+    ++counters_.write_errors;
+    if (!failed_) {
+      std::cerr << "airtube-recorder: writing '" << o_.log_path
+                << "' failed: " << std::strerror(errno) << "\n";
+    }
+    failed_ = true;  // never acknowledge a step that is not in the log
+    return;
+  }
+  ++counters_.events;
+  counters_.bytes += rbuf->data_size;
+
+  std::int64_t utime = 0;
+  StepPart part = kState;
+  if (!stepOf(rbuf, channel, utime, part)) return;
+  if (!counts(rbuf, channel)) {
+    ++counters_.not_counted;
+    return;
+  }
+  ++counters_.step_messages;
+  if (part == kState) {
+    airtube::vehicle_state_t m;
+    decodeChecked(rbuf, m);
+    if (m.boot_id != state_boot_id_) {
+      // A simulator (re)started: its steps begin again from zero.
+      state_boot_id_ = m.boot_id;
+      parts_.clear();
+      last_complete_utime_ = -1;
+    } else if (utime <= last_complete_utime_) {
+      // Asked again: our acknowledgement (or something else of the step) was lost.
+      acknowledge(utime);
+      return;
+    }
+  }
+  if (utime <= last_complete_utime_) return;  // a repeat of a step already held
+  std::uint8_t& held = parts_[utime];
+  held = static_cast<std::uint8_t>(held | part);
+  if ((held & complete_mask_) != complete_mask_) return;
+  // Everything of the step is in the log's buffer: hand it to the operating system before
+  // saying so (a crash of the recorder then loses nothing acknowledged).
+  if (std::fflush(log_->getFilePtr()) != 0) {
+    failed_ = true;
+    ++counters_.write_errors;
+    return;
+  }
+  last_complete_utime_ = utime;
+  parts_.erase(parts_.begin(), parts_.upper_bound(utime));
+  ++counters_.steps_acknowledged;
+  acknowledge(utime);
+}
+
+void FlightRecorder::acknowledge(std::int64_t utime) {
+  if (!o_.acknowledge || failed_) return;
+  airtube::heartbeat_t hb{};
+  hb.utime = utime;
+  hb.wall_utime = wallUtime();
+  hb.seq = heartbeat_seq_++;
+  hb.process = static_cast<std::int8_t>(Process::kRecorder);
+  hb.state = static_cast<std::int8_t>(ProcessState::kRunning);
+  hb.boot_id = boot_id_;
+  hb.security = bus_.secure() ? 0 : 1;
+  bus_.publish(ch_.recorderAck(), hb);
+}
+
+void FlightRecorder::heartbeat(ProcessState state) {
+  last_heartbeat_wall_us_ = wallUtime();
+  publishHeartbeat(bus_, ch_.heartbeat("REC"), Process::kRecorder, state, last_complete_utime_,
+                   heartbeat_seq_, boot_id_);
+}
+
+std::string FlightRecorder::summary() const {
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "airtube-recorder: %lld messages (%lld bytes) in %s; %lld steps held and "
+                "acknowledged; %lld messages not counted for a step (undecodable or refused "
+                "signature); %lld write errors",
+                static_cast<long long>(counters_.events), static_cast<long long>(counters_.bytes),
+                o_.log_path.c_str(), static_cast<long long>(counters_.steps_acknowledged),
+                static_cast<long long>(counters_.not_counted),
+                static_cast<long long>(counters_.write_errors));
+  return text;
+}
+
+}  // namespace airtube::hil
