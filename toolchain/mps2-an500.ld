@@ -2,7 +2,8 @@
    No heap: nothing here defines `end` for an sbrk, and the link wraps malloc & co. to nothing.
    The stack is the last 64 KiB of RAM, painted at start for the high-water mark.
    The last 4 KiB of code memory is the key slot, written at provisioning (under QEMU by
-   `-device loader`), never by the image: see firmware/board/mps2_an500/key_slot.hpp. */
+   `-device loader`), never by the image: see firmware/board/mps2_an500/key_slot.hpp. Its last
+   16 bytes hold the emulator's link request (emulator_link.hpp). */
 ENTRY(Reset_Handler)
 
 MEMORY
@@ -15,6 +16,9 @@ MEMORY
 _stack_size = 64K;
 
 _key_slot = ORIGIN(KEYSLOT);
+/* The emulator's request for the bulk link (firmware/board/mps2_an500/emulator_link.hpp): the
+   slot's last 16 bytes, outside the key's 40. */
+_emulator_link = ORIGIN(KEYSLOT) + 4K - 16;
 
 SECTIONS
 {

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   airtube::hil::SerialOptions serial;
   app.add_option("--serial", serial.endpoint,
                  "processor in the loop: the firmware's UART at tcp:HOST:PORT (QEMU's -serial "
-                 "tcp server); the bridge then speaks for the flight computer on LCM");
+                 "tcp server), or file:DIR for the emulator's bulk link (DIR/airtube-link.in and "
+                 ".out); the bridge then speaks for the flight computer on LCM");
   app.add_option("--route", serial.route_file, "serial mode: the route sent to the firmware")
       ->check(CLI::ExistingFile);
   app.add_option("--profile", serial.profile, "serial mode: default or seed")
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
     };
     link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.processCommand(cmd); };
     bridge.poll_ = [&]() { return link.poll(); };
+    bridge.link_fd_ = link.waitDescriptor();
     const int rc = bridge.run();
     link.printSummary();
     return rc;

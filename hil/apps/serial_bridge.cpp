@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sys/inotify.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -92,6 +93,8 @@ SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Ch
 }
 
 SerialBridge::~SerialBridge() {
+  if (rx_fd_ >= 0 && rx_fd_ != fd_) close(rx_fd_);
+  if (notify_fd_ >= 0) close(notify_fd_);
   if (fd_ >= 0) close(fd_);
   if (step_log_ != nullptr) std::fclose(step_log_);
 }
@@ -118,6 +121,18 @@ void SerialBridge::send(link::MessageId id, const std::uint8_t* payload, std::si
 void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
   std::size_t done = 0;
   const double deadline = nowS() + o_.send_timeout_s;
+  if (file_link_) {
+    // A regular file takes everything at once; a short write means the disk is full.
+    while (done < n) {
+      const ssize_t w = ::write(fd_, frame + done, n - done);
+      if (w <= 0) {
+        ++send_timeouts_;
+        return;
+      }
+      done += static_cast<std::size_t>(w);
+    }
+    return;
+  }
   while (done < n) {
     // Wait until the socket takes bytes, never longer than the send timeout in all.
     pollfd p{fd_, POLLOUT, 0};
@@ -142,10 +157,34 @@ void SerialBridge::sendRoute(const route::RouteDescription& d, const link::Route
   sendMsg(commit);
 }
 
+bool SerialBridge::openFileLink(const std::string& dir) {
+  const std::string in = dir + "/airtube-link.in", out = dir + "/airtube-link.out";
+  fd_ = ::open(in.c_str(), O_WRONLY | O_APPEND);
+  rx_fd_ = ::open(out.c_str(), O_RDONLY | O_NONBLOCK);
+  if (fd_ < 0 || rx_fd_ < 0) {
+    std::cerr << "airtube-hil: the bulk link needs " << in << " and " << out
+              << " (made before QEMU starts): " << std::strerror(errno) << "\n";
+    return false;
+  }
+  notify_fd_ = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  if (notify_fd_ < 0 || inotify_add_watch(notify_fd_, out.c_str(), IN_MODIFY) < 0) {
+    std::cerr << "airtube-hil: cannot watch " << out << ": " << std::strerror(errno) << "\n";
+    return false;
+  }
+  file_link_ = true;
+  return true;
+}
+
 bool SerialBridge::start() {
-  fd_ = connectTcp(o_.endpoint, o_.connect_timeout_s);
+  if (o_.endpoint.rfind("file:", 0) == 0) {
+    if (!openFileLink(o_.endpoint.substr(5))) return false;
+  } else {
+    fd_ = connectTcp(o_.endpoint, o_.connect_timeout_s);
+    rx_fd_ = fd_;
+  }
   if (fd_ == -2) {
-    std::cerr << "airtube-hil: --serial wants tcp:HOST:PORT, got '" << o_.endpoint << "'\n";
+    std::cerr << "airtube-hil: --serial wants tcp:HOST:PORT or file:DIR, got '" << o_.endpoint
+              << "'\n";
     return false;
   }
   if (fd_ < 0) {
@@ -214,15 +253,26 @@ bool SerialBridge::start() {
 
 bool SerialBridge::poll() {
   std::uint8_t buf[4096];
+  if (file_link_) {
+    std::uint8_t events[4096];
+    while (::read(notify_fd_, events, sizeof events) > 0) {
+    }
+  }
   for (;;) {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, 0) <= 0) break;
-    const ssize_t n = recv(fd_, buf, sizeof buf, 0);
+    ssize_t n = 0;
+    if (file_link_) {
+      n = ::read(rx_fd_, buf, sizeof buf);
+      if (n == 0 || (n < 0 && errno == EAGAIN)) break;  // nothing more yet
+    } else {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 0) <= 0) break;
+      n = recv(fd_, buf, sizeof buf, 0);
+    }
     // QEMU writes the UART a byte at a time, and its socket may delay small writes until they
     // are acknowledged (Nagle); acknowledging at once keeps a step from waiting 40 ms for the
     // delayed ACK.
     const int one = 1;
-    setsockopt(fd_, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
+    if (!file_link_) setsockopt(fd_, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
     if (n <= 0) {
       std::cerr << "airtube-hil: the serial link to the firmware closed\n";
       return false;

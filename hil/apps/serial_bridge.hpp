@@ -20,7 +20,10 @@
 namespace airtube::hil {
 
 struct SerialOptions {
-  std::string endpoint;  ///< tcp:HOST:PORT
+  /// tcp:HOST:PORT (QEMU's UART as a TCP server, a byte per emulator round trip) or file:DIR
+  /// (the emulator's bulk link: DIR/airtube-link.in and DIR/airtube-link.out, made by the
+  /// launcher before QEMU starts; firmware/board/mps2_an500/emulator_link.hpp).
+  std::string endpoint;
   std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   std::string profile = "default";
   double tube_radius_m = NAN;
@@ -56,6 +59,8 @@ class SerialBridge {
   bool start();
   /// Reads what the firmware sent; false when the link is broken or silent too long.
   bool poll();
+  /// A descriptor that becomes readable when the firmware has sent something (for poll(2)).
+  int waitDescriptor() const { return file_link_ ? notify_fd_ : fd_; }
   void sendTelemetry(std::int64_t utime, std::uint8_t armed_mask);
   void printSummary() const;
 
@@ -94,7 +99,11 @@ class SerialBridge {
   std::int64_t last_state_utime_sent_ = -1;
   std::uint8_t captured_[link::kMaxFrame] = {};  ///< a real signed frame, replayed as a forgery
   std::size_t captured_size_ = 0;
-  int fd_ = -1;
+  int fd_ = -1;         ///< bytes to the firmware (the socket, or the bulk link's in-file)
+  int rx_fd_ = -1;      ///< bytes from the firmware (the socket, or the out-file)
+  int notify_fd_ = -1;  ///< bulk link: inotify on the out-file
+  bool file_link_ = false;
+  bool openFileLink(const std::string& dir);
   link::FrameDecoder decoder_;
   link::Frame frame_;
   std::uint8_t tx_seq_ = 0;

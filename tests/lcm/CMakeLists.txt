@@ -28,12 +28,12 @@ endforeach()
 # Processor in the loop (needs qemu-system-arm and the cortex-m7 image, built first by tools/test).
 find_program(AIRTUBE_QEMU_ARM qemu-system-arm)
 if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
-  add_test(NAME pil:short_route
+  add_test(NAME pil:bay_route
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh pil ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  set_tests_properties(pil:short_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-  # The image's own safety (pil:short_route also refuses a forged state): stopped states (its
-  # own timer), a simulator restart.
+  set_tests_properties(pil:bay_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  # The image's own safety (pil:bay_route also refuses forged states and frames): stopped
+  # states (its own timer), a simulator restart (over the UART link).
   foreach(mode pil_stale pil_sim_restart)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}

@@ -164,9 +164,10 @@ case "$mode" in
     [[ $(report "$work/run" "['tube_violation_steps']") == 0 ]] || fail "left the tube"
     ;;
   pil)
-    # Processor in the loop: the Cortex-M7 image in QEMU flies the short route; it must agree
-    # with the host's lockstep flight (measured: identical, because the only path from the
-    # controller to the plant is the quantised DShot word).
+    # Processor in the loop: the Cortex-M7 image in QEMU flies the bay route over the bulk
+    # link; it must agree with the host's lockstep flight to the last bit (the only path from
+    # the controller to the plant is the quantised DShot word), and take under a minute.
+    route="$src/tools/routes/bay_area.toml"
     image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
     [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
     # With forged states on LCM (dropped by the bridge) and forged route and state frames on the
@@ -175,9 +176,15 @@ case "$mode" in
     "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --kinds state-ahead,state-position,replay \
       --after 300 --every 100 --key-file "$key" 2>"$work/forge.log" &
     forge=$!
+    start_s=$(date +%s.%N)
     fly --out "$work/pil" --pil --fw-image "$image" --forge-frames-after 2
+    wall_s=$(python3 -c "print(round($(date +%s.%N) - $start_s, 1))")
     wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
-    clean_flight "$work/pil"
+    [[ $(report "$work/pil" "['completed']") == True ]] || fail "not completed"
+    [[ $(report "$work/pil" "['tube_violation_steps']") == 0 ]] || fail "tube violations"
+    [[ $(report "$work/pil" "['loop_timing']['log_missing_steps']") == 0 ]] || fail "the record lost steps"
+    echo "PIL bay route: $(report "$work/pil" "['steps']") steps in $wall_s s of wall time (launch to report)"
+    python3 -c "import sys; sys.exit(0 if $wall_s < 60 else 1)" || fail "PIL took $wall_s s (limit 60 s)"
     grep -q "the firmware refused 0 states" "$work/pil/hil.log" ||
       fail "a forged state reached the image's core: $(cat "$work/pil/hil.log")"
     # Exactly the forged frames the image had read by its last status were dropped, no others.
@@ -193,8 +200,11 @@ case "$mode" in
     grep -q "0 bad CRC, 0 bad length, 0 unknown id, 0 out of order" "$work/pil/hil.log" ||
       fail "link errors: $(cat "$work/pil/hil.log")"
     fly --out "$work/host"
-    "$src/tools/compare-runs" "$work/host" "$work/pil" --tol 1e-6 ||
+    "$src/tools/compare-runs" "$work/host" "$work/pil" --tol 0 ||
       fail "the M7 flight differs from the host flight"
+    # Everything but the wall clock and the forgeries' counts (the host flight had none).
+    "$src/tools/compare-reports" "$work/host" "$work/pil" --ignore link_security. ||
+      fail "the M7 report differs"
     ;;
   sim_restart)
     # The simulator dies mid-flight and a new one starts: the flight computer and the bridge see
@@ -265,8 +275,9 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     echo "the image's descent began $delay s after the last state; closed loop at $rate m/s; disarmed on the ground"
     ;;
   pil_sim_restart)
-    # Processor in the loop: the simulator dies mid-flight and a new one starts; the image sees
-    # the new run id in the states and flies again from the start to the landing.
+    # Processor in the loop over the emulated UART (the byte-at-a-time link a board has): the
+    # simulator dies mid-flight and a new one starts; the image sees the new run id in the
+    # states and flies again from the start to the landing.
     image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
     [[ -f "$image" ]] || fail "$image not built"
     port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')

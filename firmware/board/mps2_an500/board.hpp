@@ -68,4 +68,17 @@ struct PeriodTimer {
   static void clearInterrupt() { reg(kBase + 0x0C) = 0x1; }
 };
 
+/// The Cortex-M SysTick timer on the processor clock (25 MHz on mps2-an500): the bulk link's
+/// poll clock. Stopped while bytes are handled, so that a control step's instruction count
+/// is the same on both links.
+struct SysTick {
+  static constexpr std::uintptr_t kBase = 0xE000E010;
+  static void start(std::uint32_t period_ticks) {
+    reg(kBase + 0x04) = period_ticks - 1;  // RVR
+    reg(kBase + 0x08) = 0;                 // CVR
+    reg(kBase + 0x00) = 0x7;               // CSR: processor clock, interrupt, enable
+  }
+  static void stop() { reg(kBase + 0x00) = 0; }
+};
+
 }  // namespace airtube::board

@@ -1,8 +1,10 @@
-// The flight computer image: the firmware's FlightComputer application on UART0, timed by
-// CMSDK timer 0, its own clock ticked every control period by CMSDK timer 1. Everything static;
-// no heap (the link fails if anything asks for one).
+// The flight computer image: the firmware's FlightComputer application on UART0 (or, when the
+// emulator asks for it, on the bulk link of emulator_link.hpp), timed by CMSDK timer 0, its own
+// clock ticked every control period by CMSDK timer 1. Everything static; no heap (the link
+// fails if anything asks for one).
 #include "airtube/firmware/app/flight_computer.hpp"
 #include "board.hpp"
+#include "emulator_link.hpp"
 #include "key_slot.hpp"
 
 #ifndef AIRTUBE_FW_SCALAR
@@ -25,14 +27,37 @@ volatile std::uint8_t g_rx[kRxSize];
 volatile std::uint32_t g_rx_head = 0, g_rx_tail = 0;
 volatile std::uint32_t g_rx_overflow = 0;
 volatile std::uint32_t g_tick_pending = 0;  // set by the period timer, taken by the main loop
-std::uint32_t g_tx_dropped = 0;             // bytes the UART would not take in time
+std::uint32_t g_tx_dropped = 0;             // bytes the link would not take in time
+
+airtube::board::BulkLink g_bulk;
+bool g_use_bulk = false;
 
 void transmit(std::size_t n) {
+  if (g_use_bulk) {
+    if (!g_bulk.write(g_tx, n)) g_tx_dropped += static_cast<std::uint32_t>(n);
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (!airtube::board::Uart::write(g_tx[i])) ++g_tx_dropped;
   }
 }
+
+/// The bulk link: every buffer that has arrived, a byte at a time into the application (which
+/// answers at most one state a call), each answer sent at once.
+void serviceBulkLink() {
+  static std::uint8_t rx[512];
+  for (;;) {
+    const std::size_t n = g_bulk.read(rx, sizeof rx);
+    if (n == 0) return;
+    for (std::size_t i = 0; i < n; ++i) transmit(g_fc.onBytes(&rx[i], 1, g_tx, sizeof g_tx));
+  }
+}
+
+constexpr std::uint32_t kBulkPollTicks = 25 * 250;  // 250 us at 25 MHz
 }  // namespace
+
+/// SysTick: only wakes the main loop to poll the bulk link.
+extern "C" void SysTickHandler() {}
 
 /// Control-period timer interrupt: the main loop runs the core's clock (the failsafe).
 extern "C" void Timer1Handler() {
@@ -69,6 +94,22 @@ extern "C" int airtubeMain() {
                                          : Security::kNoKey,
                            k.signed_link ? k.key : nullptr);
     for (std::uint8_t& b : k.key) b = 0;  // the keyed hash states are all that is kept
+  }
+  g_use_bulk = airtube::board::bulkLinkRequested() && g_bulk.open();
+  if (g_use_bulk) {
+    for (;;) {
+      // Sleep until the poll clock or the period timer; poll with the poll clock stopped.
+      airtube::board::SysTick::start(kBulkPollTicks);
+      __asm volatile("cpsid i" ::: "memory");
+      if (g_tick_pending == 0) __asm volatile("wfi" ::: "memory");
+      __asm volatile("cpsie i" ::: "memory");
+      airtube::board::SysTick::stop();
+      serviceBulkLink();
+      if (g_tick_pending != 0) {
+        g_tick_pending = 0;
+        transmit(g_fc.onTick(g_tx, sizeof g_tx));
+      }
+    }
   }
   for (;;) {
     // Sleep until a byte arrives (interrupts masked around the check, so none is missed):

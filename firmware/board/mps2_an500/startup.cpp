@@ -15,6 +15,7 @@ void Reset_Handler();
 void Default_Handler();
 void Uart0RxHandler();
 void Timer1Handler();
+void SysTickHandler();
 // Static objects register destructors with __cxa_atexit; the image never exits, so recording
 // them is pointless, and newlib's version could allocate. This one does nothing.
 int __cxa_atexit(void (*)(void*), void*, void*) {
@@ -87,7 +88,7 @@ __attribute__((section(".isr_vector"), used)) void (*const g_vectors[16 + 32])()
     Default_Handler,  // DebugMonitor
     nullptr,
     Default_Handler,  // PendSV
-    Default_Handler,  // SysTick
+    SysTickHandler,   // SysTick: the bulk link's poll clock
     Uart0RxHandler,   // IRQ 0: UART0 RX
     Default_Handler,
     Default_Handler,

@@ -17,6 +17,8 @@
 #include <string>
 #include <thread>
 
+#include <poll.h>
+
 #include "airtube/esc_command_t.hpp"
 #include "airtube/esc_telemetry_t.hpp"
 #include "airtube/heartbeat_t.hpp"
@@ -89,7 +91,15 @@ class EscBridgeNode {
         heartbeat(ProcessState::kFailed);
         return 3;
       }
-      const int handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime ? 10 : 100));
+      int handled = 0;
+      if (link_fd_ >= 0) {
+        // Wake on whichever comes first: LCM traffic or the firmware's bytes.
+        pollfd fds[2] = {{lcm_.getFileno(), POLLIN, 0}, {link_fd_, POLLIN, 0}};
+        ::poll(fds, 2, 1);
+        handled = (fds[0].revents & POLLIN) != 0 ? lcm_.handleTimeout(0) : 0;
+      } else {
+        handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime ? 10 : 100));
+      }
       if (o_.realtime) clockTick(wallS());
       if (handled < 0) {
         std::cerr << "airtube-hil: LCM error on " << o_.url << "\n";
@@ -221,6 +231,8 @@ class EscBridgeNode {
   std::function<void(std::int64_t, std::uint8_t)> before_forces_;
   /// Serial mode: polled every loop turn with the LCM wait; returns false to stop with an error.
   std::function<bool()> poll_;
+  /// With poll_: a descriptor that is readable when the serial link has bytes (-1: none).
+  int link_fd_ = -1;
   lcm::LCM& lcm() { return lcm_; }
 
  private:
