@@ -24,26 +24,33 @@ target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)
 airtube_strict_warnings(airtube_firmware)
 airtube_firmware_rules(airtube_firmware)
 
-# --- the Cortex-M7 image (cortex-m7 preset only) -------------------------------------------------
+# --- the flight computer images (cortex-m7 and cortex-m4f presets) -------------------------------
+# Any allocation fails the link: malloc & co. are wrapped to symbols that nobody defines.
+set(AIRTUBE_NO_HEAP_LINK
+    -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=_sbrk
+    -Wl,--wrap=_malloc_r,--wrap=_calloc_r,--wrap=_realloc_r,--wrap=_free_r,--wrap=_sbrk_r)
+# airtube_image(NAME SCALAR BOARD LINKER_SCRIPT): one image of the common flight loop.
+function(airtube_image image scalar board script)
+  add_executable(${image} board/common/startup.cpp board/${board}/vectors.cpp
+                          board/${board}/main.cpp)
+  set_target_properties(${image} PROPERTIES SUFFIX ".elf")
+  target_compile_definitions(${image} PRIVATE AIRTUBE_FW_SCALAR=${scalar})
+  target_link_libraries(${image} PRIVATE airtube_firmware)
+  airtube_strict_warnings(${image})
+  airtube_firmware_rules(${image})
+  target_link_options(${image} PRIVATE -T${PROJECT_SOURCE_DIR}/toolchain/${script} -nostartfiles
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${image}.map ${AIRTUBE_NO_HEAP_LINK})
+  # The size report of every build (text, data, bss).
+  add_custom_command(TARGET ${image} POST_BUILD
+    COMMAND arm-none-eabi-size $<TARGET_FILE:${image}>
+    COMMENT "size of ${image}")
+endfunction()
 if(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m7")
-  # Any allocation fails the link: malloc & co. are wrapped to symbols that nobody defines.
-  set(AIRTUBE_NO_HEAP_LINK
-      -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=_sbrk
-      -Wl,--wrap=_malloc_r,--wrap=_calloc_r,--wrap=_realloc_r,--wrap=_free_r,--wrap=_sbrk_r)
+  # mps2-an500 (Cortex-M7, double-precision FPU): both precisions.
   foreach(variant double float)
-    set(image airtube-fw-${variant})
-    add_executable(${image} board/mps2_an500/startup.cpp board/mps2_an500/main.cpp)
-    set_target_properties(${image} PROPERTIES SUFFIX ".elf")
-    target_compile_definitions(${image} PRIVATE AIRTUBE_FW_SCALAR=${variant})
-    target_link_libraries(${image} PRIVATE airtube_firmware)
-    airtube_strict_warnings(${image})
-    airtube_firmware_rules(${image})
-    target_link_options(${image} PRIVATE
-      -T${PROJECT_SOURCE_DIR}/toolchain/mps2-an500.ld -nostartfiles
-      -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${image}.map ${AIRTUBE_NO_HEAP_LINK})
-    # The size report of every build (text, data, bss).
-    add_custom_command(TARGET ${image} POST_BUILD
-      COMMAND arm-none-eabi-size $<TARGET_FILE:${image}>
-      COMMENT "size of ${image}")
+    airtube_image(airtube-fw-${variant} ${variant} mps2_an500 mps2-an500.ld)
   endforeach()
+elseif(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m4")
+  # netduinoplus2 (STM32F405, Cortex-M4F, single-precision FPU): the float controller only.
+  airtube_image(airtube-fw-m4f-float float netduinoplus2 netduinoplus2.ld)
 endif()

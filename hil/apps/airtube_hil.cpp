@@ -53,8 +53,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 89.0))
       ->capture_default_str();
   app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
+  app.add_option("--cpu-hz", serial.cpu_hz,
+                 "serial mode: the clock of the processor the image stands for (480e6 for the "
+                 "STM32H7-class M7, 168e6 for the STM32F405), for the time estimate")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--cycles-per-instruction", serial.cycles_per_instruction,
-                 "serial mode: for the M7 time estimate")
+                 "serial mode: for the time estimate")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--forge-frames-after", serial.forge_frames_after_s,

@@ -34,10 +34,12 @@ struct SerialOptions {
   int route_attempts = 5;      ///< route transfers until the CRCs match
   double send_timeout_s = 1;   ///< one frame into the socket
   double link_timeout_s = 30;  ///< no byte from the firmware for this long: the link is dead
-  /// Instructions to time on a 480 MHz Cortex-M7: QEMU's -icount shift=S gives 2^S ns of
-  /// virtual time per instruction; the M7 is dual-issue, but double-precision FP (3-cycle
-  /// multiply-add latency) and flash wait states make 1.5 cycles per instruction a conservative
-  /// figure. The result is an estimate, not a measurement of silicon.
+  /// Instructions to time on a 480 MHz Cortex-M7 (or, with cpu_hz 168e6, the STM32F405's
+  /// M4F): QEMU's -icount shift=S gives 2^S ns of virtual time per instruction; the M7 is
+  /// dual-issue, but double-precision FP (3-cycle multiply-add latency) and flash wait states
+  /// make 1.5 cycles per instruction a conservative figure; the M4F is single-issue with
+  /// 1-cycle single-precision FP, and its flash accelerator hides most wait states, so 1.5
+  /// holds there too. The result is an estimate, not a measurement of silicon.
   int icount_shift = 0;
   double cycles_per_instruction = 1.5;
   double cpu_hz = 480e6;

@@ -33,8 +33,9 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
                    ${PROJECT_BINARY_DIR})
   set_tests_properties(pil:bay_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   # The image's own safety (pil:bay_route also refuses forged states and frames): stopped
-  # states (its own timer), a simulator restart (over the UART link).
-  foreach(mode pil_stale pil_sim_restart)
+  # states (its own timer), a simulator restart (over the UART link); and the second flight
+  # computer, the Cortex-M4F image (needs the cortex-m4f preset).
+  foreach(mode pil_stale pil_sim_restart pil_m4f)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR})

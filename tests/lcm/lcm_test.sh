@@ -196,7 +196,7 @@ case "$mode" in
     grep -q "LCM (for the flight computer): signed links on: .* [1-9][0-9]* bad signature" \
       "$work/pil/hil.log" || fail "the bridge did not drop the forged LCM states"
     grep -h "serial link signed\|signed links" "$work/pil/hil.log"
-    [[ -s "$work/pil/m7_steps.csv" ]] || fail "no step timing"
+    [[ -s "$work/pil/fw_steps.csv" ]] || fail "no step timing"
     grep -q "0 bad CRC, 0 bad length, 0 unknown id, 0 out of order" "$work/pil/hil.log" ||
       fail "link errors: $(cat "$work/pil/hil.log")"
     fly --out "$work/host"
@@ -205,6 +205,31 @@ case "$mode" in
     # Everything but the wall clock and the forgeries' counts (the host flight had none).
     "$src/tools/compare-reports" "$work/host" "$work/pil" --ignore link_security. ||
       fail "the M7 report differs"
+    ;;
+  pil_m4f)
+    # The second flight computer: the float image on the STM32F405 (Cortex-M4F, QEMU
+    # netduinoplus2) flies the short route processor in the loop. Its outcome must be the host
+    # float flight's: completed at the same step, in the tube, the same stops, the trajectory
+    # within centimetres (the rounding of the M4F's fused multiply-adds differs from the host's,
+    # so a DShot word may differ by one step late in the flight).
+    image="$src/build-cortex-m4f/firmware/airtube-fw-m4f-float.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m4f preset first (./tools/test does)"
+    fly --out "$work/m4f" --pil --board netduinoplus2 --fw-image "$image"
+    clean_flight "$work/m4f"
+    grep -q "firmware ready (float controller)" "$work/m4f/hil.log" || fail "not the float image"
+    "$bin/tools/airtube-fly" --route "$route" --esc-chain --float --out "$work/host" --no-plots --quiet
+    [[ $(report "$work/host" "['completed']") == True ]] || fail "the host float flight did not complete"
+    python3 - "$work/host/trajectory.csv" "$work/m4f/trajectory.csv" <<'PY' || fail "the M4F flight's outcome differs from the host float flight's"
+import csv, sys
+a, b = (list(csv.DictReader(open(p))) for p in sys.argv[1:3])
+assert len(a) == len(b), f"{len(a)} host steps, {len(b)} M4F steps"
+d = max(abs(float(x[c]) - float(y[c])) for x, y in zip(a, b) for c in ("x_m", "y_m", "z_m"))
+print(f"M4F vs host float: {len(a)} steps each, largest position difference {d:.4f} m")
+assert d < 0.05, d
+PY
+    [[ "$(report "$work/host" "['stops_reached']")" == "$(report "$work/m4f" "['stops_reached']")" ]] ||
+      fail "different stops"
+    grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/m4f/hil.log"
     ;;
   sim_restart)
     # The simulator dies mid-flight and a new one starts: the flight computer and the bridge see

@@ -18,7 +18,8 @@ app::StateSample sampleOf(const sim::State& x, std::int64_t utime_us) {
 
 }  // namespace
 
-FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options, sim::Plant& plant,
+template <typename Scalar>
+FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options, sim::Plant& plant,
                     const ProgressFn& progress) {
   FlightLog log;
   const route::RoutePlan& plan = core.plan();
@@ -125,5 +126,10 @@ FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return log;
 }
+
+template FlightLog runFlight<double>(app::FlightCore<double>&, const FlightOptions&, sim::Plant&,
+                                     const ProgressFn&);
+template FlightLog runFlight<float>(app::FlightCore<float>&, const FlightOptions&, sim::Plant&,
+                                    const ProgressFn&);
 
 }  // namespace airtube::fly

@@ -73,7 +73,9 @@ using ProgressFn = std::function<void(const StepRecord&, double plan_duration_s)
 /// Flies the route loaded into `core` from rest on the ground at its first stop, one state a
 /// period into the flight computer's core and its command onto the plant, until the core has
 /// disarmed, or until extra_time_s after the plan's end.
-FlightLog runFlight(app::FlightCore<double>& core, const FlightOptions& options, sim::Plant& plant,
+/// Scalar: double or float, the precision of the core's controller (the float firmware images).
+template <typename Scalar>
+FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options, sim::Plant& plant,
                     const ProgressFn& progress = {});
 
 }  // namespace airtube::fly

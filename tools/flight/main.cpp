@@ -23,8 +23,10 @@ namespace {
 
 using namespace airtube;
 
-// The flight computer's core in static storage, as the firmware holds it.
+// The flight computer's core in static storage, as the firmware holds it: the double core, and
+// the float one of the single-precision images (--float).
 app::FlightCore<double> g_core;
+app::FlightCore<float> g_core_float;
 
 void printProgress(const fly::StepRecord& s, double plan_duration_s, const route::RoutePlan& plan,
                    double distance_m, double wall_s, bool tty) {
@@ -105,6 +107,10 @@ int main(int argc, char** argv) {
                  "fault: from this mission time (s) no state reaches the flight computer ...");
   app.add_option("--stale-gap", ctx.options.stale_gap_s, "... for this long (s)")
       ->check(CLI::NonNegativeNumber);
+  bool use_float = false;
+  app.add_flag("--float", use_float,
+               "fly the single-precision controller (the core of the float firmware images, "
+               "e.g. the Cortex-M4F's)");
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
@@ -125,15 +131,20 @@ int main(int argc, char** argv) {
   config.attitude_limit_deg = attitude_limit_deg;
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
   const app::RouteLoad load =
-      g_core.loadRoute(description, config, ctx.options.landing_tolerance_m, params);
+      use_float
+          ? g_core_float.loadRoute(description, config, ctx.options.landing_tolerance_m, params)
+          : g_core.loadRoute(description, config, ctx.options.landing_tolerance_m, params);
   if (load != app::RouteLoad::kOk) {
+    const route::PlanError plan_error = use_float ? g_core_float.planError() : g_core.planError();
+    const control::SetupError setup_error =
+        use_float ? g_core_float.setupError() : g_core.setupError();
     std::cerr << "airtube-fly: " << route_file << ": " << app::toString(load) << ": "
-              << (load == app::RouteLoad::kPlanError ? route::toString(g_core.planError())
-                                                     : control::toString(g_core.setupError()))
+              << (load == app::RouteLoad::kPlanError ? route::toString(plan_error)
+                                                     : control::toString(setup_error))
               << " (tube radius " << config.tube_radius_m << " m)\n";
     return 2;
   }
-  const route::RoutePlan& g_plan = g_core.plan();
+  const route::RoutePlan& g_plan = use_float ? g_core_float.plan() : g_core.plan();
   std::unique_ptr<sim::Plant> plant;
   if (plant_name == "linear") {
     plant = std::make_unique<sim::LinearPlant>(params, ctx.options.period_s);
@@ -173,7 +184,8 @@ int main(int argc, char** argv) {
   }
   fly::FlightLog log;
   try {
-    log = fly::runFlight(g_core, ctx.options, *plant, progress);
+    log = use_float ? fly::runFlight(g_core_float, ctx.options, *plant, progress)
+                    : fly::runFlight(g_core, ctx.options, *plant, progress);
   } catch (const std::invalid_argument& e) {
     std::cerr << "\nairtube-fly: the plant rejected a value: " << e.what() << "\n";
     return 3;

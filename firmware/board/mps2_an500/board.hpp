@@ -4,11 +4,9 @@
 // the CMSDK APB peripheral documentation.
 #include <cstdint>
 
-namespace airtube::board {
+#include "../common/cortex_m.hpp"
 
-inline volatile std::uint32_t& reg(std::uintptr_t address) {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
-}
+namespace airtube::board {
 
 /// CMSDK APB UART0 at 0x40004000: DATA, STATE (bit 0 TX full, bit 1 RX full), CTRL (bit 0 TX
 /// enable, bit 1 RX enable), BAUDDIV (>= 16).
@@ -34,10 +32,6 @@ struct Uart {
   }
 };
 
-/// Nested vectored interrupt controller: enable one external interrupt.
-struct Nvic {
-  static void enable(int irq) { reg(0xE000E100 + 4 * (irq / 32)) = 1u << (irq % 32); }
-};
 inline constexpr int kUart0RxIrq = 0;  ///< mps2-an500: UART0 RX is IRQ 0 (TX is 1)
 inline constexpr int kTimer1Irq = 9;   ///< mps2-an500: CMSDK timer 1 is IRQ 9 (timer 0 is 8)
 
@@ -68,17 +62,19 @@ struct PeriodTimer {
   static void clearInterrupt() { reg(kBase + 0x0C) = 0x1; }
 };
 
-/// The Cortex-M SysTick timer on the processor clock (25 MHz on mps2-an500): the bulk link's
-/// poll clock. Stopped while bytes are handled, so that a control step's instruction count
-/// is the same on both links.
-struct SysTick {
-  static constexpr std::uintptr_t kBase = 0xE000E010;
-  static void start(std::uint32_t period_ticks) {
-    reg(kBase + 0x04) = period_ticks - 1;  // RVR
-    reg(kBase + 0x08) = 0;                 // CVR
-    reg(kBase + 0x00) = 0x7;               // CSR: processor clock, interrupt, enable
+/// The board as the common flight loop sees it (firmware/board/common/flight_loop.hpp).
+struct Mps2Board {
+  static constexpr std::uint32_t kTickHz = Timer::kHz;
+  static constexpr std::uint32_t kSysTickHz = 25000000;  ///< the processor clock
+  static void init() {
+    Uart::init();
+    Timer::init();
+    PeriodTimer::init(Timer::kHz / 10);  // 100 ms
+    Nvic::enable(kUart0RxIrq);
+    Nvic::enable(kTimer1Irq);
   }
-  static void stop() { reg(kBase + 0x00) = 0; }
+  static std::uint32_t ticks() { return Timer::ticks(); }
+  static bool uartWrite(std::uint8_t byte) { return Uart::write(byte); }
 };
 
 }  // namespace airtube::board

@@ -1,10 +1,10 @@
-// Start-up of the Cortex-M7 image on QEMU's mps2-an500 (and the shape of it on an STM32H7):
-// vector table, reset handler (FPU on, .data copied, .bss zeroed, the stack painted for the
-// high-water mark), static constructors, main. No heap, no stdio.
+// Start-up of every airtube Cortex-M image (the vector table is the board's): reset handler (FPU
+// on, .data copied, .bss zeroed, the stack painted for the high-water mark), static
+// constructors, main. No heap, no stdio. The linker script of each board defines the symbols.
 #include <cstdint>
 
 extern "C" {
-// From the linker script (toolchain/mps2-an500.ld).
+// From the board's linker script (toolchain/*.ld).
 extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack;
 extern void (*__preinit_array_start[])();
 extern void (*__preinit_array_end[])();
@@ -13,9 +13,6 @@ extern void (*__init_array_end[])();
 int airtubeMain();  // the application (C++ may not call main)
 void Reset_Handler();
 void Default_Handler();
-void Uart0RxHandler();
-void Timer1Handler();
-void SysTickHandler();
 // Static objects register destructors with __cxa_atexit; the image never exits, so recording
 // them is pointless, and newlib's version could allocate. This one does nothing.
 int __cxa_atexit(void (*)(void*), void*, void*) {
@@ -69,56 +66,3 @@ extern "C" __attribute__((noreturn, used)) void airtubeStart() {
   for (;;) {
   }
 }
-
-// The Cortex-M7 vector table: initial stack pointer, the exception handlers, then the external
-// interrupts of mps2-an500 (UART0 RX, IRQ 0, and timer 1, IRQ 9, are used).
-__attribute__((section(".isr_vector"), used)) void (*const g_vectors[16 + 32])() = {
-    reinterpret_cast<void (*)()>(&_estack),
-    Reset_Handler,
-    Default_Handler,  // NMI
-    Default_Handler,  // HardFault
-    Default_Handler,  // MemManage
-    Default_Handler,  // BusFault
-    Default_Handler,  // UsageFault
-    nullptr,
-    nullptr,
-    nullptr,
-    nullptr,
-    Default_Handler,  // SVCall
-    Default_Handler,  // DebugMonitor
-    nullptr,
-    Default_Handler,  // PendSV
-    SysTickHandler,   // SysTick: the bulk link's poll clock
-    Uart0RxHandler,   // IRQ 0: UART0 RX
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,  // 1-5
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,  // 6-8
-    Timer1Handler,    // IRQ 9: CMSDK timer 1, the control-period clock
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-    Default_Handler,
-};
