@@ -109,7 +109,7 @@ class SerialBridge {
   link::FrameDecoder decoder_;
   link::Frame frame_;
   std::uint8_t tx_seq_ = 0;
-  std::int64_t command_seq_ = 0, status_seq_ = 0, heartbeat_seq_ = 0, boot_id_ = 0;
+  std::int64_t status_seq_ = 0, heartbeat_seq_ = 0, boot_id_ = 0;
   std::int64_t states_sent_ = 0, commands_ = 0, bad_payloads_ = 0, last_utime_ = -1;
   double last_rx_s_ = 0;
   bool landed_ = false, ack_ok_ = false, have_ack_ = false, ack_refused_ = false;

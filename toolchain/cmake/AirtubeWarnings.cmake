@@ -3,7 +3,8 @@
 function(airtube_strict_warnings target)
   # -Wno-use-after-free: GCC 12 reports a false positive inside Eigen's aligned realloc.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow
-                                           -Wnon-virtual-dtor -Wno-use-after-free)
+                                           -Wnon-virtual-dtor
+                                           $<$<CXX_COMPILER_ID:GNU>:-Wno-use-after-free>)
 endfunction()
 
 # Rules of the flight-computer code: no exceptions, no RTTI, Eigen may not allocate,
