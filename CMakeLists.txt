@@ -28,6 +28,12 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)
+# Under the sanitizers (-O0) the flights of the tests spend nearly all their time in the
+# firmware library and the plant: those two are built with -O1 (ten times faster to run, a
+# little slower to build); everything else stays at -O0.
+if(AIRTUBE_SANITIZE)
+  target_compile_options(airtube_firmware PRIVATE -O1)
+endif()
 
 # A cross build that can run its binaries (aarch64 under qemu-aarch64) also builds and runs the
 # firmware's unit tests.

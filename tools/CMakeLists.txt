@@ -8,6 +8,9 @@ add_subdirectory(route)
 # The one-process flight: the study library (runner and report) and the program.
 add_library(airtube_flight STATIC flight/flight.cpp flight/flight_report.cpp)
 target_include_directories(airtube_flight PUBLIC flight)
+if(AIRTUBE_SANITIZE)
+  target_compile_options(airtube_flight PRIVATE -O1)  # the flight loop (top CMakeLists)
+endif()
 target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route airtube_hil
                                      PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

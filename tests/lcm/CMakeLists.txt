@@ -7,13 +7,19 @@ else()
   set(AIRTUBE_LCM_MODES lockstep determinism corruption drops_latency garbage bridge_restart
       sim_restart realtime_failsafe realtime_esc_cut startup_timeout insecure loaded)
 endif()
+# Lockstep flights do not depend on the machine's speed (the record is part of the lockstep and
+# every mode has its own channel prefix), so they run beside the other tests. Alone: the
+# real-time modes (they measure latency and kill processes on the wall clock) and `loaded`
+# (it saturates both cores itself).
+set(AIRTUBE_LCM_ALONE realtime_failsafe realtime_esc_cut loaded bridge_restart)
 foreach(mode ${AIRTUBE_LCM_MODES})
   add_test(NAME lcm:${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  # One at a time and alone: the real-time modes measure latency, and `loaded` saturates both
-  # cores itself.
-  set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+  set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400)
+  if(mode IN_LIST AIRTUBE_LCM_ALONE)
+    set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endforeach()
 foreach(program airtube-sim airtube-fc airtube-hil airtube-recorder airtube-report airtube-lcm-noise airtube-lcm-forge)
   add_test(NAME lcm:${program}_help COMMAND ${program} --help)
@@ -31,6 +37,7 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
   add_test(NAME pil:bay_route
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh pil ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
+  # Alone: it must finish within a minute of wall time, which it checks.
   set_tests_properties(pil:bay_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   # The image's own safety (pil:bay_route also refuses forged states and frames): stopped
   # states (its own timer), a simulator restart (over the UART link); and the second flight
@@ -39,6 +46,10 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR})
-    set_tests_properties(pil:${mode} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    set_tests_properties(pil:${mode} PROPERTIES TIMEOUT 300)
+    # The image's own clock against wall-clock gaps: alone.
+    if(mode STREQUAL "pil_stale")
+      set_tests_properties(pil:${mode} PROPERTIES RUN_SERIAL TRUE)
+    endif()
   endforeach()
 endif()

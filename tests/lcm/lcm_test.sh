@@ -110,8 +110,8 @@ case "$mode" in
     [[ ${bad:-0} -gt 50 ]] || fail "expected corrupted words to be counted, got '${bad:-}'"
     ;;
   drops_latency)
-    route="$src/tools/routes/hop_test.toml"  # short: every step waits 20 ms
-    fly --out "$work/run" --drop-rate 0.05 --latency-ms 20 --seed 5 --tube-radius 50
+    route="$src/tools/routes/hop_test.toml"  # short: every step waits 5 ms at the bridge
+    fly --out "$work/run" --drop-rate 0.05 --latency-ms 5 --seed 5 --tube-radius 50
     clean_flight "$work/run"
     drops=$(sed -n 's/.* \([0-9]*\) injected drops.*/\1/p' "$work/run/hil.log")
     [[ ${drops:-0} -gt 20 ]] || fail "expected injected drops, got '${drops:-}'"
