@@ -2,7 +2,8 @@
 // path. The input's first byte picks a channel, the rest is published on it (memq://); the
 // flight computer's node (no route loaded), the ESC bridge's node and the simulator's node
 // handle it as they would in an insecure run (so that what the bytes say reaches the handlers:
-// the fuzzer cannot sign), and a signed receiver of each type checks it too and must refuse it.
+// the fuzzer cannot sign), the flight recorder writes it (to /dev/null) and counts it towards its
+// steps, and a signed receiver of each type checks it too and must refuse it.
 // Whatever the bytes, nothing may crash, and no forged message may pass the signed receivers.
 #include <cstddef>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/fc_node.hpp"
+#include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/sim/sim_node.hpp"
@@ -50,7 +52,9 @@ struct SignedReceivers {
     if (channel == ch.motorForces()) check<airtube::motor_forces_t>(rbuf, channel);
     if (channel == ch.escTelemetry()) check<airtube::esc_telemetry_t>(rbuf, channel);
     if (channel == ch.controllerStatus()) check<airtube::controller_status_t>(rbuf, channel);
-    if (channel.find("HEARTBEAT_") != std::string::npos) check<airtube::heartbeat_t>(rbuf, channel);
+    if (channel.find("HEARTBEAT_") != std::string::npos || channel == ch.recorderAck()) {
+      check<airtube::heartbeat_t>(rbuf, channel);
+    }
   }
 };
 
@@ -61,6 +65,7 @@ struct World {
   hil::FlightComputerNode* fc = nullptr;
   hil::EscBridgeNode* bridge = nullptr;
   sim::SimulatorNode* simulator = nullptr;
+  hil::FlightRecorder* recorder = nullptr;
   hil::SignedBus secure{lcm, &fuzzKey(), link::SenderId::kTool};
   SignedReceivers receivers;
   World() {
@@ -73,7 +78,13 @@ struct World {
     sim::SimOptions so;
     so.prefix = ch.prefix;
     so.quiet = true;
+    so.wait_for_recorder = true;  // its handler of the recorder's acknowledgements too
     simulator = new sim::SimulatorNode(lcm, so, sim::Params{}, nullptr);
+    hil::RecorderOptions ro;
+    ro.prefix = ch.prefix;
+    ro.log_path = "/dev/null";
+    recorder = new hil::FlightRecorder(lcm, ro, nullptr);
+    if (!recorder->open()) std::abort();
     receivers.bus = &secure;
     receivers.ch = ch;
     lcm.subscribe(ch.prefix + ".*", &SignedReceivers::on, &receivers);
@@ -88,8 +99,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string channels[] = {
       w->ch.state(),         w->ch.escCommand(),       w->ch.motorForces(),
       w->ch.escTelemetry(),  w->ch.controllerStatus(), w->ch.heartbeat("SIM"),
-      w->ch.heartbeat("FC"), w->ch.heartbeat("HIL")};
-  w->lcm.publish(channels[data[0] % 8], data + 1, static_cast<unsigned>(size - 1));
+      w->ch.heartbeat("FC"), w->ch.heartbeat("HIL"),   w->ch.recorderAck()};
+  w->lcm.publish(channels[data[0] % 9], data + 1, static_cast<unsigned>(size - 1));
   // Deliver it and everything the handlers published in answer (bounded).
   for (int i = 0; i < 64 && w->lcm.handleTimeout(0) > 0; ++i) {
   }
