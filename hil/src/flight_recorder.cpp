@@ -79,34 +79,32 @@ void FlightRecorder::close() {
 }
 
 bool FlightRecorder::stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
-                            std::int64_t& utime, StepPart& part) const {
+                            StepMessage& out) const {
+  // Decodes as Msg and hands the message to `take`, which fills `out` (false: not a step's).
+  auto decode = [rbuf](auto msg, auto take) { return decodeChecked(rbuf, msg) && take(msg); };
   if (channel == ch_.state()) {
-    airtube::vehicle_state_t m;
-    if (!decodeChecked(rbuf, m)) return false;
-    utime = m.utime;
-    part = kState;
-    return true;
+    return decode(airtube::vehicle_state_t{}, [&](const auto& m) {
+      out = {m.utime, kState, m.boot_id};
+      return true;
+    });
   }
   if (channel == ch_.escCommand()) {
-    airtube::esc_command_t m;
-    if (!decodeChecked(rbuf, m)) return false;
-    utime = m.state_utime;
-    part = kCommand;
-    return true;
+    return decode(airtube::esc_command_t{}, [&](const auto& m) {
+      out = {m.state_utime, kCommand, 0};
+      return true;
+    });
   }
   if (channel == ch_.controllerStatus()) {
-    airtube::controller_status_t m;
-    if (!decodeChecked(rbuf, m) || m.from_tick) return false;  // the FC's own clock: no step
-    utime = m.state_utime;
-    part = kStatus;
-    return true;
+    return decode(airtube::controller_status_t{}, [&](const auto& m) {
+      out = {m.state_utime, kStatus, 0};
+      return !m.from_tick;  // a status of the FC's own clock answers no step
+    });
   }
   if (channel == ch_.motorForces()) {
-    airtube::motor_forces_t m;
-    if (!decodeChecked(rbuf, m)) return false;
-    utime = m.utime;
-    part = kForces;
-    return true;
+    return decode(airtube::motor_forces_t{}, [&](const auto& m) {
+      out = {m.utime, kForces, 0};
+      return true;
+    });
   }
   return false;
 }
@@ -139,20 +137,18 @@ void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string
   ++counters_.events;
   counters_.bytes += rbuf->data_size;
 
-  std::int64_t utime = 0;
-  StepPart part = kState;
-  if (!stepOf(rbuf, channel, utime, part)) return;
+  StepMessage step;
+  if (!stepOf(rbuf, channel, step)) return;
+  const std::int64_t utime = step.utime;
   if (!counts(rbuf, channel)) {
     ++counters_.not_counted;
     return;
   }
   ++counters_.step_messages;
-  if (part == kState) {
-    airtube::vehicle_state_t m;
-    decodeChecked(rbuf, m);
-    if (m.boot_id != state_boot_id_) {
+  if (step.part == kState) {
+    if (step.boot_id != state_boot_id_) {
       // A simulator (re)started: its steps begin again from zero.
-      state_boot_id_ = m.boot_id;
+      state_boot_id_ = step.boot_id;
       parts_.clear();
       last_complete_utime_ = -1;
     } else if (utime <= last_complete_utime_) {
@@ -163,7 +159,7 @@ void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string
   }
   if (utime <= last_complete_utime_) return;  // a repeat of a step already held
   std::uint8_t& held = parts_[utime];
-  held = static_cast<std::uint8_t>(held | part);
+  held = static_cast<std::uint8_t>(held | step.part);
   if ((held & complete_mask_) != complete_mask_) return;
   // Everything of the step is in the log's buffer: hand it to the operating system before
   // saying so (a crash of the recorder then loses nothing acknowledged).

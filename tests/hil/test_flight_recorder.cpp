@@ -136,7 +136,7 @@ TEST_CASE("a forged message is recorded but never completes a step", "[recorder]
   CHECK(forces_read == 2);
 }
 
-TEST_CASE("a repeated state is acknowledged again; a restart begins the steps again",
+TEST_CASE("a repeated state is acknowledged again, and a restart begins the steps again",
           "[recorder]") {
   Fixture f("repeats");
   f.step(0);

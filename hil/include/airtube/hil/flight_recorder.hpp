@@ -74,9 +74,14 @@ class FlightRecorder {
  private:
   enum StepPart : std::uint8_t { kState = 1, kCommand = 2, kStatus = 4, kForces = 8 };
   void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  /// The step a message belongs to and its part of the step; false for other messages.
-  bool stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel, std::int64_t& utime,
-              StepPart& part) const;
+  struct StepMessage {
+    std::int64_t utime = 0;  ///< the step (the state's utime)
+    StepPart part = kState;
+    std::int64_t boot_id = 0;  ///< the simulator's run id (states only)
+  };
+  /// The step a message belongs to and its part of the step (decoded once); false for other
+  /// messages.
+  bool stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel, StepMessage& out) const;
   bool counts(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void acknowledge(std::int64_t utime);
   void heartbeat(ProcessState state);
