@@ -24,7 +24,7 @@ if(AIRTUBE_FIRMWARE_TESTS_ONLY)
   return()
 endif()
 # The independent KKT checker (condensing the OCP densely).
-add_library(airtube_kkt_check STATIC ../support/dense_ocp.cpp)
+add_library(airtube_kkt_check STATIC ../support/dense_ocp.cpp solver/random_problems.cpp)
 target_include_directories(airtube_kkt_check PUBLIC ../support solver)
 target_link_libraries(airtube_kkt_check PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_kkt_check)

@@ -2,12 +2,13 @@
 /// @file
 /// Seeded random OCP QPs that are feasible by construction: bounds are drawn around a random
 /// trajectory that satisfies them, and the cost pulls away from it so that many bounds are active.
+/// The drawing is done once in dynamic-size double matrices (random_problems.cpp); the template
+/// below only copies the result into a fixed-size OcpQp, so that each size costs little to compile.
 
-#include <Eigen/Eigenvalues>
-#include <random>
+#include <limits>
 
-#include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/solver/ocp_qp.hpp"
+#include "dense_ocp.hpp"
 
 namespace airtube::testing {
 
@@ -21,61 +22,34 @@ struct RandomProblemOptions {
   double pull = 3.0;               ///< size of the linear costs that pull off the feasible point
 };
 
+/// The random problem of `seed` at the given sizes, in double (S = 0, state bound j on state j).
+DenseOcp randomDenseProblem(int nx, int nu, int horizon, int nxb, unsigned seed,
+                            const RandomProblemOptions& opt);
+
 template <typename Scalar, int NX, int NU, int N, int NXB>
 solver::OcpQp<Scalar, NX, NU, N, NXB> randomProblem(unsigned seed,
                                                     const RandomProblemOptions& opt = {}) {
   using Qp = solver::OcpQp<Scalar, NX, NU, N, NXB>;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto randMat = [&](int r, int c) {
-    Eigen::MatrixXd m(r, c);
-    for (int i = 0; i < r; ++i)
-      for (int j = 0; j < c; ++j) m(i, j) = uni(rng);
-    return m;
-  };
+  const DenseOcp d = randomDenseProblem(NX, NU, N, NXB, seed, opt);
   Qp qp = Qp::unconstrained();
-  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(NX, NX) + 0.15 * randMat(NX, NX);
-  // Keep the spectral radius at most 1 so that long horizons stay well conditioned.
-  const double radius = Eigen::EigenSolver<Eigen::MatrixXd>(a).eigenvalues().cwiseAbs().maxCoeff();
-  if (radius > 1.0) a /= radius;
-  const Eigen::MatrixXd b = randMat(NX, NU);
-  Eigen::VectorXd qdiag(NX);
-  for (int i = 0; i < NX; ++i) qdiag(i) = unit(rng) < opt.zero_weight_share ? 0.0 : 0.1 + unit(rng);
-  const Eigen::MatrixXd qw = qdiag.asDiagonal();
-  const Eigen::MatrixXd mr = randMat(NU, NU);
-  const Eigen::MatrixXd rw = 0.1 * mr * mr.transpose() + 0.1 * Eigen::MatrixXd::Identity(NU, NU);
-  qp.a = a.template cast<Scalar>();
-  qp.b = b.template cast<Scalar>();
-  qp.q_weight = qw.template cast<Scalar>();
-  qp.r_weight = rw.template cast<Scalar>();
-  qp.p_terminal = (qw + Eigen::MatrixXd::Identity(NX, NX)).template cast<Scalar>();
-  Eigen::VectorXd x = randMat(NX, 1);
-  qp.x0 = x.template cast<Scalar>();
-  // Distinct indices (a duplicated row is its own test).
-  for (int j = 0; j < NXB; ++j) qp.state_bound_index[j] = j;
-  const Scalar inf = std::numeric_limits<Scalar>::infinity();
-  for (int k = 0; k < N; ++k) {
-    const Eigen::VectorXd ck = 0.05 * randMat(NX, 1);
-    const Eigen::VectorXd uk = randMat(NU, 1);
-    qp.c.col(k) = ck.template cast<Scalar>();
-    qp.r_linear.col(k) = (opt.pull * randMat(NU, 1)).template cast<Scalar>();
-    for (int i = 0; i < NU; ++i) {
-      double lo = uk(i) - 0.5 * unit(rng), hi = uk(i) + 0.5 * unit(rng);
-      if (unit(rng) < opt.equality_share) lo = hi = uk(i);
-      qp.u_lower(i, k) = unit(rng) < opt.infinite_share ? -inf : Scalar(lo);
-      qp.u_upper(i, k) = unit(rng) < opt.infinite_share ? inf : Scalar(hi);
-    }
-    x = a * x + b * uk + ck;
-    qp.q_linear.col(k + 1) = (opt.pull * randMat(NX, 1)).template cast<Scalar>();
-    for (int j = 0; j < NXB; ++j) {
-      const double v = x(qp.state_bound_index[j]);
-      qp.x_lower(j, k) = unit(rng) < opt.infinite_share ? -inf : Scalar(v - 0.3 * unit(rng));
-      qp.x_upper(j, k) = unit(rng) < opt.infinite_share ? inf : Scalar(v + 0.3 * unit(rng));
-      qp.x_soft_weight(j, k) = opt.soft_states ? Scalar(opt.soft_weight) : inf;
-    }
+  qp.a = d.a.cast<Scalar>();
+  qp.b = d.b.cast<Scalar>();
+  qp.q_weight = d.q_weight.cast<Scalar>();
+  qp.r_weight = d.r_weight.cast<Scalar>();
+  qp.p_terminal = d.p_terminal.cast<Scalar>();
+  qp.x0 = d.x0.cast<Scalar>();
+  qp.c = d.c.cast<Scalar>();
+  qp.q_linear = d.q_linear.cast<Scalar>();
+  qp.r_linear = d.r_linear.cast<Scalar>();
+  qp.u_lower = d.u_lower.cast<Scalar>();
+  qp.u_upper = d.u_upper.cast<Scalar>();
+  qp.x_lower = d.x_lower.cast<Scalar>();
+  qp.x_upper = d.x_upper.cast<Scalar>();
+  qp.x_soft_weight = d.x_soft_weight.cast<Scalar>();
+  for (int j = 0; j < NXB; ++j) {
+    qp.state_bound_index[j] = d.state_bound_index[j];
+    qp.x_soft_quadratic[j] = Scalar(d.x_soft_quadratic[j]);
   }
-  for (int j = 0; j < NXB; ++j) qp.x_soft_quadratic[j] = Scalar(opt.soft_quadratic);
   return qp;
 }
 

@@ -10,7 +10,10 @@
   X(double, 12, 4, 35, 5, 140)         \
   X(double, 12, 4, 35, 5, 64)          \
   X(double, 2, 1, 5, 1, 5)             \
-  X(double, 2, 1, 20, 1, 20)
+  X(double, 2, 1, 20, 1, 20)           \
+  X(double, 1, 2, 8, 1, 24)            \
+  X(double, 4, 2, 10, 2, 40)           \
+  X(float, 4, 2, 10, 2, 40)
 #define AIRTUBE_TEST_SOLVER_SIZES_B(X) \
   X(double, 4, 2, 10, 2, 20)           \
   X(double, 6, 3, 20, 3, 60)           \

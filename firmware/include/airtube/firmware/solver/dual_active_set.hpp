@@ -56,12 +56,9 @@ class DualActiveSetSolver {
 
   /// Factors A, B, Q, R, S, P. Call again whenever they change; q, r, c, x0 and bounds may change
   /// freely between solves. Returns false on a non-positive-definite R + B'PB.
-  bool setup(const Qp& qp) {
-    factored_ = factorization_.factor(qp);
-    has_cross_ = !qp.s_cross.isZero(Scalar(0));
-    clearWarmStart();
-    return factored_;
-  }
+  /// (Defined out of the class so that an explicit instantiation declaration covers it: the
+  /// factorization it calls is the heaviest template code to compile.)
+  bool setup(const Qp& qp);
 
   /// Solves qp (whose matrices must be those given to setup). With `warm`, starts from the row
   /// statuses left by the last solve (or by shiftWarmStart); otherwise from no active bound.
@@ -241,6 +238,14 @@ class DualActiveSetSolver {
 };
 
 // ------------------------------------------------------------------------------------------------
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::setup(const Qp& qp) {
+  factored_ = factorization_.factor(qp);
+  has_cross_ = !qp.s_cross.isZero(Scalar(0));
+  clearWarmStart();
+  return factored_;
+}
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& qp) const {

@@ -1,0 +1,76 @@
+// The random problem generator of random_problems.hpp, in dynamic sizes so that it is compiled
+// once. The draws happen in a fixed order: a seed gives the same problem at every precision.
+#include "random_problems.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+namespace airtube::testing {
+
+DenseOcp randomDenseProblem(int nx, int nu, int horizon, int nxb, unsigned seed,
+                            const RandomProblemOptions& opt) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto randMat = [&](int r, int c) {
+    Eigen::MatrixXd m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) m(i, j) = uni(rng);
+    return m;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  DenseOcp d;
+  d.nx = nx;
+  d.nu = nu;
+  d.horizon = horizon;
+  d.nxb = nxb;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(nx, nx) + 0.15 * randMat(nx, nx);
+  // Keep the spectral radius at most 1 so that long horizons stay well conditioned.
+  const double radius = Eigen::EigenSolver<Eigen::MatrixXd>(a).eigenvalues().cwiseAbs().maxCoeff();
+  if (radius > 1.0) a /= radius;
+  d.a = a;
+  d.b = randMat(nx, nu);
+  Eigen::VectorXd qdiag(nx);
+  for (int i = 0; i < nx; ++i) qdiag(i) = unit(rng) < opt.zero_weight_share ? 0.0 : 0.1 + unit(rng);
+  d.q_weight = qdiag.asDiagonal();
+  const Eigen::MatrixXd mr = randMat(nu, nu);
+  d.r_weight = 0.1 * mr * mr.transpose() + 0.1 * Eigen::MatrixXd::Identity(nu, nu);
+  d.s_cross = Eigen::MatrixXd::Zero(nx, nu);
+  d.p_terminal = d.q_weight + Eigen::MatrixXd::Identity(nx, nx);
+  Eigen::VectorXd x = randMat(nx, 1);
+  d.x0 = x;
+  // Distinct indices (a duplicated row is its own test).
+  for (int j = 0; j < nxb; ++j) d.state_bound_index.push_back(j);
+  d.c.resize(nx, horizon);
+  d.q_linear = Eigen::MatrixXd::Zero(nx, horizon + 1);
+  d.r_linear.resize(nu, horizon);
+  d.u_lower.resize(nu, horizon);
+  d.u_upper.resize(nu, horizon);
+  d.x_lower.resize(nxb, horizon);
+  d.x_upper.resize(nxb, horizon);
+  d.x_soft_weight.resize(nxb, horizon);
+  for (int k = 0; k < horizon; ++k) {
+    const Eigen::VectorXd ck = 0.05 * randMat(nx, 1);
+    const Eigen::VectorXd uk = randMat(nu, 1);
+    d.c.col(k) = ck;
+    d.r_linear.col(k) = opt.pull * randMat(nu, 1);
+    for (int i = 0; i < nu; ++i) {
+      double lo = uk(i) - 0.5 * unit(rng), hi = uk(i) + 0.5 * unit(rng);
+      if (unit(rng) < opt.equality_share) lo = hi = uk(i);
+      d.u_lower(i, k) = unit(rng) < opt.infinite_share ? -inf : lo;
+      d.u_upper(i, k) = unit(rng) < opt.infinite_share ? inf : hi;
+    }
+    x = d.a * x + d.b * uk + ck;
+    d.q_linear.col(k + 1) = opt.pull * randMat(nx, 1);
+    for (int j = 0; j < nxb; ++j) {
+      const double v = x(d.state_bound_index[j]);
+      d.x_lower(j, k) = unit(rng) < opt.infinite_share ? -inf : v - 0.3 * unit(rng);
+      d.x_upper(j, k) = unit(rng) < opt.infinite_share ? inf : v + 0.3 * unit(rng);
+      d.x_soft_weight(j, k) = opt.soft_states ? opt.soft_weight : inf;
+    }
+  }
+  d.x_soft_quadratic.assign(nxb, opt.soft_quadratic);
+  return d;
+}
+
+}  // namespace airtube::testing
