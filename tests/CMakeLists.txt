@@ -5,6 +5,7 @@ include(Catch)
 # than taken from Debian because Debian's prebuilt main lacks benchmarking support.
 add_library(airtube_catch_main OBJECT support/catch_main.cpp)
 target_link_libraries(airtube_catch_main PUBLIC Catch2::Catch2)
+airtube_light_optimisation(support/catch_main.cpp)
 
 # Counts heap allocations: replaces malloc & co. (or uses the sanitizer's hooks under ASan).
 add_library(airtube_alloc_counter STATIC support/allocation_counter.cpp)

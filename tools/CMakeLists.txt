@@ -20,10 +20,12 @@ add_executable(airtube-fly flight/main.cpp)
 target_link_libraries(airtube-fly PRIVATE airtube_flight CLI11::CLI11)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
+airtube_light_optimisation(flight/main.cpp)
 
 add_executable(airtube-model-compare model_compare/main.cpp)
 target_link_libraries(airtube-model-compare PRIVATE airtube_sim CLI11::CLI11)
 airtube_strict_warnings(airtube-model-compare)
+airtube_light_optimisation(model_compare/main.cpp)
 
 # The benchmark measures optimised code only; the sanitizer build skips it (it is the slowest
 # program to compile there and its results would mean nothing).
@@ -42,3 +44,4 @@ add_executable(airtube-report report/airtube_report.cpp)
 target_link_libraries(airtube-report PRIVATE airtube_flight airtube_lcm_bus CLI11::CLI11)
 target_compile_definitions(airtube-report PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-report)
+airtube_light_optimisation(report/airtube_report.cpp)

@@ -5,20 +5,19 @@
 
 #include "airtube/firmware/solver/dual_active_set.hpp"
 
-// Two halves, compiled in two files so that a two-core build does them side by side.
+// Two halves, compiled in two files so that a two-core build does them side by side. Each size
+// costs about 12 s of GCC time: a size is added only for what the existing ones cannot show
+// (capacity 40 at 4 x 2 x 10 is every row, so it is also the size of the capacity-free tests).
 #define AIRTUBE_TEST_SOLVER_SIZES_A(X) \
   X(double, 12, 4, 35, 5, 140)         \
-  X(double, 12, 4, 35, 5, 64)          \
   X(double, 2, 1, 5, 1, 5)             \
   X(double, 2, 1, 20, 1, 20)           \
   X(double, 1, 2, 8, 1, 24)            \
-  X(double, 4, 2, 10, 2, 40)           \
   X(float, 4, 2, 10, 2, 40)
 #define AIRTUBE_TEST_SOLVER_SIZES_B(X) \
-  X(double, 4, 2, 10, 2, 20)           \
+  X(double, 4, 2, 10, 2, 40)           \
   X(double, 6, 3, 20, 3, 60)           \
   X(double, 2, 1, 20, 3, 20)           \
-  X(float, 4, 2, 10, 2, 20)            \
   X(float, 6, 3, 20, 3, 60)
 #define AIRTUBE_TEST_SOLVER_SIZES(X) AIRTUBE_TEST_SOLVER_SIZES_A(X) AIRTUBE_TEST_SOLVER_SIZES_B(X)
 

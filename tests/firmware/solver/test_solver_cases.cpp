@@ -156,7 +156,7 @@ TEST_CASE("soft bounds equal hard ones whenever those are feasible", "[solver]")
     auto hard = testing::randomProblem<double, 4, 2, 10, 2>(seed + 900);
     auto soft = hard;
     soft.x_soft_weight.setConstant(1e5);  // above every hard multiplier
-    static solver::DualActiveSetSolver<double, 4, 2, 10, 2, 20> s;
+    static solver::DualActiveSetSolver<double, 4, 2, 10, 2, 40> s;
     REQUIRE(s.setup(hard));
     solver::SolverSettings<double> settings;
     settings.max_iterations = 1000;
@@ -199,7 +199,7 @@ TEST_CASE("zero-weight attitude states on the quadcopter model", "[solver]") {
     qp.x_upper.col(k) << 9, 9, 109, deg30, deg30;
   }
   qp.x_soft_weight.setConstant(1e3);
-  static solver::DualActiveSetSolver<double, 12, 4, 35, 5, 64> s;
+  static solver::DualActiveSetSolver<double, 12, 4, 35, 5, 140> s;
   REQUIRE(s.setup(qp));
   REQUIRE(s.solve(qp, false) == solver::SolveStatus::kOptimal);
   CHECK(s.info().active_state_bounds > 0);

@@ -70,7 +70,7 @@ void runRandomSuite(int full_count, unsigned seed0, const testing::RandomProblem
 TEST_CASE("random problems, hard bounds, several sizes (double)", "[solver][random]") {
   const testing::RandomProblemOptions opt;
   runRandomSuite<double, 2, 1, 5, 1, 5>(150, 100, opt, 1e-8, 1e-6);
-  runRandomSuite<double, 4, 2, 10, 2, 20>(150, 1000, opt, 1e-8, 1e-6);
+  runRandomSuite<double, 4, 2, 10, 2, 40>(150, 1000, opt, 1e-8, 1e-6);
   runRandomSuite<double, 6, 3, 20, 3, 60>(100, 2000, opt, 1e-8, 1e-6);
 }
 
@@ -83,7 +83,7 @@ TEST_CASE("random problems with soft state bounds and equalities (double)", "[so
   testing::RandomProblemOptions opt;
   opt.soft_states = true;
   opt.equality_share = 0.1;
-  runRandomSuite<double, 4, 2, 10, 2, 20>(150, 4000, opt, 1e-8, 1e-6);
+  runRandomSuite<double, 4, 2, 10, 2, 40>(150, 4000, opt, 1e-8, 1e-6);
   runRandomSuite<double, 6, 3, 20, 3, 60>(100, 4500, opt, 1e-8, 1e-6);
   opt.equality_share = 0.0;  // (equalities make the dense reference slow at this size)
   runRandomSuite<double, 12, 4, 35, 5, 140>(10, 5000, opt, 1e-8, 1e-6);
@@ -107,7 +107,7 @@ TEST_CASE("random problems with L1 + L2 soft state bounds", "[solver][random][l2
 
 TEST_CASE("random problems in float", "[solver][random][float]") {
   testing::RandomProblemOptions opt;
-  runRandomSuite<float, 4, 2, 10, 2, 20>(100, 6000, opt, 1e-4, 1e-3);
+  runRandomSuite<float, 4, 2, 10, 2, 40>(100, 6000, opt, 1e-4, 1e-3);
   opt.soft_states = true;
   runRandomSuite<float, 6, 3, 20, 3, 60>(50, 7000, opt, 1e-4, 1e-3);
 }
