@@ -4,6 +4,8 @@ add_library(airtube_sim STATIC
   src/nonlinear_plant.cpp
   src/linear_plant.cpp
   src/wind.cpp
+  src/aero.cpp
+  src/plant.cpp
   src/model_comparison.cpp
 )
 target_include_directories(airtube_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -15,6 +17,6 @@ endif()
 
 # airtube-sim: the plant over LCM.
 add_executable(airtube-sim apps/airtube_sim.cpp)
-target_link_libraries(airtube-sim PRIVATE airtube_sim airtube_lcm_bus CLI11::CLI11)
+target_link_libraries(airtube-sim PRIVATE airtube_sim airtube_lcm_bus airtube_route CLI11::CLI11)
 airtube_strict_warnings(airtube-sim)
 airtube_light_optimisation(apps/airtube_sim.cpp)

@@ -12,6 +12,7 @@
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/security_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
+#include "airtube/route/speed_plan_cli.hpp"
 
 namespace {
 
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 10.0))
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary");
+  route::SpeedPlanCli speed_options;
+  route::addSpeedPlanOptions(app, speed_options);
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
@@ -72,7 +75,8 @@ int main(int argc, char** argv) {
   route::RouteDescription description;
   route::LocalRoute local;
   try {
-    description = route::loadRouteDescription(route_file, local);
+    description = route::loadRouteDescription(
+        route_file, local, route::toSpeedPlan(speed_options, attitude_limit_deg));
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fc: " << e.what() << "\n";
     return 2;

@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
                  "serial mode, for tests: send forged route and state frames (unsigned, "
                  "another key, a replay) once a second from this many seconds after the route")
       ->check(CLI::NonNegativeNumber);
+  route::addSpeedPlanOptions(app, serial.speed);
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);

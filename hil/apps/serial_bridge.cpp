@@ -206,7 +206,8 @@ bool SerialBridge::start() {
   route::LocalRoute local;
   route::RouteDescription d;
   try {
-    d = route::loadRouteDescription(o_.route_file, local);
+    d = route::loadRouteDescription(o_.route_file, local,
+                                    route::toSpeedPlan(o_.speed, o_.attitude_limit_deg));
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-hil: " << e.what() << "\n";
     return false;

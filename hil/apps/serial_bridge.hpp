@@ -16,6 +16,7 @@
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/route/speed_plan_cli.hpp"
 
 namespace airtube::hil {
 
@@ -28,6 +29,7 @@ struct SerialOptions {
   std::string profile = "default";
   double tube_radius_m = NAN;
   double attitude_limit_deg = 30;
+  route::SpeedPlanCli speed;  ///< the speed plan's options (speed_plan_cli.hpp)
   double landing_tolerance_m = 2;
   double connect_timeout_s = 20;
   double ack_timeout_s = 20;   ///< the whole route hand-over (all resends), absolute

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "airtube/hil/security_cli.hpp"
+#include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/sim/sim_node.hpp"
 
 namespace {
@@ -77,6 +78,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--wind-seed", o.wind.seed, "seed of the gusts")->capture_default_str();
+  airtube::route::SpeedPlanCli drag_options;
+  airtube::route::addDragOptions(app, drag_options);
   app.add_option("--max-rate", o.max_rate_hz,
                  "lockstep: at most this many steps a wall second (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber)
@@ -105,6 +108,8 @@ int main(int argc, char** argv) {
   airtube::hil::LinkSecurityOptions security_options;
   airtube::hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
+  o.aero.airspeed_drag = drag_options.drag == "on";
+  o.aero.drag_area_m2 = drag_options.speed.drag_area_m2;
   lcm::LCM lcm(o.url);
   if (!lcm.good()) {
     std::cerr << "airtube-sim: cannot open LCM at " << o.url

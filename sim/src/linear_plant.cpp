@@ -45,8 +45,16 @@ void LinearPlant::advance(const Forces& forces_n, double duration_s) {
                                   std::to_string(params_.motor_force_max_n) + "]");
     }
   }
+  // The external force, the wind's push (airspeed drag off) or the drag at the period's start
+  // velocity: forward Euler, as the rest of the linear model.
+  const Eigen::Vector3d velocity_mps = state_.segment<3>(model::kVelX);
+  const bool airborne = state_(model::kPosZ) > 0.0;
+  if (airborne) accumulateDragWork(velocity_mps, duration_s);
+  const Eigen::Vector3d drag_mps2 =
+      airborne ? airspeedDragAccel(velocity_mps, params_.mass_kg) : Eigen::Vector3d::Zero();
   state_ = model_.a * state_ + model_.b * forces_n + model_.c;
-  state_.segment<3>(3) += external_force_n_ / params_.mass_kg * duration_s;  // Euler, as the rest
+  state_.segment<3>(3) +=
+      ((external_force_n_ + windPushN()) / params_.mass_kg + drag_mps2) * duration_s;
   // Ground contact, as in the nonlinear plant: the vehicle cannot sink below z = 0, and on the
   // ground with the thrust not above its weight it rests (yaw kept).
   if (state_(model::kPosZ) <= 0.0) {

@@ -36,6 +36,9 @@ std::vector<ComparisonSample> compareModels(const Params& params, const TiltMano
   const auto linear_model = model::discretize(model::continuousLinearModel(params), manoeuvre.dt_s,
                                               manoeuvre.discretization);
   NonlinearPlant plant(params, PlantConfig{substep_s, false});
+  AeroConfig paper_model;  // the paper's Fig. 2 compares the two models without drag
+  paper_model.airspeed_drag = false;
+  plant.setAero(paper_model);
   State start = State::Zero();
   start(model::kPosZ) = kStartAltitudeM;
   plant.reset(start);

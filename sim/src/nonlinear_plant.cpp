@@ -53,6 +53,20 @@ State NonlinearPlant::rk4Step(const Params& params, const State& state, const Fo
   return state + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+State NonlinearPlant::rk4StepWithDrag(const State& state, const Forces& forces_n,
+                                      double dt_s) const {
+  auto derivative = [&](const State& x) {
+    State dx = nonlinearDerivative(params_, x, forces_n);
+    dx.segment<3>(model::kVelX) += airspeedDragAccel(x.segment<3>(model::kVelX), params_.mass_kg);
+    return dx;
+  };
+  const State k1 = derivative(state);
+  const State k2 = derivative(state + 0.5 * dt_s * k1);
+  const State k3 = derivative(state + 0.5 * dt_s * k2);
+  const State k4 = derivative(state + dt_s * k3);
+  return state + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 void NonlinearPlant::advance(const Forces& forces_n, double duration_s) {
   for (int i = 0; i < model::kNumInputs; ++i) {
     const double f = forces_n(i);
@@ -72,11 +86,18 @@ void NonlinearPlant::advance(const Forces& forces_n, double duration_s) {
   // Whole sub-steps of equal length (the period is not always a multiple of the sub-step).
   const int steps = static_cast<int>(std::ceil(duration_s / config_.substep_s - 1e-9));
   const double dt_s = duration_s / steps;
-  // A constant external acceleration enters only dv = ... + a (nothing depends on position or
-  // velocity), so adding its exact effect after each RK4 step is exact superposition.
-  const Eigen::Vector3d a_ext = external_force_n_ / params_.mass_kg;
+  // A constant external acceleration (the external force, and with airspeed drag off the
+  // wind's push) enters only dv = ... + a (nothing depends on position or velocity), so adding
+  // its exact effect after each RK4 step is exact superposition. The airspeed drag depends on
+  // the velocity: it is part of every RK4 stage.
+  const Eigen::Vector3d a_ext = (external_force_n_ + windPushN()) / params_.mass_kg;
   for (int i = 0; i < steps; ++i) {
-    state_ = rk4Step(params_, state_, forces_n, dt_s);
+    if (aero_.airspeed_drag && !on_ground_) {
+      accumulateDragWork(state_.segment<3>(model::kVelX), dt_s);
+      state_ = rk4StepWithDrag(state_, forces_n, dt_s);
+    } else {
+      state_ = rk4Step(params_, state_, forces_n, dt_s);
+    }
     state_.head<3>() += 0.5 * a_ext * dt_s * dt_s;
     state_.segment<3>(3) += a_ext * dt_s;
     if (config_.ground_contact) applyGroundContact(forces_n);

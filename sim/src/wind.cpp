@@ -8,14 +8,12 @@ namespace airtube::sim {
 
 Wind::Wind(const WindConfig& config) : config_(config), rng_(config.seed) {
   const double values[] = {config.mean_east_mps, config.mean_north_mps, config.gust_std_mps,
-                           config.gust_tau_s, config.drag_area_m2, config.air_density_kgpm3};
+                           config.gust_tau_s};
   for (double v : values) {
     if (!std::isfinite(v)) throw std::invalid_argument("Wind: a parameter is not finite");
   }
-  if (config.gust_std_mps < 0 || config.gust_tau_s <= 0 || config.drag_area_m2 < 0 ||
-      config.air_density_kgpm3 <= 0) {
-    throw std::invalid_argument("Wind: gust_std_mps >= 0, gust_tau_s > 0, drag_area_m2 >= 0 and "
-                                "air density > 0 are required");
+  if (config.gust_std_mps < 0 || config.gust_tau_s <= 0) {
+    throw std::invalid_argument("Wind: gust_std_mps >= 0 and gust_tau_s > 0 are required");
   }
 }
 
@@ -28,10 +26,6 @@ Eigen::Vector3d Wind::next(double dt_s) {
     for (int i = 0; i < 3; ++i) gust_(i) = phi * gust_(i) + scale * normal_(rng_);
   }
   return w;
-}
-
-Eigen::Vector3d Wind::force(const Eigen::Vector3d& wind_mps) const {
-  return 0.5 * config_.air_density_kgpm3 * config_.drag_area_m2 * wind_mps.norm() * wind_mps;
 }
 
 }  // namespace airtube::sim

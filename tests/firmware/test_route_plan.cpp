@@ -27,9 +27,12 @@ RouteDescription twoLegRoute() {
 }
 
 double dist(const Point3& a, const Point3& b) {
-  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
+                   (a.z - b.z) * (a.z - b.z));
 }
-double speed(const Point3& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
+double speed(const Point3& v) {
+  return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+}
 
 }  // namespace
 
@@ -146,7 +149,133 @@ TEST_CASE("a plan that needs more primitives than the capacity is refused", "[ro
 TEST_CASE("landed: within the tolerance of the stop and slower than 0.5 m/s", "[route]") {
   const Point3 stop{100, 200, 0};
   CHECK(landedAt(stop, {101, 200, 0.5}, {0.1, 0, 0}, 2.0));
-  CHECK_FALSE(landedAt(stop, {102, 201, 0}, {0, 0, 0}, 2.0));   // 2.24 m away
+  CHECK_FALSE(landedAt(stop, {102, 201, 0}, {0, 0, 0}, 2.0));     // 2.24 m away
   CHECK_FALSE(landedAt(stop, {100, 200, 0}, {0, 0, -0.6}, 2.0));  // still sinking
   CHECK(landedAt(stop, {100, 200, 0}, {0, 0, -0.6}, 2.0, 1.0));
+}
+
+// --- the speed plan against the attitude limit (README "Speed plan") ----------------------------
+
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180;
+constexpr double kDragPerMass = 0.5 * 1.225 * 1.5 / 800;  // the default vehicle
+
+/// One leg, 10 km due east, with drag and the 30 deg limit less 5 deg.
+RouteDescription eastLeg(double forecast_east_mps, double forecast_north_mps) {
+  RouteDescription d;
+  d.num_stops = 2;
+  d.stop[1] = {10000, 0, 0};
+  std::strcpy(d.stop_name[0], "A");
+  std::strcpy(d.stop_name[1], "B");
+  d.limits.drag_per_mass_1pm = kDragPerMass;
+  d.limits.forecast_wind_east_mps = forecast_east_mps;
+  d.limits.forecast_wind_north_mps = forecast_north_mps;
+  d.limits.tilt_limit_deg = 30;
+  d.limits.tilt_margin_deg = 5;
+  return d;
+}
+
+double cruisePeak(const RoutePlan& plan) {
+  double peak = 0;
+  for (int i = 0; i < plan.numPrimitives(); ++i) {
+    const Primitive& p = plan.primitive(i);
+    if (p.kind == PrimitiveKind::kLine && std::fabs(p.dir.z) < 1e-9)
+      peak = std::max(peak, p.v_peak_mps);
+  }
+  return peak;
+}
+
+}  // namespace
+
+TEST_CASE("speed plan: a headwind leg slows so that drag plus acceleration fit 25 deg",
+          "[route][speed]") {
+  static RoutePlan plan;
+  // Without drag or tilt limit the leg cruises at 50 m/s.
+  RouteDescription none = eastLeg(-15, 0);
+  none.limits.drag_per_mass_1pm = 0;
+  none.limits.tilt_limit_deg = 0;
+  REQUIRE(plan.build(none) == PlanError::kOk);
+  CHECK(cruisePeak(plan) == Approx(50));
+  const double t_no_drag = plan.durationS();
+  // A 15 m/s headwind: accelerating at 2 m/s^2 into k (s + 15)^2 of drag at 25 deg gives
+  // s = sqrt((g tan 25 - 2) / k) - 15, about 32.4 m/s. The old plan at 50 m/s would need
+  // atan((k 65^2 + 2) / g) = 36 deg.
+  REQUIRE(plan.build(eastLeg(-15, 0)) == PlanError::kOk);
+  const double expected = std::sqrt((9.81 * std::tan(25 * kDegToRad) - 2) / kDragPerMass) - 15;
+  CHECK(cruisePeak(plan) == Approx(expected).margin(1e-3));
+  CHECK(std::atan((kDragPerMass * 65 * 65 + 2) / 9.81) / kDegToRad > 30);
+  CHECK(plan.durationS() > t_no_drag + 60);
+  // The plan holds its own limits: its drag and forecast for the controller's feed-forward.
+  CHECK(plan.limits().drag_per_mass_1pm == kDragPerMass);
+  CHECK(plan.limits().forecast_wind_east_mps == -15);
+}
+
+TEST_CASE("speed plan: a tailwind leg is not faster than the cruise speed", "[route][speed]") {
+  static RoutePlan plan;
+  REQUIRE(plan.build(eastLeg(15, 0)) == PlanError::kOk);
+  CHECK(cruisePeak(plan) == Approx(50));  // k 35^2 + 2 fits 25 deg; the cruise speed caps it
+  // Still air: k s^2 + 2 = g tan 25 at 47.4 m/s, below the cruise speed.
+  REQUIRE(plan.build(eastLeg(0, 0)) == PlanError::kOk);
+  CHECK(cruisePeak(plan) ==
+        Approx(std::sqrt((9.81 * std::tan(25 * kDegToRad) - 2) / kDragPerMass)).margin(1e-3));
+}
+
+TEST_CASE("speed plan: every primitive's speeds need no more than the limit less the margin",
+          "[route][speed]") {
+  // An independent check of the plan's invariant over winds from every side, on the two-leg
+  // route with a corner: at every sampled time, the horizontal force per mass the reference
+  // needs (its acceleration, from finite differences, plus the drag at the forecast wind) stays
+  // within g tan 25 deg.
+  static RoutePlan plan;
+  const double budget = 9.81 * std::tan(25 * kDegToRad);
+  for (int side = 0; side < 8; ++side) {
+    RouteDescription d = twoLegRoute();
+    const double angle = side * 45 * kDegToRad;
+    d.limits.drag_per_mass_1pm = kDragPerMass;
+    d.limits.forecast_wind_east_mps = 12 * std::cos(angle);
+    d.limits.forecast_wind_north_mps = 12 * std::sin(angle);
+    d.limits.tilt_limit_deg = 30;
+    d.limits.tilt_margin_deg = 5;
+    REQUIRE(plan.build(d) == PlanError::kOk);
+    double worst = 0;
+    const double dt = 0.05;
+    for (double t = dt; t + dt < plan.durationS(); t += dt) {
+      const Point3 v0 = plan.sample(t - dt).velocity_mps, v1 = plan.sample(t + dt).velocity_mps;
+      const Point3 v = plan.sample(t).velocity_mps;
+      const double ax = (v1.x - v0.x) / (2 * dt), ay = (v1.y - v0.y) / (2 * dt);
+      const double wx = v.x - d.limits.forecast_wind_east_mps;
+      const double wy = v.y - d.limits.forecast_wind_north_mps;
+      const double air = std::sqrt(wx * wx + wy * wy + v.z * v.z);
+      const double fx = ax + kDragPerMass * air * wx, fy = ay + kDragPerMass * air * wy;
+      worst = std::max(worst, std::sqrt(fx * fx + fy * fy));
+    }
+    INFO("wind toward " << side * 45 << " deg from east: worst " << worst << " m/s^2");
+    // (Finite differences across a switch of the profile's phase smear the acceleration: the
+    // check allows 1 %.)
+    CHECK(worst <= budget * 1.01);
+    CHECK(worst > 0.5 * budget);  // the plan uses the room it has
+  }
+}
+
+TEST_CASE("speed plan: bad inputs and a wind too strong to hover in are refused",
+          "[route][speed]") {
+  static RoutePlan plan;
+  RouteDescription d = eastLeg(0, 0);
+  d.limits.drag_per_mass_1pm = 0.004;     // a draggy vehicle ...
+  d.limits.forecast_wind_north_mps = 40;  // ... in a storm: k w^2 = 6.4 m/s^2 > g tan 25
+  CHECK(plan.build(d) == PlanError::kWindTooStrong);
+  CHECK(plan.numPrimitives() == 0);
+  d = eastLeg(0, 0);
+  d.limits.tilt_margin_deg = 30;  // no room at all
+  CHECK(plan.build(d) == PlanError::kBadLimit);
+  d = eastLeg(0, 0);
+  d.limits.drag_per_mass_1pm = -1e-3;
+  CHECK(plan.build(d) == PlanError::kBadLimit);
+  d = eastLeg(0, 0);
+  d.limits.forecast_wind_east_mps = NAN;
+  CHECK(plan.build(d) == PlanError::kNotFinite);
+  d = eastLeg(0, 0);
+  d.limits.forecast_wind_east_mps = 61;
+  CHECK(plan.build(d) == PlanError::kBadLimit);
 }

@@ -99,12 +99,12 @@ TEST_CASE("CRC-32 check value and the route CRC of PROTOCOL.md", "[link]") {
   commit.num_stops = 2;
   commit.tube_radius_m = 10;
   commit.route_crc = routeCrc32(d, commit);
-  CHECK(commit.route_crc == 0x5183CE7Cu);  // zlib.crc32 over the same payloads
+  CHECK(commit.route_crc == 0xC65BB1EAu);  // zlib.crc32 over the same payloads
   CHECK(frameOf(commit, 3) ==
         std::vector<std::uint8_t>{0xA5, 0x5A, 0x1E, 0x13, 0x03, 0x02, 0x00, 0x00, 0x00, 0x00,
                                   0x00, 0x00, 0x00, 0x24, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00,
                                   0x00, 0x3E, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-                                  0x40, 0x7C, 0xCE, 0x83, 0x51, 0x70, 0xEA});
+                                  0x40, 0xEA, 0xB1, 0x5B, 0xC6, 0x0A, 0x05});
   // The CRC does not depend on route_crc itself, and any change of content changes it.
   RouteCommitMsg other = commit;
   other.route_crc = 1;

@@ -4,6 +4,7 @@ airtube_add_test(airtube_sim_tests
     test_nonlinear_plant.cpp
     test_model_comparison.cpp
     test_wind.cpp
+    test_aero.cpp
   LIBS airtube_sim
 )
 

@@ -78,6 +78,9 @@ TEST_CASE("the plant rejects bad numbers at its boundary", "[sim][plant]") {
 TEST_CASE("ground contact: the vehicle rests and cannot sink", "[sim][plant]") {
   const sim::Params params;
   sim::NonlinearPlant plant(params, sim::PlantConfig{});
+  sim::AeroConfig no_drag;  // the closed-form lift-off below has no drag in it
+  no_drag.airspeed_drag = false;
+  plant.setAero(no_drag);
   plant.reset(State::Zero());
   CHECK(plant.onGround());
   // Below-hover thrust on the ground: stays put.

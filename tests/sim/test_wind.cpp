@@ -32,21 +32,21 @@ TEST_CASE("gusts have the configured standard deviation and correlation time", "
   CHECK(cross / (n - lag) / var == Approx(std::exp(-1.0)).epsilon(0.08));
 }
 
-TEST_CASE("the same seed gives the same wind; the force is 1/2 rho CdA |w| w", "[wind]") {
+TEST_CASE("the same seed gives the same wind", "[wind]") {
   WindConfig c;
   c.gust_std_mps = 3;
   c.seed = 42;
   Wind a(c), b(c);
   for (int i = 0; i < 100; ++i) REQUIRE((a.next(0.1) - b.next(0.1)).norm() == 0.0);
-  const Eigen::Vector3d f = a.force(Eigen::Vector3d(10, 0, 0));
-  CHECK(f(0) == Approx(0.5 * 1.225 * 5.0 * 100));
-  CHECK(f(1) == 0.0);
   c.gust_tau_s = 0;
   CHECK_THROWS_AS(Wind(c), std::invalid_argument);
 }
 
 TEST_CASE("an external force accelerates the plant by F / m", "[wind]") {
   NonlinearPlant plant(Params(), PlantConfig{});
+  AeroConfig no_drag;  // the external force alone
+  no_drag.airspeed_drag = false;
+  plant.setAero(no_drag);
   State x = State::Zero();
   x(2) = 100;
   plant.reset(x);

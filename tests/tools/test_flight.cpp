@@ -27,7 +27,8 @@ app::FlightCore<double> g_core;
 const route::RoutePlan& g_plan = g_core.plan();
 
 Flown flyRoute(const std::string& route_name, const std::string& plant_name, double tube_radius_m,
-               const std::string& profile = "default", const sim::WindConfig& wind = {}) {
+               const std::string& profile = "default", const sim::WindConfig& wind = {},
+               const route::SpeedPlanOptions& speed = {}) {
   const std::string file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/" + route_name;
   const route::LocalRoute local = route::projectRoute(route::readRouteFile(file));
   const model::VehicleParams<double> params;
@@ -35,7 +36,7 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = tube_radius_m;
   g_core.powerOnReset();
-  REQUIRE(g_core.loadRoute(route::makeRouteDescription(local, file), config, 2.0, params) ==
+  REQUIRE(g_core.loadRoute(route::makeRouteDescription(local, file, speed), config, 2.0, params) ==
           app::RouteLoad::kOk);
   Flown f;
   f.ctx.route_name = local.spec.name;
@@ -43,6 +44,8 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   f.ctx.profile = profile;
   f.ctx.tube_radius_m = tube_radius_m;
   f.ctx.options.wind = wind;
+  f.ctx.options.aero.airspeed_drag = speed.drag;
+  f.ctx.options.aero.drag_area_m2 = speed.drag_area_m2;
   if (plant_name == "linear") {
     sim::LinearPlant plant(params, 0.1);
     f.log = fly::runFlight(g_core, f.ctx.options, plant);
@@ -124,8 +127,18 @@ TEST_CASE("the report's numbers agree with the recorded trajectory", "[flight][r
   // and not much more on this gentle route.
   const double hover_w = 4 * std::pow(800 * 9.81 / 4, 1.5) / std::sqrt(2 * 1.225 * 12.566);
   const double hover_kwh = hover_w * r.flight_time_s / 3.6e6;
-  CHECK(r.energy_kwh > 0.98 * hover_kwh);
-  CHECK(r.energy_kwh < 1.15 * hover_kwh);
+  CHECK(r.induced_energy_kwh > 0.98 * hover_kwh);
+  CHECK(r.induced_energy_kwh < 1.15 * hover_kwh);
+  // The drag's work (the plant's sum over its 1 ms sub-steps) against the recorded velocities
+  // at 0.1 s (still air): 1/2 rho CdA |v|^3 a period, to a few per cent.
+  double drag_j = 0;
+  for (std::size_t i = 0; i + 1 < f.log.steps.size(); ++i) {
+    const double v = f.log.steps[i].x.segment<3>(3).norm();
+    if (f.log.steps[i].x(2) > 0) drag_j += 0.5 * 1.225 * 1.5 * v * v * v * 0.1;
+  }
+  CHECK(r.drag_energy_kwh == Approx(drag_j / 3.6e6).epsilon(0.03));
+  CHECK(r.drag_energy_kwh > 0.05 * r.energy_kwh);
+  CHECK(r.energy_kwh == Approx(r.induced_energy_kwh + r.drag_energy_kwh));
   CHECK(r.solve_us.median <= r.solve_us.p99);
   CHECK(r.solve_us.p99 <= r.solve_us.max);
   CHECK(r.iterations_max >= r.iterations_mean);
@@ -161,7 +174,10 @@ TEST_CASE("the run folder holds the report fields and one CSV row a step", "[fli
 
 TEST_CASE("the seed profile stays in the 50 m tube on the linear plant but rides low",
           "[flight][seed]") {
-  const Flown f = flyRoute("short_test.toml", "linear", 50.0, "seed");
+  route::SpeedPlanOptions paper;  // the seed paper's model: no drag
+  paper.drag = false;
+  const Flown f = flyRoute("short_test.toml", "linear", 50.0, "seed", {}, paper);
+  CHECK(f.report.drag_energy_kwh == 0);
   // The paper's R = 10 on the absolute forces makes every newton expensive: the vehicle sinks
   // toward the tube's floor instead of tracking the reference. The plant's ground (z = 0) stops
   // the sag at the last stop, inside the tube: the flight computer counts that as landed.
@@ -181,4 +197,47 @@ TEST_CASE("a 10 m/s crosswind with 2 m/s gusts: the short route still holds the 
   checkGoodFlight(windy, {"A", "B"});
   // The wind is felt: without a disturbance model the vehicle sits off the reference.
   CHECK(windy.report.max_box_deviation_m > calm.report.max_box_deviation_m);
+}
+
+TEST_CASE(
+    "a headwind the old plan could not fly: the speed plan slows and the tilt stays under "
+    "30 deg",
+    "[flight][drag]") {
+  // 15 m/s from the east on a 50 m/s leg east: the old plan (no tilt check) asks for 36 deg.
+  sim::WindConfig headwind;
+  headwind.mean_east_mps = -15;
+  const Flown f = flyRoute("headwind_test.toml", "nonlinear", 10.0, "default", headwind);
+  checkGoodFlight(f, {"West", "East"});
+  CHECK(std::max(f.report.max_roll_deg, f.report.max_pitch_deg) < 30.0);
+  REQUIRE(f.report.legs.size() == 1);
+  const fly::LegReport& leg = f.report.legs[0];
+  CHECK(leg.plan_peak_speed_mps < 35);  // about 32.4 m/s (test_route_plan.cpp)
+  CHECK(leg.flown_s == Approx(leg.planned_s).margin(10.0));
+  CHECK(leg.max_tilt_deg < 30.0);
+  // The rotors pay for the drag: its work is most of the energy at cruise.
+  CHECK(f.report.drag_energy_kwh > 0.3 * f.report.energy_kwh);
+
+  route::SpeedPlanOptions old_plan;  // drag on, but no tilt check in the plan
+  old_plan.tilt_limit_deg = 0;
+  const Flown old =
+      flyRoute("headwind_test.toml", "nonlinear", 10.0, "default", headwind, old_plan);
+  REQUIRE(old.report.legs.size() == 1);
+  CHECK(old.report.legs[0].plan_peak_speed_mps == Approx(50));
+  // It cannot be flown inside both limits: past 30 deg, or out of the tube, or both.
+  const double old_tilt = std::max(old.report.max_roll_deg, old.report.max_pitch_deg);
+  INFO("old plan: max tilt " << old_tilt << " deg, " << old.report.tube_violation_steps
+                             << " steps out of the tube");
+  CHECK((old_tilt > 30.0 || old.report.tube_violation_steps > 0));
+}
+
+TEST_CASE("drag off is the seed paper's model: no drag power, no tilt check in the plan",
+          "[flight][drag]") {
+  route::SpeedPlanOptions paper;
+  paper.drag = false;
+  const Flown f = flyRoute("headwind_test.toml", "nonlinear", 50.0, "default", {}, paper);
+  REQUIRE(f.report.legs.size() == 1);
+  CHECK(f.report.legs[0].plan_peak_speed_mps == Approx(50));
+  CHECK(f.report.drag_energy_kwh == 0);
+  CHECK(f.report.energy_kwh == f.report.induced_energy_kwh);
+  CHECK(g_plan.limits().drag_per_mass_1pm == 0);
 }

@@ -28,6 +28,7 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
   x0(0) = plan.stop(0).x;
   x0(1) = plan.stop(0).y;
   plant.reset(x0, 0.0);
+  plant.setAero(options.aero);
   const double t_end = plan.durationS() + options.extra_time_s;
   const int max_steps = static_cast<int>(std::ceil(t_end / options.period_s));
   const auto period_us = static_cast<std::int64_t>(std::llround(options.period_s * 1e6));
@@ -50,7 +51,7 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
     return Eigen::Vector4d(f[0], f[1], f[2], f[3]);
   };
   auto advancePlant = [&](const Eigen::Vector4d& u) {
-    if (options.wind.enabled()) plant.setExternalForce(wind.force(wind.next(options.period_s)));
+    if (options.wind.enabled()) plant.setWind(wind.next(options.period_s));
     plant.advance(u, options.period_s);
   };
   int k = 0;
@@ -58,6 +59,7 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
     StepRecord rec;
     rec.t_s = k * options.period_s;
     rec.x = plant.state();
+    rec.drag_energy_j = plant.dragEnergyJ();
     const route::ReferenceSample ref = plan.sample(rec.t_s);
     rec.ref_position_m = Eigen::Vector3d(ref.position_m.x, ref.position_m.y, ref.position_m.z);
     rec.ref_velocity_mps =

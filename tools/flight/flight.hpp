@@ -27,6 +27,8 @@ struct FlightOptions {
   bool esc_chain = false;
   hil::EscConfig esc;
   sim::WindConfig wind;  ///< off unless a mean or gusts are set
+  /// The plant's drag; set on the plant by runFlight (airspeed drag on unless --drag off).
+  sim::AeroConfig aero;
   /// After the flight computer has disarmed, the plant keeps running this long (motors as
   /// commanded, i.e. stopped) to show that the vehicle stays where it landed.
   double after_landing_s = 20.0;
@@ -53,6 +55,9 @@ struct StepRecord {
   double predicted_soft_violation = 0;
   int rung = 0;   ///< app::Rung of the command
   int phase = 0;  ///< app::Phase
+  /// Work done against the airspeed drag from the start up to t_s (J; the plant's own sum over
+  /// its sub-steps, on the true airspeed).
+  double drag_energy_j = 0;
 };
 
 struct FlightLog {

@@ -57,6 +57,21 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   // A stop counts as reached when the vehicle is landed on it after the reference has landed
   // there (the first stop: at the start).
   std::vector<bool> reached(static_cast<std::size_t>(plan.numStops()), false);
+  const std::size_t legs = plan.numStops() > 1 ? static_cast<std::size_t>(plan.numStops() - 1) : 0;
+  std::vector<double> touchdown_s(legs + 1, -1), liftoff_s(legs + 1, -1);
+  r.legs.resize(legs);
+  for (std::size_t l = 0; l < legs; ++l) {
+    r.legs[l].from = plan.stopName(static_cast<int>(l));
+    r.legs[l].to = plan.stopName(static_cast<int>(l + 1));
+    r.legs[l].planned_s =
+        plan.landingTimeS(static_cast<int>(l + 1)) - plan.takeoffTimeS(static_cast<int>(l));
+  }
+  for (int p = 0; p < plan.numPrimitives(); ++p) {
+    const route::Primitive& prim = plan.primitive(p);
+    const auto l = static_cast<std::size_t>(prim.leg);
+    if (l < legs)
+      r.legs[l].plan_peak_speed_mps = std::max(r.legs[l].plan_peak_speed_mps, prim.v_peak_mps);
+  }
   for (std::size_t i = 0; i < log.steps.size(); ++i) {
     const StepRecord& s = log.steps[i];
     const Eigen::Vector3d pos = s.x.head<3>();
@@ -68,6 +83,17 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
     r.max_path_distance_m = std::max(r.max_path_distance_m, path);
     r.max_roll_deg = std::max(r.max_roll_deg, std::fabs(s.x(6)) * kRadToDeg);
     r.max_pitch_deg = std::max(r.max_pitch_deg, std::fabs(s.x(7)) * kRadToDeg);
+    const auto leg = static_cast<std::size_t>(std::max(0, s.leg));
+    if (leg < legs) {
+      const double tilt = std::max(std::fabs(s.x(6)), std::fabs(s.x(7))) * kRadToDeg;
+      r.legs[leg].max_tilt_deg = std::max(r.legs[leg].max_tilt_deg, tilt);
+      // Lift-off from stop `leg`: the first step above the touchdown height after its take-off
+      // time.
+      if (liftoff_s[leg] < 0 && s.t_s >= plan.takeoffTimeS(static_cast<int>(leg)) &&
+          pos.z() > route::kTouchdownHeightM) {
+        liftoff_s[leg] = s.t_s;
+      }
+    }
     if (i + 1 < log.steps.size()) {
       r.distance_flown_m += (log.steps[i + 1].x.head<3>() - pos).norm();
     }
@@ -78,6 +104,7 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
                                ctx.options.landing_tolerance_m, r.box_half_width_m,
                                ctx.options.landed_speed_mps)) {
         reached[static_cast<std::size_t>(st)] = true;
+        touchdown_s[static_cast<std::size_t>(st)] = s.t_s;
       }
     }
     if (s.phase == static_cast<int>(app::Phase::kFlying)) r.max_rung = std::max(r.max_rung, s.rung);
@@ -99,7 +126,17 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   for (int st = 0; st < plan.numStops(); ++st) {
     if (reached[static_cast<std::size_t>(st)]) r.stops_reached.emplace_back(plan.stopName(st));
   }
-  r.energy_kwh = energy_j / 3.6e6;
+  for (std::size_t l = 0; l < legs; ++l) {
+    if (liftoff_s[l] >= 0 && touchdown_s[l + 1] > liftoff_s[l]) {
+      r.legs[l].flown_s = touchdown_s[l + 1] - liftoff_s[l];
+    }
+  }
+  // The rotors pay for the drag too: its work (the plant's, on the true airspeed) up to the
+  // last record. The induced part is the momentum-theory figure of the forces.
+  r.induced_energy_kwh = energy_j / 3.6e6;
+  r.drag_energy_known = ctx.drag_energy_known;
+  r.drag_energy_kwh = r.drag_energy_known ? log.steps.back().drag_energy_j / 3.6e6 : 0;
+  r.energy_kwh = r.induced_energy_kwh + r.drag_energy_kwh;
   r.solve_us.median = percentile(solve_times, 0.5);
   r.solve_us.p99 = percentile(solve_times, 0.99);
   r.solve_us.max = percentile(solve_times, 1.0);
@@ -136,6 +173,29 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["max_pitch_deg"] = r.max_pitch_deg;
   j["input_cost"] = r.input_cost;
   j["energy_kwh"] = r.energy_kwh;
+  j["induced_energy_kwh"] = r.induced_energy_kwh;
+  if (r.drag_energy_known) {
+    j["drag_energy_kwh"] = r.drag_energy_kwh;
+  } else {
+    j["drag_energy_kwh"] = nullptr;  // an LCM record holds no airspeed: energy_kwh is induced only
+  }
+  const route::PlanLimits& lim = plan.limits();
+  j["drag"] = {{"airspeed_drag", ctx.options.aero.airspeed_drag},
+               {"drag_area_m2", ctx.options.aero.drag_area_m2},
+               {"plan_drag_per_mass_1pm", lim.drag_per_mass_1pm},
+               {"forecast_wind_mps", {lim.forecast_wind_east_mps, lim.forecast_wind_north_mps}},
+               {"plan_tilt_limit_deg", lim.tilt_limit_deg},
+               {"plan_tilt_margin_deg", lim.tilt_margin_deg}};
+  nlohmann::ordered_json legs = nlohmann::ordered_json::array();
+  for (const LegReport& leg : r.legs) {
+    legs.push_back({{"from", leg.from},
+                    {"to", leg.to},
+                    {"planned_s", leg.planned_s},
+                    {"flown_s", leg.flown_s},
+                    {"plan_peak_speed_mps", leg.plan_peak_speed_mps},
+                    {"max_tilt_deg", leg.max_tilt_deg}});
+  }
+  j["legs"] = legs;
   j["solve_us"] = {{"median", r.solve_us.median}, {"p99", r.solve_us.p99}, {"max", r.solve_us.max}};
   j["qp_iterations"] = {
       {"mean", r.iterations_mean}, {"max", r.iterations_max}, {"cap", ctx.iteration_cap}};

@@ -26,11 +26,22 @@ struct ReportContext {
   double air_density_kgpm3 = 1.225;
   double input_cost_r = 10.0;  ///< the paper's R = 10 I on the absolute forces
   int iteration_cap = control::MpcConfig{}.max_iterations;  ///< the controller's cap (passes)
+  bool drag_energy_known = true;  ///< false: from an LCM log (no airspeed recorded)
   FlightOptions options;
 };
 
 struct Stats {
   double median = 0, p99 = 0, max = 0, mean = 0;
+};
+
+/// One leg, stop to stop: the plan's time from its take-off to its landing against the flown one
+/// (from leaving the ground to the touchdown; -1 when the leg was not completed), the plan's
+/// highest speed and the largest tilt flown on it.
+struct LegReport {
+  std::string from, to;
+  double planned_s = 0, flown_s = -1;
+  double plan_peak_speed_mps = 0;
+  double max_tilt_deg = 0;  ///< max(|roll|, |pitch|)
 };
 
 struct FlightReport {
@@ -45,8 +56,13 @@ struct FlightReport {
   double max_below_reference_m = 0;  ///< largest sag under the reference
   int tube_violation_steps = 0;      ///< vehicle outside the box by more than 1 mm
   double max_roll_deg = 0, max_pitch_deg = 0;
-  double input_cost = 0;  ///< sum of u' R u Ts with the paper's R
-  double energy_kwh = 0;
+  double input_cost = 0;          ///< sum of u' R u Ts with the paper's R
+  double energy_kwh = 0;          ///< induced + drag
+  double induced_energy_kwh = 0;  ///< momentum theory, P = T^1.5 / sqrt(2 rho A) per rotor
+  double drag_energy_kwh = 0;     ///< work against the airspeed drag (1/2 rho CdA |v - w|^3)
+  /// False for a report from an LCM log: the record holds no airspeed (drag_energy_kwh null).
+  bool drag_energy_known = true;
+  std::vector<LegReport> legs;
   Stats solve_us;
   double iterations_mean = 0;
   int iterations_max = 0;

@@ -14,6 +14,7 @@
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/route/flight_plan.hpp"
+#include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/sim/linear_plant.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
 #include "flight.hpp"
@@ -111,14 +112,20 @@ int main(int argc, char** argv) {
   app.add_flag("--float", use_float,
                "fly the single-precision controller (the core of the float firmware images, "
                "e.g. the Cortex-M4F's)");
+  route::SpeedPlanCli speed_options;
+  route::addSpeedPlanOptions(app, speed_options);
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
+  const route::SpeedPlanOptions speed = route::toSpeedPlan(speed_options, attitude_limit_deg);
+  ctx.options.aero.airspeed_drag = speed.drag;
+  ctx.options.aero.drag_area_m2 = speed.drag_area_m2;
+  ctx.options.aero.air_density_kgpm3 = speed.air_density_kgpm3;
 
   route::LocalRoute local;
   route::RouteDescription description;
   try {
-    description = route::loadRouteDescription(route_file, local);
+    description = route::loadRouteDescription(route_file, local, speed);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fly: " << e.what() << "\n";
     return 2;

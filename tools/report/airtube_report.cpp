@@ -18,6 +18,7 @@
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/route/flight_plan.hpp"
+#include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/vehicle_state_t.hpp"
 #include "flight.hpp"
 #include "flight_report.hpp"
@@ -59,6 +60,8 @@ int main(int argc, char** argv) {
   app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  route::SpeedPlanCli speed_options;
+  route::addSpeedPlanOptions(app, speed_options);
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
@@ -69,12 +72,16 @@ int main(int argc, char** argv) {
 
   route::LocalRoute local;
   try {
-    local = route::loadRoute(route_file, g_plan);
+    local = route::loadRoute(route_file, g_plan,
+                             route::toSpeedPlan(speed_options, ctx.attitude_limit_deg));
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-report: " << e.what() << "\n";
     return 2;
   }
   ctx.route_name = local.spec.name;
+  ctx.drag_energy_known = false;  // the record holds ground velocities, not the airspeed
+  ctx.options.aero.airspeed_drag = speed_options.drag == "on";
+  ctx.options.aero.drag_area_m2 = speed_options.speed.drag_area_m2;
   ctx.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   if (out_dir.empty()) out_dir = log_path + ".report";
 

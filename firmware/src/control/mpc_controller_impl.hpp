@@ -120,7 +120,7 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
   x_rel.head<3>().setZero();
   qp_.x0 = x_rel.cast<Scalar>();
   // Reference window: N + 1 points of the plan, one period apart (or the hold point).
-  Eigen::Matrix<double, 3, kHorizon + 1> ref_vel;
+  auto& ref_vel = ref_velocity_;
   for (int k = 0; k <= kHorizon; ++k) {
     if (holding_) {
       ref_position_.col(k) = hold_point_;
@@ -202,9 +202,16 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
         disturbance_.cwiseMax(-config_.disturbance_max_mps2).cwiseMin(config_.disturbance_max_mps2);
   }
   buildQp(x, t_s, plan);
+  // The drag feed-forward (PlanLimits: the drag per mass and the forecast wind the plan was made
+  // for) at each stage's reference velocity, and the estimated disturbance for the rest.
+  const route::PlanLimits& lim = plan.limits();
+  const Eigen::Vector3d wind(lim.forecast_wind_east_mps, lim.forecast_wind_north_mps, 0.0);
   for (int k = 0; k < kHorizon; ++k) {
+    const Eigen::Vector3d air = ref_velocity_.col(k) - wind;
+    drag_feedforward_.col(k) = -lim.drag_per_mass_1pm * air.norm() * air;
     for (int a = 0; a < 3; ++a) {
-      qp_.c(3 + a, k) = Scalar(model_.c(3 + a) + config_.ts_s * disturbance_(a));
+      qp_.c(3 + a, k) =
+          Scalar(model_.c(3 + a) + config_.ts_s * (disturbance_(a) + drag_feedforward_(a, k)));
     }
   }
   if (warm_) solver_.shiftWarmStart();
@@ -244,7 +251,7 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
 template <typename Scalar>
 void MpcController<Scalar>::predictNext(const State& x, const Eigen::Vector4d& u) {
   predicted_next_ = model_.a * x + model_.b * u + model_.c;
-  predicted_next_.segment<3>(3) += config_.ts_s * disturbance_;
+  predicted_next_.segment<3>(3) += config_.ts_s * (disturbance_ + drag_feedforward_.col(0));
   have_prediction_ = true;
 }
 

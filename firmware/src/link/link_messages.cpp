@@ -130,6 +130,11 @@ std::size_t RouteLimitsMsg::encode(std::uint8_t* buf, std::size_t capacity) cons
   w.f64(max_accel_mps2);
   w.f64(max_climb_mps);
   w.f64(dwell_s);
+  w.f64(drag_per_mass_1pm);
+  w.f64(forecast_wind_east_mps);
+  w.f64(forecast_wind_north_mps);
+  w.f64(tilt_limit_deg);
+  w.f64(tilt_margin_deg);
   return w.ok() ? w.size() : 0;
 }
 bool RouteLimitsMsg::decode(const Frame& f) {
@@ -141,9 +146,17 @@ bool RouteLimitsMsg::decode(const Frame& f) {
   m.max_accel_mps2 = r.f64();
   m.max_climb_mps = r.f64();
   m.dwell_s = r.f64();
+  m.drag_per_mass_1pm = r.f64();
+  m.forecast_wind_east_mps = r.f64();
+  m.forecast_wind_north_mps = r.f64();
+  m.tilt_limit_deg = r.f64();
+  m.tilt_margin_deg = r.f64();
   if (!r.done()) return false;
-  const double v[] = {m.cruise_altitude_m, m.cruise_speed_mps, m.max_accel_mps2, m.max_climb_mps,
-                      m.dwell_s};
+  // (The ranges are the plan's to check: RoutePlan::build refuses what it cannot fly.)
+  const double v[] = {
+      m.cruise_altitude_m, m.cruise_speed_mps,  m.max_accel_mps2,         m.max_climb_mps,
+      m.dwell_s,           m.drag_per_mass_1pm, m.forecast_wind_east_mps, m.forecast_wind_north_mps,
+      m.tilt_limit_deg,    m.tilt_margin_deg};
   for (double x : v) {
     if (!finite(x)) return false;
   }

@@ -9,6 +9,11 @@ RouteLimitsMsg limitsMessage(const route::RouteDescription& d) {
   m.max_accel_mps2 = d.limits.max_accel_mps2;
   m.max_climb_mps = d.limits.max_climb_mps;
   m.dwell_s = d.limits.dwell_s;
+  m.drag_per_mass_1pm = d.limits.drag_per_mass_1pm;
+  m.forecast_wind_east_mps = d.limits.forecast_wind_east_mps;
+  m.forecast_wind_north_mps = d.limits.forecast_wind_north_mps;
+  m.tilt_limit_deg = d.limits.tilt_limit_deg;
+  m.tilt_margin_deg = d.limits.tilt_margin_deg;
   return m;
 }
 
@@ -38,6 +43,11 @@ void applyLimits(const RouteLimitsMsg& m, route::RouteDescription& d) {
   d.limits.max_accel_mps2 = m.max_accel_mps2;
   d.limits.max_climb_mps = m.max_climb_mps;
   d.limits.dwell_s = m.dwell_s;
+  d.limits.drag_per_mass_1pm = m.drag_per_mass_1pm;
+  d.limits.forecast_wind_east_mps = m.forecast_wind_east_mps;
+  d.limits.forecast_wind_north_mps = m.forecast_wind_north_mps;
+  d.limits.tilt_limit_deg = m.tilt_limit_deg;
+  d.limits.tilt_margin_deg = m.tilt_margin_deg;
   d.num_stops = 0;
   for (int i = 0; i < route::kMaxStops; ++i) {
     d.num_via[i] = 0;

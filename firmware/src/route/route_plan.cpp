@@ -34,13 +34,69 @@ double maxOf(double a, double b) {
   return a > b ? a : b;
 }
 
-/// Speed limit of a straight piece with unit direction d: the cruise speed, and the climb limit
-/// on its vertical component.
-double lineSpeedLimit(const Point3& d, const PlanLimits& limits) {
+/// Horizontal specific force (m/s^2) the rotors must give at ground speed s along the unit
+/// direction d: against the drag of the airspeed in the forecast wind, plus the acceleration
+/// along the track at its worse sign, plus s^2 * curvature sideways (an arc; added in full, an
+/// upper bound whatever its direction). The tilt it needs is atan(force / g).
+double horizontalForceNeeded(double s, const Point3& d, double accel_mps2, double curvature_1pm,
+                             const PlanLimits& lim) {
+  const double ax = s * d.x - lim.forecast_wind_east_mps;
+  const double ay = s * d.y - lim.forecast_wind_north_mps;
+  const double az = s * d.z;
+  const double airspeed = std::sqrt(ax * ax + ay * ay + az * az);
+  const double drag_x = lim.drag_per_mass_1pm * airspeed * ax;
+  const double drag_y = lim.drag_per_mass_1pm * airspeed * ay;
+  double worst = 0;
+  for (int sign = -1; sign <= 1; sign += 2) {
+    const double hx = drag_x + sign * accel_mps2 * d.x;
+    const double hy = drag_y + sign * accel_mps2 * d.y;
+    worst = maxOf(worst, std::sqrt(hx * hx + hy * hy));
+  }
+  return worst + s * s * curvature_1pm;
+}
+
+/// The highest speed up to `cap` such that every speed from rest to it keeps the tilt needed
+/// (horizontalForceNeeded) within the limit less its margin: the plan passes through all of
+/// them. A scan of kTiltScanSteps speeds, then bisection at the first one that fails. Returns
+/// -1 when even hovering fails (the wind alone is too strong); `cap` with no tilt limit.
+constexpr int kTiltScanSteps = 200;
+constexpr int kTiltBisections = 40;
+double tiltSpeedLimit(const Point3& d, double accel_mps2, double curvature_1pm, double cap,
+                      const PlanLimits& lim) {
+  if (lim.tilt_limit_deg <= 0) return cap;
+  const double budget =
+      lim.gravity_mps2 * std::tan((lim.tilt_limit_deg - lim.tilt_margin_deg) * kPi / 180);
+  auto ok = [&](double s) {
+    return horizontalForceNeeded(s, d, accel_mps2, curvature_1pm, lim) <= budget;
+  };
+  if (!ok(0)) return -1;
+  double good = 0;
+  for (int i = 1; i <= kTiltScanSteps; ++i) {
+    const double s = cap * i / kTiltScanSteps;
+    if (!ok(s)) {
+      double bad = s;
+      for (int b = 0; b < kTiltBisections; ++b) {
+        const double mid = 0.5 * (good + bad);
+        if (ok(mid)) {
+          good = mid;
+        } else {
+          bad = mid;
+        }
+      }
+      return good;
+    }
+    good = s;
+  }
+  return cap;
+}
+
+/// Speed limit of a straight piece with unit direction d: the cruise speed, the climb limit
+/// on its vertical component, and the tilt limit (tiltSpeedLimit). -1: the wind is too strong.
+double lineSpeedLimit(const Point3& d, double accel_mps2, const PlanLimits& limits) {
   double v = limits.cruise_speed_mps;
   const double climb_share = std::fabs(d.z);
   if (climb_share > 1e-9) v = minOf(v, limits.max_climb_mps / climb_share);
-  return v;
+  return tiltSpeedLimit(d, accel_mps2, 0.0, v, limits);
 }
 
 }  // namespace
@@ -76,6 +132,8 @@ const char* toString(PlanError error) {
       return "two consecutive points of the route coincide";
     case PlanError::kTooManyPrimitives:
       return "the plan needs more than 256 primitives";
+    case PlanError::kWindTooStrong:
+      return "the forecast wind alone needs more tilt than the limit less its margin";
   }
   return "unknown plan error";
 }
@@ -131,7 +189,8 @@ PlanError RoutePlan::addPiece(const Point3* points, int count, double corner_rad
     line.dir = dir[j];
     line.start = add(points[j], scale(dir[j], tangent[j]));
     line.length_m = len[j] - tangent[j] - tangent[j + 1];
-    line.v_limit_mps = lineSpeedLimit(dir[j], limits);
+    line.v_limit_mps = lineSpeedLimit(dir[j], accel_mps2, limits);
+    if (line.v_limit_mps < 0) return PlanError::kWindTooStrong;
     if (line.length_m > 1e-6) {
       const PlanError e = addPrimitive(line);
       if (e != PlanError::kOk) return e;
@@ -151,8 +210,15 @@ PlanError RoutePlan::addPiece(const Point3* points, int count, double corner_rad
       arc.start = sub(points[j + 1], scale(d1, tangent[j + 1]));
       arc.center = add(arc.start, scale(n, arc.radius_m));
       arc.length_m = arc.radius_m * std::acos(maxOf(-1.0, minOf(1.0, dot(d1, d2))));
-      arc.v_limit_mps = minOf(minOf(lineSpeedLimit(d1, limits), lineSpeedLimit(d2, limits)),
-                              std::sqrt(lateral_accel * arc.radius_m));
+      // The turn's own tilt: at the arc's speed limit, v^2 / r is the bank angle's share.
+      double v_arc = std::sqrt(lateral_accel * arc.radius_m);
+      const Point3* tangents[2] = {&d1, &d2};
+      for (const Point3* d : tangents) {
+        const double v_line = lineSpeedLimit(*d, accel_mps2, limits);
+        if (v_line < 0) return PlanError::kWindTooStrong;
+        v_arc = minOf(v_arc, tiltSpeedLimit(*d, accel_mps2, 1.0 / arc.radius_m, v_line, limits));
+      }
+      arc.v_limit_mps = v_arc;
       const PlanError e = addPrimitive(arc);
       if (e != PlanError::kOk) return e;
     }
@@ -203,6 +269,7 @@ void RoutePlan::profilePiece(int first, int last, double accel_mps2) {
 
 PlanError RoutePlan::build(const RouteDescription& route) {
   count_ = 0;
+  limits_ = PlanLimits{};
   duration_s_ = 0;
   path_length_m_ = 0;
   num_stops_ = 0;
@@ -217,13 +284,28 @@ PlanError RoutePlan::build(const RouteDescription& route) {
                                  lim.bank_angle_deg,
                                  lim.gravity_mps2,
                                  lim.settle_s,
-                                 lim.dwell_s};
+                                 lim.dwell_s,
+                                 lim.drag_per_mass_1pm,
+                                 lim.forecast_wind_east_mps,
+                                 lim.forecast_wind_north_mps,
+                                 lim.tilt_limit_deg,
+                                 lim.tilt_margin_deg};
   for (double value : limit_values) {
     if (!std::isfinite(value)) return PlanError::kNotFinite;
   }
   if (lim.cruise_altitude_m <= 0 || lim.cruise_speed_mps <= 0 || lim.max_accel_mps2 <= 0 ||
       lim.max_climb_mps <= 0 || lim.vertical_accel_mps2 <= 0 || lim.bank_angle_deg <= 0 ||
       lim.bank_angle_deg >= 80 || lim.gravity_mps2 <= 0 || lim.settle_s < 0 || lim.dwell_s < 0) {
+    return PlanError::kBadLimit;
+  }
+  // The speed plan's inputs: a drag of more than 0.1 / m (a 50 m^2 drag area on 300 kg) or a
+  // forecast above 60 m/s is a mistake, not a vehicle or a weather to fly.
+  const bool tilt_ok = lim.tilt_limit_deg == 0 ||
+                       (lim.tilt_limit_deg > 0 && lim.tilt_limit_deg < 80 &&
+                        lim.tilt_margin_deg >= 0 && lim.tilt_margin_deg < lim.tilt_limit_deg);
+  if (lim.drag_per_mass_1pm < 0 || lim.drag_per_mass_1pm > 0.1 ||
+      std::fabs(lim.forecast_wind_east_mps) > 60 || std::fabs(lim.forecast_wind_north_mps) > 60 ||
+      !tilt_ok) {
     return PlanError::kBadLimit;
   }
   for (int i = 0; i < route.num_stops; ++i) {
@@ -268,6 +350,7 @@ PlanError RoutePlan::build(const RouteDescription& route) {
     }
   }
   num_stops_ = route.num_stops;
+  limits_ = lim;
   landing_time_s_[0] = 0;
   takeoff_time_s_[0] = 0;
   for (int i = 0; i < num_stops_; ++i) {

@@ -1,10 +1,12 @@
 #include "airtube/route/flight_plan.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace airtube::route {
 
-RouteDescription makeRouteDescription(const LocalRoute& route, const std::string& source) {
+RouteDescription makeRouteDescription(const LocalRoute& route, const std::string& source,
+                                      const SpeedPlanOptions& speed) {
   RouteDescription d;
   if (route.stops.size() > static_cast<std::size_t>(kMaxStops)) {
     throw RouteError(source + ": " + std::to_string(route.stops.size()) +
@@ -34,24 +36,46 @@ RouteDescription makeRouteDescription(const LocalRoute& route, const std::string
   d.limits.max_accel_mps2 = spec.max_accel_mps2;
   d.limits.max_climb_mps = spec.max_climb_mps;
   d.limits.dwell_s = spec.dwell_s;
+  d.limits.forecast_wind_east_mps =
+      speed.forecast_wind_east_mps.value_or(spec.forecast_wind_east_mps);
+  d.limits.forecast_wind_north_mps =
+      speed.forecast_wind_north_mps.value_or(spec.forecast_wind_north_mps);
+  if (speed.drag) {
+    const double values[] = {speed.drag_area_m2, speed.air_density_kgpm3, speed.mass_kg};
+    for (double v : values) {
+      if (!std::isfinite(v) || v <= 0) {
+        throw RouteError(source +
+                         ": the speed plan's drag area, air density and mass must be "
+                         "positive and finite");
+      }
+    }
+    d.limits.drag_per_mass_1pm = 0.5 * speed.air_density_kgpm3 * speed.drag_area_m2 / speed.mass_kg;
+    d.limits.tilt_limit_deg = speed.tilt_limit_deg;
+    d.limits.tilt_margin_deg = speed.tilt_margin_deg;
+  } else {
+    d.limits.drag_per_mass_1pm = 0;
+    d.limits.tilt_limit_deg = 0;
+  }
   return d;
 }
 
-void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& plan) {
-  const RouteDescription d = makeRouteDescription(route, source);
+void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& plan,
+               const SpeedPlanOptions& speed) {
+  const RouteDescription d = makeRouteDescription(route, source, speed);
   const PlanError e = plan.build(d);
   if (e != PlanError::kOk)
     throw RouteError(source + ": cannot build the flight plan: " + toString(e));
 }
 
-RouteDescription loadRouteDescription(const std::string& file, LocalRoute& local) {
+RouteDescription loadRouteDescription(const std::string& file, LocalRoute& local,
+                                      const SpeedPlanOptions& speed) {
   local = projectRoute(readRouteFile(file));
-  return makeRouteDescription(local, file);
+  return makeRouteDescription(local, file, speed);
 }
 
-LocalRoute loadRoute(const std::string& file, RoutePlan& plan) {
+LocalRoute loadRoute(const std::string& file, RoutePlan& plan, const SpeedPlanOptions& speed) {
   LocalRoute local = projectRoute(readRouteFile(file));
-  buildPlan(local, file, plan);
+  buildPlan(local, file, plan, speed);
   return local;
 }
 

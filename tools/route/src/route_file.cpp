@@ -24,6 +24,7 @@ void tomlCheckFailed(const char* check) noexcept;
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "airtube/route/route_spec.hpp"
 
@@ -231,7 +232,8 @@ RouteSpec parseRoute(const std::string& toml_text, const std::string& source) {
   }
   rejectUnknownKeys(ctx, root,
                     {"name", "cruise_altitude_m", "cruise_speed_mps", "tube_radius_m", "dwell_s",
-                     "max_accel_mps2", "max_climb_mps", "stop"},
+                     "max_accel_mps2", "max_climb_mps", "forecast_wind_east_mps",
+                     "forecast_wind_north_mps", "stop"},
                     "");
   RouteSpec spec;
   spec.name = readString(ctx, root, "name", "");
@@ -247,6 +249,15 @@ RouteSpec parseRoute(const std::string& toml_text, const std::string& source) {
   requirePositive(ctx, root, "dwell_s", spec.dwell_s, true);
   requirePositive(ctx, root, "max_accel_mps2", spec.max_accel_mps2, false);
   requirePositive(ctx, root, "max_climb_mps", spec.max_climb_mps, false);
+  const std::pair<const char*, double*> forecast[] = {
+      {"forecast_wind_east_mps", &spec.forecast_wind_east_mps},
+      {"forecast_wind_north_mps", &spec.forecast_wind_north_mps}};
+  for (const auto& [key, value] : forecast) {
+    *value = readNumber(ctx, root, key, "", 0.0);
+    if (std::fabs(*value) > 60) {
+      ctx.fail(root.get(key), key, "must be within +-60 m/s, got " + std::to_string(*value));
+    }
+  }
 
   const toml::array* stops = root["stop"].as_array();
   if (stops == nullptr) ctx.failTop("no [[stop]] tables: a route needs at least two stops");

@@ -47,6 +47,8 @@ class NonlinearPlant final : public Plant {
 
  private:
   void applyGroundContact(const Forces& forces_n);
+  /// rk4Step with the airspeed drag in every stage (the wind held over the step).
+  State rk4StepWithDrag(const State& state, const Forces& forces_n, double dt_s) const;
 
   Params params_;
   PlantConfig config_;

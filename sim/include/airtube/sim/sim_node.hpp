@@ -52,6 +52,7 @@ struct SimOptions {
   std::string record_path;
   bool record_expects_command = true;  ///< a step's record includes ESC_COMMAND
   WindConfig wind;
+  AeroConfig aero;  ///< the vehicle's drag (airspeed drag on unless --drag off)
   bool quiet = false;
 };
 
@@ -65,6 +66,7 @@ class SimulatorNode {
         o_(o),
         plant_(params, PlantConfig{}),
         wind_(o.wind) {
+    plant_.setAero(o.aero);
     const airtube::hil::Channels ch{o.prefix};
     state_channel_ = ch.state();
     heartbeat_channel_ = ch.heartbeat("SIM");
@@ -129,7 +131,7 @@ class SimulatorNode {
         break;
       }
       if (fc_finished_) break;
-      if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
+      if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
       plant_.advance(forces_, o_.period_s);
       if (o_.max_rate_hz > 0) {
         // Pace the lockstep (a slower study; the recorder needs no pacing).
@@ -198,7 +200,7 @@ class SimulatorNode {
         ++misses;
       }
       if (fc_finished_) break;
-      if (o_.wind.enabled()) plant_.setExternalForce(wind_.force(wind_.next(o_.period_s)));
+      if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
       plant_.advance(forces_, o_.period_s);
     }
     const std::int64_t end_utime = airtube::hil::stepUtime(k, period_us_);

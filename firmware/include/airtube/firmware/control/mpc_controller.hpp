@@ -101,6 +101,10 @@ class MpcController {
       Eigen::Matrix<double, 3, kHorizon + 1>::Zero();
   Eigen::Vector3d hold_point_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d disturbance_ = Eigen::Vector3d::Zero();
+  /// Reference velocity of the window (m/s) and the drag feed-forward at it (m/s^2, per stage).
+  Eigen::Matrix<double, 3, kHorizon + 1> ref_velocity_ =
+      Eigen::Matrix<double, 3, kHorizon + 1>::Zero();
+  Eigen::Matrix<double, 3, kHorizon> drag_feedforward_ = Eigen::Matrix<double, 3, kHorizon>::Zero();
   Eigen::Matrix<double, 12, 1> predicted_next_ = Eigen::Matrix<double, 12, 1>::Zero();
   bool have_prediction_ = false;
   model::DiscreteLinearModel<double> model_{};

@@ -75,11 +75,14 @@ struct TelemetryMsg {
   bool decode(const Frame& f);
 };
 
-/// Bridge -> firmware: the route's limits (40 bytes).
+/// Bridge -> firmware: the route's limits and its speed plan's drag, forecast wind and tilt
+/// limit (80 bytes; route_plan.hpp, PlanLimits).
 struct RouteLimitsMsg {
   static constexpr MessageId kId = MessageId::kRouteLimits;
   double cruise_altitude_m = 100, cruise_speed_mps = 50, max_accel_mps2 = 2, max_climb_mps = 5,
          dwell_s = 30;
+  double drag_per_mass_1pm = 0, forecast_wind_east_mps = 0, forecast_wind_north_mps = 0,
+         tilt_limit_deg = 0, tilt_margin_deg = 5;
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
   bool decode(const Frame& f);
 };

@@ -41,6 +41,17 @@ struct PlanLimits {
   double gravity_mps2 = 9.81;
   double settle_s = 2.0;  ///< hover between climb, cruise and descent
   double dwell_s = 30.0;  ///< on the ground at each intermediate stop
+  /// The speed plan against the attitude limit (README "Speed plan"). The vehicle's drag per
+  /// unit mass, k = 1/2 rho CdA / m (1/m): its drag acceleration is -k |v - w| (v - w). 0: no
+  /// drag (the seed paper's model). The controller uses the same k and forecast for its drag
+  /// feed-forward.
+  double drag_per_mass_1pm = 0;
+  double forecast_wind_east_mps = 0, forecast_wind_north_mps = 0;  ///< the forecast mean wind
+  /// Every primitive's speed is limited so that the tilt needed against the drag (at the
+  /// forecast wind), the acceleration along the track and an arc's turn stays below
+  /// tilt_limit_deg - tilt_margin_deg. 0: no tilt check (the seed paper's plan).
+  double tilt_limit_deg = 0;
+  double tilt_margin_deg = 5;
 };
 
 /// A point in the local frame.
@@ -89,6 +100,7 @@ enum class PlanError : std::uint8_t {
   kBadLimit,           ///< a speed, acceleration, altitude or time is not positive
   kDuplicateStop,      ///< two consecutive stops (or points of a leg) coincide
   kTooManyPrimitives,  ///< the plan needs more than kMaxPrimitives
+  kWindTooStrong,      ///< hovering in the forecast wind already needs more than the tilt limit
 };
 const char* toString(PlanError error);
 
@@ -138,6 +150,9 @@ class RoutePlan {
   const Primitive& primitive(int i) const { return primitives_[i]; }
   /// Length of the path of all primitives (m).
   double pathLengthM() const { return path_length_m_; }
+  /// The limits the plan was built with (its drag and forecast wind: the controller's drag
+  /// feed-forward).
+  const PlanLimits& limits() const { return limits_; }
 
   /// Closest point of the path to p, searched among primitives whose time interval overlaps
   /// [t_from_s, t_to_s] (a window around the current reference keeps it cheap). Returns the
@@ -157,6 +172,7 @@ class RoutePlan {
   int count_ = 0;
   double duration_s_ = 0;
   double path_length_m_ = 0;
+  PlanLimits limits_;
   int num_stops_ = 0;
   Point3 stops_[kMaxStops];
   char names_[kMaxStops][kMaxStopNameLength + 1] = {};

@@ -10,6 +10,8 @@
 ///   dwell_s = 30                   at each intermediate stop, default 30
 ///   max_accel_mps2 = 2.0           optional (default 2.0)
 ///   max_climb_mps = 5.0            optional (default 5.0)
+///   forecast_wind_east_mps = 0     optional: the forecast mean wind the speed plan is made for
+///   forecast_wind_north_mps = 0    optional (both default 0; |w| <= 60 m/s)
 ///   [[stop]]                       two or more, in flight order
 ///   name = "Berkeley"
 ///   lat_deg = 37.8730
@@ -51,6 +53,7 @@ struct RouteSpec {
   double dwell_s = 30;
   double max_accel_mps2 = 2.0;
   double max_climb_mps = 5.0;
+  double forecast_wind_east_mps = 0, forecast_wind_north_mps = 0;
   std::vector<Stop> stops;
 };
 
