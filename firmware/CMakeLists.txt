@@ -12,6 +12,7 @@ add_library(airtube_firmware STATIC
   src/link/link_messages.cpp
   src/link/route_transfer.cpp
   src/app/state_intake.cpp
+  src/app/nav_filter.cpp
   src/app/flight_core_double.cpp
   src/app/flight_core_float.cpp
   src/app/flight_computer.cpp

@@ -6,6 +6,7 @@ add_library(airtube_sim STATIC
   src/wind.cpp
   src/aero.cpp
   src/plant.cpp
+  src/navigation.cpp
   src/model_comparison.cpp
 )
 target_include_directories(airtube_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

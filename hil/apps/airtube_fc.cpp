@@ -66,6 +66,12 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no summary");
   route::SpeedPlanCli speed_options;
   route::addSpeedPlanOptions(app, speed_options);
+  double nav_latency_ms = 0;
+  app.add_option("--nav-latency-ms", nav_latency_ms,
+                 "the navigation unit's documented latency, compensated by the core (gnss-ins "
+                 "50, rtk 20; README \"Navigation\")")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
@@ -83,6 +89,7 @@ int main(int argc, char** argv) {
   }
   app::CoreConfig core_config;
   core_config.stale_limit_s = stale_limit_s;
+  core_config.nav.latency_s = nav_latency_ms * 1e-3;
   g_core.configure(core_config);
   control::MpcConfig config;
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();

@@ -7,6 +7,7 @@
 #include "airtube/controller_status_t.hpp"
 #include "airtube/esc_command_t.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
 namespace airtube::hil {
@@ -29,7 +30,8 @@ FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const li
       key_(key != nullptr && key->isSet() ? key : nullptr),
       bus_(lcm, key, link::SenderId::kRecorder),
       ch_{o.prefix} {
-  complete_mask_ = kState | kStatus | kForces | (o.expect_command ? kCommand : 0);
+  complete_mask_ = kState | kStatus | kForces | (o.expect_command ? kCommand : 0) |
+                   (o.expect_truth ? kTruth : 0);
   boot_id_ = wallUtime();
 }
 
@@ -85,6 +87,12 @@ bool FlightRecorder::stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& c
   if (channel == ch_.state()) {
     return decode(airtube::vehicle_state_t{}, [&](const auto& m) {
       out = {m.utime, kState, m.boot_id};
+      return true;
+    });
+  }
+  if (channel == ch_.truth()) {
+    return decode(airtube::truth_t{}, [&](const auto& m) {
+      out = {m.utime, kTruth, 0};
       return true;
     });
   }

@@ -36,7 +36,9 @@ bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& send
 }
 
 link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
-  if (channel == ch.state() || channel == ch.heartbeat("SIM")) return link::SenderId::kSimulator;
+  if (channel == ch.state() || channel == ch.truth() || channel == ch.heartbeat("SIM")) {
+    return link::SenderId::kSimulator;
+  }
   if (channel == ch.escCommand() || channel == ch.controllerStatus() ||
       channel == ch.heartbeat("FC")) {
     return link::SenderId::kFlightComputer;

@@ -80,6 +80,13 @@ int main(int argc, char** argv) {
   app.add_option("--wind-seed", o.wind.seed, "seed of the gusts")->capture_default_str();
   airtube::route::SpeedPlanCli drag_options;
   airtube::route::addDragOptions(app, drag_options);
+  std::string nav_grade = "truth";
+  app.add_option("--nav-grade", nav_grade,
+                 "publish a navigation solution, not the truth: truth, gnss-ins or rtk (README "
+                 "\"Navigation\"; the truth goes to the record on TRUTH)")
+      ->check(CLI::IsMember({"truth", "gnss-ins", "rtk"}))
+      ->capture_default_str();
+  app.add_option("--nav-seed", o.nav_seed, "seed of the navigation errors")->capture_default_str();
   app.add_option("--max-rate", o.max_rate_hz,
                  "lockstep: at most this many steps a wall second (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber)
@@ -109,6 +116,7 @@ int main(int argc, char** argv) {
   airtube::hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
   o.aero.airspeed_drag = drag_options.drag == "on";
+  o.nav_grade = airtube::sim::navGradeFromName(nav_grade);
   o.aero.drag_area_m2 = drag_options.speed.drag_area_m2;
   lcm::LCM lcm(o.url);
   if (!lcm.good()) {

@@ -1,8 +1,8 @@
 // The flight recorder in one process over memq://: a step is acknowledged only once the record
-// holds its state, ESC command, controller status and motor forces; a forged message is written
-// but never completes a step; a repeated state is acknowledged again (the acknowledgement may
-// have been lost); a simulator restart starts the steps again; and the log it writes holds every
-// message it heard, readable by LCM's own log reader.
+// holds its state, the simulator's truth, ESC command, controller status and motor forces; a forged
+// message is written but never completes a step; a repeated state is acknowledged again (the
+// acknowledgement may have been lost); a simulator restart starts the steps again; and the log it
+// writes holds every message it heard, readable by LCM's own log reader.
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <lcm/lcm-cpp.hpp>
@@ -13,6 +13,7 @@
 #include "airtube/esc_command_t.hpp"
 #include "airtube/hil/flight_recorder.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 #include "test_key.hpp"
 
@@ -61,6 +62,13 @@ struct Fixture {
     sim.publish(ch.state(), m);
     spin();
   }
+  void truth(std::int64_t k) {
+    airtube::truth_t m{};
+    m.utime = k * 100000;
+    m.seq = k;
+    sim.publish(ch.truth(), m);
+    spin();
+  }
   void command(std::int64_t k) {
     airtube::esc_command_t m{};
     m.utime = m.state_utime = k * 100000;
@@ -84,6 +92,7 @@ struct Fixture {
   }
   void step(std::int64_t k) {
     state(k);
+    truth(k);
     command(k);
     status(k);
     forces(k, bridge);
@@ -92,7 +101,7 @@ struct Fixture {
 
 }  // namespace
 
-TEST_CASE("a step is acknowledged once, when all four of its messages are held", "[recorder]") {
+TEST_CASE("a step is acknowledged once, when all five of its messages are held", "[recorder]") {
   Fixture f("complete_steps");
   f.state(0);
   f.command(0);
@@ -100,10 +109,13 @@ TEST_CASE("a step is acknowledged once, when all four of its messages are held",
   CHECK(f.acks.utimes.empty());
   CHECK(f.recorder->lastStepUtime() == -1);
   f.forces(0, f.bridge);
+  CHECK(f.acks.utimes.empty());  // the truth is part of the record too
+  f.truth(0);
   REQUIRE(f.acks.utimes == std::vector<std::int64_t>{0});
   CHECK(f.recorder->lastStepUtime() == 0);
   // Any order within the step: the forces before the status.
   f.state(1);
+  f.truth(1);
   f.forces(1, f.bridge);
   f.command(1);
   CHECK(f.acks.utimes.size() == 1);
@@ -115,6 +127,7 @@ TEST_CASE("a step is acknowledged once, when all four of its messages are held",
 TEST_CASE("a forged message is recorded but never completes a step", "[recorder]") {
   Fixture f("forged");
   f.state(0);
+  f.truth(0);
   f.command(0);
   f.status(0);
   f.forces(0, f.rogue);  // signed with another key

@@ -102,6 +102,18 @@ case "$mode" in
     "$bin/tools/airtube-fly" --route "$route" --esc-chain --out "$work/inproc" --no-plots --quiet
     "$src/tools/compare-runs" "$work/inproc" "$work/a" --tol 1e-9 ||
       fail "lockstep differs from the in-process flight"
+    # With a navigation unit (its solution on STATE, the truth on TRUTH for the record), in a
+    # forecast headwind: the same flight as in one process, scored on the truth.
+    nav=(--nav-grade gnss-ins --wind-east -8 --forecast-wind-east -8 --gust-std 1)
+    fly --out "$work/nav" "${nav[@]}"
+    clean_flight "$work/nav"
+    [[ $(report "$work/nav" "['navigation']['grade']") == gnss-ins ]] || fail "no navigation grade"
+    python3 -c "import json,sys; n=json.load(open('$work/nav/report.json'))['navigation']; sys.exit(0 if 0.2 < n['position_error_m']['max'] < 6 else 1)" ||
+      fail "the navigation error seen: $(report "$work/nav" "['navigation']")"
+    "$bin/tools/airtube-fly" --route "$route" --esc-chain --out "$work/nav-inproc" --no-plots \
+      --quiet "${nav[@]}"
+    "$src/tools/compare-runs" "$work/nav-inproc" "$work/nav" --tol 1e-9 ||
+      fail "the navigated lockstep flight differs from the in-process one"
     ;;
   corruption)
     fly --out "$work/run" --corrupt-rate 0.02 --seed 3

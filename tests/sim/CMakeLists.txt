@@ -5,6 +5,7 @@ airtube_add_test(airtube_sim_tests
     test_model_comparison.cpp
     test_wind.cpp
     test_aero.cpp
+    test_navigation.cpp
   LIBS airtube_sim
 )
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -28,17 +29,22 @@ const route::RoutePlan& g_plan = g_core.plan();
 
 Flown flyRoute(const std::string& route_name, const std::string& plant_name, double tube_radius_m,
                const std::string& profile = "default", const sim::WindConfig& wind = {},
-               const route::SpeedPlanOptions& speed = {}) {
+               const route::SpeedPlanOptions& speed = {},
+               const std::function<void(fly::FlightOptions&)>& tweak = {}) {
   const std::string file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/" + route_name;
   const route::LocalRoute local = route::projectRoute(route::readRouteFile(file));
   const model::VehicleParams<double> params;
   control::MpcConfig config;
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = tube_radius_m;
+  Flown f;
+  if (tweak) tweak(f.ctx.options);
+  app::CoreConfig core_config;  // the core compensates the navigation unit's latency
+  core_config.nav.latency_s = sim::navErrorLevels(f.ctx.options.nav_grade).latency_s;
+  g_core.configure(core_config);
   g_core.powerOnReset();
   REQUIRE(g_core.loadRoute(route::makeRouteDescription(local, file, speed), config, 2.0, params) ==
           app::RouteLoad::kOk);
-  Flown f;
   f.ctx.route_name = local.spec.name;
   f.ctx.plant = plant_name;
   f.ctx.profile = profile;
@@ -240,4 +246,51 @@ TEST_CASE("drag off is the seed paper's model: no drag power, no tilt check in t
   CHECK(f.report.drag_energy_kwh == 0);
   CHECK(f.report.energy_kwh == f.report.induced_energy_kwh);
   CHECK(g_plan.limits().drag_per_mass_1pm == 0);
+}
+
+TEST_CASE("a GNSS/INS solution, 50 ms late: the short route holds the 10 m tube on the truth",
+          "[flight][nav]") {
+  sim::WindConfig wind;
+  wind.mean_east_mps = 10;
+  wind.gust_std_mps = 2;
+  wind.seed = 11;
+  route::SpeedPlanOptions forecast;
+  forecast.forecast_wind_east_mps = 10;
+  const Flown f = flyRoute("short_test.toml", "nonlinear", 10.0, "default", wind, forecast,
+                           [](fly::FlightOptions& o) { o.nav_grade = sim::NavGrade::kGnssIns; });
+  checkGoodFlight(f, {"A", "B"});
+  // The navigation error was there and was seen: about the grade's metre.
+  CHECK(f.report.nav_grade == "gnss-ins");
+  CHECK(f.report.nav_latency_s == 0.05);
+  CHECK(f.report.nav_position_error_max_m > 0.3);
+  CHECK(f.report.nav_position_error_max_m < 6.0);
+  CHECK(f.report.nav_rejected == 0);  // ordinary errors pass the gate
+}
+
+TEST_CASE("a 40 m jump of the solution is refused for its 0.3 s, a lasting one re-synced",
+          "[flight][nav]") {
+  const Flown clean = flyRoute("short_test.toml", "nonlinear", 10.0);
+  const Flown jump =
+      flyRoute("short_test.toml", "nonlinear", 10.0, "default", {}, {}, [](fly::FlightOptions& o) {
+        o.nav_jump_from_s = 60;
+        o.nav_jump_s = 0.3;
+        o.nav_jump_m = 40;
+      });
+  checkGoodFlight(jump, {"A", "B"});
+  CHECK(jump.report.nav_rejected == 3);
+  CHECK(jump.report.nav_resyncs == 0);
+  CHECK(jump.report.max_box_deviation_m < clean.report.max_box_deviation_m + 0.5);
+  // A jump that lasts 3 s: five periods are refused, then the flight computer takes the
+  // solution again (it cannot tell which is right). Believing itself 40 m out of the tube it
+  // flies back toward it; its QP then fails (the working set fills) and the failsafe ladder
+  // lands it: the mission is lost, the vehicle is not (README "Navigation").
+  const Flown lasting =
+      flyRoute("short_test.toml", "nonlinear", 10.0, "default", {}, {}, [](fly::FlightOptions& o) {
+        o.nav_jump_from_s = 60;
+        o.nav_jump_s = 3;
+        o.nav_jump_m = 40;
+      });
+  CHECK(lasting.report.nav_resyncs >= 1);
+  CHECK(lasting.log.disarmed);
+  CHECK(lasting.log.after_landing_max_height_m < 0.01);
 }

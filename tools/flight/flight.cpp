@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace airtube::fly {
 
@@ -50,9 +52,32 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
     }
     return Eigen::Vector4d(f[0], f[1], f[2], f[3]);
   };
+  // The navigation unit: the state the flight computer gets is its solution, valid latency_s
+  // before the step's time (the plant is advanced to that instant, sampled, then on to the
+  // step).
+  sim::NavigationUnit nav(options.nav_grade, options.nav_seed);
+  const double latency_s = nav.levels().latency_s;
+  if (latency_s > 0 && std::string(plant.name()) == "linear") {
+    throw std::invalid_argument(
+        "the linear plant steps whole periods: a navigation latency needs "
+        "the nonlinear plant");
+  }
+  log.nav_grade = sim::navGradeName(options.nav_grade);
+  log.nav_latency_s = latency_s;
+  sim::State nav_state = nav.measure(plant.state(), options.period_s);
+  sim::State nav_error = nav_state - plant.state();  // against the truth at its validity time
   auto advancePlant = [&](const Eigen::Vector4d& u) {
     if (options.wind.enabled()) plant.setWind(wind.next(options.period_s));
-    plant.advance(u, options.period_s);
+    if (latency_s > 0) {
+      plant.advance(u, options.period_s - latency_s);
+      nav_state = nav.measure(plant.state(), options.period_s);
+      nav_error = nav_state - plant.state();
+      plant.advance(u, latency_s);
+    } else {
+      plant.advance(u, options.period_s);
+      nav_state = nav.measure(plant.state(), options.period_s);
+      nav_error = nav_state - plant.state();
+    }
   };
   int k = 0;
   for (; k <= max_steps; ++k) {
@@ -70,12 +95,18 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
     const auto now_us = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(period_us);
     const bool gap = options.stale_from_s >= 0 && rec.t_s >= options.stale_from_s &&
                      rec.t_s < options.stale_from_s + options.stale_gap_s;
+    rec.nav_x = nav_state;
+    rec.nav_error = nav_error;
+    if (options.nav_jump_from_s >= 0 && rec.t_s >= options.nav_jump_from_s &&
+        rec.t_s < options.nav_jump_from_s + options.nav_jump_s) {
+      rec.nav_x(0) += options.nav_jump_m;  // the fault: the solution jumps east
+    }
     const auto t0 = std::chrono::steady_clock::now();
     bool have = false;
     if (gap) {
       have = core.onTick(now_us, cmd);
     } else {
-      have = core.onState(sampleOf(rec.x, k * period_us), now_us, cmd);
+      have = core.onState(sampleOf(rec.nav_x, k * period_us), now_us, cmd);
     }
     const auto t1 = std::chrono::steady_clock::now();
     if (core.finished() && !gap) {
@@ -114,7 +145,7 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
     const int after = static_cast<int>(std::ceil(options.after_landing_s / options.period_s));
     for (int j = 1; j <= after; ++j) {
       const auto now_us = static_cast<std::uint64_t>(k + j) * static_cast<std::uint64_t>(period_us);
-      if (core.onState(sampleOf(plant.state(), (k + j) * period_us), now_us, cmd)) {
+      if (core.onState(sampleOf(nav_state, (k + j) * period_us), now_us, cmd)) {
         applied = applyCommand(cmd, (k + j) * options.period_s);
       }
       advancePlant(applied);
@@ -124,6 +155,8 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
       log.after_landing_max_height_m = std::max(log.after_landing_max_height_m, p(2));
     }
   }
+  log.nav_rejected = core.navCounters().rejected;
+  log.nav_resyncs = core.navCounters().resyncs;
   log.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return log;

@@ -12,6 +12,7 @@
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/esc_model.hpp"
+#include "airtube/sim/navigation.hpp"
 #include "airtube/sim/plant.hpp"
 #include "airtube/sim/wind.hpp"
 
@@ -35,13 +36,24 @@ struct FlightOptions {
   /// Fault injection for studies and tests: from this mission time on, no state reaches the
   /// flight computer for stale_gap_s (its own clock still runs: the failsafe).
   double stale_from_s = -1, stale_gap_s = 0;
+  /// The navigation unit the flight computer reads (sim/navigation.hpp; truth by default) and
+  /// the seed of its errors. The core's CoreConfig::nav.latency_s should be its latency.
+  sim::NavGrade nav_grade = sim::NavGrade::kTruth;
+  std::uint64_t nav_seed = 7;
+  /// Fault injection: from this mission time on, for nav_jump_s, the solution is nav_jump_m
+  /// east of where the unit put it (a multipath jump).
+  double nav_jump_from_s = -1, nav_jump_s = 0, nav_jump_m = 0;
 };
 
 /// One control period: the state measured at t_s, the reference at t_s, the command applied
 /// from t_s to t_s + period, and what the controller reported.
 struct StepRecord {
   double t_s = 0;
-  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();  ///< the true state
+  /// What the flight computer was given: the navigation solution (latency_s old), with faults.
+  Eigen::Matrix<double, 12, 1> nav_x = Eigen::Matrix<double, 12, 1>::Zero();
+  /// The unit's own error: its solution minus the truth at the solution's time of validity.
+  Eigen::Matrix<double, 12, 1> nav_error = Eigen::Matrix<double, 12, 1>::Zero();
   Eigen::Vector3d ref_position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d ref_velocity_mps = Eigen::Vector3d::Zero();
   Eigen::Vector4d u_n = Eigen::Vector4d::Zero();  ///< forces applied over the period (N)
@@ -67,6 +79,10 @@ struct FlightLog {
   double wall_time_s = 0;
   /// After the disarm (FlightOptions::after_landing_s): the largest horizontal distance from
   /// where it was disarmed and the largest height (m). A vehicle that stays on the ground: 0.
+  std::string nav_grade = "truth";
+  double nav_latency_s = 0;
+  /// The flight computer's navigation filter: solutions replaced by its prediction, re-syncs.
+  std::int64_t nav_rejected = 0, nav_resyncs = 0;
   bool has_after_landing = false;
   double after_landing_max_distance_m = 0;
   double after_landing_max_height_m = 0;

@@ -141,6 +141,21 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   r.solve_us.p99 = percentile(solve_times, 0.99);
   r.solve_us.max = percentile(solve_times, 1.0);
   r.iterations_mean = solves > 0 ? double(iteration_sum) / solves : 0;
+  r.nav_grade = log.nav_grade;
+  r.nav_latency_s = log.nav_latency_s;
+  r.nav_rejected = log.nav_rejected;
+  r.nav_resyncs = log.nav_resyncs;
+  double nav_sq = 0;
+  for (const StepRecord& s : log.steps) {
+    const double e = s.nav_error.head<3>().norm();
+    nav_sq += e * e;
+    r.nav_position_error_max_m = std::max(r.nav_position_error_max_m, e);
+    r.nav_velocity_error_max_mps =
+        std::max(r.nav_velocity_error_max_mps, s.nav_error.segment<3>(3).cwiseAbs().maxCoeff());
+    r.nav_attitude_error_max_deg = std::max(
+        r.nav_attitude_error_max_deg, s.nav_error.segment<2>(6).cwiseAbs().maxCoeff() * kRadToDeg);
+  }
+  r.nav_position_error_rms_m = std::sqrt(nav_sq / static_cast<double>(log.steps.size()));
   r.has_after_landing = log.has_after_landing;
   r.after_landing_max_distance_m = log.after_landing_max_distance_m;
   r.after_landing_max_height_m = log.after_landing_max_height_m;
@@ -196,6 +211,14 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
                     {"max_tilt_deg", leg.max_tilt_deg}});
   }
   j["legs"] = legs;
+  j["navigation"] = {{"grade", r.nav_grade},
+                     {"latency_s", r.nav_latency_s},
+                     {"position_error_m",
+                      {{"max", r.nav_position_error_max_m}, {"rms", r.nav_position_error_rms_m}}},
+                     {"velocity_error_max_mps", r.nav_velocity_error_max_mps},
+                     {"attitude_error_max_deg", r.nav_attitude_error_max_deg},
+                     {"rejected_by_flight_computer", r.nav_rejected},
+                     {"resyncs", r.nav_resyncs}};
   j["solve_us"] = {{"median", r.solve_us.median}, {"p99", r.solve_us.p99}, {"max", r.solve_us.max}};
   j["qp_iterations"] = {
       {"mean", r.iterations_mean}, {"max", r.iterations_max}, {"cap", ctx.iteration_cap}};

@@ -63,6 +63,14 @@ struct FlightReport {
   /// False for a report from an LCM log: the record holds no airspeed (drag_energy_kwh null).
   bool drag_energy_known = true;
   std::vector<LegReport> legs;
+  /// The navigation error seen (the unit's solution against the truth at its time of validity;
+  /// the tube above is scored on the true state): position 3-D norm {max, rms}, velocity and
+  /// roll/pitch maxima, and what the flight computer's filter refused.
+  std::string nav_grade = "truth";
+  double nav_latency_s = 0;
+  double nav_position_error_max_m = 0, nav_position_error_rms_m = 0;
+  double nav_velocity_error_max_mps = 0, nav_attitude_error_max_deg = 0;
+  std::int64_t nav_rejected = 0, nav_resyncs = 0;
   Stats solve_us;
   double iterations_mean = 0;
   int iterations_max = 0;

@@ -114,9 +114,34 @@ int main(int argc, char** argv) {
                "e.g. the Cortex-M4F's)");
   route::SpeedPlanCli speed_options;
   route::addSpeedPlanOptions(app, speed_options);
+  std::string nav_grade = "truth";
+  app.add_option("--nav-grade", nav_grade,
+                 "the navigation unit the flight computer reads: truth, gnss-ins (SBAS GNSS + "
+                 "MEMS INS) or rtk (README \"Navigation\"); the core compensates its latency")
+      ->check(CLI::IsMember({"truth", "gnss-ins", "rtk"}))
+      ->capture_default_str();
+  app.add_option("--nav-seed", ctx.options.nav_seed, "seed of the navigation errors")
+      ->capture_default_str();
+  app.add_option("--nav-jump-from", ctx.options.nav_jump_from_s,
+                 "fault: from this mission time (s) the solution jumps east ...");
+  app.add_option("--nav-jump-s", ctx.options.nav_jump_s, "... for this long (s) ...")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--nav-jump-m", ctx.options.nav_jump_m, "... by this many metres");
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
+  ctx.options.nav_grade = sim::navGradeFromName(nav_grade);
+  if (plant_name == "linear" && sim::navErrorLevels(ctx.options.nav_grade).latency_s > 0) {
+    std::cerr << "airtube-fly: --nav-grade " << nav_grade
+              << " has a latency, which needs the nonlinear plant (--plant nonlinear)\n";
+    return 2;
+  }
+  {
+    app::CoreConfig core_config;
+    core_config.nav.latency_s = sim::navErrorLevels(ctx.options.nav_grade).latency_s;
+    g_core.configure(core_config);
+    g_core_float.configure(core_config);
+  }
   const route::SpeedPlanOptions speed = route::toSpeedPlan(speed_options, attitude_limit_deg);
   ctx.options.aero.airspeed_drag = speed.drag;
   ctx.options.aero.drag_area_m2 = speed.drag_area_m2;

@@ -19,6 +19,7 @@
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
+#include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 #include "flight.hpp"
 #include "flight_report.hpp"
@@ -79,7 +80,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   ctx.route_name = local.spec.name;
-  ctx.drag_energy_known = false;  // the record holds ground velocities, not the airspeed
   ctx.options.aero.airspeed_drag = speed_options.drag == "on";
   ctx.options.aero.drag_area_m2 = speed_options.speed.drag_area_m2;
   ctx.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
@@ -95,6 +95,7 @@ int main(int argc, char** argv) {
   std::map<std::int64_t, airtube::vehicle_state_t> states;
   std::map<std::int64_t, airtube::controller_status_t> statuses;
   std::map<std::int64_t, airtube::motor_forces_t> forces;
+  std::map<std::int64_t, airtube::truth_t> truths;  // the simulator's truth, when recorded
   // Wall-clock arrival at the logger of the first copy of each state and of its answer.
   std::map<std::int64_t, std::int64_t> state_heard_us, forces_heard_us;
   int failsafe_commands = 0;
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
           states.clear();
           statuses.clear();
           forces.clear();
+          truths.clear();
           state_heard_us.clear();
           forces_heard_us.clear();
         }
@@ -151,6 +153,13 @@ int main(int argc, char** argv) {
       } else {
         statuses.emplace(m.state_utime, m);
         if (m.failsafe) ++failsafe_commands;
+      }
+    } else if (ev->channel == ch.truth()) {
+      airtube::truth_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        truths.emplace(m.utime, m);
       }
     } else if (ev->channel == ch.motorForces()) {
       airtube::motor_forces_t m;
@@ -168,6 +177,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   fly::FlightLog flight;
+  // With the simulator's truth in the record the tube is scored on it, and the navigation
+  // error and the drag's work come from it; without (an older record) on the state the flight
+  // computer got.
+  const bool have_truth = !truths.empty();
+  const char* const kGradeNames[] = {"truth", "gnss-ins", "rtk"};
+  if (have_truth) {
+    const airtube::truth_t& t = truths.begin()->second;
+    flight.nav_grade = t.nav_grade >= 0 && t.nav_grade <= 2 ? kGradeNames[t.nav_grade] : "unknown";
+    flight.nav_latency_s = t.nav_latency_s;
+  } else {
+    flight.nav_grade = "not in the record";
+    ctx.drag_energy_known = false;
+  }
+  // The flight computer's navigation filter does not report its counts over LCM: unknown here.
+  flight.nav_rejected = -1;
+  flight.nav_resyncs = -1;
   Eigen::Vector4d last_u = Eigen::Vector4d::Zero();
   for (const auto& [utime, s] : states) {
     const auto st = statuses.find(utime);
@@ -179,6 +204,19 @@ int main(int argc, char** argv) {
       r.x(3 + i) = s.velocity_mps[i];
       r.x(6 + i) = s.euler_rad[i];
       r.x(9 + i) = s.body_rate_radps[i];
+    }
+    r.nav_x = r.x;
+    if (have_truth) {
+      const auto t = truths.find(utime);
+      if (t == truths.end()) continue;  // (counted among the log's gaps below)
+      for (int i = 0; i < 3; ++i) {
+        r.x(i) = t->second.position_m[i];
+        r.x(3 + i) = t->second.velocity_mps[i];
+        r.x(6 + i) = t->second.euler_rad[i];
+        r.x(9 + i) = t->second.body_rate_radps[i];
+      }
+      for (int i = 0; i < 12; ++i) r.nav_error(i) = t->second.nav_error[i];
+      r.drag_energy_j = t->second.drag_energy_j;
     }
     const route::ReferenceSample ref = g_plan.sample(r.t_s);
     r.ref_position_m = Eigen::Vector3d(ref.position_m.x, ref.position_m.y, ref.position_m.z);
@@ -227,6 +265,7 @@ int main(int argc, char** argv) {
       if (expected >= 0 && k > expected) log_gaps += k - expected;
       expected = k + 1;
       if (!st->second.landed && forces.find(utime) == forces.end()) ++log_gaps;
+      if (have_truth && truths.find(utime) == truths.end()) ++log_gaps;
       if (st->second.landed) expected = -1;  // the flight is over; later states are not steps
     }
   }

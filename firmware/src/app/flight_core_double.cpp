@@ -52,6 +52,8 @@ const char* toString(RouteLoad r) {
       return "the plan does not build";
     case RouteLoad::kSetupError:
       return "the controller does not set up";
+    case RouteLoad::kNavConfig:
+      return "the navigation filter's settings are out of range";
   }
   return "unknown";
 }

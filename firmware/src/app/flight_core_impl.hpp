@@ -30,6 +30,7 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
   if (plan_error_ != route::PlanError::kOk) return RouteLoad::kPlanError;
   setup_error_ = controller_.setup(params, mpc);
   if (setup_error_ != control::SetupError::kOk) return RouteLoad::kSetupError;
+  if (!nav_.setup(params, config_.nav)) return RouteLoad::kNavConfig;
   params_ = params;
   landing_tolerance_m_ = landing_tolerance_m > 0 ? landing_tolerance_m : 2.0;
   tube_half_m_ = mpc.tube_radius_m - params.vehicle_width_m / 2;
@@ -48,6 +49,7 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
 template <typename Scalar>
 void FlightCore<Scalar>::startFlight() {
   controller_.reset();
+  nav_.reset();
   commander_.reset();
   phase_ = Phase::kFlying;
   phase_since_s_ = last_t_s_;
@@ -140,6 +142,12 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
         enterRung(Rung::kDescent);
       }
     }
+  }
+  if (valid && phase_ == Phase::kFlying && !onGround(x)) {
+    // The navigation solution is latency_s old: moved on with the last command. The jump gate
+    // needs the MPC's own prediction, which exists only on the nominal rung (nav_filter.hpp).
+    x = nav_.compensate(x, last_.force_n, controller_.extraAcceleration());
+    if (rung_ == Rung::kNominal) x = nav_.gate(x, controller_.prediction());
   }
   step(x, t_s, valid, s.utime_us, out);
   last_ = out;

@@ -34,6 +34,7 @@ struct RecorderOptions {
   std::string prefix = kDefaultPrefix;
   std::string log_path;           ///< the LCM log written (replaced if it exists)
   bool expect_command = true;     ///< ESC_COMMAND is part of a step (false: PIL before it had it)
+  bool expect_truth = true;       ///< TRUTH (the simulator's true state) is part of a step
   bool acknowledge = true;        ///< publish RECORDER_ACK (false: a plain logger)
   double heartbeat_period_s = 1;  ///< wall time between the recorder's heartbeats
   bool quiet = false;
@@ -72,7 +73,7 @@ class FlightRecorder {
   std::string summary() const;
 
  private:
-  enum StepPart : std::uint8_t { kState = 1, kCommand = 2, kStatus = 4, kForces = 8 };
+  enum StepPart : std::uint8_t { kState = 1, kCommand = 2, kStatus = 4, kForces = 8, kTruth = 16 };
   void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   struct StepMessage {
     std::int64_t utime = 0;  ///< the step (the state's utime)

@@ -20,6 +20,7 @@ inline const char* kDefaultPrefix = "AIRTUBE_";
 struct Channels {
   std::string prefix = kDefaultPrefix;
   std::string state() const { return prefix + "STATE"; }                         // sim -> fc
+  std::string truth() const { return prefix + "TRUTH"; }                         // sim -> log
   std::string escCommand() const { return prefix + "ESC_COMMAND"; }              // fc -> bridge
   std::string motorForces() const { return prefix + "MOTOR_FORCES"; }            // bridge -> sim
   std::string escTelemetry() const { return prefix + "ESC_TELEMETRY"; }          // bridge -> fc

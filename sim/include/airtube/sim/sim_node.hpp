@@ -24,8 +24,10 @@
 #include "airtube/hil/lcm_translate.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "airtube/sim/navigation.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
 #include "airtube/sim/wind.hpp"
+#include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
 namespace airtube::sim {
@@ -53,6 +55,10 @@ struct SimOptions {
   bool record_expects_command = true;  ///< a step's record includes ESC_COMMAND
   WindConfig wind;
   AeroConfig aero;  ///< the vehicle's drag (airspeed drag on unless --drag off)
+  /// The navigation unit whose solution is published as the state (navigation.hpp); the truth
+  /// goes to the record only, on TRUTH.
+  NavGrade nav_grade = NavGrade::kTruth;
+  std::uint64_t nav_seed = 7;
   bool quiet = false;
 };
 
@@ -65,10 +71,12 @@ class SimulatorNode {
         bus_(lcm, key, airtube::link::SenderId::kSimulator),
         o_(o),
         plant_(params, PlantConfig{}),
-        wind_(o.wind) {
+        wind_(o.wind),
+        nav_(o.nav_grade, o.nav_seed) {
     plant_.setAero(o.aero);
     const airtube::hil::Channels ch{o.prefix};
     state_channel_ = ch.state();
+    truth_channel_ = ch.truth();
     heartbeat_channel_ = ch.heartbeat("SIM");
     lcm_.subscribe(ch.motorForces(), &SimulatorNode::onForces, this);
     lcm_.subscribe(ch.heartbeat("FC"), &SimulatorNode::onFcHeartbeat, this);
@@ -115,6 +123,8 @@ class SimulatorNode {
   int runFlight() {
     if (!waitForPeers()) return 3;
     plant_.reset(State::Zero(), 0.0);
+    nav_state_ = nav_.measure(plant_.state(), o_.period_s);
+    nav_error_ = nav_state_ - plant_.state();
     const auto wall_start = Clock::now();
     std::int64_t k = 0;
     const auto max_steps = static_cast<std::int64_t>(std::ceil(o_.max_time_s / o_.period_s));
@@ -131,8 +141,7 @@ class SimulatorNode {
         break;
       }
       if (fc_finished_) break;
-      if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
-      plant_.advance(forces_, o_.period_s);
+      advancePlant();
       if (o_.max_rate_hz > 0) {
         // Pace the lockstep (a slower study; the recorder needs no pacing).
         const auto due = wall_start + std::chrono::duration_cast<Clock::duration>(
@@ -200,8 +209,7 @@ class SimulatorNode {
         ++misses;
       }
       if (fc_finished_) break;
-      if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
-      plant_.advance(forces_, o_.period_s);
+      advancePlant();
     }
     const std::int64_t end_utime = airtube::hil::stepUtime(k, period_us_);
     const int result = fc_finished_ ? 0 : 4;
@@ -293,15 +301,44 @@ class SimulatorNode {
     return true;
   }
 
+  /// One period with the forces held: the wind, then the plant to the instant the navigation
+  /// solution of the next step is valid (latency_s before it), the solution, the rest.
+  void advancePlant() {
+    if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
+    const double latency_s = nav_.levels().latency_s;
+    if (latency_s > 0) plant_.advance(forces_, o_.period_s - latency_s);
+    if (latency_s <= 0) plant_.advance(forces_, o_.period_s);
+    nav_state_ = nav_.measure(plant_.state(), o_.period_s);
+    nav_error_ = nav_state_ - plant_.state();
+    if (latency_s > 0) plant_.advance(forces_, latency_s);
+  }
+
+  /// The step's state (the navigation solution), then its truth for the record. A repeat sends
+  /// the same two again.
   void publishState(std::int64_t utime) {
-    const State& x = plant_.state();
     airtube::vehicle_state_t m{};
     m.utime = utime;
     m.seq = state_seq_++;
     m.boot_id = boot_id_;  // the flight computer recognises a restart by it
-    airtube::hil::fillState(x, m);
-    m.on_ground = plant_.onGround();
+    airtube::hil::fillState(nav_state_, m);
+    m.on_ground = plant_.onGround();  // the skids' contact switch
     bus_.publish(state_channel_, m);
+    const State& x = plant_.state();
+    airtube::truth_t t{};
+    t.utime = utime;
+    t.seq = truth_seq_++;
+    for (int i = 0; i < 3; ++i) {
+      t.position_m[i] = x(i);
+      t.velocity_mps[i] = x(3 + i);
+      t.euler_rad[i] = x(6 + i);
+      t.body_rate_radps[i] = x(9 + i);
+      t.wind_mps[i] = plant_.wind()(i);
+    }
+    for (int i = 0; i < 12; ++i) t.nav_error[i] = nav_error_(i);
+    t.nav_latency_s = nav_.levels().latency_s;
+    t.nav_grade = static_cast<std::int8_t>(nav_.grade());
+    t.drag_energy_j = plant_.dragEnergyJ();
+    bus_.publish(truth_channel_, t);
   }
 
   void onForces(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -370,7 +407,10 @@ class SimulatorNode {
   SimOptions o_;
   NonlinearPlant plant_;
   Wind wind_;
-  std::string state_channel_, heartbeat_channel_;
+  NavigationUnit nav_;
+  State nav_state_ = State::Zero(), nav_error_ = State::Zero();
+  std::int64_t truth_seq_ = 0;
+  std::string state_channel_, truth_channel_, heartbeat_channel_;
   std::int64_t period_us_ = 100000, wanted_utime_ = -1;
   std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
   std::int64_t recorder_retries_ = 0;

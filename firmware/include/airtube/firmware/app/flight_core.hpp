@@ -19,6 +19,7 @@
 
 #include <cstdint>
 
+#include "airtube/firmware/app/nav_filter.hpp"
 #include "airtube/firmware/app/state_intake.hpp"
 #include "airtube/firmware/control/descent_controller.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
@@ -80,6 +81,7 @@ struct CoreConfig {
   int rearm_confirm_frames = 3;        ///< telemetry frames that must show an ESC unarmed
   int telemetry_every = 10;            ///< telemetry request cadence (steps); every step on doubt
   control::DescentConfig descent;
+  NavFilterConfig nav;  ///< latency compensation and jump gate of the navigation solution
 };
 
 /// What the core answers: the frames to send and why.
@@ -119,6 +121,7 @@ enum class RouteLoad : std::uint8_t {
   kLocked,      ///< refused: armed or airborne
   kPlanError,   ///< the plan does not build (see planError())
   kSetupError,  ///< the controller does not set up (see setupError())
+  kNavConfig,   ///< the navigation filter's settings (CoreConfig::nav) are out of range
 };
 const char* toString(RouteLoad r);
 
@@ -170,6 +173,8 @@ class FlightCore {
   /// The flight is over (disarmed), completed or not.
   bool finished() const { return phase_ == Phase::kDisarmed && flown_; }
   const CoreCounters& counters() const { return counters_; }
+  /// Navigation solutions replaced by the prediction, and re-syncs (nav_filter.hpp).
+  const NavFilterCounters& navCounters() const { return nav_.counters(); }
   const IntakeCounters& intakeCounters() const { return intake_.counters(); }
   IntakeVerdict lastVerdict() const { return last_verdict_; }
   const CoreCommand& lastCommand() const { return last_; }
@@ -212,6 +217,7 @@ class FlightCore {
   Rung rung_before_stale_ = Rung::kNominal;
   CoreCommand last_;
   CoreCounters counters_;
+  NavFilter nav_;
   IntakeVerdict last_verdict_ = IntakeVerdict::kAccepted;
   Eigen::Matrix<double, 12, 1> last_valid_x_ = Eigen::Matrix<double, 12, 1>::Zero();
   double last_valid_t_s_ = -1;          ///< mission time of the last valid state; -1: none

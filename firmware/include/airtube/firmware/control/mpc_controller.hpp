@@ -81,6 +81,15 @@ class MpcController {
   bool holding() const { return holding_; }
   /// Estimated acceleration disturbance (m/s^2, world frame).
   const Eigen::Vector3d& disturbance() const { return disturbance_; }
+  /// What the model adds to its linear dynamics now (m/s^2): the disturbance estimate and the
+  /// drag feed-forward of the first stage.
+  Eigen::Vector3d extraAcceleration() const { return disturbance_ + drag_feedforward_.col(0); }
+  /// The model's prediction of the next state (from the last state flown and the command
+  /// returned for it); null when there is none (no optimal solve since the last reset or
+  /// fallback).
+  const Eigen::Matrix<double, 12, 1>* prediction() const {
+    return have_prediction_ ? &predicted_next_ : nullptr;
+  }
   const MpcConfig& config() const { return config_; }
 
  private:
