@@ -7,6 +7,7 @@ add_library(airtube_sim STATIC
   src/aero.cpp
   src/plant.cpp
   src/navigation.cpp
+  src/motor_spread.cpp
   src/model_comparison.cpp
 )
 target_include_directories(airtube_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -85,9 +85,21 @@ app::CoreCommand stepLoop(app::FlightCore<double>& core, GroundPlant& plant, std
 
 app::FlightCore<double> g_core;
 
-void load(app::FlightCore<double>& core, const control::MpcConfig& c) {
+/// A core whose navigation jump gate never fires: the tests below move the plant's vehicle at
+/// once (a push the plant cannot produce), which the gate would refuse as a jump of the
+/// navigation solution (that is tested in test_nav_filter.cpp and the flight tests).
+app::CoreConfig withoutJumpGate() {
+  app::CoreConfig c;
+  c.nav.gate_position_m = 1e9;
+  c.nav.gate_velocity_mps = 1e9;
+  c.nav.gate_angle_rad = 1e9;
+  return c;
+}
+
+void load(app::FlightCore<double>& core, const control::MpcConfig& c,
+          const app::CoreConfig& core_config = {}) {
   core.powerOnReset();
-  core.configure(app::CoreConfig{});
+  core.configure(core_config);
   REQUIRE(core.loadRoute(threeStops(), c, 2.0) == app::RouteLoad::kOk);
 }
 
@@ -258,7 +270,7 @@ TEST_CASE("an ESC that reports unarmed is re-armed alone, after three frames", "
 
 TEST_CASE("ladder: a tiny iteration cap goes shifted plan, hold, descent, landed, disarmed",
           "[core][failsafe]") {
-  load(g_core, config(/*max_iterations=*/1));
+  load(g_core, config(/*max_iterations=*/1), withoutJumpGate());
   GroundPlant plant;
   std::int64_t k = flyTo(g_core, plant, 0, 400);  // cruising toward B
   REQUIRE(g_core.rung() == Rung::kNominal);
@@ -310,7 +322,7 @@ TEST_CASE("ladder: a tiny iteration cap goes shifted plan, hold, descent, landed
 
 TEST_CASE("ladder: a full working set falls back to the shifted plan, never to hover trim",
           "[core][failsafe]") {
-  load(g_core, config());
+  load(g_core, config(), withoutJumpGate());
   GroundPlant plant;
   std::int64_t k = flyTo(g_core, plant, 0, 400);
   // 300 m above the reference: every motor wants 0 N on most stages: more bounds than the

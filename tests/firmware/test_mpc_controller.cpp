@@ -87,6 +87,49 @@ TEMPLATE_TEST_CASE("the controller tracks the plan on its own linear model", "[c
   CHECK((x.head<3>() - Eigen::Vector3d(2000, 0, 0)).norm() < 0.5);  // landed at the stop
 }
 
+TEMPLATE_TEST_CASE(
+    "offset-free: constant force and torque offsets are estimated in full and leave "
+    "no steady error",
+    "[control][disturbance]", float, double) {
+  // The controller's own linear model plus what it does not know: 0.9 m/s^2 down (about 10 %
+  // more mass), 0.4 m/s^2 east, and 0.01 rad/s^2 of roll torque (motors of unequal thrust). The
+  // estimate must converge to the whole offset (not to a share of it), and the vehicle must
+  // hover on the reference: the input and attitude targets move with the estimate.
+  static control::MpcController<TestType> c;
+  const model::VehicleParams<double> params;
+  control::MpcConfig config;
+  config.tube_radius_m = 10;
+  REQUIRE(c.setup(params, config) == control::SetupError::kOk);
+  static route::RoutePlan plan;
+  route::RouteDescription d;
+  d.num_stops = 2;
+  d.stop[1] = {2000, 0, 0};
+  d.limits.settle_s = 60;  // a long hover above the first stop
+  REQUIRE(plan.build(d) == route::PlanError::kOk);
+  const auto lin = model::discretize(model::continuousLinearModel(params), 0.1,
+                                     model::Discretization::kForwardEuler);
+  const Eigen::Vector3d offset_mps2(0.4, 0, -0.9);
+  const double roll_torque_radps2 = 0.01;
+  // The hover above the first stop (the plan's settle time): the whole horizon inside it.
+  const double t_hold_s = plan.primitive(1).t_start_s;
+  REQUIRE(plan.primitive(1).kind == route::PrimitiveKind::kHold);
+  State x = State::Zero();
+  x(2) = 100;
+  for (int k = 0; k < 300; ++k) {
+    const control::ControlOutput out = c.step(x, t_hold_s + 10, plan);
+    REQUIRE_FALSE(out.fallback);
+    x = lin.a * x + lin.b * out.motor_force_n + lin.c;
+    x.segment<3>(3) += 0.1 * offset_mps2;
+    x(9) += 0.1 * roll_torque_radps2;
+  }
+  CHECK(c.disturbance()(2) == Approx(-0.9).margin(0.01));
+  CHECK(c.disturbance()(0) == Approx(0.4).margin(0.01));
+  // Steady: on the hover point within centimetres, and still.
+  CHECK(std::fabs(x(2) - 100) < 0.05);
+  CHECK(std::fabs(x(0)) < 0.05);
+  CHECK(x.segment<3>(3).norm() < 0.05);
+}
+
 TEST_CASE("bad state is rejected, the shifted plan flies on, and the controller holds",
           "[control]") {
   static control::MpcController<double> c;

@@ -6,6 +6,7 @@ airtube_add_test(airtube_sim_tests
     test_wind.cpp
     test_aero.cpp
     test_navigation.cpp
+    test_motor_spread.cpp
   LIBS airtube_sim
 )
 

@@ -57,6 +57,12 @@ add_test(NAME tools:wind_campaign_two_legs
                  --route ${PROJECT_SOURCE_DIR}/tools/routes/short_two_legs.toml --speeds 15
                  --directions 8 --out ${CMAKE_CURRENT_BINARY_DIR}/wind_campaign
                  --program $<TARGET_FILE:airtube-fly>)
+# The same winds on vehicles as built (mass, inertia, motor thrust and lag drawn per run).
+add_test(NAME tools:wind_campaign_spread
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign
+                 --route ${PROJECT_SOURCE_DIR}/tools/routes/short_two_legs.toml --speeds 15
+                 --directions 8 --spread --out ${CMAKE_CURRENT_BINARY_DIR}/wind_campaign_spread
+                 --program $<TARGET_FILE:airtube-fly>)
 endif()
 add_test(NAME tools:wind_campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign --help)
 # A state gap injected mid-flight: the in-process flight goes to the descent, lands, disarms.

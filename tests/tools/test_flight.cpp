@@ -30,13 +30,21 @@ const route::RoutePlan& g_plan = g_core.plan();
 Flown flyRoute(const std::string& route_name, const std::string& plant_name, double tube_radius_m,
                const std::string& profile = "default", const sim::WindConfig& wind = {},
                const route::SpeedPlanOptions& speed = {},
-               const std::function<void(fly::FlightOptions&)>& tweak = {}) {
+               const std::function<void(fly::FlightOptions&)>& tweak = {}, double mass_scale = 1.0,
+               double inertia_scale = 1.0,
+               double disturbance_gain = control::MpcConfig{}.disturbance_gain) {
   const std::string file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/" + route_name;
   const route::LocalRoute local = route::projectRoute(route::readRouteFile(file));
   const model::VehicleParams<double> params;
   control::MpcConfig config;
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = tube_radius_m;
+  config.disturbance_gain = disturbance_gain;
+  model::VehicleParams<double> plant_params = params;  // the vehicle as built
+  plant_params.mass_kg *= mass_scale;
+  plant_params.jxx_kgm2 *= inertia_scale;
+  plant_params.jyy_kgm2 *= inertia_scale;
+  plant_params.jzz_kgm2 *= inertia_scale;
   Flown f;
   if (tweak) tweak(f.ctx.options);
   app::CoreConfig core_config;  // the core compensates the navigation unit's latency
@@ -53,10 +61,10 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   f.ctx.options.aero.airspeed_drag = speed.drag;
   f.ctx.options.aero.drag_area_m2 = speed.drag_area_m2;
   if (plant_name == "linear") {
-    sim::LinearPlant plant(params, 0.1);
+    sim::LinearPlant plant(plant_params, 0.1);
     f.log = fly::runFlight(g_core, f.ctx.options, plant);
   } else {
-    sim::NonlinearPlant plant(params, sim::PlantConfig{});
+    sim::NonlinearPlant plant(plant_params, sim::PlantConfig{});
     f.log = fly::runFlight(g_core, f.ctx.options, plant);
   }
   f.report = fly::computeReport(f.log, g_plan, f.ctx);
@@ -229,11 +237,14 @@ TEST_CASE(
       flyRoute("headwind_test.toml", "nonlinear", 10.0, "default", headwind, old_plan);
   REQUIRE(old.report.legs.size() == 1);
   CHECK(old.report.legs[0].plan_peak_speed_mps == Approx(50));
-  // It cannot be flown inside both limits: past 30 deg, or out of the tube, or both.
+  // It rides the attitude limit (a soft bound in the QP) while it accelerates into the wind and
+  // lags its reference; the new plan keeps its margin and stays closer.
   const double old_tilt = std::max(old.report.max_roll_deg, old.report.max_pitch_deg);
-  INFO("old plan: max tilt " << old_tilt << " deg, " << old.report.tube_violation_steps
-                             << " steps out of the tube");
-  CHECK((old_tilt > 30.0 || old.report.tube_violation_steps > 0));
+  INFO("old plan: max tilt " << old_tilt << " deg, max deviation " << old.report.max_box_deviation_m
+                             << " m");
+  CHECK(old_tilt > 29.0);
+  CHECK(leg.max_tilt_deg < 25.5);
+  CHECK(old.report.max_box_deviation_m > f.report.max_box_deviation_m);
 }
 
 TEST_CASE("drag off is the seed paper's model: no drag power, no tilt check in the plan",
@@ -293,4 +304,24 @@ TEST_CASE("a 40 m jump of the solution is refused for its 0.3 s, a lasting one r
   CHECK(lasting.report.nav_resyncs >= 1);
   CHECK(lasting.log.disarmed);
   CHECK(lasting.log.after_landing_max_height_m < 0.01);
+}
+
+TEST_CASE("a heavier vehicle on unequal, slower motors: the offset-free estimator absorbs it",
+          "[flight][spread]") {
+  // 10 % more mass and 20 % more inertia than the controller assumes, thrust scales of 0.95 to
+  // 1.04 and an 80 ms lag on every motor.
+  auto spread = [](fly::FlightOptions& o) {
+    o.motors.thrust_scale << 0.95, 1.02, 1.04, 0.97;
+    o.motors.lag_s.setConstant(0.08);
+  };
+  const Flown with =
+      flyRoute("short_test.toml", "nonlinear", 10.0, "default", {}, {}, spread, 1.1, 1.2);
+  checkGoodFlight(with, {"A", "B"});
+  const Flown without =
+      flyRoute("short_test.toml", "nonlinear", 10.0, "default", {}, {}, spread, 1.1, 1.2, 0.0);
+  // Without the estimator the heavier vehicle rides metres low; with it, within a few metres at
+  // worst (the take-off, before the estimate has converged) and on the reference in cruise.
+  CHECK(with.report.max_box_deviation_m < 3.5);
+  CHECK(without.report.max_box_deviation_m > with.report.max_box_deviation_m + 2.0);
+  CHECK(without.report.max_below_reference_m > 4.0);
 }

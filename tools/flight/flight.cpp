@@ -66,7 +66,11 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
   log.nav_latency_s = latency_s;
   sim::State nav_state = nav.measure(plant.state(), options.period_s);
   sim::State nav_error = nav_state - plant.state();  // against the truth at its validity time
-  auto advancePlant = [&](const Eigen::Vector4d& u) {
+  // The motors as built (motor_spread.hpp): what the plant gets of the forces applied.
+  sim::MotorSpread motors(options.motors, model::VehicleParams<double>{});
+  auto advancePlant = [&](const Eigen::Vector4d& applied_n) {
+    const Eigen::Vector4d u =
+        options.motors.active() ? motors.apply(applied_n, options.period_s) : applied_n;
     if (options.wind.enabled()) plant.setWind(wind.next(options.period_s));
     if (latency_s > 0) {
       plant.advance(u, options.period_s - latency_s);

@@ -12,6 +12,7 @@
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/esc_model.hpp"
+#include "airtube/sim/motor_spread.hpp"
 #include "airtube/sim/navigation.hpp"
 #include "airtube/sim/plant.hpp"
 #include "airtube/sim/wind.hpp"
@@ -43,6 +44,8 @@ struct FlightOptions {
   /// Fault injection: from this mission time on, for nav_jump_s, the solution is nav_jump_m
   /// east of where the unit put it (a multipath jump).
   double nav_jump_from_s = -1, nav_jump_s = 0, nav_jump_m = 0;
+  /// The motors as built: per-motor thrust scale and lag between the forces and the plant.
+  sim::MotorSpreadConfig motors;
 };
 
 /// One control period: the state measured at t_s, the reference at t_s, the command applied

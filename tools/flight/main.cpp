@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
@@ -120,6 +121,10 @@ int main(int argc, char** argv) {
                  "MEMS INS) or rtk (README \"Navigation\"); the core compensates its latency")
       ->check(CLI::IsMember({"truth", "gnss-ins", "rtk"}))
       ->capture_default_str();
+  double nav_latency_ms = -1;
+  app.add_option("--nav-latency-ms", nav_latency_ms,
+                 "the latency the flight computer compensates (default: the grade's)")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_option("--nav-seed", ctx.options.nav_seed, "seed of the navigation errors")
       ->capture_default_str();
   app.add_option("--nav-jump-from", ctx.options.nav_jump_from_s,
@@ -127,10 +132,52 @@ int main(int argc, char** argv) {
   app.add_option("--nav-jump-s", ctx.options.nav_jump_s, "... for this long (s) ...")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--nav-jump-m", ctx.options.nav_jump_m, "... by this many metres");
+  // The vehicle as built against the one the controller assumes (README "Vehicle spread").
+  double plant_mass_scale = 1, plant_inertia_scale = 1;
+  double disturbance_gain = control::MpcConfig{}.disturbance_gain;
+  app.add_option("--disturbance-gain", disturbance_gain,
+                 "the offset-free estimator's gain a step (0 turns it off)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  std::vector<double> motor_scale, motor_lag_ms;
+  app.add_option("--plant-mass-scale", plant_mass_scale,
+                 "the plant's mass over the controller's (e.g. 1.1: 80 kg of unplanned payload)")
+      ->check(CLI::Range(0.7, 1.3))
+      ->capture_default_str();
+  app.add_option("--plant-inertia-scale", plant_inertia_scale,
+                 "the plant's moments of inertia over the controller's")
+      ->check(CLI::Range(0.5, 2.0))
+      ->capture_default_str();
+  app.add_option("--motor-scale", motor_scale,
+                 "four thrust scales, motors 1..4 (each in [0.5, 1.5]; e.g. 0.95,1,1.03,0.97)")
+      ->delimiter(',')
+      ->expected(4);
+  app.add_option("--motor-lag-ms", motor_lag_ms,
+                 "motor time constants in ms: one for all four, or four (each in [0, 1000])")
+      ->delimiter(',')
+      ->expected(1, 4);
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
   ctx.options.nav_grade = sim::navGradeFromName(nav_grade);
+  if (!motor_scale.empty()) {
+    for (int i = 0; i < 4; ++i) ctx.options.motors.thrust_scale(i) = motor_scale[i];
+  }
+  if (motor_lag_ms.size() == 1) motor_lag_ms.assign(4, motor_lag_ms[0]);
+  if (motor_lag_ms.size() == 2 || motor_lag_ms.size() == 3) {
+    std::cerr << "airtube-fly: --motor-lag-ms wants one value or four, got " << motor_lag_ms.size()
+              << "\n";
+    return 2;
+  }
+  for (std::size_t i = 0; i < motor_lag_ms.size(); ++i) {
+    ctx.options.motors.lag_s(static_cast<int>(i)) = motor_lag_ms[i] * 1e-3;
+  }
+  try {
+    ctx.options.motors.validate();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "airtube-fly: " << e.what() << "\n";
+    return 2;
+  }
   if (plant_name == "linear" && sim::navErrorLevels(ctx.options.nav_grade).latency_s > 0) {
     std::cerr << "airtube-fly: --nav-grade " << nav_grade
               << " has a latency, which needs the nonlinear plant (--plant nonlinear)\n";
@@ -138,7 +185,9 @@ int main(int argc, char** argv) {
   }
   {
     app::CoreConfig core_config;
-    core_config.nav.latency_s = sim::navErrorLevels(ctx.options.nav_grade).latency_s;
+    core_config.nav.latency_s = nav_latency_ms >= 0
+                                    ? nav_latency_ms * 1e-3
+                                    : sim::navErrorLevels(ctx.options.nav_grade).latency_s;
     g_core.configure(core_config);
     g_core_float.configure(core_config);
   }
@@ -157,9 +206,16 @@ int main(int argc, char** argv) {
   }
   const auto params = model::VehicleParams<double>::withInertia(
       inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
+  // The plant's vehicle: the controller's, with the spread asked for.
+  model::VehicleParams<double> plant_params = params;
+  plant_params.mass_kg *= plant_mass_scale;
+  plant_params.jxx_kgm2 *= plant_inertia_scale;
+  plant_params.jyy_kgm2 *= plant_inertia_scale;
+  plant_params.jzz_kgm2 *= plant_inertia_scale;
   control::MpcConfig config;
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
+  config.disturbance_gain = disturbance_gain;
   config.attitude_limit_deg = attitude_limit_deg;
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
   const app::RouteLoad load =
@@ -179,9 +235,9 @@ int main(int argc, char** argv) {
   const route::RoutePlan& g_plan = use_float ? g_core_float.plan() : g_core.plan();
   std::unique_ptr<sim::Plant> plant;
   if (plant_name == "linear") {
-    plant = std::make_unique<sim::LinearPlant>(params, ctx.options.period_s);
+    plant = std::make_unique<sim::LinearPlant>(plant_params, ctx.options.period_s);
   } else {
-    plant = std::make_unique<sim::NonlinearPlant>(params, sim::PlantConfig{});
+    plant = std::make_unique<sim::NonlinearPlant>(plant_params, sim::PlantConfig{});
   }
   if (out_dir.empty()) out_dir = "runs/" + local.spec.name + "-" + plant_name + "-" + profile;
 

@@ -47,6 +47,7 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
   if (config_.max_consecutive_fallbacks < 0) config_.max_consecutive_fallbacks = 0;
   params_ = params;
   hover_n_ = model::hoverForces(params);
+  inverse_mixer_ = model::inverseMixerMatrix(params);
 
   const auto lin = model::discretize(model::continuousLinearModel(params), config.ts_s,
                                      model::Discretization::kForwardEuler);
@@ -105,6 +106,7 @@ void MpcController<Scalar>::reset() {
   consecutive_fallbacks_ = 0;
   holding_ = false;
   disturbance_.setZero();
+  angular_disturbance_.setZero();
   have_prediction_ = false;
 }
 
@@ -194,10 +196,22 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
   }
   // Disturbance estimate from what the model predicted for this state (the command applied was
   // the one returned last step). Positions are absolute here; the model is translation-invariant.
+  // The prediction already holds the estimate, so its error is what the estimate misses: the
+  // estimate integrates it (a first-order filter of the whole disturbance, which converges to
+  // it; filtering the residual toward zero instead would settle at half of it).
   if (have_prediction_ && config_.disturbance_gain > 0) {
-    const Eigen::Vector3d error_mps2 =
+    const Eigen::Vector3d residual_mps2 =
         (x.segment<3>(3) - predicted_next_.segment<3>(3)) / config_.ts_s;
-    disturbance_ += config_.disturbance_gain * (error_mps2 - disturbance_);
+    disturbance_ += config_.disturbance_gain * residual_mps2;
+    // The same for the body rates: a torque the model does not know (motors of unequal thrust,
+    // a centre of mass off the middle), as an angular acceleration, ten times slower: at the
+    // full gain the noise of a navigation unit's rates came back as roll torque and the motors
+    // oscillated until the working set filled.
+    const Eigen::Vector3d residual_radps2 =
+        (x.segment<3>(model::kRateP) - predicted_next_.segment<3>(model::kRateP)) / config_.ts_s;
+    angular_disturbance_ += kAngularGainShare * config_.disturbance_gain * residual_radps2;
+    angular_disturbance_ = angular_disturbance_.cwiseMax(-kMaxAngularDisturbanceRadps2)
+                               .cwiseMin(kMaxAngularDisturbanceRadps2);
     disturbance_ =
         disturbance_.cwiseMax(-config_.disturbance_max_mps2).cwiseMin(config_.disturbance_max_mps2);
   }
@@ -212,7 +226,32 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
     for (int a = 0; a < 3; ++a) {
       qp_.c(3 + a, k) =
           Scalar(model_.c(3 + a) + config_.ts_s * (disturbance_(a) + drag_feedforward_(a, k)));
+      qp_.c(model::kRateP + a, k) =
+          Scalar(model_.c(model::kRateP + a) + config_.ts_s * angular_disturbance_(a));
     }
+  }
+  // Offset-free targets: the weights pull the inputs toward the thrust that cancels the
+  // vertical part of that extra acceleration and the attitude toward the tilt that cancels its
+  // horizontal part (the linear model: dv1 = g pitch, dv2 = -g roll), instead of toward level
+  // hover, so that a steady disturbance leaves no steady position error.
+  const MpcWeights& w = config_.weights;
+  const double g = params_.gravity_mps2;
+  // The torque that cancels the angular disturbance, shared by the motors through the mixer.
+  const Eigen::Vector3d trim_torque_nm(-params_.jxx_kgm2 * angular_disturbance_(0),
+                                       -params_.jyy_kgm2 * angular_disturbance_(1),
+                                       -params_.jzz_kgm2 * angular_disturbance_(2));
+  for (int k = 0; k < kHorizon; ++k) {
+    const Eigen::Vector3d extra = disturbance_ + drag_feedforward_.col(k);
+    if (w.r_on_deviation) {
+      const double thrust_n = 4 * hover_n_(0) - params_.mass_kg * extra(2);
+      const Eigen::Vector4d wrench(thrust_n, trim_torque_nm(0), trim_torque_nm(1),
+                                   trim_torque_nm(2));
+      const Eigen::Vector4d trim_n = inverse_mixer_ * wrench;
+      qp_.r_linear.col(k) = -Scalar(w.r_force) * trim_n.cast<Scalar>();
+    }
+    auto q = qp_.q_linear.col(k + 1);
+    q(model::kRoll) -= q_diag_(model::kRoll) * Scalar(extra(1) / g);
+    q(model::kPitch) -= q_diag_(model::kPitch) * Scalar(-extra(0) / g);
   }
   if (warm_) solver_.shiftWarmStart();
   solver::SolverSettings<Scalar> settings;
@@ -252,6 +291,7 @@ template <typename Scalar>
 void MpcController<Scalar>::predictNext(const State& x, const Eigen::Vector4d& u) {
   predicted_next_ = model_.a * x + model_.b * u + model_.c;
   predicted_next_.segment<3>(3) += config_.ts_s * (disturbance_ + drag_feedforward_.col(0));
+  predicted_next_.segment<3>(model::kRateP) += config_.ts_s * angular_disturbance_;
   have_prediction_ = true;
 }
 

@@ -110,6 +110,11 @@ class MpcController {
       Eigen::Matrix<double, 3, kHorizon + 1>::Zero();
   Eigen::Vector3d hold_point_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d disturbance_ = Eigen::Vector3d::Zero();
+  /// Estimated angular-acceleration disturbance (rad/s^2, body rates), clamped to this.
+  Eigen::Vector3d angular_disturbance_ = Eigen::Vector3d::Zero();
+  static constexpr double kMaxAngularDisturbanceRadps2 = 0.5;
+  static constexpr double kAngularGainShare = 0.1;  ///< of disturbance_gain: slower (below)
+  Eigen::Matrix4d inverse_mixer_ = Eigen::Matrix4d::Identity();
   /// Reference velocity of the window (m/s) and the drag feed-forward at it (m/s^2, per stage).
   Eigen::Matrix<double, 3, kHorizon + 1> ref_velocity_ =
       Eigen::Matrix<double, 3, kHorizon + 1>::Zero();

@@ -13,6 +13,7 @@ namespace airtube::route {
 /// The options as typed; toSpeedPlan() turns them into SpeedPlanOptions after parsing.
 struct SpeedPlanCli {
   std::string drag = "on";
+  bool no_tilt_check = false;
   SpeedPlanOptions speed;
 };
 
@@ -43,6 +44,9 @@ inline void addSpeedPlanOptions(CLI::App& app, SpeedPlanCli& o) {
                  "the speed plan keeps the tilt it needs this far below the attitude limit")
       ->check(CLI::Range(0.0, 20.0))
       ->capture_default_str();
+  app.add_flag("--no-tilt-check", o.no_tilt_check,
+               "plan at the cruise and climb limits only, as before the speed plan (for "
+               "comparison: the drag feed-forward stays)");
 }
 
 /// The options for the plan; `attitude_limit_deg` is the controller's (0: none, and then no
@@ -50,7 +54,7 @@ inline void addSpeedPlanOptions(CLI::App& app, SpeedPlanCli& o) {
 inline SpeedPlanOptions toSpeedPlan(const SpeedPlanCli& o, double attitude_limit_deg) {
   SpeedPlanOptions s = o.speed;
   s.drag = o.drag == "on";
-  s.tilt_limit_deg = attitude_limit_deg;
+  s.tilt_limit_deg = o.no_tilt_check ? 0 : attitude_limit_deg;
   return s;
 }
 
