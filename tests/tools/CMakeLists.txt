@@ -63,7 +63,12 @@ add_test(NAME tools:wind_campaign_spread
                  --route ${PROJECT_SOURCE_DIR}/tools/routes/short_two_legs.toml --speeds 15
                  --directions 8 --spread --out ${CMAKE_CURRENT_BINARY_DIR}/wind_campaign_spread
                  --program $<TARGET_FILE:airtube-fly>)
+# A Monte Carlo campaign on GNU parallel (tools/campaign): passes, replays run by run, repeats.
+add_test(NAME tools:campaign_parallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/campaign)
 endif()
+add_test(NAME tools:campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/campaign --help)
 add_test(NAME tools:wind_campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign --help)
 # A state gap injected mid-flight: the in-process flight goes to the descent, lands, disarms.
 add_test(NAME tools:fly_stale_gap_lands

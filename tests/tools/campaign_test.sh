@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# tools/campaign end to end: a 12-run dispersed campaign on GNU parallel passes and is
+# aggregated; any run flown again alone gives the same report (run i depends on the seed and i
+# alone); the same campaign again gives the same campaign.json; a bad file is refused with its
+# file, line and key.
+set -euo pipefail
+src="$1" work="$2"
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAILED: $*" >&2; exit 1; }
+file="$src/tools/campaigns/short_dispersed.toml"
+python3 "$src/tools/campaign" run "$file" --out "$work/a" --jobs 2 || fail "the campaign did not pass"
+python3 - "$work/a/campaign.json" <<'PY' || fail "campaign.json"
+import json, sys
+c = json.load(open(sys.argv[1]))
+s = c["summary"]
+assert s["runs"] == 12 and s["passed"] == 12, s
+assert len(c["runs"]) == 12
+assert s["max_box_deviation_m"]["max"] > 0
+# Some runs drew the navigation jump, some did not (probability 0.25).
+jumps = sum(1 for r in c["runs"] if "nav_jump" in r["params"])
+assert 0 < jumps < 12, jumps
+PY
+# Run 5 alone, into another folder: the same report as inside the campaign.
+python3 "$src/tools/campaign" one "$file" 5 --out "$work/alone"
+"$src/tools/compare-reports" "$work/a/run-00005" "$work/alone/run-00005" ||
+  fail "run 5 alone differs from run 5 in the campaign"
+# The whole campaign again (one job at a time): the same runs, the same figures.
+python3 "$src/tools/campaign" run "$file" --out "$work/b" --jobs 1 >/dev/null 2>&1 ||
+  fail "the second campaign did not pass"
+python3 - "$work/a/campaign.json" "$work/b/campaign.json" <<'PY' || fail "two campaigns differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for ra, rb in zip(a["runs"], b["runs"]):
+    assert ra["params"] == rb["params"], (ra["index"], ra["params"], rb["params"])
+    for key in ("max_box_deviation_m", "tube_violation_steps", "energy_kwh", "completed"):
+        assert ra[key] == rb[key], (ra["index"], key, ra[key], rb[key])
+PY
+# A bad campaign file: refused with file, line and key, exit 2.
+cat >"$work/bad.toml" <<'TOML'
+name = "bad"
+route = "tools/routes/short_test.toml"
+runs = 3
+
+[dispersions]
+wind_speed_mps = { dist = "uniform", min = 0, max = 99 }
+TOML
+set +e
+msg=$(python3 "$src/tools/campaign" run "$work/bad.toml" --out "$work/bad" 2>&1)
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "bad file: exit $rc, expected 2"
+[[ "$msg" == *"bad.toml:6: key 'dispersions.wind_speed_mps': must be in [0.0, 40.0], got 99"* ]] ||
+  fail "bad file message: $msg"
+echo "campaign: ok"
