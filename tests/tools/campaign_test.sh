@@ -8,7 +8,7 @@ src="$1" work="$2"
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAILED: $*" >&2; exit 1; }
 file="$src/tools/campaigns/short_dispersed.toml"
-python3 "$src/tools/campaign" run "$file" --out "$work/a" --jobs 2 || fail "the campaign did not pass"
+"$src/tools/campaign" run "$file" --out "$work/a" --jobs 2 || fail "the campaign did not pass"
 python3 - "$work/a/campaign.json" <<'PY' || fail "campaign.json"
 import json, sys
 c = json.load(open(sys.argv[1]))
@@ -20,12 +20,14 @@ assert s["max_box_deviation_m"]["max"] > 0
 jumps = sum(1 for r in c["runs"] if "nav_jump" in r["params"])
 assert 0 < jumps < 12, jumps
 PY
+# The plots of the distributions (matplotlib, installed by ./tools/setup).
+[[ -s "$work/a/distributions.png" && -s "$work/a/deviation_vs_wind.png" ]] || fail "no plots"
 # Run 5 alone, into another folder: the same report as inside the campaign.
-python3 "$src/tools/campaign" one "$file" 5 --out "$work/alone"
+"$src/tools/campaign" one "$file" 5 --out "$work/alone"
 "$src/tools/compare-reports" "$work/a/run-00005" "$work/alone/run-00005" ||
   fail "run 5 alone differs from run 5 in the campaign"
 # The whole campaign again (one job at a time): the same runs, the same figures.
-python3 "$src/tools/campaign" run "$file" --out "$work/b" --jobs 1 >/dev/null 2>&1 ||
+"$src/tools/campaign" run "$file" --out "$work/b" --jobs 1 >/dev/null 2>&1 ||
   fail "the second campaign did not pass"
 python3 - "$work/a/campaign.json" "$work/b/campaign.json" <<'PY' || fail "two campaigns differ"
 import json, sys
@@ -45,7 +47,7 @@ runs = 3
 wind_speed_mps = { dist = "uniform", min = 0, max = 99 }
 TOML
 set +e
-msg=$(python3 "$src/tools/campaign" run "$work/bad.toml" --out "$work/bad" 2>&1)
+msg=$("$src/tools/campaign" run "$work/bad.toml" --out "$work/bad" 2>&1)
 rc=$?
 set -e
 [[ $rc -eq 2 ]] || fail "bad file: exit $rc, expected 2"
