@@ -79,4 +79,14 @@ State NavigationUnit::measure(const State& truth, double dt_s) {
   return out;
 }
 
+State advanceAndMeasure(Plant& plant, NavigationUnit& unit, const Forces& forces_n, double period_s,
+                        State& error) {
+  const double latency_s = unit.levels().latency_s;
+  plant.advance(forces_n, latency_s > 0 ? period_s - latency_s : period_s);
+  const State solution = unit.measure(plant.state(), period_s);
+  error = solution - plant.state();
+  if (latency_s > 0) plant.advance(forces_n, latency_s);
+  return solution;
+}
+
 }  // namespace airtube::sim

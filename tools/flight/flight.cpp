@@ -72,16 +72,7 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
     const Eigen::Vector4d u =
         options.motors.active() ? motors.apply(applied_n, options.period_s) : applied_n;
     if (options.wind.enabled()) plant.setWind(wind.next(options.period_s));
-    if (latency_s > 0) {
-      plant.advance(u, options.period_s - latency_s);
-      nav_state = nav.measure(plant.state(), options.period_s);
-      nav_error = nav_state - plant.state();
-      plant.advance(u, latency_s);
-    } else {
-      plant.advance(u, options.period_s);
-      nav_state = nav.measure(plant.state(), options.period_s);
-      nav_error = nav_state - plant.state();
-    }
+    nav_state = sim::advanceAndMeasure(plant, nav, u, options.period_s, nav_error);
   };
   int k = 0;
   for (; k <= max_steps; ++k) {

@@ -27,6 +27,7 @@
 #include <string>
 
 #include "airtube/sim/nonlinear_dynamics.hpp"
+#include "airtube/sim/plant.hpp"
 
 namespace airtube::sim {
 
@@ -68,5 +69,11 @@ class NavigationUnit {
   State bias_std_ = State::Zero();   // stationary one-sigma of each bias
   State noise_std_ = State::Zero();  // one-sigma of each white noise
 };
+
+/// One period of `plant` with `forces_n` held, `unit` sampled latency_s before its end (the
+/// instant the next step's solution is valid): returns the solution, and in `error` the solution
+/// minus the truth at that instant. Both flight loops (in-process and the LCM simulator) use it.
+State advanceAndMeasure(Plant& plant, NavigationUnit& unit, const Forces& forces_n, double period_s,
+                        State& error);
 
 }  // namespace airtube::sim

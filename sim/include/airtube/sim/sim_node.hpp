@@ -305,12 +305,7 @@ class SimulatorNode {
   /// solution of the next step is valid (latency_s before it), the solution, the rest.
   void advancePlant() {
     if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
-    const double latency_s = nav_.levels().latency_s;
-    if (latency_s > 0) plant_.advance(forces_, o_.period_s - latency_s);
-    if (latency_s <= 0) plant_.advance(forces_, o_.period_s);
-    nav_state_ = nav_.measure(plant_.state(), o_.period_s);
-    nav_error_ = nav_state_ - plant_.state();
-    if (latency_s > 0) plant_.advance(forces_, latency_s);
+    nav_state_ = advanceAndMeasure(plant_, nav_, forces_, o_.period_s, nav_error_);
   }
 
   /// The step's state (the navigation solution), then its truth for the record. A repeat sends
