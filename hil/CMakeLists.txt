@@ -48,7 +48,7 @@ target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOUR
 airtube_strict_warnings(airtube-fc)
 airtube_light_optimisation(apps/airtube_fc.cpp)
 
-add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp)
+add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp apps/serial_port.cpp)
 target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route CLI11::CLI11)
 target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-hil)

@@ -40,7 +40,7 @@ if(NOT AIRTUBE_SANITIZE)
 endif()
 
 # The report of an LCM log (the same files as airtube-fly).
-add_executable(airtube-report report/airtube_report.cpp)
+add_executable(airtube-report report/airtube_report.cpp report/log_csv.cpp)
 target_link_libraries(airtube-report PRIVATE airtube_flight airtube_lcm_bus CLI11::CLI11)
 target_compile_definitions(airtube-report PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-report)

@@ -39,9 +39,24 @@ int main(int argc, char** argv) {
                "signal-loss cut happens even when nothing arrives");
   airtube::hil::SerialOptions serial;
   app.add_option("--serial", serial.endpoint,
-                 "processor in the loop: the firmware's UART at tcp:HOST:PORT (QEMU's -serial "
-                 "tcp server), or file:DIR for the emulator's bulk link (DIR/airtube-link.in and "
-                 ".out); the bridge then speaks for the flight computer on LCM");
+                 "processor in the loop: a serial device PATH[@BAUD] (a board's port, e.g. "
+                 "/dev/ttyACM0@921600; raw 8N1, default 115200 baud; reopened when it "
+                 "disappears and comes back), the firmware's UART at tcp:HOST:PORT (QEMU's "
+                 "-serial tcp server), or file:DIR for the emulator's bulk link "
+                 "(DIR/airtube-link.in and .out); the bridge then speaks for the flight computer "
+                 "on LCM");
+  app.add_flag("--rtscts", serial.rtscts,
+               "serial device: hardware flow control (RTS/CTS); default none");
+  app.add_option("--reconnect-timeout", serial.reconnect_timeout_s,
+                 "serial device: give up when a device that went away is not back within this "
+                 "many seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--connect-timeout", serial.connect_timeout_s,
+                 "serial mode: wait this long for the firmware's socket or a device that is not "
+                 "there yet")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--route", serial.route_file, "serial mode: the route sent to the firmware")
       ->check(CLI::ExistingFile);
   app.add_option("--profile", serial.profile, "serial mode: default or seed")
@@ -99,7 +114,11 @@ int main(int argc, char** argv) {
       link.sendTelemetry(utime, mask);
     };
     link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.processCommand(cmd); };
-    bridge.poll_ = [&]() { return link.poll(); };
+    bridge.poll_ = [&]() {
+      const bool ok = link.poll();
+      bridge.link_fd_ = link.waitDescriptor();  // a serial device reopened has a new one
+      return ok;
+    };
     bridge.link_fd_ = link.waitDescriptor();
     const int rc = bridge.run();
     link.printSummary();

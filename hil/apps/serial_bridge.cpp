@@ -93,6 +93,10 @@ SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Ch
 }
 
 SerialBridge::~SerialBridge() {
+  if (tty_link_) {  // the port owns the descriptor
+    port_.close();
+    fd_ = rx_fd_ = -1;
+  }
   if (rx_fd_ >= 0 && rx_fd_ != fd_) close(rx_fd_);
   if (notify_fd_ >= 0) close(notify_fd_);
   if (fd_ >= 0) close(fd_);
@@ -121,6 +125,35 @@ void SerialBridge::send(link::MessageId id, const std::uint8_t* payload, std::si
 void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
   std::size_t done = 0;
   const double deadline = nowS() + o_.send_timeout_s;
+  if (tty_link_) {
+    if (fd_ < 0) {
+      ++frames_lost_unplugged_;  // a lost state is asked for again by the simulator
+      return;
+    }
+    while (done < n) {
+      pollfd p{fd_, POLLOUT, 0};
+      const int left_ms = static_cast<int>((deadline - nowS()) * 1000);
+      if (left_ms <= 0 || ::poll(&p, 1, left_ms) <= 0) {
+        ++send_timeouts_;  // the line is slower than the frames (see the frame budget)
+        return;
+      }
+      if ((p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
+        unplugged("hung up while writing");
+        ++frames_lost_unplugged_;
+        return;
+      }
+      const ssize_t w = ::write(fd_, frame + done, n - done);
+      if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
+      if (w <= 0) {
+        unplugged(w < 0 ? std::strerror(errno) : "write returned 0");
+        ++frames_lost_unplugged_;
+        return;
+      }
+      done += static_cast<std::size_t>(w);
+      bytes_down_ += w;
+    }
+    return;
+  }
   if (file_link_) {
     // A regular file takes everything at once; a short write means the disk is full.
     while (done < n) {
@@ -130,6 +163,7 @@ void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
         return;
       }
       done += static_cast<std::size_t>(w);
+      bytes_down_ += w;
     }
     return;
   }
@@ -145,6 +179,7 @@ void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
     if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
     if (w <= 0) return;  // a broken link shows up in poll()
     done += static_cast<std::size_t>(w);
+    bytes_down_ += w;
   }
 }
 
@@ -175,12 +210,62 @@ bool SerialBridge::openFileLink(const std::string& dir) {
   return true;
 }
 
+bool SerialBridge::openTty(bool first) {
+  std::string error;
+  if (!port_.open(tty_spec_, error)) {
+    if (first || error != last_open_error_) {
+      last_open_error_ = error;
+      if (first) return false;
+      std::cerr << "airtube-hil: " << error << "\n";
+    }
+    return false;
+  }
+  last_open_error_.clear();
+  fd_ = rx_fd_ = port_.fd();
+  return true;
+}
+
+void SerialBridge::unplugged(const char* why) {
+  if (!tty_link_ || fd_ < 0) return;
+  port_.close();
+  fd_ = rx_fd_ = -1;
+  unplugged_since_s_ = nowS();
+  last_reopen_s_ = unplugged_since_s_;
+  std::cerr << "airtube-hil: the serial device " << tty_spec_.path << " went away (" << why
+            << "); trying to reopen it every 100 ms for up to " << o_.reconnect_timeout_s
+            << " s (the firmware's own clock keeps it safe meanwhile)\n";
+}
+
 bool SerialBridge::start() {
+  const bool tcp = o_.endpoint.rfind("tcp:", 0) == 0;
   if (o_.endpoint.rfind("file:", 0) == 0) {
     if (!openFileLink(o_.endpoint.substr(5))) return false;
-  } else {
+  } else if (tcp) {
     fd_ = connectTcp(o_.endpoint, o_.connect_timeout_s);
     rx_fd_ = fd_;
+  } else {
+    std::string error;
+    if (!parseSerialDevice(o_.endpoint, tty_spec_, error)) {
+      std::cerr << "airtube-hil: " << error << "\n";
+      return false;
+    }
+    tty_spec_.rtscts = o_.rtscts;
+    tty_link_ = true;
+    // A device that is not there yet may still be enumerating (a board just plugged in):
+    // wait for it up to the connect timeout; any other error is final at once.
+    const double give_up = nowS() + o_.connect_timeout_s;
+    while (!openTty(true)) {
+      const bool absent = ::access(tty_spec_.path.c_str(), F_OK) != 0;
+      if (!absent || nowS() >= give_up) {
+        std::cerr << "airtube-hil: cannot open the serial device: " << last_open_error_;
+        if (absent) std::cerr << " (waited " << o_.connect_timeout_s << " s for it)";
+        std::cerr << "\n";
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    std::fprintf(stderr, "airtube-hil: serial device %s open: %d baud 8N1, %s flow control\n",
+                 tty_spec_.path.c_str(), tty_spec_.baud, tty_spec_.rtscts ? "RTS/CTS" : "no");
   }
   if (fd_ == -2) {
     std::cerr << "airtube-hil: --serial wants tcp:HOST:PORT or file:DIR, got '" << o_.endpoint
@@ -220,6 +305,8 @@ bool SerialBridge::start() {
   commit.landing_tolerance_m = o_.landing_tolerance_m;
   commit.route_crc = link::routeCrc32(d, commit);
   route_crc_ = commit.route_crc;
+  route_ = d;
+  commit_ = commit;
   // Send the route until the firmware's CRC of what it received matches ours; the whole
   // hand-over has one deadline (a stream of unrelated bytes does not extend it).
   const double deadline = nowS() + o_.ack_timeout_s;
@@ -254,6 +341,32 @@ bool SerialBridge::start() {
 
 bool SerialBridge::poll() {
   std::uint8_t buf[4096];
+  if (tty_link_ && fd_ < 0) {
+    // Unplugged: reopen every 100 ms; the firmware flies on its own clock meanwhile (the
+    // failsafe ladder), and the simulator asks again for the step that was lost.
+    const double now = nowS();
+    if (now - unplugged_since_s_ > o_.reconnect_timeout_s) {
+      std::cerr << "airtube-hil: the serial device " << tty_spec_.path
+                << " did not come back within " << o_.reconnect_timeout_s << " s\n";
+      return false;
+    }
+    if (now - last_reopen_s_ < 0.1) return true;
+    last_reopen_s_ = now;
+    if (!openTty(false)) return true;
+    const double gone_s = nowS() - unplugged_since_s_;
+    longest_unplug_s_ = std::max(longest_unplug_s_, gone_s);
+    ++reconnects_;
+    unplugged_since_s_ = -1;
+    last_rx_s_ = nowS();
+    std::fprintf(stderr,
+                 "airtube-hil: the serial device %s is back after %.2f s (reconnect %lld); "
+                 "handing the route over again (a board that was reset needs it; one that kept "
+                 "flying refuses it as locked)\n",
+                 tty_spec_.path.c_str(), gone_s, static_cast<long long>(reconnects_));
+    handover_after_reconnect_ = true;
+    sendRoute(route_, commit_);
+    return true;
+  }
   if (file_link_) {
     std::uint8_t events[4096];
     while (::read(notify_fd_, events, sizeof events) > 0) {
@@ -264,6 +377,18 @@ bool SerialBridge::poll() {
     if (file_link_) {
       n = ::read(rx_fd_, buf, sizeof buf);
       if (n == 0 || (n < 0 && errno == EAGAIN)) break;  // nothing more yet
+    } else if (tty_link_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 0) <= 0) break;
+      n = ::read(fd_, buf, sizeof buf);
+      if (n < 0 && (errno == EAGAIN || errno == EINTR)) break;
+      if (n <= 0 || (p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
+        // The other end went away: a USB device unplugged or reset gives EIO, a pseudo
+        // terminal whose master closed gives EIO or a hang-up.
+        if (n > 0) bytes_up_ += n;
+        unplugged(n < 0 ? std::strerror(errno) : "hang-up");
+        return true;
+      }
     } else {
       pollfd p{fd_, POLLIN, 0};
       if (::poll(&p, 1, 0) <= 0) break;
@@ -273,12 +398,13 @@ bool SerialBridge::poll() {
     // are acknowledged (Nagle); acknowledging at once keeps a step from waiting 40 ms for the
     // delayed ACK.
     const int one = 1;
-    if (!file_link_) setsockopt(fd_, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
+    if (!file_link_ && !tty_link_) setsockopt(fd_, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
     if (n <= 0) {
       std::cerr << "airtube-hil: the serial link to the firmware closed\n";
       return false;
     }
     last_rx_s_ = nowS();
+    bytes_up_ += n;
     for (ssize_t i = 0; i < n; ++i) {
       if (!decoder_.push(buf[i], frame_)) continue;
       const link::AuthVerdict v = auth_.check(frame_, link::timestampFromUnixUs(wallUtime()));
@@ -378,6 +504,19 @@ void SerialBridge::handleFrame(const link::Frame& f) {
     case link::MessageId::kRouteAck: {
       link::RouteAckMsg ack;
       if (!ack.decode(f)) break;
+      if (handover_after_reconnect_) {
+        // After a reconnect: either the firmware kept its route (it is flying: locked), or it
+        // was reset and took the route again; either way the flight goes on.
+        handover_after_reconnect_ = false;
+        const bool again =
+            ack.result == link::RouteAckMsg::kAccepted && ack.route_crc == route_crc_;
+        const bool kept = ack.result == link::RouteAckMsg::kLocked;
+        std::fprintf(stderr, "airtube-hil: after the reconnect the firmware %s\n",
+                     again  ? "took the route again (it had been reset)"
+                     : kept ? "kept its route (locked: armed or airborne)"
+                            : "refused the route; the states it gets decide what it flies");
+        return;
+      }
       have_ack_ = true;
       ack_ok_ = ack.result == link::RouteAckMsg::kAccepted && ack.route_crc == route_crc_;
       ack_refused_ = ack.result != link::RouteAckMsg::kAccepted &&
@@ -555,6 +694,22 @@ void SerialBridge::printSummary() const {
                max_step_with_signing_ * o_.cycles_per_instruction / o_.cpu_hz / 0.1 * 100);
   std::fprintf(stderr, "airtube-hil: LCM (for the flight computer): %s\n",
                describeAuth(bus_).c_str());
+  // What the wire carried a step, against what the line carries in one control period.
+  const double down = states_sent_ > 0 ? double(bytes_down_) / double(states_sent_) : 0;
+  const double up = commands_ > 0 ? double(bytes_up_) / double(commands_) : 0;
+  std::fprintf(stderr, "airtube-hil: wire bytes: %lld down (%.1f a step), %lld up (%.1f a step)",
+               static_cast<long long>(bytes_down_), down, static_cast<long long>(bytes_up_), up);
+  if (tty_link_) {
+    const double budget = bytesPerSecond8N1(tty_spec_.baud) * 0.1;
+    std::fprintf(stderr,
+                 "; at %d baud 8N1 a 100 ms period carries %.0f bytes each way (%.0f %% used "
+                 "down, %.0f %% up); serial device %s: %lld reconnects, longest absence %.2f s, "
+                 "%lld frames lost while it was away",
+                 tty_spec_.baud, budget, 100 * down / budget, 100 * up / budget,
+                 tty_spec_.path.c_str(), static_cast<long long>(reconnects_), longest_unplug_s_,
+                 static_cast<long long>(frames_lost_unplugged_));
+  }
+  std::fprintf(stderr, "\n");
 }
 
 }  // namespace airtube::hil

@@ -17,14 +17,20 @@
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
+#include "serial_port.hpp"
 
 namespace airtube::hil {
 
 struct SerialOptions {
-  /// tcp:HOST:PORT (QEMU's UART as a TCP server, a byte per emulator round trip) or file:DIR
+  /// tcp:HOST:PORT (QEMU's UART as a TCP server, a byte per emulator round trip), file:DIR
   /// (the emulator's bulk link: DIR/airtube-link.in and DIR/airtube-link.out, made by the
-  /// launcher before QEMU starts; firmware/board/mps2_an500/emulator_link.hpp).
+  /// launcher before QEMU starts; firmware/board/mps2_an500/emulator_link.hpp), or a serial
+  /// device PATH[@BAUD] (a board on /dev/ttyACM0, a pseudo terminal; serial_port.hpp).
   std::string endpoint;
+  bool rtscts = false;  ///< serial device: hardware flow control (RTS/CTS)
+  /// Serial device: how long the bridge waits for a device that disappeared (a board reset, a
+  /// cable pulled) to come back before it gives up; it tries to reopen it every 100 ms.
+  double reconnect_timeout_s = 30;
   std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   std::string profile = "default";
   double tube_radius_m = NAN;
@@ -103,7 +109,23 @@ class SerialBridge {
   std::int64_t last_state_utime_sent_ = -1;
   std::uint8_t captured_[link::kMaxFrame] = {};  ///< a real signed frame, replayed as a forgery
   std::size_t captured_size_ = 0;
-  int fd_ = -1;         ///< bytes to the firmware (the socket, or the bulk link's in-file)
+  // A serial device: its spec, the open port, and the unplug/replug bookkeeping.
+  bool tty_link_ = false;
+  SerialDeviceSpec tty_spec_;
+  SerialPort port_;
+  double unplugged_since_s_ = -1;  ///< wall time the device went away (-1: connected)
+  double last_reopen_s_ = 0;
+  std::string last_open_error_;
+  std::int64_t reconnects_ = 0, frames_lost_unplugged_ = 0;
+  double longest_unplug_s_ = 0;
+  bool handover_after_reconnect_ = false;
+  route::RouteDescription route_;  ///< the route as handed over (again after a reconnect)
+  link::RouteCommitMsg commit_;
+  /// Bytes on the wire, for the frame budget per period (README, "Bench rig").
+  std::int64_t bytes_down_ = 0, bytes_up_ = 0;
+  bool openTty(bool first);
+  void unplugged(const char* why);
+  int fd_ = -1;         ///< bytes to the firmware (the socket, the bulk link's in-file, the tty)
   int rx_fd_ = -1;      ///< bytes from the firmware (the socket, or the out-file)
   int notify_fd_ = -1;  ///< bulk link: inotify on the out-file
   bool file_link_ = false;

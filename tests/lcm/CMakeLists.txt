@@ -42,13 +42,13 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
   # The image's own safety (pil:bay_route also refuses forged states and frames): stopped
   # states (its own timer), a simulator restart (over the UART link); and the second flight
   # computer, the Cortex-M4F image (needs the cortex-m4f preset).
-  foreach(mode pil_stale pil_sim_restart pil_m4f)
+  foreach(mode pil_stale pil_sim_restart pil_m4f pil_tty)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR})
     set_tests_properties(pil:${mode} PROPERTIES TIMEOUT 300)
     # The image's own clock against wall-clock gaps: alone.
-    if(mode STREQUAL "pil_stale")
+    if(mode STREQUAL "pil_stale" OR mode STREQUAL "pil_tty")
       set_tests_properties(pil:${mode} PROPERTIES RUN_SERIAL TRUE)
     endif()
   endforeach()

@@ -67,6 +67,39 @@ case "$mode" in
     steps=$(report "$work/run" "['steps']")
     [[ $steps -gt 1000 ]] || fail "only $steps steps"
     grep -q "0 DShot words with bad checksum" "$work/run/hil.log" || fail "bridge counters"
+    # The record as CSV: a file a channel, a column a field with its unit, every message of the
+    # log in it, and the forged ones marked by their signature verdict (exactly those the
+    # report refused).
+    "$bin/tools/airtube-report" "$work/run/flight.lcmlog" --csv "$work/csv" --key-file "$key" \
+      --prefix "$prefix" >"$work/csv.out" || fail "CSV export: $(cat "$work/csv.out")"
+    python3 - "$work/csv" "$prefix" "$steps" "$in_log" "$work/run/trajectory.csv" <<'PY' || fail "the CSV export"
+import csv, glob, os, sys
+d, prefix, steps, refused, traj = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+files = {os.path.basename(f)[len(prefix):-4]: f for f in glob.glob(f"{d}/{prefix}*.csv")}
+for ch in ("STATE", "TRUTH", "CONTROLLER_STATUS", "ESC_COMMAND", "MOTOR_FORCES", "ESC_TELEMETRY",
+           "HEARTBEAT_SIM", "HEARTBEAT_FC", "HEARTBEAT_HIL"):
+    assert ch in files, f"no {ch}.csv: {sorted(files)}"
+not_accepted = 0
+for ch, f in files.items():
+    rows = list(csv.reader(open(f)))
+    head, body = rows[0], rows[1:]
+    assert all("[" in h and h.endswith("]") for h in head if h != "auth_tag [hex]"), (ch, head)
+    assert all(len(r) == len(head) for r in body), f"{ch}: ragged rows"
+    not_accepted += sum(1 for r in body if r[-1] != "accepted")
+accepted_states = [r for r in csv.DictReader(open(files["STATE"])) if r["signature [verdict]"] == "accepted"]
+utimes = sorted({int(r["utime [us]"]) for r in accepted_states})
+assert len(utimes) >= steps, f"{len(utimes)} distinct states, {steps} steps"
+assert not_accepted == refused, f"{not_accepted} rows not accepted, the report refused {refused}"
+# The values are exact: every state's position is the one in the report's trajectory (the
+# report reads the same log; %.17g keeps every bit of a double).
+by_utime = {int(r["utime [us]"]): r for r in accepted_states}
+traj_rows = list(csv.DictReader(open(traj)))
+for t in traj_rows:
+    r = by_utime[round(float(t["t_s"]) * 1e6)]
+    for i, c in enumerate(("x_m", "y_m", "z_m")):
+        assert float(r[f"position_m_{i} [m]"]) == float(t[c]), (t["t_s"], c, r[f"position_m_{i} [m]"], t[c])
+print(f"CSV: {len(files)} channels, {len(utimes)} states, {not_accepted} forged rows marked")
+PY
     ;;
   loaded)
     # The bay route three times: on an idle machine, then with both cores saturated by
@@ -344,6 +377,61 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     steps=$(sed -n 's/^airtube-sim: \([0-9]*\) steps.*/\1/p' "$work/sim2.log")
     [[ ${steps:-0} -gt 1400 ]] || fail "the second flight was not flown: $(cat "$work/sim2.log" "$work/hil.log")"
     grep -q "landed" "$work/sim2.log" "$work/hil.log" || true
+    ;;
+  pil_tty)
+    # The bench rig: the flight computer on a serial device. The M7 image's UART (QEMU, a TCP
+    # server) is put on a pseudo terminal by socat, which stands for the USB cable; the bridge
+    # opens the pty with termios as it would /dev/ttyACM0. Mid-flight the cable is pulled for
+    # 1 s (socat killed: the pty disappears) and plugged back (a new socat: a new pty at the
+    # same path). The bridge reopens it, the image's own clock has kept the vehicle in its
+    # failsafe ladder meanwhile, and with the gap under the core's 2 s resume limit the route
+    # is flown on to the landing, in the tube.
+    command -v socat >/dev/null || fail "socat not installed (tools/setup installs it)"
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built"
+    port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+    "$src/tools/keygen" --slot "$key" "$work/key-slot.bin"
+    qemu-system-arm -M mps2-an500 -nographic -semihosting -monitor none -kernel "$image" \
+      -device loader,file="$work/key-slot.bin",addr=0x003FF000 \
+      -serial "tcp:127.0.0.1:$port,server=on,wait=on,nodelay=on" -icount shift=0,align=off,sleep=on \
+      >"$work/qemu.log" 2>&1 &
+    qemu=$!
+    tty="$work/ttyFC"
+    plug() {  # the cable: a pty at $tty joined to the image's UART
+      socat PTY,link="$tty",raw,echo=0 TCP:127.0.0.1:$port,nodelay,retry=50,interval=0.1 \
+        >>"$work/socat.log" 2>&1 &
+      cable=$!
+      for _ in $(seq 50); do [[ -e "$tty" ]] && break; sleep 0.1; done
+      [[ -e "$tty" ]] || fail "socat made no pty: $(cat "$work/socat.log")"
+    }
+    plug
+    fly --out "$work/run" --serial-device "$tty@921600" >"$work/fly.out" 2>&1 &
+    flight=$!
+    # Mid-flight (the UART moves a byte per emulator round trip: about 10 ms a step).
+    for _ in $(seq 300); do
+      grep -q "firmware ready" "$work/run/hil.log" 2>/dev/null && break; sleep 0.1
+    done
+    sleep 5
+    kill "$cable"; wait "$cable" 2>/dev/null || true
+    sleep 1
+    plug
+    rc=0; wait "$flight" || rc=$?
+    kill "$cable" 2>/dev/null || true
+    kill "$qemu" 2>/dev/null || true
+    wait "$qemu" 2>/dev/null || true
+    [[ $rc -eq 0 ]] || fail "the flight failed ($rc): $(cat "$work/fly.out" "$work/run/hil.log")"
+    clean_flight "$work/run"
+    grep -q "serial device $tty open: 921600 baud 8N1, no flow control" "$work/run/hil.log" ||
+      fail "not opened as a serial device: $(cat "$work/run/hil.log")"
+    grep -q "the serial device $tty went away" "$work/run/hil.log" ||
+      fail "the unplug was not seen: $(cat "$work/run/hil.log")"
+    gone=$(sed -n 's/.*is back after \([0-9.]*\) s.*/\1/p' "$work/run/hil.log" | head -1)
+    [[ -n "$gone" ]] || fail "no reconnect: $(cat "$work/run/hil.log")"
+    python3 -c "import sys; sys.exit(0 if 0.9 <= $gone < 2.0 else 1)" || fail "away for $gone s"
+    grep -q "after the reconnect the firmware kept its route" "$work/run/hil.log" ||
+      fail "the route hand-over after the reconnect: $(cat "$work/run/hil.log")"
+    grep -q "1 reconnects" "$work/run/hil.log" || fail "reconnect count: $(cat "$work/run/hil.log")"
+    grep -h "wire bytes\|went away\|is back\|own clock\|after the reconnect" "$work/run/hil.log"
     ;;
   insecure)
     # An explicit unsigned run: every program says so at start, and the report says so.

@@ -23,6 +23,7 @@
 #include "airtube/vehicle_state_t.hpp"
 #include "flight.hpp"
 #include "flight_report.hpp"
+#include "log_csv.hpp"
 
 namespace {
 
@@ -61,11 +62,49 @@ int main(int argc, char** argv) {
   app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
+  std::string csv_dir;
+  app.add_option("--csv", csv_dir,
+                 "instead of the report: every channel of the log as DIR/CHANNEL.csv (one column "
+                 "a field, units in the headers; with --key-file a column says each message's "
+                 "signature verdict)");
   route::SpeedPlanCli speed_options;
   route::addSpeedPlanOptions(app, speed_options);
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
+  if (!csv_dir.empty()) {
+    // The export needs no route; the key is optional (without it the rows are the raw record).
+    hil::LinkSecurity security;
+    if (!security_options.key_file.empty() &&
+        !hil::resolveLinkSecurity(security_options, "airtube-report", security)) {
+      return 2;
+    }
+    report::CsvExport result;
+    std::string error;
+    if (!report::exportLogCsv(log_path, csv_dir,
+                              security_options.key_file.empty() ? nullptr : &security.key,
+                              hil::Channels{prefix}, result, error)) {
+      std::cerr << "airtube-report: " << error << "\n";
+      return 2;
+    }
+    std::printf("airtube-report: %lld messages of %s as CSV in %s:\n",
+                static_cast<long long>(result.events), log_path.c_str(), csv_dir.c_str());
+    for (const report::CsvChannel& c : result.channels) {
+      if (c.file.empty()) {
+        std::printf("  %-40s skipped: %lld messages of a type airtube does not define\n",
+                    c.channel.c_str(), static_cast<long long>(c.skipped));
+        continue;
+      }
+      std::printf("  %-40s %-30s %7lld rows %4d columns", c.channel.c_str(), c.type.c_str(),
+                  static_cast<long long>(c.rows), c.columns);
+      if (c.undecodable > 0 || c.skipped > 0) {
+        std::printf(" (%lld undecodable, %lld of another type, left out)",
+                    static_cast<long long>(c.undecodable), static_cast<long long>(c.skipped));
+      }
+      std::printf("\n");
+    }
+    return 0;
+  }
   // With the key, the report believes only what the receivers would have acted on: a forged or
   // replayed message in the log is counted, never plotted.
   hil::LinkSecurity security;
