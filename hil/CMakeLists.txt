@@ -20,6 +20,42 @@ target_include_directories(airtube_lcmtypes SYSTEM INTERFACE ${AIRTUBE_LCM_GEN_D
 target_link_libraries(airtube_lcmtypes INTERFACE PkgConfig::LCM)
 add_dependencies(airtube_lcmtypes airtube_lcmtypes_gen)
 
+# --- the same types for Java: lcm-spy decodes our channels with them (tools/spy) -------------
+# lcm-gen -j writes airtube/*.java; javac against the packaged lcm.jar; one jar in the build tree.
+find_package(Java 11 COMPONENTS Development QUIET)
+find_file(AIRTUBE_LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
+if(Java_FOUND AND AIRTUBE_LCM_JAR)
+  set(AIRTUBE_LCM_JAVA_DIR ${CMAKE_CURRENT_BINARY_DIR}/lcmjava)
+  set(AIRTUBE_SPY_CHECK_DIR ${CMAKE_CURRENT_BINARY_DIR}/spycheck)
+  set(AIRTUBE_LCM_TYPES_JAR ${CMAKE_BINARY_DIR}/airtube_lcmtypes.jar)
+  set(AIRTUBE_SPY_CHECK_JAR ${CMAKE_BINARY_DIR}/airtube_spy_check.jar)
+  add_custom_command(
+    OUTPUT ${AIRTUBE_LCM_TYPES_JAR}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${AIRTUBE_LCM_JAVA_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${AIRTUBE_LCM_JAVA_DIR}/src ${AIRTUBE_LCM_JAVA_DIR}/classes
+    COMMAND lcm-gen -j --jpath ${AIRTUBE_LCM_JAVA_DIR}/src ${AIRTUBE_LCM_DEFS}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -encoding UTF-8 -cp ${AIRTUBE_LCM_JAR}
+            -d ${AIRTUBE_LCM_JAVA_DIR}/classes ${AIRTUBE_LCM_JAVA_DIR}/src/airtube/*.java
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${AIRTUBE_LCM_TYPES_JAR} -C ${AIRTUBE_LCM_JAVA_DIR}/classes .
+    DEPENDS ${AIRTUBE_LCM_DEFS}
+    COMMENT "lcm-gen -j + javac: airtube_lcmtypes.jar (the message types for lcm-spy)")
+  # The spy's test harness (tests/tools/spy/AirtubeSpyCheck.java): lists what lcm-spy decoded.
+  set(AIRTUBE_SPY_CHECK_SRC ${PROJECT_SOURCE_DIR}/tests/tools/spy/AirtubeSpyCheck.java)
+  add_custom_command(
+    OUTPUT ${AIRTUBE_SPY_CHECK_JAR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${AIRTUBE_SPY_CHECK_DIR}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -encoding UTF-8 -cp ${AIRTUBE_LCM_JAR}
+            -d ${AIRTUBE_SPY_CHECK_DIR} ${AIRTUBE_SPY_CHECK_SRC}
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${AIRTUBE_SPY_CHECK_JAR} -C ${AIRTUBE_SPY_CHECK_DIR} .
+    DEPENDS ${AIRTUBE_SPY_CHECK_SRC}
+    COMMENT "javac: airtube_spy_check.jar (lcm-spy's test harness)")
+  add_custom_target(airtube_lcmtypes_java ALL DEPENDS ${AIRTUBE_LCM_TYPES_JAR} ${AIRTUBE_SPY_CHECK_JAR})
+  set(AIRTUBE_HAVE_JAVA_TYPES ON PARENT_SCOPE)
+else()
+  message(STATUS "no JDK or /usr/share/java/lcm.jar: the Java message types for lcm-spy are not built "
+                 "(tools/setup installs default-jdk-headless and liblcm-java)")
+endif()
+
 # --- the ESC model (no LCM) ---------------------------------------------------------------------
 add_library(airtube_hil STATIC src/esc_model.cpp)
 target_include_directories(airtube_hil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -24,6 +24,17 @@ endforeach()
 foreach(program airtube-sim airtube-fc airtube-hil airtube-recorder airtube-report airtube-lcm-noise airtube-lcm-forge)
   add_test(NAME lcm:${program}_help COMMAND ${program} --help)
 endforeach()
+# A serial device that cannot be used is a clear error (the busy case is in pil:pil_tty).
+foreach(case "missing;/dev/airtube-no-such-tty;no such device \\(is the board plugged in"
+             "baud;/dev/null@12345;bad baud rate '12345' in '/dev/null@12345' \\(supported: 9600,"
+             "not_a_tty;/dev/null@921600;/dev/null: not a serial device")
+  list(GET case 0 name)
+  list(GET case 1 device)
+  list(GET case 2 expected)
+  add_test(NAME lcm:airtube-hil_serial_${name}
+           COMMAND airtube-hil --insecure --lcm-url memq:// --connect-timeout 0.2 --serial ${device})
+  set_tests_properties(lcm:airtube-hil_serial_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expected}")
+endforeach()
 # Without --key-file or --insecure the flight programs refuse to start, and say why.
 foreach(program airtube-sim airtube-fc airtube-hil)
   add_test(NAME lcm:${program}_needs_a_key COMMAND ${program} --lcm-url memq://)

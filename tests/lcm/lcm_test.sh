@@ -411,7 +411,11 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     for _ in $(seq 300); do
       grep -q "firmware ready" "$work/run/hil.log" 2>/dev/null && break; sleep 0.1
     done
-    sleep 5
+    # A second bridge on the same device is refused: the first holds it exclusively.
+    rc=0; "$bin/hil/airtube-hil" --insecure --lcm-url memq:// --serial "$tty" >"$work/second.log" 2>&1 || rc=$?
+    [[ $rc -ne 0 ]] && grep -q "$tty: busy (another program has it open)" "$work/second.log" ||
+      fail "a second bridge on the device: rc $rc, $(cat "$work/second.log")"
+    sleep 4
     kill "$cable"; wait "$cable" 2>/dev/null || true
     sleep 1
     plug

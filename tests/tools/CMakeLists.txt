@@ -77,3 +77,11 @@ add_test(NAME tools:fly_stale_gap_lands
                  -DROUTE=${PROJECT_SOURCE_DIR}/tools/routes/short_test.toml
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fly_stale
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fly_stale.cmake)
+
+# lcm-spy with our types (tools/spy): a short flight under Xvfb, every channel decoded, a
+# screenshot in the build tree (needs the Java types: a JDK and liblcm-java).
+if(AIRTUBE_HAVE_JAVA_TYPES AND NOT AIRTUBE_SANITIZE)
+  add_test(NAME tools:spy_decodes_channels
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(tools:spy_decodes_channels PROPERTIES TIMEOUT 120)
+endif()
