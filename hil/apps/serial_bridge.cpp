@@ -225,6 +225,13 @@ bool SerialBridge::openTty(bool first) {
   return true;
 }
 
+void SerialBridge::handOverAgain() {
+  handover_after_reconnect_ = true;
+  ++handover_attempts_;
+  handover_sent_s_ = nowS();
+  sendRoute(route_, commit_);
+}
+
 void SerialBridge::unplugged(const char* why) {
   if (!tty_link_ || fd_ < 0) return;
   port_.close();
@@ -363,9 +370,29 @@ bool SerialBridge::poll() {
                  "handing the route over again (a board that was reset needs it; one that kept "
                  "flying refuses it as locked)\n",
                  tty_spec_.path.c_str(), gone_s, static_cast<long long>(reconnects_));
-    handover_after_reconnect_ = true;
-    sendRoute(route_, commit_);
+    decoder_.dropPartialFrame();  // bytes of a frame cut by the unplug are not a frame
+    awaiting_board_ = true;
+    reconnected_s_ = nowS();
+    handover_attempts_ = 0;
+    handOverAgain();
     return true;
+  }
+  // An acknowledgement lost on a line just plugged in: the route again, a second a try.
+  if (handover_after_reconnect_ && nowS() - handover_sent_s_ > 1.0) {
+    if (handover_attempts_ < o_.route_attempts) {
+      handOverAgain();
+    } else {
+      handover_after_reconnect_ = false;
+      std::cerr << "airtube-hil: no answer to the route after the reconnect (" << handover_attempts_
+                << " transfers); the states it gets decide what it flies\n";
+    }
+  }
+  if (awaiting_board_ && nowS() - reconnected_s_ > kAwaitBoardS) {
+    awaiting_board_ = false;  // a board that only answers states: give it states
+    std::fprintf(stderr,
+                 "airtube-hil: the board said nothing within %.1f s of the reconnect; "
+                 "forwarding states again\n",
+                 kAwaitBoardS);
   }
   if (file_link_) {
     std::uint8_t events[4096];
@@ -408,7 +435,10 @@ bool SerialBridge::poll() {
     for (ssize_t i = 0; i < n; ++i) {
       if (!decoder_.push(buf[i], frame_)) continue;
       const link::AuthVerdict v = auth_.check(frame_, link::timestampFromUnixUs(wallUtime()));
-      if (v == link::AuthVerdict::kAccepted) handleFrame(frame_);  // else counted
+      if (v == link::AuthVerdict::kAccepted) {
+        awaiting_board_ = false;  // the board is up and speaking: states may go again
+        handleFrame(frame_);
+      }  // else counted
     }
   }
   static double last_beat = 0;
@@ -443,6 +473,10 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string& ch
       ++bad_payloads_;  // never sent down the wire: the firmware would refuse it anyway
       return;
     }
+  }
+  if (awaiting_board_) {
+    ++states_held_;  // the simulator asks again for it
+    return;
   }
   forged_before_state_ = forged_sent_;
   last_state_utime_sent_ = s.utime;
@@ -507,6 +541,11 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       if (handover_after_reconnect_) {
         // After a reconnect: either the firmware kept its route (it is flying: locked), or it
         // was reset and took the route again; either way the flight goes on.
+        if (ack.result == link::RouteAckMsg::kCrcMismatch &&
+            handover_attempts_ < o_.route_attempts) {
+          handOverAgain();  // a frame of it was lost on the fresh line
+          return;
+        }
         handover_after_reconnect_ = false;
         const bool again =
             ack.result == link::RouteAckMsg::kAccepted && ack.route_crc == route_crc_;
@@ -704,10 +743,11 @@ void SerialBridge::printSummary() const {
     std::fprintf(stderr,
                  "; at %d baud 8N1 a 100 ms period carries %.0f bytes each way (%.0f %% used "
                  "down, %.0f %% up); serial device %s: %lld reconnects, longest absence %.2f s, "
-                 "%lld frames lost while it was away",
+                 "%lld frames lost while it was away, %lld states held until it spoke",
                  tty_spec_.baud, budget, 100 * down / budget, 100 * up / budget,
                  tty_spec_.path.c_str(), static_cast<long long>(reconnects_), longest_unplug_s_,
-                 static_cast<long long>(frames_lost_unplugged_));
+                 static_cast<long long>(frames_lost_unplugged_),
+                 static_cast<long long>(states_held_));
   }
   std::fprintf(stderr, "\n");
 }

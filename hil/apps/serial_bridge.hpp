@@ -119,6 +119,15 @@ class SerialBridge {
   std::int64_t reconnects_ = 0, frames_lost_unplugged_ = 0;
   double longest_unplug_s_ = 0;
   bool handover_after_reconnect_ = false;
+  int handover_attempts_ = 0;
+  double handover_sent_s_ = 0;
+  void handOverAgain();
+  /// After a reconnect, states wait until the board has spoken (it is up and in step), at most
+  /// kAwaitBoardS: a state written into a board still booting would be lost.
+  bool awaiting_board_ = false;
+  double reconnected_s_ = 0;
+  std::int64_t states_held_ = 0;
+  static constexpr double kAwaitBoardS = 1.0;
   route::RouteDescription route_;  ///< the route as handed over (again after a reconnect)
   link::RouteCommitMsg commit_;
   /// Bytes on the wire, for the frame budget per period (README, "Bench rig").

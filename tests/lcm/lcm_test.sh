@@ -435,6 +435,11 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     grep -q "after the reconnect the firmware kept its route" "$work/run/hil.log" ||
       fail "the route hand-over after the reconnect: $(cat "$work/run/hil.log")"
     grep -q "1 reconnects" "$work/run/hil.log" || fail "reconnect count: $(cat "$work/run/hil.log")"
+    # The core's failsafe on the image's own clock: stale for 1 s, it had gone to the open-loop
+    # descent (its first words after the reconnect say so), and with the gap under 2 s it
+    # resumed the route (the flight above completed at both stops).
+    grep -q "the firmware's own clock: rung 4 (open-loop descent)" "$work/run/hil.log" ||
+      fail "the image's failsafe during the gap: $(cat "$work/run/hil.log")"
     grep -h "wire bytes\|went away\|is back\|own clock\|after the reconnect" "$work/run/hil.log"
     ;;
   insecure)

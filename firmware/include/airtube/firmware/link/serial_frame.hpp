@@ -89,6 +89,13 @@ class FrameDecoder {
   /// the frames once their tag is good, and a forged unsigned frame must not be able to move
   /// the window either. Unsigned links (an insecure run) keep the check.
   void setSequenceCheck(bool on) { check_sequence_ = on; }
+  /// Forget a frame begun before the line was broken (a device unplugged and reopened): its
+  /// first bytes and the next frame's would make one frame with a bad CRC, and the good one
+  /// would be lost with it.
+  void dropPartialFrame() {
+    stage_ = Stage::kWaitSync0;
+    filled_ = 0;
+  }
   /// Forget the sequence history (the other side restarted).
   void resetSequence() {
     have_seq_ = false;
