@@ -68,6 +68,14 @@ add_test(NAME tools:campaign_parallel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/campaign)
 endif()
+# The same tool on Slurm: a single-node cluster started by the test (root), a 20-run job array,
+# the report equal to GNU parallel's (skipped, exit 77, when not root).
+if(NOT AIRTUBE_SANITIZE)
+  add_test(NAME tools:campaign_slurm
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/campaign_slurm)
+  set_tests_properties(tools:campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
+endif()
 add_test(NAME tools:campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/campaign --help)
 add_test(NAME tools:wind_campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign --help)
 # A state gap injected mid-flight: the in-process flight goes to the descent, lands, disarms.
