@@ -45,3 +45,15 @@ target_link_libraries(airtube-report PRIVATE airtube_flight airtube_lcm_bus CLI1
 target_compile_definitions(airtube-report PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-report)
 airtube_light_optimisation(report/airtube_report.cpp)
+
+# The fleet's helpers (tools/fleet): routes and flights in one frame, and one log from many.
+add_executable(airtube-fleet-frame fleet_apps/fleet_frame.cpp)
+target_link_libraries(airtube-fleet-frame PRIVATE airtube_route CLI11::CLI11)
+target_include_directories(airtube-fleet-frame SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(airtube-fleet-frame PRIVATE ${GeographicLib_LIBRARIES})
+airtube_strict_warnings(airtube-fleet-frame)
+airtube_light_optimisation(fleet_apps/fleet_frame.cpp)
+add_executable(airtube-log-merge fleet_apps/log_merge.cpp)
+target_link_libraries(airtube-log-merge PRIVATE airtube_lcmtypes CLI11::CLI11)
+airtube_strict_warnings(airtube-log-merge)
+airtube_light_optimisation(fleet_apps/log_merge.cpp)

@@ -76,6 +76,19 @@ if(NOT AIRTUBE_SANITIZE)
                    ${CMAKE_CURRENT_BINARY_DIR}/campaign_slurm)
   set_tests_properties(tools:campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
+# The fleet (tools/fleet): the shipped fleet flown with every vehicle's programs spread over
+# three network namespaces joined by a bridge (root; skipped, exit 77, otherwise); a plan that
+# cannot be solved names the vehicles, the place and the time; a bad fleet file its line.
+if(NOT AIRTUBE_SANITIZE)
+  add_test(NAME tools:fleet_netns
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_netns_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/fleet_netns)
+  set_tests_properties(tools:fleet_netns PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+  add_test(NAME tools:fleet_plan_errors
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_plan_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/fleet_plan)
+endif()
+add_test(NAME tools:fleet_help COMMAND ${PROJECT_SOURCE_DIR}/tools/fleet --help)
 add_test(NAME tools:campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/campaign --help)
 add_test(NAME tools:wind_campaign_help COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/wind-campaign --help)
 # A state gap injected mid-flight: the in-process flight goes to the descent, lands, disarms.
