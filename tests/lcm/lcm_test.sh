@@ -25,6 +25,20 @@ clean_flight() {  # completed, no violation, no fallback
   [[ $(report "$1" "['loop_timing']['log_missing_steps']") == 0 ]] || fail "$1: the log lost steps"
 }
 
+# The M7 image in QEMU with its UART on a TCP server at a free $port (sets $qemu, its pid).
+# nodelay: the UART writes a byte at a time, and Nagle would hold each until an ACK.
+start_m7_on_uart() {
+  local image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+  [[ -f "$image" ]] || fail "$image not built"
+  port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  "$src/tools/keygen" --slot "$key" "$work/key-slot.bin"
+  qemu-system-arm -M mps2-an500 -nographic -semihosting -monitor none -kernel "$image" \
+    -device loader,file="$work/key-slot.bin",addr=0x003FF000 \
+    -serial "tcp:127.0.0.1:$port,server=on,wait=on,nodelay=on" -icount shift=0,align=off,sleep=on \
+    >"$work/qemu.log" 2>&1 &
+  qemu=$!
+}
+
 case "$mode" in
   lockstep)
     # A rogue publisher mid-flight sends every hostile kind (forged states ahead and elsewhere,
@@ -348,15 +362,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # Processor in the loop over the emulated UART (the byte-at-a-time link a board has): the
     # simulator dies mid-flight and a new one starts; the image sees the new run id in the
     # states and flies again from the start to the landing.
-    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
-    [[ -f "$image" ]] || fail "$image not built"
-    port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-    "$src/tools/keygen" --slot "$key" "$work/key-slot.bin"
-    qemu-system-arm -M mps2-an500 -nographic -semihosting -monitor none -kernel "$image" \
-      -device loader,file="$work/key-slot.bin",addr=0x003FF000 \
-      -serial "tcp:127.0.0.1:$port,server=on,wait=on" -icount shift=0,align=off,sleep=on \
-      >"$work/qemu.log" 2>&1 &
-    qemu=$!
+    start_m7_on_uart
     "$bin/hil/airtube-hil" --prefix "$prefix" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
       --route "$route" --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
@@ -387,15 +393,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # failsafe ladder meanwhile, and with the gap under the core's 2 s resume limit the route
     # is flown on to the landing, in the tube.
     command -v socat >/dev/null || fail "socat not installed (tools/setup installs it)"
-    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
-    [[ -f "$image" ]] || fail "$image not built"
-    port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-    "$src/tools/keygen" --slot "$key" "$work/key-slot.bin"
-    qemu-system-arm -M mps2-an500 -nographic -semihosting -monitor none -kernel "$image" \
-      -device loader,file="$work/key-slot.bin",addr=0x003FF000 \
-      -serial "tcp:127.0.0.1:$port,server=on,wait=on,nodelay=on" -icount shift=0,align=off,sleep=on \
-      >"$work/qemu.log" 2>&1 &
-    qemu=$!
+    start_m7_on_uart
     tty="$work/ttyFC"
     plug() {  # the cable: a pty at $tty joined to the image's UART
       socat PTY,link="$tty",raw,echo=0 TCP:127.0.0.1:$port,nodelay,retry=50,interval=0.1 \

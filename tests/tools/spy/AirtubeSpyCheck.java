@@ -94,6 +94,26 @@ public final class AirtubeSpyCheck {
       }
     });
     Thread.sleep(2000);  // the viewer draws the next messages
+    // A detailed chart of one field (what a click on its sparkline opens): the chart library
+    // (jchart2d) must load and draw on this Java.
+    final String[] chartResult = {"no sparkline to chart"};
+    SwingUtilities.invokeAndWait(() -> {
+      for (ChannelData cd : spy[0].channelList) {
+        if (!cd.name.equals(viewName) || cd.viewer == null) continue;
+        for (ObjectPanel.SparklineData sp : cd.viewer.visibleSparklines) {
+          if (!sp.name.contains("position_m[2]")) continue;
+          try {
+            cd.viewer.displayDetailedChart(sp, false, false);
+            chartResult[0] = "chart of " + sp.name + " open";
+          } catch (Throwable t) {
+            chartResult[0] = "CHART FAILED for " + sp.name + ": " + t;
+          }
+        }
+      }
+    });
+    System.out.println(chartResult[0]);
+    if (!chartResult[0].startsWith("chart of")) ++failures[0];
+    Thread.sleep(2000);  // the chart fills with the next messages
     SwingUtilities.invokeAndWait(() -> {
       for (ChannelData cd : spy[0].channelList) {
         int before = errorsListening.getOrDefault(cd.name, 0);
