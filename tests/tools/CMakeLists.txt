@@ -74,7 +74,7 @@ if(NOT AIRTUBE_SANITIZE)
   add_test(NAME tools:campaign_slurm
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm_test.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/campaign_slurm)
-  set_tests_properties(tools:campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
+  set_tests_properties(tools:campaign_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 endif()
 # The fleet (tools/fleet): the shipped fleet flown with every vehicle's programs spread over
 # three network namespaces joined by a bridge (root; skipped, exit 77, otherwise); a plan that

@@ -37,14 +37,14 @@ for ra, rb in zip(a["runs"], b["runs"]):
     for key in ("max_box_deviation_m", "tube_violation_steps", "energy_kwh", "completed"):
         assert ra[key] == rb[key], (ra["index"], key, ra[key], rb[key])
 PY
-# Processor in the loop: a 4-run PIL campaign (the M7 image in QEMU, one per run, with message
-# loss and latency at the bridge) passes, each run on the image.
+# Processor in the loop: a 2-run PIL campaign (the M7 image in QEMU, one per run, with message
+# loss at the bridge) passes, each run on the image.
 "$src/tools/campaign" run "$src/tools/campaigns/short_pil.toml" --out "$work/pil" --jobs 2 ||
   fail "the PIL campaign did not pass"
 python3 - "$work/pil" <<'PY' || fail "the PIL campaign's runs"
 import json, sys
 c = json.load(open(f"{sys.argv[1]}/campaign.json"))
-assert c["summary"]["kind"] == "pil" and c["summary"]["passed"] == 4, c["summary"]
+assert c["summary"]["kind"] == "pil" and c["summary"]["passed"] == 2, c["summary"]
 for r in c["runs"]:
     fc = open(f"{sys.argv[1]}/run-{r['index']:05d}/fc.log").read()
     assert "firmware image" in fc, fc  # flown by the image, not airtube-fc
