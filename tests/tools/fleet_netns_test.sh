@@ -84,4 +84,14 @@ assert r["run"]["netns"] == names, r["run"]
 print(f"across namespaces: 10 vehicles completed, closest {r['separation']['flown_min_distance']['distance_m']:.1f} m, "
       f"fleet log {r['run']['fleet_log_events']} events")
 PY
+# The one fleet log holds every vehicle's record: a vehicle's report made from it (its prefix
+# and key) is the report made from its own record, in every field but the wall clock.
+read -r v3_route east north < <(python3 -c "
+import json; p = json.load(open('$work/fleet/plan.json'))
+print([v['route_file'] for v in p['vehicles'] if v['id'] == 'V3'][0], p['wind']['wind_east_mps'], p['wind']['wind_north_mps'])")
+"$src/build/tools/airtube-report" "$work/fleet/fleet.lcmlog" --prefix FLEET_V3_ --route "$v3_route" \
+  --key-file "$work/fleet/V3/link.key" --forecast-wind-east "$east" --forecast-wind-north "$north" --no-plots \
+  --out "$work/v3-from-fleet-log" >"$work/v3.out" 2>&1 || fail "report from the fleet log: $(cat "$work/v3.out")"
+"$src/tools/compare-reports" "$work/fleet/V3" "$work/v3-from-fleet-log" ||
+  fail "V3's report from the fleet log differs from its own"
 echo "fleet across namespaces: ok"
