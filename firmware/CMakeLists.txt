@@ -3,6 +3,7 @@ add_library(airtube_firmware STATIC
   src/model/linear_model.cpp
   src/solver/flight_solver_instances.cpp
   src/route/route_plan.cpp
+  src/route/path_frame.cpp
   src/esc/dshot.cpp
   src/esc/esc_commander.cpp
   src/crypto/sha256.cpp

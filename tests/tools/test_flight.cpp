@@ -156,6 +156,31 @@ TEST_CASE("the report's numbers agree with the recorded trajectory", "[flight][r
   CHECK(r.solve_us.median <= r.solve_us.p99);
   CHECK(r.solve_us.p99 <= r.solve_us.max);
   CHECK(r.iterations_max >= r.iterations_mean);
+  // The path frame: lateral and vertical are the two components of the distance across the
+  // path, so neither exceeds the largest distance from it; a vehicle inside its box is at most
+  // the box's 3-D diagonal behind its reference along the path.
+  CHECK(r.path_lateral_max_m <= r.max_path_distance_m + 1e-9);
+  CHECK(r.path_vertical_max_m <= r.max_path_distance_m + 1e-9);
+  CHECK(r.path_lateral_max_m > 0);
+  CHECK(r.path_lateral_rms_m <= r.path_lateral_max_m);
+  CHECK(r.path_vertical_rms_m <= r.path_vertical_max_m);
+  CHECK(r.along_track_lag_max_m <= std::sqrt(3.0) * r.max_box_deviation_m + 1e-6);
+  // Comfort, against the recorded velocities: the peak acceleration of any two airborne steps
+  // in a row, and its parts no larger than it.
+  double accel_peak = 0;
+  for (std::size_t i = 0; i + 1 < f.log.steps.size(); ++i) {
+    const auto& s0 = f.log.steps[i];
+    const auto& s1 = f.log.steps[i + 1];
+    if (s0.x(2) > 0.3 && s1.x(2) > 0.3) {
+      accel_peak = std::max(accel_peak, (s1.x.segment<3>(3) - s0.x.segment<3>(3)).norm() / 0.1);
+    }
+  }
+  CHECK(r.accel_peak_mps2 == Approx(accel_peak));
+  CHECK(r.longitudinal_accel_peak_mps2 <= r.accel_peak_mps2 + 1e-12);
+  CHECK(r.vertical_accel_peak_mps2 <= r.accel_peak_mps2 + 1e-12);
+  CHECK(r.accel_rms_mps2 <= r.accel_peak_mps2);
+  CHECK(r.jerk_rms_mps3 <= r.jerk_peak_mps3);
+  CHECK(r.jerk_peak_mps3 > 0);
 }
 
 TEST_CASE("the run folder holds the report fields and one CSV row a step", "[flight][report]") {
@@ -167,13 +192,31 @@ TEST_CASE("the run folder holds the report fields and one CSV row a step", "[fli
   REQUIRE(in);
   nlohmann::json j;
   in >> j;
-  for (const char* key :
-       {"route", "plant", "profile", "completed", "steps", "flight_time_s", "distance_flown_m",
-        "stops_reached", "max_box_deviation_m", "max_path_distance_m", "tube_violation_steps",
-        "max_roll_deg", "max_pitch_deg", "input_cost", "energy_kwh", "solve_us", "qp_iterations",
-        "fallbacks", "deadline_misses"}) {
+  for (const char* key : {"route",
+                          "plant",
+                          "profile",
+                          "completed",
+                          "steps",
+                          "flight_time_s",
+                          "distance_flown_m",
+                          "stops_reached",
+                          "max_box_deviation_m",
+                          "max_path_distance_m",
+                          "tube_violation_steps",
+                          "max_roll_deg",
+                          "max_pitch_deg",
+                          "input_cost",
+                          "energy_kwh",
+                          "solve_us",
+                          "qp_iterations",
+                          "fallbacks",
+                          "deadline_misses",
+                          "path_frame",
+                          "comfort"}) {
     CHECK(j.contains(key));
   }
+  CHECK(j["path_frame"].contains("lateral_max_m"));
+  CHECK(j["comfort"].contains("jerk_peak_mps3"));
   CHECK(j["solve_us"].contains("median"));
   CHECK(j["solve_us"].contains("p99"));
   CHECK(j["qp_iterations"].contains("mean"));

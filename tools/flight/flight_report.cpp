@@ -8,6 +8,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include "airtube/firmware/route/path_frame.hpp"
 
 namespace airtube::fly {
 namespace {
@@ -72,6 +73,10 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
     if (l < legs)
       r.legs[l].plan_peak_speed_mps = std::max(r.legs[l].plan_peak_speed_mps, prim.v_peak_mps);
   }
+  double lateral_sq = 0, vertical_sq = 0, accel_sq = 0, jerk_sq = 0;
+  long path_steps = 0, accel_steps = 0, jerk_steps = 0;
+  Eigen::Vector3d last_accel = Eigen::Vector3d::Zero();
+  bool have_last_accel = false;
   for (std::size_t i = 0; i < log.steps.size(); ++i) {
     const StepRecord& s = log.steps[i];
     const Eigen::Vector3d pos = s.x.head<3>();
@@ -81,6 +86,44 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
     r.max_below_reference_m = std::max(r.max_below_reference_m, s.ref_position_m.z() - pos.z());
     const double path = plan.distanceToPath({pos.x(), pos.y(), pos.z()}, s.t_s - 60, s.t_s + 60);
     r.max_path_distance_m = std::max(r.max_path_distance_m, path);
+    const bool airborne = pos.z() > route::kTouchdownHeightM;
+    if (airborne) {
+      route::PathPoint on, ref_on;
+      if (route::closestPathPoint(plan, {pos.x(), pos.y(), pos.z()}, s.t_s - 30, s.t_s + 30, on)) {
+        const route::PathOffset o = route::offsetInFrame(on, {pos.x(), pos.y(), pos.z()});
+        r.path_lateral_max_m = std::max(r.path_lateral_max_m, std::fabs(o.lateral_m));
+        r.path_vertical_max_m = std::max(r.path_vertical_max_m, std::fabs(o.vertical_m));
+        lateral_sq += o.lateral_m * o.lateral_m;
+        vertical_sq += o.vertical_m * o.vertical_m;
+        ++path_steps;
+        const Eigen::Vector3d& rp = s.ref_position_m;
+        if (route::closestPathPoint(plan, {rp.x(), rp.y(), rp.z()}, s.t_s - 1, s.t_s + 1, ref_on)) {
+          r.along_track_lag_max_m = std::max(r.along_track_lag_max_m, ref_on.s_m - on.s_m);
+        }
+      }
+    }
+    if (airborne && i + 1 < log.steps.size() && log.steps[i + 1].x(2) > route::kTouchdownHeightM) {
+      const Eigen::Vector3d v = s.x.segment<3>(3);
+      const Eigen::Vector3d a = (log.steps[i + 1].x.segment<3>(3) - v) / ctx.period_s;
+      r.accel_peak_mps2 = std::max(r.accel_peak_mps2, a.norm());
+      accel_sq += a.squaredNorm();
+      ++accel_steps;
+      if (v.norm() > 1.0) {
+        r.longitudinal_accel_peak_mps2 =
+            std::max(r.longitudinal_accel_peak_mps2, std::fabs(a.dot(v.normalized())));
+      }
+      r.vertical_accel_peak_mps2 = std::max(r.vertical_accel_peak_mps2, std::fabs(a.z()));
+      if (have_last_accel) {
+        const double jerk = (a - last_accel).norm() / ctx.period_s;
+        r.jerk_peak_mps3 = std::max(r.jerk_peak_mps3, jerk);
+        jerk_sq += jerk * jerk;
+        ++jerk_steps;
+      }
+      last_accel = a;
+      have_last_accel = true;
+    } else {
+      have_last_accel = false;
+    }
     r.max_roll_deg = std::max(r.max_roll_deg, std::fabs(s.x(6)) * kRadToDeg);
     r.max_pitch_deg = std::max(r.max_pitch_deg, std::fabs(s.x(7)) * kRadToDeg);
     const auto leg = static_cast<std::size_t>(std::max(0, s.leg));
@@ -126,6 +169,11 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   for (int st = 0; st < plan.numStops(); ++st) {
     if (reached[static_cast<std::size_t>(st)]) r.stops_reached.emplace_back(plan.stopName(st));
   }
+  auto rms = [](double sum_sq, long n) { return n > 0 ? std::sqrt(sum_sq / n) : 0.0; };
+  r.path_lateral_rms_m = rms(lateral_sq, path_steps);
+  r.path_vertical_rms_m = rms(vertical_sq, path_steps);
+  r.accel_rms_mps2 = rms(accel_sq, accel_steps);
+  r.jerk_rms_mps3 = rms(jerk_sq, jerk_steps);
   for (std::size_t l = 0; l < legs; ++l) {
     if (liftoff_s[l] >= 0 && touchdown_s[l + 1] > liftoff_s[l]) {
       r.legs[l].flown_s = touchdown_s[l + 1] - liftoff_s[l];
@@ -186,6 +234,18 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["tube_violation_steps"] = r.tube_violation_steps;
   j["max_roll_deg"] = r.max_roll_deg;
   j["max_pitch_deg"] = r.max_pitch_deg;
+  j["path_frame"] = {{"lateral_max_m", r.path_lateral_max_m},
+                     {"lateral_rms_m", r.path_lateral_rms_m},
+                     {"vertical_max_m", r.path_vertical_max_m},
+                     {"vertical_rms_m", r.path_vertical_rms_m},
+                     {"along_track_lag_max_m", r.along_track_lag_max_m}};
+  j["comfort"] = {{"accel_peak_mps2", r.accel_peak_mps2},
+                  {"accel_rms_mps2", r.accel_rms_mps2},
+                  {"longitudinal_accel_peak_mps2", r.longitudinal_accel_peak_mps2},
+                  {"vertical_accel_peak_mps2", r.vertical_accel_peak_mps2},
+                  {"jerk_peak_mps3", r.jerk_peak_mps3},
+                  {"jerk_rms_mps3", r.jerk_rms_mps3},
+                  {"tilt_peak_deg", std::max(r.max_roll_deg, r.max_pitch_deg)}};
   j["input_cost"] = r.input_cost;
   j["energy_kwh"] = r.energy_kwh;
   j["induced_energy_kwh"] = r.induced_energy_kwh;

@@ -56,6 +56,17 @@ struct FlightReport {
   double max_below_reference_m = 0;  ///< largest sag under the reference
   int tube_violation_steps = 0;      ///< vehicle outside the box by more than 1 mm
   double max_roll_deg = 0, max_pitch_deg = 0;
+  /// The deviation in the path's own frame (firmware route/path_frame.hpp): across the path,
+  /// whatever the timing, over the airborne steps near a line or an arc of the plan.
+  double path_lateral_max_m = 0, path_lateral_rms_m = 0;
+  double path_vertical_max_m = 0, path_vertical_rms_m = 0;
+  double along_track_lag_max_m =
+      0;  ///< how far the vehicle was behind its reference along the path
+  /// Comfort: the vehicle's acceleration and jerk (first and second differences of its
+  /// velocity, one period apart), airborne steps only.
+  double accel_peak_mps2 = 0, accel_rms_mps2 = 0;
+  double longitudinal_accel_peak_mps2 = 0, vertical_accel_peak_mps2 = 0;
+  double jerk_peak_mps3 = 0, jerk_rms_mps3 = 0;
   double input_cost = 0;          ///< sum of u' R u Ts with the paper's R
   double energy_kwh = 0;          ///< induced + drag
   double induced_energy_kwh = 0;  ///< momentum theory, P = T^1.5 / sqrt(2 rho A) per rotor

@@ -2,37 +2,14 @@
 
 #include <cmath>
 
+#include "point_math.hpp"
+
 namespace airtube::route {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 /// Points closer than this are the same point (a zero-length leg or segment).
 constexpr double kSamePointM = 1.0;
-
-Point3 add(const Point3& a, const Point3& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-Point3 sub(const Point3& a, const Point3& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-Point3 scale(const Point3& a, double s) {
-  return {a.x * s, a.y * s, a.z * s};
-}
-double dot(const Point3& a, const Point3& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-double norm(const Point3& a) {
-  return std::sqrt(dot(a, a));
-}
-bool finite(const Point3& a) {
-  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
-double minOf(double a, double b) {
-  return a < b ? a : b;
-}
-double maxOf(double a, double b) {
-  return a > b ? a : b;
-}
 
 /// Horizontal specific force (m/s^2) the rotors must give at ground speed s along the unit
 /// direction d: against the drag of the airspeed in the forecast wind, plus the acceleration

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// The path's own frame (the seed paper's future work, section 7): a point of the route described
+/// by its curvilinear abscissa along the path and its displacement across it, instead of its
+/// distance from a timed reference point.
+///
+/// The frame at a path point: the unit tangent t (the direction of travel), the normal n, and
+/// the binormal b = t x n. The Serret-Frenet normal (toward the centre of curvature) is not
+/// defined on the plan's straight lines and flips sign between left and right turns, so the
+/// normal used here is the horizontal one to the left of the travel, n = normalise(z x t): on a
+/// level arc it is the Frenet normal up to its sign, on a line it continues it, and b is then
+/// "up" across the path. On a vertical segment (take-off, landing) the horizontal plane is the
+/// normal plane: n is east and b = t x n, so lateral is east and vertical is north there.
+/// Holds (a vehicle resting or hovering at a point) have no direction and no frame.
+
+#include "airtube/firmware/route/route_plan.hpp"
+
+namespace airtube::route {
+
+/// The path point closest to a query, with the frame there.
+struct PathPoint {
+  double s_m = 0;  ///< abscissa: path length from the start of the route to this point
+  int primitive = -1;
+  Point3 position_m, tangent, normal, binormal;
+};
+
+/// A point's coordinates in a path point's frame.
+struct PathOffset {
+  double along_m = 0;     ///< along the tangent (about 0 at the closest point of a primitive)
+  double lateral_m = 0;   ///< along the normal: left of the travel positive
+  double vertical_m = 0;  ///< along the binormal: above the path positive on level flight
+};
+
+/// The closest point to `q_m` on the lines and arcs of `plan` whose time interval overlaps
+/// [t_from_s, t_to_s] (a window around the current reference: the route may pass the same place
+/// twice; where two are equally close, the one flown nearest the window's middle). False when no
+/// line or arc is in the window. O(primitives), bounded by kMaxPrimitives.
+bool closestPathPoint(const RoutePlan& plan, const Point3& q_m, double t_from_s, double t_to_s,
+                      PathPoint& out);
+
+/// `q_m` in the frame of `p`.
+PathOffset offsetInFrame(const PathPoint& p, const Point3& q_m);
+
+}  // namespace airtube::route
