@@ -84,14 +84,20 @@ class Row {
 
 // --- the columns of each message type (units from the .lcm files' comments) -------------------
 
-void columns(Row& r, const airtube::vehicle_state_t& m) {
-  r.integer("utime", "us", m.utime);
-  r.integer("seq", "count", m.seq);
-  r.integer("boot_id", "id", m.boot_id);
+/// The 12 states as the state and the truth both carry them.
+template <typename Msg>
+void stateColumns(Row& r, const Msg& m) {
   r.reals("position_m", "m", m.position_m);
   r.reals("velocity_mps", "m/s", m.velocity_mps);
   r.reals("euler_rad", "rad", m.euler_rad);
   r.reals("body_rate_radps", "rad/s", m.body_rate_radps);
+}
+
+void columns(Row& r, const airtube::vehicle_state_t& m) {
+  r.integer("utime", "us", m.utime);
+  r.integer("seq", "count", m.seq);
+  r.integer("boot_id", "id", m.boot_id);
+  stateColumns(r, m);
   r.flag("on_ground", m.on_ground);
   r.signature(m.auth);
 }
@@ -99,10 +105,7 @@ void columns(Row& r, const airtube::vehicle_state_t& m) {
 void columns(Row& r, const airtube::truth_t& m) {
   r.integer("utime", "us", m.utime);
   r.integer("seq", "count", m.seq);
-  r.reals("position_m", "m", m.position_m);
-  r.reals("velocity_mps", "m/s", m.velocity_mps);
-  r.reals("euler_rad", "rad", m.euler_rad);
-  r.reals("body_rate_radps", "rad/s", m.body_rate_radps);
+  stateColumns(r, m);
   // The navigation error is in the 12 states' own units.
   static const char* const kStateUnits[12] = {"m",   "m",   "m",   "m/s",   "m/s",   "m/s",
                                               "rad", "rad", "rad", "rad/s", "rad/s", "rad/s"};
