@@ -213,11 +213,9 @@ bool SerialBridge::openFileLink(const std::string& dir) {
 bool SerialBridge::openTty(bool first) {
   std::string error;
   if (!port_.open(tty_spec_, error)) {
-    if (first || error != last_open_error_) {
-      last_open_error_ = error;
-      if (first) return false;
-      std::cerr << "airtube-hil: " << error << "\n";
-    }
+    // While reconnecting, each new reason is said once (start() says its own).
+    if (!first && error != last_open_error_) std::cerr << "airtube-hil: " << error << "\n";
+    last_open_error_ = error;
     return false;
   }
   last_open_error_.clear();
@@ -409,10 +407,10 @@ bool SerialBridge::poll() {
       if (::poll(&p, 1, 0) <= 0) break;
       n = ::read(fd_, buf, sizeof buf);
       if (n < 0 && (errno == EAGAIN || errno == EINTR)) break;
-      if (n <= 0 || (p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
+      if (n <= 0) {
         // The other end went away: a USB device unplugged or reset gives EIO, a pseudo
-        // terminal whose master closed gives EIO or a hang-up.
-        if (n > 0) bytes_up_ += n;
+        // terminal whose master closed gives EIO or a hang-up (bytes that came before it
+        // were read and decoded on the earlier rounds).
         unplugged(n < 0 ? std::strerror(errno) : "hang-up");
         return true;
       }
