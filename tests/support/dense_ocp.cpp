@@ -46,19 +46,57 @@ std::vector<DenseRow> denseRows(const DenseOcp& qp) {
   std::vector<DenseRow> rows;
   for (int k = 0; k < N; ++k) {
     for (int i = 0; i < NU; ++i) {
-      rows.push_back({k * NU + i, true, k * NU + i, double(qp.u_lower(i, k)),
-                      double(qp.u_upper(i, k)), INFINITY, 0.0});
+      rows.push_back({k * NU + i,
+                      true,
+                      k * NU + i,
+                      double(qp.u_lower(i, k)),
+                      double(qp.u_upper(i, k)),
+                      INFINITY,
+                      0.0,
+                      {}});
     }
   }
   for (int k = 1; k <= N; ++k) {
     for (int j = 0; j < NXB; ++j) {
-      rows.push_back({N * NU + (k - 1) * NXB + j, false, k * NX + qp.state_bound_index[j],
-                      double(qp.x_lower(j, k - 1)), double(qp.x_upper(j, k - 1)),
-                      double(qp.x_soft_weight(j, k - 1)),
-                      std::isfinite(qp.x_soft_weight(j, k - 1)) ? qp.x_soft_quadratic[j] : 0.0});
+      DenseRow r{N * NU + (k - 1) * NXB + j,
+                 false,
+                 -1,
+                 double(qp.x_lower(j, k - 1)),
+                 double(qp.x_upper(j, k - 1)),
+                 double(qp.x_soft_weight(j, k - 1)),
+                 std::isfinite(qp.x_soft_weight(j, k - 1)) ? qp.x_soft_quadratic[j] : 0.0,
+                 {}};
+      const int col = (k - 1) * NXB + j;
+      const bool directional = qp.state_row_extra_index[j][0] >= 0;
+      r.terms.push_back(
+          {k * NX + qp.state_bound_index[j], directional ? qp.x_row_coeff(0, col) : 1.0});
+      for (std::size_t t = 0; directional && t < qp.state_row_extra_index[j].size(); ++t) {
+        const int i = qp.state_row_extra_index[j][t];
+        if (i >= 0) r.terms.push_back({k * NX + i, qp.x_row_coeff(static_cast<int>(t) + 1, col)});
+      }
+      rows.push_back(r);
     }
   }
   return rows;
+}
+
+double rowValue(const DenseRow& r, const Eigen::VectorXd& u, const Eigen::VectorXd& x) {
+  if (r.input) return u(r.var);
+  double v = 0;
+  for (const auto& [index, coeff] : r.terms) v += coeff * x(index);
+  return v;
+}
+
+Eigen::VectorXd stateRowGradient(const Condensed& c, const DenseRow& r) {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(c.gamma.cols());
+  for (const auto& [index, coeff] : r.terms) g += coeff * c.gamma.row(index).transpose();
+  return g;
+}
+
+double stateRowOffset(const Condensed& c, const DenseRow& r) {
+  double v = 0;
+  for (const auto& [index, coeff] : r.terms) v += coeff * c.free(index);
+  return v;
 }
 
 KktCheck checkKkt(const DenseOcp& qp, const Eigen::MatrixXd& xs, const Eigen::MatrixXd& us,
@@ -78,7 +116,7 @@ KktCheck checkKkt(const DenseOcp& qp, const Eigen::MatrixXd& xs, const Eigen::Ma
       1.0 + std::max((c.hessian * u).cwiseAbs().maxCoeff(), c.gradient.cwiseAbs().maxCoeff());
   for (const auto& r : rows) {
     const double lam = multipliers(r.row);
-    const double v = r.input ? u(r.var) : x_dyn(r.var);
+    const double v = rowValue(r, u, x_dyn);
     const double bscale = 1.0 + std::max(std::isfinite(r.lo) ? std::abs(r.lo) : 0.0,
                                          std::isfinite(r.hi) ? std::abs(r.hi) : 0.0);
     if (lam != 0) {
@@ -86,7 +124,7 @@ KktCheck checkKkt(const DenseOcp& qp, const Eigen::MatrixXd& xs, const Eigen::Ma
       if (r.input) {
         d(r.var) = 1;
       } else {
-        d = c.gamma.row(r.var).transpose();
+        d = stateRowGradient(c, r);
       }
       grad += lam * d;
       scale = std::max(scale, 1.0 + std::abs(lam) * d.cwiseAbs().maxCoeff());

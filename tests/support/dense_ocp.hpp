@@ -20,6 +20,10 @@ struct DenseOcp {
   Eigen::MatrixXd c, q_linear, r_linear, u_lower, u_upper, x_lower, x_upper, x_soft_weight;
   Eigen::VectorXd x0;
   std::vector<int> state_bound_index;
+  /// Directional rows (ocp_qp.hpp): further components of row j (-1 none) and the coefficients,
+  /// column (k - 1) nxb + j.
+  std::vector<std::vector<int>> state_row_extra_index;
+  Eigen::MatrixXd x_row_coeff;
   std::vector<double> x_soft_quadratic;  ///< L2 weight per bounded component
 };
 
@@ -47,6 +51,11 @@ DenseOcp toDense(const Qp& qp) {
   d.x0 = qp.x0.template cast<double>();
   d.state_bound_index.assign(qp.state_bound_index, qp.state_bound_index + Qp::kNumStateBounds);
   for (int j = 0; j < Qp::kNumStateBounds; ++j) {
+    d.state_row_extra_index.emplace_back(qp.state_row_extra_index[j],
+                                         qp.state_row_extra_index[j] + solver::kMaxRowTerms - 1);
+  }
+  d.x_row_coeff = qp.x_row_coeff.template cast<double>();
+  for (int j = 0; j < Qp::kNumStateBounds; ++j) {
     d.x_soft_quadratic.push_back(double(qp.x_soft_quadratic[j]));
   }
   return d;
@@ -64,13 +73,21 @@ struct Condensed {
 struct DenseRow {
   int row;
   bool input;
-  int var;  ///< index into stacked u (input) or stacked x (state)
+  int var;  ///< index into stacked u (input rows)
   double lo, hi, weight;
   double weight2;  ///< L2 weight of the violation (soft rows), 0 = none
+  /// State rows: (index into stacked x, coefficient) of each component the row combines.
+  std::vector<std::pair<int, double>> terms;
 };
 
 Condensed condense(const DenseOcp& qp);
 std::vector<DenseRow> denseRows(const DenseOcp& qp);
+/// A row's value for stacked inputs u and the stacked states x they give.
+double rowValue(const DenseRow& r, const Eigen::VectorXd& u, const Eigen::VectorXd& x);
+/// A state row's value as offset + gradient' u (x = free + gamma u): its gradient in u ...
+Eigen::VectorXd stateRowGradient(const Condensed& c, const DenseRow& r);
+/// ... and its value at u = 0.
+double stateRowOffset(const Condensed& c, const DenseRow& r);
 
 /// The reference solution: u stacked, through the interior-point method with one slack per
 /// soft row (x - hi <= s, lo - x <= s, s >= 0, cost weight * s + weight2 / 2 * s^2). `converged`:

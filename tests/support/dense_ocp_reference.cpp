@@ -25,8 +25,8 @@ Eigen::VectorXd referenceSolution(const DenseOcp& qp, bool* converged) {
     if (r.input) {
       grad(r.var) = 1;
     } else {
-      grad.head(nu) = c.gamma.row(r.var).transpose();
-      offset = c.free(r.var);
+      grad.head(nu) = stateRowGradient(c, r);
+      offset = stateRowOffset(c, r);
     }
     const bool soft = std::isfinite(r.weight);
     if (std::isfinite(r.hi)) {

@@ -41,6 +41,15 @@ DenseOcp randomDenseProblem(int nx, int nu, int horizon, int nxb, unsigned seed,
   d.x0 = x;
   // Distinct indices (a duplicated row is its own test).
   for (int j = 0; j < nxb; ++j) d.state_bound_index.push_back(j);
+  d.x_row_coeff = Eigen::MatrixXd::Zero(solver::kMaxRowTerms, nxb * horizon);
+  d.x_row_coeff.row(0).setOnes();
+  for (int j = 0; j < nxb; ++j) {
+    std::vector<int> extra(solver::kMaxRowTerms - 1, -1);
+    for (int t = 0; opt.directional_rows && t + 1 < solver::kMaxRowTerms && t + 1 < nx; ++t) {
+      extra[static_cast<std::size_t>(t)] = (j + t + 1) % nx;
+    }
+    d.state_row_extra_index.push_back(extra);
+  }
   d.c.resize(nx, horizon);
   d.q_linear = Eigen::MatrixXd::Zero(nx, horizon + 1);
   d.r_linear.resize(nu, horizon);
@@ -63,7 +72,20 @@ DenseOcp randomDenseProblem(int nx, int nu, int horizon, int nxb, unsigned seed,
     x = d.a * x + d.b * uk + ck;
     d.q_linear.col(k + 1) = opt.pull * randMat(nx, 1);
     for (int j = 0; j < nxb; ++j) {
-      const double v = x(d.state_bound_index[j]);
+      double v = x(d.state_bound_index[j]);
+      if (opt.directional_rows) {
+        // A direction that keeps its first component away from zero, then the row's value.
+        const int col = k * nxb + j;
+        d.x_row_coeff(0, col) = 0.5 + unit(rng);
+        v *= d.x_row_coeff(0, col);
+        for (int t = 0; t + 1 < solver::kMaxRowTerms; ++t) {
+          const int i =
+              d.state_row_extra_index[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)];
+          if (i < 0) continue;
+          d.x_row_coeff(t + 1, col) = uni(rng);
+          v += d.x_row_coeff(t + 1, col) * x(i);
+        }
+      }
       d.x_lower(j, k) = unit(rng) < opt.infinite_share ? -inf : v - 0.3 * unit(rng);
       d.x_upper(j, k) = unit(rng) < opt.infinite_share ? inf : v + 0.3 * unit(rng);
       d.x_soft_weight(j, k) = opt.soft_states ? opt.soft_weight : inf;

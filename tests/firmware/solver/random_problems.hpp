@@ -20,9 +20,13 @@ struct RandomProblemOptions {
   double equality_share = 0.0;     ///< share of input bounds with lower == upper
   double zero_weight_share = 0.3;  ///< share of states with no weight in Q
   double pull = 3.0;               ///< size of the linear costs that pull off the feasible point
+  /// Every state row directional (ocp_qp.hpp): row j combines states j, j+1, j+2 (mod NX, as
+  /// many as NX allows, up to three) with coefficients drawn afresh at every stage.
+  bool directional_rows = false;
 };
 
-/// The random problem of `seed` at the given sizes, in double (S = 0, state bound j on state j).
+/// The random problem of `seed` at the given sizes, in double (S = 0, state bound j on state j,
+/// or from state j on with directional rows).
 DenseOcp randomDenseProblem(int nx, int nu, int horizon, int nxb, unsigned seed,
                             const RandomProblemOptions& opt);
 
@@ -49,7 +53,11 @@ solver::OcpQp<Scalar, NX, NU, N, NXB> randomProblem(unsigned seed,
   for (int j = 0; j < NXB; ++j) {
     qp.state_bound_index[j] = d.state_bound_index[j];
     qp.x_soft_quadratic[j] = Scalar(d.x_soft_quadratic[j]);
+    for (int t = 0; t + 1 < solver::kMaxRowTerms; ++t) {
+      qp.state_row_extra_index[j][t] = d.state_row_extra_index[j][t];
+    }
   }
+  qp.x_row_coeff = d.x_row_coeff.cast<Scalar>();
   return qp;
 }
 

@@ -43,6 +43,10 @@ void advance(Qp& qp, const Solver& s, std::mt19937& rng, double push) {
     qp.x_upper.col(k) = qp.x_upper.col(k + 1);
     qp.r_linear.col(k) = qp.r_linear.col(k + 1);
     qp.q_linear.col(k + 1) = qp.q_linear.col(k + 2);
+    for (int j = 0; j < solver::kFlightStateBounds; ++j) {
+      const int col = k * solver::kFlightStateBounds + j;
+      qp.x_row_coeff.col(col) = qp.x_row_coeff.col(col + solver::kFlightStateBounds);
+    }
   }
 }
 
@@ -111,6 +115,42 @@ TEST_CASE("warm-started flight-size sequences up to the working set's capacity",
   CHECK(optimal > 4 * kSequences);  // measured: 60 optimal warm steps in 12 sequences
   CHECK(max_working_set >= solver::kFlightMaxActive * 3 / 4);
   CHECK(full >= 1);  // the capacity itself is reached and reported
+}
+
+TEST_CASE("warm-started flight-size sequences with directional rows (a rotated tube)",
+          "[solver][flight][warm][directional]") {
+  // Every state row combines three states with coefficients that change from stage to stage
+  // and move with the horizon, as the path-frame tube's normal and binormal rows do.
+  static Solver s;
+  int optimal = 0, warm_rows = 0;
+  for (int seq = 0; seq < kSequences; ++seq) {
+    std::mt19937 rng(300 + static_cast<unsigned>(seq));
+    testing::RandomProblemOptions opt;
+    opt.directional_rows = true;
+    opt.infinite_share = 0.8;
+    opt.pull = 0.3;
+    opt.soft_states = seq % 2 == 1;
+    Qp qp = testing::randomProblem<double, 12, 4, 35, 5>(9500 + static_cast<unsigned>(seq), opt);
+    REQUIRE(qp.isDirectionalRow(4));
+    REQUIRE(s.setup(qp));
+    solver::SolverSettings<double> settings;
+    settings.max_iterations = 2000;
+    bool warm = false;
+    for (int step = 0; step < 10; ++step) {
+      if (warm) s.shiftWarmStart();
+      const solver::SolveStatus status = s.solve(qp, warm, settings);
+      INFO("sequence " << seq << " step " << step << ": " << solver::toString(status));
+      if (status == solver::SolveStatus::kWorkingSetFull) break;
+      REQUIRE(status == solver::SolveStatus::kOptimal);
+      ++optimal;
+      warm_rows += s.info().warm_start_rows;
+      CHECK(kktOf(s, qp).worst() < 1e-7);
+      advance(qp, s, rng, 0.05);
+      warm = true;
+    }
+  }
+  CHECK(optimal > 4 * kSequences);
+  CHECK(warm_rows > optimal);  // the warm starts re-factored directional working sets
 }
 
 TEST_CASE("repeated warm solves on one object agree to the bit", "[solver][flight][warm]") {

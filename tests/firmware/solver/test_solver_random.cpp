@@ -111,3 +111,56 @@ TEST_CASE("random problems in float", "[solver][random][float]") {
   opt.soft_states = true;
   runRandomSuite<float, 6, 3, 20, 3, 60>(50, 7000, opt, 1e-4, 1e-3);
 }
+
+namespace {
+
+/// Directional rows (a tube in a rotated frame): the cold solve as in runRandomSuite, then the
+/// same problem warm, which re-factors the working set through the batched unit responses of the
+/// directional rows: it must find the same point with no new entering row.
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void runDirectionalWarmSuite(int count, unsigned seed0, const testing::RandomProblemOptions& opt,
+                             double kkt_tol) {
+  using Solver = solver::DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>;
+  static Solver solver;
+  int warm_checked = 0;
+  for (int i = 0; i < count / kScaleDown; ++i) {
+    const unsigned seed = seed0 + static_cast<unsigned>(i);
+    const auto qp = testing::randomProblem<Scalar, NX, NU, N, NXB>(seed, opt);
+    REQUIRE(qp.isDirectionalRow(0));
+    REQUIRE(solver.setup(qp));
+    solver::SolverSettings<Scalar> settings;
+    settings.max_iterations = 4 * Solver::kRows;
+    REQUIRE(solver.solve(qp, false, settings) == solver::SolveStatus::kOptimal);
+    const auto cold_u = solver.solution().u;
+    if (solver.info().active_state_bounds == 0) continue;
+    INFO("seed " << seed);
+    REQUIRE(solver.solve(qp, true, settings) == solver::SolveStatus::kOptimal);
+    CHECK(solver.info().warm_start_rows > 0);
+    CHECK(solver.info().entering_rows == 0);
+    const auto check =
+        testing::checkKkt(qp, solver.solution(), [&](int row) { return solver.multiplier(row); });
+    CHECK(check.worst() < kkt_tol);
+    CHECK((solver.solution().u - cold_u).cwiseAbs().maxCoeff() <
+          Scalar(kkt_tol) * (1 + cold_u.cwiseAbs().maxCoeff()));
+    ++warm_checked;
+  }
+  CHECK(warm_checked > count / kScaleDown / 2);
+}
+
+}  // namespace
+
+TEST_CASE("random problems with directional state rows (a tube in a rotated frame)",
+          "[solver][random][directional]") {
+  testing::RandomProblemOptions opt;
+  opt.directional_rows = true;
+  runRandomSuite<double, 4, 2, 10, 2, 40>(100, 11000, opt, 1e-8, 1e-6);
+  runRandomSuite<double, 6, 3, 20, 3, 60>(40, 11500, opt, 1e-8, 1e-6);
+  runDirectionalWarmSuite<double, 6, 3, 20, 3, 60>(30, 11600, opt, 1e-8);
+  runRandomSuite<double, 12, 4, 35, 5, 140>(30, 12000, opt, 1e-8, 1e-6);
+  opt.soft_states = true;
+  runRandomSuite<float, 6, 3, 20, 3, 60>(30, 12500, opt, 1e-4, 1e-3);
+  opt.soft_weight = 0.5;
+  opt.soft_quadratic = 4.0;  // violated rows stretched along their direction
+  runRandomSuite<double, 4, 2, 10, 2, 40>(60, 13000, opt, 1e-8, 1e-6);
+  runDirectionalWarmSuite<double, 4, 2, 10, 2, 40>(30, 13500, opt, 1e-8);
+}

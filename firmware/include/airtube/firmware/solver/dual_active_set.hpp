@@ -112,15 +112,43 @@ class DualActiveSetSolver {
   }
   static Scalar value(const Qp& qp, const Traj& t, int row) {
     if (isInputRow(row)) return t.u(row % NU, row / NU);
-    const int j = (row - kInputRows) % NXB;
-    return t.x(qp.state_bound_index[j], 1 + (row - kInputRows) / NXB);
+    const int s = row - kInputRows;
+    return stateRowValue(qp, s % NXB, s, t.x.col(1 + s / NXB));
   }
   void addLinear(const Qp& qp, int row, Scalar coeff) {
     if (isInputRow(row)) {
       ru_(row % NU, row / NU) += coeff;
     } else {
-      const int j = (row - kInputRows) % NXB;
-      qx_(qp.state_bound_index[j], 1 + (row - kInputRows) / NXB) += coeff;
+      const int s = row - kInputRows;
+      addStateRowTerm(qp, s % NXB, s, coeff, qx_.col(1 + s / NXB));
+    }
+  }
+  /// State row j's value at one stage's state x: x[idx_j] for a plain row, sum_t coeff_t x[idx_t]
+  /// for a directional one. `col` = (k - 1) NXB + j, the row's column of x_row_coeff.
+  template <typename Col>
+  static Scalar stateRowValue(const Qp& qp, int j, int col, const Col& x) {
+    const int first = qp.state_bound_index[j];
+    if (!qp.isDirectionalRow(j)) return x(first);
+    Scalar v = qp.x_row_coeff(0, col) * x(first);
+    for (int t = 1; t < kMaxRowTerms; ++t) {
+      const int i = qp.state_row_extra_index[j][t - 1];
+      if (i >= 0) v += qp.x_row_coeff(t, col) * x(i);
+    }
+    return v;
+  }
+  /// x += coeff g_jk: the row's gradient, scaled (a multiplier acting as a linear cost). `x` is a
+  /// column view of a linear-term matrix.
+  template <typename Col>
+  static void addStateRowTerm(const Qp& qp, int j, int col, Scalar coeff, Col x) {
+    const int first = qp.state_bound_index[j];
+    if (!qp.isDirectionalRow(j)) {
+      x(first) += coeff;
+      return;
+    }
+    x(first) += coeff * qp.x_row_coeff(0, col);
+    for (int t = 1; t < kMaxRowTerms; ++t) {
+      const int i = qp.state_row_extra_index[j][t - 1];
+      if (i >= 0) x(i) += coeff * qp.x_row_coeff(t, col);
     }
   }
 
@@ -189,7 +217,8 @@ class DualActiveSetSolver {
       for (int i = 0; i < NU; ++i, ++lam) ru_(i, k) += *lam;
     }
     for (int k = 1; k <= N; ++k) {
-      for (int j = 0; j < NXB; ++j, ++lam) qx_(qp.state_bound_index[j], k) += *lam;
+      const int col0 = (k - 1) * NXB;
+      for (int j = 0; j < NXB; ++j, ++lam) addStateRowTerm(qp, j, col0 + j, *lam, qx_.col(k));
     }
   }
   /// Scans every row not in the working set for the largest violation (see solve, step 3).
@@ -257,6 +286,14 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& 
     if (qp.state_bound_index[j] < 0 || qp.state_bound_index[j] >= NX) return false;
     const Scalar w2 = qp.x_soft_quadratic[j];
     if (!(w2 >= Scalar(0)) || !std::isfinite(w2)) return false;  // NaN fails the first
+    if (!qp.isDirectionalRow(j)) continue;
+    for (int t = 0; t + 1 < kMaxRowTerms; ++t) {
+      const int i = qp.state_row_extra_index[j][t];
+      if (i < -1 || i >= NX) return false;
+    }
+    for (int k = 0; k < N; ++k) {
+      if (!qp.x_row_coeff.col(k * NXB + j).allFinite()) return false;
+    }
   }
   // The bounds and soft weights are checked row by row where solve reads them (step 1).
   return true;
@@ -303,8 +340,10 @@ int DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::mostViolatedRow(
     for (int i = 0; i < NU; ++i, ++row) check(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k));
   }
   for (int k = 1; k <= N; ++k) {
+    const int col0 = (k - 1) * NXB;
     for (int j = 0; j < NXB; ++j, ++row) {
-      check(row, z_.x(qp.state_bound_index[j], k), qp.x_lower(j, k - 1), qp.x_upper(j, k - 1));
+      check(row, stateRowValue(qp, j, col0 + j, z_.x.col(k)), qp.x_lower(j, k - 1),
+            qp.x_upper(j, k - 1));
     }
   }
   return p;
@@ -351,7 +390,22 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
       const int row = candidate[first + b];
       unit[b].stage = rowStage(row);
       unit[b].input = isInputRow(row);
-      unit[b].comp = unit[b].input ? row % NU : qp.state_bound_index[(row - kInputRows) % NXB];
+      unit[b].terms = 1;
+      unit[b].coeff[0] = Scalar(1);
+      if (unit[b].input) {
+        unit[b].comps[0] = row % NU;
+        continue;
+      }
+      const int s = row - kInputRows, j = s % NXB;
+      unit[b].comps[0] = qp.state_bound_index[j];
+      if (!qp.isDirectionalRow(j)) continue;
+      unit[b].coeff[0] = qp.x_row_coeff(0, s);
+      for (int t = 1; t < kMaxRowTerms; ++t) {
+        const int i = qp.state_row_extra_index[j][t - 1];
+        if (i < 0) continue;
+        unit[b].comps[unit[b].terms] = i;
+        unit[b].coeff[unit[b].terms++] = qp.x_row_coeff(t, s);
+      }
     }
     // Walk the candidates with the stages: inputs of stage k and states of stage k + 1.
     int next_input = 0, next_state = input_count;
@@ -361,8 +415,10 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
         for (int b = 0; b < batch; ++b) values[b * count + next_input] = u(i, b);
       }
       for (; next_state < count && rowStage(candidate[next_state]) == k + 1; ++next_state) {
-        const int j = qp.state_bound_index[(candidate[next_state] - kInputRows) % NXB];
-        for (int b = 0; b < batch; ++b) values[b * count + next_state] = x(j, b);
+        const int s = candidate[next_state] - kInputRows;
+        for (int b = 0; b < batch; ++b) {
+          values[b * count + next_state] = stateRowValue(qp, s % NXB, s, x.col(b));
+        }
       }
     });
     info_.iterations += batch;
@@ -834,7 +890,13 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
         (z_.u.array() - qp.u_upper.array()).max(qp.u_lower.array() - z_.u.array()).maxCoeff();
     kkt.primal = input_violation > kkt.primal ? input_violation : kkt.primal;
     for (int j = 0; j < NXB; ++j) {
-      const auto v = z_.x.row(qp.state_bound_index[j]).template segment<N>(1).array();
+      Eigen::Array<Scalar, 1, N> v;
+      if (qp.isDirectionalRow(j)) {
+        for (int k = 1; k <= N; ++k)
+          v(k - 1) = stateRowValue(qp, j, (k - 1) * NXB + j, z_.x.col(k));
+      } else {
+        v = z_.x.row(qp.state_bound_index[j]).template segment<N>(1).array();
+      }
       const auto violation = (v - qp.x_upper.row(j).array()).max(qp.x_lower.row(j).array() - v);
       const auto hard = qp.x_soft_weight.row(j).array() == inf;
       const Scalar worst_hard = hard.select(violation, -inf).maxCoeff();
@@ -888,7 +950,7 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
   using VecU = Eigen::Matrix<Scalar, NU, 1>;
   auto add_state_multipliers = [&](int k, VecX& v) {
     const Scalar* lam = lambda_ + kInputRows + (k - 1) * NXB;
-    for (int j = 0; j < NXB; ++j) v(qp.state_bound_index[j]) += lam[j];
+    for (int j = 0; j < NXB; ++j) addStateRowTerm(qp, j, (k - 1) * NXB + j, lam[j], v.col(0));
   };
   VecX pi = qp.p_terminal.lazyProduct(z_.x.col(N)) + qp.q_linear.col(N);
   add_state_multipliers(N, pi);

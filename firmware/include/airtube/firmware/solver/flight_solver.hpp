@@ -11,7 +11,8 @@ inline constexpr int kFlightHorizon = 35;
 inline constexpr int kFlightStateBounds = 5;
 /// Working-set capacity: 56 bounds held with equality at once (saturated soft bounds do not
 /// count). The Schur factor grows with its square (12.5 KiB in double at 56); 56 keeps solver
-/// plus problem data inside the 96 KiB budget. A solve that needs more reports kWorkingSetFull.
+/// plus problem data inside the 100 KiB budget (DESIGN.md, "Memory"). A solve that needs more
+/// reports kWorkingSetFull.
 inline constexpr int kFlightMaxActive = 56;
 
 template <typename Scalar>

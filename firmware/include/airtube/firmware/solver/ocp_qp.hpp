@@ -6,7 +6,12 @@
 ///        + 1/2 x_N'P x_N + q_N'x_N  + sum_soft [rho |violation| + 1/2 rho2 violation^2]
 ///   s.t. x_{k+1} = A x_k + B u_k + c_k,   x_0 given,
 ///        u_lo(k) <= u_k <= u_hi(k)                       (hard, k = 0..N-1)
-///        x_lo(k) <= x_k[idx_j] <= x_hi(k), j < NXB       (hard or L1-soft, k = 1..N)
+///        x_lo(k) <= g_jk' x_k <= x_hi(k), j < NXB          (hard or L1-soft, k = 1..N)
+///
+/// A state row is one component, g_jk' x_k = x_k[idx_j] (the usual case), or a *directional*
+/// row: up to kMaxRowTerms components with coefficients that may change from stage to stage,
+/// g_jk' x_k = sum_t coeff_t(j, k) x_k[idx_t(j)]. A tube in the path's own frame is such a row:
+/// the displacement along the path's normal n_k is n_k' p_k, three position components.
 ///
 /// Q, P positive semidefinite, R positive definite. Infinite bounds are allowed (the row is
 /// then never active); lower == upper is an equality. A soft state bound with weight rho costs
@@ -19,6 +24,9 @@
 #include <limits>
 
 namespace airtube::solver {
+
+/// Components a directional state row may combine (three: a direction in position space).
+inline constexpr int kMaxRowTerms = 3;
 
 template <typename Scalar, int NX, int NU, int N, int NXB>
 struct OcpQp {
@@ -45,7 +53,17 @@ struct OcpQp {
   Eigen::Matrix<Scalar, NXB, N> x_soft_weight;  ///< L1 weight per unit; +inf = hard bound
   /// L2 weight per unit squared of each bounded component's violation (soft rows only), >= 0.
   Scalar x_soft_quadratic[NXB];
-  int state_bound_index[NXB];  ///< which state component row j bounds
+  int state_bound_index[NXB];  ///< which state component row j bounds (its first term)
+  /// Further components of a directional row j (-1: none; a row whose first entry is -1 is a
+  /// plain row, x_k[state_bound_index[j]]).
+  int state_row_extra_index[NXB][kMaxRowTerms - 1];
+  /// Coefficients of the directional rows: column (k - 1) NXB + j holds row j's at stage k, in
+  /// the order state_bound_index[j], state_row_extra_index[j][0], ... (unused terms ignored).
+  /// Not read for plain rows. (NXB N kMaxRowTerms numbers: 4.2 KB in double at flight sizes.)
+  Eigen::Matrix<Scalar, kMaxRowTerms, NXB * N> x_row_coeff;
+
+  /// True when row j combines more than one component.
+  bool isDirectionalRow(int j) const { return state_row_extra_index[j][0] >= 0; }
 
   /// A problem with zero data, identity weights, no bounds (all infinite), hard state rows on
   /// the first NXB state components.
@@ -70,7 +88,10 @@ struct OcpQp {
     for (int j = 0; j < NXB; ++j) {
       qp.state_bound_index[j] = j;
       qp.x_soft_quadratic[j] = Scalar(0);
+      for (int t = 0; t + 1 < kMaxRowTerms; ++t) qp.state_row_extra_index[j][t] = -1;
     }
+    qp.x_row_coeff.setZero();
+    qp.x_row_coeff.row(0).setOnes();
     return qp;
   }
 };

@@ -102,12 +102,14 @@ class RiccatiFactorization {
   /// terms (NU each) in one state column (NX), so that a trajectory's x block can hold them.
   static constexpr int kBatch = NX / NU < 1 ? 1 : (NX / NU > 4 ? 4 : NX / NU);
 
-  /// One unit linear term on a row: an input u_k[comp] (k = 0..N-1) or a state x_k[comp]
-  /// (k = 1..N).
+  /// One row's linear term: an input u_k[comp] (k = 0..N-1, coefficient 1) or a state row
+  /// sum_t coeff[t] x_k[comps[t]] (k = 1..N; `terms` components, 1 for a plain row).
   struct UnitRow {
     int stage;
-    int comp;
     bool input;
+    int terms;
+    int comps[kMaxRowTerms];
+    Scalar coeff[kMaxRowTerms];
   };
 
   /// The responses of the trajectory (x_0 = 0, c = 0) to a unit linear term on each of `count`
@@ -124,23 +126,25 @@ class RiccatiFactorization {
     int last = 0;
     for (int b = 0; b < count; ++b) last = rows[b].stage > last ? rows[b].stage : last;
     MatXB s = MatXB::Zero();
-    for (int b = 0; b < count; ++b) {
-      if (!rows[b].input && rows[b].stage == N) s(rows[b].comp, b) = Scalar(1);
-    }
+    auto put_state_terms = [&](int k, MatXB& into) {
+      for (int b = 0; b < count; ++b) {
+        if (rows[b].input || rows[b].stage != k) continue;
+        for (int t = 0; t < rows[b].terms; ++t) into(rows[b].comps[t], b) = rows[b].coeff[t];
+      }
+    };
+    put_state_terms(N, s);
     const int first = last >= N ? N - 1 : last;
     for (int k = N - 1; k > first; --k) Eigen::Map<MatUB>(d_store + k * NU * kBatch).setZero();
     for (int k = first; k >= 0; --k) {
       const MatXB w = s;
       MatUB g = MatUB::Zero();
       for (int b = 0; b < count; ++b) {
-        if (rows[b].input && rows[b].stage == k) g(rows[b].comp, b) = Scalar(1);
+        if (rows[b].input && rows[b].stage == k) g(rows[b].comps[0], b) = Scalar(1);
       }
       addBTransposeTimes(w, g);
       Eigen::Map<MatUB>(d_store + k * NU * kBatch).noalias() = -(re_inverse_[k].lazyProduct(g));
       s.setZero();
-      for (int b = 0; b < count; ++b) {
-        if (!rows[b].input && rows[b].stage == k) s(rows[b].comp, b) = Scalar(1);
-      }
+      put_state_terms(k, s);
       addATransposeTimes(w, s);
       s.noalias() += gain_[k].transpose().lazyProduct(g);
     }
