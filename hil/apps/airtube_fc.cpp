@@ -48,6 +48,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
       ->check(CLI::PositiveNumber);
+  std::string tube_frame = "world";
+  app.add_option("--tube-frame", tube_frame,
+                 "the tube's box: world (around the timed reference point) or path (across the "
+                 "path in its own frame, progress free)")
+      ->check(CLI::IsMember({"world", "path"}))
+      ->capture_default_str();
   app.add_option("--attitude-limit-deg", attitude_limit_deg, "0 turns it off")
       ->check(CLI::Range(0.0, 89.0))
       ->capture_default_str();
@@ -95,6 +101,7 @@ int main(int argc, char** argv) {
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   config.attitude_limit_deg = attitude_limit_deg;
+  config.tube_frame = tube_frame == "path" ? control::TubeFrame::kPath : control::TubeFrame::kWorld;
   const app::RouteLoad load = g_core.loadRoute(description, config, landing_tolerance_m);
   if (load != app::RouteLoad::kOk) {
     std::cerr << "airtube-fc: route " << route_file << ": " << app::toString(load) << " ("

@@ -39,7 +39,9 @@ foreach(i RANGE ${last})
   endif()
 endforeach()
 string(JSON ws GET "${json}" workspace_bytes double)
-if(ws GREATER 98304)
-  message(FATAL_ERROR "double workspace ${ws} B is over 96 KiB")
+# The budget (solver DESIGN.md, "Memory"): 96 KiB until the directional rows' coefficients
+# (4.2 KB of problem data) came; 100 KiB since.
+if(ws GREATER 102400)
+  message(FATAL_ERROR "double workspace ${ws} B is over 100 KiB")
 endif()
 string(JSON floor GET "${json}" unconstrained_riccati_us)

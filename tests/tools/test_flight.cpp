@@ -32,7 +32,8 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
                const route::SpeedPlanOptions& speed = {},
                const std::function<void(fly::FlightOptions&)>& tweak = {}, double mass_scale = 1.0,
                double inertia_scale = 1.0,
-               double disturbance_gain = control::MpcConfig{}.disturbance_gain) {
+               double disturbance_gain = control::MpcConfig{}.disturbance_gain,
+               control::TubeFrame tube_frame = control::TubeFrame::kWorld) {
   const std::string file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/" + route_name;
   const route::LocalRoute local = route::projectRoute(route::readRouteFile(file));
   const model::VehicleParams<double> params;
@@ -40,6 +41,7 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = tube_radius_m;
   config.disturbance_gain = disturbance_gain;
+  config.tube_frame = tube_frame;
   model::VehicleParams<double> plant_params = params;  // the vehicle as built
   plant_params.mass_kg *= mass_scale;
   plant_params.jxx_kgm2 *= inertia_scale;
@@ -56,6 +58,7 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   f.ctx.route_name = local.spec.name;
   f.ctx.plant = plant_name;
   f.ctx.profile = profile;
+  f.ctx.tube_frame = tube_frame == control::TubeFrame::kPath ? "path" : "world";
   f.ctx.tube_radius_m = tube_radius_m;
   f.ctx.options.wind = wind;
   f.ctx.options.aero.airspeed_drag = speed.drag;
@@ -288,6 +291,41 @@ TEST_CASE(
   CHECK(old_tilt > 29.0);
   CHECK(leg.max_tilt_deg < 25.5);
   CHECK(old.report.max_box_deviation_m > f.report.max_box_deviation_m);
+}
+
+TEST_CASE(
+    "an unforecast 20 m/s headwind: the world box is lost behind schedule, the path-frame tube "
+    "is flown",
+    "[flight][path_frame]") {
+  // The plan asks for 50 m/s east with no wind forecast; 20 m/s from the east needs more than
+  // the 30 deg the attitude limit allows, so the vehicle falls behind its timed reference.
+  sim::WindConfig headwind;
+  headwind.mean_east_mps = -20;
+  route::SpeedPlanOptions unforecast;
+  unforecast.forecast_wind_east_mps = 0;
+  const double gain = control::MpcConfig{}.disturbance_gain;
+  const Flown world = flyRoute("headwind_test.toml", "nonlinear", 6.0, "default", headwind,
+                               unforecast, {}, 1.0, 1.0, gain, control::TubeFrame::kWorld);
+  const Flown path = flyRoute("headwind_test.toml", "nonlinear", 6.0, "default", headwind,
+                              unforecast, {}, 1.0, 1.0, gain, control::TubeFrame::kPath);
+  INFO("world: completed " << world.report.completed << ", " << world.report.tube_violation_steps
+                           << " box steps, " << world.report.fallbacks << " fallbacks");
+  INFO("path: lag " << path.report.along_track_lag_max_m << " m, lateral "
+                    << path.report.path_lateral_max_m << " m, vertical "
+                    << path.report.path_vertical_max_m << " m");
+  // The world box: once the lag passes the box's half-width the tube and the attitude limit
+  // cannot both hold; the vehicle leaves the tube and does not complete the route.
+  CHECK(world.report.tube_violation_steps > 100);
+  CHECK(world.report.path_tube_violation_steps > 0);
+  // The path's frame: far behind schedule (more than the box), never off the path.
+  CHECK(path.report.completed);
+  CHECK(path.report.stops_reached == std::vector<std::string>{"West", "East"});
+  CHECK(path.report.along_track_lag_max_m > 2 * path.report.box_half_width_m);
+  CHECK(path.report.path_tube_violation_steps == 0);
+  CHECK(path.report.path_lateral_max_m < path.report.box_half_width_m);
+  CHECK(path.report.path_vertical_max_m < path.report.box_half_width_m);
+  CHECK(path.report.fallbacks == 0);
+  CHECK(std::max(path.report.max_roll_deg, path.report.max_pitch_deg) < 30.5);
 }
 
 TEST_CASE("drag off is the seed paper's model: no drag power, no tilt check in the plan",

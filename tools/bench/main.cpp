@@ -13,12 +13,14 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "airtube/firmware/control/mpc_config.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/mixer.hpp"
+#include "airtube/firmware/route/path_frame.hpp"
 #include "airtube/firmware/solver/flight_solver.hpp"
 #include "reference_path.hpp"
 
@@ -43,12 +45,16 @@ struct Scenario {
   /// at the last reference point (an L1 penalty with tube_weight).
   double pull_to_last = 0.0;
   bool terminal_equality = false;
+  /// The tube in the path's own frame (MpcConfig::TubeFrame::kPath): three directional rows
+  /// (normal, binormal, tangent of the reference velocity), the tangent one free.
+  bool path_frame = false;
 };
 
 const Scenario kScenarios[] = {
     {"cruise", 1.0, 1.0, 1e-4, true, 9.0, 30.0, 1e3},
     {"tight", 1e-5, 1.0, 1e-4, true, 3.0, 20.0, 1e3},
     {"seed", 1.0, 1.0, 10.0, false, 49.0, 30.0, 1e7, 1.0, true},
+    {"tight-path", 1e-5, 1.0, 1e-4, true, 3.0, 20.0, 1e3, 0.0, false, true},
 };
 
 struct CaseResult {
@@ -126,6 +132,12 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
   qp.u_upper.setConstant(S(9000));
   const int idx[5] = {0, 1, 2, 6, 7};
   for (int j = 0; j < 5; ++j) qp.state_bound_index[j] = idx[j];
+  if (sc.path_frame) {
+    for (int j = 0; j < 3; ++j) {
+      qp.state_row_extra_index[j][0] = 1;
+      qp.state_row_extra_index[j][1] = 2;
+    }
+  }
   const S att =
       sc.attitude_deg > 0 ? S(sc.attitude_deg * kPi / 180.0) : std::numeric_limits<S>::infinity();
   qp.x_soft_weight.row(0).setConstant(S(sc.tube_weight));
@@ -190,6 +202,20 @@ void flyCase(const Scenario& sc, bool warm, const bench::ReferencePath& path, Ca
           const double half = terminal_point ? 0.0 : sc.tube_half_m;
           qp.x_lower(a, k - 1) = S(p(a) - half);
           qp.x_upper(a, k - 1) = S(p(a) + half);
+        }
+        if (!sc.path_frame) continue;
+        // As MpcController's path-frame tube: normal, binormal, tangent rows, the last free.
+        route::Point3 dir[3];
+        const Eigen::Vector3d& v = ref.velocity_mps;
+        const bool moving = route::travelFrame({v.x(), v.y(), v.z()}, dir[2], dir[0], dir[1]);
+        for (int j = 0; j < 3; ++j) {
+          const Eigen::Vector3d d(dir[j].x, dir[j].y, dir[j].z);
+          const bool free_row = moving && j == 2 && !terminal_point;
+          const double reach = free_row ? std::numeric_limits<double>::infinity()
+                                        : (terminal_point ? 0.0 : sc.tube_half_m);
+          qp.x_row_coeff.col((k - 1) * 5 + j) = d.cast<S>();
+          qp.x_lower(j, k - 1) = S(d.dot(p) - reach);
+          qp.x_upper(j, k - 1) = S(d.dot(p) + reach);
         }
       }
       if (warm) solver.shiftWarmStart();
@@ -297,7 +323,8 @@ void printRow(const CaseResult& r) {
 int main(int argc, char** argv) {
   CLI::App app{
       "airtube-bench: times the MPC QP solver on closed-loop flights of the linear "
-      "model (scenarios cruise, tight, seed; double and float; warm and cold)."};
+      "model (scenarios cruise, tight, seed, tight-path: the tight tube in the path frame; double "
+      "and float; warm and cold)."};
   std::string json_path;
   std::vector<std::string> only;
   bool skip_scaling = false;
@@ -305,7 +332,7 @@ int main(int argc, char** argv) {
   int worst = 0;
   app.add_option("--json", json_path, "also write the results as JSON to this file");
   app.add_option("--scenario", only, "run only these scenarios")
-      ->check(CLI::IsMember({"cruise", "tight", "seed"}));
+      ->check(CLI::IsMember({"cruise", "tight", "seed", "tight-path"}));
   app.add_flag("--no-scaling", skip_scaling, "skip the horizon study (N = 10, 20, 35, 70)");
   app.add_option("--rounds", rounds,
                  "fly every case this many times, one after the other; a step's time is its "

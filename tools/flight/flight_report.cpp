@@ -37,6 +37,7 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   r.route = ctx.route_name;
   r.plant = ctx.plant;
   r.profile = ctx.profile;
+  r.tube_frame = ctx.tube_frame;
   r.completed = log.completed;
   r.steps = static_cast<int>(log.steps.size());
   r.tube_radius_m = ctx.tube_radius_m;
@@ -93,6 +94,9 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
         const route::PathOffset o = route::offsetInFrame(on, {pos.x(), pos.y(), pos.z()});
         r.path_lateral_max_m = std::max(r.path_lateral_max_m, std::fabs(o.lateral_m));
         r.path_vertical_max_m = std::max(r.path_vertical_max_m, std::fabs(o.vertical_m));
+        if (std::max(std::fabs(o.lateral_m), std::fabs(o.vertical_m)) > r.box_half_width_m + 1e-3) {
+          ++r.path_tube_violation_steps;
+        }
         lateral_sq += o.lateral_m * o.lateral_m;
         vertical_sq += o.vertical_m * o.vertical_m;
         ++path_steps;
@@ -232,13 +236,15 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["max_path_distance_m"] = r.max_path_distance_m;
   j["max_below_reference_m"] = r.max_below_reference_m;
   j["tube_violation_steps"] = r.tube_violation_steps;
+  j["tube_frame"] = r.tube_frame;
   j["max_roll_deg"] = r.max_roll_deg;
   j["max_pitch_deg"] = r.max_pitch_deg;
   j["path_frame"] = {{"lateral_max_m", r.path_lateral_max_m},
                      {"lateral_rms_m", r.path_lateral_rms_m},
                      {"vertical_max_m", r.path_vertical_max_m},
                      {"vertical_rms_m", r.path_vertical_rms_m},
-                     {"along_track_lag_max_m", r.along_track_lag_max_m}};
+                     {"along_track_lag_max_m", r.along_track_lag_max_m},
+                     {"tube_violation_steps", r.path_tube_violation_steps}};
   j["comfort"] = {{"accel_peak_mps2", r.accel_peak_mps2},
                   {"accel_rms_mps2", r.accel_rms_mps2},
                   {"longitudinal_accel_peak_mps2", r.longitudinal_accel_peak_mps2},

@@ -15,8 +15,9 @@ namespace airtube::fly {
 /// What the report needs to know besides the steps.
 struct ReportContext {
   std::string route_name;
-  std::string plant;    ///< "linear" | "nonlinear"
-  std::string profile;  ///< "default" | "seed"
+  std::string plant;                 ///< "linear" | "nonlinear"
+  std::string profile;               ///< "default" | "seed"
+  std::string tube_frame = "world";  ///< the controller's tube: "world" | "path"
   double tube_radius_m = 50;
   double vehicle_width_m = 2;
   double attitude_limit_deg = 30;  ///< <= 0: none
@@ -46,6 +47,7 @@ struct LegReport {
 
 struct FlightReport {
   std::string route, plant, profile;
+  std::string tube_frame = "world";
   bool completed = false;
   int steps = 0;
   double flight_time_s = 0;
@@ -62,6 +64,9 @@ struct FlightReport {
   double path_vertical_max_m = 0, path_vertical_rms_m = 0;
   double along_track_lag_max_m =
       0;  ///< how far the vehicle was behind its reference along the path
+  /// Airborne steps outside the path-frame box (|lateral| or |vertical| beyond the box's
+  /// half-width by more than 1 mm): the tube of a path-frame controller.
+  int path_tube_violation_steps = 0;
   /// Comfort: the vehicle's acceleration and jerk (first and second differences of its
   /// velocity, one period apart), airborne steps only.
   double accel_peak_mps2 = 0, accel_rms_mps2 = 0;

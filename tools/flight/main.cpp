@@ -72,6 +72,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
       ->check(CLI::PositiveNumber);
+  std::string tube_frame = "world";
+  app.add_option("--tube-frame", tube_frame,
+                 "the tube's box: world (east, north, up around the timed reference point: the "
+                 "seed's) or path (across the path in its own frame; progress along it free)")
+      ->check(CLI::IsMember({"world", "path"}))
+      ->capture_default_str();
   app.add_option("--attitude-limit-deg", attitude_limit_deg,
                  "|roll|, |pitch| limit in degrees; 0 turns it off")
       ->check(CLI::Range(0.0, 89.0))
@@ -217,6 +223,7 @@ int main(int argc, char** argv) {
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   config.disturbance_gain = disturbance_gain;
   config.attitude_limit_deg = attitude_limit_deg;
+  config.tube_frame = tube_frame == "path" ? control::TubeFrame::kPath : control::TubeFrame::kWorld;
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
   const app::RouteLoad load =
       use_float
@@ -244,6 +251,7 @@ int main(int argc, char** argv) {
   ctx.route_name = local.spec.name;
   ctx.plant = plant_name;
   ctx.profile = profile;
+  ctx.tube_frame = tube_frame;
   ctx.tube_radius_m = config.tube_radius_m;
   ctx.vehicle_width_m = params.vehicle_width_m;
   ctx.attitude_limit_deg = attitude_limit_deg;
@@ -288,14 +296,15 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "%s: %s after %.0f s (%d steps, %.1f km flown); max box deviation %.2f m (box %.1f m), "
-      "%d tube-violation steps, max roll %.1f / pitch %.1f deg, energy %.1f kWh, solve median "
+      "%d tube-violation steps (%d in the path frame, %s tube), max roll %.1f / pitch %.1f deg, "
+      "energy %.1f kWh, solve median "
       "%.0f us / max %.0f us (%d iterations at most), %d fallbacks, highest rung %s; after the "
       "disarm %.2f m moved, %.2f m high at most; wall %.1f s\n",
       out_dir.c_str(), report.completed ? "landed" : "NOT COMPLETED", report.flight_time_s,
       report.steps, report.distance_flown_m / 1000, report.max_box_deviation_m,
-      report.box_half_width_m, report.tube_violation_steps, report.max_roll_deg,
-      report.max_pitch_deg, report.energy_kwh, report.solve_us.median, report.solve_us.max,
-      report.iterations_max, report.fallbacks,
+      report.box_half_width_m, report.tube_violation_steps, report.path_tube_violation_steps,
+      report.tube_frame.c_str(), report.max_roll_deg, report.max_pitch_deg, report.energy_kwh,
+      report.solve_us.median, report.solve_us.max, report.iterations_max, report.fallbacks,
       app::toString(static_cast<app::Rung>(report.max_rung)), report.after_landing_max_distance_m,
       report.after_landing_max_height_m, report.wall_time_s);
   std::fflush(stdout);

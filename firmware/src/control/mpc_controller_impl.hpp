@@ -8,6 +8,7 @@
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/mixer.hpp"
 #include "airtube/firmware/model/state_layout.hpp"
+#include "airtube/firmware/route/path_frame.hpp"
 
 namespace airtube::control {
 
@@ -21,6 +22,18 @@ constexpr double kMaxRateRadps = 100.0;
 
 inline bool finiteNonNegative(double v) {
   return std::isfinite(v) && v >= 0;
+}
+
+/// The tube's three position rows at one stage, as unit directions (rows of the matrix): the
+/// path's normal, binormal and tangent at the reference velocity, or east, north, up where it
+/// has none. `moving` says which.
+inline Eigen::Matrix3d tubeDirections(const Eigen::Vector3d& ref_velocity_mps, bool& moving) {
+  route::Point3 t, n, b;
+  moving = route::travelFrame({ref_velocity_mps.x(), ref_velocity_mps.y(), ref_velocity_mps.z()}, t,
+                              n, b);
+  Eigen::Matrix3d rows;
+  rows << n.x, n.y, n.z, b.x, b.y, b.z, t.x, t.y, t.z;
+  return rows;
 }
 }  // namespace detail
 
@@ -42,6 +55,9 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
     return SetupError::kBadTube;
   }
   if (!std::isfinite(config.ts_s) || !(config.ts_s > 0)) return SetupError::kBadPeriod;
+  if (config.tube_frame != TubeFrame::kWorld && config.tube_frame != TubeFrame::kPath) {
+    return SetupError::kBadTube;
+  }
   config_ = config;
   if (config_.max_iterations < 1) config_.max_iterations = 1;
   if (config_.max_consecutive_fallbacks < 0) config_.max_consecutive_fallbacks = 0;
@@ -76,6 +92,14 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
   qp_.u_upper.setConstant(Scalar(params.motor_force_max_n));
   const int rows[5] = {model::kPosX, model::kPosY, model::kPosZ, model::kRoll, model::kPitch};
   for (int j = 0; j < 5; ++j) qp_.state_bound_index[j] = rows[j];
+  if (config.tube_frame == TubeFrame::kPath) {
+    // The tube rows combine the three position states; buildQp sets their directions.
+    for (int j = 0; j < 3; ++j) {
+      qp_.state_bound_index[j] = model::kPosX;
+      qp_.state_row_extra_index[j][0] = model::kPosY;
+      qp_.state_row_extra_index[j][1] = model::kPosZ;
+    }
+  }
   const Scalar inf = std::numeric_limits<Scalar>::infinity();
   const Scalar att =
       config.attitude_limit_deg > 0 ? Scalar(config.attitude_limit_deg * detail::kPi / 180) : inf;
@@ -137,18 +161,33 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
   const Eigen::Vector3d last_rel = ref_position_.col(kHorizon) - origin;
   const Scalar pull = Scalar(config_.weights.pull_to_last);
   qp_.q_linear.col(0).setZero();
+  const bool path_frame = config_.tube_frame == TubeFrame::kPath;
+  const double inf = std::numeric_limits<double>::infinity();
   for (int k = 1; k <= kHorizon; ++k) {
     const Eigen::Vector3d p_rel = ref_position_.col(k) - origin;
     auto q = qp_.q_linear.col(k);
     q.setZero();
+    const bool equality = (k == kHorizon) && config_.weights.terminal_position_equality;
+    const double half = equality ? 0.0 : half_m;
     for (int a = 0; a < 3; ++a) {
       q(a) = -q_diag_(a) * Scalar(p_rel(a));
       q(3 + a) = -q_diag_(3 + a) * Scalar(ref_vel(a, k));
       if (k < kHorizon) q(a) -= pull * Scalar(last_rel(a));
-      const bool equality = (k == kHorizon) && config_.weights.terminal_position_equality;
-      const double half = equality ? 0.0 : half_m;
       qp_.x_lower(a, k - 1) = Scalar(p_rel(a) - half);
       qp_.x_upper(a, k - 1) = Scalar(p_rel(a) + half);
+    }
+    if (!path_frame) continue;
+    // Rows 0-2 bound d' p for the stage's normal, binormal and tangent d: the displacement
+    // from the reference point across the path is held in the box, the one along it is free.
+    bool moving = false;
+    const Eigen::Matrix3d dirs = detail::tubeDirections(ref_vel.col(k), moving);
+    for (int j = 0; j < 3; ++j) {
+      const double centre = dirs.row(j).dot(p_rel);
+      const double row_half = (moving && j == 2 && !equality) ? inf : half;
+      qp_.x_row_coeff.col((k - 1) * solver::kFlightStateBounds + j) =
+          dirs.row(j).transpose().cast<Scalar>();
+      qp_.x_lower(j, k - 1) = Scalar(centre - row_half);
+      qp_.x_upper(j, k - 1) = Scalar(centre + row_half);
     }
   }
 }

@@ -18,14 +18,6 @@ double timeGap(const Primitive& p, double t) {
   return t < p.t_start_s ? p.t_start_s - t : (t > end ? t - end : 0.0);
 }
 
-/// Normal and binormal for a unit tangent (path_frame.hpp says which).
-void frameFor(const Point3& tangent, Point3& normal, Point3& binormal) {
-  const double h = std::sqrt(tangent.x * tangent.x + tangent.y * tangent.y);
-  normal =
-      h > kVerticalTangent ? Point3{-tangent.y / h, tangent.x / h, 0.0} : Point3{1.0, 0.0, 0.0};
-  binormal = cross(tangent, normal);
-}
-
 /// The closest point of one line or arc to q: its distance along the primitive and the point.
 /// Lines: start + s dir. Arcs: center + r (-n cos(s/r) + dir sin(s/r)).
 void closestOn(const Primitive& p, const Point3& q, double& s_along, Point3& point,
@@ -77,10 +69,30 @@ bool closestPathPoint(const RoutePlan& plan, const Point3& q_m, double t_from_s,
       out.primitive = i;
       out.position_m = point;
       out.tangent = tangent;
-      frameFor(tangent, out.normal, out.binormal);
+      frameForTangent(tangent, out.normal, out.binormal);
     }
   }
   return best >= 0;
+}
+
+void frameForTangent(const Point3& tangent, Point3& normal, Point3& binormal) {
+  const double h = std::sqrt(tangent.x * tangent.x + tangent.y * tangent.y);
+  normal =
+      h > kVerticalTangent ? Point3{-tangent.y / h, tangent.x / h, 0.0} : Point3{1.0, 0.0, 0.0};
+  binormal = cross(tangent, normal);
+}
+
+bool travelFrame(const Point3& velocity_mps, Point3& tangent, Point3& normal, Point3& binormal) {
+  const double speed = norm(velocity_mps);
+  if (!(speed > kTravelFrameMinSpeedMps)) {
+    normal = {1.0, 0.0, 0.0};
+    binormal = {0.0, 1.0, 0.0};
+    tangent = {0.0, 0.0, 1.0};
+    return false;
+  }
+  tangent = scale(velocity_mps, 1.0 / speed);
+  frameForTangent(tangent, normal, binormal);
+  return true;
 }
 
 PathOffset offsetInFrame(const PathPoint& p, const Point3& q_m) {

@@ -59,10 +59,23 @@ inline MpcWeights defaultWeights() {
   return w;
 }
 
+/// The frame the tube's box is drawn in around each stage's reference point.
+enum class TubeFrame : std::uint8_t {
+  /// East, north, up: the seed paper's box. Being behind schedule is leaving the tube.
+  kWorld = 0,
+  /// The path's own frame at the reference point (route/path_frame.hpp): the box bounds the
+  /// displacement along the normal and the binormal, and the displacement along the tangent is
+  /// free (progress is the cost's business, not the tube's). Where the route holds (no tangent)
+  /// the box is the world one. A square in the normal plane, not a disk: a disk is not a set
+  /// of linear rows, and the square's half-width is the radius a vehicle must keep to anyway.
+  kPath = 1,
+};
+
 struct MpcConfig {
   MpcWeights weights = defaultWeights();
-  double ts_s = 0.1;                 ///< control period
-  double tube_radius_m = 50.0;       ///< the box half-width is tube_radius - vehicle width / 2
+  double ts_s = 0.1;            ///< control period
+  double tube_radius_m = 50.0;  ///< the box half-width is tube_radius - vehicle width / 2
+  TubeFrame tube_frame = TubeFrame::kWorld;
   double attitude_limit_deg = 30.0;  ///< |roll|, |pitch| bound; <= 0: none
   double attitude_weight_per_rad = 1e5;
   /// Solver passes per step. The largest count a flight's QPs needed in the wind campaigns

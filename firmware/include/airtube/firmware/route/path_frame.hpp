@@ -38,6 +38,17 @@ struct PathOffset {
 bool closestPathPoint(const RoutePlan& plan, const Point3& q_m, double t_from_s, double t_to_s,
                       PathPoint& out);
 
+/// The normal and binormal of the frame of a unit tangent (as described above).
+void frameForTangent(const Point3& tangent, Point3& normal, Point3& binormal);
+
+/// Below this speed (m/s) a reference point has no direction of travel: the route holds there.
+inline constexpr double kTravelFrameMinSpeedMps = 1e-3;
+
+/// The frame of the direction of travel at a reference velocity (the MPC's path-frame tube).
+/// False, and east, north, up as normal, binormal, tangent, when the speed is below
+/// kTravelFrameMinSpeedMps.
+bool travelFrame(const Point3& velocity_mps, Point3& tangent, Point3& normal, Point3& binormal);
+
 /// `q_m` in the frame of `p`.
 PathOffset offsetInFrame(const PathPoint& p, const Point3& q_m);
 
