@@ -68,7 +68,7 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
   const auto lin = model::discretize(model::continuousLinearModel(params), config.ts_s,
                                      model::Discretization::kForwardEuler);
   model_ = lin;
-  qp_ = Qp::unconstrained();
+  qp_.setUnconstrained();  // in place: no 23 KB temporary on the stack
   qp_.a = lin.a.template cast<Scalar>();
   qp_.b = lin.b.template cast<Scalar>();
   for (int k = 0; k < kHorizon; ++k) qp_.c.col(k) = lin.c.template cast<Scalar>();

@@ -69,30 +69,36 @@ struct OcpQp {
   /// the first NXB state components.
   static OcpQp unconstrained() {
     OcpQp qp;
-    const Scalar inf = std::numeric_limits<Scalar>::infinity();
-    qp.a.setIdentity();
-    qp.b.setZero();
-    qp.q_weight.setIdentity();
-    qp.r_weight.setIdentity();
-    qp.s_cross.setZero();
-    qp.p_terminal.setIdentity();
-    qp.c.setZero();
-    qp.q_linear.setZero();
-    qp.r_linear.setZero();
-    qp.x0.setZero();
-    qp.u_lower.setConstant(-inf);
-    qp.u_upper.setConstant(inf);
-    qp.x_lower.setConstant(-inf);
-    qp.x_upper.setConstant(inf);
-    qp.x_soft_weight.setConstant(inf);
-    for (int j = 0; j < NXB; ++j) {
-      qp.state_bound_index[j] = j;
-      qp.x_soft_quadratic[j] = Scalar(0);
-      for (int t = 0; t + 1 < kMaxRowTerms; ++t) qp.state_row_extra_index[j][t] = -1;
-    }
-    qp.x_row_coeff.setZero();
-    qp.x_row_coeff.row(0).setOnes();
+    qp.setUnconstrained();
     return qp;
+  }
+
+  /// The same, in place: a flight computer's set-up uses this, since at flight sizes a problem
+  /// is about 23 KB in double, too much for a temporary on a microcontroller's stack.
+  void setUnconstrained() {
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    a.setIdentity();
+    b.setZero();
+    q_weight.setIdentity();
+    r_weight.setIdentity();
+    s_cross.setZero();
+    p_terminal.setIdentity();
+    c.setZero();
+    q_linear.setZero();
+    r_linear.setZero();
+    x0.setZero();
+    u_lower.setConstant(-inf);
+    u_upper.setConstant(inf);
+    x_lower.setConstant(-inf);
+    x_upper.setConstant(inf);
+    x_soft_weight.setConstant(inf);
+    for (int j = 0; j < NXB; ++j) {
+      state_bound_index[j] = j;
+      x_soft_quadratic[j] = Scalar(0);
+      for (int t = 0; t + 1 < kMaxRowTerms; ++t) state_row_extra_index[j][t] = -1;
+    }
+    x_row_coeff.setZero();
+    x_row_coeff.row(0).setOnes();
   }
 };
 
