@@ -197,7 +197,7 @@ class DualActiveSetSolver {
   /// multiplier reached the L1 weight): its column of M is rebuilt from the factor (M = L L'),
   /// the row removed and appended again with the new diagonal. O(|W|^2), no pass.
   void changeStretch(const Qp& qp, int position, RowStatus new_status);
-  bool validate(const Qp& qp) const;
+  bool validate(const Qp& qp);
   /// Calls visit(row, from) for every row, in increasing order, with the row whose status it
   /// takes in shiftWarmStart.
   template <typename Visit>
@@ -217,6 +217,10 @@ class DualActiveSetSolver {
       for (int i = 0; i < NU; ++i, ++lam) ru_(i, k) += *lam;
     }
     for (int k = 1; k <= N; ++k) {
+      if (!any_directional_) {  // the usual case: one component a row
+        for (int j = 0; j < NXB; ++j, ++lam) qx_(qp.state_bound_index[j], k) += *lam;
+        continue;
+      }
       const int col0 = (k - 1) * NXB;
       for (int j = 0; j < NXB; ++j, ++lam) addStateRowTerm(qp, j, col0 + j, *lam, qx_.col(k));
     }
@@ -264,6 +268,9 @@ class DualActiveSetSolver {
   Scalar vec_r_[MaxActive];
   SolveInfo<Scalar> info_;
   bool z_exact_ = false;  // z_ is z(lambda) exactly (no incremental step since)
+  // Some state row of the problem being solved is directional (set by validate): the row loops
+  // that run every pass keep their one-component form when none is.
+  bool any_directional_ = false;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -277,7 +284,8 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::setup(const Qp& qp)
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
-bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& qp) const {
+bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& qp) {
+  any_directional_ = false;
   if (!qp.x0.allFinite() || !qp.c.allFinite() || !qp.q_linear.allFinite() ||
       !qp.r_linear.allFinite()) {
     return false;
@@ -287,6 +295,7 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& 
     const Scalar w2 = qp.x_soft_quadratic[j];
     if (!(w2 >= Scalar(0)) || !std::isfinite(w2)) return false;  // NaN fails the first
     if (!qp.isDirectionalRow(j)) continue;
+    any_directional_ = true;
     for (int t = 0; t + 1 < kMaxRowTerms; ++t) {
       const int i = qp.state_row_extra_index[j][t];
       if (i < -1 || i >= NX) return false;
@@ -340,6 +349,12 @@ int DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::mostViolatedRow(
     for (int i = 0; i < NU; ++i, ++row) check(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k));
   }
   for (int k = 1; k <= N; ++k) {
+    if (!any_directional_) {
+      for (int j = 0; j < NXB; ++j, ++row) {
+        check(row, z_.x(qp.state_bound_index[j], k), qp.x_lower(j, k - 1), qp.x_upper(j, k - 1));
+      }
+      continue;
+    }
     const int col0 = (k - 1) * NXB;
     for (int j = 0; j < NXB; ++j, ++row) {
       check(row, stateRowValue(qp, j, col0 + j, z_.x.col(k)), qp.x_lower(j, k - 1),
@@ -890,19 +905,23 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
         (z_.u.array() - qp.u_upper.array()).max(qp.u_lower.array() - z_.u.array()).maxCoeff();
     kkt.primal = input_violation > kkt.primal ? input_violation : kkt.primal;
     for (int j = 0; j < NXB; ++j) {
-      Eigen::Array<Scalar, 1, N> v;
-      if (qp.isDirectionalRow(j)) {
-        for (int k = 1; k <= N; ++k)
-          v(k - 1) = stateRowValue(qp, j, (k - 1) * NXB + j, z_.x.col(k));
-      } else {
-        v = z_.x.row(qp.state_bound_index[j]).template segment<N>(1).array();
+      // The row's values over the stages: a view of one state's row, or computed when the
+      // row is directional.
+      auto account = [&](const auto& v) {
+        const auto violation = (v - qp.x_upper.row(j).array()).max(qp.x_lower.row(j).array() - v);
+        const auto hard = qp.x_soft_weight.row(j).array() == inf;
+        const Scalar worst_hard = hard.select(violation, -inf).maxCoeff();
+        const Scalar worst_soft = hard.select(-inf, violation).maxCoeff();
+        kkt.primal = worst_hard > kkt.primal ? worst_hard : kkt.primal;
+        soft_violation = worst_soft > soft_violation ? worst_soft : soft_violation;
+      };
+      if (!qp.isDirectionalRow(j)) {
+        account(z_.x.row(qp.state_bound_index[j]).template segment<N>(1).array());
+        continue;
       }
-      const auto violation = (v - qp.x_upper.row(j).array()).max(qp.x_lower.row(j).array() - v);
-      const auto hard = qp.x_soft_weight.row(j).array() == inf;
-      const Scalar worst_hard = hard.select(violation, -inf).maxCoeff();
-      const Scalar worst_soft = hard.select(-inf, violation).maxCoeff();
-      kkt.primal = worst_hard > kkt.primal ? worst_hard : kkt.primal;
-      soft_violation = worst_soft > soft_violation ? worst_soft : soft_violation;
+      Eigen::Array<Scalar, 1, N> v;
+      for (int k = 1; k <= N; ++k) v(k - 1) = stateRowValue(qp, j, (k - 1) * NXB + j, z_.x.col(k));
+      account(v);
     }
   }
   // Dual feasibility and complementarity on the rows with a multiplier, and the counts.
@@ -950,6 +969,10 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
   using VecU = Eigen::Matrix<Scalar, NU, 1>;
   auto add_state_multipliers = [&](int k, VecX& v) {
     const Scalar* lam = lambda_ + kInputRows + (k - 1) * NXB;
+    if (!any_directional_) {
+      for (int j = 0; j < NXB; ++j) v(qp.state_bound_index[j]) += lam[j];
+      return;
+    }
     for (int j = 0; j < NXB; ++j) addStateRowTerm(qp, j, (k - 1) * NXB + j, lam[j], v.col(0));
   };
   VecX pi = qp.p_terminal.lazyProduct(z_.x.col(N)) + qp.q_linear.col(N);
