@@ -64,6 +64,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tube-radius", serial.tube_radius_m, "serial mode: tube radius (m)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--tube-frame", serial.tube_frame,
+                 "serial mode: the tube the firmware flies: world (the box around the timed "
+                 "reference point) or path (across the path in its own frame)")
+      ->check(CLI::IsMember({"world", "path"}))
+      ->capture_default_str();
   app.add_option("--attitude-limit-deg", serial.attitude_limit_deg, "serial mode")
       ->check(CLI::Range(0.0, 89.0))
       ->capture_default_str();

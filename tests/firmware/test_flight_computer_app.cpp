@@ -132,6 +132,7 @@ TEST_CASE("the flight computer takes a route over the link and answers states", 
   CHECK(ack.plan_duration_s > 60);
   CHECK(ack.precision_bytes == 8);
   REQUIRE(fc.routeReady());
+  CHECK(fc.core().controller().config().tube_frame == control::TubeFrame::kWorld);
 
   // First states: the arming sequence (stop frames), then throttle near hover.
   link::StateMsg s;
@@ -180,6 +181,17 @@ TEST_CASE("the flight computer takes a route over the link and answers states", 
   bad[10] ^= 1;
   CHECK(run(fc, bad).empty());
   CHECK(fc.linkCounters().bad_crc == 1);
+}
+
+TEST_CASE("the route commit's tube frame sets up the controller's tube", "[app]") {
+  static app::FlightComputer<double> fc;
+  fc.init(app::Clock{&fakeTicks, kHz});
+  std::uint8_t seq = 0;
+  Route r;
+  r.commit.tube_frame = 1;
+  r.commit.route_crc = link::routeCrc32(r.d, r.commit);
+  REQUIRE(ackOf(run(fc, r.frames(seq))).result == link::RouteAckMsg::kAccepted);
+  CHECK(fc.core().controller().config().tube_frame == control::TubeFrame::kPath);
 }
 
 TEST_CASE("the firmware's own clock runs the failsafe when states stop", "[app][failsafe]") {

@@ -117,6 +117,37 @@ TEST_CASE("CRC-32 check value and the route CRC of PROTOCOL.md", "[link]") {
   CHECK(routeCrc32(d, commit) != commit.route_crc);
 }
 
+TEST_CASE("ROUTE_COMMIT's options byte: the profile in bit 0, the tube frame in bit 1", "[link]") {
+  RouteCommitMsg commit;
+  commit.num_stops = 2;
+  commit.profile = 1;
+  commit.tube_frame = 1;
+  commit.tube_radius_m = 10;
+  std::uint8_t payload[kMaxPayload];
+  REQUIRE(commit.encode(payload, sizeof payload) == 30);
+  CHECK(payload[0] == 0x02);
+  CHECK(payload[1] == 0x03);  // seed profile | path-frame tube
+  FrameDecoder d;
+  Frame f;
+  REQUIRE(feed(d, frameOf(MessageId::kRouteCommit, 0, payload, 30), f) == 1);
+  RouteCommitMsg back;
+  REQUIRE(back.decode(f));
+  CHECK(back.profile == 1);
+  CHECK(back.tube_frame == 1);
+  // The frame is part of what the route CRC covers.
+  airtube::route::RouteDescription route;
+  route.num_stops = 2;
+  RouteCommitMsg world = commit;
+  world.tube_frame = 0;
+  CHECK(routeCrc32(route, world) != routeCrc32(route, commit));
+  // An undefined bit is refused (bits 2-7), the message left as it was.
+  payload[1] = 0x07;
+  REQUIRE(feed(d, frameOf(MessageId::kRouteCommit, 1, payload, 30), f) == 1);
+  RouteCommitMsg refused;
+  CHECK_FALSE(refused.decode(f));
+  CHECK(refused.tube_frame == 0);
+}
+
 TEST_CASE("the decoder resynchronises after the other side restarts its sequence", "[link]") {
   TelemetryMsg t;
   t.utime = 1;

@@ -265,6 +265,30 @@ PY
     "$src/tools/compare-reports" "$work/host" "$work/pil" --ignore link_security. ||
       fail "the M7 report differs"
     ;;
+  pil_path_frame)
+    # The tube in the path's frame on the M7 image (issue 16), chosen by ROUTE_COMMIT's options
+    # byte: the headwind leg with no wind forecast and 20 m/s from the east, so the vehicle
+    # falls behind its timed reference and only a path-frame tube is flown. The image must fly
+    # it, complete the leg off schedule but inside the tube, and equal the host's LCM flight
+    # with the same tube to the last bit.
+    route="$src/tools/routes/headwind_test.toml"
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    opts=(--tube-radius 6 --tube-frame path --forecast-wind-east 0 --wind-east -20)
+    fly --out "$work/pil" --pil --fw-image "$image" "${opts[@]}"
+    [[ $(report "$work/pil" "['completed']") == True ]] || fail "not completed"
+    [[ $(report "$work/pil" "['tube_frame']") == path ]] || fail "the report does not say path"
+    [[ $(report "$work/pil" "['path_frame']['tube_violation_steps']") == 0 ]] ||
+      fail "outside the path-frame tube"
+    lag=$(report "$work/pil" "['path_frame']['along_track_lag_max_m']")
+    python3 -c "import sys; sys.exit(0 if $lag > 10 else 1)" || fail "only $lag m behind schedule"
+    [[ $(report "$work/pil" "['loop_timing']['log_missing_steps']") == 0 ]] || fail "the record lost steps"
+    fly --out "$work/host" "${opts[@]}"
+    "$src/tools/compare-runs" "$work/host" "$work/pil" --tol 0 ||
+      fail "the M7 flight differs from the host flight"
+    echo "path-frame tube on the M7: $lag m behind schedule at most"
+    grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/pil/hil.log"
+    ;;
   pil_m4f)
     # The second flight computer: the float image on the STM32F405 (Cortex-M4F, QEMU
     # netduinoplus2) flies the short route processor in the loop. Its outcome must be the host

@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
   app.add_option("--profile", ctx.profile, "the weight profile flown (for the report)")
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "the tube radius flown (default: the route's)");
+  app.add_option("--tube-frame", ctx.tube_frame, "the tube flown: world or path (for the report)")
+      ->check(CLI::IsMember({"world", "path"}))
+      ->capture_default_str();
   app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");

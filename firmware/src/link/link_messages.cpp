@@ -216,7 +216,7 @@ bool RouteViaMsg::decode(const Frame& f) {
 std::size_t RouteCommitMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   PayloadWriter w(buf, capacity);
   w.u8(num_stops);
-  w.u8(profile);
+  w.u8(static_cast<std::uint8_t>((profile & 1) | ((tube_frame & 1) << 1)));
   w.f64(tube_radius_m);
   w.f64(attitude_limit_deg);
   w.f64(landing_tolerance_m);
@@ -228,12 +228,15 @@ bool RouteCommitMsg::decode(const Frame& f) {
   PayloadReader r(f.payload, f.size);
   RouteCommitMsg m;
   m.num_stops = r.u8();
-  m.profile = r.u8();
+  const std::uint8_t options = r.u8();
+  m.profile = options & 1;
+  m.tube_frame = (options >> 1) & 1;
   m.tube_radius_m = r.f64();
   m.attitude_limit_deg = r.f64();
   m.landing_tolerance_m = r.f64();
   m.route_crc = r.u32();
-  if (!r.done() || m.profile > 1 || !finite(m.tube_radius_m) || !finite(m.attitude_limit_deg) ||
+  // Bits 2-7 of the options are not defined: a frame that sets one is not ours.
+  if (!r.done() || options > 3 || !finite(m.tube_radius_m) || !finite(m.attitude_limit_deg) ||
       !finite(m.landing_tolerance_m)) {
     return false;
   }
