@@ -52,7 +52,7 @@ DenseOcp toDense(const Qp& qp) {
   d.state_bound_index.assign(qp.state_bound_index, qp.state_bound_index + Qp::kNumStateBounds);
   for (int j = 0; j < Qp::kNumStateBounds; ++j) {
     d.state_row_extra_index.emplace_back(qp.state_row_extra_index[j],
-                                         qp.state_row_extra_index[j] + solver::kMaxRowTerms - 1);
+                                         qp.state_row_extra_index[j] + (solver::kMaxRowTerms - 1));
   }
   d.x_row_coeff = qp.x_row_coeff.template cast<double>();
   for (int j = 0; j < Qp::kNumStateBounds; ++j) {
