@@ -13,6 +13,7 @@
 #include "airtube/hil/security_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
+#include "airtube/route/tube_frame_cli.hpp"
 
 namespace {
 
@@ -49,11 +50,7 @@ int main(int argc, char** argv) {
   app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
       ->check(CLI::PositiveNumber);
   std::string tube_frame = "world";
-  app.add_option("--tube-frame", tube_frame,
-                 "the tube's box: world (around the timed reference point) or path (across the "
-                 "path in its own frame, progress free)")
-      ->check(CLI::IsMember({"world", "path"}))
-      ->capture_default_str();
+  route::addTubeFrameOption(app, tube_frame, "the tube flown");
   app.add_option("--attitude-limit-deg", attitude_limit_deg, "0 turns it off")
       ->check(CLI::Range(0.0, 89.0))
       ->capture_default_str();
@@ -101,7 +98,7 @@ int main(int argc, char** argv) {
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   config.attitude_limit_deg = attitude_limit_deg;
-  config.tube_frame = tube_frame == "path" ? control::TubeFrame::kPath : control::TubeFrame::kWorld;
+  config.tube_frame = route::tubeFrameFromName(tube_frame);
   const app::RouteLoad load = g_core.loadRoute(description, config, landing_tolerance_m);
   if (load != app::RouteLoad::kOk) {
     std::cerr << "airtube-fc: route " << route_file << ": " << app::toString(load) << " ("

@@ -6,6 +6,7 @@
 
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/security_cli.hpp"
+#include "airtube/route/tube_frame_cli.hpp"
 #include "serial_bridge.hpp"
 
 using namespace airtube;
@@ -64,11 +65,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tube-radius", serial.tube_radius_m, "serial mode: tube radius (m)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--tube-frame", serial.tube_frame,
-                 "serial mode: the tube the firmware flies: world (the box around the timed "
-                 "reference point) or path (across the path in its own frame)")
-      ->check(CLI::IsMember({"world", "path"}))
-      ->capture_default_str();
+  route::addTubeFrameOption(app, serial.tube_frame, "serial mode: the tube the firmware flies");
   app.add_option("--attitude-limit-deg", serial.attitude_limit_deg, "serial mode")
       ->check(CLI::Range(0.0, 89.0))
       ->capture_default_str();

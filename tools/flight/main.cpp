@@ -16,6 +16,7 @@
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
+#include "airtube/route/tube_frame_cli.hpp"
 #include "airtube/sim/linear_plant.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
 #include "flight.hpp"
@@ -73,11 +74,7 @@ int main(int argc, char** argv) {
   app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
       ->check(CLI::PositiveNumber);
   std::string tube_frame = "world";
-  app.add_option("--tube-frame", tube_frame,
-                 "the tube's box: world (east, north, up around the timed reference point: the "
-                 "seed's) or path (across the path in its own frame; progress along it free)")
-      ->check(CLI::IsMember({"world", "path"}))
-      ->capture_default_str();
+  route::addTubeFrameOption(app, tube_frame, "the tube's box");
   app.add_option("--attitude-limit-deg", attitude_limit_deg,
                  "|roll|, |pitch| limit in degrees; 0 turns it off")
       ->check(CLI::Range(0.0, 89.0))
@@ -223,7 +220,7 @@ int main(int argc, char** argv) {
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   config.disturbance_gain = disturbance_gain;
   config.attitude_limit_deg = attitude_limit_deg;
-  config.tube_frame = tube_frame == "path" ? control::TubeFrame::kPath : control::TubeFrame::kWorld;
+  config.tube_frame = route::tubeFrameFromName(tube_frame);
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
   const app::RouteLoad load =
       use_float

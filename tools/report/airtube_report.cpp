@@ -19,6 +19,7 @@
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
+#include "airtube/route/tube_frame_cli.hpp"
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 #include "flight.hpp"
@@ -59,9 +60,7 @@ int main(int argc, char** argv) {
   app.add_option("--profile", ctx.profile, "the weight profile flown (for the report)")
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "the tube radius flown (default: the route's)");
-  app.add_option("--tube-frame", ctx.tube_frame, "the tube flown: world or path (for the report)")
-      ->check(CLI::IsMember({"world", "path"}))
-      ->capture_default_str();
+  route::addTubeFrameOption(app, ctx.tube_frame, "the tube flown (for the report)");
   app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
