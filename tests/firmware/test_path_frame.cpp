@@ -101,3 +101,31 @@ TEST_CASE("no line or arc in the window: no path point", "[route][path_frame]") 
   CHECK_FALSE(closestPathPoint(plan, {0, 0, 0}, -100, -50, p));
   CHECK(closestPathPoint(plan, {0, 0, 0}, 0, plan.durationS(), p));
 }
+
+TEST_CASE("the frame of a reference velocity: the MPC's path-frame tube rows",
+          "[route][path_frame]") {
+  Point3 t, n, b;
+  // East at 30 m/s: tangent east, normal north (left of the travel), binormal up.
+  REQUIRE(travelFrame({30, 0, 0}, t, n, b));
+  CHECK(t.x == Approx(1));
+  CHECK(n.y == Approx(1));
+  CHECK(b.z == Approx(1));
+  // Climbing north-west: an orthonormal, right-handed frame with a horizontal normal.
+  REQUIRE(travelFrame({-3, 4, 2}, t, n, b));
+  auto dot = [](const Point3& a, const Point3& c) { return a.x * c.x + a.y * c.y + a.z * c.z; };
+  CHECK(dot(t, t) == Approx(1));
+  CHECK(dot(n, n) == Approx(1));
+  CHECK(dot(b, b) == Approx(1));
+  CHECK(dot(t, n) == Approx(0).margin(1e-12));
+  CHECK(dot(t, b) == Approx(0).margin(1e-12));
+  CHECK(dot(n, b) == Approx(0).margin(1e-12));
+  CHECK(n.z == 0);
+  CHECK(b.z > 0);                               // up across the path
+  CHECK(t.x * n.y - t.y * n.x == Approx(b.z));  // b = t x n
+  // At rest (a hold) there is no direction of travel: east, north, up, and false.
+  CHECK_FALSE(travelFrame({0, 0, 1e-4}, t, n, b));
+  CHECK(n.x == 1);
+  CHECK(b.y == 1);
+  CHECK(t.z == 1);
+  CHECK_FALSE(travelFrame({NAN, 0, 0}, t, n, b));  // a broken velocity gives the world box
+}
