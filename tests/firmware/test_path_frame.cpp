@@ -112,13 +112,12 @@ TEST_CASE("the frame of a reference velocity: the MPC's path-frame tube rows",
   CHECK(b.z == Approx(1));
   // Climbing north-west: an orthonormal, right-handed frame with a horizontal normal.
   REQUIRE(travelFrame({-3, 4, 2}, t, n, b));
-  auto dot = [](const Point3& a, const Point3& c) { return a.x * c.x + a.y * c.y + a.z * c.z; };
-  CHECK(dot(t, t) == Approx(1));
-  CHECK(dot(n, n) == Approx(1));
-  CHECK(dot(b, b) == Approx(1));
-  CHECK(dot(t, n) == Approx(0).margin(1e-12));
-  CHECK(dot(t, b) == Approx(0).margin(1e-12));
-  CHECK(dot(n, b) == Approx(0).margin(1e-12));
+  CHECK(dot3(t, t) == Approx(1));
+  CHECK(dot3(n, n) == Approx(1));
+  CHECK(dot3(b, b) == Approx(1));
+  CHECK(dot3(t, n) == Approx(0).margin(1e-12));
+  CHECK(dot3(t, b) == Approx(0).margin(1e-12));
+  CHECK(dot3(n, b) == Approx(0).margin(1e-12));
   CHECK(n.z == 0);
   CHECK(b.z > 0);                               // up across the path
   CHECK(t.x * n.y - t.y * n.x == Approx(b.z));  // b = t x n

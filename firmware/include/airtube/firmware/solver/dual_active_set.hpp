@@ -123,33 +123,38 @@ class DualActiveSetSolver {
       addStateRowTerm(qp, s % NXB, s, coeff, qx_.col(1 + s / NXB));
     }
   }
-  /// State row j's value at one stage's state x: x[idx_j] for a plain row, sum_t coeff_t x[idx_t]
-  /// for a directional one. `col` = (k - 1) NXB + j, the row's column of x_row_coeff.
-  template <typename Col>
-  static Scalar stateRowValue(const Qp& qp, int j, int col, const Col& x) {
-    const int first = qp.state_bound_index[j];
-    if (!qp.isDirectionalRow(j)) return x(first);
-    Scalar v = qp.x_row_coeff(0, col) * x(first);
+  /// Calls visit(component, coefficient) for each term of state row j at the stage whose
+  /// column of x_row_coeff is `col` = (k - 1) NXB + j: one term with coefficient 1 for a plain
+  /// row, up to kMaxRowTerms for a directional one.
+  template <typename Visit>
+  static void forEachRowTerm(const Qp& qp, int j, int col, Visit visit) {
+    if (!qp.isDirectionalRow(j)) {
+      visit(qp.state_bound_index[j], Scalar(1));
+      return;
+    }
+    visit(qp.state_bound_index[j], qp.x_row_coeff(0, col));
     for (int t = 1; t < kMaxRowTerms; ++t) {
       const int i = qp.state_row_extra_index[j][t - 1];
-      if (i >= 0) v += qp.x_row_coeff(t, col) * x(i);
+      if (i >= 0) visit(i, qp.x_row_coeff(t, col));
     }
+  }
+  /// State row j's value at one stage's state x (a column view).
+  template <typename Col>
+  static Scalar stateRowValue(const Qp& qp, int j, int col, const Col& x) {
+    if (!qp.isDirectionalRow(j)) return x(qp.state_bound_index[j]);
+    Scalar v = 0;
+    forEachRowTerm(qp, j, col, [&](int i, Scalar g) { v += g * x(i); });
     return v;
   }
   /// x += coeff g_jk: the row's gradient, scaled (a multiplier acting as a linear cost). `x` is a
   /// column view of a linear-term matrix.
   template <typename Col>
   static void addStateRowTerm(const Qp& qp, int j, int col, Scalar coeff, Col x) {
-    const int first = qp.state_bound_index[j];
     if (!qp.isDirectionalRow(j)) {
-      x(first) += coeff;
+      x(qp.state_bound_index[j]) += coeff;
       return;
     }
-    x(first) += coeff * qp.x_row_coeff(0, col);
-    for (int t = 1; t < kMaxRowTerms; ++t) {
-      const int i = qp.state_row_extra_index[j][t - 1];
-      if (i >= 0) x(i) += coeff * qp.x_row_coeff(t, col);
-    }
+    forEachRowTerm(qp, j, col, [&](int i, Scalar g) { x(i) += coeff * g; });
   }
 
   /// L2 weight of a row's violation (0 for input rows, hard rows and rows without one).
@@ -405,22 +410,18 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
       const int row = candidate[first + b];
       unit[b].stage = rowStage(row);
       unit[b].input = isInputRow(row);
-      unit[b].terms = 1;
-      unit[b].coeff[0] = Scalar(1);
       if (unit[b].input) {
+        unit[b].terms = 1;
         unit[b].comps[0] = row % NU;
+        unit[b].coeff[0] = Scalar(1);
         continue;
       }
-      const int s = row - kInputRows, j = s % NXB;
-      unit[b].comps[0] = qp.state_bound_index[j];
-      if (!qp.isDirectionalRow(j)) continue;
-      unit[b].coeff[0] = qp.x_row_coeff(0, s);
-      for (int t = 1; t < kMaxRowTerms; ++t) {
-        const int i = qp.state_row_extra_index[j][t - 1];
-        if (i < 0) continue;
+      const int s = row - kInputRows;
+      unit[b].terms = 0;
+      forEachRowTerm(qp, s % NXB, s, [&](int i, Scalar g) {
         unit[b].comps[unit[b].terms] = i;
-        unit[b].coeff[unit[b].terms++] = qp.x_row_coeff(t, s);
-      }
+        unit[b].coeff[unit[b].terms++] = g;
+      });
     }
     // Walk the candidates with the stages: inputs of stage k and states of stage k + 1.
     int next_input = 0, next_state = input_count;
