@@ -1,7 +1,8 @@
 # The portable flight-software library: no heap, no exceptions, no RTTI, no OS.
 add_library(airtube_firmware STATIC
   src/model/linear_model.cpp
-  src/solver/flight_solver_instances.cpp
+  src/solver/flight_solver_double.cpp
+  src/solver/flight_solver_float.cpp
   src/route/route_plan.cpp
   src/route/path_frame.cpp
   src/esc/dshot.cpp

@@ -7,7 +7,6 @@
 /// O(N (NX^2 + NX NU)) each. The value-function Hessians P_k are kept in packed symmetric form
 /// (NX (NX + 1) / 2 numbers a stage) because they are only needed for P_{k+1} c_k.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 
@@ -40,28 +39,74 @@ class RiccatiFactorization {
     use_sparse_b_ = b_sparse_.assign(qp.b) && 4 * b_sparse_.nonzeros() <= NX * NU;
     q_fits_ = q_sparse_.assign(qp.q_weight);
     MatX p_next = qp.p_terminal;
+    // Plain coefficient loops, not Eigen product expressions: this runs once per route, so its
+    // speed does not matter, and Eigen's fixed-size products and LLT were more than half of the
+    // solver's compile time (every size, every build). The order of every sum is fixed here, so
+    // host and flight computer compute the same gains.
+    Eigen::Matrix<Scalar, NU, NX> bt_p;  // B' P_{k+1}
+    MatX p_a;                            // P_{k+1} A
+    MatU re;                             // R + B' P_{k+1} B, then its Cholesky factor (lower)
+    MatUX cross;                         // S + B' P_{k+1} A
     for (int k = N - 1; k >= 0; --k) {
       storePacked(k, p_next);  // P_{k+1}
-      const Eigen::Matrix<Scalar, NU, NX> bt_p = b_.transpose() * p_next;
-      const MatU re = qp.r_weight + bt_p * b_;
-      const MatUX cross = qp.s_cross + bt_p * a_;
-      const Eigen::LLT<MatU> llt(re);
-      if (llt.info() != Eigen::Success) return false;
-      // The explicit inverse (NU x NU) turns every later pass's two triangular solves into one
-      // small product; R + B'PB is well conditioned here (R positive definite). It is computed
-      // from the Cholesky factor column by column with vector solves: Eigen's matrix-RHS
-      // triangular solve carries a heap fallback that the firmware's link-time check rejects.
-      for (int c = 0; c < NU; ++c) {
-        VecU e = VecU::Zero();
-        e(c) = Scalar(1);
-        re_inverse_[k].col(c) = llt.solve(e);
+      for (int i = 0; i < NU; ++i) {
+        for (int j = 0; j < NX; ++j) {
+          Scalar sum = Scalar(0);
+          for (int t = 0; t < NX; ++t) sum += b_(t, i) * p_next(t, j);
+          bt_p(i, j) = sum;
+        }
       }
-      gain_[k] = -re_inverse_[k] * cross;
-      if (!gain_[k].allFinite()) return false;
-      MatX p_k = qp.q_weight + a_.transpose() * p_next * a_ + cross.transpose() * gain_[k];
-      p_next = Scalar(0.5) * (p_k + p_k.transpose());  // keep it exactly symmetric
+      for (int i = 0; i < NU; ++i) {
+        for (int j = 0; j < NU; ++j) {
+          Scalar sum = qp.r_weight(i, j);
+          for (int t = 0; t < NX; ++t) sum += bt_p(i, t) * b_(t, j);
+          re(i, j) = sum;
+        }
+        for (int j = 0; j < NX; ++j) {
+          Scalar sum = qp.s_cross(i, j);
+          for (int t = 0; t < NX; ++t) sum += bt_p(i, t) * a_(t, j);
+          cross(i, j) = sum;
+        }
+      }
+      if (!choleskyInPlace(re)) return false;
+      // The explicit inverse (NU x NU) turns every later pass's two triangular solves into one
+      // small product; R + B'PB is well conditioned here (R positive definite).
+      invertFromCholesky(re, re_inverse_[k]);
+      for (int i = 0; i < NU; ++i) {
+        for (int j = 0; j < NX; ++j) {
+          Scalar sum = Scalar(0);
+          for (int t = 0; t < NU; ++t) sum += re_inverse_[k](i, t) * cross(t, j);
+          if (!std::isfinite(sum)) return false;
+          gain_[k](i, j) = -sum;
+        }
+      }
+      // P_k = Q + A' P_{k+1} A + cross' K_k, kept exactly symmetric.
+      for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j < NX; ++j) {
+          Scalar sum = Scalar(0);
+          for (int t = 0; t < NX; ++t) sum += p_next(i, t) * a_(t, j);
+          p_a(i, j) = sum;
+        }
+      }
+      MatX p_k;
+      for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j < NX; ++j) {
+          Scalar sum = qp.q_weight(i, j);
+          for (int t = 0; t < NX; ++t) sum += a_(t, i) * p_a(t, j);
+          for (int t = 0; t < NU; ++t) sum += cross(t, i) * gain_[k](t, j);
+          p_k(i, j) = sum;
+        }
+      }
+      for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j <= i; ++j) {
+          const Scalar mean = Scalar(0.5) * (p_k(i, j) + p_k(j, i));
+          if (!std::isfinite(mean)) return false;
+          p_next(i, j) = mean;
+          p_next(j, i) = mean;
+        }
+      }
     }
-    return p_next.allFinite();
+    return true;
   }
 
   /// Solves the LQ problem with linear terms (qx: column k = q_k, k = 0..N; ru: column k = r_k)
@@ -223,6 +268,41 @@ class RiccatiFactorization {
   }
 
  private:
+  /// m = L L' in place (L lower, the upper triangle is left as it was). False when m is not
+  /// positive definite or not finite.
+  static bool choleskyInPlace(MatU& m) {
+    for (int j = 0; j < NU; ++j) {
+      Scalar diag = m(j, j);
+      for (int t = 0; t < j; ++t) diag -= m(j, t) * m(j, t);
+      if (!(diag > Scalar(0)) || !std::isfinite(diag)) return false;
+      const Scalar l_jj = std::sqrt(diag);
+      m(j, j) = l_jj;
+      for (int i = j + 1; i < NU; ++i) {
+        Scalar sum = m(i, j);
+        for (int t = 0; t < j; ++t) sum -= m(i, t) * m(j, t);
+        m(i, j) = sum / l_jj;
+      }
+    }
+    return true;
+  }
+
+  /// inverse = (L L')^-1, column by column: L y = e_c, then L' x = y.
+  static void invertFromCholesky(const MatU& l, MatU& inverse) {
+    for (int c = 0; c < NU; ++c) {
+      Scalar y[NU];
+      for (int i = 0; i < NU; ++i) {
+        Scalar sum = (i == c) ? Scalar(1) : Scalar(0);
+        for (int t = 0; t < i; ++t) sum -= l(i, t) * y[t];
+        y[i] = sum / l(i, i);
+      }
+      for (int i = NU - 1; i >= 0; --i) {
+        Scalar sum = y[i];
+        for (int t = i + 1; t < NU; ++t) sum -= l(t, i) * inverse(t, c);
+        inverse(i, c) = sum / l(i, i);
+      }
+    }
+  }
+
   void storePacked(int k, const MatX& p) {
     int idx = 0;
     for (int i = 0; i < NX; ++i) {
