@@ -18,7 +18,7 @@ foreach(mode ${AIRTUBE_LCM_MODES})
                    ${PROJECT_BINARY_DIR})
   set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400)
   if(mode IN_LIST AIRTUBE_LCM_ALONE)
-    set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE)
+    set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
   endif()
 endforeach()
 foreach(program airtube-sim airtube-fc airtube-hil airtube-recorder airtube-report airtube-lcm-noise airtube-lcm-forge)
@@ -49,7 +49,7 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh pil ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
   # Alone: it must finish within a minute of wall time, which it checks.
-  set_tests_properties(pil:bay_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(pil:bay_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS alone)
   # The image's own safety (pil:bay_route also refuses forged states and frames): stopped
   # states (its own timer), a simulator restart (over the UART link); and the second flight
   # computer, the Cortex-M4F image (needs the cortex-m4f preset); the path-frame tube on the M7
@@ -62,7 +62,7 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
     # The image's own clock against wall-clock gaps: alone. (pil_path_frame too: it compares
     # with the host to the last bit, and under load its clock's failsafe once fired.)
     if(mode STREQUAL "pil_stale" OR mode STREQUAL "pil_tty" OR mode STREQUAL "pil_path_frame")
-      set_tests_properties(pil:${mode} PROPERTIES RUN_SERIAL TRUE)
+      set_tests_properties(pil:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
     endif()
   endforeach()
 endif()
