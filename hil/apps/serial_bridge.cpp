@@ -435,7 +435,14 @@ bool SerialBridge::poll() {
       if (!decoder_.push(buf[i], frame_)) continue;
       const link::AuthVerdict v = auth_.check(frame_, link::timestampFromUnixUs(wallUtime()));
       if (v == link::AuthVerdict::kAccepted) {
-        awaiting_board_ = false;  // the board is up and speaking: states may go again
+        // A status (or a command) says the board is up and what it flies: states may go again.
+        // Not its answer to the route: a board that went stale during the gap reports its
+        // failsafe on its own clock once a period, and a state sent before that report would
+        // end the failsafe unrecorded.
+        const auto id = static_cast<link::MessageId>(frame_.id);
+        if (id == link::MessageId::kStatus || id == link::MessageId::kCommand) {
+          awaiting_board_ = false;
+        }
         handleFrame(frame_);
       }  // else counted
     }

@@ -123,8 +123,9 @@ class SerialBridge {
   int handover_attempts_ = 0;
   double handover_sent_s_ = 0;
   void handOverAgain();
-  /// After a reconnect, states wait until the board has spoken (it is up and in step), at most
-  /// kAwaitBoardS: a state written into a board still booting would be lost.
+  /// After a reconnect, states wait until the board has sent a status or a command (it is up,
+  /// and says what it flies), at most kAwaitBoardS: a state written into a board still booting
+  /// would be lost, and one sent before a stale board's failsafe report would hide it.
   bool awaiting_board_ = false;
   double reconnected_s_ = 0;
   std::int64_t states_held_ = 0;
