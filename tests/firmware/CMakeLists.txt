@@ -5,6 +5,7 @@ airtube_add_test(airtube_firmware_tests
     test_no_allocation.cpp
     test_route_plan.cpp
     test_path_frame.cpp
+    test_sparse_products.cpp
     test_mpc_controller.cpp
     test_dshot.cpp
     test_serial_link.cpp

@@ -230,8 +230,16 @@ class DualActiveSetSolver {
       for (int j = 0; j < NXB; ++j, ++lam) addStateRowTerm(qp, j, col0 + j, *lam, qx_.col(k));
     }
   }
-  /// Scans every row not in the working set for the largest violation (see solve, step 3).
-  int mostViolatedRow(const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma) const;
+  /// The largest violations of the iterate's bounds over all rows, found by a scan: of a hard
+  /// bound (a KKT residual) and of a soft one (reported). The KKT report reuses them when z has
+  /// not moved since the scan.
+  struct BoundViolation {
+    Scalar hard = 0, soft = 0;
+  };
+  /// Scans every row not in the working set for the largest violation (see solve, step 3), and
+  /// every row for `violation`.
+  int mostViolatedRow(const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma,
+                      BoundViolation& violation) const;
   /// Step 2 of solve: the previous working set's rows (those with a finite bound), re-factored in
   /// row order with their responses computed kBatch at a time; dependent rows are left out.
   void factorWarmStart(const Qp& qp, const SolverSettings<Scalar>& settings);
@@ -245,9 +253,11 @@ class DualActiveSetSolver {
   /// are corrected by M^-1 (z_W - b_W) and z recomputed (in double the drift of the incremental
   /// steps is far below the tolerance, so the second pass is rarely needed).
   void refine(const Qp& qp, const SolverSettings<Scalar>& settings);
-  void computeKkt(const Qp& qp);
+  /// The KKT residuals and counts of the returned point; `scanned` (may be null): the bound
+  /// violations of a scan of this very z.
+  void computeKkt(const Qp& qp, const BoundViolation* scanned);
   void sanitizeOnFailure();
-  SolveStatus finish(const Qp& qp, SolveStatus status);
+  SolveStatus finish(const Qp& qp, SolveStatus status, const BoundViolation* scanned = nullptr);
 
   RiccatiFactorization<Scalar, NX, NU, N> factorization_;
   bool factored_ = false;
@@ -291,8 +301,10 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::setup(const Qp& qp)
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& qp) {
   any_directional_ = false;
-  if (!qp.x0.allFinite() || !qp.c.allFinite() || !qp.q_linear.allFinite() ||
-      !qp.r_linear.allFinite()) {
+  // x * 0 is 0 for every finite x and NaN for NaN and +-inf: one sum checks a whole matrix
+  // (two operations a number, vectorised; allFinite() takes twice that).
+  auto finite = [](const auto& m) { return (m.array() * Scalar(0)).sum() == Scalar(0); };
+  if (!finite(qp.x0) || !finite(qp.c) || !finite(qp.q_linear) || !finite(qp.r_linear)) {
     return false;
   }
   for (int j = 0; j < NXB; ++j) {
@@ -315,57 +327,68 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& 
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 int DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::mostViolatedRow(
-    const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma) const {
+    const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma,
+    BoundViolation& violation) const {
   int p = -1;
-  Scalar worst = 0;
+  Scalar worst = 0, worst_sigma = 0;
+  Scalar hard_violation = 0, soft_violation = 0;
   const Scalar tol = settings.feasibility_tol;
   // One row: its value, bounds and status; keeps the worst violation of a bound that should
-  // hold (inactive rows) or of a saturation that no longer holds (saturated rows).
-  auto check = [&](int row, Scalar v, Scalar lo, Scalar hi) {
+  // hold (inactive rows) or of a saturation that no longer holds (saturated rows). An inactive
+  // row, nearly every row, is judged without a branch on its data: at most one of its two
+  // violations can pass its threshold (lower <= upper was checked at the start).
+  auto check = [&](int row, Scalar v, Scalar lo, Scalar hi, bool hard) {
     const RowStatus st = status_[row];
+    const Scalar above = v - hi, below = lo - v;
+    const Scalar outside = above > below ? above : below;
+    Scalar& kind_violation = hard ? hard_violation : soft_violation;
+    kind_violation = outside > kind_violation ? outside : kind_violation;
+    const Scalar above_tol = tol * (1 + std::abs(hi)), below_tol = tol * (1 + std::abs(lo));
     Scalar viol = 0, dir = 0;
     if (st == RowStatus::kInactive) {
-      if (v - hi > tol * (1 + std::abs(hi))) {
-        viol = v - hi;
-        dir = 1;
-      } else if (lo - v > tol * (1 + std::abs(lo))) {
-        viol = lo - v;
-        dir = -1;
-      }
+      const bool up = above > above_tol, down = below > below_tol;
+      viol = up ? above : (down ? below : Scalar(0));
+      dir = up ? Scalar(1) : Scalar(-1);
     } else if (st == RowStatus::kSaturatedUpper) {
-      if (hi - v > tol * (1 + std::abs(hi))) {
-        viol = hi - v;
+      if (-above > above_tol) {
+        viol = -above;
         dir = -1;
       }
     } else if (st == RowStatus::kSaturatedLower) {
-      if (v - lo > tol * (1 + std::abs(lo))) {
-        viol = v - lo;
+      if (-below > below_tol) {
+        viol = -below;
         dir = 1;
       }
     }
     if (viol > worst) {
       worst = viol;
       p = row;
-      sigma = dir;
+      worst_sigma = dir;
     }
   };
   int row = 0;
   for (int k = 0; k < N; ++k) {
-    for (int i = 0; i < NU; ++i, ++row) check(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k));
+    for (int i = 0; i < NU; ++i, ++row) {
+      check(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k), true);
+    }
   }
   for (int k = 1; k <= N; ++k) {
     if (!any_directional_) {
       for (int j = 0; j < NXB; ++j, ++row) {
-        check(row, z_.x(qp.state_bound_index[j], k), qp.x_lower(j, k - 1), qp.x_upper(j, k - 1));
+        check(row, z_.x(qp.state_bound_index[j], k), qp.x_lower(j, k - 1), qp.x_upper(j, k - 1),
+              qp.x_soft_weight(j, k - 1) == Inf::infinity());
       }
       continue;
     }
     const int col0 = (k - 1) * NXB;
     for (int j = 0; j < NXB; ++j, ++row) {
       check(row, stateRowValue(qp, j, col0 + j, z_.x.col(k)), qp.x_lower(j, k - 1),
-            qp.x_upper(j, k - 1));
+            qp.x_upper(j, k - 1), qp.x_soft_weight(j, k - 1) == Inf::infinity());
     }
   }
+  if (p >= 0) sigma = worst_sigma;
+  violation.hard = hard_violation;
+  violation.soft = soft_violation;
   return p;
 }
 
@@ -704,10 +727,13 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
   bool refined = false;
   while (true) {
     Scalar sigma = 0;
-    const int p = mostViolatedRow(qp, settings, sigma);
+    BoundViolation violation;
+    const int p = mostViolatedRow(qp, settings, sigma, violation);
     if (p < 0) {
       // Nothing moved since z was computed exactly from the multipliers: already refined.
-      if (refined || (z_exact_ && chol_.size() == 0)) return finish(qp, SolveStatus::kOptimal);
+      if (refined || (z_exact_ && chol_.size() == 0)) {
+        return finish(qp, SolveStatus::kOptimal, &violation);
+      }
       refine(qp, settings);
       refined = true;
       continue;
@@ -860,8 +886,8 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
-SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(const Qp& qp,
-                                                                           SolveStatus status) {
+SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(
+    const Qp& qp, SolveStatus status, const BoundViolation* scanned) {
   info_.status = status;
   if (status == SolveStatus::kInvalidProblem || !factored_) {
     clearWarmStart();
@@ -871,14 +897,17 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(const
   }
   // The incremental updates drift; the returned point is recomputed exactly from the
   // multipliers, which also makes it consistent with the dynamics.
-  if (!z_exact_) primalFromMultipliers(qp, z_);
+  if (!z_exact_) {
+    primalFromMultipliers(qp, z_);
+    scanned = nullptr;  // a new z
+  }
   if (!z_.x.allFinite() || !z_.u.allFinite()) {
     info_.status = SolveStatus::kNumericalFailure;
     clearWarmStart();
     sanitizeOnFailure();
     return info_.status;
   }
-  computeKkt(qp);
+  computeKkt(qp, scanned);
   info_.working_set_size = chol_.size();
   if (status == SolveStatus::kOptimal) learnShiftPreference();
   have_previous_ = false;
@@ -894,50 +923,21 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::sanitizeOnFailure()
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
-void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp& qp) {
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(
+    const Qp& qp, const BoundViolation* scanned) {
   KktResiduals<Scalar> kkt;
   int saturated = 0, active_u = 0, active_x = 0;
   Scalar soft_violation = 0;
-  // Primal feasibility, as whole-array operations (most rows have no multiplier): the largest
-  // violation of a hard bound, and of a soft one (reported, not a residual).
   const Scalar inf = Inf::infinity();
-  {
-    const Scalar input_violation =
-        (z_.u.array() - qp.u_upper.array()).max(qp.u_lower.array() - z_.u.array()).maxCoeff();
-    kkt.primal = input_violation > kkt.primal ? input_violation : kkt.primal;
-    for (int j = 0; j < NXB; ++j) {
-      // The row's values over the stages: a view of one state's row, or computed when the
-      // row is directional.
-      auto account = [&](const auto& v) {
-        const auto violation = (v - qp.x_upper.row(j).array()).max(qp.x_lower.row(j).array() - v);
-        const auto hard = qp.x_soft_weight.row(j).array() == inf;
-        const Scalar worst_hard = hard.select(violation, -inf).maxCoeff();
-        const Scalar worst_soft = hard.select(-inf, violation).maxCoeff();
-        kkt.primal = worst_hard > kkt.primal ? worst_hard : kkt.primal;
-        soft_violation = worst_soft > soft_violation ? worst_soft : soft_violation;
-      };
-      if (!qp.isDirectionalRow(j)) {
-        account(z_.x.row(qp.state_bound_index[j]).template segment<N>(1).array());
-        continue;
-      }
-      Eigen::Array<Scalar, 1, N> v;
-      for (int k = 1; k <= N; ++k) v(k - 1) = stateRowValue(qp, j, (k - 1) * NXB + j, z_.x.col(k));
-      account(v);
-    }
-  }
-  // Dual feasibility and complementarity on the rows with a multiplier, and the counts.
-  for (int row = 0; row < kRows; ++row) {
-    const Scalar lam = lambda_[row];
-    if (lam == Scalar(0)) continue;
-    const Scalar v = value(qp, z_, row);
-    const Scalar w = softWeight(qp, row);
-    const Scalar above = v - upper(qp, row), below = lower(qp, row) - v;
+  // Dual feasibility, complementarity and the counts of a row with a multiplier.
+  auto account_multiplier = [&](int row, Scalar lam, Scalar above, Scalar below, Scalar w) {
     const RowStatus row_status = status_[row];
     Scalar dual = 0, comp = 0;
     if (row_status == RowStatus::kStretchedUpper || row_status == RowStatus::kStretchedLower) {
       // Stretched: the multiplier must be the penalty's slope w1 + w2 * violation.
       const Scalar past = lam > 0 ? above : below;  // violation on the multiplier's side
       comp = std::abs(std::abs(lam) - w - quadraticWeight(qp, row) * past);
+      ++saturated;
     } else {
       // Dual feasibility: lambda > 0 only at the upper side, < 0 at the lower, |lambda| <= w.
       dual = std::abs(lam) > w ? std::abs(lam) - w : Scalar(0);
@@ -947,6 +947,9 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
       } else {
         comp = (-lam < w) ? std::abs(lam * below) : (below < 0 ? -lam * -below : Scalar(0));
       }
+      if (row_status == RowStatus::kSaturatedUpper || row_status == RowStatus::kSaturatedLower) {
+        ++saturated;
+      }
     }
     if (dual > kkt.dual) kkt.dual = dual;
     if (comp > kkt.complementarity) kkt.complementarity = comp;
@@ -955,10 +958,46 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(const Qp
     } else {
       ++active_x;
     }
-    const RowStatus st = status_[row];
-    if (st == RowStatus::kSaturatedUpper || st == RowStatus::kSaturatedLower ||
-        st == RowStatus::kStretchedUpper || st == RowStatus::kStretchedLower) {
-      ++saturated;
+  };
+  if (scanned != nullptr) {
+    // The last scan saw this z: its bound violations stand, only the rows with a multiplier
+    // (few) are visited.
+    kkt.primal = scanned->hard > 0 ? scanned->hard : Scalar(0);
+    soft_violation = scanned->soft > 0 ? scanned->soft : Scalar(0);
+    for (int row = 0; row < kRows; ++row) {
+      const Scalar lam = lambda_[row];
+      if (lam == Scalar(0)) continue;
+      const Scalar v = value(qp, z_, row);
+      account_multiplier(row, lam, v - upper(qp, row), lower(qp, row) - v, softWeight(qp, row));
+    }
+  } else {
+    // One loop over the rows: primal feasibility of every row (the largest violation of a hard
+    // bound is a residual; of a soft one, reported), and the rows with a multiplier. Stage by
+    // stage, so that a row's value is one load when no row is directional.
+    auto account = [&](int row, Scalar v, Scalar lo, Scalar hi, Scalar w) {
+      const Scalar above = v - hi, below = lo - v;
+      const Scalar violation = above > below ? above : below;
+      if (w == inf) {
+        kkt.primal = violation > kkt.primal ? violation : kkt.primal;
+      } else {
+        soft_violation = violation > soft_violation ? violation : soft_violation;
+      }
+      const Scalar lam = lambda_[row];
+      if (lam != Scalar(0)) account_multiplier(row, lam, above, below, w);
+    };
+    int row = 0;
+    for (int k = 0; k < N; ++k) {
+      for (int i = 0; i < NU; ++i, ++row) {
+        account(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k), inf);
+      }
+    }
+    for (int k = 1; k <= N; ++k) {
+      const int col0 = (k - 1) * NXB;
+      for (int j = 0; j < NXB; ++j, ++row) {
+        const Scalar v = any_directional_ ? stateRowValue(qp, j, col0 + j, z_.x.col(k))
+                                          : z_.x(qp.state_bound_index[j], k);
+        account(row, v, qp.x_lower(j, k - 1), qp.x_upper(j, k - 1), qp.x_soft_weight(j, k - 1));
+      }
     }
   }
   // Stationarity in u with the costates of the dynamics, computed backwards:

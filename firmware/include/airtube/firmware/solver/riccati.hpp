@@ -12,6 +12,7 @@
 
 #include "airtube/firmware/solver/fixed_sparse.hpp"
 #include "airtube/firmware/solver/ocp_qp.hpp"
+#include "airtube/firmware/solver/row_compact.hpp"
 
 namespace airtube::solver {
 
@@ -31,12 +32,13 @@ class RiccatiFactorization {
   template <int NXB>
   bool factor(const OcpQp<Scalar, NX, NU, N, NXB>& qp) {
     a_ = qp.a;
-    b_ = qp.b;
-    // Lists pay off when at most a quarter of the entries are nonzero: each listed entry costs
-    // two index loads and a scalar update, a dense product is vectorised (measured: the
-    // quadcopter's B, 16 of 48, is faster dense; A's 8 off-diagonal entries of 132 in a list).
+    // A's list pays off when at most a quarter of its entries are nonzero: each listed entry
+    // costs two index loads and a scalar update, a dense product is vectorised (the quadcopter's
+    // A: 8 off-diagonal entries of 132). B is kept by its nonzero rows, which costs nothing when
+    // it has none to leave out.
     use_sparse_a_ = a_sparse_.assign(qp.a) && 4 * a_sparse_.nonzeros() <= NX * NX;
-    use_sparse_b_ = b_sparse_.assign(qp.b) && 4 * b_sparse_.nonzeros() <= NX * NU;
+    b_rows_.assign(qp.b);
+    const auto& b = qp.b;
     q_fits_ = q_sparse_.assign(qp.q_weight);
     MatX p_next = qp.p_terminal;
     // Plain coefficient loops, not Eigen product expressions: this runs once per route, so its
@@ -52,14 +54,14 @@ class RiccatiFactorization {
       for (int i = 0; i < NU; ++i) {
         for (int j = 0; j < NX; ++j) {
           Scalar sum = Scalar(0);
-          for (int t = 0; t < NX; ++t) sum += b_(t, i) * p_next(t, j);
+          for (int t = 0; t < NX; ++t) sum += b(t, i) * p_next(t, j);
           bt_p(i, j) = sum;
         }
       }
       for (int i = 0; i < NU; ++i) {
         for (int j = 0; j < NU; ++j) {
           Scalar sum = qp.r_weight(i, j);
-          for (int t = 0; t < NX; ++t) sum += bt_p(i, t) * b_(t, j);
+          for (int t = 0; t < NX; ++t) sum += bt_p(i, t) * b(t, j);
           re(i, j) = sum;
         }
         for (int j = 0; j < NX; ++j) {
@@ -219,11 +221,7 @@ class RiccatiFactorization {
   }
   template <typename In, typename Out>
   void addBTransposeTimes(const In& v, Out& out) const {
-    if (use_sparse_b_) {
-      b_sparse_.addTransposeMultiply(v, out);
-    } else {
-      out.noalias() += b_.transpose().lazyProduct(v);
-    }
+    b_rows_.addTransposeMultiply(v, out);
   }
   template <typename In, typename Out>
   void productA(const In& v, Out& out) const {
@@ -235,13 +233,7 @@ class RiccatiFactorization {
   }
   template <typename In, typename Out>
   void addProductB(const In& v, Out& out) const {
-    if (use_sparse_b_) {
-      Out bv;
-      b_sparse_.multiply(v, bv);
-      out += bv;
-    } else {
-      out.noalias() += b_.lazyProduct(v);
-    }
+    b_rows_.addMultiply(v, out);
   }
   /// out = Q v (Q of the problem given to factor; usually diagonal).
   template <typename Derived>
@@ -350,11 +342,9 @@ class RiccatiFactorization {
   }
 
   MatX a_;
-  Eigen::Matrix<Scalar, NX, NU> b_;
   FixedSparse<Scalar, NX, NX> a_sparse_;
-  FixedSparse<Scalar, NX, NU> b_sparse_;
   bool use_sparse_a_ = false;
-  bool use_sparse_b_ = false;
+  RowCompactMatrix<Scalar, NX, NU> b_rows_;  // B without its zero rows
   FixedSparse<Scalar, NX, NX> q_sparse_;
   bool q_fits_ = false;
   MatUX gain_[N];
