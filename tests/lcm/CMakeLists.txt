@@ -17,11 +17,7 @@ foreach(mode ${AIRTUBE_LCM_MODES})
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
   set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400)
-  if(mode STREQUAL "loaded")
-    # Its own load generator takes both cores at normal priority, so tools/test's idle-priority
-    # background builds get nothing from it and may keep running (label beside_background).
-    set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS "alone;beside_background")
-  elseif(mode IN_LIST AIRTUBE_LCM_ALONE)
+  if(mode IN_LIST AIRTUBE_LCM_ALONE)
     set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
   endif()
 endforeach()

@@ -83,10 +83,7 @@ if(NOT AIRTUBE_SANITIZE)
   add_test(NAME tools:fleet_netns
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_netns_test.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/fleet_netns)
-  # Alone (three vehicles' programs at once), but its flights are lockstep and read no wall
-  # clock: tools/test's idle-priority background builds may run beside it.
-  set_tests_properties(tools:fleet_netns PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE
-                       LABELS "alone;beside_background")
+  set_tests_properties(tools:fleet_netns PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE LABELS alone)
   add_test(NAME tools:fleet_plan_errors
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_plan_test.sh ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/fleet_plan)
