@@ -352,6 +352,22 @@ TEST_CASE("bad input is rejected, never NaN out", "[solver]") {
   bad = qp;
   bad.u_upper(0, 2) = -kInf;  // no value can meet it
   CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  // Equal infinite bounds: no value meets them either (their difference is NaN).
+  bad = qp;
+  bad.x_lower(0, 1) = kInf;
+  bad.x_upper(0, 1) = kInf;
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  bad = qp;
+  bad.u_lower(0, 1) = -kInf;
+  bad.u_upper(0, 1) = -kInf;
+  CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);
+  // A row free on both sides is valid: it never enters.
+  Di free_row = qp;
+  free_row.x_lower(0, 1) = -kInf;
+  free_row.x_upper(0, 1) = kInf;
+  free_row.u_lower(0, 1) = -kInf;
+  free_row.u_upper(0, 1) = kInf;
+  CHECK(s.solve(free_row, false) == solver::SolveStatus::kOptimal);
   bad = qp;
   bad.x_soft_weight(0, 7) = std::nan("");
   CHECK(s.solve(bad, false) == solver::SolveStatus::kInvalidProblem);

@@ -647,7 +647,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
   bool rows_valid = true;
   const Scalar inf = Inf::infinity();
   auto start_row = [&](int row, Scalar lo, Scalar hi, Scalar w, Scalar w2) {
-    if (!(lo <= hi) || !(lo < inf) || !(hi > -inf) || !(w > Scalar(0))) rows_valid = false;
+    // hi - lo >= 0 is false exactly when lo > hi, either is NaN, lo = +inf or hi = -inf (the
+    // differences of equal infinities are NaN): one comparison for the three conditions.
+    rows_valid &= (hi - lo >= Scalar(0)) & (w > Scalar(0));
     lambda_[row] = Scalar(0);
     const bool equality = lo == hi;
     if (!warm || equality != isEquality(row)) status_[row] = RowStatus::kInactive;
