@@ -231,8 +231,8 @@ class DualActiveSetSolver {
     }
   }
   /// The largest violations of the iterate's bounds over all rows, found by a scan: of a hard
-  /// bound (a KKT residual) and of a soft one (reported). The KKT report reuses them when z has
-  /// not moved since the scan.
+  /// bound (a KKT residual) and of a soft one (reported). The KKT report takes them from the
+  /// last scan when z has not moved since, else scans the returned z.
   struct BoundViolation {
     Scalar hard = 0, soft = 0;
   };
@@ -253,9 +253,9 @@ class DualActiveSetSolver {
   /// are corrected by M^-1 (z_W - b_W) and z recomputed (in double the drift of the incremental
   /// steps is far below the tolerance, so the second pass is rarely needed).
   void refine(const Qp& qp, const SolverSettings<Scalar>& settings);
-  /// The KKT residuals and counts of the returned point; `scanned` (may be null): the bound
-  /// violations of a scan of this very z.
-  void computeKkt(const Qp& qp, const BoundViolation* scanned);
+  /// The KKT residuals and counts of the returned point; `scanned`: the bound violations found
+  /// by a scan of this very z.
+  void computeKkt(const Qp& qp, const BoundViolation& scanned);
   void sanitizeOnFailure();
   SolveStatus finish(const Qp& qp, SolveStatus status, const BoundViolation* scanned = nullptr);
 
@@ -901,7 +901,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(
   // multipliers, which also makes it consistent with the dynamics.
   if (!z_exact_) {
     primalFromMultipliers(qp, z_);
-    scanned = nullptr;  // a new z
+    scanned = nullptr;  // z was recomputed: the last scan saw another one
   }
   if (!z_.x.allFinite() || !z_.u.allFinite()) {
     info_.status = SolveStatus::kNumericalFailure;
@@ -909,7 +909,13 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(
     sanitizeOnFailure();
     return info_.status;
   }
-  computeKkt(qp, scanned);
+  BoundViolation rescanned;
+  if (scanned == nullptr) {  // the rarer endings (a cap, infeasible): scan the returned z
+    Scalar unused_sigma = 0;
+    mostViolatedRow(qp, SolverSettings<Scalar>{}, unused_sigma, rescanned);
+    scanned = &rescanned;
+  }
+  computeKkt(qp, *scanned);
   info_.working_set_size = chol_.size();
   if (status == SolveStatus::kOptimal) learnShiftPreference();
   have_previous_ = false;
@@ -926,11 +932,9 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::sanitizeOnFailure()
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(
-    const Qp& qp, const BoundViolation* scanned) {
+    const Qp& qp, const BoundViolation& scanned) {
   KktResiduals<Scalar> kkt;
   int saturated = 0, active_u = 0, active_x = 0;
-  Scalar soft_violation = 0;
-  const Scalar inf = Inf::infinity();
   // Dual feasibility, complementarity and the counts of a row with a multiplier.
   auto account_multiplier = [&](int row, Scalar lam, Scalar above, Scalar below, Scalar w) {
     const RowStatus row_status = status_[row];
@@ -961,46 +965,14 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(
       ++active_x;
     }
   };
-  if (scanned != nullptr) {
-    // The last scan saw this z: its bound violations stand, only the rows with a multiplier
-    // (few) are visited.
-    kkt.primal = scanned->hard > 0 ? scanned->hard : Scalar(0);
-    soft_violation = scanned->soft > 0 ? scanned->soft : Scalar(0);
-    for (int row = 0; row < kRows; ++row) {
-      const Scalar lam = lambda_[row];
-      if (lam == Scalar(0)) continue;
-      const Scalar v = value(qp, z_, row);
-      account_multiplier(row, lam, v - upper(qp, row), lower(qp, row) - v, softWeight(qp, row));
-    }
-  } else {
-    // One loop over the rows: primal feasibility of every row (the largest violation of a hard
-    // bound is a residual; of a soft one, reported), and the rows with a multiplier. Stage by
-    // stage, so that a row's value is one load when no row is directional.
-    auto account = [&](int row, Scalar v, Scalar lo, Scalar hi, Scalar w) {
-      const Scalar above = v - hi, below = lo - v;
-      const Scalar violation = above > below ? above : below;
-      if (w == inf) {
-        kkt.primal = violation > kkt.primal ? violation : kkt.primal;
-      } else {
-        soft_violation = violation > soft_violation ? violation : soft_violation;
-      }
-      const Scalar lam = lambda_[row];
-      if (lam != Scalar(0)) account_multiplier(row, lam, above, below, w);
-    };
-    int row = 0;
-    for (int k = 0; k < N; ++k) {
-      for (int i = 0; i < NU; ++i, ++row) {
-        account(row, z_.u(i, k), qp.u_lower(i, k), qp.u_upper(i, k), inf);
-      }
-    }
-    for (int k = 1; k <= N; ++k) {
-      const int col0 = (k - 1) * NXB;
-      for (int j = 0; j < NXB; ++j, ++row) {
-        const Scalar v = any_directional_ ? stateRowValue(qp, j, col0 + j, z_.x.col(k))
-                                          : z_.x(qp.state_bound_index[j], k);
-        account(row, v, qp.x_lower(j, k - 1), qp.x_upper(j, k - 1), qp.x_soft_weight(j, k - 1));
-      }
-    }
+  // Primal feasibility from the scan of this z; the rest only where a multiplier is (few rows).
+  kkt.primal = scanned.hard > 0 ? scanned.hard : Scalar(0);
+  const Scalar soft_violation = scanned.soft > 0 ? scanned.soft : Scalar(0);
+  for (int row = 0; row < kRows; ++row) {
+    const Scalar lam = lambda_[row];
+    if (lam == Scalar(0)) continue;
+    const Scalar v = value(qp, z_, row);
+    account_multiplier(row, lam, v - upper(qp, row), lower(qp, row) - v, softWeight(qp, row));
   }
   // Stationarity in u with the costates of the dynamics, computed backwards:
   //   pi_N = P x_N + q_N + lam_N,  pi_k = Q x_k + S'u_k + q_k + A'pi_{k+1} + lam_k,
