@@ -5,6 +5,7 @@ add_library(airtube_firmware STATIC
   src/solver/flight_solver_float.cpp
   src/route/route_plan.cpp
   src/route/path_frame.cpp
+  src/route/progress_path.cpp
   src/esc/dshot.cpp
   src/esc/esc_commander.cpp
   src/crypto/sha256.cpp
@@ -21,6 +22,8 @@ add_library(airtube_firmware STATIC
   src/control/descent_controller.cpp
   src/control/mpc_controller_double.cpp
   src/control/mpc_controller_float.cpp
+  src/control/progress_mpc_double.cpp
+  src/control/progress_mpc_float.cpp
 )
 target_include_directories(airtube_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)

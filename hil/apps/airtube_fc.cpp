@@ -11,6 +11,7 @@
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/security_cli.hpp"
+#include "airtube/route/controller_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
@@ -51,6 +52,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   std::string tube_frame = "world";
   route::addTubeFrameOption(app, tube_frame, "the tube flown");
+  route::ControllerCli controller_options;
+  route::addControllerOptions(app, controller_options);
   app.add_option("--attitude-limit-deg", attitude_limit_deg, "0 turns it off")
       ->check(CLI::Range(0.0, 89.0))
       ->capture_default_str();
@@ -83,9 +86,9 @@ int main(int argc, char** argv) {
 
   route::RouteDescription description;
   route::LocalRoute local;
+  const route::SpeedPlanOptions speed = route::toSpeedPlan(speed_options, attitude_limit_deg);
   try {
-    description = route::loadRouteDescription(
-        route_file, local, route::toSpeedPlan(speed_options, attitude_limit_deg));
+    description = route::loadRouteDescription(route_file, local, speed);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fc: " << e.what() << "\n";
     return 2;
@@ -99,6 +102,8 @@ int main(int argc, char** argv) {
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   config.attitude_limit_deg = attitude_limit_deg;
   config.tube_frame = route::tubeFrameFromName(tube_frame);
+  route::applyControllerOptions(controller_options, description.limits, speed.drag_area_m2,
+                                speed.air_density_kgpm3, config);
   const app::RouteLoad load = g_core.loadRoute(description, config, landing_tolerance_m);
   if (load != app::RouteLoad::kOk) {
     std::cerr << "airtube-fc: route " << route_file << ": " << app::toString(load) << " ("

@@ -66,6 +66,11 @@ int main(int argc, char** argv) {
   app.add_option("--tube-radius", serial.tube_radius_m, "serial mode: tube radius (m)")
       ->check(CLI::PositiveNumber);
   route::addTubeFrameOption(app, serial.tube_frame, "serial mode: the tube the firmware flies");
+  app.add_option("--controller", serial.controller,
+                 "serial mode: tracking or contouring (the firmware's default progress settings: "
+                 "minimum time, its comfort limits; the tube in the path's frame)")
+      ->check(CLI::IsMember({"tracking", "contouring"}))
+      ->capture_default_str();
   app.add_option("--attitude-limit-deg", serial.attitude_limit_deg, "serial mode")
       ->check(CLI::Range(0.0, 89.0))
       ->capture_default_str();

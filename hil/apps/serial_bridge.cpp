@@ -306,6 +306,7 @@ bool SerialBridge::start() {
   commit.num_stops = static_cast<std::uint8_t>(d.num_stops);
   commit.profile = o_.profile == "seed" ? 1 : 0;
   commit.tube_frame = o_.tube_frame == "path" ? 1 : 0;
+  commit.controller = o_.controller == "contouring" ? 1 : 0;
   commit.tube_radius_m = std::isnan(o_.tube_radius_m) ? local.spec.tube_radius_m : o_.tube_radius_m;
   commit.attitude_limit_deg = o_.attitude_limit_deg;
   commit.landing_tolerance_m = o_.landing_tolerance_m;

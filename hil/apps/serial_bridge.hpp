@@ -33,7 +33,8 @@ struct SerialOptions {
   double reconnect_timeout_s = 30;
   std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   std::string profile = "default";
-  std::string tube_frame = "world";  ///< the tube the firmware flies: world or path
+  std::string tube_frame = "world";     ///< the tube the firmware flies: world or path
+  std::string controller = "tracking";  ///< tracking or contouring (its default settings)
   double tube_radius_m = NAN;
   double attitude_limit_deg = 30;
   route::SpeedPlanCli speed;  ///< the speed plan's options (speed_plan_cli.hpp)

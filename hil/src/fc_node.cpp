@@ -68,13 +68,23 @@ void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
   s.fallbacks_total = static_cast<std::int32_t>(core_.counters().fallbacks);
   s.messages_dropped = messagesDropped();
   s.states_refused = core_.intakeCounters().refused();
-  const route::ReferenceSample ref = core_.plan().sample(c.t_s);
-  s.reference_position_m[0] = ref.position_m.x;
-  s.reference_position_m[1] = ref.position_m.y;
-  s.reference_position_m[2] = ref.position_m.z;
-  s.reference_velocity_mps[0] = ref.velocity_mps.x;
-  s.reference_velocity_mps[1] = ref.velocity_mps.y;
-  s.reference_velocity_mps[2] = ref.velocity_mps.z;
+  if (core_.controller().contouring()) {
+    // The progress decision's reference (no clock of the plan's).
+    const Eigen::Vector3d p = core_.controller().referencePosition(0);
+    const Eigen::Vector3d v = core_.controller().referenceVelocity(0);
+    for (int i = 0; i < 3; ++i) {
+      s.reference_position_m[i] = p(i);
+      s.reference_velocity_mps[i] = v(i);
+    }
+  } else {
+    const route::ReferenceSample ref = core_.plan().sample(c.t_s);
+    s.reference_position_m[0] = ref.position_m.x;
+    s.reference_position_m[1] = ref.position_m.y;
+    s.reference_position_m[2] = ref.position_m.z;
+    s.reference_velocity_mps[0] = ref.velocity_mps.x;
+    s.reference_velocity_mps[1] = ref.velocity_mps.y;
+    s.reference_velocity_mps[2] = ref.velocity_mps.z;
+  }
   if (c.solved) {
     for (int k = 0; k <= solver::kFlightHorizon; ++k) {
       const Eigen::Vector3d p = core_.controller().predictedPosition(k);

@@ -5,6 +5,7 @@ airtube_add_test(airtube_firmware_tests
     test_no_allocation.cpp
     test_route_plan.cpp
     test_path_frame.cpp
+    test_progress_path.cpp
     test_sparse_products.cpp
     test_mpc_controller.cpp
     test_dshot.cpp
@@ -41,7 +42,7 @@ endif()
 # compile and runs under the sanitizers too (a reduced count there). Certified by the KKT
 # checker only (the dense reference solver is not compiled for it).
 airtube_add_test(airtube_solver_flight_tests
-  SOURCES solver/test_solver_flight_size.cpp
+  SOURCES solver/test_solver_flight_size.cpp test_progress_mpc.cpp
   LIBS airtube_kkt_check airtube_alloc_counter
 )
 if(AIRTUBE_SANITIZE)

@@ -117,7 +117,10 @@ TEST_CASE("CRC-32 check value and the route CRC of PROTOCOL.md", "[link]") {
   CHECK(routeCrc32(d, commit) != commit.route_crc);
 }
 
-TEST_CASE("ROUTE_COMMIT's options byte: the profile in bit 0, the tube frame in bit 1", "[link]") {
+TEST_CASE(
+    "ROUTE_COMMIT's options byte: the profile in bit 0, the tube frame in bit 1, the controller "
+    "in bit 2",
+    "[link]") {
   RouteCommitMsg commit;
   commit.num_stops = 2;
   commit.profile = 1;
@@ -134,15 +137,28 @@ TEST_CASE("ROUTE_COMMIT's options byte: the profile in bit 0, the tube frame in 
   REQUIRE(back.decode(f));
   CHECK(back.profile == 1);
   CHECK(back.tube_frame == 1);
+  CHECK(back.controller == 0);
+  // The contouring controller: bit 2.
+  RouteCommitMsg contouring = commit;
+  contouring.controller = 1;
+  REQUIRE(contouring.encode(payload, sizeof payload) == 30);
+  CHECK(payload[1] == 0x07);  // seed | path | contouring
+  REQUIRE(feed(d, frameOf(MessageId::kRouteCommit, 1, payload, 30), f) == 1);
+  REQUIRE(back.decode(f));
+  CHECK(back.controller == 1);
+  REQUIRE(commit.encode(payload, sizeof payload) == 30);
   // The frame is part of what the route CRC covers.
   airtube::route::RouteDescription route;
   route.num_stops = 2;
   RouteCommitMsg world = commit;
   world.tube_frame = 0;
   CHECK(routeCrc32(route, world) != routeCrc32(route, commit));
-  // An undefined bit is refused (bits 2-7), the message left as it was.
-  payload[1] = 0x07;
-  REQUIRE(feed(d, frameOf(MessageId::kRouteCommit, 1, payload, 30), f) == 1);
+  RouteCommitMsg tracking = contouring;
+  tracking.controller = 0;
+  CHECK(routeCrc32(route, tracking) != routeCrc32(route, contouring));
+  // An undefined bit is refused (bits 3-7), the message left as it was.
+  payload[1] = 0x0B;
+  REQUIRE(feed(d, frameOf(MessageId::kRouteCommit, 2, payload, 30), f) == 1);
   RouteCommitMsg refused;
   CHECK_FALSE(refused.decode(f));
   CHECK(refused.tube_frame == 0);

@@ -33,7 +33,8 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
                const std::function<void(fly::FlightOptions&)>& tweak = {}, double mass_scale = 1.0,
                double inertia_scale = 1.0,
                double disturbance_gain = control::MpcConfig{}.disturbance_gain,
-               control::TubeFrame tube_frame = control::TubeFrame::kWorld) {
+               control::TubeFrame tube_frame = control::TubeFrame::kWorld,
+               const std::function<void(control::MpcConfig&)>& configure = {}) {
   const std::string file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/" + route_name;
   const route::LocalRoute local = route::projectRoute(route::readRouteFile(file));
   const model::VehicleParams<double> params;
@@ -42,6 +43,7 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   config.tube_radius_m = tube_radius_m;
   config.disturbance_gain = disturbance_gain;
   config.tube_frame = tube_frame;
+  if (configure) configure(config);
   model::VehicleParams<double> plant_params = params;  // the vehicle as built
   plant_params.mass_kg *= mass_scale;
   plant_params.jxx_kgm2 *= inertia_scale;
@@ -58,7 +60,10 @@ Flown flyRoute(const std::string& route_name, const std::string& plant_name, dou
   f.ctx.route_name = local.spec.name;
   f.ctx.plant = plant_name;
   f.ctx.profile = profile;
-  f.ctx.tube_frame = tube_frame == control::TubeFrame::kPath ? "path" : "world";
+  const bool contouring = config.controller == control::ControllerKind::kContouring;
+  f.ctx.tube_frame = tube_frame == control::TubeFrame::kPath || contouring ? "path" : "world";
+  f.ctx.controller = contouring ? "contouring" : "tracking";
+  f.ctx.time_energy_weight = config.progress.time_energy_weight;
   f.ctx.tube_radius_m = tube_radius_m;
   f.ctx.options.wind = wind;
   f.ctx.options.aero.airspeed_drag = speed.drag;
@@ -405,4 +410,83 @@ TEST_CASE("a heavier vehicle on unequal, slower motors: the offset-free estimato
   CHECK(with.report.max_box_deviation_m < 3.5);
   CHECK(without.report.max_box_deviation_m > with.report.max_box_deviation_m + 2.0);
   CHECK(without.report.max_below_reference_m > 4.0);
+}
+
+namespace {
+/// The contouring controller at time-energy weight w (and the comfort limits' defaults).
+std::function<void(control::MpcConfig&)> contouring(double w) {
+  return [w](control::MpcConfig& c) {
+    c.controller = control::ControllerKind::kContouring;
+    c.progress.time_energy_weight = w;
+  };
+}
+/// Trip time: from leaving the first stop to the touchdown at the last (the dwell included).
+double tripTimeS(const fly::FlightReport& r) {
+  double t = 0;
+  for (const fly::LegReport& leg : r.legs) t += leg.flown_s;
+  return t;
+}
+}  // namespace
+
+TEST_CASE(
+    "contouring on the bay route: the path-frame tube and every comfort limit kept, a shorter "
+    "trip than tracking, and the time-energy weight trades one for the other",
+    "[flight][contouring]") {
+  const control::ProgressConfig progress;
+  const route::ProgressLimits& lim = progress.limits;
+  const Flown tracking = flyRoute("bay_area.toml", "nonlinear", 10.0);
+  const Flown fast =
+      flyRoute("bay_area.toml", "nonlinear", 10.0, "default", {}, {}, {}, 1.0, 1.0,
+               control::MpcConfig{}.disturbance_gain, control::TubeFrame::kWorld, contouring(1.0));
+  const fly::FlightReport& r = fast.report;
+  INFO("contouring: trip " << tripTimeS(r) << " s, " << r.energy_kwh << " kWh, longitudinal "
+                           << r.longitudinal_accel_peak_mps2 << ", vertical "
+                           << r.vertical_accel_peak_mps2 << " m/s^2, jerk " << r.jerk_peak_mps3
+                           << " m/s^3; lateral " << r.path_lateral_max_m << ", vertical "
+                           << r.path_vertical_max_m << " m");
+  INFO("tracking: trip " << tripTimeS(tracking.report) << " s, " << tracking.report.energy_kwh
+                         << " kWh, longitudinal " << tracking.report.longitudinal_accel_peak_mps2
+                         << ", vertical " << tracking.report.vertical_accel_peak_mps2);
+  CHECK(r.completed);
+  CHECK(r.stops_reached == std::vector<std::string>{"Berkeley (UC campus, Memorial Glade)",
+                                                    "San Francisco (Ferry Building)",
+                                                    "Palo Alto (Caltrain station)"});
+  CHECK(r.tube_frame == "path");
+  CHECK(r.path_tube_violation_steps == 0);
+  CHECK(r.fallbacks == 0);
+  CHECK_FALSE(r.entered_hold);
+  // Every comfort limit, measured on the flown trajectory (not on the reference).
+  CHECK(r.longitudinal_accel_peak_mps2 <= lim.longitudinal_accel_mps2);
+  CHECK(r.vertical_accel_peak_mps2 <= lim.vertical_accel_mps2);
+  CHECK(r.jerk_peak_mps3 <= lim.jerk_mps3);
+  CHECK(std::max(r.max_roll_deg, r.max_pitch_deg) < 30.0);
+  // The corners above the stops are flown without coming to rest, inside half the tube.
+  CHECK(r.path_lateral_max_m < r.box_half_width_m);
+  CHECK(r.path_vertical_max_m < r.box_half_width_m);
+  CHECK(r.path_vertical_max_m > 2.0);  // the blends do cut the corners
+  // A shorter trip than the tracking controller's rest-to-rest plan at the same limits, which
+  // its vehicle does not keep (it catches up beyond them after each speed change).
+  REQUIRE(tracking.report.completed);
+  CHECK(tripTimeS(r) < tripTimeS(tracking.report));
+  CHECK(tracking.report.longitudinal_accel_peak_mps2 > lim.longitudinal_accel_mps2);
+
+  // The weight: minimum energy flies slower and spends less; half-way is in between.
+  const Flown half =
+      flyRoute("bay_area.toml", "nonlinear", 10.0, "default", {}, {}, {}, 1.0, 1.0,
+               control::MpcConfig{}.disturbance_gain, control::TubeFrame::kWorld, contouring(0.5));
+  const Flown thrifty =
+      flyRoute("bay_area.toml", "nonlinear", 10.0, "default", {}, {}, {}, 1.0, 1.0,
+               control::MpcConfig{}.disturbance_gain, control::TubeFrame::kWorld, contouring(0.0));
+  INFO("w = 0.5: " << tripTimeS(half.report) << " s, " << half.report.energy_kwh << " kWh; w = 0: "
+                   << tripTimeS(thrifty.report) << " s, " << thrifty.report.energy_kwh << " kWh");
+  for (const Flown* f : {&half, &thrifty}) {
+    CHECK(f->report.completed);
+    CHECK(f->report.path_tube_violation_steps == 0);
+    CHECK(f->report.longitudinal_accel_peak_mps2 <= lim.longitudinal_accel_mps2);
+    CHECK(f->report.vertical_accel_peak_mps2 <= lim.vertical_accel_mps2);
+  }
+  CHECK(tripTimeS(r) < tripTimeS(half.report));
+  CHECK(tripTimeS(half.report) < tripTimeS(thrifty.report));
+  CHECK(r.energy_kwh > half.report.energy_kwh);
+  CHECK(half.report.energy_kwh > thrifty.report.energy_kwh);
 }

@@ -31,7 +31,14 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
   x0(1) = plan.stop(0).y;
   plant.reset(x0, 0.0);
   plant.setAero(options.aero);
-  const double t_end = plan.durationS() + options.extra_time_s;
+  // A contouring flight below the plan's speed (its time-energy weight) takes longer than the
+  // plan: it is given the plan's time scaled by the speeds' ratio, and a quarter more.
+  double time_scale = 1.0;
+  if (core.controller().contouring()) {
+    const double v_econ = core.controller().progress().economicSpeed();
+    time_scale = v_econ > 0 ? std::max(1.0, plan.limits().cruise_speed_mps / v_econ) * 1.25 : 1.0;
+  }
+  const double t_end = plan.durationS() * time_scale + options.extra_time_s;
   const int max_steps = static_cast<int>(std::ceil(t_end / options.period_s));
   const auto period_us = static_cast<std::int64_t>(std::llround(options.period_s * 1e6));
   log.steps.reserve(static_cast<std::size_t>(max_steps) + 1);
@@ -104,6 +111,12 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
       have = core.onState(sampleOf(rec.nav_x, k * period_us), now_us, cmd);
     }
     const auto t1 = std::chrono::steady_clock::now();
+    if (core.controller().contouring()) {
+      // The reference is the progress decision's, known once the core has stepped.
+      rec.ref_position_m = core.controller().referencePosition(0);
+      rec.ref_velocity_mps = core.controller().referenceVelocity(0);
+      rec.leg = core.controller().progress().leg();
+    }
     if (core.finished() && !gap) {
       // Disarmed: the last record is the state on the ground, with the motors' last forces.
       rec.u_n = applied;

@@ -38,6 +38,11 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   r.plant = ctx.plant;
   r.profile = ctx.profile;
   r.tube_frame = ctx.tube_frame;
+  r.controller = ctx.controller;
+  r.time_energy_weight = ctx.time_energy_weight;
+  // A contouring flight keeps no clock of the plan's: its stops are found in order, and its
+  // path points among the primitives of the leg it flies.
+  const bool by_order = ctx.controller == "contouring";
   r.completed = log.completed;
   r.steps = static_cast<int>(log.steps.size());
   r.tube_radius_m = ctx.tube_radius_m;
@@ -85,12 +90,17 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
     r.max_box_deviation_m = std::max(r.max_box_deviation_m, box);
     if (box > r.box_half_width_m + 1e-3) ++r.tube_violation_steps;
     r.max_below_reference_m = std::max(r.max_below_reference_m, s.ref_position_m.z() - pos.z());
-    const double path = plan.distanceToPath({pos.x(), pos.y(), pos.z()}, s.t_s - 60, s.t_s + 60);
+    const int leg_now = std::max(0, std::min(s.leg, plan.numStops() - 2));
+    const double from_s = by_order ? plan.takeoffTimeS(leg_now) - 1 : s.t_s - 60;
+    const double to_s = by_order ? plan.landingTimeS(leg_now + 1) + 1 : s.t_s + 60;
+    const double path = plan.distanceToPath({pos.x(), pos.y(), pos.z()}, from_s, to_s);
     r.max_path_distance_m = std::max(r.max_path_distance_m, path);
     const bool airborne = pos.z() > route::kTouchdownHeightM;
     if (airborne) {
       route::PathPoint on, ref_on;
-      if (route::closestPathPoint(plan, {pos.x(), pos.y(), pos.z()}, s.t_s - 30, s.t_s + 30, on)) {
+      const double near_from_s = by_order ? from_s : s.t_s - 30;
+      const double near_to_s = by_order ? to_s : s.t_s + 30;
+      if (route::closestPathPoint(plan, {pos.x(), pos.y(), pos.z()}, near_from_s, near_to_s, on)) {
         const route::PathOffset o = route::offsetInFrame(on, {pos.x(), pos.y(), pos.z()});
         r.path_lateral_max_m = std::max(r.path_lateral_max_m, std::fabs(o.lateral_m));
         r.path_vertical_max_m = std::max(r.path_vertical_max_m, std::fabs(o.vertical_m));
@@ -101,7 +111,8 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
         vertical_sq += o.vertical_m * o.vertical_m;
         ++path_steps;
         const Eigen::Vector3d& rp = s.ref_position_m;
-        if (route::closestPathPoint(plan, {rp.x(), rp.y(), rp.z()}, s.t_s - 1, s.t_s + 1, ref_on)) {
+        if (route::closestPathPoint(plan, {rp.x(), rp.y(), rp.z()}, by_order ? from_s : s.t_s - 1,
+                                    by_order ? to_s : s.t_s + 1, ref_on)) {
           r.along_track_lag_max_m = std::max(r.along_track_lag_max_m, ref_on.s_m - on.s_m);
         }
       }
@@ -136,8 +147,9 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
       r.legs[leg].max_tilt_deg = std::max(r.legs[leg].max_tilt_deg, tilt);
       // Lift-off from stop `leg`: the first step above the touchdown height after its take-off
       // time.
-      if (liftoff_s[leg] < 0 && s.t_s >= plan.takeoffTimeS(static_cast<int>(leg)) &&
-          pos.z() > route::kTouchdownHeightM) {
+      const bool may_lift = by_order ? (leg == 0 || touchdown_s[leg] >= 0)
+                                     : s.t_s >= plan.takeoffTimeS(static_cast<int>(leg));
+      if (liftoff_s[leg] < 0 && may_lift && pos.z() > route::kTouchdownHeightM) {
         liftoff_s[leg] = s.t_s;
       }
     }
@@ -145,8 +157,9 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
       r.distance_flown_m += (log.steps[i + 1].x.head<3>() - pos).norm();
     }
     for (int st = 0; st < plan.numStops(); ++st) {
-      if (!reached[static_cast<std::size_t>(st)] &&
-          s.t_s >= plan.landingTimeS(st) - route::kTouchdownEarlyS &&
+      const bool may_land = by_order ? (st == 0 || liftoff_s[static_cast<std::size_t>(st - 1)] >= 0)
+                                     : s.t_s >= plan.landingTimeS(st) - route::kTouchdownEarlyS;
+      if (!reached[static_cast<std::size_t>(st)] && may_land &&
           route::touchedDownAt(plan.stop(st), {s.x(0), s.x(1), s.x(2)}, {s.x(3), s.x(4), s.x(5)},
                                ctx.options.landing_tolerance_m, r.box_half_width_m,
                                ctx.options.landed_speed_mps)) {
@@ -237,6 +250,8 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["max_below_reference_m"] = r.max_below_reference_m;
   j["tube_violation_steps"] = r.tube_violation_steps;
   j["tube_frame"] = r.tube_frame;
+  j["controller"] = r.controller;
+  if (r.controller == "contouring") j["time_energy_weight"] = r.time_energy_weight;
   j["max_roll_deg"] = r.max_roll_deg;
   j["max_pitch_deg"] = r.max_pitch_deg;
   j["path_frame"] = {{"lateral_max_m", r.path_lateral_max_m},

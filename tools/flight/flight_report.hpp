@@ -18,6 +18,10 @@ struct ReportContext {
   std::string plant;                 ///< "linear" | "nonlinear"
   std::string profile;               ///< "default" | "seed"
   std::string tube_frame = "world";  ///< the controller's tube: "world" | "path"
+  /// "tracking" | "contouring". A contouring flight keeps no clock of the plan's: its stops and
+  /// legs are found in order, and its path points on the leg it flies.
+  std::string controller = "tracking";
+  double time_energy_weight = 1.0;  ///< contouring only
   double tube_radius_m = 50;
   double vehicle_width_m = 2;
   double attitude_limit_deg = 30;  ///< <= 0: none
@@ -48,6 +52,8 @@ struct LegReport {
 struct FlightReport {
   std::string route, plant, profile;
   std::string tube_frame = "world";
+  std::string controller = "tracking";
+  double time_energy_weight = 1.0;
   bool completed = false;
   int steps = 0;
   double flight_time_s = 0;

@@ -14,6 +14,7 @@
 
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
+#include "airtube/route/controller_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   std::string tube_frame = "world";
   route::addTubeFrameOption(app, tube_frame, "the tube's box");
+  route::ControllerCli controller_options;
+  route::addControllerOptions(app, controller_options);
   app.add_option("--attitude-limit-deg", attitude_limit_deg,
                  "|roll|, |pitch| limit in degrees; 0 turns it off")
       ->check(CLI::Range(0.0, 89.0))
@@ -221,6 +224,9 @@ int main(int argc, char** argv) {
   config.disturbance_gain = disturbance_gain;
   config.attitude_limit_deg = attitude_limit_deg;
   config.tube_frame = route::tubeFrameFromName(tube_frame);
+  route::applyControllerOptions(controller_options, description.limits, speed.drag_area_m2,
+                                speed.air_density_kgpm3, config);
+  if (config.controller == control::ControllerKind::kContouring) tube_frame = "path";
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
   const app::RouteLoad load =
       use_float
@@ -249,6 +255,8 @@ int main(int argc, char** argv) {
   ctx.plant = plant_name;
   ctx.profile = profile;
   ctx.tube_frame = tube_frame;
+  ctx.controller = controller_options.controller;
+  ctx.time_energy_weight = controller_options.time_energy_weight;
   ctx.tube_radius_m = config.tube_radius_m;
   ctx.vehicle_width_m = params.vehicle_width_m;
   ctx.attitude_limit_deg = attitude_limit_deg;
@@ -256,10 +264,10 @@ int main(int argc, char** argv) {
   if (!quiet) {
     std::fprintf(stderr,
                  "airtube-fly: %s, %d stops, %.1f km of path, plan %.0f s; %s plant, %s profile, "
-                 "tube %.1f m, attitude limit %.0f deg\n",
+                 "tube %.1f m, attitude limit %.0f deg, %s controller\n",
                  local.spec.name.c_str(), g_plan.numStops(), g_plan.pathLengthM() / 1000,
                  g_plan.durationS(), plant_name.c_str(), profile.c_str(), config.tube_radius_m,
-                 attitude_limit_deg);
+                 attitude_limit_deg, controller_options.controller.c_str());
   }
   const bool tty = isatty(STDERR_FILENO) != 0;
   double distance_m = 0;

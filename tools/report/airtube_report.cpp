@@ -17,6 +17,7 @@
 #include "airtube/hil/security_cli.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "airtube/route/controller_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
@@ -61,6 +62,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "the tube radius flown (default: the route's)");
   route::addTubeFrameOption(app, ctx.tube_frame, "the tube flown (for the report)");
+  app.add_option("--controller", ctx.controller,
+                 "the controller flown: tracking (the reference is the plan's at each step's time) "
+                 "or contouring (the reference and the leg are the flight computer's, from its "
+                 "status messages)")
+      ->check(CLI::IsMember({"tracking", "contouring"}))
+      ->capture_default_str();
   app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
@@ -259,12 +266,21 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 12; ++i) r.nav_error(i) = t->second.nav_error[i];
       r.drag_energy_j = t->second.drag_energy_j;
     }
+    const airtube::controller_status_t& c = st->second;
     const route::ReferenceSample ref = g_plan.sample(r.t_s);
     r.ref_position_m = Eigen::Vector3d(ref.position_m.x, ref.position_m.y, ref.position_m.z);
     r.ref_velocity_mps =
         Eigen::Vector3d(ref.velocity_mps.x, ref.velocity_mps.y, ref.velocity_mps.z);
     r.leg = ref.leg;
-    const airtube::controller_status_t& c = st->second;
+    if (ctx.controller == "contouring") {
+      // No clock of the plan's: the reference is the progress decision's, as the flight
+      // computer reported it.
+      for (int i = 0; i < 3; ++i) {
+        r.ref_position_m(i) = c.reference_position_m[i];
+        r.ref_velocity_mps(i) = c.reference_velocity_mps[i];
+      }
+      r.leg = c.leg;
+    }
     if (c.landed) {
       r.u_n = last_u;
       flight.steps.push_back(r);

@@ -163,6 +163,8 @@ std::size_t FlightComputer<Scalar>::onCommit(const link::RouteCommitMsg& m, std:
   config.tube_radius_m = m.tube_radius_m;
   config.attitude_limit_deg = m.attitude_limit_deg;
   config.tube_frame = m.tube_frame == 1 ? control::TubeFrame::kPath : control::TubeFrame::kWorld;
+  config.controller =
+      m.controller == 1 ? control::ControllerKind::kContouring : control::ControllerKind::kTracking;
   const RouteLoad r = core_.loadRoute(staged_, config, m.landing_tolerance_m);
   ack.plan_error = static_cast<std::uint8_t>(core_.planError());
   ack.setup_error = static_cast<std::uint8_t>(core_.setupError());

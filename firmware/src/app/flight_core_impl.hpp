@@ -29,6 +29,7 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
   plan_error_ = plan_.build(route);
   if (plan_error_ != route::PlanError::kOk) return RouteLoad::kPlanError;
   setup_error_ = controller_.setup(params, mpc);
+  if (setup_error_ == control::SetupError::kOk) setup_error_ = controller_.prepareRoute(plan_);
   if (setup_error_ != control::SetupError::kOk) return RouteLoad::kSetupError;
   if (!nav_.setup(params, config_.nav)) return RouteLoad::kNavConfig;
   params_ = params;
@@ -49,6 +50,7 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
 template <typename Scalar>
 void FlightCore<Scalar>::startFlight() {
   controller_.reset();
+  controller_.restartProgress(last_t_s_);  // contouring: from the first stop, now
   nav_.reset();
   commander_.reset();
   phase_ = Phase::kFlying;
@@ -182,7 +184,10 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
       }
       break;
     case Phase::kGroundIdle:
-      if (t_s >= plan_.takeoffTimeS(idle_stop_) - config_.spool_up_s) {
+      // Tracking leaves at the plan's take-off time; contouring after the dwell, counted from
+      // its own touchdown.
+      if (t_s >= (controller_.contouring() ? departure_s_ : plan_.takeoffTimeS(idle_stop_)) -
+                     config_.spool_up_s) {
         // Spool up: the MPC takes the vehicle off the ground from a cold start (whatever it
         // estimated on the ground is not a disturbance of the flight).
         phase_ = Phase::kFlying;
@@ -219,13 +224,21 @@ template <typename Scalar>
 void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double t_s, bool valid,
                                   CoreCommand& out) {
   const int last = plan_.numStops() - 1;
-  out.leg = plan_.sample(t_s).leg;
+  const bool contouring = controller_.contouring();
+  out.leg = contouring ? controller_.progress().leg() : plan_.sample(t_s).leg;
+  // A touchdown at a stop is the landing when the reference is landing there: by the plan's
+  // clock (tracking), or by the progress decision (contouring).
+  auto landingAt = [&](int stop) {
+    return contouring ? controller_.arrivingAt(stop)
+                      : t_s >= plan_.landingTimeS(stop) - route::kTouchdownEarlyS &&
+                            (stop == last || t_s < plan_.takeoffTimeS(stop) - config_.spool_up_s);
+  };
   if (valid && (rung_ == Rung::kNominal || rung_ == Rung::kShiftedPlan)) {
     auto touchedDown = [&](int stop) {
       return route::touchedDownAt(plan_.stop(stop), {x(0), x(1), x(2)}, {x(3), x(4), x(5)},
                                   landing_tolerance_m_, tube_half_m_, config_.touchdown_speed_mps);
     };
-    if (t_s >= plan_.landingTimeS(last) - route::kTouchdownEarlyS && touchedDown(last)) {
+    if (landingAt(last) && touchedDown(last)) {
       phase_ = Phase::kLanded;
       phase_since_s_ = t_s;
       route_complete_ = true;
@@ -234,11 +247,12 @@ void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double 
       return;
     }
     for (int i = 1; i < last; ++i) {
-      if (t_s >= plan_.landingTimeS(i) - route::kTouchdownEarlyS &&
-          t_s < plan_.takeoffTimeS(i) - config_.spool_up_s && touchedDown(i)) {
+      if (landingAt(i) && touchedDown(i)) {
         phase_ = Phase::kGroundIdle;
         phase_since_s_ = t_s;
         idle_stop_ = i;
+        departure_s_ = t_s + plan_.limits().dwell_s;
+        if (contouring) controller_.scheduleDeparture(i, departure_s_);
         idleFrames(t_s, out);
         return;
       }

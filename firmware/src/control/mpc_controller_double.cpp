@@ -28,6 +28,10 @@ const char* toString(SetupError error) {
       return "the control period must be positive";
     case SetupError::kFactorFailed:
       return "the Riccati factorisation failed";
+    case SetupError::kBadProgress:
+      return "a progress setting (comfort limits, time-energy weight in [0, 1]) is out of range";
+    case SetupError::kBadPath:
+      return "the plan does not make a path of rest-to-rest pieces for the contouring controller";
   }
   return "unknown setup error";
 }

@@ -59,6 +59,21 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
     return SetupError::kBadTube;
   }
   config_ = config;
+  if (config.controller == ControllerKind::kContouring) {
+    // Progress is the controller's decision: being behind or ahead of a clock is not leaving
+    // the tube, so the tube is the path's own.
+    config_.tube_frame = TubeFrame::kPath;
+    // The corners where the climb meets the cruise and the cruise meets the descent are rounded
+    // within half the tube's box (progress_path.hpp), the other half left to the tracking.
+    ProgressConfig progress = config.progress;
+    const double box_half_m = config.tube_radius_m - params.vehicle_width_m / 2;
+    if (box_half_m > 0) progress.limits.blend_deviation_m = 0.5 * box_half_m;
+    if (!progress_.setup(progress, config.ts_s, params.mass_kg, params.gravity_mps2)) {
+      return SetupError::kBadProgress;
+    }
+  } else if (config.controller != ControllerKind::kTracking) {
+    return SetupError::kBadProgress;
+  }
   if (config_.max_iterations < 1) config_.max_iterations = 1;
   if (config_.max_consecutive_fallbacks < 0) config_.max_consecutive_fallbacks = 0;
   params_ = params;
@@ -75,7 +90,10 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
 
   q_diag_.setZero();
   q_diag_.template head<3>().setConstant(Scalar(w.q_position));
-  q_diag_.template segment<3>(3).setConstant(Scalar(w.q_velocity));
+  // Contouring: the velocity error weighs more (ProgressConfig::velocity_weight_scale).
+  const double q_velocity =
+      w.q_velocity * (contouring() ? config.progress.velocity_weight_scale : 1.0);
+  q_diag_.template segment<3>(3).setConstant(Scalar(q_velocity));
   q_diag_.template segment<3>(6).setConstant(Scalar(w.q_attitude));
   q_diag_.template segment<3>(9).setConstant(Scalar(w.q_rate));
   Eigen::Matrix<Scalar, 12, 1> hessian_diag = q_diag_;
@@ -92,7 +110,7 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
   qp_.u_upper.setConstant(Scalar(params.motor_force_max_n));
   const int rows[5] = {model::kPosX, model::kPosY, model::kPosZ, model::kRoll, model::kPitch};
   for (int j = 0; j < 5; ++j) qp_.state_bound_index[j] = rows[j];
-  if (config.tube_frame == TubeFrame::kPath) {
+  if (config_.tube_frame == TubeFrame::kPath) {
     // The tube rows combine the three position states; buildQp sets their directions.
     for (int j = 0; j < 3; ++j) {
       qp_.state_bound_index[j] = model::kPosX;
@@ -123,6 +141,13 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
 }
 
 template <typename Scalar>
+SetupError MpcController<Scalar>::prepareRoute(const route::RoutePlan& plan) {
+  if (!contouring()) return SetupError::kOk;
+  if (!ready_) return SetupError::kBadProgress;
+  return progress_.preparePath(plan) ? SetupError::kOk : SetupError::kBadPath;
+}
+
+template <typename Scalar>
 void MpcController<Scalar>::reset() {
   solver_.clearWarmStart();
   warm_ = false;
@@ -147,7 +172,10 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
   qp_.x0 = x_rel.cast<Scalar>();
   // Reference window: N + 1 points of the plan, one period apart (or the hold point).
   auto& ref_vel = ref_velocity_;
-  for (int k = 0; k <= kHorizon; ++k) {
+  if (contouring() && !holding_) {
+    progress_.step(x.head<3>(), x.segment<3>(3), t_s, ref_position_, ref_vel);
+  }
+  for (int k = 0; k <= kHorizon && !(contouring() && !holding_); ++k) {
     if (holding_) {
       ref_position_.col(k) = hold_point_;
       ref_vel.col(k).setZero();
@@ -161,7 +189,7 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
   const Eigen::Vector3d last_rel = ref_position_.col(kHorizon) - origin;
   const Scalar pull = Scalar(config_.weights.pull_to_last);
   qp_.q_linear.col(0).setZero();
-  const bool path_frame = config_.tube_frame == TubeFrame::kPath;
+  const bool path_frame = config_.tube_frame == TubeFrame::kPath;  // always when contouring
   const double inf = std::numeric_limits<double>::infinity();
   for (int k = 1; k <= kHorizon; ++k) {
     const Eigen::Vector3d p_rel = ref_position_.col(k) - origin;
@@ -295,6 +323,12 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
   if (warm_) solver_.shiftWarmStart();
   solver::SolverSettings<Scalar> settings;
   settings.max_iterations = config_.max_iterations;
+  if (contouring()) {
+    out.progress_status = static_cast<std::uint8_t>(progress_.lastStatus());
+    out.progress_iterations = progress_.lastStatus() == ProgressStatus::kSolved
+                                  ? progress_.solver().info().iterations
+                                  : 0;
+  }
   out.status = solver_.solve(qp_, warm_, settings);
   const auto& info = solver_.info();
   out.iterations = info.iterations;

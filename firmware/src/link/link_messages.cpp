@@ -216,7 +216,8 @@ bool RouteViaMsg::decode(const Frame& f) {
 std::size_t RouteCommitMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   PayloadWriter w(buf, capacity);
   w.u8(num_stops);
-  w.u8(static_cast<std::uint8_t>((profile & 1) | ((tube_frame & 1) << 1)));
+  w.u8(
+      static_cast<std::uint8_t>((profile & 1) | ((tube_frame & 1) << 1) | ((controller & 1) << 2)));
   w.f64(tube_radius_m);
   w.f64(attitude_limit_deg);
   w.f64(landing_tolerance_m);
@@ -231,12 +232,13 @@ bool RouteCommitMsg::decode(const Frame& f) {
   const std::uint8_t options = r.u8();
   m.profile = options & 1;
   m.tube_frame = (options >> 1) & 1;
+  m.controller = (options >> 2) & 1;
   m.tube_radius_m = r.f64();
   m.attitude_limit_deg = r.f64();
   m.landing_tolerance_m = r.f64();
   m.route_crc = r.u32();
-  // Bits 2-7 of the options are not defined: a frame that sets one is not ours.
-  if (!r.done() || options > 3 || !finite(m.tube_radius_m) || !finite(m.attitude_limit_deg) ||
+  // Bits 3-7 of the options are not defined: a frame that sets one is not ours.
+  if (!r.done() || options > 7 || !finite(m.tube_radius_m) || !finite(m.attitude_limit_deg) ||
       !finite(m.landing_tolerance_m)) {
     return false;
   }

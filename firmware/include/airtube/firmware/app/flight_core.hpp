@@ -231,6 +231,7 @@ class FlightCore {
   double open_loop_s_ = 0;    ///< open-loop descent time used (bounded)
   double phase_since_s_ = 0;  ///< mission time the current phase began
   int idle_stop_ = 0;         ///< the stop of the ground idle
+  double departure_s_ = 0;    ///< contouring: the take-off from idle_stop_ (touchdown + dwell)
   int unarmed_frames_[4] = {0, 0, 0, 0};
   bool rearm_pending_[4] = {false, false, false, false};
   bool telemetry_ = false;  ///< this command asks for telemetry

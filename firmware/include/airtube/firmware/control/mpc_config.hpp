@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "airtube/firmware/route/progress_path.hpp"
+
 namespace airtube::control {
 
 /// Weights of the QP cost (per unit squared; positions in m, velocities in m/s, angles in rad,
@@ -71,7 +73,42 @@ enum class TubeFrame : std::uint8_t {
   kPath = 1,
 };
 
+/// The settings of the progress decision.
+struct ProgressConfig {
+  route::ProgressLimits limits;
+  double time_energy_weight = 1.0;  ///< 0: minimum energy ... 1: minimum time
+  double max_lead_m = 20;           ///< the window's start at most this far ahead of the vehicle
+  /// Share of the acceleration limits the progress plans with, accelerating and braking. The
+  /// vehicle follows its reference a little late and catches up beyond what the reference asks:
+  /// on the bay route at 0.95 its peaks were 2.11 m/s^2 along a level track (limit 2) and 1.07
+  /// vertical (limit 1); at 0.85 they are 1.88 and 0.95.
+  double decel_share = 0.85;
+  /// The vehicle's MPC weighs its velocity error this many times more than the tracking
+  /// controller does: the reference's position along the path is the progress decision's, so it
+  /// is the speed that matters. At 1 the catch-up after each speed change reached 2.32 m/s^2.
+  double velocity_weight_scale = 4.0;
+  double rotor_disk_area_m2 = 12.566;  ///< of one rotor (the report's energy model)
+  double air_density_kgpm3 = 1.225;
+  double drag_area_m2 = 1.5;  ///< Cd A of the vehicle (the plant's default)
+  double q_speed = 1.0;       ///< q_v: per (m/s)^2
+  double q_accel = 1.0;       ///< q_a: per (m/s^2)^2
+  double r_jerk = 1.0;        ///< r_j: per (m/s^3)^2
+};
+
+/// What decides the reference of the vehicle's MPC.
+enum class ControllerKind : std::uint8_t {
+  /// The plan's timed reference (the seed paper's path follower): the point the plan reaches at
+  /// each stage's time.
+  kTracking = 0,
+  /// Progress as a decision (progress_mpc.hpp): a small MPC decides how far along the path each
+  /// stage is, under the speed and comfort limits and the time-energy weight; the tube is the
+  /// path-frame one. The plan's holds are skipped, its timing is not used.
+  kContouring = 1,
+};
+
 struct MpcConfig {
+  ControllerKind controller = ControllerKind::kTracking;
+  ProgressConfig progress;  ///< contouring only
   MpcWeights weights = defaultWeights();
   double ts_s = 0.1;            ///< control period
   double tube_radius_m = 50.0;  ///< the box half-width is tube_radius - vehicle width / 2

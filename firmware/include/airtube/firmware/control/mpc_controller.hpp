@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "airtube/firmware/control/mpc_config.hpp"
+#include "airtube/firmware/control/progress_mpc.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/vehicle_params.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
@@ -32,6 +33,8 @@ enum class SetupError : std::uint8_t {
   kBadTube,       ///< tube radius not above half the vehicle width, or weights not positive
   kBadPeriod,     ///< ts_s not positive
   kFactorFailed,  ///< the Riccati factorisation failed
+  kBadProgress,   ///< contouring: a progress setting out of range (progressConfigValid)
+  kBadPath,       ///< contouring: the plan does not make a path (ProgressPath::build)
 };
 const char* toString(SetupError error);
 
@@ -53,6 +56,9 @@ struct ControlOutput {
   bool input_rejected = false;      ///< the state or time was rejected at the boundary
   bool holding = false;             ///< the controller is in hold
   int consecutive_fallbacks = 0;
+  /// Contouring: how the progress decision ended (ProgressStatus) and its solver passes.
+  std::uint8_t progress_status = 0;
+  int progress_iterations = 0;
 };
 
 template <typename Scalar>
@@ -66,6 +72,22 @@ class MpcController {
   /// Checks the configuration, builds the model and factors the QP. Must succeed before step().
   SetupError setup(const model::VehicleParams<double>& params, const MpcConfig& config);
 
+  /// Contouring: builds the path of `plan` (which must outlive the flight) and restarts the
+  /// progress at the route's start. Tracking: nothing to do. Call after setup().
+  SetupError prepareRoute(const route::RoutePlan& plan);
+  bool contouring() const { return config_.controller == ControllerKind::kContouring; }
+  /// Contouring: the progress back at the route's start, leaving it at depart_at_s.
+  void restartProgress(double depart_at_s) { progress_.restart(depart_at_s); }
+  /// Contouring: the progress may leave stop `stop` (where it rests) at depart_at_s.
+  void scheduleDeparture(int stop, double depart_at_s) {
+    progress_.scheduleDeparture(stop, depart_at_s);
+  }
+  /// Contouring: the reference rests within 1 m of landing at `stop` (or on it), and no
+  /// departure from it is scheduled: a touchdown there is the landing.
+  bool arrivingAt(int stop) const { return progress_.arrivingAt(stop, kArriveM); }
+  const ProgressMpc<Scalar>& progress() const { return progress_; }
+  static constexpr double kArriveM = 1.0;
+
   /// One control period at time t_s with the measured state x.
   ControlOutput step(const State& x, double t_s, const route::RoutePlan& plan);
 
@@ -78,6 +100,8 @@ class MpcController {
   Eigen::Vector3d predictedPosition(int k) const;
   /// Reference point of stage k of the last step, absolute (m).
   Eigen::Vector3d referencePosition(int k) const { return ref_position_.col(k); }
+  /// Reference velocity of stage k of the last step (m/s).
+  Eigen::Vector3d referenceVelocity(int k) const { return ref_velocity_.col(k); }
   bool holding() const { return holding_; }
   /// Estimated acceleration disturbance (m/s^2, world frame).
   const Eigen::Vector3d& disturbance() const { return disturbance_; }
@@ -100,6 +124,7 @@ class MpcController {
 
   Solver solver_;
   Qp qp_;
+  ProgressMpc<Scalar> progress_;
   MpcConfig config_;
   model::VehicleParams<double> params_;
   Eigen::Matrix<Scalar, 12, 1> q_diag_;  ///< diagonal of Q

@@ -110,9 +110,13 @@ struct RouteViaMsg {
 struct RouteCommitMsg {
   static constexpr MessageId kId = MessageId::kRouteCommit;
   std::uint8_t num_stops = 0;
-  /// Sent in one byte, the controller options: bit 0 the profile, bit 1 the tube frame.
+  /// Sent in one byte, the controller options: bit 0 the profile, bit 1 the tube frame, bit 2
+  /// the controller.
   std::uint8_t profile = 0;     ///< 0 default, 1 seed
   std::uint8_t tube_frame = 0;  ///< 0 world box, 1 path frame (control::TubeFrame)
+  /// 0 tracking, 1 contouring (control::ControllerKind), with the firmware's default progress
+  /// settings (minimum time, the comfort limits of ProgressLimits).
+  std::uint8_t controller = 0;
   double tube_radius_m = 50, attitude_limit_deg = 30, landing_tolerance_m = 2;
   std::uint32_t route_crc = 0;  ///< routeCrc32() of everything sent, this message included
   std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;

@@ -1,0 +1,228 @@
+#pragma once
+// Definitions of ProgressMpc<Scalar>; included by one translation unit per scalar type.
+
+#include <cmath>
+#include <limits>
+
+#include "airtube/firmware/control/progress_mpc.hpp"
+
+namespace airtube::control {
+
+namespace progress_detail {
+/// A piece counts as flown when the window's start is this close to its end (m) ...
+constexpr double kDoneM = 0.05;
+/// ... and this slow (m/s).
+constexpr double kDoneMps = 0.05;
+/// L1 weight of the soft rows (per unit of violation): above any multiplier of the hard problem
+/// at these weights, so the penalty is exact.
+constexpr double kSoftWeight = 1e4;
+
+inline Eigen::Vector3d toEigen(const route::Point3& p) {
+  return {p.x, p.y, p.z};
+}
+}  // namespace progress_detail
+
+template <typename Scalar>
+bool ProgressMpc<Scalar>::setup(const ProgressConfig& config, double ts_s, double mass_kg,
+                                double gravity_mps2) {
+  ready_ = false;
+  if (!progressConfigValid(config) || !std::isfinite(ts_s) || !(ts_s > 0) ||
+      !std::isfinite(mass_kg) || !(mass_kg > 0) || !std::isfinite(gravity_mps2) ||
+      !(gravity_mps2 > 0)) {
+    return false;
+  }
+  config_ = config;
+  ts_s_ = ts_s;
+  v_economic_mps_ = economicSpeedMps(config, mass_kg, gravity_mps2, config.limits.speed_mps);
+  qp_.setUnconstrained();
+  const double t = ts_s;
+  // Exact discretisation of sigma''' = j over one period (zero-order hold on the jerk).
+  qp_.a << Scalar(1), Scalar(t), Scalar(t * t / 2), Scalar(0), Scalar(1), Scalar(t), Scalar(0),
+      Scalar(0), Scalar(1);
+  qp_.b << Scalar(t * t * t / 6), Scalar(t * t / 2), Scalar(t);
+  qp_.q_weight.setZero();
+  qp_.q_weight(1, 1) = Scalar(config.q_speed);
+  qp_.q_weight(2, 2) = Scalar(config.q_accel);
+  qp_.p_terminal = qp_.q_weight;
+  qp_.r_weight(0, 0) = Scalar(config.r_jerk);
+  qp_.u_lower.setConstant(Scalar(-config.limits.jerk_mps3));
+  qp_.u_upper.setConstant(Scalar(config.limits.jerk_mps3));
+  qp_.x_soft_weight.setConstant(Scalar(progress_detail::kSoftWeight));
+  if (!solver_.setup(qp_)) return false;
+  ready_ = true;
+  restart(0);
+  return true;
+}
+
+template <typename Scalar>
+bool ProgressMpc<Scalar>::preparePath(const route::RoutePlan& plan) {
+  const bool ok = path_.build(plan, config_.limits, config_.decel_share);
+  restart(0);
+  return ok;
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::restart(double depart_at_s) {
+  piece_ = 0;
+  sigma_ = speed_ = accel_ = 0;
+  have_plan_ = false;
+  warm_ = false;
+  shifts_ = 0;
+  departure_stop_ = 0;
+  departure_s_ = depart_at_s;
+  solver_.clearWarmStart();
+  status_ = path_.numPieces() > 0 ? ProgressStatus::kWaiting : ProgressStatus::kNoPath;
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::scheduleDeparture(int stop, double depart_at_s) {
+  departure_stop_ = stop;
+  departure_s_ = depart_at_s;
+}
+
+template <typename Scalar>
+bool ProgressMpc<Scalar>::arrivingAt(int stop, double arrive_m) const {
+  if (path_.numPieces() == 0) return false;
+  const route::PathPiece& p = path_.piece(piece_);
+  // A departure scheduled from `stop` means the vehicle has landed there already.
+  if (departure_stop_ == stop) return false;
+  if (p.end_stop == stop && sigma_ >= p.length_m - arrive_m) return true;
+  // Moved on to the take-off from that stop, still waiting: no departure scheduled from it yet.
+  return p.start_stop == stop && sigma_ <= 0 && speed_ <= 0;
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::nextPiece() {
+  if (piece_ + 1 >= path_.numPieces()) return;
+  ++piece_;
+  sigma_ = speed_ = accel_ = 0;
+  have_plan_ = false;
+  warm_ = false;
+  solver_.clearWarmStart();
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::fillWindow(Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
+                                     Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps) const {
+  for (int k = 0; k <= kHorizon; ++k) {
+    const route::PieceSample s = path_.sample(piece_, plan_(0, k));
+    position_m.col(k) = progress_detail::toEigen(s.position_m);
+    velocity_mps.col(k) = progress_detail::toEigen(s.tangent) * plan_(1, k);
+  }
+}
+
+template <typename Scalar>
+ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps,
+                                         double t_s,
+                                         Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
+                                         Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps) {
+  if (!ready_ || path_.numPieces() == 0) {
+    status_ = ProgressStatus::kNoPath;
+    return status_;
+  }
+  // The start of this period's window: the last decision's next stage (the progress state is
+  // the MPC's own, carried by its model), or where it rests.
+  if (have_plan_) {
+    sigma_ = plan_(0, 1);
+    speed_ = plan_(1, 1) > 0 ? plan_(1, 1) : 0.0;
+    accel_ = plan_(2, 1);
+  }
+  const route::PathPiece* piece = &path_.piece(piece_);
+  if (sigma_ > piece->length_m) sigma_ = piece->length_m;
+  // A piece flown to its end at rest: on to the next one (a take-off waits for its departure).
+  if (sigma_ >= piece->length_m - progress_detail::kDoneM && speed_ <= progress_detail::kDoneMps) {
+    sigma_ = piece->length_m;
+    speed_ = accel_ = 0;
+    have_plan_ = false;
+    if (piece_ + 1 < path_.numPieces()) nextPiece();
+    piece = &path_.piece(piece_);
+  }
+  const bool at_start_on_ground = piece->start_stop >= 0 && sigma_ <= 0 && speed_ <= 0;
+  const bool released =
+      !at_start_on_ground || (departure_stop_ == piece->start_stop && t_s >= departure_s_);
+  const bool finished = piece->end_stop >= 0 && piece_ + 1 == path_.numPieces() &&
+                        sigma_ >= piece->length_m - progress_detail::kDoneM &&
+                        speed_ <= progress_detail::kDoneMps;
+  if (!released || finished) {
+    plan_.row(0).setConstant(sigma_);
+    plan_.row(1).setZero();
+    plan_.row(2).setZero();
+    have_plan_ = false;
+    fillWindow(position_m, velocity_mps);
+    status_ = finished ? ProgressStatus::kFinished : ProgressStatus::kWaiting;
+    return status_;
+  }
+  // The vehicle's own progress: its projection on the path's tangent at the window's start. A
+  // window more than max_lead_m ahead of it waits for it.
+  const route::PieceSample here = path_.sample(piece_, sigma_);
+  const Eigen::Vector3d tangent = progress_detail::toEigen(here.tangent);
+  const double sigma_vehicle =
+      sigma_ + tangent.dot(p_m - progress_detail::toEigen(here.position_m));
+  if (sigma_ > sigma_vehicle + config_.max_lead_m) {
+    sigma_ = sigma_vehicle + config_.max_lead_m > 0 ? sigma_vehicle + config_.max_lead_m : 0.0;
+    const double along = tangent.dot(v_mps);
+    if (speed_ > along) speed_ = along > 0 ? along : 0.0;
+    if (accel_ > 0) accel_ = 0;
+  }
+  qp_.x0 << Scalar(sigma_), Scalar(speed_), Scalar(accel_);
+  // Each stage's limits where the last decision put it (its prediction, shifted), or where the
+  // present speed would take it.
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= kHorizon; ++k) {
+    double sigma_bar = sigma_ + speed_ * k * ts_s_;
+    if (have_plan_) {
+      const int src = 1 + k;
+      sigma_bar = src <= kHorizon
+                      ? plan_(0, src)
+                      : plan_(0, kHorizon) + plan_(1, kHorizon) * (src - kHorizon) * ts_s_;
+    }
+    if (sigma_bar > piece->length_m) sigma_bar = piece->length_m;
+    if (sigma_bar < sigma_) sigma_bar = sigma_;
+    const double v_brake = path_.brakingSpeedLimit(piece_, sigma_bar);
+    // Planned within the same share of the acceleration limit as the braking: the vehicle
+    // follows its reference a little late and catches up, beyond what the reference asks.
+    const double a_limit = config_.decel_share * path_.sample(piece_, sigma_bar).accel_limit_mps2;
+    const double v_target = v_brake < v_economic_mps_ ? v_brake : v_economic_mps_;
+    const int col = k - 1;
+    qp_.x_lower(0, col) = Scalar(-inf);
+    qp_.x_upper(0, col) = Scalar(piece->length_m);
+    qp_.x_lower(1, col) = Scalar(0);
+    qp_.x_upper(1, col) = Scalar(v_brake);
+    qp_.x_lower(2, col) = Scalar(-a_limit);
+    qp_.x_upper(2, col) = Scalar(a_limit);
+    qp_.q_linear(0, k) = Scalar(0);
+    qp_.q_linear(1, k) = Scalar(-config_.q_speed * v_target);
+    qp_.q_linear(2, k) = Scalar(0);
+  }
+  if (warm_) solver_.shiftWarmStart();
+  solver::SolverSettings<Scalar> settings;
+  settings.max_iterations = 20 * kMaxActive;
+  const solver::SolveStatus s = solver_.solve(qp_, warm_, settings);
+  if (s == solver::SolveStatus::kOptimal) {
+    plan_ = solver_.solution().x.template cast<double>();
+    shifts_ = 0;
+    have_plan_ = true;
+    warm_ = true;
+    status_ = ProgressStatus::kSolved;
+  } else if (have_plan_ && shifts_ + 1 < kHorizon) {
+    // The last decision, one period older: its stages shift by one, so that its stage 0 is this
+    // period's start (taken from its stage 1 above). The next solve starts cold.
+    ++shifts_;
+    for (int k = 0; k < kHorizon; ++k) plan_.col(k) = plan_.col(k + 1);
+    warm_ = false;
+    status_ = ProgressStatus::kShiftedPlan;
+  } else {
+    // Nothing to fall back on: the window rests where it is (the vehicle's MPC brings the
+    // vehicle to rest on the path) and the next period tries again.
+    plan_.row(0).setConstant(sigma_);
+    plan_.row(1).setZero();
+    plan_.row(2).setZero();
+    have_plan_ = false;
+    warm_ = false;
+    status_ = ProgressStatus::kStopped;
+  }
+  fillWindow(position_m, velocity_mps);
+  return status_;
+}
+
+}  // namespace airtube::control

@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// --controller tracking|contouring and the progress decision's settings, the same in every
+/// program that sets up a controller (airtube-fly, airtube-fc, airtube-hil's serial mode) or
+/// reports one (airtube-report): one spelling, one meaning.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "airtube/firmware/control/mpc_config.hpp"
+#include "airtube/firmware/route/route_plan.hpp"
+
+namespace airtube::route {
+
+struct ControllerCli {
+  std::string controller = "tracking";
+  double time_energy_weight = 1.0;
+  double jerk_limit_mps3 = 2.0;
+};
+
+/// Adds --controller, --time-energy-weight and --jerk-limit.
+inline void addControllerOptions(CLI::App& app, ControllerCli& c) {
+  app.add_option("--controller", c.controller,
+                 "tracking (the plan's timed reference, the seed paper's) or contouring (progress "
+                 "along the path decided by its own MPC under the comfort limits; the tube in the "
+                 "path's frame)")
+      ->check(CLI::IsMember({"tracking", "contouring"}))
+      ->capture_default_str();
+  app.add_option("--time-energy-weight", c.time_energy_weight,
+                 "contouring: 0 = minimum energy, 1 = minimum time (README \"Contouring\")")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--jerk-limit", c.jerk_limit_mps3,
+                 "contouring: comfort limit on the jerk along the track, m/s^3")
+      ->check(CLI::Range(0.1, 20.0))
+      ->capture_default_str();
+}
+
+/// Sets the controller's choice in `config`. The contouring controller keeps the route's own
+/// limits (the plan's: cruise speed, acceleration along level and vertical track) and the
+/// vehicle's drag area for its energy model, so that both controllers fly to the same numbers.
+inline void applyControllerOptions(const ControllerCli& c, const PlanLimits& route_limits,
+                                   double drag_area_m2, double air_density_kgpm3,
+                                   control::MpcConfig& config) {
+  config.controller = c.controller == "contouring" ? control::ControllerKind::kContouring
+                                                   : control::ControllerKind::kTracking;
+  control::ProgressConfig& p = config.progress;
+  p.time_energy_weight = c.time_energy_weight;
+  p.limits.jerk_mps3 = c.jerk_limit_mps3;
+  p.limits.speed_mps = route_limits.cruise_speed_mps;
+  p.limits.longitudinal_accel_mps2 = route_limits.max_accel_mps2;
+  p.limits.vertical_accel_mps2 = route_limits.vertical_accel_mps2;
+  p.drag_area_m2 = drag_area_m2;
+  p.air_density_kgpm3 = air_density_kgpm3;
+}
+
+}  // namespace airtube::route
