@@ -37,6 +37,12 @@ if(NOT AIRTUBE_SANITIZE)
   add_executable(airtube-bench-signing bench/signing_bench.cpp)
   target_link_libraries(airtube-bench-signing PRIVATE airtube_firmware CLI11::CLI11)
   airtube_strict_warnings(airtube-bench-signing)
+  add_executable(airtube-bench-contouring bench/contouring_bench.cpp)
+  target_link_libraries(airtube-bench-contouring PRIVATE airtube_firmware airtube_route
+                                                         CLI11::CLI11)
+  target_compile_definitions(airtube-bench-contouring
+                             PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  airtube_strict_warnings(airtube-bench-contouring)
 endif()
 
 # The report of an LCM log (the same files as airtube-fly).

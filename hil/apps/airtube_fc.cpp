@@ -102,8 +102,8 @@ int main(int argc, char** argv) {
   config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
   config.attitude_limit_deg = attitude_limit_deg;
   config.tube_frame = route::tubeFrameFromName(tube_frame);
-  route::applyControllerOptions(controller_options, description.limits, speed.drag_area_m2,
-                                speed.air_density_kgpm3, config);
+  route::applyControllerOptions(controller_options, speed.drag_area_m2, speed.air_density_kgpm3,
+                                config);
   const app::RouteLoad load = g_core.loadRoute(description, config, landing_tolerance_m);
   if (load != app::RouteLoad::kOk) {
     std::cerr << "airtube-fc: route " << route_file << ": " << app::toString(load) << " ("

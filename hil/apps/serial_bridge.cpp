@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstring>
 #include <iostream>
+#include <limits>
 #include <thread>
 
 #include "airtube/controller_status_t.hpp"
@@ -635,6 +636,13 @@ void SerialBridge::handleFrame(const link::Frame& f) {
         max_rung_ = s.rung;
       }
       s.leg = st.leg;
+      if (o_.controller == "contouring") {
+        // The progress decision's reference is the firmware's and not on the link: unknown.
+        for (int i = 0; i < 3; ++i) {
+          s.reference_position_m[i] = std::numeric_limits<double>::quiet_NaN();
+          s.reference_velocity_mps[i] = std::numeric_limits<double>::quiet_NaN();
+        }
+      }
       s.active_state_bounds = st.active_state_bounds;
       s.messages_dropped = st.rx_dropped;
       s.step_instructions = static_cast<std::int64_t>(instructions);

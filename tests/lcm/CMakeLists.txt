@@ -54,14 +54,15 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
   # states (its own timer), a simulator restart (over the UART link); and the second flight
   # computer, the Cortex-M4F image (needs the cortex-m4f preset); the path-frame tube on the M7
   # image (the headwind leg flown behind schedule).
-  foreach(mode pil_stale pil_sim_restart pil_m4f pil_tty pil_path_frame)
+  foreach(mode pil_stale pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR})
     set_tests_properties(pil:${mode} PROPERTIES TIMEOUT 300)
     # The image's own clock against wall-clock gaps: alone. (pil_path_frame too: it compares
     # with the host to the last bit, and under load its clock's failsafe once fired.)
-    if(mode STREQUAL "pil_stale" OR mode STREQUAL "pil_tty" OR mode STREQUAL "pil_path_frame")
+    if(mode STREQUAL "pil_stale" OR mode STREQUAL "pil_tty" OR mode STREQUAL "pil_path_frame" OR
+       mode STREQUAL "pil_contouring")
       set_tests_properties(pil:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
     endif()
   endforeach()

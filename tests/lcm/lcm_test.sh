@@ -289,6 +289,26 @@ PY
     echo "path-frame tube on the M7: $lag m behind schedule at most"
     grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/pil/hil.log"
     ;;
+  pil_contouring)
+    # The contouring controller on the M7 image (issue 16), chosen by ROUTE_COMMIT's options
+    # byte (bit 2): the short route in a 10 m tube, progress decided on the board. It must
+    # complete inside the path-frame tube and equal the host's LCM flight with the same
+    # controller to the last bit.
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    opts=(--tube-radius 10 --controller contouring)
+    fly --out "$work/pil" --pil --fw-image "$image" "${opts[@]}"
+    [[ $(report "$work/pil" "['completed']") == True ]] || fail "not completed"
+    [[ $(report "$work/pil" "['controller']") == contouring ]] || fail "the report does not say contouring"
+    [[ $(report "$work/pil" "['tube_frame']") == path ]] || fail "the report does not say path"
+    [[ $(report "$work/pil" "['path_frame']['tube_violation_steps']") == 0 ]] ||
+      fail "outside the path-frame tube"
+    [[ $(report "$work/pil" "['loop_timing']['log_missing_steps']") == 0 ]] || fail "the record lost steps"
+    fly --out "$work/host" "${opts[@]}"
+    "$src/tools/compare-runs" "$work/host" "$work/pil" --tol 0 ||
+      fail "the M7 flight differs from the host flight"
+    grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/pil/hil.log"
+    ;;
   pil_m4f)
     # The second flight computer: the float image on the STM32F405 (Cortex-M4F, QEMU
     # netduinoplus2) flies the short route processor in the loop. Its outcome must be the host

@@ -86,13 +86,22 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   for (std::size_t i = 0; i < log.steps.size(); ++i) {
     const StepRecord& s = log.steps[i];
     const Eigen::Vector3d pos = s.x.head<3>();
-    const double box = (pos - s.ref_position_m).cwiseAbs().maxCoeff();
-    r.max_box_deviation_m = std::max(r.max_box_deviation_m, box);
-    if (box > r.box_half_width_m + 1e-3) ++r.tube_violation_steps;
-    r.max_below_reference_m = std::max(r.max_below_reference_m, s.ref_position_m.z() - pos.z());
     const int leg_now = std::max(0, std::min(s.leg, plan.numStops() - 2));
     const double from_s = by_order ? plan.takeoffTimeS(leg_now) - 1 : s.t_s - 60;
     const double to_s = by_order ? plan.landingTimeS(leg_now + 1) + 1 : s.t_s + 60;
+    // The world box: around the reference point; for a contouring flight, which has no timed
+    // reference (and whose reference a serial link does not carry), around the closest point of
+    // the plan's path on the leg flown.
+    Eigen::Vector3d centre = s.ref_position_m;
+    route::PathPoint box_on;
+    if (by_order &&
+        route::closestPathPoint(plan, {pos.x(), pos.y(), pos.z()}, from_s, to_s, box_on)) {
+      centre = Eigen::Vector3d(box_on.position_m.x, box_on.position_m.y, box_on.position_m.z);
+    }
+    const double box = (pos - centre).cwiseAbs().maxCoeff();
+    r.max_box_deviation_m = std::max(r.max_box_deviation_m, box);
+    if (box > r.box_half_width_m + 1e-3) ++r.tube_violation_steps;
+    r.max_below_reference_m = std::max(r.max_below_reference_m, centre.z() - pos.z());
     const double path = plan.distanceToPath({pos.x(), pos.y(), pos.z()}, from_s, to_s);
     r.max_path_distance_m = std::max(r.max_path_distance_m, path);
     const bool airborne = pos.z() > route::kTouchdownHeightM;
@@ -111,7 +120,8 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
         vertical_sq += o.vertical_m * o.vertical_m;
         ++path_steps;
         const Eigen::Vector3d& rp = s.ref_position_m;
-        if (route::closestPathPoint(plan, {rp.x(), rp.y(), rp.z()}, by_order ? from_s : s.t_s - 1,
+        if (rp.allFinite() &&
+            route::closestPathPoint(plan, {rp.x(), rp.y(), rp.z()}, by_order ? from_s : s.t_s - 1,
                                     by_order ? to_s : s.t_s + 1, ref_on)) {
           r.along_track_lag_max_m = std::max(r.along_track_lag_max_m, ref_on.s_m - on.s_m);
         }

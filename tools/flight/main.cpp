@@ -224,8 +224,8 @@ int main(int argc, char** argv) {
   config.disturbance_gain = disturbance_gain;
   config.attitude_limit_deg = attitude_limit_deg;
   config.tube_frame = route::tubeFrameFromName(tube_frame);
-  route::applyControllerOptions(controller_options, description.limits, speed.drag_area_m2,
-                                speed.air_density_kgpm3, config);
+  route::applyControllerOptions(controller_options, speed.drag_area_m2, speed.air_density_kgpm3,
+                                config);
   if (config.controller == control::ControllerKind::kContouring) tube_frame = "path";
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
   const app::RouteLoad load =

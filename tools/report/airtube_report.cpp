@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
   CLI11_PARSE(app, argc, argv);
+  if (ctx.controller == "contouring") ctx.tube_frame = "path";  // its tube is always the path's
   if (!csv_dir.empty()) {
     // The export needs no route; the key is optional (without it the rows are the raw record).
     hil::LinkSecurity security;

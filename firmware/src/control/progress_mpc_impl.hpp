@@ -33,6 +33,8 @@ bool ProgressMpc<Scalar>::setup(const ProgressConfig& config, double ts_s, doubl
   }
   config_ = config;
   ts_s_ = ts_s;
+  mass_kg_ = mass_kg;
+  gravity_mps2_ = gravity_mps2;
   v_economic_mps_ = economicSpeedMps(config, mass_kg, gravity_mps2, config.limits.speed_mps);
   qp_.setUnconstrained();
   const double t = ts_s;
@@ -56,7 +58,23 @@ bool ProgressMpc<Scalar>::setup(const ProgressConfig& config, double ts_s, doubl
 
 template <typename Scalar>
 bool ProgressMpc<Scalar>::preparePath(const route::RoutePlan& plan) {
-  const bool ok = path_.build(plan, config_.limits, config_.decel_share);
+  // The route's own limits bound the comfort limits: the contouring flight is held to the same
+  // numbers as the plan's profile, whatever the transport set.
+  route::ProgressLimits limits = config_.limits;
+  const route::PlanLimits& plan_limits = plan.limits();
+  if (plan_limits.cruise_speed_mps > 0 && plan_limits.cruise_speed_mps < limits.speed_mps) {
+    limits.speed_mps = plan_limits.cruise_speed_mps;
+  }
+  if (plan_limits.max_accel_mps2 > 0 &&
+      plan_limits.max_accel_mps2 < limits.longitudinal_accel_mps2) {
+    limits.longitudinal_accel_mps2 = plan_limits.max_accel_mps2;
+  }
+  if (plan_limits.vertical_accel_mps2 > 0 &&
+      plan_limits.vertical_accel_mps2 < limits.vertical_accel_mps2) {
+    limits.vertical_accel_mps2 = plan_limits.vertical_accel_mps2;
+  }
+  v_economic_mps_ = economicSpeedMps(config_, mass_kg_, gravity_mps2_, limits.speed_mps);
+  const bool ok = path_.build(plan, limits, config_.decel_share);
   restart(0);
   return ok;
 }

@@ -73,8 +73,9 @@ class ProgressMpc {
 
   /// Checks the settings and factors the QP (period ts_s). False on bad settings.
   bool setup(const ProgressConfig& config, double ts_s, double mass_kg, double gravity_mps2);
-  /// Builds the path of `plan` (which must outlive this object's use of it). False when it does
-  /// not build (ProgressPath::build).
+  /// Builds the path of `plan` (which must outlive this object's use of it), with the comfort
+  /// limits capped by the plan's own (its cruise speed, its accelerations along level and
+  /// vertical track). False when it does not build (ProgressPath::build).
   bool preparePath(const route::RoutePlan& plan);
   /// Back to the start of the route, waiting there until depart_at_s.
   void restart(double depart_at_s);
@@ -112,6 +113,7 @@ class ProgressMpc {
   route::ProgressPath path_;
   ProgressConfig config_;
   double ts_s_ = 0.1;
+  double mass_kg_ = 800, gravity_mps2_ = 9.81;
   double v_economic_mps_ = 0;
   int piece_ = 0;
   double sigma_ = 0, speed_ = 0, accel_ = 0;  ///< the window's start

@@ -25,9 +25,15 @@
 namespace airtube::route {
 
 /// Capacities of the fixed storage.
-inline constexpr int kMaxStops = 16;           ///< stops in a route
-inline constexpr int kMaxViaPerLeg = 16;       ///< via points on the way to one stop
-inline constexpr int kMaxPrimitives = 256;     ///< lines, arcs and holds of the whole plan
+inline constexpr int kMaxStops = 16;      ///< stops in a route
+inline constexpr int kMaxViaPerLeg = 16;  ///< via points on the way to one stop
+/// Lines, arcs and holds of the whole plan. A board with little RAM may build the library with
+/// fewer (AIRTUBE_MAX_PLAN_PRIMITIVES): the STM32F405 image has 160 (README "A second flight
+/// computer"); a route that needs more is refused there with kTooManyPrimitives.
+#ifndef AIRTUBE_MAX_PLAN_PRIMITIVES
+#define AIRTUBE_MAX_PLAN_PRIMITIVES 256
+#endif
+inline constexpr int kMaxPrimitives = AIRTUBE_MAX_PLAN_PRIMITIVES;
 inline constexpr int kMaxStopNameLength = 47;  ///< characters (plus the terminating zero)
 
 /// Limits and shape parameters of the reference.

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "airtube/firmware/control/mpc_config.hpp"
-#include "airtube/firmware/route/route_plan.hpp"
 
 namespace airtube::route {
 
@@ -36,20 +35,16 @@ inline void addControllerOptions(CLI::App& app, ControllerCli& c) {
       ->capture_default_str();
 }
 
-/// Sets the controller's choice in `config`. The contouring controller keeps the route's own
-/// limits (the plan's: cruise speed, acceleration along level and vertical track) and the
-/// vehicle's drag area for its energy model, so that both controllers fly to the same numbers.
-inline void applyControllerOptions(const ControllerCli& c, const PlanLimits& route_limits,
-                                   double drag_area_m2, double air_density_kgpm3,
-                                   control::MpcConfig& config) {
+/// Sets the controller's choice in `config`, and the vehicle's drag area and the air density for
+/// the contouring controller's energy model. (Its speed and acceleration limits are capped by
+/// the route's own in the firmware, ProgressMpc::preparePath.)
+inline void applyControllerOptions(const ControllerCli& c, double drag_area_m2,
+                                   double air_density_kgpm3, control::MpcConfig& config) {
   config.controller = c.controller == "contouring" ? control::ControllerKind::kContouring
                                                    : control::ControllerKind::kTracking;
   control::ProgressConfig& p = config.progress;
   p.time_energy_weight = c.time_energy_weight;
   p.limits.jerk_mps3 = c.jerk_limit_mps3;
-  p.limits.speed_mps = route_limits.cruise_speed_mps;
-  p.limits.longitudinal_accel_mps2 = route_limits.max_accel_mps2;
-  p.limits.vertical_accel_mps2 = route_limits.vertical_accel_mps2;
   p.drag_area_m2 = drag_area_m2;
   p.air_density_kgpm3 = air_density_kgpm3;
 }
