@@ -126,13 +126,19 @@ bool ProgressPath::buildPieces(const RoutePlan& plan, int legs) {
       return false;
     }
     double cruise_length = 0;
-    for (int j = p.first_cruise; j <= p.last_cruise; ++j) {
+    for (int j = p.climb; j <= p.descent; ++j) {
       const Primitive& q = plan.primitive(j);
-      if (q.kind == PrimitiveKind::kHold) return false;
+      if (q.kind == PrimitiveKind::kHold) {
+        if (j >= p.first_cruise && j <= p.last_cruise) return false;  // none inside a cruise
+        continue;
+      }
+      // Accelerations planned at the share of the limit leave more of the tilt budget to the
+      // drag: the same tilt limit allows a higher speed than the plan's own profile's.
+      const double v = primitiveSpeedLimit(q, decel_share_ * q.accel_mps2, plan.limits());
+      v_limit_mps_[j] = minOf(v < 0 ? q.v_limit_mps : v, limits_.speed_mps);
+      if (j < p.first_cruise || j > p.last_cruise) continue;
       cruise_start_m_[j] = cruise_length;
       cruise_length += q.length_m;
-      accel_mps2_[j] =
-          decel_share_ * minOf(accelLimit(q.accel_mps2, q.dir), accelLimit(q.accel_mps2, q.dir));
     }
     // The corners: only where a line meets a line (a cruise that starts or ends in an arc is
     // flown through rest there).
@@ -145,10 +151,10 @@ bool ProgressPath::buildPieces(const RoutePlan& plan, int legs) {
       const double room = minOf(0.5 * descent.length_m, single ? 0.5 * c1.length_m : c1.length_m);
       p.top_of_descent = makeBlend(lineEnd(c1), c1.dir, descent.dir, room);
     }
-    p.top_of_climb.v_limit_mps =
-        minOf(p.top_of_climb.v_limit_mps, minOf(climb.v_limit_mps, c0.v_limit_mps));
-    p.top_of_descent.v_limit_mps =
-        minOf(p.top_of_descent.v_limit_mps, minOf(descent.v_limit_mps, c1.v_limit_mps));
+    p.top_of_climb.v_limit_mps = minOf(p.top_of_climb.v_limit_mps,
+                                       minOf(v_limit_mps_[p.climb], v_limit_mps_[p.first_cruise]));
+    p.top_of_descent.v_limit_mps = minOf(
+        p.top_of_descent.v_limit_mps, minOf(v_limit_mps_[p.descent], v_limit_mps_[p.last_cruise]));
     p.climb_accel_mps2 = decel_share_ * accelLimit(climb.accel_mps2, climb.dir);
     p.descent_accel_mps2 = decel_share_ * accelLimit(descent.accel_mps2, descent.dir);
     const double cut_a = p.top_of_climb.cut_m, cut_b = p.top_of_descent.cut_m;
@@ -209,8 +215,7 @@ void ProgressPath::elementLimits(const PathPiece& p, int e, double& v_limit, dou
                                  double& v_exit) const {
   const int elements = elementCount(p);
   if (e == 0 || e == elements - 1) {
-    const Primitive& q = plan_->primitive(e == 0 ? p.climb : p.descent);
-    v_limit = minOf(q.v_limit_mps, limits_.speed_mps);
+    v_limit = v_limit_mps_[e == 0 ? p.climb : p.descent];
     accel = e == 0 ? p.climb_accel_mps2 : p.descent_accel_mps2;
     v_exit = e == 0 ? p.exit_climb_mps : 0.0;
   } else if (e == 1 || e == elements - 2) {
@@ -220,8 +225,9 @@ void ProgressPath::elementLimits(const PathPiece& p, int e, double& v_limit, dou
     v_exit = e == 1 ? p.exit_blend_climb_mps : p.exit_blend_descent_mps;
   } else {
     const int j = p.first_cruise + e - 2;
-    v_limit = minOf(plan_->primitive(j).v_limit_mps, limits_.speed_mps);
-    accel = accel_mps2_[j];
+    const Primitive& q = plan_->primitive(j);
+    v_limit = v_limit_mps_[j];
+    accel = decel_share_ * accelLimit(q.accel_mps2, q.dir);
     v_exit = exit_mps_[j];
   }
 }

@@ -78,6 +78,23 @@ double lineSpeedLimit(const Point3& d, double accel_mps2, const PlanLimits& limi
 
 }  // namespace
 
+double primitiveSpeedLimit(const Primitive& p, double accel_mps2, const PlanLimits& limits) {
+  if (p.kind == PrimitiveKind::kHold) return 0;
+  if (p.kind == PrimitiveKind::kLine) return lineSpeedLimit(p.dir, accel_mps2, limits);
+  // An arc: its turn's lateral acceleration, and the tilt at both of its ends' tangents.
+  const double lateral_accel = limits.gravity_mps2 * std::tan(limits.bank_angle_deg * kPi / 180);
+  double v = std::sqrt(lateral_accel * p.radius_m);
+  const double sweep = p.length_m / p.radius_m;
+  const Point3 end_dir = add(scale(p.dir, std::cos(sweep)), scale(p.normal, std::sin(sweep)));
+  const Point3* tangents[2] = {&p.dir, &end_dir};
+  for (const Point3* d : tangents) {
+    const double v_line = lineSpeedLimit(*d, accel_mps2, limits);
+    if (v_line < 0) return -1;
+    v = minOf(v, tiltSpeedLimit(*d, accel_mps2, 1.0 / p.radius_m, v_line, limits));
+  }
+  return v;
+}
+
 bool landedAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
               double tolerance_m, double max_speed_mps) {
   return norm(sub(position_m, stop)) <= tolerance_m && norm(velocity_mps) <= max_speed_mps;

@@ -125,11 +125,12 @@ class ProgressPath {
   PathPiece pieces_[kMaxPieces];
   int count_ = 0;
   double decel_share_ = 1;
-  /// Per plan primitive of a cruise: its start's abscissa from its leg's first cruise
-  /// primitive (m), its braking acceleration (m/s^2, decel_share applied) and the envelope's
-  /// speed at its end (m/s).
+  /// Per plan primitive of a leg: its speed limit with the accelerations planned at
+  /// decel_share of the plan's (primitiveSpeedLimit, capped by the speed limit; m/s); for the
+  /// cruise's, its start's abscissa from the leg's first cruise primitive (m) and the
+  /// envelope's speed at its end (m/s).
+  double v_limit_mps_[kMaxPrimitives] = {};
   double cruise_start_m_[kMaxPrimitives] = {};
-  double accel_mps2_[kMaxPrimitives] = {};
   double exit_mps_[kMaxPrimitives] = {};
 };
 

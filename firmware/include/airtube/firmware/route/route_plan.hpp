@@ -134,6 +134,14 @@ struct Primitive {
   double t_accel_s = 0, t_cruise_s = 0;  ///< phase durations (decel is the rest)
 };
 
+/// The speed limit of a line or arc of a plan (0 for a hold) when its accelerations along the
+/// track are planned at accel_mps2: the cruise speed, the climb limit on its vertical part, an
+/// arc's lateral acceleration (the bank angle), and the tilt budget (tilt_limit_deg less its
+/// margin) against the drag at the forecast wind, the acceleration and the turn. The plan's own
+/// profile takes it at its full acceleration limit (v_limit_mps); a controller that plans its
+/// accelerations lower may fly faster within the same tilt. -1: the wind is too strong.
+double primitiveSpeedLimit(const Primitive& p, double accel_mps2, const PlanLimits& limits);
+
 class RoutePlan {
  public:
   /// Builds the plan; on error the plan is empty and sampling returns the first stop.
