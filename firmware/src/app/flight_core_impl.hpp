@@ -218,6 +218,8 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
   }
   out.phase = phase_;
   out.rung = rung_;
+  // Contouring: the leg is the progress's, on the ground too (no clock of the plan's to say it).
+  if (controller_.contouring()) out.leg = controller_.progress().leg();
 }
 
 template <typename Scalar>

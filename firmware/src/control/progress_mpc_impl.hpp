@@ -182,7 +182,9 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     if (speed_ > along) speed_ = along > 0 ? along : 0.0;
     if (accel_ > 0) accel_ = 0;
   }
-  qp_.x0 << Scalar(sigma_), Scalar(speed_), Scalar(accel_);
+  // The abscissa in the QP is relative to the window's start (x_0 has sigma 0), as the vehicle's
+  // positions are relative to the vehicle: a leg is tens of kilometres, too many for float.
+  qp_.x0 << Scalar(0), Scalar(speed_), Scalar(accel_);
   // Each stage's limits where the last decision put it (its prediction, shifted), or where the
   // present speed would take it.
   const double inf = std::numeric_limits<double>::infinity();
@@ -203,7 +205,7 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     const double v_target = v_brake < v_economic_mps_ ? v_brake : v_economic_mps_;
     const int col = k - 1;
     qp_.x_lower(0, col) = Scalar(-inf);
-    qp_.x_upper(0, col) = Scalar(piece->length_m);
+    qp_.x_upper(0, col) = Scalar(piece->length_m - sigma_);
     qp_.x_lower(1, col) = Scalar(0);
     qp_.x_upper(1, col) = Scalar(v_brake);
     qp_.x_lower(2, col) = Scalar(-a_limit);
@@ -214,10 +216,13 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
   }
   if (warm_) solver_.shiftWarmStart();
   solver::SolverSettings<Scalar> settings;
-  settings.max_iterations = 20 * kMaxActive;
+  // A cold start at a piece's start needs about 100 passes (README "Contouring"); beyond the cap
+  // the last decision, shifted, is flown.
+  settings.max_iterations = kMaxIterations;
   const solver::SolveStatus s = solver_.solve(qp_, warm_, settings);
   if (s == solver::SolveStatus::kOptimal) {
     plan_ = solver_.solution().x.template cast<double>();
+    plan_.row(0).array() += sigma_;
     shifts_ = 0;
     have_plan_ = true;
     warm_ = true;

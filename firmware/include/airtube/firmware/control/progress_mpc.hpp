@@ -68,6 +68,7 @@ class ProgressMpc {
  public:
   static constexpr int kHorizon = solver::kFlightHorizon;
   static constexpr int kMaxActive = 40;  ///< working-set capacity of the progress QP
+  static constexpr int kMaxIterations = 300;  ///< solver passes a period at most
   using Qp = solver::OcpQp<Scalar, 3, 1, kHorizon, 3>;
   using Solver = solver::DualActiveSetSolver<Scalar, 3, 1, kHorizon, 3, kMaxActive>;
 
