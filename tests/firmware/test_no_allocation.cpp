@@ -92,6 +92,41 @@ TEMPLATE_TEST_CASE("the route plan and the controller step do not allocate", "[a
   CHECK(force_sum > 0);
 }
 
+TEMPLATE_TEST_CASE("the contouring controller (the progress decision and its QP) does not allocate",
+                   "[alloc][control][progress]", float, double) {
+  static airtube::route::RoutePlan plan;
+  static airtube::control::MpcController<TestType> controller;
+  static airtube::route::RouteDescription route;
+  route.num_stops = 2;
+  route.stop[1] = {1500, 800, 0};
+  route.num_via[1] = 1;
+  route.via[1][0] = {0, 800, 100};
+  airtube::control::MpcConfig config;
+  config.controller = airtube::control::ControllerKind::kContouring;
+  config.tube_radius_m = 10;
+  airtube::testing::AllocationCounter counter;
+  const auto built = plan.build(route);
+  const auto setup = controller.setup(VehicleParams<double>(), config);
+  const auto prepared = controller.prepareRoute(plan);
+  controller.restartProgress(0);
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+  int solved = 0;
+  for (int k = 0; k < 300; ++k) {
+    const auto out = controller.step(x, k * 0.1, plan);
+    solved += out.progress_status == 0 ? 1 : 0;
+    // The vehicle where its reference was: the progress climbs on.
+    x.head<3>() = controller.referencePosition(1);
+    x.segment<3>(3) = controller.referenceVelocity(1);
+  }
+  const std::size_t allocations = counter.count();
+  CHECK(allocations == 0);
+  CHECK(built == airtube::route::PlanError::kOk);
+  CHECK(setup == airtube::control::SetupError::kOk);
+  CHECK(prepared == airtube::control::SetupError::kOk);
+  CHECK(solved > 200);
+  CHECK(controller.progress().sigmaM() > 20);  // it went up the climb
+}
+
 #include "airtube/firmware/app/flight_computer.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/link/route_transfer.hpp"
