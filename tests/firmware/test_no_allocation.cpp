@@ -66,15 +66,23 @@ TEMPLATE_TEST_CASE("the flight solver does not allocate", "[alloc][solver]", flo
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 
-TEMPLATE_TEST_CASE("the route plan and the controller step do not allocate", "[alloc][control]",
-                   float, double) {
-  static airtube::route::RoutePlan plan;
-  static airtube::control::MpcController<TestType> controller;
-  static airtube::route::RouteDescription route;
+namespace {
+/// One leg with a rounded corner (a via point at the cruise height).
+airtube::route::RouteDescription cornerLeg() {
+  airtube::route::RouteDescription route;
   route.num_stops = 2;
   route.stop[1] = {1500, 800, 0};
   route.num_via[1] = 1;
   route.via[1][0] = {0, 800, 100};
+  return route;
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("the route plan and the controller step do not allocate", "[alloc][control]",
+                   float, double) {
+  static airtube::route::RoutePlan plan;
+  static airtube::control::MpcController<TestType> controller;
+  static const airtube::route::RouteDescription route = cornerLeg();
   airtube::testing::AllocationCounter counter;
   const auto built = plan.build(route);
   const auto setup = controller.setup(VehicleParams<double>(), airtube::control::MpcConfig{});
@@ -96,11 +104,7 @@ TEMPLATE_TEST_CASE("the contouring controller (the progress decision and its QP)
                    "[alloc][control][progress]", float, double) {
   static airtube::route::RoutePlan plan;
   static airtube::control::MpcController<TestType> controller;
-  static airtube::route::RouteDescription route;
-  route.num_stops = 2;
-  route.stop[1] = {1500, 800, 0};
-  route.num_via[1] = 1;
-  route.via[1][0] = {0, 800, 100};
+  static const airtube::route::RouteDescription route = cornerLeg();
   airtube::control::MpcConfig config;
   config.controller = airtube::control::ControllerKind::kContouring;
   config.tube_radius_m = 10;

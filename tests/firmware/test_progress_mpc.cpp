@@ -3,30 +3,14 @@
 // acceleration and jerk limits, waiting for the vehicle and for the departure after a dwell.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
 
 #include "airtube/firmware/control/progress_mpc.hpp"
 #include "dense_ocp.hpp"
+#include "test_routes.hpp"
 
 using namespace airtube;
 
 namespace {
-
-route::RouteDescription twoLegRoute() {
-  route::RouteDescription d;
-  d.num_stops = 3;
-  d.stop[0] = {0, 0, 0};
-  d.stop[1] = {-3000, 3000, 0};
-  d.stop[2] = {-3000, 6000, 0};
-  std::strcpy(d.stop_name[0], "A");
-  std::strcpy(d.stop_name[1], "B");
-  std::strcpy(d.stop_name[2], "C");
-  d.num_via[1] = 1;
-  d.via[1][0] = {0, 3000, 100};
-  d.limits.cruise_speed_mps = 50;
-  d.limits.dwell_s = 10;
-  return d;
-}
 
 /// Per metre of steady level cruise (J/m) at v, with the time valued at lambda (W): the economic
 /// speed's own objective, written out independently of the firmware's.
@@ -77,7 +61,7 @@ TEST_CASE(
     "stops, away only after the departure",
     "[control][progress]") {
   static route::RoutePlan plan;
-  REQUIRE(plan.build(twoLegRoute()) == route::PlanError::kOk);
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == route::PlanError::kOk);
   static Progress progress;
   control::ProgressConfig config;
   config.limits.blend_deviation_m = 4.0;
@@ -151,13 +135,13 @@ TEST_CASE(
   CHECK(worst_kkt < 1e-6);
   // At rest on the last stop.
   CHECK(progress.speedMps() == 0);
-  CHECK((pos.col(0) - Eigen::Vector3d(-3000, 6000, 0)).norm() < 0.1);
+  CHECK((pos.col(0) - Eigen::Vector3d(plan.stop(2).x, plan.stop(2).y, 0)).norm() < 0.1);
 }
 
 TEST_CASE("the progress waits for a vehicle held back: the window at most max_lead ahead",
           "[control][progress]") {
   static route::RoutePlan plan;
-  REQUIRE(plan.build(twoLegRoute()) == route::PlanError::kOk);
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == route::PlanError::kOk);
   static Progress progress;
   control::ProgressConfig config;
   config.max_lead_m = 15;

@@ -3,31 +3,14 @@
 // envelope that every limit ahead can be kept from.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
 
 #include "airtube/firmware/route/path_frame.hpp"
 #include "airtube/firmware/route/progress_path.hpp"
+#include "test_routes.hpp"
 
 using namespace airtube::route;
 
 namespace {
-
-/// A -> (a via point: a rounded 90 deg corner) -> B -> C: two legs, a dwell at B.
-RouteDescription twoLegRoute() {
-  RouteDescription d;
-  d.num_stops = 3;
-  d.stop[0] = {0, 0, 0};
-  d.stop[1] = {-3000, 3000, 0};
-  d.stop[2] = {-3000, 6000, 0};
-  std::strcpy(d.stop_name[0], "A");
-  std::strcpy(d.stop_name[1], "B");
-  std::strcpy(d.stop_name[2], "C");
-  d.num_via[1] = 1;
-  d.via[1][0] = {0, 3000, 100};
-  d.limits.cruise_speed_mps = 50;
-  d.limits.dwell_s = 10;
-  return d;
-}
 
 double dist(const Point3& a, const Point3& b) {
   return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
@@ -51,7 +34,7 @@ TEST_CASE(
     "parametrised and continuous",
     "[route][progress]") {
   static RoutePlan plan;
-  REQUIRE(plan.build(twoLegRoute()) == PlanError::kOk);
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == PlanError::kOk);
   ProgressLimits limits;
   limits.blend_deviation_m = 4.0;
   static ProgressPath path;
@@ -103,7 +86,7 @@ TEST_CASE(
     "reachable from it",
     "[route][progress]") {
   static RoutePlan plan;
-  REQUIRE(plan.build(twoLegRoute()) == PlanError::kOk);
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == PlanError::kOk);
   for (double deviation : {0.0, 4.0}) {
     ProgressLimits limits;
     limits.blend_deviation_m = deviation;
@@ -136,7 +119,7 @@ TEST_CASE(
 
 TEST_CASE("the path refuses limits out of range", "[route][progress]") {
   static RoutePlan plan;
-  REQUIRE(plan.build(twoLegRoute()) == PlanError::kOk);
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == PlanError::kOk);
   static ProgressPath path;
   ProgressLimits good;
   CHECK(path.build(plan, good, 0.85));

@@ -4,27 +4,11 @@
 #include <cstring>
 
 #include "airtube/firmware/route/route_plan.hpp"
+#include "test_routes.hpp"
 
 using namespace airtube::route;
 
 namespace {
-
-/// Two legs: A -> (via, a 90 deg corner) -> B, then B -> C straight.
-RouteDescription twoLegRoute() {
-  RouteDescription d;
-  d.num_stops = 3;
-  d.stop[0] = {0, 0, 0};
-  d.stop[1] = {3000, 3000, 0};
-  d.stop[2] = {6000, 3000, 0};
-  std::strcpy(d.stop_name[0], "A");
-  std::strcpy(d.stop_name[1], "B");
-  std::strcpy(d.stop_name[2], "C");
-  d.num_via[1] = 1;
-  d.via[1][0] = {0, 3000, 100};
-  d.limits.cruise_speed_mps = 50;
-  d.limits.dwell_s = 10;
-  return d;
-}
 
 double dist(const Point3& a, const Point3& b) {
   return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
@@ -38,7 +22,7 @@ double speed(const Point3& v) {
 
 TEST_CASE("the plan starts and ends at rest on the ground at the stops", "[route]") {
   static RoutePlan plan;
-  REQUIRE(plan.build(twoLegRoute()) == PlanError::kOk);
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == PlanError::kOk);
   const ReferenceSample start = plan.sample(0);
   CHECK(dist(start.position_m, {0, 0, 0}) < 1e-9);
   CHECK(speed(start.velocity_mps) == 0);
@@ -57,7 +41,7 @@ TEST_CASE("the plan starts and ends at rest on the ground at the stops", "[route
 
 TEST_CASE("the reference is continuous and within the speed and acceleration limits", "[route]") {
   static RoutePlan plan;
-  RouteDescription d = twoLegRoute();
+  RouteDescription d = airtube::testing::twoLegTestRoute();
   REQUIRE(plan.build(d) == PlanError::kOk);
   const double dt = 0.01;
   ReferenceSample prev = plan.sample(0);
@@ -85,7 +69,7 @@ TEST_CASE("the reference is continuous and within the speed and acceleration lim
 
 TEST_CASE("corners are rounded to the banked-turn radius", "[route]") {
   static RoutePlan plan;
-  REQUIRE(plan.build(twoLegRoute()) == PlanError::kOk);
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == PlanError::kOk);
   int arcs = 0;
   for (int i = 0; i < plan.numPrimitives(); ++i) {
     const Primitive& p = plan.primitive(i);
@@ -108,23 +92,23 @@ TEST_CASE("corners are rounded to the banked-turn radius", "[route]") {
 
 TEST_CASE("bad routes are refused with their error", "[route]") {
   static RoutePlan plan;
-  RouteDescription d = twoLegRoute();
+  RouteDescription d = airtube::testing::twoLegTestRoute();
   d.num_stops = 1;
   CHECK(plan.build(d) == PlanError::kTooFewStops);
   CHECK(plan.numPrimitives() == 0);
-  d = twoLegRoute();
+  d = airtube::testing::twoLegTestRoute();
   d.num_stops = kMaxStops + 1;
   CHECK(plan.build(d) == PlanError::kTooManyStops);
-  d = twoLegRoute();
+  d = airtube::testing::twoLegTestRoute();
   d.stop[1].x = NAN;
   CHECK(plan.build(d) == PlanError::kNotFinite);
-  d = twoLegRoute();
+  d = airtube::testing::twoLegTestRoute();
   d.limits.cruise_speed_mps = -5;
   CHECK(plan.build(d) == PlanError::kBadLimit);
-  d = twoLegRoute();
+  d = airtube::testing::twoLegTestRoute();
   d.stop[2] = d.stop[1];
   CHECK(plan.build(d) == PlanError::kDuplicateStop);
-  d = twoLegRoute();
+  d = airtube::testing::twoLegTestRoute();
   d.num_via[1] = kMaxViaPerLeg + 1;
   CHECK(plan.build(d) == PlanError::kTooManyViaPoints);
   CHECK(std::string(toString(PlanError::kDuplicateStop)).find("coincide") != std::string::npos);
@@ -230,7 +214,7 @@ TEST_CASE("speed plan: every primitive's speeds need no more than the limit less
   static RoutePlan plan;
   const double budget = 9.81 * std::tan(25 * kDegToRad);
   for (int side = 0; side < 8; ++side) {
-    RouteDescription d = twoLegRoute();
+    RouteDescription d = airtube::testing::twoLegTestRoute();
     const double angle = side * 45 * kDegToRad;
     d.limits.drag_per_mass_1pm = kDragPerMass;
     d.limits.forecast_wind_east_mps = 12 * std::cos(angle);
