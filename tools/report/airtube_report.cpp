@@ -62,12 +62,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "the tube radius flown (default: the route's)");
   route::addTubeFrameOption(app, ctx.tube_frame, "the tube flown (for the report)");
-  app.add_option("--controller", ctx.controller,
-                 "the controller flown: tracking (the reference is the plan's at each step's time) "
-                 "or contouring (the reference and the leg are the flight computer's, from its "
-                 "status messages)")
-      ->check(CLI::IsMember({"tracking", "contouring"}))
-      ->capture_default_str();
+  route::addControllerChoice(app, ctx.controller,
+                             "the controller flown: tracking (the reference is the plan's at each "
+                             "step's time) or contouring (the leg is the flight computer's, from "
+                             "its status messages; the box around the closest path point)");
   app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
       ->capture_default_str();
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");

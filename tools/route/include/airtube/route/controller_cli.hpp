@@ -17,14 +17,19 @@ struct ControllerCli {
   double jerk_limit_mps3 = 2.0;
 };
 
-/// Adds --controller, --time-energy-weight and --jerk-limit.
-inline void addControllerOptions(CLI::App& app, ControllerCli& c) {
-  app.add_option("--controller", c.controller,
-                 "tracking (the plan's timed reference, the seed paper's) or contouring (progress "
-                 "along the path decided by its own MPC under the comfort limits; the tube in the "
-                 "path's frame)")
+/// Adds --controller alone (tracking or contouring); `what` is the help text's start.
+inline void addControllerChoice(CLI::App& app, std::string& controller, const std::string& what) {
+  app.add_option("--controller", controller, what)
       ->check(CLI::IsMember({"tracking", "contouring"}))
       ->capture_default_str();
+}
+
+/// Adds --controller, --time-energy-weight and --jerk-limit.
+inline void addControllerOptions(CLI::App& app, ControllerCli& c) {
+  addControllerChoice(app, c.controller,
+                      "tracking (the plan's timed reference, the seed paper's) or contouring "
+                      "(progress along the path decided by its own MPC under the comfort limits; "
+                      "the tube in the path's frame)");
   app.add_option("--time-energy-weight", c.time_energy_weight,
                  "contouring: 0 = minimum energy, 1 = minimum time (README \"Contouring\")")
       ->check(CLI::Range(0.0, 1.0))
