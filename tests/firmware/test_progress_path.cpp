@@ -55,8 +55,15 @@ TEST_CASE(
     const double step = 0.5;
     Point3 last = start;
     double max_from_plan = 0;
+    int hint = 0;
     for (double s = step; s <= piece.length_m; s += step) {
       const PieceSample p = path.sample(i, s);
+      // A walk forward with a hint finds the same points and limits as a search from the start.
+      const PieceSample hinted = path.sample(i, s, &hint);
+      CHECK(hinted.position_m.x == p.position_m.x);
+      CHECK(hinted.position_m.y == p.position_m.y);
+      CHECK(hinted.position_m.z == p.position_m.z);
+      CHECK(hinted.speed_limit_mps == p.speed_limit_mps);
       // Arc length: a chord of an element is at most its arc, and the corners are smooth.
       const double chord = dist(p.position_m, last);
       CHECK(chord <= step + 1e-6);

@@ -122,8 +122,9 @@ void ProgressMpc<Scalar>::nextPiece() {
 template <typename Scalar>
 void ProgressMpc<Scalar>::fillWindow(Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
                                      Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps) const {
+  int hint = 0;  // the stages walk the piece forward
   for (int k = 0; k <= kHorizon; ++k) {
-    const route::PieceSample s = path_.sample(piece_, plan_(0, k));
+    const route::PieceSample s = path_.sample(piece_, plan_(0, k), &hint);
     position_m.col(k) = progress_detail::toEigen(s.position_m);
     velocity_mps.col(k) = progress_detail::toEigen(s.tangent) * plan_(1, k);
   }
@@ -188,6 +189,7 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
   // Each stage's limits where the last decision put it (its prediction, shifted), or where the
   // present speed would take it.
   const double inf = std::numeric_limits<double>::infinity();
+  int hint = 0;  // the stages walk the piece forward
   for (int k = 1; k <= kHorizon; ++k) {
     double sigma_bar = sigma_ + speed_ * k * ts_s_;
     if (have_plan_) {
@@ -198,10 +200,11 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     }
     if (sigma_bar > piece->length_m) sigma_bar = piece->length_m;
     if (sigma_bar < sigma_) sigma_bar = sigma_;
-    const double v_brake = path_.brakingSpeedLimit(piece_, sigma_bar);
+    double v_brake = 0, accel_limit = 0;
+    path_.limitsAt(piece_, sigma_bar, v_brake, accel_limit, &hint);
     // Planned within the same share of the acceleration limit as the braking: the vehicle
     // follows its reference a little late and catches up, beyond what the reference asks.
-    const double a_limit = config_.decel_share * path_.sample(piece_, sigma_bar).accel_limit_mps2;
+    const double a_limit = config_.decel_share * accel_limit;
     const double v_target = v_brake < v_economic_mps_ ? v_brake : v_economic_mps_;
     const int col = k - 1;
     qp_.x_lower(0, col) = Scalar(-inf);

@@ -269,25 +269,35 @@ double ProgressPath::elementAt(const PathPiece& p, int e, double s_m, Point3& po
   return v_limit;
 }
 
-int ProgressPath::findElement(const PathPiece& p, double sigma_m, double& start_m,
-                              double& length_m) const {
+int ProgressPath::findElement(const PathPiece& p, double sigma_m, double& start_m, double& length_m,
+                              int* hint) const {
   const int elements = elementCount(p);
-  for (int e = 0; e < elements; ++e) {
+  // The elements are contiguous: at or past the start of the hinted one, none before it holds
+  // the point, and the search may begin there (the same element as from the first).
+  int first = 0;
+  if (hint != nullptr && *hint > 0 && *hint < elements) {
+    elementSpan(p, *hint, start_m, length_m);
+    if (sigma_m >= start_m) first = *hint;
+  }
+  for (int e = first; e < elements; ++e) {
     elementSpan(p, e, start_m, length_m);
     // At an element's end (within 1 mm) the next one holds the point: a corner flown through
     // rest is left from its far side, where the envelope allows a speed again.
-    if (sigma_m < start_m + length_m - 1e-3 || e + 1 == elements) return e;
+    if (sigma_m < start_m + length_m - 1e-3 || e + 1 == elements) {
+      if (hint != nullptr) *hint = e;
+      return e;
+    }
   }
   return elements - 1;  // not reached: the loop returns at its last element
 }
 
-PieceSample ProgressPath::sample(int i, double sigma_m) const {
+PieceSample ProgressPath::sample(int i, double sigma_m, int* hint) const {
   PieceSample out;
   if (plan_ == nullptr || i < 0 || i >= count_) return out;
   const PathPiece& p = pieces_[i];
   const double sigma = maxOf(0.0, minOf(p.length_m, sigma_m));
   double start = 0, length = 0;
-  const int e = findElement(p, sigma, start, length);
+  const int e = findElement(p, sigma, start, length, hint);
   out.speed_limit_mps =
       elementAt(p, e, maxOf(0.0, minOf(length, sigma - start)), out.position_m, out.tangent);
   double v_limit = 0, accel = 0, v_exit = 0;
@@ -297,15 +307,24 @@ PieceSample ProgressPath::sample(int i, double sigma_m) const {
 }
 
 double ProgressPath::brakingSpeedLimit(int i, double sigma_m) const {
-  if (plan_ == nullptr || i < 0 || i >= count_) return 0;
+  double v_brake = 0, accel_limit = 0;
+  limitsAt(i, sigma_m, v_brake, accel_limit);
+  return v_brake;
+}
+
+void ProgressPath::limitsAt(int i, double sigma_m, double& v_brake_mps, double& accel_limit_mps2,
+                            int* hint) const {
+  v_brake_mps = accel_limit_mps2 = 0;
+  if (plan_ == nullptr || i < 0 || i >= count_) return;
   const PathPiece& p = pieces_[i];
   const double sigma = maxOf(0.0, minOf(p.length_m, sigma_m));
   double start = 0, length = 0;
-  const int e = findElement(p, sigma, start, length);
+  const int e = findElement(p, sigma, start, length, hint);
   double v_limit = 0, accel = 0, v_exit = 0;
   elementLimits(p, e, v_limit, accel, v_exit);
   const double to_end = maxOf(0.0, start + length - sigma);
-  return minOf(v_limit, std::sqrt(v_exit * v_exit + 2 * accel * to_end));
+  v_brake_mps = minOf(v_limit, std::sqrt(v_exit * v_exit + 2 * accel * to_end));
+  accel_limit_mps2 = accel / decel_share_;  // the element's own limit (sample()'s)
 }
 
 }  // namespace airtube::route

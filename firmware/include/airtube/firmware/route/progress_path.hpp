@@ -88,7 +88,9 @@ class ProgressPath {
   const ProgressLimits& limits() const { return limits_; }
 
   /// The path at abscissa sigma_m of piece i (clamped to [0, length]).
-  PieceSample sample(int i, double sigma_m) const;
+  /// `hint` (optional): the element found last, updated; a caller walking the piece forward
+  /// (the window's stages) passes the same one to every call and skips the elements behind.
+  PieceSample sample(int i, double sigma_m, int* hint = nullptr) const;
 
   /// The highest speed at sigma_m from which the vehicle can still keep every speed limit ahead
   /// in the piece and come to rest at its end, braking at decel_share of each element's
@@ -96,6 +98,10 @@ class ProgressPath {
   /// to its end and v_exit_e what the elements after it allow (computed once, backward, at build).
   /// O(elements of the piece) to find e.
   double brakingSpeedLimit(int i, double sigma_m) const;
+  /// brakingSpeedLimit() and the acceleration limit along the track (sample()'s) at once, with
+  /// one search for the element and no geometry: what the progress QP asks of every stage.
+  void limitsAt(int i, double sigma_m, double& v_brake_mps, double& accel_limit_mps2,
+                int* hint = nullptr) const;
   /// The share of the acceleration limits the braking envelope plans with (build's argument).
   double decelShare() const { return decel_share_; }
 
@@ -111,7 +117,8 @@ class ProgressPath {
   void elementLimits(const PathPiece& p, int e, double& v_limit, double& accel,
                      double& v_exit) const;
   /// The element holding sigma_m (clamped), and its start.
-  int findElement(const PathPiece& p, double sigma_m, double& start_m, double& length_m) const;
+  int findElement(const PathPiece& p, double sigma_m, double& start_m, double& length_m,
+                  int* hint = nullptr) const;
   /// The acceleration limit along a unit tangent: the plan's, the longitudinal one scaled by
   /// the horizontal part, the vertical one by the vertical part.
   double accelLimit(double plan_accel_mps2, const Point3& tangent) const;
