@@ -173,16 +173,18 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
   // Reference window: N + 1 points of the plan, one period apart (or the hold point).
   auto& ref_vel = ref_velocity_;
   if (contouring() && !holding_) {
+    // The progress decision's window (the plan's clock is not used).
     progress_.step(x.head<3>(), x.segment<3>(3), t_s, ref_position_, ref_vel);
-  }
-  for (int k = 0; k <= kHorizon && !(contouring() && !holding_); ++k) {
-    if (holding_) {
-      ref_position_.col(k) = hold_point_;
-      ref_vel.col(k).setZero();
-    } else {
-      const route::ReferenceSample s = plan.sample(t_s + k * config_.ts_s);
-      ref_position_.col(k) << s.position_m.x, s.position_m.y, s.position_m.z;
-      ref_vel.col(k) << s.velocity_mps.x, s.velocity_mps.y, s.velocity_mps.z;
+  } else {
+    for (int k = 0; k <= kHorizon; ++k) {
+      if (holding_) {
+        ref_position_.col(k) = hold_point_;
+        ref_vel.col(k).setZero();
+      } else {
+        const route::ReferenceSample s = plan.sample(t_s + k * config_.ts_s);
+        ref_position_.col(k) << s.position_m.x, s.position_m.y, s.position_m.z;
+        ref_vel.col(k) << s.velocity_mps.x, s.velocity_mps.y, s.velocity_mps.z;
+      }
     }
   }
   const double half_m = config_.tube_radius_m - params_.vehicle_width_m / 2;

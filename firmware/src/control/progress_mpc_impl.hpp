@@ -156,10 +156,11 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     if (piece_ + 1 < path_.numPieces()) nextPiece();
     piece = &path_.piece(piece_);
   }
-  const bool at_start_on_ground = piece->start_stop >= 0 && sigma_ <= 0 && speed_ <= 0;
+  // Every piece starts on the ground at a stop: at rest there, it waits for its departure.
+  const bool at_start_on_ground = sigma_ <= 0 && speed_ <= 0;
   const bool released =
       !at_start_on_ground || (departure_stop_ == piece->start_stop && t_s >= departure_s_);
-  const bool finished = piece->end_stop >= 0 && piece_ + 1 == path_.numPieces() &&
+  const bool finished = piece_ + 1 == path_.numPieces() &&
                         sigma_ >= piece->length_m - progress_detail::kDoneM &&
                         speed_ <= progress_detail::kDoneMps;
   if (!released || finished) {

@@ -76,23 +76,30 @@ double lineSpeedLimit(const Point3& d, double accel_mps2, const PlanLimits& limi
   return tiltSpeedLimit(d, accel_mps2, 0.0, v, limits);
 }
 
+/// Speed limit of an arc of radius r from tangent d1 to tangent d2: the turn's lateral
+/// acceleration (the bank angle), and the tilt at both ends (tiltSpeedLimit with the turn's
+/// curvature). -1: the wind is too strong.
+double arcSpeedLimit(const Point3& d1, const Point3& d2, double radius_m, double accel_mps2,
+                     const PlanLimits& limits) {
+  const double lateral_accel = limits.gravity_mps2 * std::tan(limits.bank_angle_deg * kPi / 180);
+  double v = std::sqrt(lateral_accel * radius_m);
+  const Point3* tangents[2] = {&d1, &d2};
+  for (const Point3* d : tangents) {
+    const double v_line = lineSpeedLimit(*d, accel_mps2, limits);
+    if (v_line < 0) return -1;
+    v = minOf(v, tiltSpeedLimit(*d, accel_mps2, 1.0 / radius_m, v_line, limits));
+  }
+  return v;
+}
+
 }  // namespace
 
 double primitiveSpeedLimit(const Primitive& p, double accel_mps2, const PlanLimits& limits) {
   if (p.kind == PrimitiveKind::kHold) return 0;
   if (p.kind == PrimitiveKind::kLine) return lineSpeedLimit(p.dir, accel_mps2, limits);
-  // An arc: its turn's lateral acceleration, and the tilt at both of its ends' tangents.
-  const double lateral_accel = limits.gravity_mps2 * std::tan(limits.bank_angle_deg * kPi / 180);
-  double v = std::sqrt(lateral_accel * p.radius_m);
   const double sweep = p.length_m / p.radius_m;
   const Point3 end_dir = add(scale(p.dir, std::cos(sweep)), scale(p.normal, std::sin(sweep)));
-  const Point3* tangents[2] = {&p.dir, &end_dir};
-  for (const Point3* d : tangents) {
-    const double v_line = lineSpeedLimit(*d, accel_mps2, limits);
-    if (v_line < 0) return -1;
-    v = minOf(v, tiltSpeedLimit(*d, accel_mps2, 1.0 / p.radius_m, v_line, limits));
-  }
-  return v;
+  return arcSpeedLimit(p.dir, end_dir, p.radius_m, accel_mps2, limits);
 }
 
 bool landedAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
@@ -153,7 +160,6 @@ PlanError RoutePlan::addHold(const Point3& at, double duration_s, int leg) {
 PlanError RoutePlan::addPiece(const Point3* points, int count, double corner_radius_m,
                               double accel_mps2, int leg, const PlanLimits& limits) {
   const int first = count_;
-  const double lateral_accel = limits.gravity_mps2 * std::tan(limits.bank_angle_deg * kPi / 180);
   // Tangent length at each interior vertex (how far before it the arc starts).
   double tangent[kMaxViaPerLeg + 2] = {};
   double radius[kMaxViaPerLeg + 2] = {};
@@ -205,14 +211,8 @@ PlanError RoutePlan::addPiece(const Point3* points, int count, double corner_rad
       arc.center = add(arc.start, scale(n, arc.radius_m));
       arc.length_m = arc.radius_m * std::acos(maxOf(-1.0, minOf(1.0, dot(d1, d2))));
       // The turn's own tilt: at the arc's speed limit, v^2 / r is the bank angle's share.
-      double v_arc = std::sqrt(lateral_accel * arc.radius_m);
-      const Point3* tangents[2] = {&d1, &d2};
-      for (const Point3* d : tangents) {
-        const double v_line = lineSpeedLimit(*d, accel_mps2, limits);
-        if (v_line < 0) return PlanError::kWindTooStrong;
-        v_arc = minOf(v_arc, tiltSpeedLimit(*d, accel_mps2, 1.0 / arc.radius_m, v_line, limits));
-      }
-      arc.v_limit_mps = v_arc;
+      arc.v_limit_mps = arcSpeedLimit(d1, d2, arc.radius_m, accel_mps2, limits);
+      if (arc.v_limit_mps < 0) return PlanError::kWindTooStrong;
       const PlanError e = addPrimitive(arc);
       if (e != PlanError::kOk) return e;
     }

@@ -1,11 +1,11 @@
 #pragma once
 /// @file
 /// Progress as a decision (the seed paper's future work, section 7): a small MPC over the
-/// abscissa sigma along the current rest-to-rest piece of the path, its rate and its acceleration,
-/// with the jerk as its input. Every control period it decides how far along the path each of the
-/// N + 1 stages of the vehicle's MPC should be, under the speed limit and the comfort limits, and
-/// hands the vehicle's MPC that window (positions and velocities on the path). The vehicle's MPC
-/// then keeps the vehicle in the path-frame tube around it. See README "Contouring".
+/// abscissa sigma along the current leg of the path (one piece, ground to ground), its rate and its
+/// acceleration, with the jerk as its input. Every control period it decides how far along the path
+/// each of the N + 1 stages of the vehicle's MPC should be, under the speed limit and the comfort
+/// limits, and hands the vehicle's MPC that window (positions and velocities on the path). The
+/// vehicle's MPC then keeps the vehicle in the path-frame tube around it. See README "Contouring".
 ///
 ///   state (sigma m, v m/s, a m/s^2), input j (m/s^3), exact zero-order-hold triple integrator
 ///   min  sum_k  1/2 q_v (v_k - v_target_k)^2 + 1/2 q_a a_k^2 + 1/2 r_j j_k^2
@@ -67,7 +67,7 @@ template <typename Scalar>
 class ProgressMpc {
  public:
   static constexpr int kHorizon = solver::kFlightHorizon;
-  static constexpr int kMaxActive = 40;  ///< working-set capacity of the progress QP
+  static constexpr int kMaxActive = 40;       ///< working-set capacity of the progress QP
   static constexpr int kMaxIterations = 300;  ///< solver passes a period at most
   using Qp = solver::OcpQp<Scalar, 3, 1, kHorizon, 3>;
   using Solver = solver::DualActiveSetSolver<Scalar, 3, 1, kHorizon, 3, kMaxActive>;
