@@ -222,6 +222,12 @@ class DualActiveSetSolver {
       for (int i = 0; i < NU; ++i, ++lam) ru_(i, k) += *lam;
     }
     for (int k = 1; k <= N; ++k) {
+      bool any = false;  // most stages have no multiplier: no scattered stores into qx_
+      for (int j = 0; j < NXB; ++j) any |= lam[j] != Scalar(0);
+      if (!any) {
+        lam += NXB;
+        continue;
+      }
       if (!any_directional_) {  // the usual case: one component a row
         for (int j = 0; j < NXB; ++j, ++lam) qx_(qp.state_bound_index[j], k) += *lam;
         continue;
@@ -335,12 +341,15 @@ int DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::mostViolatedRow(
   const Scalar tol = settings.feasibility_tol;
   // One row: its value, bounds and status; keeps the worst violation of a bound that should
   // hold (inactive rows) or of a saturation that no longer holds (saturated rows). An inactive
-  // row, nearly every row, is judged without a branch on its data: at most one of its two
+  // row outside its bounds is judged without a branch on its data: at most one of its two
   // violations can pass its threshold (lower <= upper was checked at the start).
   auto check = [&](int row, Scalar v, Scalar lo, Scalar hi, bool hard) {
     const RowStatus st = status_[row];
     const Scalar above = v - hi, below = lo - v;
     const Scalar outside = above > below ? above : below;
+    // Nearly every row: inactive and inside its bounds, so neither a candidate nor a violation
+    // (NaN fails the comparison and takes the full path).
+    if (outside <= Scalar(0) && st == RowStatus::kInactive) return;
     Scalar& kind_violation = hard ? hard_violation : soft_violation;
     kind_violation = outside > kind_violation ? outside : kind_violation;
     const Scalar above_tol = tol * (1 + std::abs(hi)), below_tol = tol * (1 + std::abs(lo));
@@ -652,8 +661,13 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     rows_valid &= (hi - lo >= Scalar(0)) & (w > Scalar(0));
     lambda_[row] = Scalar(0);
     const bool equality = lo == hi;
-    if (!warm || equality != isEquality(row)) status_[row] = RowStatus::kInactive;
+    const bool kind_changed = equality != isEquality(row);
     setEquality(row, equality);
+    if (status_[row] == RowStatus::kInactive) return;  // nearly every row: nothing to carry
+    if (!warm || kind_changed) {
+      status_[row] = RowStatus::kInactive;
+      return;
+    }
     // A saturated status needs a pure L1 penalty, a stretched one an L2 part.
     const bool quadratic = std::isfinite(w) && w2 > Scalar(0);
     const RowStatus prior = status_[row];
@@ -983,6 +997,10 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(
   using VecU = Eigen::Matrix<Scalar, NU, 1>;
   auto add_state_multipliers = [&](int k, VecX& v) {
     const Scalar* lam = lambda_ + kInputRows + (k - 1) * NXB;
+    // Most stages have none: skipping them also spares the scattered stores into v.
+    bool any = false;
+    for (int j = 0; j < NXB; ++j) any |= lam[j] != Scalar(0);
+    if (!any) return;
     if (!any_directional_) {
       for (int j = 0; j < NXB; ++j) v(qp.state_bound_index[j]) += lam[j];
       return;
