@@ -10,15 +10,19 @@ endif()
 # Lockstep flights do not depend on the machine's speed (the record is part of the lockstep and
 # every mode has its own channel prefix), so they run beside the other tests. Alone: the
 # real-time modes (they measure latency and kill processes on the wall clock) and `loaded`
-# (it saturates both cores itself).
+# (it saturates both cores itself). The real-time ones spend their time waiting on the wall
+# clock (under a CPU-second in 9 s): label `light`, so tools/test's idle-priority background
+# builds keep running beside them (see "How ./tools/test is arranged" in the README).
 set(AIRTUBE_LCM_ALONE realtime_failsafe realtime_esc_cut loaded bridge_restart)
 foreach(mode ${AIRTUBE_LCM_MODES})
   add_test(NAME lcm:${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
   set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400)
-  if(mode IN_LIST AIRTUBE_LCM_ALONE)
+  if(mode STREQUAL "loaded")
     set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
+  elseif(mode IN_LIST AIRTUBE_LCM_ALONE)
+    set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS "alone;light")
   endif()
 endforeach()
 foreach(program airtube-sim airtube-fc airtube-hil airtube-recorder airtube-report airtube-lcm-noise airtube-lcm-forge)
@@ -48,8 +52,9 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
   add_test(NAME pil:bay_route
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh pil ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  # Alone: it must finish within a minute of wall time, which it checks.
-  set_tests_properties(pil:bay_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS alone)
+  # Alone: it must finish within a minute of wall time, which it checks. `light`: the emulator
+  # and the bridge take one core, so the idle-priority background builds may have the other.
+  set_tests_properties(pil:bay_route PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS "alone;light")
   # The image's own safety (pil:bay_route also refuses forged states and frames): stopped
   # states (its own timer), a simulator restart (over the UART link); and the second flight
   # computer, the Cortex-M4F image (needs the cortex-m4f preset); the path-frame tube on the M7
@@ -63,7 +68,7 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
     # with the host to the last bit, and under load its clock's failsafe once fired.)
     if(mode STREQUAL "pil_stale" OR mode STREQUAL "pil_tty" OR mode STREQUAL "pil_path_frame" OR
        mode STREQUAL "pil_contouring")
-      set_tests_properties(pil:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
+      set_tests_properties(pil:${mode} PROPERTIES RUN_SERIAL TRUE LABELS "alone;light")
     endif()
   endforeach()
 endif()
