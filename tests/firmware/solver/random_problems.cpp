@@ -2,7 +2,7 @@
 // once. The draws happen in a fixed order: a seed gives the same problem at every precision.
 #include "random_problems.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <cmath>
 #include <random>
 
 namespace airtube::testing {
@@ -25,9 +25,24 @@ DenseOcp randomDenseProblem(int nx, int nu, int horizon, int nxb, unsigned seed,
   d.horizon = horizon;
   d.nxb = nxb;
   Eigen::MatrixXd a = Eigen::MatrixXd::Identity(nx, nx) + 0.15 * randMat(nx, nx);
-  // Keep the spectral radius at most 1 so that long horizons stay well conditioned.
-  const double radius = Eigen::EigenSolver<Eigen::MatrixXd>(a).eigenvalues().cwiseAbs().maxCoeff();
-  if (radius > 1.0) a /= radius;
+  // Keep the spectral radius at most 1 so that long horizons stay well conditioned. The bound
+  // ||A^64||_F^(1/64) is never below the radius (rho(A)^k = rho(A^k) <= ||A^k||) and a few per
+  // cent above it here; six squarings, each normalised so that nothing overflows. (An
+  // EigenSolver gave the radius itself, but it was the slowest template code of the test
+  // support to compile: 13 s of GCC, 23 s under the sanitizers.)
+  Eigen::MatrixXd power = a;
+  double log_scale = 0.0;  // log of the factor divided out of power so far
+  for (int squaring = 0; squaring < 6; ++squaring) {
+    const Eigen::MatrixXd next = power * power;
+    power = next;
+    log_scale *= 2.0;
+    const double norm = power.norm();
+    if (!(norm > 0.0)) break;  // nilpotent: the radius is 0
+    power /= norm;
+    log_scale += std::log(norm);
+  }
+  const double radius_bound = std::exp(log_scale / 64.0);
+  if (radius_bound > 1.0) a /= radius_bound;
   d.a = a;
   d.b = randMat(nx, nu);
   Eigen::VectorXd qdiag(nx);
