@@ -257,8 +257,10 @@ class DualActiveSetSolver {
   /// One step of iterative refinement: z exactly from the multipliers; if a working-set row
   /// then misses its bound by more than the feasibility tolerance, the working-set multipliers
   /// are corrected by M^-1 (z_W - b_W) and z recomputed (in double the drift of the incremental
-  /// steps is far below the tolerance, so the second pass is rarely needed).
-  void refine(const Qp& qp, const SolverSettings<Scalar>& settings);
+  /// steps is far below the tolerance, so the second pass is rarely needed). Returns false when
+  /// it changed nothing (z was exact and every working-set row on its bound): the last scan
+  /// then still holds.
+  bool refine(const Qp& qp, const SolverSettings<Scalar>& settings);
   /// The KKT residuals and counts of the returned point; `scanned`: the bound violations found
   /// by a scan of this very z.
   void computeKkt(const Qp& qp, const BoundViolation& scanned);
@@ -564,11 +566,12 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::removeFromWorkingSe
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
-void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
+bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
     const Qp& qp, const SolverSettings<Scalar>& settings) {
   const int nw = chol_.size();
-  if (!z_exact_) primalFromMultipliers(qp, z_);  // else nothing has moved since
-  if (nw == 0) return;
+  const bool moved = !z_exact_;
+  if (moved) primalFromMultipliers(qp, z_);  // else nothing has moved since
+  if (nw == 0) return moved;
   bool off_bound = false;
   for (int i = 0; i < nw; ++i) {
     const int row = working_[i];
@@ -576,7 +579,7 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
     vec_r_[i] = value(qp, z_, row) - bound - workingDiagonal(qp, row) * lambda_[row];
     if (std::abs(vec_r_[i]) > settings.feasibility_tol * (1 + std::abs(bound))) off_bound = true;
   }
-  if (!off_bound) return;
+  if (!off_bound) return moved;
   chol_.forwardSolve(vec_r_);
   chol_.backwardSolve(vec_r_);
   for (int i = 0; i < nw; ++i) {
@@ -588,6 +591,7 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
     lambda_[row] = lam;
   }
   primalFromMultipliers(qp, z_);
+  return true;
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -750,7 +754,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       if (refined || (z_exact_ && chol_.size() == 0)) {
         return finish(qp, SolveStatus::kOptimal, &violation);
       }
-      refine(qp, settings);
+      // Unchanged by the refinement (z exact, the working set on its bounds): this scan was
+      // of the point it returns, so a second one would find the same.
+      if (!refine(qp, settings)) return finish(qp, SolveStatus::kOptimal, &violation);
       refined = true;
       continue;
     }
