@@ -1,8 +1,26 @@
 # The portable flight-software library: no heap, no exceptions, no RTTI, no OS.
+#
+# Its templates are compiled once per precision (one file a class and a precision, so that a
+# two-core build does them side by side). The host, aarch64 and the Cortex-M7 (whose two images
+# fly double and float) build both; the Cortex-M4F flies the float controller only, so its
+# build leaves out the double instances: about 25 s of compiler time that no image linked.
+if(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m4")
+  set(AIRTUBE_FIRMWARE_PRECISIONS float)
+else()
+  set(AIRTUBE_FIRMWARE_PRECISIONS double float)
+endif()
+set(AIRTUBE_FIRMWARE_PER_PRECISION "")
+foreach(precision ${AIRTUBE_FIRMWARE_PRECISIONS})
+  list(APPEND AIRTUBE_FIRMWARE_PER_PRECISION
+       src/solver/flight_solver_${precision}.cpp
+       src/app/flight_core_${precision}.cpp
+       src/app/flight_computer_${precision}.cpp
+       src/control/mpc_controller_${precision}.cpp
+       src/control/progress_mpc_${precision}.cpp)
+endforeach()
 add_library(airtube_firmware STATIC
+  ${AIRTUBE_FIRMWARE_PER_PRECISION}
   src/model/linear_model.cpp
-  src/solver/flight_solver_double.cpp
-  src/solver/flight_solver_float.cpp
   src/route/route_plan.cpp
   src/route/path_frame.cpp
   src/route/progress_path.cpp
@@ -16,14 +34,10 @@ add_library(airtube_firmware STATIC
   src/link/route_transfer.cpp
   src/app/state_intake.cpp
   src/app/nav_filter.cpp
-  src/app/flight_core_double.cpp
-  src/app/flight_core_float.cpp
-  src/app/flight_computer.cpp
+  src/app/flight_core_names.cpp
   src/control/descent_controller.cpp
-  src/control/mpc_controller_double.cpp
-  src/control/mpc_controller_float.cpp
-  src/control/progress_mpc_double.cpp
-  src/control/progress_mpc_float.cpp
+  src/control/mpc_controller_checks.cpp
+  src/control/progress_economics.cpp
 )
 target_include_directories(airtube_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)

@@ -1,3 +1,6 @@
+#pragma once
+// FlightComputer<Scalar>'s definitions, instantiated once per precision in
+// flight_computer_double.cpp and flight_computer_float.cpp.
 #include "airtube/firmware/app/flight_computer.hpp"
 
 #include "airtube/firmware/link/route_transfer.hpp"
@@ -221,8 +224,5 @@ std::size_t FlightComputer<Scalar>::answer(const CoreCommand& c, std::uint32_t s
   n += send(status, out + n, capacity - n);
   return n;
 }
-
-template class FlightComputer<double>;
-template class FlightComputer<float>;
 
 }  // namespace airtube::app
