@@ -1,11 +1,13 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Catch's main, compiled once (about 20 s) and shared by every test binary. Built here rather
-# than taken from Debian because Debian's prebuilt main lacks benchmarking support.
+# Catch's main, compiled once and shared by every test binary. Built here rather than taken
+# from Debian because Debian's prebuilt main lacks benchmarking support. At -O0 in every build:
+# it is the runner (test registry, command line, reporters), none of the tests' own work, and
+# compiles in 9 s instead of 13 s at -O1 (GCC; 15 s at -O3 in the aarch64 build).
 add_library(airtube_catch_main OBJECT support/catch_main.cpp)
 target_link_libraries(airtube_catch_main PUBLIC Catch2::Catch2)
-airtube_light_optimisation(support/catch_main.cpp)
+target_compile_options(airtube_catch_main PRIVATE -O0)
 
 # Counts heap allocations: replaces malloc & co. (or uses the sanitizer's hooks under ASan).
 add_library(airtube_alloc_counter STATIC support/allocation_counter.cpp)
