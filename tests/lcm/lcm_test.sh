@@ -387,7 +387,11 @@ PY
     grep -q "the firmware's own clock: rung 4 (open-loop descent)" "$work/run/hil.log" ||
       fail "the image did not go to the descent on its own: $(cat "$work/run/hil.log")"
     delay=$(sed -n "s/.*rung 4 (open-loop descent) \([0-9.]*\) s after.*/\1/p" "$work/run/hil.log" | head -1)
-    python3 -c "import sys; sys.exit(0 if 0.3 <= $delay < 0.6 else 1)" ||
+    # The delay is read on the bridge's wall clock; the image counts its 0.3 s stale limit on
+    # its own (emulated) clock. Beside the idle-priority builds of ./tools/test the emulator
+    # and the bridge wait for a core now and then: 0.64 s was seen. A firmware that held out
+    # to the 2 s resume limit, or never went on its own, still fails.
+    python3 -c "import sys; sys.exit(0 if 0.3 <= $delay < 1.0 else 1)" ||
       fail "the image took $delay s to the descent"
     grep -q "highest rung 4" "$work/run/hil.log" || fail "$(cat "$work/run/hil.log")"
     # The closed-loop descent's rate above 10 m, and the end: disarmed on the ground.
