@@ -1,13 +1,19 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Catch's main, compiled once and shared by every test binary. Built here rather than taken
-# from Debian because Debian's prebuilt main lacks benchmarking support. At -O0 in every build:
-# it is the runner (test registry, command line, reporters), none of the tests' own work, and
-# compiles in 9 s instead of 13 s at -O1 (GCC; 15 s at -O3 in the aarch64 build).
-add_library(airtube_catch_main OBJECT support/catch_main.cpp)
-target_link_libraries(airtube_catch_main PUBLIC Catch2::Catch2)
-target_compile_options(airtube_catch_main PRIVATE -O0)
+# Catch's main (the runner: test registry, command line, reporters; none of the tests' own
+# work). On the host it is Debian's prebuilt libCatch2WithMain: compiling catch.hpp's main
+# costs 9-16 s of GCC in every build (clang about as much in the sanitizer build) and no test
+# uses Catch's benchmarks, the one thing that library leaves out. The cross builds compile it
+# (Debian's is for the host's architecture), at -O0: it is only the runner.
+if(CMAKE_CROSSCOMPILING)
+  add_library(airtube_catch_main STATIC support/catch_main.cpp)
+  target_link_libraries(airtube_catch_main PUBLIC Catch2::Catch2)
+  target_compile_options(airtube_catch_main PRIVATE -O0)
+else()
+  add_library(airtube_catch_main INTERFACE)
+  target_link_libraries(airtube_catch_main INTERFACE Catch2::Catch2WithMain)
+endif()
 
 # Counts heap allocations: replaces malloc & co. (or uses the sanitizer's hooks under ASan).
 add_library(airtube_alloc_counter STATIC support/allocation_counter.cpp)
@@ -20,10 +26,11 @@ airtube_strict_warnings(airtube_alloc_counter)
 # airtube_add_test(NAME SOURCES... LIBS ...): one binary per component, tests discovered by Catch.
 function(airtube_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:airtube_catch_main>)
-  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_LIBS})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE airtube_catch_main Catch2::Catch2 ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   airtube_strict_warnings(${name})
+  airtube_light_optimisation_target(${name})
   if(AIRTUBE_SANITIZE)
     target_compile_definitions(${name} PRIVATE AIRTUBE_SANITIZED_BUILD)
   endif()

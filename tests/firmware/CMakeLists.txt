@@ -63,3 +63,5 @@ airtube_add_test(airtube_solver_tests
     solver/solver_instances_b.cpp
   LIBS airtube_solver_test_support airtube_alloc_counter
 )
+# The solver itself, which the suites run for half a minute: at the build's optimisation.
+airtube_full_optimisation(solver/solver_instances_a.cpp solver/solver_instances_b.cpp)

@@ -1,4 +1,4 @@
-// Catch2's main, compiled once for all test binaries.
+// Catch2's main for the cross builds (the host links Debian's prebuilt libCatch2WithMain, which
+// is this same configuration: no benchmarks, none of the tests uses them).
 #define CATCH_CONFIG_MAIN
-#define CATCH_CONFIG_ENABLE_BENCHMARKING
 #include <catch2/catch.hpp>
