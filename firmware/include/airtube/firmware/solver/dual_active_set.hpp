@@ -203,10 +203,12 @@ class DualActiveSetSolver {
   /// the row removed and appended again with the new diagonal. O(|W|^2), no pass.
   void changeStretch(const Qp& qp, int position, RowStatus new_status);
   bool validate(const Qp& qp);
-  /// Calls visit(row, from) for every row, in increasing order, with the row whose status it
-  /// takes in shiftWarmStart.
-  template <typename Visit>
-  static void forEachShift(Visit visit);
+  /// shiftWarmStart on the rows first .. first + count - 1, stages of `stride` rows (inputs or
+  /// bounded states): each row's stage takes the next stage's status when `shift`, the last
+  /// stage keeps its own.
+  void shiftRowBlock(int first, int count, int stride, bool shift);
+  /// No row has a status other than inactive (the usual cruise step): nothing to carry.
+  bool allInactive() const;
   /// After an optimal solve that followed shiftWarmStart: which guess predicted it better.
   void learnShiftPreference();
   bool isEquality(int row) const { return (row_memory_[row] & kEqualityBit) != 0; }
@@ -418,6 +420,8 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
   constexpr int kRoom = NX * (N + 1);
   constexpr int kMaxCandidates = MaxActive < kRoom ? MaxActive : kRoom;
 
+  if (allInactive()) return;  // nothing held at the end of the last solve
+
   // Candidates in row order: input rows by stage, then state rows by stage.
   std::int16_t candidate[MaxActive];
   RowStatus candidate_status[MaxActive];
@@ -595,17 +599,25 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::refine(
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
-template <typename Visit>
-void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::forEachShift(Visit visit) {
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::shiftRowBlock(int first, int count,
+                                                                           int stride, bool shift) {
   // Stage k takes stage k+1's row; the last stage keeps its own: the stage appended at the end
-  // of the horizon is guessed to be like the one before it. Rows in increasing order, so that
-  // an in-place shift reads each source before it is overwritten.
-  int row = 0;
-  for (int k = 0; k < N; ++k) {
-    for (int i = 0; i < NU; ++i, ++row) visit(row, k + 1 < N ? row + NU : row);
+  // of the horizon is guessed to be like the one before it. Each row's memory keeps its own
+  // status (learnShiftPreference compares both guesses) and the equality bit of the row its
+  // status comes from. Straight byte loops in increasing order (vectorised where the target
+  // has SIMD): a row's source lies ahead of it, so it is read before it is overwritten.
+  const int shifted_end = first + count - stride;
+  int row = first;
+  if (shift) {
+    for (; row < shifted_end; ++row) {
+      row_memory_[row] = static_cast<std::uint8_t>(static_cast<std::uint8_t>(status_[row]) |
+                                                   (row_memory_[row + stride] & kEqualityBit));
+      status_[row] = status_[row + stride];
+    }
   }
-  for (int k = 1; k <= N; ++k) {
-    for (int j = 0; j < NXB; ++j, ++row) visit(row, k < N ? row + NXB : row);
+  for (; row < first + count; ++row) {
+    row_memory_[row] = static_cast<std::uint8_t>(static_cast<std::uint8_t>(status_[row]) |
+                                                 (row_memory_[row] & kEqualityBit));
   }
 }
 
@@ -613,12 +625,17 @@ template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::shiftWarmStart() {
   have_previous_ = true;
   const bool shift = !prefer_unshifted_;  // see DESIGN.md, "Warm start"
-  forEachShift([this, shift](int row, int from) {
-    const std::uint8_t unshifted = static_cast<std::uint8_t>(status_[row]);
-    const std::uint8_t equality = row_memory_[shift ? from : row] & kEqualityBit;
-    row_memory_[row] = static_cast<std::uint8_t>(unshifted | equality);
-    if (shift) status_[row] = status_[from];
-  });
+  shiftRowBlock(0, kInputRows, NU, shift);
+  shiftRowBlock(kInputRows, kRows - kInputRows, NXB, shift);
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::allInactive() const {
+  // kInactive is 0: one OR over the status bytes (vectorised) instead of a branch a row.
+  static_assert(static_cast<int>(RowStatus::kInactive) == 0, "the OR test needs kInactive = 0");
+  std::uint8_t any = 0;
+  for (int row = 0; row < kRows; ++row) any |= static_cast<std::uint8_t>(status_[row]);
+  return any == 0;
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
