@@ -188,3 +188,60 @@ TEST_CASE("repeated warm solves on one object agree to the bit", "[solver][fligh
   REQUIRE(first.size() == second.size());
   CHECK(std::memcmp(first.data(), second.data(), first.size() * sizeof(double)) == 0);
 }
+
+TEST_CASE("a warm start that fits one sweep reads its start off the sweep: one pass for z",
+          "[solver][flight][warm]") {
+  // A previous working set of at most kBatch (3) rows: their values at the start's multipliers
+  // come from their own responses (the condensed inverse Hessian is symmetric) and the free
+  // trajectory, so z is computed once, after the working set's multipliers. Certified by the
+  // independent KKT checker in four variants: plain rows, a cross term S (the free trajectory's
+  // cost gradient S x on the inputs), directional rows, and weak soft rows (a saturated row's
+  // multiplier is part of the start: the bench's tight flight has such steps).
+  static Solver s;
+  constexpr int kBatch = solver::RiccatiFactorization<double, 12, 4, 35>::kBatch;
+  int total_steps = 0;
+  for (int variant = 0; variant < 4; ++variant) {
+    std::mt19937 rng(700 + static_cast<unsigned>(variant));
+    testing::RandomProblemOptions opt;
+    opt.infinite_share = variant == 0 ? 0.993 : 0.995;  // working sets of one to four rows
+    opt.zero_weight_share = 0.0;
+    opt.pull = 1.0;
+    opt.directional_rows = variant == 2;
+    opt.soft_states = variant == 3;
+    opt.soft_weight = 1e-3;
+    Qp qp =
+        testing::randomProblem<double, 12, 4, 35, 5>(9900 + static_cast<unsigned>(variant), opt);
+    if (variant == 1) {  // |S| well below the weights' 0.1: the Hessian stays positive definite
+      std::uniform_real_distribution<double> uni(-1.0, 1.0);
+      for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 12; ++j) qp.s_cross(i, j) = 0.005 * uni(rng);
+      }
+    }
+    REQUIRE(s.setup(qp));
+    solver::SolverSettings<double> settings;
+    settings.max_iterations = 2000;
+    int one_pass_steps = 0, saturated_starts = 0;
+    bool warm = false;
+    for (int step = 0; step < 12; ++step) {
+      if (warm) s.shiftWarmStart();
+      const solver::SolveStatus status = s.solve(qp, warm, settings);
+      INFO("variant " << variant << " step " << step << ": " << solver::toString(status));
+      REQUIRE(status == solver::SolveStatus::kOptimal);
+      CHECK(kktOf(s, qp).worst() < 1e-7);
+      ++total_steps;
+      const auto& info = s.info();
+      if (warm && info.warm_start_rows >= 1 && info.warm_start_rows <= kBatch &&
+          info.entering_rows == 0) {
+        CHECK(info.primal_passes == 1);  // no pass for z(lambda_0)
+        ++one_pass_steps;
+        saturated_starts += info.saturated_soft > 0 ? 1 : 0;
+      }
+      advance(qp, s, rng, 0.02);
+      warm = true;
+    }
+    INFO("variant " << variant << ": " << one_pass_steps << " warm steps of one sweep, "
+                    << saturated_starts << " with saturated rows");
+    CHECK(one_pass_steps >= 3);
+  }
+  CHECK(total_steps == 48);
+}

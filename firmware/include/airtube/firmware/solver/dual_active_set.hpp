@@ -248,9 +248,18 @@ class DualActiveSetSolver {
   /// every row for `violation`.
   int mostViolatedRow(const Qp& qp, const SolverSettings<Scalar>& settings, Scalar& sigma,
                       BoundViolation& violation) const;
-  /// Step 2 of solve: the previous working set's rows (those with a finite bound), re-factored in
-  /// row order with their responses computed kBatch at a time; dependent rows are left out.
-  void factorWarmStart(const Qp& qp, const SolverSettings<Scalar>& settings);
+  /// Steps 1-2 of solve, warm: the previous working set's rows (those with a finite bound),
+  /// re-factored in row order with their responses computed kBatch at a time; dependent rows are
+  /// left out. start_value[i]: working-set row i's value at z(lambda_0), the start's multipliers.
+  /// When the rows fit one sweep those values come from the sweep itself (adjointStartTerms) and
+  /// z_ is left stale (z_exact_ false); otherwise z_ = z(lambda_0) by a pass, read at the rows.
+  void factorWarmStart(const Qp& qp, const SolverSettings<Scalar>& settings, Scalar* start_value);
+  /// For the one-sweep warm start: qx_, ru_ = the start's linear terms plus W t0 (t0 the free
+  /// trajectory: u = 0 from x0 through the affine terms, W the cost's Hessian), and value[c] =
+  /// candidate c's row value on t0. Then a row's value at z(lambda_0) is value[c] + Y_c' (qx_, ru_)
+  /// with Y_c its unit response (the condensed inverse Hessian is symmetric): no pass for z.
+  void adjointStartTerms(const Qp& qp, const std::int16_t* candidate, int count, int input_count,
+                         Scalar* value);
   /// z = z(lambda): one full pass with every multiplier as a linear cost.
   void primalFromMultipliers(const Qp& qp, Traj& out);
   /// out = response of z to a unit multiplier on `row` minus sum r_i on the working set rows.
@@ -407,20 +416,24 @@ int DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::mostViolatedRow(
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
-    const Qp& qp, const SolverSettings<Scalar>& settings) {
+    const Qp& qp, const SolverSettings<Scalar>& settings, Scalar* start_value) {
   using Factorization = RiccatiFactorization<Scalar, NX, NU, N>;
   constexpr int kBatch = Factorization::kBatch;
   // Scratch while the working set is re-factored: the responses' feedforward terms live in
-  // col_.x, their values at the candidate rows in qx_ (neither is in use here).
+  // col_.x, their values at the candidate rows in dir_.x (neither is in use here; qx_ and ru_
+  // hold the linear terms of the start).
   // kBatch * NU <= NX, or kBatch = 1 when NU > NX: then the response's u block (NU x N) holds
   // the terms.
   static_assert(kBatch * NU <= NX || kBatch == 1, "the feedforward terms must fit col_");
   Scalar* const d_store = kBatch * NU <= NX ? col_.x.data() : col_.u.data();
-  Scalar* values = qx_.data();  // values[b * count + i]: response b at candidate i
+  Scalar* values = dir_.x.data();  // values[b * count + i]: response b at candidate i
   constexpr int kRoom = NX * (N + 1);
   constexpr int kMaxCandidates = MaxActive < kRoom ? MaxActive : kRoom;
 
-  if (allInactive()) return;  // nothing held at the end of the last solve
+  if (allInactive()) {  // nothing held at the end of the last solve
+    primalFromMultipliers(qp, z_);
+    return;
+  }
 
   // Candidates in row order: input rows by stage, then state rows by stage.
   std::int16_t candidate[MaxActive];
@@ -437,8 +450,20 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
     input_count += isInputRow(row) ? 1 : 0;
     ++count;
   }
+  // One sweep holds every candidate: their values at z(lambda_0) are read off the sweep (one
+  // dot product a stage and row) instead of a pass for z(lambda_0). With more sweeps the dot
+  // products would cost more than the pass they save.
+  const bool adjoint = count > 0 && count <= kBatch;
+  Scalar candidate_value[MaxActive];  // candidate c's value at z(lambda_0)
+  if (adjoint) {
+    adjointStartTerms(qp, candidate, count, input_count, candidate_value);
+    z_exact_ = false;  // z_ is still the last solve's
+  } else {
+    primalFromMultipliers(qp, z_);
+    for (int c = 0; c < count; ++c) candidate_value[c] = value(qp, z_, candidate[c]);
+  }
   if (count == 0) return;
-  // As many responses a sweep as kBatch and the room for their values in qx_ allow.
+  // As many responses a sweep as kBatch and the room for their values in dir_.x allow.
   const int per_sweep = kRoom / count < kBatch ? (kRoom / count < 1 ? 1 : kRoom / count) : kBatch;
   std::int16_t working_candidate[MaxActive];  // candidate index of each working-set entry
   typename Factorization::UnitRow unit[kBatch];
@@ -463,7 +488,16 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
     }
     // Walk the candidates with the stages: inputs of stage k and states of stage k + 1.
     int next_input = 0, next_state = input_count;
+    Scalar adjoint_sum[kBatch] = {};  // Y_b' (qx_, ru_) over the stages so far
     factorization_.solveUnitBatch(unit, batch, d_store, [&](int k, const auto& u, const auto& x) {
+      if (adjoint) {  // plain loops: the same order of every sum on every target
+        for (int b = 0; b < batch; ++b) {
+          Scalar sum = adjoint_sum[b];
+          for (int i = 0; i < NU; ++i) sum += u(i, b) * ru_(i, k);
+          for (int i = 0; i < NX; ++i) sum += x(i, b) * qx_(i, k + 1);
+          adjoint_sum[b] = sum;
+        }
+      }
       for (; next_input < input_count && rowStage(candidate[next_input]) == k; ++next_input) {
         const int i = candidate[next_input] % NU;
         for (int b = 0; b < batch; ++b) values[b * count + next_input] = u(i, b);
@@ -475,6 +509,9 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
         }
       }
     });
+    if (adjoint) {
+      for (int b = 0; b < batch; ++b) candidate_value[first + b] += adjoint_sum[b];
+    }
     info_.iterations += batch;
     info_.warm_start_rows += batch;
     ++info_.warm_start_passes;
@@ -497,6 +534,50 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
       chol_.append(vec_m_, std::sqrt(schur));
       status_[candidate[c]] = candidate_status[c];
     }
+  }
+  for (int i = 0; i < chol_.size(); ++i) start_value[i] = candidate_value[working_candidate[i]];
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::adjointStartTerms(
+    const Qp& qp, const std::int16_t* candidate, int count, int input_count, Scalar* value) {
+  using VecX = Eigen::Matrix<Scalar, NX, 1>;
+  qx_ = qp.q_linear;
+  ru_ = qp.r_linear;
+  addMultipliersToLinearTerms(qp);
+  for (int c = 0; c < input_count; ++c) value[c] = Scalar(0);  // t0 has u = 0
+  // t0 stage by stage: x_{k+1} = A x_k + c_k. Its cost gradient W t0 is Q x_k on the states
+  // (P at the end), S x_k on the inputs (u = 0 leaves no S'u); plain loops where the order of
+  // a sum matters.
+  VecX x = qp.x0;
+  int next_state = input_count;
+  for (int k = 0; k < N; ++k) {
+    if (has_cross_) {
+      for (int i = 0; i < NU; ++i) {
+        Scalar sum = ru_(i, k);
+        for (int j = 0; j < NX; ++j) sum += qp.s_cross(i, j) * x(j);
+        ru_(i, k) = sum;
+      }
+    }
+    VecX next;
+    factorization_.productA(x, next);
+    next += qp.c.col(k);
+    for (; next_state < count && rowStage(candidate[next_state]) == k + 1; ++next_state) {
+      const int s = candidate[next_state] - kInputRows;
+      value[next_state] = stateRowValue(qp, s % NXB, s, next);
+    }
+    if (k + 1 < N) {
+      VecX q_next;
+      factorization_.qTimes(next, q_next, qp.q_weight);
+      qx_.col(k + 1) += q_next;
+    } else {
+      for (int i = 0; i < NX; ++i) {
+        Scalar sum = qx_(i, N);
+        for (int j = 0; j < NX; ++j) sum += qp.p_terminal(i, j) * next(j);
+        qx_(i, N) = sum;
+      }
+    }
+    x = next;
   }
 }
 
@@ -723,17 +804,18 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
     }
   }
   if (!rows_valid) return finish(qp, SolveStatus::kInvalidProblem);
-  primalFromMultipliers(qp, z_);
 
   // 2. Warm start: factor the previous working set, solve for its multipliers, and drop rows
-  //    whose multiplier leaves its box until the start is dual feasible.
-  if (warm) factorWarmStart(qp, settings);
+  //    whose multiplier leaves its box until the start is dual feasible. (Cold: z = z(lambda_0).)
+  if (!warm) primalFromMultipliers(qp, z_);
   if (warm) {
+    Scalar start_value[MaxActive];  // working-set row i's value at z(lambda_0)
+    factorWarmStart(qp, settings, start_value);
     for (int guard = 0; guard <= MaxActive && chol_.size() > 0; ++guard) {
       for (int i = 0; i < chol_.size(); ++i) {
         const int row = working_[i];
         const Scalar bound = workingTarget(qp, row);
-        vec_r_[i] = value(qp, z_, row) - bound;
+        vec_r_[i] = start_value[i] - bound;
       }
       chol_.forwardSolve(vec_r_);
       chol_.backwardSolve(vec_r_);
@@ -753,9 +835,11 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       }
       if (worst < 0) break;
       removeFromWorkingSet(worst, RowStatus::kInactive, Scalar(0));
+      for (int i = worst; i < chol_.size(); ++i) start_value[i] = start_value[i + 1];
     }
     for (int i = 0; i < chol_.size(); ++i) lambda_[working_[i]] = vec_r_[i];
-    if (chol_.size() > 0) primalFromMultipliers(qp, z_);
+    // z(lambda): unless nothing was kept and z_ already is z(lambda_0).
+    if (chol_.size() > 0 || !z_exact_) primalFromMultipliers(qp, z_);
   }
 
   // 3. Main loop: pick the worst KKT violation, move its multiplier until the bound holds.
