@@ -488,14 +488,22 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
     }
     // Walk the candidates with the stages: inputs of stage k and states of stage k + 1.
     int next_input = 0, next_state = input_count;
-    Scalar adjoint_sum[kBatch] = {};  // Y_b' (qx_, ru_) over the stages so far
+    // Y_b' (qx_, ru_) over the stages so far, summed stage by stage with the rounding error of
+    // each addition carried (Neumaier): the stages' terms are large and of both signs (the pull
+    // toward the reference against the free trajectory's cost), their sum a row's offset.
+    Scalar adjoint_sum[kBatch] = {};
+    Scalar adjoint_carry[kBatch] = {};
     factorization_.solveUnitBatch(unit, batch, d_store, [&](int k, const auto& u, const auto& x) {
       if (adjoint) {  // plain loops: the same order of every sum on every target
         for (int b = 0; b < batch; ++b) {
-          Scalar sum = adjoint_sum[b];
-          for (int i = 0; i < NU; ++i) sum += u(i, b) * ru_(i, k);
-          for (int i = 0; i < NX; ++i) sum += x(i, b) * qx_(i, k + 1);
-          adjoint_sum[b] = sum;
+          Scalar stage_sum = 0;
+          for (int i = 0; i < NU; ++i) stage_sum += u(i, b) * ru_(i, k);
+          for (int i = 0; i < NX; ++i) stage_sum += x(i, b) * qx_(i, k + 1);
+          const Scalar total = adjoint_sum[b] + stage_sum;
+          adjoint_carry[b] += std::abs(adjoint_sum[b]) >= std::abs(stage_sum)
+                                  ? (adjoint_sum[b] - total) + stage_sum
+                                  : (stage_sum - total) + adjoint_sum[b];
+          adjoint_sum[b] = total;
         }
       }
       for (; next_input < input_count && rowStage(candidate[next_input]) == k; ++next_input) {
@@ -510,7 +518,9 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
       }
     });
     if (adjoint) {
-      for (int b = 0; b < batch; ++b) candidate_value[first + b] += adjoint_sum[b];
+      for (int b = 0; b < batch; ++b) {
+        candidate_value[first + b] += adjoint_sum[b] + adjoint_carry[b];
+      }
     }
     info_.iterations += batch;
     info_.warm_start_rows += batch;
