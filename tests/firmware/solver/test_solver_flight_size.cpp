@@ -195,8 +195,10 @@ TEST_CASE("a warm start that fits one sweep reads its start off the sweep: one p
   // come from their own responses (the condensed inverse Hessian is symmetric) and the free
   // trajectory, so z is computed once, after the working set's multipliers. Certified by the
   // independent KKT checker in four variants: plain rows, a cross term S (the free trajectory's
-  // cost gradient S x on the inputs), directional rows, and weak soft rows (a saturated row's
-  // multiplier is part of the start: the bench's tight flight has such steps).
+  // cost gradient S x on the inputs), directional rows, and weak soft rows. (These sequences
+  // reach no saturated row in a one-sweep start, counted in the message; a saturated row's
+  // multiplier enters the start's linear terms as in every pass, and the bench's tight flight
+  // has such steps.)
   static Solver s;
   constexpr int kBatch = solver::RiccatiFactorization<double, 12, 4, 35>::kBatch;
   int total_steps = 0;

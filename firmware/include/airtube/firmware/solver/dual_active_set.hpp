@@ -817,8 +817,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
 
   // 2. Warm start: factor the previous working set, solve for its multipliers, and drop rows
   //    whose multiplier leaves its box until the start is dual feasible. (Cold: z = z(lambda_0).)
-  if (!warm) primalFromMultipliers(qp, z_);
-  if (warm) {
+  if (!warm) {
+    primalFromMultipliers(qp, z_);
+  } else {
     Scalar start_value[MaxActive];  // working-set row i's value at z(lambda_0)
     factorWarmStart(qp, settings, start_value);
     for (int guard = 0; guard <= MaxActive && chol_.size() > 0; ++guard) {
