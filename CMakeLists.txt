@@ -52,6 +52,7 @@ if(NOT AIRTUBE_FIRMWARE_ONLY)
   find_package(CLI11 REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)  # LCM 1.3 ships no CMake config
+  add_subdirectory(tools/cli)  # before the programs that use it
   add_subdirectory(hil)
   add_subdirectory(sim)
   add_subdirectory(tools)

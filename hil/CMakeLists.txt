@@ -79,31 +79,31 @@ add_library(airtube_fc_node STATIC src/fc_node.cpp)
 target_link_libraries(airtube_fc_node PUBLIC airtube_firmware airtube_lcm_bus)
 airtube_strict_warnings(airtube_fc_node)
 add_executable(airtube-fc apps/airtube_fc.cpp)
-target_link_libraries(airtube-fc PRIVATE airtube_fc_node airtube_route CLI11::CLI11)
+target_link_libraries(airtube-fc PRIVATE airtube_fc_node airtube_route airtube_cli)
 target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fc)
 airtube_light_optimisation(apps/airtube_fc.cpp)
 
 add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp apps/serial_port.cpp)
-target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route CLI11::CLI11)
+target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route airtube_cli)
 target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-hil)
 airtube_light_optimisation(apps/airtube_hil.cpp)
 
 # The flight recorder: the lockstep's LCM log.
 add_executable(airtube-recorder apps/airtube_recorder.cpp)
-target_link_libraries(airtube-recorder PRIVATE airtube_lcm_bus CLI11::CLI11)
+target_link_libraries(airtube-recorder PRIVATE airtube_lcm_bus airtube_cli)
 airtube_strict_warnings(airtube-recorder)
 airtube_light_optimisation(apps/airtube_recorder.cpp)
 
 # A fault injector for the tests: one forged far-future state.
 add_executable(airtube-lcm-forge apps/airtube_lcm_forge.cpp)
-target_link_libraries(airtube-lcm-forge PRIVATE airtube_lcm_bus CLI11::CLI11)
+target_link_libraries(airtube-lcm-forge PRIVATE airtube_lcm_bus airtube_cli)
 airtube_strict_warnings(airtube-lcm-forge)
 airtube_light_optimisation(apps/airtube_lcm_forge.cpp)
 
 # A fault injector for the tests: garbage on every channel.
 add_executable(airtube-lcm-noise apps/airtube_lcm_noise.cpp)
-target_link_libraries(airtube-lcm-noise PRIVATE airtube_lcm_bus CLI11::CLI11)
+target_link_libraries(airtube-lcm-noise PRIVATE airtube_lcm_bus airtube_cli)
 airtube_strict_warnings(airtube-lcm-noise)
 airtube_light_optimisation(apps/airtube_lcm_noise.cpp)

@@ -19,6 +19,6 @@ endif()
 
 # airtube-sim: the plant over LCM.
 add_executable(airtube-sim apps/airtube_sim.cpp)
-target_link_libraries(airtube-sim PRIVATE airtube_sim airtube_lcm_bus airtube_route CLI11::CLI11)
+target_link_libraries(airtube-sim PRIVATE airtube_sim airtube_lcm_bus airtube_route airtube_cli)
 airtube_strict_warnings(airtube-sim)
 airtube_light_optimisation(apps/airtube_sim.cpp)

@@ -1,5 +1,4 @@
 # Host programs: studies, launchers, reports, benchmarks.
-find_package(CLI11 REQUIRED)
 
 find_package(nlohmann_json 3.11 REQUIRED)
 
@@ -17,13 +16,13 @@ target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_
 airtube_strict_warnings(airtube_flight)
 
 add_executable(airtube-fly flight/main.cpp)
-target_link_libraries(airtube-fly PRIVATE airtube_flight CLI11::CLI11)
+target_link_libraries(airtube-fly PRIVATE airtube_flight airtube_cli)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
 airtube_light_optimisation(flight/main.cpp)
 
 add_executable(airtube-model-compare model_compare/main.cpp)
-target_link_libraries(airtube-model-compare PRIVATE airtube_sim CLI11::CLI11)
+target_link_libraries(airtube-model-compare PRIVATE airtube_sim airtube_cli)
 airtube_strict_warnings(airtube-model-compare)
 airtube_light_optimisation(model_compare/main.cpp)
 
@@ -32,14 +31,14 @@ airtube_light_optimisation(model_compare/main.cpp)
 if(NOT AIRTUBE_SANITIZE)
   add_executable(airtube-bench bench/main.cpp bench/reference_path.cpp)
   target_include_directories(airtube-bench PRIVATE bench)
-  target_link_libraries(airtube-bench PRIVATE airtube_firmware CLI11::CLI11)
+  target_link_libraries(airtube-bench PRIVATE airtube_firmware airtube_cli)
   airtube_strict_warnings(airtube-bench)
   add_executable(airtube-bench-signing bench/signing_bench.cpp)
-  target_link_libraries(airtube-bench-signing PRIVATE airtube_firmware CLI11::CLI11)
+  target_link_libraries(airtube-bench-signing PRIVATE airtube_firmware airtube_cli)
   airtube_strict_warnings(airtube-bench-signing)
   add_executable(airtube-bench-contouring bench/contouring_bench.cpp)
   target_link_libraries(airtube-bench-contouring PRIVATE airtube_firmware airtube_route
-                                                         CLI11::CLI11)
+                                                         airtube_cli)
   target_compile_definitions(airtube-bench-contouring
                              PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   airtube_strict_warnings(airtube-bench-contouring)
@@ -47,19 +46,19 @@ endif()
 
 # The report of an LCM log (the same files as airtube-fly).
 add_executable(airtube-report report/airtube_report.cpp report/log_csv.cpp)
-target_link_libraries(airtube-report PRIVATE airtube_flight airtube_lcm_bus CLI11::CLI11)
+target_link_libraries(airtube-report PRIVATE airtube_flight airtube_lcm_bus airtube_cli)
 target_compile_definitions(airtube-report PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-report)
 airtube_light_optimisation(report/airtube_report.cpp)
 
 # The fleet's helpers (tools/fleet): routes and flights in one frame, and one log from many.
 add_executable(airtube-fleet-frame fleet_apps/fleet_frame.cpp)
-target_link_libraries(airtube-fleet-frame PRIVATE airtube_route CLI11::CLI11)
+target_link_libraries(airtube-fleet-frame PRIVATE airtube_route airtube_cli)
 target_include_directories(airtube-fleet-frame SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(airtube-fleet-frame PRIVATE ${GeographicLib_LIBRARIES})
 airtube_strict_warnings(airtube-fleet-frame)
 airtube_light_optimisation(fleet_apps/fleet_frame.cpp)
 add_executable(airtube-log-merge fleet_apps/log_merge.cpp)
-target_link_libraries(airtube-log-merge PRIVATE airtube_lcmtypes CLI11::CLI11)
+target_link_libraries(airtube-log-merge PRIVATE airtube_lcmtypes airtube_cli)
 airtube_strict_warnings(airtube-log-merge)
 airtube_light_optimisation(fleet_apps/log_merge.cpp)

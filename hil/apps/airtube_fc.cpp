@@ -1,11 +1,11 @@
 // airtube-fc: the flight computer as a process. The firmware's FlightCore (route plan, MPC,
 // ESC arming, failsafe ladder) behind the thin LCM node of hil/fc_node.hpp. It lives beside
 // the serial bridge, the other transport that speaks for the flight computer.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/fc_node.hpp"
@@ -33,7 +33,7 @@ std::uint64_t monotonicUs() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-fc: the flight computer over LCM: the firmware's flight core (route "
       "plan, MPC controller, ESC arming, failsafe ladder) behind a thin LCM node."};
   std::string url = hil::kDefaultLcmUrl, prefix = hil::kDefaultPrefix;
@@ -43,31 +43,31 @@ int main(int argc, char** argv) {
   double idle_timeout_s = 30, stale_limit_s = 0.3;
   bool quiet = false;
   app.add_option("--route", route_file, "route file (TOML)")
-      ->check(CLI::ExistingFile)
+      ->check(airtube::cli::ExistingFile)
       ->capture_default_str();
   app.add_option("--profile", profile, "default or seed")
-      ->check(CLI::IsMember({"default", "seed"}))
+      ->check(airtube::cli::IsMember({"default", "seed"}))
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
-      ->check(CLI::PositiveNumber);
+      ->check(airtube::cli::PositiveNumber);
   std::string tube_frame = "world";
   route::addTubeFrameOption(app, tube_frame, "the tube flown");
   route::ControllerCli controller_options;
   route::addControllerOptions(app, controller_options);
   app.add_option("--attitude-limit-deg", attitude_limit_deg, "0 turns it off")
-      ->check(CLI::Range(0.0, 89.0))
+      ->check(airtube::cli::Range(0.0, 89.0))
       ->capture_default_str();
   app.add_option("--landing-tolerance", landing_tolerance_m, "m")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--lcm-url", url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
   app.add_option("--idle-timeout", idle_timeout_s, "exit when nothing arrives for this long (s)")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--stale-limit", stale_limit_s,
                  "no state for this long (s, wall clock) starts the failsafe descent")
-      ->check(CLI::Range(0.05, 10.0))
+      ->check(airtube::cli::Range(0.05, 10.0))
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary");
   route::SpeedPlanCli speed_options;
@@ -76,11 +76,11 @@ int main(int argc, char** argv) {
   app.add_option("--nav-latency-ms", nav_latency_ms,
                  "the navigation unit's documented latency, compensated by the core (gnss-ins "
                  "50, rtk 20; README \"Navigation\")")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(airtube::cli::Range(0.0, 100.0))
       ->capture_default_str();
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   static hil::LinkSecurity security;  // static: the keyed hash states stay off the stack
   if (!hil::resolveLinkSecurity(security_options, "airtube-fc", security)) return 2;
 

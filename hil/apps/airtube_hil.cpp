@@ -1,8 +1,8 @@
 // airtube-hil: the ESC bridge as a process: the LCM node of hil/esc_bridge_node.hpp, and in
 // processor-in-the-loop mode the serial link to the firmware image (serial_bridge.hpp).
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/security_cli.hpp"
@@ -12,7 +12,7 @@
 using namespace airtube;
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-hil: the ESC bridge. Decodes the flight computer's DShot600 words as "
       "four ESCs (arming, signal loss, thrust curve, lag), publishes motor forces and "
       "telemetry over LCM."};
@@ -21,18 +21,18 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
   app.add_option("--drop-rate", o.drop_rate, "share of messages dropped (in and out)")
-      ->check(CLI::Range(0.0, 0.5))
+      ->check(airtube::cli::Range(0.0, 0.5))
       ->capture_default_str();
   app.add_option("--corrupt-rate", o.corrupt_rate, "share of DShot words with one bit flipped")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(airtube::cli::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--latency-ms", o.latency_ms, "delay added before every publication")
-      ->check(CLI::Range(0.0, 1000.0))
+      ->check(airtube::cli::Range(0.0, 1000.0))
       ->capture_default_str();
   app.add_option("--stop-motor", stop_motor, "MOTOR@SECONDS: motor 1..4 stops at that time");
   app.add_option("--seed", o.seed, "seed of the fault injection")->capture_default_str();
   app.add_option("--idle-timeout", o.idle_timeout_s, "exit when nothing arrives for this long (s)")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--quiet", o.quiet, "no summary");
   app.add_flag("--realtime", o.realtime,
@@ -51,47 +51,47 @@ int main(int argc, char** argv) {
   app.add_option("--reconnect-timeout", serial.reconnect_timeout_s,
                  "serial device: give up when a device that went away is not back within this "
                  "many seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--connect-timeout", serial.connect_timeout_s,
                  "serial mode: wait this long for the firmware's socket or a device that is not "
                  "there yet")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--route", serial.route_file, "serial mode: the route sent to the firmware")
-      ->check(CLI::ExistingFile);
+      ->check(airtube::cli::ExistingFile);
   app.add_option("--profile", serial.profile, "serial mode: default or seed")
-      ->check(CLI::IsMember({"default", "seed"}))
+      ->check(airtube::cli::IsMember({"default", "seed"}))
       ->capture_default_str();
   app.add_option("--tube-radius", serial.tube_radius_m, "serial mode: tube radius (m)")
-      ->check(CLI::PositiveNumber);
+      ->check(airtube::cli::PositiveNumber);
   route::addTubeFrameOption(app, serial.tube_frame, "serial mode: the tube the firmware flies");
   app.add_option("--controller", serial.controller,
                  "serial mode: tracking or contouring (the firmware's default progress settings: "
                  "minimum time, its comfort limits; the tube in the path's frame)")
-      ->check(CLI::IsMember({"tracking", "contouring"}))
+      ->check(airtube::cli::IsMember({"tracking", "contouring"}))
       ->capture_default_str();
   app.add_option("--attitude-limit-deg", serial.attitude_limit_deg, "serial mode")
-      ->check(CLI::Range(0.0, 89.0))
+      ->check(airtube::cli::Range(0.0, 89.0))
       ->capture_default_str();
   app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
   app.add_option("--cpu-hz", serial.cpu_hz,
                  "serial mode: the clock of the processor the image stands for (480e6 for the "
                  "STM32H7-class M7, 168e6 for the STM32F405), for the time estimate")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--cycles-per-instruction", serial.cycles_per_instruction,
                  "serial mode: for the time estimate")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--forge-frames-after", serial.forge_frames_after_s,
                  "serial mode, for tests: send forged route and state frames (unsigned, "
                  "another key, a replay) once a second from this many seconds after the route")
-      ->check(CLI::NonNegativeNumber);
+      ->check(airtube::cli::NonNegativeNumber);
   route::addSpeedPlanOptions(app, serial.speed);
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   hil::LinkSecurity security;
   if (!hil::resolveLinkSecurity(security_options, "airtube-hil", security)) return 2;
   if (!stop_motor.empty()) {

@@ -11,7 +11,6 @@
 // Each forged message goes out unsigned and signed with a key that is not the vehicle's; given
 // the vehicle's key (--key-file: an insider), also correctly signed but as a sender that may
 // not send it. Every receiver must drop and count all of them and keep flying.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdint>
 #include <iostream>
@@ -21,6 +20,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/esc_command_t.hpp"
 #include "airtube/esc_telemetry_t.hpp"
@@ -172,7 +172,7 @@ void forge(const std::string& kind, const Listener& heard, const hil::Channels& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-lcm-forge: a rogue publisher for tests: forged states, stop commands, finish "
       "and restart heartbeats, disarm telemetry, zero forces and replays of captured signed "
       "messages, unsigned, signed with another key, and (with --key-file) signed by the "
@@ -185,17 +185,17 @@ int main(int argc, char** argv) {
   app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
   app.add_option("--kinds", kinds_text, "comma-separated kinds, or all")->capture_default_str();
   app.add_option("--after", after, "real states to hear before the first kind")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--every", every, "real states between two kinds")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--key-file", key_file,
                  "the vehicle's key: also send correctly signed messages from the wrong sender");
   app.add_option("--timeout", timeout_s, "give up after this many wall seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   std::vector<std::string> kinds;
   if (kinds_text == "all") {
     kinds = kAllKinds;

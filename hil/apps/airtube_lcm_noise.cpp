@@ -1,12 +1,12 @@
 // airtube-lcm-noise: a test tool that publishes garbage on every airtube channel of a prefix:
 // random bytes, truncated messages and messages of the wrong type. Every receiver must drop and
 // count them and keep flying.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
 #include <random>
 #include <thread>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/esc_command_t.hpp"
 #include "airtube/heartbeat_t.hpp"
@@ -15,19 +15,22 @@
 #include "airtube/vehicle_state_t.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"airtube-lcm-noise: publishes random bytes, truncated messages and wrong-type "
-               "messages on every airtube channel (a fault injector for tests)."};
+  airtube::cli::CommandLine app{
+      "airtube-lcm-noise: publishes random bytes, truncated messages and wrong-type "
+      "messages on every airtube channel (a fault injector for tests)."};
   std::string url = airtube::hil::kDefaultLcmUrl, prefix = airtube::hil::kDefaultPrefix;
   double duration_s = 10, rate_hz = 50;
   std::uint64_t seed = 7;
   app.add_option("--lcm-url", url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
-  app.add_option("--duration", duration_s, "seconds")->check(CLI::PositiveNumber)
+  app.add_option("--duration", duration_s, "seconds")
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--rate", rate_hz, "bursts per second")->check(CLI::Range(1.0, 1000.0))
+  app.add_option("--rate", rate_hz, "bursts per second")
+      ->check(airtube::cli::Range(1.0, 1000.0))
       ->capture_default_str();
   app.add_option("--seed", seed, "random seed")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   lcm::LCM lcm(url);
   if (!lcm.good()) {
     std::cerr << "airtube-lcm-noise: cannot open LCM at " << url << "\n";
@@ -35,8 +38,9 @@ int main(int argc, char** argv) {
   }
   const airtube::hil::Channels ch{prefix};
   const std::vector<std::string> channels = {
-      ch.state(), ch.escCommand(), ch.motorForces(), ch.escTelemetry(), ch.controllerStatus(),
-      ch.heartbeat("SIM"), ch.heartbeat("FC"), ch.heartbeat("HIL")};
+      ch.state(),         ch.escCommand(),       ch.motorForces(),
+      ch.escTelemetry(),  ch.controllerStatus(), ch.heartbeat("SIM"),
+      ch.heartbeat("FC"), ch.heartbeat("HIL")};
   std::mt19937_64 rng(seed);
   // A valid message of each kind to truncate, and one to send on the wrong channel.
   airtube::vehicle_state_t state{};

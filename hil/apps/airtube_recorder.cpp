@@ -2,10 +2,10 @@
 // message of a channel prefix into an LCM log and, in lockstep, acknowledges each step once it
 // holds all of it, so that a simulator started with --recorder never runs ahead of the record.
 // Stops on SIGINT or SIGTERM, after writing what is still queued.
-#include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/security_cli.hpp"
@@ -19,7 +19,7 @@ void onSignal(int) {
 
 int main(int argc, char** argv) {
   using namespace airtube;
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-recorder: the flight recorder. Writes every message of one channel prefix into "
       "an LCM log (lcm-logger's format) and acknowledges each lockstep step once the log holds "
       "all of it (state, ESC command, controller status, motor forces); airtube-sim "
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", o.quiet, "no summary");
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   o.expect_command = !no_command;
   o.acknowledge = !no_ack;
   hil::LinkSecurity security;

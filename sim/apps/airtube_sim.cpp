@@ -1,8 +1,8 @@
 // airtube-sim: the simulator as a process: the LCM node of sim/sim_node.hpp (the nonlinear plant
 // in lockstep or real time), its command line, and the multicast check.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/hil/security_cli.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
@@ -49,33 +49,33 @@ bool checkLoopback(lcm::LCM& lcm, const SimOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-sim: the nonlinear plant over LCM, in lockstep with the flight computer "
       "and the ESC bridge."};
   SimOptions o;
   app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
   app.add_option("--max-time", o.max_time_s, "simulated seconds at most")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--step-timeout", o.step_timeout_s, "wall seconds to wait for one step's forces")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--retry-ms", o.retry_ms, "publish the state again after this long")
-      ->check(CLI::Range(1.0, 10000.0))
+      ->check(airtube::cli::Range(1.0, 10000.0))
       ->capture_default_str();
   app.add_option("--start-timeout", o.start_timeout_s, "wall seconds to wait for the peers")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--inertia", o.inertia, "table1 or point-masses")
-      ->check(CLI::IsMember({"table1", "point-masses"}))
+      ->check(airtube::cli::IsMember({"table1", "point-masses"}))
       ->capture_default_str();
   app.add_option("--wind-east", o.wind.mean_east_mps, "mean wind toward east, m/s");
   app.add_option("--wind-north", o.wind.mean_north_mps, "mean wind toward north, m/s");
   app.add_option("--gust-std", o.wind.gust_std_mps, "gust standard deviation, m/s")
-      ->check(CLI::NonNegativeNumber);
+      ->check(airtube::cli::NonNegativeNumber);
   app.add_option("--gust-tau", o.wind.gust_tau_s, "gust correlation time, s")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--wind-seed", o.wind.seed, "seed of the gusts")->capture_default_str();
   airtube::route::SpeedPlanCli drag_options;
@@ -84,26 +84,26 @@ int main(int argc, char** argv) {
   app.add_option("--nav-grade", nav_grade,
                  "publish a navigation solution, not the truth: truth, gnss-ins or rtk (README "
                  "\"Navigation\"; the truth goes to the record on TRUTH)")
-      ->check(CLI::IsMember({"truth", "gnss-ins", "rtk"}))
+      ->check(airtube::cli::IsMember({"truth", "gnss-ins", "rtk"}))
       ->capture_default_str();
   app.add_option("--nav-seed", o.nav_seed, "seed of the navigation errors")->capture_default_str();
   app.add_option("--max-rate", o.max_rate_hz,
                  "lockstep: at most this many steps a wall second (0: as fast as possible)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(airtube::cli::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--record", o.record_path,
                  "write the flight record (every message of the prefix, LCM log format) from "
                  "this process; in lockstep a step ends only once the record holds all of it");
-  app.add_flag(
-      "--record-without-command", [&](std::int64_t) { o.record_expects_command = false; },
-      "a step's record is complete without an ESC_COMMAND message");
+  bool record_without_command = false;
+  app.add_flag("--record-without-command", record_without_command,
+               "a step's record is complete without an ESC_COMMAND message");
   app.add_flag("--recorder", o.wait_for_recorder,
                "lockstep: end each step only once airtube-recorder has acknowledged that its "
                "log holds all of it (the record then loses nothing, whatever the load)");
   app.add_option("--recorder-retry-ms", o.recorder_retry_ms,
                  "with --recorder: publish the state again after this long with the forces but "
                  "no acknowledgement")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--realtime", o.realtime,
                "run on the wall clock (one period per 100 ms) instead of lockstep");
@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
                "machine works), then exit");
   airtube::hil::LinkSecurityOptions security_options;
   airtube::hil::addLinkSecurityOptions(app, security_options);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
+  if (record_without_command) o.record_expects_command = false;
   o.aero.airspeed_drag = drag_options.drag == "on";
   o.nav_grade = airtube::sim::navGradeFromName(nav_grade);
   o.aero.drag_area_m2 = drag_options.speed.drag_area_m2;

@@ -25,6 +25,8 @@ target_compile_definitions(airtube_route_tests PRIVATE AIRTUBE_SOURCE_DIR="${PRO
 target_include_directories(airtube_route_tests SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(airtube_route_tests PRIVATE ${GeographicLib_LIBRARIES})
 
+airtube_add_test(airtube_cli_tests SOURCES test_command_line.cpp LIBS airtube_cli)
+
 airtube_add_test(airtube_flight_tests SOURCES test_flight.cpp LIBS airtube_flight)
 target_compile_definitions(airtube_flight_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

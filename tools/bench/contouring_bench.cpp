@@ -3,7 +3,6 @@
 // linear model as the plant. A step's time is its minimum over the rounds (one flight each,
 // one after the other); the table prints the median, p99 and worst step and the worst as a
 // share of the 100 ms period.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <iostream>
 #include <string>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
@@ -98,32 +98,32 @@ bool fly(const route::RoutePlan& plan, const control::MpcConfig& config, std::ve
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-bench-contouring: the controller's whole control step (the progress decision and "
       "the vehicle's QP) on a route, contouring beside tracking, linear model as the plant; "
       "median, p99 and worst step against the 100 ms period"};
   std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/short_test.toml";
   app.add_option("--route", route_file, "route file (TOML)")
-      ->check(CLI::ExistingFile)
+      ->check(airtube::cli::ExistingFile)
       ->capture_default_str();
   int rounds = 3;
   app.add_option("--rounds", rounds, "flights of each controller; a step's time is its minimum")
-      ->check(CLI::Range(1, 100))
+      ->check(airtube::cli::Range(1, 100))
       ->capture_default_str();
   double tube_radius_m = 10;
   app.add_option("--tube-radius", tube_radius_m, "m")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   route::ControllerCli controller_options;
   app.add_option("--time-energy-weight", controller_options.time_energy_weight,
                  "contouring: 0 = minimum energy, 1 = minimum time")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(airtube::cli::Range(0.0, 1.0))
       ->capture_default_str();
   std::string json_file;
   app.add_option("--json", json_file, "also write the results as JSON");
   route::SpeedPlanCli speed_options;
   route::addSpeedPlanOptions(app, speed_options);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
 
   static route::RoutePlan plan;
   route::RouteDescription description;

@@ -5,7 +5,6 @@
 // attitude bounds, linear terms) and solves it, warm-started from the previous step's working
 // set shifted by one stage, or cold. The timing covers update + solve. Every case is flown
 // several times (rounds, one after the other); a step's time is its minimum over the rounds.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include <limits>
 #include <string>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/firmware/control/mpc_config.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
@@ -324,7 +324,7 @@ void printRow(const CaseResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-bench: times the MPC QP solver on closed-loop flights of the linear "
       "model (scenarios cruise, tight, seed, tight-path: the tight tube in the path frame; double "
       "and float; warm and cold)."};
@@ -335,15 +335,15 @@ int main(int argc, char** argv) {
   int worst = 0;
   app.add_option("--json", json_path, "also write the results as JSON to this file");
   app.add_option("--scenario", only, "run only these scenarios")
-      ->check(CLI::IsMember({"cruise", "tight", "seed", "tight-path"}));
+      ->check(airtube::cli::IsMember({"cruise", "tight", "seed", "tight-path"}));
   app.add_flag("--no-scaling", skip_scaling, "skip the horizon study (N = 10, 20, 35, 70)");
   app.add_option("--rounds", rounds,
                  "fly every case this many times, one after the other; a step's time is its "
                  "minimum over the rounds (default 10)")
-      ->check(CLI::Range(1, 100));
+      ->check(airtube::cli::Range(1, 100));
   app.add_option("--worst", worst, "also list each case's slowest steps and what they did")
-      ->check(CLI::Range(0, 100));
-  CLI11_PARSE(app, argc, argv);
+      ->check(airtube::cli::Range(0, 100));
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
 
   const bench::ReferencePath path;
   std::printf("route: %.0f s, corner radius %.0f m, Ts = %.1f s\n", path.durationS(),

@@ -2,13 +2,13 @@
 // signed STATE frame (what the bridge makes and the firmware checks), the check of one, and the
 // tag of the LCM state and controller-status messages (the smallest and the largest). Prints
 // the median, p99 and worst of single timed operations, and the share of the 100 ms period.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
@@ -38,12 +38,13 @@ Result timeIt(int reps, const std::function<void()>& op) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"airtube-bench-signing: the host's cost of signing and checking one message."};
+  airtube::cli::CommandLine app{
+      "airtube-bench-signing: the host's cost of signing and checking one message."};
   int reps = 20000;
   app.add_option("--reps", reps, "timed operations per case")
-      ->check(CLI::Range(100, 10000000))
+      ->check(airtube::cli::Range(100, 10000000))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   std::uint8_t key_bytes[link::kKeyBytes];
   for (std::size_t i = 0; i < link::kKeyBytes; ++i) key_bytes[i] = static_cast<std::uint8_t>(i);
   link::SigningKey key;

@@ -6,7 +6,6 @@
 //   --reference OUT: the flight computer's reference path of ROUTE (the plan airtube-fc builds
 //   with the default speed-plan options), sampled every --dt-s, in the fleet frame.
 //   --trajectory IN --out OUT: a flight's trajectory.csv (route frame) in the fleet frame.
-#include <CLI/CLI.hpp>
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/TransverseMercator.hpp>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/local_route.hpp"
@@ -55,26 +55,28 @@ bool parseOrigin(const std::string& text, double& lat, double& lon) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-fleet-frame: a route's reference path, or a flight's trajectory, in the fleet's "
       "common frame (for tools/fleet)."};
   std::string route_file, origin_text, reference_out, trajectory_in, out;
   double dt_s = 0.5, attitude_limit_deg = 30;
-  app.add_option("--route", route_file, "the route file")->required()->check(CLI::ExistingFile);
+  app.add_option("--route", route_file, "the route file")
+      ->required()
+      ->check(airtube::cli::ExistingFile);
   app.add_option("--origin", origin_text, "the fleet frame's origin LAT,LON (degrees)")->required();
   app.add_option("--reference", reference_out, "write the reference path here (CSV)");
   app.add_option("--dt-s", dt_s, "reference sample period (s)")
-      ->check(CLI::Range(0.01, 10.0))
+      ->check(airtube::cli::Range(0.01, 10.0))
       ->capture_default_str();
   app.add_option("--attitude-limit-deg", attitude_limit_deg, "as flown (the speed plan's tilt)")
-      ->check(CLI::Range(0.0, 89.0))
+      ->check(airtube::cli::Range(0.0, 89.0))
       ->capture_default_str();
   route::SpeedPlanCli speed;  // the forecast must be the flight's, so the plan is the same
   route::addSpeedPlanOptions(app, speed);
   app.add_option("--trajectory", trajectory_in, "a flight's trajectory.csv to convert")
-      ->check(CLI::ExistingFile);
+      ->check(airtube::cli::ExistingFile);
   app.add_option("--out", out, "where the converted trajectory goes (CSV)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   double lat0 = 0, lon0 = 0;
   if (!parseOrigin(origin_text, lat0, lon0)) {
     std::cerr << "airtube-fleet-frame: --origin wants LAT,LON in degrees, got '" << origin_text
@@ -89,8 +91,7 @@ int main(int argc, char** argv) {
   route::RoutePlan plan;
   route::LocalRoute local;
   try {
-    local = route::loadRoute(route_file, plan,
-                             route::toSpeedPlan(speed, attitude_limit_deg));
+    local = route::loadRoute(route_file, plan, route::toSpeedPlan(speed, attitude_limit_deg));
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fleet-frame: " << e.what() << "\n";
     return 2;

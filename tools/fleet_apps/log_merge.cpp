@@ -1,23 +1,25 @@
 // airtube-log-merge: one LCM log from several (the fleet log: every vehicle's lossless lockstep
 // record, merged in the order the events were heard). Reads and writes with LCM's own log API,
 // so the result is what lcm-logger writes: lcm-logplayer, lcm-spy and airtube-report read it.
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-log-merge: merges LCM logs into one, events in timestamp order (ties: the order "
       "of the inputs)."};
   std::string out_path;
   std::vector<std::string> inputs;
   app.add_option("--out", out_path, "the merged log")->required();
-  app.add_option("logs", inputs, "the LCM logs to merge")->required()->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("logs", inputs, "the LCM logs to merge")
+      ->required()
+      ->check(airtube::cli::ExistingFile);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
 
   struct Source {
     std::unique_ptr<lcm::LogFile> log;

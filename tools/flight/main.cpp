@@ -2,7 +2,6 @@
 // the nonlinear plant, and writes a run folder (report.json, trajectory.csv, reference.csv,
 // PNG plots).
 #include <unistd.h>
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
@@ -50,7 +50,7 @@ void printProgress(const fly::StepRecord& s, double plan_duration_s, const route
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-fly: flies a route with the firmware MPC controller in one process (no LCM) and "
       "writes a run folder: report.json, trajectory.csv, reference.csv and PNG plots."};
   std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
@@ -63,58 +63,58 @@ int main(int argc, char** argv) {
   fly::ReportContext ctx;
   bool no_plots = false, quiet = false;
   app.add_option("--route", route_file, "route file (TOML)")
-      ->check(CLI::ExistingFile)
+      ->check(airtube::cli::ExistingFile)
       ->capture_default_str();
   app.add_option("--out", out_dir, "run folder (default runs/ROUTE-PLANT-PROFILE)");
   app.add_option("--plant", plant_name, "plant: nonlinear (the simulator) or linear (the paper's)")
-      ->check(CLI::IsMember({"linear", "nonlinear"}))
+      ->check(airtube::cli::IsMember({"linear", "nonlinear"}))
       ->capture_default_str();
   app.add_option("--profile", profile, "weight profile: default or seed (the paper's weights)")
-      ->check(CLI::IsMember({"default", "seed"}))
+      ->check(airtube::cli::IsMember({"default", "seed"}))
       ->capture_default_str();
   app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
-      ->check(CLI::PositiveNumber);
+      ->check(airtube::cli::PositiveNumber);
   std::string tube_frame = "world";
   route::addTubeFrameOption(app, tube_frame, "the tube's box");
   route::ControllerCli controller_options;
   route::addControllerOptions(app, controller_options);
   app.add_option("--attitude-limit-deg", attitude_limit_deg,
                  "|roll|, |pitch| limit in degrees; 0 turns it off")
-      ->check(CLI::Range(0.0, 89.0))
+      ->check(airtube::cli::Range(0.0, 89.0))
       ->capture_default_str();
   app.add_option("--landing-tolerance", ctx.options.landing_tolerance_m,
                  "landed when within this many metres of the stop")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--inertia", inertia, "inertia set: table1 (paper Table 1) or point-masses")
-      ->check(CLI::IsMember({"table1", "point-masses"}))
+      ->check(airtube::cli::IsMember({"table1", "point-masses"}))
       ->capture_default_str();
   app.add_option("--rotor-disk-area", ctx.rotor_disk_area_m2,
                  "rotor disk area in m^2 for the momentum-theory energy")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   double tube_weight = NAN;
   app.add_option("--tube-weight", tube_weight,
                  "L1 penalty per m outside the tube (default: the profile's, 1e4 or 1e7 seed)")
-      ->check(CLI::PositiveNumber);
+      ->check(airtube::cli::PositiveNumber);
   app.add_flag("--esc-chain", ctx.options.esc_chain,
                "fly through the DShot frames and the ESC model, as the LCM flight does");
   app.add_option("--wind-east", ctx.options.wind.mean_east_mps, "mean wind toward east, m/s");
   app.add_option("--wind-north", ctx.options.wind.mean_north_mps, "mean wind toward north, m/s");
   app.add_option("--gust-std", ctx.options.wind.gust_std_mps, "gust standard deviation, m/s")
-      ->check(CLI::NonNegativeNumber);
+      ->check(airtube::cli::NonNegativeNumber);
   app.add_option("--gust-tau", ctx.options.wind.gust_tau_s, "gust correlation time, s")
-      ->check(CLI::PositiveNumber)
+      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--wind-seed", ctx.options.wind.seed, "seed of the gusts")->capture_default_str();
   app.add_option("--after-landing", ctx.options.after_landing_s,
                  "seconds the plant keeps running after the disarm (fly-away check)")
-      ->check(CLI::Range(0.0, 600.0))
+      ->check(airtube::cli::Range(0.0, 600.0))
       ->capture_default_str();
   app.add_option("--stale-from", ctx.options.stale_from_s,
                  "fault: from this mission time (s) no state reaches the flight computer ...");
   app.add_option("--stale-gap", ctx.options.stale_gap_s, "... for this long (s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(airtube::cli::NonNegativeNumber);
   bool use_float = false;
   app.add_flag("--float", use_float,
                "fly the single-precision controller (the core of the float firmware images, "
@@ -125,34 +125,34 @@ int main(int argc, char** argv) {
   app.add_option("--nav-grade", nav_grade,
                  "the navigation unit the flight computer reads: truth, gnss-ins (SBAS GNSS + "
                  "MEMS INS) or rtk (README \"Navigation\"); the core compensates its latency")
-      ->check(CLI::IsMember({"truth", "gnss-ins", "rtk"}))
+      ->check(airtube::cli::IsMember({"truth", "gnss-ins", "rtk"}))
       ->capture_default_str();
   double nav_latency_ms = -1;
   app.add_option("--nav-latency-ms", nav_latency_ms,
                  "the latency the flight computer compensates (default: the grade's)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(airtube::cli::Range(0.0, 100.0));
   app.add_option("--nav-seed", ctx.options.nav_seed, "seed of the navigation errors")
       ->capture_default_str();
   app.add_option("--nav-jump-from", ctx.options.nav_jump_from_s,
                  "fault: from this mission time (s) the solution jumps east ...");
   app.add_option("--nav-jump-s", ctx.options.nav_jump_s, "... for this long (s) ...")
-      ->check(CLI::NonNegativeNumber);
+      ->check(airtube::cli::NonNegativeNumber);
   app.add_option("--nav-jump-m", ctx.options.nav_jump_m, "... by this many metres");
   // The vehicle as built against the one the controller assumes (README "Vehicle spread").
   double plant_mass_scale = 1, plant_inertia_scale = 1;
   double disturbance_gain = control::MpcConfig{}.disturbance_gain;
   app.add_option("--disturbance-gain", disturbance_gain,
                  "the offset-free estimator's gain a step (0 turns it off)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(airtube::cli::Range(0.0, 1.0))
       ->capture_default_str();
   std::vector<double> motor_scale, motor_lag_ms;
   app.add_option("--plant-mass-scale", plant_mass_scale,
                  "the plant's mass over the controller's (e.g. 1.1: 80 kg of unplanned payload)")
-      ->check(CLI::Range(0.7, 1.3))
+      ->check(airtube::cli::Range(0.7, 1.3))
       ->capture_default_str();
   app.add_option("--plant-inertia-scale", plant_inertia_scale,
                  "the plant's moments of inertia over the controller's")
-      ->check(CLI::Range(0.5, 2.0))
+      ->check(airtube::cli::Range(0.5, 2.0))
       ->capture_default_str();
   app.add_option("--motor-scale", motor_scale,
                  "four thrust scales, motors 1..4 (each in [0.5, 1.5]; e.g. 0.95,1,1.03,0.97)")
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
       ->expected(1, 4);
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   ctx.options.nav_grade = sim::navGradeFromName(nav_grade);
   if (!motor_scale.empty()) {
     for (int i = 0; i < 4; ++i) ctx.options.motors.thrust_scale(i) = motor_scale[i];

@@ -5,11 +5,11 @@
 //   <out>/sweep.csv       peak tilt against the worst position error, over a range of peaks
 // tools/compare-models runs this and plots both with tools/plot_model_comparison.py.
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/sim/model_comparison.hpp"
 
@@ -40,7 +40,7 @@ void writeTrajectory(const std::filesystem::path& path,
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "Fig. 2 check of the seed paper: the same inputs through the linear and the "
       "nonlinear quadcopter model, written as CSV."};
   std::string out_dir = "runs/model-compare";
@@ -51,20 +51,20 @@ int main(int argc, char** argv) {
   bool point_mass_inertia = false;
   app.add_option("--out", out_dir, "output folder")->capture_default_str();
   app.add_option("--peak-deg", peak_deg, "peak pitch of the plotted manoeuvre (deg)")
-      ->check(CLI::Range(0.0, 80.0))
+      ->check(airtube::cli::Range(0.0, 80.0))
       ->capture_default_str();
   app.add_option("--duration-s", duration_s, "manoeuvre duration (s)")
-      ->check(CLI::Range(1.0, 600.0))
+      ->check(airtube::cli::Range(1.0, 600.0))
       ->capture_default_str();
   app.add_option("--sweep-max-deg", sweep_max_deg, "largest peak of the sweep (deg)")
-      ->check(CLI::Range(5.0, 80.0))
+      ->check(airtube::cli::Range(5.0, 80.0))
       ->capture_default_str();
   app.add_option("--discretization", discretization, "linear model discretisation")
-      ->check(CLI::IsMember({"zoh", "euler"}))
+      ->check(airtube::cli::IsMember({"zoh", "euler"}))
       ->capture_default_str();
   app.add_flag("--point-mass-inertia", point_mass_inertia,
                "use J = 900/1800 kg m^2 (motor point masses) instead of Table 1");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
 
   try {
     const auto params = airtube::sim::Params::withInertia(

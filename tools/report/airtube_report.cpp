@@ -1,6 +1,5 @@
 // airtube-report: the report of a flight recorded by lcm-logger (every channel of one prefix):
 // report.json, trajectory.csv, reference.csv and the plots, the same files as airtube-fly.
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <vector>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/controller_status_t.hpp"
 #include "airtube/heartbeat_t.hpp"
@@ -41,7 +41,7 @@ bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  airtube::cli::CommandLine app{
       "airtube-report: report.json, trajectory.csv, reference.csv and plots of a flight "
       "recorded by lcm-logger."};
   std::string log_path, out_dir;
@@ -52,9 +52,9 @@ int main(int argc, char** argv) {
   ctx.profile = "default";
   double tube_radius_m = NAN;
   bool no_plots = false;
-  app.add_option("log", log_path, "LCM log file")->required()->check(CLI::ExistingFile);
+  app.add_option("log", log_path, "LCM log file")->required()->check(airtube::cli::ExistingFile);
   app.add_option("--route", route_file, "the route flown")
-      ->check(CLI::ExistingFile)
+      ->check(airtube::cli::ExistingFile)
       ->capture_default_str();
   app.add_option("--out", out_dir, "run folder (default: LOG.report)");
   app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   route::addSpeedPlanOptions(app, speed_options);
   hil::LinkSecurityOptions security_options;
   hil::addLinkSecurityOptions(app, security_options);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   if (ctx.controller == "contouring") ctx.tube_frame = "path";  // its tube is always the path's
   if (!csv_dir.empty()) {
     // The export needs no route; the key is optional (without it the rows are the raw record).

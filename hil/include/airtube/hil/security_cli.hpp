@@ -2,13 +2,13 @@
 /// @file
 /// The --key-file / --insecure options every LCM program has (README "Signed links").
 
-#include <CLI/CLI.hpp>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/hil/key_file.hpp"
 
 namespace airtube::hil {
 
-inline void addLinkSecurityOptions(CLI::App& app, LinkSecurityOptions& o) {
+inline void addLinkSecurityOptions(airtube::cli::CommandLine& app, LinkSecurityOptions& o) {
   app.add_option("--key-file", o.key_file,
                  "the vehicle's link key (64 hex digits, mode 600; make one with tools/keygen)");
   app.add_flag("--insecure", o.insecure,

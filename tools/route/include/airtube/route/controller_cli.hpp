@@ -4,8 +4,8 @@
 /// program that sets up a controller (airtube-fly, airtube-fc, airtube-hil's serial mode) or
 /// reports one (airtube-report): one spelling, one meaning.
 
-#include <CLI/CLI.hpp>
 #include <string>
+#include "airtube/cli/command_line.hpp"
 
 #include "airtube/firmware/control/mpc_config.hpp"
 
@@ -18,25 +18,26 @@ struct ControllerCli {
 };
 
 /// Adds --controller alone (tracking or contouring); `what` is the help text's start.
-inline void addControllerChoice(CLI::App& app, std::string& controller, const std::string& what) {
+inline void addControllerChoice(airtube::cli::CommandLine& app, std::string& controller,
+                                const std::string& what) {
   app.add_option("--controller", controller, what)
-      ->check(CLI::IsMember({"tracking", "contouring"}))
+      ->check(airtube::cli::IsMember({"tracking", "contouring"}))
       ->capture_default_str();
 }
 
 /// Adds --controller, --time-energy-weight and --jerk-limit.
-inline void addControllerOptions(CLI::App& app, ControllerCli& c) {
+inline void addControllerOptions(airtube::cli::CommandLine& app, ControllerCli& c) {
   addControllerChoice(app, c.controller,
                       "tracking (the plan's timed reference, the seed paper's) or contouring "
                       "(progress along the path decided by its own MPC under the comfort limits; "
                       "the tube in the path's frame)");
   app.add_option("--time-energy-weight", c.time_energy_weight,
                  "contouring: 0 = minimum energy, 1 = minimum time (README \"Contouring\")")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(airtube::cli::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--jerk-limit", c.jerk_limit_mps3,
                  "contouring: comfort limit on the jerk along the track, m/s^3")
-      ->check(CLI::Range(0.1, 20.0))
+      ->check(airtube::cli::Range(0.1, 20.0))
       ->capture_default_str();
 }
 

@@ -1,0 +1,5 @@
+# Every host program's command line: CLI11 compiled once (command_line.hpp says why). Host only.
+add_library(airtube_cli STATIC src/command_line.cpp)
+target_include_directories(airtube_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(airtube_cli PRIVATE CLI11::CLI11)
+airtube_strict_warnings(airtube_cli)
