@@ -247,3 +247,51 @@ TEST_CASE("a warm start that fits one sweep reads its start off the sweep: one p
   }
   CHECK(total_steps == 48);
 }
+
+TEST_CASE("a partial step moves only the multipliers: one direction pass per entering row",
+          "[solver][flight]") {
+  // While a row is moved toward its bound, each working row that blocks it (leaves the working
+  // set, or changes between held and stretched) is a partial step. Its next step needs only
+  // the moving row's value, which moves at the rate the Schur complement gives, so the iterate
+  // follows once the row is done: in one pass over all the multipliers' changes. Every
+  // entering row then costs one response and at most one direction pass, whatever its
+  // partial steps (before: one direction pass more for each). Warm-started flight-size
+  // sequences (a cold first step) with 30-50 active bounds, hard, soft and soft with an L2
+  // part (stretched rows); every solution certified by the independent KKT checker.
+  static Solver s;
+  int drops = 0, solved = 0, solves_with_drops = 0;
+  for (int seq = 0; seq < kSequences; ++seq) {
+    std::mt19937 rng(300 + static_cast<unsigned>(seq));
+    testing::RandomProblemOptions opt;
+    opt.infinite_share = 0.85;
+    opt.pull = 0.6;
+    opt.soft_states = seq % 3 != 0;
+    opt.soft_quadratic = seq % 3 == 2 ? 50.0 : 0.0;
+    Qp qp = testing::randomProblem<double, 12, 4, 35, 5>(7300 + static_cast<unsigned>(seq), opt);
+    REQUIRE(s.setup(qp));
+    solver::SolverSettings<double> settings;
+    settings.max_iterations = 2000;
+    for (int step = 0; step < 8; ++step) {
+      const bool warm = step > 0;
+      if (warm) s.shiftWarmStart();
+      const solver::SolveStatus status = s.solve(qp, warm, settings);
+      if (status == solver::SolveStatus::kWorkingSetFull) break;
+      const auto& info = s.info();
+      INFO("sequence " << seq << " step " << step << " " << solver::toString(status) << ": "
+                       << info.entering_rows << " entering rows, " << info.drops
+                       << " partial steps, " << info.iterations << " passes");
+      REQUIRE(status == solver::SolveStatus::kOptimal);
+      CHECK(kktOf(s, qp).worst() < 1e-7);
+      // Cold, the first row enters an empty working set: its direction is its response.
+      const int direction_passes = info.iterations - info.warm_start_rows - info.entering_rows;
+      CHECK(direction_passes <= info.entering_rows - (warm ? 0 : 1));
+      solves_with_drops += info.drops > 0 ? 1 : 0;
+      drops += info.drops;
+      ++solved;
+      advance(qp, s, rng, 1.0);
+    }
+  }
+  INFO(solved << " solved, " << drops << " partial steps in " << solves_with_drops << " solves");
+  CHECK(solved >= 6 * kSequences);
+  CHECK(solves_with_drops >= kSequences / 3);  // the partial steps this is about do happen
+}

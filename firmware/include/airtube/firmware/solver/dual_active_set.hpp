@@ -264,6 +264,9 @@ class DualActiveSetSolver {
   void primalFromMultipliers(const Qp& qp, Traj& out);
   /// out = response of z to a unit multiplier on `row` minus sum r_i on the working set rows.
   void directionPass(const Qp& qp, int row, const Scalar* r, bool with_working_set, Traj& out);
+  /// out = the response to the multiplier changes delta[i] on rows[i] (one pass).
+  void multiplierChangePass(const Qp& qp, const std::int16_t* rows, const Scalar* delta, int count,
+                            Traj& out);
   void removeFromWorkingSet(int position, RowStatus new_status, Scalar new_lambda);
   /// One step of iterative refinement: z exactly from the multipliers; if a working-set row
   /// then misses its bound by more than the feasibility tolerance, the working-set multipliers
@@ -651,6 +654,21 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::directionPass(const
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::multiplierChangePass(
+    const Qp& qp, const std::int16_t* rows, const Scalar* delta, int count, Traj& out) {
+  qx_.setZero();
+  ru_.setZero();
+  int last = 0;
+  for (int i = 0; i < count; ++i) {
+    if (delta[i] == Scalar(0)) continue;
+    addLinear(qp, rows[i], delta[i]);
+    const int stage = rowStage(rows[i]);
+    if (stage > last) last = stage;
+  }
+  factorization_.solve(qx_, ru_, nullptr, nullptr, last, d_scratch_, out);
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::removeFromWorkingSet(
     int position, RowStatus new_status, Scalar new_lambda) {
   const int row = working_[position];
@@ -857,6 +875,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
   //    `refined`: z and the working-set multipliers were recomputed exactly since the last step
   //    (the incremental updates drift, most in float); optimality is only declared then.
   bool refined = false;
+  // Partial steps taken without a pass count toward the iteration cap with the passes: every
+  // step of the method does.
+  int deferred_steps = 0;
   while (true) {
     Scalar sigma = 0;
     BoundViolation violation;
@@ -897,7 +918,18 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
 
     // Inner loop: full step (p joins), partial step (a working row leaves or changes between
     // held and stretched), or p saturates (pure L1) or becomes stretched (with an L2 part).
+    // A partial step moves the multipliers only: the next step of p needs p's own value, and
+    // that moves at a known rate (below). The iterate follows once p is done, in one pass over
+    // the multipliers' changes, instead of a direction pass for every partial step
+    // (`z_deferred`).
     bool done_with_p = false;
+    bool z_deferred = false;  // z_ lags the multipliers since a partial step
+    Scalar v_p = 0;           // then: p's value at the multipliers
+    // The rows whose multipliers may move while z_ lags (p and the working set of the first
+    // partial step: the set only shrinks until p is done) and their multipliers at z_.
+    std::int16_t lag_rows[MaxActive + 1];
+    Scalar lag_lambda[MaxActive + 1];
+    int lag_count = 0;
     while (!done_with_p) {
       const int nw = chol_.size();
       for (int i = 0; i < nw; ++i) vec_m_[i] = -value(qp, col_, working_[i]);
@@ -910,7 +942,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
       const bool dependent = !(schur > settings.dependency_tol * m_pp);
 
       // Step limits.
-      const Scalar v_now = value(qp, z_, p);
+      const Scalar v_now = z_deferred ? v_p : value(qp, z_, p);
       // Stretched, p is done when its violation equals (|lambda| - w1) / w2; the gap shrinks at
       // rate schur (the value moves at the bare rate, the allowed violation grows at 1 / w2).
       const Scalar viol = std::abs(v_now - target) -
@@ -948,25 +980,66 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
                                        : (t_self < t_block ? t_self : t_block);
       if (!std::isfinite(t)) return finish(qp, SolveStatus::kInfeasible);
 
-      // Primal direction for this working set, then the step.
-      if (info_.iterations >= settings.max_iterations) {
+      // What limits the step decides whether p goes on (a blocking row, or p becoming
+      // stretched) or is done.
+      const bool blocked = t == t_block && block >= 0 && t_block <= t_full && t_block <= t_self;
+      const bool self_limited = !blocked && t == t_self && t_self <= t_full;
+      const Scalar self_end = (start_status == RowStatus::kInactive || equality_p)
+                                  ? ((sigma > 0) ? w_p : -w_p)
+                                  : Scalar(0);
+      const bool p_goes_on = blocked || (self_limited && w2_p > Scalar(0) && self_end != Scalar(0));
+
+      // The step: multipliers, then the iterate.
+      if (info_.iterations + deferred_steps >= settings.max_iterations) {
         return finish(qp, SolveStatus::kIterationLimit);
-      }
-      if (nw == 0) {
-        dir_ = col_;  // no working set: the direction is the response itself (no pass)
-      } else {
-        directionPass(qp, p, vec_r_, true, dir_);
-        ++info_.iterations;
       }
       const Scalar step = sigma * t;
       if (t == Scalar(0)) ++info_.zero_steps;
-      z_.x += step * dir_.x;
-      z_.u += step * dir_.u;
-      z_exact_ = false;
+      const bool defer = p_goes_on && (nw > 0 || z_deferred);
+      if (defer && !z_deferred) {
+        lag_rows[0] = static_cast<std::int16_t>(p);
+        lag_lambda[0] = lambda_[p];
+        for (int i = 0; i < nw; ++i) {
+          lag_rows[i + 1] = working_[i];
+          lag_lambda[i + 1] = lambda_[working_[i]];
+        }
+        lag_count = nw + 1;
+      }
       lambda_[p] += step;
       for (int i = 0; i < nw; ++i) lambda_[working_[i]] -= step * vec_r_[i];
+      if (nw == 0 && !z_deferred) {
+        // No working set: the direction is the response itself (no pass).
+        z_.x += step * col_.x;
+        z_.u += step * col_.u;
+        z_exact_ = false;
+      } else if (defer) {
+        // Along the direction col_ - sum_i r_i col_(w_i), p's value moves at
+        // value(col_, p) - sum_i r_i value(col_(w_i), p) = -m_pp_bare + r'm: the responses
+        // are symmetric, value(col_(w_i), p) = value(col_, w_i) = -m_i. That is -(schur -
+        // p's stretch diagonal).
+        const Scalar rate = -(schur - (m_pp - m_pp_bare));
+        v_p = v_now + step * rate;
+        z_deferred = true;
+        z_exact_ = false;
+        ++deferred_steps;
+      } else if (z_deferred) {
+        // p is done: the iterate follows every multiplier change since it lagged, in one pass
+        // (z is linear in the multipliers).
+        for (int i = 0; i < lag_count; ++i) lag_lambda[i] = lambda_[lag_rows[i]] - lag_lambda[i];
+        multiplierChangePass(qp, lag_rows, lag_lambda, lag_count, dir_);
+        ++info_.iterations;
+        z_.x += dir_.x;
+        z_.u += dir_.u;
+        z_exact_ = false;
+      } else {
+        directionPass(qp, p, vec_r_, true, dir_);
+        ++info_.iterations;
+        z_.x += step * dir_.x;
+        z_.u += step * dir_.u;
+        z_exact_ = false;
+      }
 
-      if (t == t_block && block >= 0 && t_block <= t_full && t_block <= t_self) {
+      if (blocked) {
         const int row = working_[block];
         const RowStatus st = status_[row];
         const bool stretched = st == RowStatus::kStretchedUpper || st == RowStatus::kStretchedLower;
@@ -990,11 +1063,9 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
         removeFromWorkingSet(block, next, block_value);
         continue;  // same p, smaller working set
       }
-      if (t == t_self && t_self <= t_full) {
+      if (self_limited) {
         // p's multiplier reached the end of its box without the bound being met.
-        const Scalar end = (start_status == RowStatus::kInactive || equality_p)
-                               ? ((sigma > 0) ? w_p : -w_p)
-                               : Scalar(0);
+        const Scalar end = self_end;
         if (w2_p > Scalar(0) && end != Scalar(0)) {
           lambda_[p] = end;
           p_stretched = true;  // keeps moving, now past its bound
