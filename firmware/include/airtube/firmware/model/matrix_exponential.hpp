@@ -10,6 +10,23 @@
 
 namespace airtube::model {
 
+/// out = x y for fixed-size square matrices, in plain coefficient loops: the order of every sum
+/// is fixed (the same gains on every target), and none of Eigen's general product kernels is
+/// compiled for it. (At 17 x 17 Eigen takes its blocked product path, which was most of this
+/// file's compile time in each of the five builds; this runs once at set-up, so its speed does
+/// not matter.)
+template <typename Plain>
+void multiplySquare(const Plain& x, const Plain& y, Plain& out) {
+  constexpr int kSize = Plain::RowsAtCompileTime;
+  for (int i = 0; i < kSize; ++i) {
+    for (int j = 0; j < kSize; ++j) {
+      typename Plain::Scalar sum(0);
+      for (int t = 0; t < kSize; ++t) sum += x(i, t) * y(t, j);
+      out(i, j) = sum;
+    }
+  }
+}
+
 /// exp(M) for a fixed-size square matrix. The matrix is scaled by 2^-s so that its 1-norm is
 /// below 0.5, where kTerms = 18 Taylor terms reach machine precision in double, then squared s
 /// times. For nilpotent M (the quadcopter's augmented model is a chain of integrators) the series
@@ -34,11 +51,15 @@ typename Derived::PlainObject matrixExponential(const Eigen::MatrixBase<Derived>
   const Plain a = m * scale;
   // Horner form: I + a (I + a/2 (I + a/3 (...))).
   Plain result = Plain::Identity();
+  Plain product;
   for (int term = kTerms; term >= 1; --term) {
-    result = (Plain::Identity() + (a * result) / Scalar(term)).eval();
+    multiplySquare(a, result, product);
+    result = product / Scalar(term);
+    result.diagonal().array() += Scalar(1);
   }
   for (int i = 0; i < squarings; ++i) {
-    result = (result * result).eval();
+    multiplySquare(result, result, product);
+    result = product;
   }
   return result;
 }
