@@ -65,7 +65,8 @@ airtube_strict_warnings(airtube_hil)
 # --- the LCM side ------------------------------------------------------------------------------
 add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp src/flight_recorder.cpp)
 target_include_directories(airtube_lcm_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware)
+# airtube_cli: security_cli.hpp declares the --key-file / --insecure options on its command line.
+target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware airtube_cli)
 airtube_strict_warnings(airtube_lcm_bus)
 if(AIRTUBE_SANITIZE)
   # LCM 1.3's C++ header hands its subscription objects through the C library as void*; UBSan's

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/lcm_bus.hpp"

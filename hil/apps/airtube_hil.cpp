@@ -2,8 +2,8 @@
 // processor-in-the-loop mode the serial link to the firmware image (serial_bridge.hpp).
 #include <cstdio>
 #include <iostream>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/security_cli.hpp"
 #include "airtube/route/tube_frame_cli.hpp"

@@ -20,8 +20,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/esc_command_t.hpp"
 #include "airtube/esc_telemetry_t.hpp"
 #include "airtube/firmware/esc/dshot.hpp"

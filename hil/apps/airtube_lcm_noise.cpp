@@ -6,8 +6,8 @@
 #include <random>
 #include <thread>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/esc_command_t.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_bus.hpp"

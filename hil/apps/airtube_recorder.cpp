@@ -5,8 +5,8 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/security_cli.hpp"
 

@@ -2,8 +2,8 @@
 // in lockstep or real time), its command line, and the multicast check.
 #include <chrono>
 #include <iostream>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/hil/security_cli.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/sim/sim_node.hpp"

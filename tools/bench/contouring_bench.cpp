@@ -10,8 +10,8 @@
 #include <iostream>
 #include <string>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/route/controller_cli.hpp"

@@ -15,8 +15,8 @@
 #include <limits>
 #include <string>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/control/mpc_config.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/mixer.hpp"

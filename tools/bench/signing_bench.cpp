@@ -8,8 +8,8 @@
 #include <functional>
 #include <string>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/link/serial_frame.hpp"

@@ -15,8 +15,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/local_route.hpp"
 #include "airtube/route/speed_plan_cli.hpp"

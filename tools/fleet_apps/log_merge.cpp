@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <vector>
+
 #include "airtube/cli/command_line.hpp"
 
 int main(int argc, char** argv) {

@@ -10,8 +10,8 @@
 #include <memory>
 #include <string>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/route/controller_cli.hpp"

@@ -9,8 +9,8 @@
 #include <map>
 #include <optional>
 #include <vector>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/controller_status_t.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_bus.hpp"

@@ -5,8 +5,8 @@
 /// reports one (airtube-report): one spelling, one meaning.
 
 #include <string>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/control/mpc_config.hpp"
 
 namespace airtube::route {

@@ -4,8 +4,8 @@
 /// loads a plan, and --drag in the simulator too: one spelling, one meaning.
 
 #include <string>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/route/flight_plan.hpp"
 
 namespace airtube::route {

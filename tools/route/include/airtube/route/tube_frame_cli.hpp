@@ -4,8 +4,8 @@
 /// (airtube-fly, airtube-fc, airtube-hil's serial mode, airtube-report): one spelling, one meaning.
 
 #include <string>
-#include "airtube/cli/command_line.hpp"
 
+#include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/control/mpc_config.hpp"
 
 namespace airtube::route {
