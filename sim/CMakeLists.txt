@@ -13,6 +13,7 @@ add_library(airtube_sim STATIC
 target_include_directories(airtube_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_sim PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_sim)
+airtube_precompiled_headers(airtube_sim)
 if(AIRTUBE_SANITIZE)
   target_compile_options(airtube_sim PRIVATE -O1)  # the plant of every flight (top CMakeLists)
 endif()

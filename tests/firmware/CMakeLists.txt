@@ -19,6 +19,7 @@ airtube_add_test(airtube_firmware_tests
 )
 # Only fixed-size Eigen in these tests: make any Eigen heap use assert as well.
 target_compile_definitions(airtube_firmware_tests PRIVATE EIGEN_NO_MALLOC)
+airtube_precompiled_headers(airtube_firmware_tests WITH_CATCH)
 
 # The QP solver: random problems against a dense reference, degenerate cases, warm starts.
 # (Not in the aarch64 cross build: its template instantiations take minutes to compile twice.)

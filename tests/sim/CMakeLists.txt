@@ -9,6 +9,7 @@ airtube_add_test(airtube_sim_tests
     test_motor_spread.cpp
   LIBS airtube_sim
 )
+airtube_precompiled_headers(airtube_sim_tests WITH_CATCH)
 
 # The simulator's LCM node in one process over memq://.
 airtube_add_test(airtube_sim_node_tests SOURCES test_sim_node.cpp LIBS airtube_sim airtube_lcm_bus)
