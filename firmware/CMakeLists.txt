@@ -43,7 +43,6 @@ target_include_directories(airtube_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)
 airtube_strict_warnings(airtube_firmware)
 airtube_firmware_rules(airtube_firmware)
-airtube_precompiled_headers(airtube_firmware)
 
 # --- the flight computer images (cortex-m7 and cortex-m4f presets) -------------------------------
 # Any allocation fails the link: malloc & co. are wrapped to symbols that nobody defines.

@@ -34,13 +34,16 @@ function(airtube_full_optimisation)
 endfunction()
 
 # airtube_precompiled_headers(TARGET [WITH_CATCH]): Eigen's core (and Catch2 for a test program)
-# parsed once for the target instead of in every file. Parsing <Eigen/Core> costs about 0.8 s of
-# GCC per file, Catch2's header 0.6 s, and building the precompiled header 2.5-3.5 s, so it is
-# used for targets with many files that include them (the firmware library is compiled in five
-# builds: host, sanitizer, aarch64, Cortex-M7, Cortex-M4F). The header is included before each
-# file's first line; a file must still include what it uses (the other builds and
-# AIRTUBE_PRECOMPILED_HEADERS=OFF check that). A header that does not match a file's options is
-# an error, not a silent slow build (-Winvalid-pch under -Werror).
+# parsed once for the target instead of in every file: parsing <Eigen/Core> costs about 0.8 s of
+# GCC a file, Catch2's header 0.6 s, building the precompiled header about 3 s. It pays only
+# where a target has many light files. Measured in tools/test's conditions (transparent huge
+# pages `always`, from scratch, host release): the firmware tests 34.8 -> 30.4 s, the plant
+# library 12.6 -> 9.4 s, the plant's tests 8.8 -> 7.4 s; but the firmware library 57.5 -> 62.9
+# CPU-s, so it is not used there: its heavy files (the solver instances) compile slower with the
+# header mapped from its file (4 KiB pages) than parsed into a heap that huge pages back.
+# The header is included before each file's first line; a file must still include what it uses
+# (AIRTUBE_PRECOMPILED_HEADERS=OFF shows what one would miss). A header that does not match a file's
+# options is an error, not a silent slow build (-Winvalid-pch under -Werror).
 option(AIRTUBE_PRECOMPILED_HEADERS "Precompile Eigen (and Catch2) for the largest targets" ON)
 function(airtube_precompiled_headers target)
   cmake_parse_arguments(ARG "WITH_CATCH" "" "" ${ARGN})
