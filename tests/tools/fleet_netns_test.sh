@@ -81,6 +81,10 @@ sep = r["separation"]
 assert sep["flown_min_distance"]["distance_m"] > sep["margin_m"], sep
 assert all(v["log_missing_steps"] == 0 for v in r["vehicles"]), r["vehicles"]
 assert r["run"]["netns"] == names, r["run"]
+# Each vehicle on its own port of the one group (the URL's port + its index): a process reads
+# its own vehicle's traffic only.
+ports = [int(u.split(":")[2].split("?")[0]) for u in r["run"]["vehicle_lcm_urls"].values()]
+assert ports == list(range(7671, 7681)), r["run"]["vehicle_lcm_urls"]
 print(f"across namespaces: 10 vehicles completed, closest {r['separation']['flown_min_distance']['distance_m']:.1f} m, "
       f"fleet log {r['run']['fleet_log_events']} events")
 PY
