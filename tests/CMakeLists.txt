@@ -23,9 +23,11 @@ if(AIRTUBE_SANITIZE)
 endif()
 airtube_strict_warnings(airtube_alloc_counter)
 
-# airtube_add_test(NAME SOURCES... LIBS ...): one binary per component, tests discovered by Catch.
+# airtube_add_test(NAME SOURCES... LIBS ... [COST C]): one binary per component, tests discovered
+# by Catch. COST: ctest starts tests of a higher cost first (its cost data from earlier runs
+# does that too, but a clean clone has none), so that a long test does not end a -j2 run alone.
 function(airtube_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE airtube_catch_main Catch2::Catch2 ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -34,7 +36,11 @@ function(airtube_add_test name)
   if(AIRTUBE_SANITIZE)
     target_compile_definitions(${name} PRIVATE AIRTUBE_SANITIZED_BUILD)
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60)
+  set(properties "")
+  if(ARG_COST)
+    set(properties PROPERTIES COST ${ARG_COST})
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60 ${properties})
 endfunction()
 
 add_subdirectory(firmware)

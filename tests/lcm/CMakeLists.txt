@@ -18,7 +18,8 @@ foreach(mode ${AIRTUBE_LCM_MODES})
   add_test(NAME lcm:${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400)
+  # Each a whole flight over LCM: started before the short tests (see airtube_add_test's COST).
+  set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400 COST 15)
   if(mode STREQUAL "loaded")
     set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
   elseif(mode IN_LIST AIRTUBE_LCM_ALONE)

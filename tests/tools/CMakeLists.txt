@@ -27,7 +27,9 @@ target_link_libraries(airtube_route_tests PRIVATE ${GeographicLib_LIBRARIES})
 
 airtube_add_test(airtube_cli_tests SOURCES test_command_line.cpp LIBS airtube_cli)
 
-airtube_add_test(airtube_flight_tests SOURCES test_flight.cpp LIBS airtube_flight)
+# The whole flights, the longest tests of both ctest runs (under the sanitizers 1-12 s each):
+# started first.
+airtube_add_test(airtube_flight_tests SOURCES test_flight.cpp LIBS airtube_flight COST 20)
 target_compile_definitions(airtube_flight_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 find_package(nlohmann_json 3.11 REQUIRED)
