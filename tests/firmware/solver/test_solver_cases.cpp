@@ -282,6 +282,49 @@ TEST_CASE("MPC warm start: an active set anchored to the horizon's end is kept, 
   }
 }
 
+TEST_CASE("MPC warm start: a held block that grows toward the present has its front extended",
+          "[solver][warm]") {
+  // A speed limit that starts two stages earlier every period (a zone reached sooner each
+  // step) and a pull far ahead: the speed is held at the limit from the limit's first stage on,
+  // and that block's front runs one stage ahead of the shift every period. Once the solver has
+  // seen that lead, the warm start holds the extended front too (the shifted guess alone misses
+  // the front row every period). Every warm answer is the cold one.
+  Di qp = doubleIntegrator();
+  qp.state_bound_index[0] = 1;  // the bound is on the speed
+  qp.x0 << 0.0, 0.0;
+  qp.q_linear.row(0).setConstant(-40.0);  // pulls the position far ahead
+  qp.q_linear(0, 0) = 0;
+  qp.u_lower.setConstant(-1e3);
+  qp.u_upper.setConstant(1e3);
+  static DiSolver warm, cold;
+  auto limit_from = [&](int first_stage) {
+    for (int k = 1; k <= 20; ++k) qp.x_upper(0, k - 1) = k >= first_stage ? 1.0 : kInf;
+  };
+  limit_from(18);
+  REQUIRE(warm.setup(qp));
+  REQUIRE(cold.setup(qp));
+  REQUIRE(warm.solve(qp, false) == solver::SolveStatus::kOptimal);
+  int first = 18;
+  for (int period = 1; period <= 5; ++period) {
+    first -= 2;
+    limit_from(first);
+    REQUIRE(cold.solve(qp, false) == solver::SolveStatus::kOptimal);
+    warm.shiftWarmStart();
+    REQUIRE(warm.solve(qp, true) == solver::SolveStatus::kOptimal);
+    INFO("period " << period << ": limit from stage " << first << ", warm rows "
+                   << warm.info().warm_start_rows << ", entering " << warm.info().entering_rows
+                   << ", working set " << warm.info().working_set_size);
+    CHECK((warm.solution().u - cold.solution().u).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(kktOf(warm, qp).worst() < 1e-8);
+    if (period == 1) CHECK(warm.info().entering_rows >= 1);  // the lead is not known yet
+  }
+  // By the last period the block is the whole tail, stages 8-20, its front two stages ahead of
+  // the last one's (10): the shifted guess starts it at 9, the extension at 8, the answer's.
+  CHECK(warm.info().working_set_size == 13);
+  CHECK(warm.info().warm_start_rows == 13);
+  CHECK(warm.info().entering_rows == 0);
+}
+
 TEST_CASE("more inputs than states (one response a sweep), warm and cold", "[solver][warm]") {
   // 1 state, 2 inputs: the warm start's responses do not fit a state column, so they are
   // computed one at a time in the response's input block.
@@ -390,4 +433,36 @@ TEST_CASE("solves are bitwise deterministic", "[solver]") {
   CHECK(std::memcmp(a.solution().u.data(), b.solution().u.data(), sizeof(double) * 140) == 0);
   CHECK(std::memcmp(a.solution().x.data(), b.solution().x.data(), sizeof(double) * 432) == 0);
   CHECK(a.info().iterations == b.info().iterations);
+}
+
+TEST_CASE("warm start: a soft row held past its weight saturates rather than leaving",
+          "[solver][warm]") {
+  // A soft floor at the last stage (L1 weight 10) under a pull of c: held with multiplier -c up
+  // to c = 10, violated (saturated at -10) beyond. From the answer at c = 8, a warm start at
+  // c = 12 holds the row with multiplier -12: just past its weight, so it starts saturated, and
+  // that is the answer (no entering row). At c = 25 the held multiplier (-25) is far past it:
+  // the guess is taken as wrong there, the row leaves and enters again.
+  Di qp = doubleIntegrator();
+  qp.x0 << 0.0, 0.0;
+  qp.x_lower(0, 19) = 0.0;
+  qp.x_soft_weight(0, 19) = 10.0;
+  constexpr int kFloorRow = 20 + 19;  // after the 20 input rows: the state row of stage 20
+  static DiSolver warm, cold;
+  REQUIRE(warm.setup(qp));
+  REQUIRE(cold.setup(qp));
+  for (const double pull : {12.0, 25.0}) {
+    qp.q_linear(0, 20) = 8.0;
+    REQUIRE(warm.solve(qp, false) == solver::SolveStatus::kOptimal);
+    REQUIRE(warm.rowStatus(kFloorRow) == solver::RowStatus::kLower);
+    qp.q_linear(0, 20) = pull;
+    REQUIRE(cold.solve(qp, false) == solver::SolveStatus::kOptimal);
+    REQUIRE(warm.solve(qp, true) == solver::SolveStatus::kOptimal);
+    INFO("pull " << pull << ": entering " << warm.info().entering_rows);
+    CHECK(warm.rowStatus(kFloorRow) == solver::RowStatus::kSaturatedLower);
+    CHECK(warm.multiplier(kFloorRow) == -10.0);
+    CHECK((warm.solution().u - cold.solution().u).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(kktOf(warm, qp).worst() < 1e-8);
+    if (pull == 12.0) CHECK(warm.info().entering_rows == 0);
+    if (pull == 25.0) CHECK(warm.info().entering_rows >= 1);
+  }
 }

@@ -77,6 +77,7 @@ class DualActiveSetSolver {
   }
   void clearWarmStart() {
     for (int i = 0; i < kRows; ++i) status_[i] = RowStatus::kInactive;
+    for (int j = 0; j < NXB; ++j) front_lead_[j] = 0;
     have_previous_ = false;
     prefer_unshifted_ = false;
   }
@@ -211,12 +212,21 @@ class DualActiveSetSolver {
   bool allInactive() const;
   /// After an optimal solve that followed shiftWarmStart: which guess predicted it better.
   void learnShiftPreference();
+  void learnFrontLeads();
+  void extendHeldFronts();
+  static bool isHeld(RowStatus st) { return st == RowStatus::kUpper || st == RowStatus::kLower; }
+  static int stateRow(int stage, int component) {
+    return kInputRows + (stage - 1) * NXB + component;
+  }
   bool isEquality(int row) const { return (row_memory_[row] & kEqualityBit) != 0; }
   void setEquality(int row, bool equality) {
     row_memory_[row] = static_cast<std::uint8_t>(equality ? (row_memory_[row] | kEqualityBit)
                                                           : (row_memory_[row] & ~kEqualityBit));
   }
   RowStatus previousStatus(int row) const { return static_cast<RowStatus>(row_memory_[row] & 7); }
+  RowStatus startStatus(int row) const {
+    return static_cast<RowStatus>((row_memory_[row] >> 4) & 7);
+  }
   /// qx_ += lambda on state rows, ru_ += lambda on input rows (stage by stage, no division).
   void addMultipliersToLinearTerms(const Qp& qp) {
     const Scalar* lam = lambda_;
@@ -298,8 +308,14 @@ class DualActiveSetSolver {
   std::uint8_t row_memory_[kRows] = {};
   static constexpr std::uint8_t kEqualityBit = 8;
   bool have_previous_ = false;
-  bool prefer_unshifted_ = false;    // the last solve was predicted better without the shift
-  std::int16_t working_[MaxActive];  // rows in the working set, in factor order
+  bool prefer_unshifted_ = false;  // the last solve was predicted better without the shift
+  bool guess_shifted_ = false;     // the last shiftWarmStart shifted (and extended) the statuses
+  // Per bounded state component: how many stages the front of its first held block ran ahead
+  // of the shifted guess in the last solve (0: it moved with time); the next shift extends the
+  // front by as much (DESIGN.md, "Warm start").
+  std::int8_t front_lead_[NXB] = {};
+  static constexpr int kMaxFrontLead = 4;  // a wrong extrapolation costs at most this many rows
+  std::int16_t working_[MaxActive];        // rows in the working set, in factor order
   PackedCholesky<Scalar, MaxActive> chol_;
   Scalar vec_m_[MaxActive];
   Scalar vec_r_[MaxActive];
@@ -734,8 +750,59 @@ template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::shiftWarmStart() {
   have_previous_ = true;
   const bool shift = !prefer_unshifted_;  // see DESIGN.md, "Warm start"
+  guess_shifted_ = shift;
   shiftRowBlock(0, kInputRows, NU, shift);
   shiftRowBlock(kInputRows, kRows - kInputRows, NXB, shift);
+  if (shift) extendHeldFronts();
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::extendHeldFronts() {
+  for (int j = 0; j < NXB; ++j) {
+    const int lead = front_lead_[j];
+    if (lead <= 0) continue;
+    for (int k = 1; k <= N; ++k) {
+      const int row = stateRow(k, j);
+      if (!isHeld(status_[row])) continue;
+      // The first held block of the component: held on `lead` stages before its front too, at
+      // the same bound (and with the equality bit of the row whose status they take).
+      for (int e = k - 1; e >= 1 && e >= k - lead; --e) {
+        const int ext = stateRow(e, j);
+        if (status_[ext] != RowStatus::kInactive) break;
+        status_[ext] = status_[row];
+        row_memory_[ext] = static_cast<std::uint8_t>((row_memory_[ext] & ~kEqualityBit) |
+                                                     (row_memory_[row] & kEqualityBit));
+      }
+      break;
+    }
+  }
+}
+
+template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
+void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::learnFrontLeads() {
+  // Where the shifted guess put the front of each component's first held block (stage k took
+  // stage k + 1's status) and where the answer has it. A block that grows toward the present
+  // (a bank that must start earlier with every step of a turn, a wall reached sooner) runs
+  // ahead of the shift by about the same lead the next period.
+  for (int j = 0; j < NXB; ++j) {
+    front_lead_[j] = 0;
+    if (prefer_unshifted_) continue;  // the next guess is not shifted: nothing to extend
+    int guessed = 0, now = 0;
+    for (int k = 1; k < N && guessed == 0; ++k) {
+      if (isHeld(previousStatus(stateRow(k + 1, j)))) guessed = k;
+    }
+    for (int k = 1; k <= N && now == 0; ++k) {
+      if (isHeld(status_[stateRow(k, j)])) now = k;
+    }
+    if (guessed == 0 || now == 0 || now >= guessed) continue;
+    // Only a block grown in one piece, at the guessed front's bound.
+    const RowStatus side = previousStatus(stateRow(guessed + 1, j));
+    bool whole = true;
+    for (int k = now; k <= guessed && whole; ++k) whole = status_[stateRow(k, j)] == side;
+    if (!whole) continue;
+    const int lead = guessed - now;
+    front_lead_[j] = static_cast<std::int8_t>(lead < kMaxFrontLead ? lead : kMaxFrontLead);
+  }
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -755,14 +822,18 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::learnShiftPreferenc
   // status NU or NXB rows on, except on the last stage, which kept its own).
   // The last stage's rows are the same in both guesses, so only the others are compared.
   int wrong_shifted = 0, wrong_unshifted = 0;
+  // When the guess was the shifted one, it is what the solve started from: the extended fronts
+  // count with it.
   auto count = [&](int row, int next_row) {
     wrong_unshifted += previousStatus(row) != status_[row] ? 1 : 0;
-    wrong_shifted += previousStatus(next_row) != status_[row] ? 1 : 0;
+    const RowStatus shifted = guess_shifted_ ? startStatus(row) : previousStatus(next_row);
+    wrong_shifted += shifted != status_[row] ? 1 : 0;
   };
   constexpr int kLastInputStage = kInputRows - NU, kLastStateStage = kRows - NXB;
   for (int row = 0; row < kLastInputStage; ++row) count(row, row + NU);
   for (int row = kInputRows; row < kLastStateStage; ++row) count(row, row + NXB);
   prefer_unshifted_ = wrong_unshifted < wrong_shifted;
+  learnFrontLeads();
 }
 
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
@@ -863,7 +934,32 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::solve(
         }
       }
       if (worst < 0) break;
-      removeFromWorkingSet(worst, RowStatus::kInactive, Scalar(0));
+      // A soft row whose multiplier runs past its L1 weight on its own side is more likely
+      // violated at the answer than inactive: it saturates (multiplier +-weight, out of the
+      // working set) rather than leaving with 0, and the others' values take its multiplier
+      // (value_i += lambda_s Y_s[i] = -lambda_s M_is, M's column from the factor).
+      const int worst_row = working_[worst];
+      Scalar lo_box, hi_box;
+      multiplierBox(qp, worst_row, lo_box, hi_box);
+      const Scalar weight = softWeight(qp, worst_row);
+      const bool pure_l1 = std::isfinite(weight) && !(quadraticWeight(qp, worst_row) > Scalar(0));
+      // (Only just past: a multiplier beyond twice the weight says the guess is wrong there, and
+      // saturating at a large weight would start the iterate far from the answer.)
+      const bool past_low =
+          vec_r_[worst] < lo_box && lo_box == -weight && vec_r_[worst] > -2 * weight;
+      const bool past_high =
+          vec_r_[worst] > hi_box && hi_box == weight && vec_r_[worst] < 2 * weight;
+      if (pure_l1 && (past_low || past_high)) {
+        const Scalar lambda_s = past_high ? weight : -weight;
+        Scalar column[MaxActive];
+        chol_.productColumn(worst, column);
+        for (int i = 0; i < chol_.size(); ++i) start_value[i] -= lambda_s * column[i];
+        removeFromWorkingSet(
+            worst, past_high ? RowStatus::kSaturatedUpper : RowStatus::kSaturatedLower, lambda_s);
+        z_exact_ = false;  // z_ (if a pass made it) is z(lambda_0) without this multiplier
+      } else {
+        removeFromWorkingSet(worst, RowStatus::kInactive, Scalar(0));
+      }
       for (int i = worst; i < chol_.size(); ++i) start_value[i] = start_value[i + 1];
     }
     for (int i = 0; i < chol_.size(); ++i) lambda_[working_[i]] = vec_r_[i];
