@@ -215,6 +215,13 @@ class DualActiveSetSolver {
   void learnFrontLeads();
   void extendHeldFronts();
   static bool isHeld(RowStatus st) { return st == RowStatus::kUpper || st == RowStatus::kLower; }
+  /// The first stage (1..N) at which component j's row is held, 0 if none.
+  int firstHeldStage(int j) const {
+    for (int k = 1; k <= N; ++k) {
+      if (isHeld(status_[stateRow(k, j)])) return k;
+    }
+    return 0;
+  }
   static int stateRow(int stage, int component) {
     return kInputRows + (stage - 1) * NXB + component;
   }
@@ -309,7 +316,6 @@ class DualActiveSetSolver {
   static constexpr std::uint8_t kEqualityBit = 8;
   bool have_previous_ = false;
   bool prefer_unshifted_ = false;  // the last solve was predicted better without the shift
-  bool guess_shifted_ = false;     // the last shiftWarmStart shifted (and extended) the statuses
   // Per bounded state component: how many stages the front of its first held block ran ahead
   // of the shifted guess in the last solve (0: it moved with time); the next shift extends the
   // front by as much (DESIGN.md, "Warm start").
@@ -750,7 +756,6 @@ template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::shiftWarmStart() {
   have_previous_ = true;
   const bool shift = !prefer_unshifted_;  // see DESIGN.md, "Warm start"
-  guess_shifted_ = shift;
   shiftRowBlock(0, kInputRows, NU, shift);
   shiftRowBlock(kInputRows, kRows - kInputRows, NXB, shift);
   if (shift) extendHeldFronts();
@@ -760,20 +765,17 @@ template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::extendHeldFronts() {
   for (int j = 0; j < NXB; ++j) {
     const int lead = front_lead_[j];
-    if (lead <= 0) continue;
-    for (int k = 1; k <= N; ++k) {
-      const int row = stateRow(k, j);
-      if (!isHeld(status_[row])) continue;
-      // The first held block of the component: held on `lead` stages before its front too, at
-      // the same bound (and with the equality bit of the row whose status they take).
-      for (int e = k - 1; e >= 1 && e >= k - lead; --e) {
-        const int ext = stateRow(e, j);
-        if (status_[ext] != RowStatus::kInactive) break;
-        status_[ext] = status_[row];
-        row_memory_[ext] = static_cast<std::uint8_t>((row_memory_[ext] & ~kEqualityBit) |
-                                                     (row_memory_[row] & kEqualityBit));
-      }
-      break;
+    const int k = lead > 0 ? firstHeldStage(j) : 0;
+    if (k == 0) continue;
+    // The first held block of the component: held on `lead` stages before its front too, at the
+    // same bound (and with the equality bit of the row whose status they take).
+    const int row = stateRow(k, j);
+    for (int e = k - 1; e >= 1 && e >= k - lead; --e) {
+      const int ext = stateRow(e, j);
+      if (status_[ext] != RowStatus::kInactive) break;
+      status_[ext] = status_[row];
+      row_memory_[ext] = static_cast<std::uint8_t>((row_memory_[ext] & ~kEqualityBit) |
+                                                   (row_memory_[row] & kEqualityBit));
     }
   }
 }
@@ -784,16 +786,14 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::learnFrontLeads() {
   // stage k + 1's status) and where the answer has it. A block that grows toward the present
   // (a bank that must start earlier with every step of a turn, a wall reached sooner) runs
   // ahead of the shift by about the same lead the next period.
+  for (int j = 0; j < NXB; ++j) front_lead_[j] = 0;
+  if (prefer_unshifted_) return;  // the next guess is not shifted: nothing to extend
   for (int j = 0; j < NXB; ++j) {
-    front_lead_[j] = 0;
-    if (prefer_unshifted_) continue;  // the next guess is not shifted: nothing to extend
-    int guessed = 0, now = 0;
+    int guessed = 0;
     for (int k = 1; k < N && guessed == 0; ++k) {
       if (isHeld(previousStatus(stateRow(k + 1, j)))) guessed = k;
     }
-    for (int k = 1; k <= N && now == 0; ++k) {
-      if (isHeld(status_[stateRow(k, j)])) now = k;
-    }
+    const int now = firstHeldStage(j);
     if (guessed == 0 || now == 0 || now >= guessed) continue;
     // Only a block grown in one piece, at the guessed front's bound.
     const RowStatus side = previousStatus(stateRow(guessed + 1, j));
@@ -822,11 +822,11 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::learnShiftPreferenc
   // status NU or NXB rows on, except on the last stage, which kept its own).
   // The last stage's rows are the same in both guesses, so only the others are compared.
   int wrong_shifted = 0, wrong_unshifted = 0;
-  // When the guess was the shifted one, it is what the solve started from: the extended fronts
-  // count with it.
+  // When the guess was the shifted one (prefer_unshifted_ is still the choice that made it), it
+  // is what the solve started from: the extended fronts count with it.
   auto count = [&](int row, int next_row) {
     wrong_unshifted += previousStatus(row) != status_[row] ? 1 : 0;
-    const RowStatus shifted = guess_shifted_ ? startStatus(row) : previousStatus(next_row);
+    const RowStatus shifted = prefer_unshifted_ ? previousStatus(next_row) : startStatus(row);
     wrong_shifted += shifted != status_[row] ? 1 : 0;
   };
   constexpr int kLastInputStage = kInputRows - NU, kLastStateStage = kRows - NXB;
