@@ -6,6 +6,66 @@
 
 namespace airtube::testing {
 namespace {
+// G by rows, its nonzeros only. The condensed problems are mostly zeros (a state row depends on
+// the inputs before its stage, a slack appears in three rows), so the products with G below,
+// the reduced matrix above all, run on the nonzeros: the same sums, a tenth of the work.
+struct SparseRows {
+  std::vector<Eigen::Index> start;  // row i's entries: [start[i], start[i + 1])
+  std::vector<Eigen::Index> column;
+  std::vector<double> value;
+
+  explicit SparseRows(const Eigen::MatrixXd& g) {
+    start.reserve(static_cast<std::size_t>(g.rows()) + 1);
+    for (Eigen::Index i = 0; i < g.rows(); ++i) {
+      start.push_back(static_cast<Eigen::Index>(column.size()));
+      for (Eigen::Index j = 0; j < g.cols(); ++j) {
+        if (g(i, j) == 0.0) continue;
+        column.push_back(j);
+        value.push_back(g(i, j));
+      }
+    }
+    start.push_back(static_cast<Eigen::Index>(column.size()));
+  }
+  Eigen::Index rows() const { return static_cast<Eigen::Index>(start.size()) - 1; }
+  std::size_t begin(Eigen::Index i) const {
+    return static_cast<std::size_t>(start[static_cast<std::size_t>(i)]);
+  }
+  std::size_t end(Eigen::Index i) const {
+    return static_cast<std::size_t>(start[static_cast<std::size_t>(i) + 1]);
+  }
+
+  /// G v
+  Eigen::VectorXd times(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd out(rows());
+    for (Eigen::Index i = 0; i < rows(); ++i) {
+      double sum = 0.0;
+      for (std::size_t e = begin(i); e < end(i); ++e) sum += value[e] * v(column[e]);
+      out(i) = sum;
+    }
+    return out;
+  }
+  /// G' v, of length n
+  Eigen::VectorXd transposeTimes(const Eigen::VectorXd& v, Eigen::Index n) const {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 0; i < rows(); ++i) {
+      for (std::size_t e = begin(i); e < end(i); ++e) out(column[e]) += value[e] * v(i);
+    }
+    return out;
+  }
+  /// k += G' diag(d) G, the lower half only (what LDLT reads)
+  void addWeightedGramLower(const Eigen::VectorXd& d, Eigen::MatrixXd& k) const {
+    for (Eigen::Index i = 0; i < rows(); ++i) {
+      for (std::size_t a = begin(i); a < end(i); ++a) {
+        const double da = d(i) * value[a];
+        for (std::size_t b = begin(i); b < end(i); ++b) {
+          if (column[b] > column[a]) break;  // columns ascend: the rest is above the diagonal
+          k(column[a], column[b]) += da * value[b];
+        }
+      }
+    }
+  }
+};
+
 // Largest step in (0, 1] keeping v + a dv > 0.
 double maxStep(const Eigen::VectorXd& v, const Eigen::VectorXd& dv) {
   double a = 1.0;
@@ -21,13 +81,14 @@ DenseQpResult solveDenseQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& f,
                            int max_iterations) {
   const Eigen::Index n = f.size(), m = hvec.size();
   DenseQpResult out;
+  const SparseRows gs(g);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd s = (hvec - g * w).cwiseMax(1.0);  // slack of G w + s = h
-  Eigen::VectorXd z = Eigen::VectorXd::Ones(m);      // multipliers
+  Eigen::VectorXd s = hvec.cwiseMax(1.0);        // slack of G w + s = h (w = 0)
+  Eigen::VectorXd z = Eigen::VectorXd::Ones(m);  // multipliers
   const double scale = 1.0 + std::max(f.cwiseAbs().maxCoeff(), hvec.cwiseAbs().maxCoeff());
   for (int it = 0; it < max_iterations; ++it) {
-    const Eigen::VectorXd r_dual = h * w + f + g.transpose() * z;
-    const Eigen::VectorXd r_prim = g * w + s - hvec;
+    const Eigen::VectorXd r_dual = h * w + f + gs.transposeTimes(z, n);
+    const Eigen::VectorXd r_prim = gs.times(w) + s - hvec;
     const double mu = s.dot(z) / static_cast<double>(m);
     out.iterations = it;
     // The reduced system's rounding floors the dual residual near 1e-8 once mu is tiny, and
@@ -38,15 +99,16 @@ DenseQpResult solveDenseQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& f,
     }
     // Reduced system: (H + G' diag(z/s) G) dw = rhs.
     const Eigen::VectorXd d = z.cwiseQuotient(s);
-    const Eigen::MatrixXd k = h + g.transpose() * d.asDiagonal() * g;
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(k);
+    Eigen::MatrixXd k = h;
+    gs.addWeightedGramLower(d, k);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(k);  // (reads the lower half)
     auto direction = [&](const Eigen::VectorXd& r_comp, Eigen::VectorXd& dw, Eigen::VectorXd& ds,
                          Eigen::VectorXd& dz) {
       // Newton on: H dw + G'dz = -r_dual; G dw + ds = -r_prim; Z ds + S dz = -r_comp.
       const Eigen::VectorXd rhs =
-          -r_dual + g.transpose() * ((r_comp - z.cwiseProduct(r_prim)).cwiseQuotient(s));
+          -r_dual + gs.transposeTimes((r_comp - z.cwiseProduct(r_prim)).cwiseQuotient(s), n);
       dw = ldlt.solve(rhs);
-      ds = -r_prim - g * dw;
+      ds = -r_prim - gs.times(dw);
       dz = (-r_comp - z.cwiseProduct(ds)).cwiseQuotient(s);
     };
     Eigen::VectorXd dw, ds, dz;

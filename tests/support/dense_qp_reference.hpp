@@ -4,7 +4,8 @@
 /// interior-point method (Mehrotra predictor-corrector) for
 ///   min 1/2 w'H w + f'w   s.t.   G w <= h,
 /// with H positive semidefinite. Written from the textbook method, sharing nothing with the
-/// firmware's active-set solver.
+/// firmware's active-set solver. (G is dense in the interface; its products inside run on its
+/// nonzeros.)
 
 #include <Eigen/Dense>
 
