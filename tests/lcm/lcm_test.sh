@@ -119,17 +119,26 @@ PY
     # The bay route three times: on an idle machine, then with both cores saturated by
     # stress-ng for the whole flight, with the record written in the simulator and by the
     # separate airtube-recorder. Not a step may be missing, and the loaded reports must be the
-    # idle one's in every field the wall clock does not measure.
+    # idle one's in every field the wall clock does not measure. The two loaded flights fly at
+    # once, each on a port of its own (so neither reads the other's traffic): each is loaded
+    # by the other as well as by stress-ng, and the load runs half as long as one after the other.
     command -v stress-ng >/dev/null || fail "stress-ng not installed (tools/setup installs it)"
     bay="$src/tools/routes/bay_area.toml"
     fly --route "$bay" --out "$work/idle"
     stress-ng --cpu 2 --timeout 600s >"$work/stress.log" 2>&1 &
     load=$!
+    trap 'kill "$load" 2>/dev/null || true' EXIT  # (a failed run must not leave the load behind)
     sleep 0.5
-    fly --route "$bay" --out "$work/loaded"
-    fly --route "$bay" --out "$work/loaded-process" --recorder-process
+    fly --route "$bay" --out "$work/loaded" --prefix "${prefix}SIM_RECORD_" \
+      --lcm-url "udpm://239.255.76.67:7681?ttl=0" >"$work/loaded.out" 2>&1 &
+    loaded=$!
+    fly --route "$bay" --out "$work/loaded-process" --prefix "${prefix}RECORDER_" \
+      --lcm-url "udpm://239.255.76.67:7682?ttl=0" --recorder-process >"$work/loaded-process.out" 2>&1 ||
+      fail "the flight with the recorder process: $(cat "$work/loaded-process.out")"
+    wait "$loaded" || fail "the flight with the record in the simulator: $(cat "$work/loaded.out")"
     kill "$load" 2>/dev/null || true
     wait "$load" 2>/dev/null || true
+    cat "$work/loaded.out" "$work/loaded-process.out"
     for run in idle loaded loaded-process; do
       [[ $(report "$work/$run" "['completed']") == True ]] || fail "$run: not completed"
       [[ $(report "$work/$run" "['loop_timing']['log_missing_steps']") == 0 ]] ||
