@@ -14,7 +14,18 @@ key="$work/link.key"
 # Unpaced: the flight record is part of the lockstep (a step ends only once the record holds
 # it), so it keeps every message at any speed and any load.
 prefix="AIRTUBE_TEST_${mode^^}_"
-fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" --prefix "$prefix" --no-plots \
+# ... and its own UDP port, so that the flights that run side by side do not each read (and
+# drop) the other's traffic. (lcm:loaded's two concurrent flights use 7681 and 7682, and the
+# fleet's vehicles 7671 on.)
+modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_restart
+       realtime_failsafe realtime_esc_cut startup_timeout insecure loaded pil pil_stale
+       pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring)
+port_index=0
+for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
+[[ $port_index -lt ${#modes[@]} ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
+url="udpm://239.255.76.67:$((7700 + port_index))?ttl=0"
+lcm=(--lcm-url "$url" --prefix "$prefix")
+fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
           --quiet --sim-timeout 300 --key-file "$key" "$@"; }
 report() { python3 -c "import json,sys; r=json.load(open('$1/report.json')); print(r$2)"; }
 fail() { echo "FAILED: $*" >&2; exit 1; }
@@ -46,7 +57,7 @@ case "$mode" in
     # captured signed messages), unsigned, signed with its own key and, as an insider with the
     # vehicle key, from the wrong sender. Every receiver drops and counts them; nothing they say
     # is acted on, and the flight completes in its tube.
-    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --after 300 --every 60 --key-file "$key" \
+    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --after 300 --every 60 --key-file "$key" \
       2>"$work/forge.log" &
     forge=$!
     fly --out "$work/run"
@@ -187,7 +198,7 @@ PY
     [[ ${retries:-0} -gt 0 ]] || fail "the simulator never retried"
     ;;
   garbage)
-    "$bin/hil/airtube-lcm-noise" --prefix "$prefix" --duration 8 --rate 100 \
+    "$bin/hil/airtube-lcm-noise" "${lcm[@]}" --duration 8 --rate 100 \
       2>"$work/noise.log" &
     noise=$!
     fly --out "$work/run"
@@ -206,7 +217,7 @@ PY
     sleep 2.5
     pkill -f "airtube-hil --lcm-url .* --prefix $prefix" || fail "no bridge to kill"
     sleep 0.5
-    "$bin/hil/airtube-hil" --prefix "$prefix" --latency-ms 4 --key-file "$key" >"$work/hil2.log" 2>&1 &
+    "$bin/hil/airtube-hil" "${lcm[@]}" --latency-ms 4 --key-file "$key" >"$work/hil2.log" 2>&1 &
     wait "$flight" || true  # the first bridge's exit is reported as a failure: it was killed
     wait || true
     clean_flight "$work/run"
@@ -241,7 +252,7 @@ PY
     # With forged states on LCM (dropped by the bridge) and forged route and state frames on the
     # serial link (unsigned, another key, the wrong sender, a replay) once a second from 2 s:
     # the image drops every one, and the trajectory is still the host's to the last bit.
-    "$bin/hil/airtube-lcm-forge" --prefix "$prefix" --kinds state-ahead,state-position,replay \
+    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead,state-position,replay \
       --after 300 --every 100 --key-file "$key" 2>"$work/forge.log" &
     forge=$!
     start_s=$(date +%s.%N)
@@ -346,7 +357,7 @@ PY
   sim_restart)
     # The simulator dies mid-flight and a new one starts: the flight computer and the bridge see
     # its new boot id, reset, and the flight is flown again from the start to the landing.
-    common=(--prefix "$prefix" --key-file "$key")
+    common=("${lcm[@]}" --key-file "$key")
     "$bin/hil/airtube-hil" "${common[@]}" --latency-ms 2 --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
     "$bin/hil/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
@@ -420,17 +431,17 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # simulator dies mid-flight and a new one starts; the image sees the new run id in the
     # states and flies again from the start to the landing.
     start_m7_on_uart
-    "$bin/hil/airtube-hil" --prefix "$prefix" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
+    "$bin/hil/airtube-hil" "${lcm[@]}" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
       --route "$route" --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
     sleep 1
-    "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
+    "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
       --max-rate 100 >"$work/sim1.log" 2>&1 &
     sim=$!
     sleep 5
     kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
     wait "$sim" 2>/dev/null || true
-    timeout 200 "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
+    timeout 200 "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
       >"$work/sim2.log" 2>&1 || fail "the second simulator failed: $(cat "$work/sim2.log" "$work/hil.log")"
     hil_rc=0; wait "$hil" || hil_rc=$?
     kill "$qemu" 2>/dev/null || true
@@ -499,7 +510,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     ;;
   insecure)
     # An explicit unsigned run: every program says so at start, and the report says so.
-    "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" --prefix "$prefix" --no-plots \
+    "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
       --sim-timeout 300 --insecure --out "$work/run" >"$work/fly.out" 2>&1 ||
       fail "the insecure flight failed: $(cat "$work/fly.out")"
     clean_flight "$work/run"
@@ -513,7 +524,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     ;;
   startup_timeout)
     rc=0
-    "$bin/sim/airtube-sim" --prefix "$prefix" --key-file "$key" --start-timeout 1 2>"$work/err" || rc=$?
+    "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --start-timeout 1 2>"$work/err" || rc=$?
     [[ $rc -eq 3 ]] || fail "expected exit 3, got $rc"
     grep -q "no heartbeat within 1 s from airtube-fc airtube-hil" "$work/err" ||
       fail "message: $(cat "$work/err")"
