@@ -11,7 +11,7 @@ namespace airtube::sim {
 
 /// Settings of the integrator.
 struct PlantConfig {
-  double substep_s = 1e-3;  ///< RK4 step; a control period is split into whole sub-steps
+  double substep_s = 2e-3;  ///< RK4 step; a control period is split into whole sub-steps
   bool ground_contact = true;
 };
 
