@@ -27,7 +27,34 @@ url="udpm://239.255.76.67:$((7700 + port_index))?ttl=0"
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
           --quiet --sim-timeout 300 --key-file "$key" "$@"; }
-report() { python3 -c "import json,sys; r=json.load(open('$1/report.json')); print(r$2)"; }
+# report DIR EXPR: print(r EXPR) of DIR/report.json, e.g. report "$work/run" "['steps']". Python
+# starts in about 0.1 s here, and a test reads a dozen fields: the first call writes every
+# field's printed value beside the report (report.fields: EXPR, a tab, the value), the others
+# read that line. (An expression not in it, or a report newer than it, goes to Python again.)
+report() {
+  local fields="$1/report.fields"
+  if [[ ! -s $fields || $fields -ot $1/report.json ]]; then
+    python3 - "$1/report.json" >"$fields" <<'PY'
+import json, sys
+def walk(path, value):
+    text = str(value)
+    if "\t" not in path and "\n" not in text:
+        print(f"{path}\t{text}")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            walk(f"{path}[{k!r}]", v)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            walk(f"{path}[{i}]", v)
+walk("", json.load(open(sys.argv[1])))
+PY
+  fi
+  # (awk -v would read backslashes in the expression as escapes: it gets it from the environment)
+  if ! EXPR=$2 awk -F'\t' '$1 == ENVIRON["EXPR"] { sub(/^[^\t]*\t/, ""); print; found = 1; exit }
+                          END { exit !found }' "$fields"; then
+    python3 -c "import json,sys; r=json.load(open('$1/report.json')); print(r$2)"
+  fi
+}
 fail() { echo "FAILED: $*" >&2; exit 1; }
 clean_flight() {  # completed, no violation, no fallback
   [[ $(report "$1" "['completed']") == True ]] || fail "$1: not completed"
