@@ -39,6 +39,13 @@ add_library(airtube_firmware STATIC
   src/control/mpc_controller_checks.cpp
   src/control/progress_economics.cpp
 )
+# Under clang (the sanitizer build) the precompiled Eigen core pays here too: from scratch, four
+# builds each way back to back, 92 -> 82 CPU-s for the library (the VM's spread is +-6). GCC
+# builds its heavy files slower from the header (see airtube_precompiled_headers). Adding the
+# controller's headers to it gained nothing more.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  airtube_precompiled_headers(airtube_firmware)
+endif()
 target_include_directories(airtube_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)
 airtube_strict_warnings(airtube_firmware)
