@@ -456,7 +456,10 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
   pil_sim_restart)
     # Processor in the loop over the emulated UART (the byte-at-a-time link a board has): the
     # simulator dies mid-flight and a new one starts; the image sees the new run id in the
-    # states and flies again from the start to the landing.
+    # states and flies again from the start to the landing. On the 1.2 km hop (930 steps; the
+    # short route's 1,594 took 7 s more of the UART, which moves a byte per emulator round trip,
+    # and the restart is the same): the first simulator dies in its cruise.
+    route="$src/tools/routes/hop_test.toml"
     start_m7_on_uart
     "$bin/hil/airtube-hil" "${lcm[@]}" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
       --route "$route" --idle-timeout 60 >"$work/hil.log" 2>&1 &
@@ -476,7 +479,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     [[ $hil_rc -eq 0 ]] || fail "hil $hil_rc: $(cat "$work/hil.log")"
     grep -q "the simulator restarted; ESCs reset" "$work/hil.log" || fail "$(cat "$work/hil.log")"
     steps=$(sed -n 's/^airtube-sim: \([0-9]*\) steps.*/\1/p' "$work/sim2.log")
-    [[ ${steps:-0} -gt 1400 ]] || fail "the second flight was not flown: $(cat "$work/sim2.log" "$work/hil.log")"
+    [[ ${steps:-0} -ge 900 ]] || fail "the second flight was not flown: $(cat "$work/sim2.log" "$work/hil.log")"
     grep -q "landed" "$work/sim2.log" "$work/hil.log" || true
     ;;
   pil_tty)
