@@ -489,8 +489,10 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # 1 s (socat killed: the pty disappears) and plugged back (a new socat: a new pty at the
     # same path). The bridge reopens it, the image's own clock has kept the vehicle in its
     # failsafe ladder meanwhile, and with the gap under the core's 2 s resume limit the route
-    # is flown on to the landing, in the tube.
+    # is flown on to the landing, in the tube. (On the 1.2 km hop, as pil_sim_restart: the
+    # short route's 660 more steps cost 7 s of the UART and show nothing more.)
     command -v socat >/dev/null || fail "socat not installed (tools/setup installs it)"
+    route="$src/tools/routes/hop_test.toml"
     start_m7_on_uart
     tty="$work/ttyFC"
     plug() {  # the cable: a pty at $tty joined to the image's UART
