@@ -110,3 +110,15 @@ if(AIRTUBE_HAVE_JAVA_TYPES AND NOT AIRTUBE_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spy_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(tools:spy_decodes_channels PROPERTIES TIMEOUT 120)
 endif()
+
+# The long tests of this folder start before the short ones (see airtube_add_test's COST):
+# defined last, without a cost a clean clone's ctest starts them last, and the run ends on them
+# (the Slurm campaign waits 30 s on its scheduler; under the sanitizers each flight here takes
+# 1-3 s).
+foreach(test tools:campaign_slurm tools:campaign_parallel tools:spy_decodes_channels
+             tools:wind_campaign_two_legs tools:wind_campaign_spread tools:fly_writes_run_folder
+             tools:fly_stale_gap_lands tools:model_compare_writes_csv tools:bench_writes_json)
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST 10)
+  endif()
+endforeach()
