@@ -165,7 +165,8 @@ PY
     fly --route "$bay" --out "$work/idle"
     stress-ng --cpu 2 --timeout 600s >"$work/stress.log" 2>&1 &
     load=$!
-    trap 'kill "$load" 2>/dev/null || true' EXIT  # (a failed run must not leave the load behind)
+    # A failed run must not leave the load (or the other flight) behind.
+    trap 'kill "$load" ${loaded:-} 2>/dev/null || true' EXIT
     sleep 0.5
     fly --route "$bay" --out "$work/loaded" --prefix "${prefix}SIM_RECORD_" \
       --lcm-url "udpm://239.255.76.67:7681?ttl=0" >"$work/loaded.out" 2>&1 &
