@@ -1,5 +1,6 @@
-// The structured products of the Riccati pass against dense ones: A through its nonzero list
-// (FixedSparse), B without its zero rows (RowCompactMatrix), on vectors and on blocks of columns.
+// The structured products of the Riccati pass against dense ones: A through its diagonal and
+// gathered off-diagonals (FixedSparse), B without its zero rows (RowCompactMatrix), on vectors and
+// on blocks of columns.
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -70,23 +71,54 @@ TEST_CASE("B without its zero rows: a zero matrix keeps nothing and adds nothing
   CHECK(g == Eigen::Vector4d(1, 2, 3, 4));
 }
 
-TEST_CASE("A through its nonzero list: the products equal the dense ones") {
-  // A = I + Ts Ac with the quadcopter's 8 off-diagonal couplings.
+TEST_CASE("A through its gathered off-diagonals: the products equal the dense ones") {
+  // A = I + Ts Ac with the quadcopter's 8 off-diagonal couplings (one a row, one a column), and a
+  // matrix with two in some rows and columns.
   Eigen::Matrix<double, 12, 12> a = Eigen::Matrix<double, 12, 12>::Identity();
   const int couplings[8][2] = {{0, 3}, {1, 4}, {2, 5}, {3, 7}, {4, 6}, {6, 9}, {7, 10}, {8, 11}};
   for (int n = 0; n < 8; ++n) a(couplings[n][0], couplings[n][1]) = 0.1 * (n + 1) - 0.45;
-  FixedSparse<double, 12, 12> sparse;
-  REQUIRE(sparse.assign(a));
-  CHECK(sparse.nonzeros() == 8);
-  const Eigen::Matrix<double, 12, 1> v = Eigen::Matrix<double, 12, 1>::Random();
-  Eigen::Matrix<double, 12, 1> out;
-  sparse.multiply(v, out);
-  CHECK((out - a * v).cwiseAbs().maxCoeff() < 1e-14);
-  Eigen::Matrix<double, 12, 1> acc = Eigen::Matrix<double, 12, 1>::Random();
-  const Eigen::Matrix<double, 12, 1> acc_dense = acc + a.transpose() * v;
-  sparse.addTransposeMultiply(v, acc);
-  CHECK((acc - acc_dense).cwiseAbs().maxCoeff() < 1e-14);
-  // More nonzeros than its capacity (a third of the entries): refused, and holds nothing.
+  Eigen::Matrix<double, 12, 12> two = a;
+  two(0, 7) = 0.25;   // row 0 and column 7 now hold two each
+  two(11, 2) = -1.5;  // below the diagonal too
+  two(5, 5) = 0.0;    // a zero on the diagonal
+  const int expected[] = {8, 10};
+  int c = 0;
+  for (const auto& m : {a, two}) {
+    FixedSparse<double, 12> sparse;
+    REQUIRE(sparse.assign(m));
+    CHECK(sparse.nonzeros() == expected[c++]);
+    const Eigen::Matrix<double, 12, 1> v = Eigen::Matrix<double, 12, 1>::Random();
+    Eigen::Matrix<double, 12, 1> out;
+    sparse.multiply(v, out);
+    CHECK((out - m * v).cwiseAbs().maxCoeff() < 1e-14);
+    Eigen::Matrix<double, 12, 1> acc = Eigen::Matrix<double, 12, 1>::Random();
+    const Eigen::Matrix<double, 12, 1> acc_dense = acc + m.transpose() * v;
+    sparse.addTransposeMultiply(v, acc);
+    CHECK((acc - acc_dense).cwiseAbs().maxCoeff() < 1e-14);
+    // Blocks of three columns (the batched responses of the warm start).
+    const Eigen::Matrix<double, 12, 3> vb = Eigen::Matrix<double, 12, 3>::Random();
+    Eigen::Matrix<double, 12, 3> outb;
+    sparse.multiply(vb, outb);
+    CHECK((outb - m * vb).cwiseAbs().maxCoeff() < 1e-14);
+    Eigen::Matrix<double, 12, 3> accb = Eigen::Matrix<double, 12, 3>::Random();
+    const Eigen::Matrix<double, 12, 3> accb_dense = accb + m.transpose() * vb;
+    sparse.addTransposeMultiply(vb, accb);
+    CHECK((accb - accb_dense).cwiseAbs().maxCoeff() < 1e-14);
+  }
+}
+
+TEST_CASE("A through its gathered off-diagonals: more than two in a row or a column is refused") {
+  FixedSparse<double, 12> sparse;
+  Eigen::Matrix<double, 12, 12> row3 = Eigen::Matrix<double, 12, 12>::Identity();
+  row3(4, 0) = row3(4, 1) = row3(4, 2) = 1.0;  // three in row 4, one in each column
+  CHECK_FALSE(sparse.assign(row3));
+  CHECK(sparse.nonzeros() == 0);  // holds nothing
+  Eigen::Matrix<double, 12, 12> column3 = Eigen::Matrix<double, 12, 12>::Identity();
+  column3(0, 9) = column3(1, 9) = column3(2, 9) = 1.0;  // three in column 9
+  CHECK_FALSE(sparse.assign(column3));
   CHECK_FALSE(sparse.assign(Eigen::Matrix<double, 12, 12>::Ones()));
-  CHECK(sparse.nonzeros() == 0);
+  // A refused matrix leaves a product of zeros, not the last matrix's.
+  Eigen::Matrix<double, 12, 1> out;
+  sparse.multiply(Eigen::Matrix<double, 12, 1>::Ones().eval(), out);
+  CHECK(out.isZero(0.0));
 }

@@ -818,6 +818,19 @@ template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::learnShiftPreference() {
   if (!have_previous_) return;
   have_previous_ = false;
+  // The usual cruise step: nothing held before, in the guess or now. Both guesses were then
+  // right everywhere (the shift is kept) and no block has a front to extrapolate: the counts
+  // below would find exactly that. One OR over the bytes instead.
+  std::uint8_t any = 0;
+  for (int row = 0; row < kRows; ++row) {
+    any |= static_cast<std::uint8_t>(row_memory_[row] & 0x77) |
+           static_cast<std::uint8_t>(status_[row]);
+  }
+  if (any == 0) {
+    prefer_unshifted_ = false;
+    for (int j = 0; j < NXB; ++j) front_lead_[j] = 0;
+    return;
+  }
   // How many rows each guess got wrong (flat loops: the shifted guess of a row is the previous
   // status NU or NXB rows on, except on the last stage, which kept its own).
   // The last stage's rows are the same in both guesses, so only the others are compared.
@@ -1267,11 +1280,20 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::computeKkt(
   // Primal feasibility from the scan of this z; the rest only where a multiplier is (few rows).
   kkt.primal = scanned.hard > 0 ? scanned.hard : Scalar(0);
   const Scalar soft_violation = scanned.soft > 0 ? scanned.soft : Scalar(0);
-  for (int row = 0; row < kRows; ++row) {
-    const Scalar lam = lambda_[row];
-    if (lam == Scalar(0)) continue;
-    const Scalar v = value(qp, z_, row);
-    account_multiplier(row, lam, v - upper(qp, row), lower(qp, row) - v, softWeight(qp, row));
+  // Rows are tested a block at a time (one vectorised comparison for the block): nearly all
+  // multipliers are zero, and a branch a row was a tenth of the report's time in cruise.
+  constexpr int kBlock = 8;
+  for (int first = 0; first < kRows; first += kBlock) {
+    const int end = first + kBlock < kRows ? first + kBlock : kRows;
+    bool any = false;
+    for (int row = first; row < end; ++row) any |= lambda_[row] != Scalar(0);
+    if (!any) continue;
+    for (int row = first; row < end; ++row) {
+      const Scalar lam = lambda_[row];
+      if (lam == Scalar(0)) continue;
+      const Scalar v = value(qp, z_, row);
+      account_multiplier(row, lam, v - upper(qp, row), lower(qp, row) - v, softWeight(qp, row));
+    }
   }
   // Stationarity in u with the costates of the dynamics, computed backwards:
   //   pi_N = P x_N + q_N + lam_N,  pi_k = Q x_k + S'u_k + q_k + A'pi_{k+1} + lam_k,

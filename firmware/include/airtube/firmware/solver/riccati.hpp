@@ -32,10 +32,11 @@ class RiccatiFactorization {
   template <int NXB>
   bool factor(const OcpQp<Scalar, NX, NU, N, NXB>& qp) {
     a_ = qp.a;
-    // A's list pays off when at most a quarter of its entries are nonzero: each listed entry
-    // costs two index loads and a scalar update, a dense product is vectorised (the quadcopter's
-    // A: 8 off-diagonal entries of 132). B is kept by its nonzero rows, which costs nothing when
-    // it has none to leave out.
+    // A's gathered form pays off when its rows and columns hold at most two off-diagonal
+    // entries each and at most a quarter of its entries are nonzero: each gathered entry costs
+    // an index load, a dense product is vectorised (the quadcopter's A: 8 off-diagonal entries
+    // of 132, one a row). B is kept by its nonzero rows, which costs nothing when it has none to
+    // leave out.
     use_sparse_a_ = a_sparse_.assign(qp.a) && 4 * a_sparse_.nonzeros() <= NX * NX;
     b_rows_.assign(qp.b);
     const auto& b = qp.b;
@@ -342,10 +343,10 @@ class RiccatiFactorization {
   }
 
   MatX a_;
-  FixedSparse<Scalar, NX, NX> a_sparse_;
+  FixedSparse<Scalar, NX> a_sparse_;
   bool use_sparse_a_ = false;
   RowCompactMatrix<Scalar, NX, NU> b_rows_;  // B without its zero rows
-  FixedSparse<Scalar, NX, NX> q_sparse_;
+  FixedSparse<Scalar, NX> q_sparse_;
   bool q_fits_ = false;
   MatUX gain_[N];
   MatU re_inverse_[N];
