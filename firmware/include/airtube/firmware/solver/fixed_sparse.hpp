@@ -43,7 +43,12 @@ class FixedSparse {
       for (int j = 0; j < Size; ++j) {
         if (i == j || m(i, j) == Scalar(0)) continue;
         if (in_row[i] == MaxPerLine || in_column[j] == MaxPerLine) {
-          *this = FixedSparse();
+          // Holds nothing: the products are zero (reset in place, not by assigning a
+          // temporary: the object is half a kilobyte, on a flight computer's stack).
+          diagonal_.setZero();
+          row_width_ = 0;
+          column_width_ = 0;
+          count_ = 0;
           return false;
         }
         // (M v)(i) takes m(i, j) v(j); (M' v)(j) takes m(i, j) v(i).
