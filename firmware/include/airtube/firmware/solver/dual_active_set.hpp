@@ -521,9 +521,12 @@ void DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::factorWarmStart(
     factorization_.solveUnitBatch(unit, batch, d_store, [&](int k, const auto& u, const auto& x) {
       if (adjoint) {  // plain loops: the same order of every sum on every target
         for (int b = 0; b < batch; ++b) {
-          Scalar stage_sum = 0;
-          for (int i = 0; i < NU; ++i) stage_sum += u(i, b) * ru_(i, k);
-          for (int i = 0; i < NX; ++i) stage_sum += x(i, b) * qx_(i, k + 1);
+          // Four partial sums, combined pairwise: a chain of NU + NX dependent additions a
+          // stage and row was the sweep's critical path (the order is still fixed).
+          Scalar part[4] = {};
+          for (int i = 0; i < NU; ++i) part[i % 4] += u(i, b) * ru_(i, k);
+          for (int i = 0; i < NX; ++i) part[(NU + i) % 4] += x(i, b) * qx_(i, k + 1);
+          const Scalar stage_sum = (part[0] + part[1]) + (part[2] + part[3]);
           const Scalar total = adjoint_sum[b] + stage_sum;
           adjoint_carry[b] += std::abs(adjoint_sum[b]) >= std::abs(stage_sum)
                                   ? (adjoint_sum[b] - total) + stage_sum

@@ -22,6 +22,8 @@ class RiccatiFactorization {
   using MatX = Eigen::Matrix<Scalar, NX, NX>;
   using MatU = Eigen::Matrix<Scalar, NU, NU>;
   using MatUX = Eigen::Matrix<Scalar, NU, NX>;
+  /// K_k by rows (Eigen wants a single column stored by columns).
+  using GainMatrix = Eigen::Matrix<Scalar, NU, NX, NX == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
   using VecX = Eigen::Matrix<Scalar, NX, 1>;
   using VecU = Eigen::Matrix<Scalar, NU, 1>;
   using Traj = Trajectory<Scalar, NX, NU, N>;
@@ -208,7 +210,8 @@ class RiccatiFactorization {
     }
   }
 
-  const MatUX& gain(int k) const { return gain_[k]; }
+  /// K_k, stored by rows (see gain_).
+  const GainMatrix& gain(int k) const { return gain_[k]; }
 
   /// out += A' v, out += B' v, out = A v, out += B v (v a vector or a block of columns), through
   /// the nonzero lists when they are used; also for the KKT residuals.
@@ -348,7 +351,9 @@ class RiccatiFactorization {
   RowCompactMatrix<Scalar, NX, NU> b_rows_;  // B without its zero rows
   FixedSparse<Scalar, NX> q_sparse_;
   bool q_fits_ = false;
-  MatUX gain_[N];
+  // By rows: u = K x is then NU independent dot products (short addition trees) instead of a
+  // chain of NX column updates, and K'g a sum of NU columns.
+  GainMatrix gain_[N];
   MatU re_inverse_[N];
   Scalar packed_[N][kPacked];
 };
