@@ -204,6 +204,13 @@ class DualActiveSetSolver {
   /// the row removed and appended again with the new diagonal. O(|W|^2), no pass.
   void changeStretch(const Qp& qp, int position, RowStatus new_status);
   bool validate(const Qp& qp);
+  /// Every number of m is finite. x * 0 is 0 for every finite x and NaN for NaN and +-inf: one
+  /// sum checks a whole matrix (two operations a number, vectorised; allFinite() takes twice
+  /// that).
+  template <typename Derived>
+  static bool allFiniteQuick(const Eigen::MatrixBase<Derived>& m) {
+    return (m.array() * Scalar(0)).sum() == Scalar(0);
+  }
   /// shiftWarmStart on the rows first .. first + count - 1, stages of `stride` rows (inputs or
   /// bounded states): each row's stage takes the next stage's status when `shift`, the last
   /// stage keeps its own.
@@ -345,10 +352,8 @@ bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::setup(const Qp& qp)
 template <typename Scalar, int NX, int NU, int N, int NXB, int MaxActive>
 bool DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::validate(const Qp& qp) {
   any_directional_ = false;
-  // x * 0 is 0 for every finite x and NaN for NaN and +-inf: one sum checks a whole matrix
-  // (two operations a number, vectorised; allFinite() takes twice that).
-  auto finite = [](const auto& m) { return (m.array() * Scalar(0)).sum() == Scalar(0); };
-  if (!finite(qp.x0) || !finite(qp.c) || !finite(qp.q_linear) || !finite(qp.r_linear)) {
+  if (!allFiniteQuick(qp.x0) || !allFiniteQuick(qp.c) || !allFiniteQuick(qp.q_linear) ||
+      !allFiniteQuick(qp.r_linear)) {
     return false;
   }
   for (int j = 0; j < NXB; ++j) {
@@ -1218,7 +1223,7 @@ SolveStatus DualActiveSetSolver<Scalar, NX, NU, N, NXB, MaxActive>::finish(
     primalFromMultipliers(qp, z_);
     scanned = nullptr;  // z was recomputed: the last scan saw another one
   }
-  if (!z_.x.allFinite() || !z_.u.allFinite()) {
+  if (!allFiniteQuick(z_.x) || !allFiniteQuick(z_.u)) {
     info_.status = SolveStatus::kNumericalFailure;
     clearWarmStart();
     sanitizeOnFailure();
