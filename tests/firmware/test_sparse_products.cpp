@@ -24,6 +24,21 @@ MatB withRows(std::initializer_list<int> rows, unsigned seed) {
   return m;
 }
 
+/// M V and acc + M' V through the gathered form against the dense products, V with K columns.
+template <int K>
+void checkAgainstDense(const FixedSparse<double, 12>& sparse,
+                       const Eigen::Matrix<double, 12, 12>& m) {
+  using Block = Eigen::Matrix<double, 12, K>;
+  const Block v = Block::Random();
+  Block out;
+  sparse.multiply(v, out);
+  CHECK((out - m * v).cwiseAbs().maxCoeff() < 1e-14);
+  Block acc = Block::Random();
+  const Block acc_dense = acc + m.transpose() * v;
+  sparse.addTransposeMultiply(v, acc);
+  CHECK((acc - acc_dense).cwiseAbs().maxCoeff() < 1e-14);
+}
+
 }  // namespace
 
 TEST_CASE("B without its zero rows: the products equal the dense ones") {
@@ -87,23 +102,8 @@ TEST_CASE("A through its gathered off-diagonals: the products equal the dense on
     FixedSparse<double, 12> sparse;
     REQUIRE(sparse.assign(m));
     CHECK(sparse.nonzeros() == expected[c++]);
-    const Eigen::Matrix<double, 12, 1> v = Eigen::Matrix<double, 12, 1>::Random();
-    Eigen::Matrix<double, 12, 1> out;
-    sparse.multiply(v, out);
-    CHECK((out - m * v).cwiseAbs().maxCoeff() < 1e-14);
-    Eigen::Matrix<double, 12, 1> acc = Eigen::Matrix<double, 12, 1>::Random();
-    const Eigen::Matrix<double, 12, 1> acc_dense = acc + m.transpose() * v;
-    sparse.addTransposeMultiply(v, acc);
-    CHECK((acc - acc_dense).cwiseAbs().maxCoeff() < 1e-14);
-    // Blocks of three columns (the batched responses of the warm start).
-    const Eigen::Matrix<double, 12, 3> vb = Eigen::Matrix<double, 12, 3>::Random();
-    Eigen::Matrix<double, 12, 3> outb;
-    sparse.multiply(vb, outb);
-    CHECK((outb - m * vb).cwiseAbs().maxCoeff() < 1e-14);
-    Eigen::Matrix<double, 12, 3> accb = Eigen::Matrix<double, 12, 3>::Random();
-    const Eigen::Matrix<double, 12, 3> accb_dense = accb + m.transpose() * vb;
-    sparse.addTransposeMultiply(vb, accb);
-    CHECK((accb - accb_dense).cwiseAbs().maxCoeff() < 1e-14);
+    checkAgainstDense<1>(sparse, m);  // a vector
+    checkAgainstDense<3>(sparse, m);  // three columns: the batched responses of the warm start
   }
 }
 
