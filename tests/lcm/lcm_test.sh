@@ -168,11 +168,12 @@ PY
     # A failed run must not leave the load (or the other flight) behind.
     trap 'kill "$load" ${loaded:-} 2>/dev/null || true' EXIT
     sleep 0.5
-    fly --route "$bay" --out "$work/loaded" --prefix "${prefix}SIM_RECORD_" \
-      --lcm-url "udpm://239.255.76.67:7681?ttl=0" >"$work/loaded.out" 2>&1 &
+    (lcm=(--lcm-url "udpm://239.255.76.67:7681?ttl=0" --prefix "${prefix}SIM_RECORD_")
+     fly --route "$bay" --out "$work/loaded") >"$work/loaded.out" 2>&1 &
     loaded=$!
-    fly --route "$bay" --out "$work/loaded-process" --prefix "${prefix}RECORDER_" \
-      --lcm-url "udpm://239.255.76.67:7682?ttl=0" --recorder-process >"$work/loaded-process.out" 2>&1 ||
+    (lcm=(--lcm-url "udpm://239.255.76.67:7682?ttl=0" --prefix "${prefix}RECORDER_")
+     fly --route "$bay" --out "$work/loaded-process" --recorder-process) \
+      >"$work/loaded-process.out" 2>&1 ||
       fail "the flight with the recorder process: $(cat "$work/loaded-process.out")"
     wait "$loaded" || fail "the flight with the record in the simulator: $(cat "$work/loaded.out")"
     kill "$load" 2>/dev/null || true
