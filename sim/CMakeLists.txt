@@ -3,6 +3,7 @@ add_library(airtube_sim STATIC
   src/nonlinear_dynamics.cpp
   src/nonlinear_plant.cpp
   src/linear_plant.cpp
+  src/ground_contact.cpp
   src/wind.cpp
   src/aero.cpp
   src/plant.cpp

@@ -148,13 +148,15 @@ int main(int argc, char** argv) {
                  "airtube-fc: %s after %u steps, %u fallbacks, %lld messages dropped, %lld "
                  "state retries answered, %u re-arms, %u simulator restarts, %u failsafe "
                  "entries, %u recoveries; states refused: %u old, %u ahead, %u other run, %u "
-                 "resyncs; ladder: %u holds, %u descents, %u open-loop descents, %u failsafe "
-                 "landings; final rung %s\n",
+                 "resyncs; ladder: %u holds, %u descents, %u open-loop descents (%u past their "
+                 "bound), %u failsafe landings, %u lift-offs while landed, %u frozen streams; "
+                 "final rung %s\n",
                  g_core.missionComplete() ? "landed" : (g_core.finished() ? "disarmed" : "stopped"),
                  c.steps, c.fallbacks, static_cast<long long>(node.messagesDropped()),
                  static_cast<long long>(node.counters().repeats), c.rearms, c.restarts,
                  c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run, in.resyncs,
-                 c.holds, c.descents, c.open_loop_descents, c.failsafe_landings,
+                 c.holds, c.descents, c.open_loop_descents, c.open_loop_overruns,
+                 c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries,
                  app::toString(g_core.rung()));
     std::fprintf(stderr, "airtube-fc: %s\n", hil::describeAuth(node.bus()).c_str());
   }

@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-time", o.max_time_s, "simulated seconds at most")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--hang-at", o.hang_at_s,
+                 "fault injection: at this simulated time stop sending anything until killed "
+                 "(lockstep; for the restart tests)")
+      ->check(airtube::cli::NonNegativeNumber);
   app.add_option("--step-timeout", o.step_timeout_s, "wall seconds to wait for one step's forces")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();

@@ -27,6 +27,7 @@ void LinearPlant::reset(const State& state, double time_s) {
   }
   state_ = state;
   time_s_ = time_s;
+  contacts_.clear();
 }
 
 void LinearPlant::advance(const Forces& forces_n, double duration_s) {
@@ -58,6 +59,7 @@ void LinearPlant::advance(const Forces& forces_n, double duration_s) {
   // Ground contact, as in the nonlinear plant: the vehicle cannot sink below z = 0, and on the
   // ground with the thrust not above its weight it rests (yaw kept).
   if (state_(model::kPosZ) <= 0.0) {
+    if (airborne) recordContact(state_, time_s_ + duration_s);
     state_(model::kPosZ) = 0.0;
     if (state_(model::kVelZ) < 0) state_(model::kVelZ) = 0.0;
     if (forces_n.sum() <= params_.mass_kg * params_.gravity_mps2) {

@@ -40,6 +40,7 @@ void NonlinearPlant::reset(const State& state, double time_s) {
   if (!std::isfinite(time_s)) fail("reset time is not finite");
   state_ = state;
   time_s_ = time_s;
+  contacts_.clear();
   on_ground_ = config_.ground_contact && state_(model::kPosZ) <= 0.0;
   if (on_ground_) state_(model::kPosZ) = 0.0;
 }
@@ -92,6 +93,7 @@ void NonlinearPlant::advance(const Forces& forces_n, double duration_s) {
   // the velocity: it is part of every RK4 stage.
   const Eigen::Vector3d a_ext = (external_force_n_ + windPushN()) / params_.mass_kg;
   for (int i = 0; i < steps; ++i) {
+    const bool airborne_before = state_(model::kPosZ) > 0.0;
     if (aero_.airspeed_drag && !on_ground_) {
       accumulateDragWork(state_.segment<3>(model::kVelX), dt_s);
       state_ = rk4StepWithDrag(state_, forces_n, dt_s);
@@ -100,7 +102,8 @@ void NonlinearPlant::advance(const Forces& forces_n, double duration_s) {
     }
     state_.head<3>() += 0.5 * a_ext * dt_s * dt_s;
     state_.segment<3>(3) += a_ext * dt_s;
-    if (config_.ground_contact) applyGroundContact(forces_n);
+    if (config_.ground_contact)
+      applyGroundContact(forces_n, airborne_before, time_s_ + (i + 1) * dt_s);
   }
   time_s_ += duration_s;
   for (int i = 0; i < model::kNumStates; ++i) {
@@ -112,13 +115,15 @@ void NonlinearPlant::advance(const Forces& forces_n, double duration_s) {
   }
 }
 
-void NonlinearPlant::applyGroundContact(const Forces& forces_n) {
+void NonlinearPlant::applyGroundContact(const Forces& forces_n, bool airborne_before,
+                                        double contact_t_s) {
   using model::kPosZ;
   using model::kVelZ;
   if (state_(kPosZ) > 0.0) {
     on_ground_ = false;
     return;
   }
+  if (airborne_before) recordContact(state_, contact_t_s);  // its speed and attitude of the air
   state_(kPosZ) = 0.0;
   if (state_(kVelZ) < 0.0) state_(kVelZ) = 0.0;
   // Vertical thrust component against the weight: resting unless the rotors lift it.

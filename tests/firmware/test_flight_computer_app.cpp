@@ -214,20 +214,25 @@ TEST_CASE("the firmware's own clock runs the failsafe when states stop", "[app][
   REQUIRE(esc::decodeDshot(a.command.dshot[0], d));
   const double force_n = esc::ThrustCurve{}.forceAt(d.value);
   CHECK(force_n < 800 * 9.81 / 4);
-  CHECK(force_n > 0.9 * 800 * 9.81 / 4);
+  // The descent law's vertical acceleration is bounded (3 m/s^2): never a free fall.
+  CHECK(force_n > (9.81 - 3.0) / 9.81 * 800 * 9.81 / 4 - 1.0);
   // States back within 2 s: the route is flown again.
   const Answer back = answerOf(run(fc, frameOf(stateAt(20), seq++)));
   CHECK(back.status.rung == static_cast<std::uint8_t>(app::Rung::kNominal));
   CHECK(fc.core().counters().stale_recoveries == 1);
-  // States stop for good: after the open-loop limit (30 s) the motors are stopped.
+  // States stop for good: past the open-loop bound (30 s) the overrun is counted, and the
+  // motors keep the descent's thrust (no state says the vehicle is on the ground).
   for (int i = 0; i < 320; ++i) {
     g_ticks += kHz / 10;
     tick(fc);
   }
-  CHECK(fc.core().rung() == app::Rung::kDisarmed);
-  CHECK(fc.core().phase() == app::Phase::kDisarmed);
+  CHECK(fc.core().rung() == app::Rung::kOpenLoopDescent);
+  CHECK(fc.core().phase() == app::Phase::kFlying);
   CHECK(fc.core().counters().open_loop_descents == 2);
-  CHECK(tick(fc).empty());  // disarmed: nothing more from the clock
+  CHECK(fc.core().counters().open_loop_overruns == 1);
+  g_ticks += kHz / 10;
+  const Answer still = answerOf(tick(fc));
+  CHECK(still.command.armed == 1);
 }
 
 TEST_CASE("a restarted state source is flown again from the start after its run id confirms",
@@ -237,7 +242,8 @@ TEST_CASE("a restarted state source is flown again from the start after its run 
   std::uint8_t seq = 0;
   const Route r;
   REQUIRE(ackOf(run(fc, r.frames(seq))).result == link::RouteAckMsg::kAccepted);
-  for (int k = 0; k < 30; ++k) answerOf(run(fc, frameOf(stateAt(k, 7), seq++)));
+  // On the ground, in the arming sequence: the core's own record of the ground.
+  for (int k = 0; k < 4; ++k) answerOf(run(fc, frameOf(stateAt(k, 7), seq++)));
   // The simulator restarts: run id 8, time from 0. Two states are refused (a forged message
   // with another id cannot take over), the third starts the flight again: arming first.
   CHECK(run(fc, frameOf(stateAt(0, 8), seq++)).empty());
@@ -247,6 +253,6 @@ TEST_CASE("a restarted state source is flown again from the start after its run 
   CHECK(a.command.armed == 0);  // the arming sequence again
   CHECK(a.command.state_utime == 100000);
   // The old run's states are now refused.
-  CHECK(run(fc, frameOf(stateAt(31, 7), seq++)).empty());
+  CHECK(run(fc, frameOf(stateAt(5, 7), seq++)).empty());
   CHECK(fc.core().intakeCounters().other_run == 3);
 }

@@ -2,6 +2,7 @@
 // idle at a dwell, the last landing, disarmed), the route lock, per-ESC re-arming, and every
 // rung of the failsafe ladder forced in turn (a tiny iteration cap, a full working set, NaN
 // states, stale states), with the time to reach each rung and the descent rate.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -175,9 +176,18 @@ TEST_CASE("states of another run id do not restart a flight in the air", "[core]
   c = stepLoop(g_core, plant, k);
   CHECK(c.rung == Rung::kNominal);
   CHECK(c.armed);
-  // A new run whose states are on the ground (a restarted simulator) is taken.
+  // States of a new run that claim the ground are refused too: the core's own record says
+  // the vehicle is 50 m up.
   Eigen::Matrix<double, 12, 1> ground = Eigen::Matrix<double, 12, 1>::Zero();
-  for (int i = 0; i < 3; ++i) g_core.onState(sampleOf(ground, i, 100), (k + 1 + i) * kPeriodUs, c);
+  for (int i = 0; i < 5; ++i) g_core.onState(sampleOf(ground, i, 100), (k + 1 + i) * kPeriodUs, c);
+  CHECK(g_core.counters().restarts == 0);
+  CHECK(stepLoop(g_core, plant, k + 1).rung == Rung::kNominal);
+  // On the ground in the arming sequence (the core's record: states on the ground, motors
+  // below the weight), a restarted simulator's run is taken.
+  load(g_core, config());
+  GroundPlant on_ground;
+  flyTo(g_core, on_ground, 0, 4);
+  for (int i = 0; i < 3; ++i) g_core.onState(sampleOf(ground, i, 100), (5 + i) * kPeriodUs, c);
   CHECK(g_core.counters().restarts == 1);
   CHECK_FALSE(c.armed);  // the flight begins again: arming
 }
@@ -370,8 +380,7 @@ TEST_CASE("ladder: NaN states are flown on the shifted plan, then open loop, the
     const app::CoreCommand c = stepLoop(g_core, plant, k, &s);
     if (c.rung == Rung::kOpenLoopDescent && first_open < 0) {
       first_open = i;
-      CHECK(c.force_n.sum() == Approx(0.97 * 800 * 9.81));
-      CHECK(c.force_n.maxCoeff() == Approx(c.force_n.minCoeff()));
+      CHECK(c.force_n.sum() < 800 * 9.81);  // the descent law on the dead reckoning: sinking
     }
   }
   CHECK(first_open == 3);  // the fourth NaN state: 0.4 s after the last valid one (> 0.3 s)
@@ -397,7 +406,7 @@ TEST_CASE("ladder: stale states on the core's clock, a short gap resumes, a long
       first_us = ms;
       CHECK(c.rung == Rung::kOpenLoopDescent);
       CHECK(c.from_tick);
-      CHECK(c.force_n.sum() == Approx(0.97 * 800 * 9.81));
+      CHECK(c.force_n.sum() < 800 * 9.81);
     }
   }
   CHECK(first_us == 300);
@@ -436,4 +445,190 @@ TEST_CASE("ladder: a long gap ended by a repeated state still descends", "[core]
   REQUIRE(g_core.onState(sampleOf(plant.x, k), last_us + 3020000, c));
   CHECK(c.rung == Rung::kDescent);
   CHECK(g_core.counters().stale_recoveries == recoveries_before);
+}
+
+namespace {
+
+/// The three-stop route with its cruise at `altitude_m`.
+route::RouteDescription threeStopsAt(double altitude_m) {
+  route::RouteDescription d = threeStops();
+  d.limits.cruise_altitude_m = altitude_m;
+  return d;
+}
+
+/// Watches a flight for the one outcome that must never happen: the motors stopped while the
+/// plant's vehicle is above 1 m.
+struct DisarmWatch {
+  double highest_disarm_m = -1;
+  void see(const app::CoreCommand& c, const GroundPlant& plant) {
+    if (!c.armed && c.throttle_mask == 0 && c.phase == Phase::kDisarmed && plant.x(2) > 1.0)
+      highest_disarm_m = std::max(highest_disarm_m, plant.x(2));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("evidence: zero states of a new run in the air are no restart", "[core][evidence]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  REQUIRE(plant.x(2) > 50);
+  const auto restarts_before = g_core.counters().restarts;
+  const auto other_run_before = g_core.intakeCounters().other_run;
+  // Each period the real state and a state of zeros (on the ground, at rest) of another run.
+  double lowest_force_n = 1e9;
+  for (int i = 0; i < 50; ++i, ++k) {
+    const app::CoreCommand c = stepLoop(g_core, plant, k);
+    lowest_force_n = std::min(lowest_force_n, c.force_n.sum());
+    app::CoreCommand forged;
+    g_core.onState(sampleOf(Eigen::Matrix<double, 12, 1>::Zero(), k, /*boot=*/2),
+                   static_cast<std::uint64_t>(k * kPeriodUs + 50000), forged);
+  }
+  CHECK(g_core.counters().restarts == restarts_before);
+  CHECK(g_core.intakeCounters().other_run >= other_run_before + 50);
+  CHECK(g_core.phase() == Phase::kFlying);
+  CHECK(g_core.rung() == Rung::kNominal);
+  CHECK(lowest_force_n > 0.5 * 800 * 9.81);
+  CHECK(plant.x(2) > 50);
+}
+
+TEST_CASE("evidence: one state on the ground in the descent is no landing", "[core][evidence]") {
+  load(g_core, config());
+  GroundPlant plant;
+  DisarmWatch watch;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  const auto landings_before = g_core.counters().failsafe_landings;
+  // Four NaN states: open loop; valid states again: the closed-loop descent.
+  Eigen::Matrix<double, 12, 1> bad = plant.x;
+  bad(4) = NAN;
+  for (int i = 0; i < 4; ++i, ++k) {
+    app::StateSample s = sampleOf(bad, k);
+    stepLoop(g_core, plant, k, &s);
+  }
+  REQUIRE(stepLoop(g_core, plant, k++).rung == Rung::kDescent);
+  while (plant.x(2) > 55) watch.see(stepLoop(g_core, plant, k++), plant);
+  // One state at 0.2 m, at rest: what a single bad navigation solution says.
+  Eigen::Matrix<double, 12, 1> low = plant.x;
+  low(2) = 0.2;
+  low.segment<3>(3).setZero();
+  app::StateSample s = sampleOf(low, k);
+  const auto rejected_before = g_core.navCounters().rejected;
+  const app::CoreCommand c = stepLoop(g_core, plant, k++, &s);
+  CHECK(c.rung == Rung::kDescent);
+  CHECK(g_core.phase() == Phase::kFlying);
+  CHECK(g_core.navCounters().rejected == rejected_before + 1);  // the gate runs on every rung
+  // The descent lands for real, and disarms only there.
+  std::int64_t landed_k = -1;
+  for (; k < 3000 && !g_core.finished(); ++k) {
+    const app::CoreCommand d = stepLoop(g_core, plant, k);
+    watch.see(d, plant);
+    if (d.phase == Phase::kLanded && landed_k < 0) landed_k = k;
+  }
+  CHECK(g_core.finished());
+  CHECK(plant.x(2) == 0.0);
+  CHECK(watch.highest_disarm_m < 0);
+  CHECK(g_core.counters().failsafe_landings == landings_before + 1);
+}
+
+TEST_CASE("evidence: a landing needs consecutive states on the ground, and keeps them",
+          "[core][evidence]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  const auto landings_before = g_core.counters().failsafe_landings;
+  Eigen::Matrix<double, 12, 1> bad = plant.x;
+  bad(4) = NAN;
+  for (int i = 0; i < 4; ++i, ++k) {
+    app::StateSample s = sampleOf(bad, k);
+    stepLoop(g_core, plant, k, &s);
+  }
+  // The descent to the ground: the first state on it is not yet the landing.
+  int ground_states_before_landing = 0;
+  for (; k < 3000 && g_core.phase() == Phase::kFlying; ++k) {
+    stepLoop(g_core, plant, k);
+    if (plant.x(2) == 0.0 && g_core.phase() == Phase::kFlying) ++ground_states_before_landing;
+  }
+  REQUIRE(g_core.phase() == Phase::kLanded);
+  CHECK(ground_states_before_landing >= 1);
+  const auto liftoffs_before = g_core.counters().liftoffs_in_landed;
+  // While landed, one state 20 m up (the landing was wrong after all): the descent again.
+  Eigen::Matrix<double, 12, 1> up = plant.x;
+  up(2) = 20;
+  app::StateSample s = sampleOf(up, k);
+  const app::CoreCommand c = stepLoop(g_core, plant, k++, &s);
+  CHECK(c.rung == Rung::kDescent);
+  CHECK(c.phase == Phase::kFlying);
+  CHECK(g_core.counters().liftoffs_in_landed == liftoffs_before + 1);
+  k = flyTo(g_core, plant, k, k + 100);
+  CHECK(g_core.finished());
+  CHECK(g_core.counters().failsafe_landings == landings_before + 2);
+}
+
+TEST_CASE("evidence: a frozen state stream is stale", "[core][evidence]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  const app::StateSample frozen = sampleOf(plant.x, k - 1);
+  const auto frozen_before = g_core.counters().frozen_entries;
+  const std::uint64_t last_us = static_cast<std::uint64_t>((k - 1) * kPeriodUs);
+  // The last state again every 100 ms for 60 s; the core's clock ticks every 10 ms.
+  app::CoreCommand c, answer;
+  int first_stale_ms = -1, nominal_answers_after_2_s = 0;
+  for (int ms = 10; ms <= 60000; ms += 10) {
+    const std::uint64_t now = last_us + static_cast<std::uint64_t>(ms) * 1000;
+    if (g_core.onTick(now, c) && first_stale_ms < 0) first_stale_ms = ms;
+    if (ms % 100 == 0) {
+      REQUIRE(g_core.onState(frozen, now, answer));
+      if (ms > 2000 && answer.rung == Rung::kNominal) ++nominal_answers_after_2_s;
+    }
+  }
+  CHECK(first_stale_ms == 1300);  // frozen after 1 s, stale 0.3 s later
+  CHECK(nominal_answers_after_2_s == 0);
+  CHECK(g_core.counters().frozen_entries == frozen_before + 1);
+  CHECK(g_core.rung() == Rung::kOpenLoopDescent);
+  CHECK(g_core.phase() == Phase::kFlying);  // never disarmed without evidence of the ground
+}
+
+TEST_CASE("evidence: states stop at 300 m: the open loop lands softly and never disarms",
+          "[core][evidence]") {
+  g_core.powerOnReset();
+  g_core.configure({});
+  REQUIRE(g_core.loadRoute(threeStopsAt(300), config(), 2.0) == app::RouteLoad::kOk);
+  GroundPlant plant;
+  const auto overruns_before = g_core.counters().open_loop_overruns;
+  std::int64_t k = 0;
+  for (; k < 2000 && plant.x(2) < 299; ++k) stepLoop(g_core, plant, k);
+  REQUIRE(plant.x(2) >= 299);
+  // No state ever again: the core's clock alone, every 10 ms; its commands onto the plant
+  // every 100 ms.
+  const std::uint64_t last_us = static_cast<std::uint64_t>((k - 1) * kPeriodUs);
+  app::CoreCommand c;
+  Eigen::Vector4d force_n = g_core.lastCommand().force_n;
+  double impact_down_mps = -1, impact_across_mps = -1;
+  DisarmWatch watch;
+  bool disarmed = false;
+  for (int ms = 10; ms <= 600000 && impact_down_mps < 0; ms += 10) {
+    if (g_core.onTick(last_us + static_cast<std::uint64_t>(ms) * 1000, c)) {
+      force_n = c.force_n;
+      watch.see(c, plant);
+      disarmed = disarmed || c.phase == Phase::kDisarmed;
+    }
+    if (ms % 100 == 0) {
+      const Eigen::Matrix<double, 12, 1> before = plant.x;
+      plant.step(force_n);
+      if (plant.x(2) == 0.0) {
+        impact_down_mps = -before(5);
+        impact_across_mps = before.segment<2>(3).norm();
+      }
+    }
+  }
+  std::printf("open loop from 300 m: contact at %.2f m/s down, %.2f m/s across\n", impact_down_mps,
+              impact_across_mps);
+  REQUIRE(impact_down_mps >= 0);
+  CHECK(impact_down_mps < 3.0);
+  CHECK(impact_across_mps < 1.5);
+  CHECK_FALSE(disarmed);
+  CHECK(watch.highest_disarm_m < 0);
+  CHECK(g_core.counters().open_loop_overruns == overruns_before + 1);
+  CHECK(g_core.rung() == Rung::kOpenLoopDescent);
 }

@@ -131,7 +131,9 @@ TEST_CASE("the LCM node answers states, repeats and refusals as the core says", 
 
 TEST_CASE("the LCM node recognises a restarted simulator by its boot id", "[node]") {
   Fixture f;
-  for (int k = 0; k < 30; ++k) f.sendState(stateAt(k, 111));
+  // On the ground in the arming sequence: the core's own record of the ground (a simulator
+  // that restarts in the air is refused: test_flight_core.cpp).
+  for (int k = 0; k < 4; ++k) f.sendState(stateAt(k, 111));
   const std::size_t answered = f.heard.commands.size();
   // The new simulator's first state, asked for again by its retry, then its second: the third
   // state of the new run starts the flight again (arming first).
@@ -161,7 +163,8 @@ TEST_CASE("the LCM node keeps the failsafe on its own clock when states stop", "
   CHECK(s.rung == static_cast<std::int8_t>(app::Rung::kOpenLoopDescent));
   double sum = 0;
   for (double v : s.motor_force_cmd_n) sum += v;
-  CHECK(sum == Approx(0.97 * 800 * 9.81));
+  CHECK(sum < 800 * 9.81);  // the descent law on the dead reckoning: sinking, never falling
+  CHECK(sum > (9.81 - 3.0) * 800 - 1.0);
   CHECK(f.node->counters().tick_commands == 1);
 }
 

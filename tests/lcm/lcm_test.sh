@@ -384,16 +384,20 @@ PY
     grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/m4f/hil.log"
     ;;
   sim_restart)
-    # The simulator dies mid-flight and a new one starts: the flight computer and the bridge see
-    # its new boot id, reset, and the flight is flown again from the start to the landing.
+    # The simulator dies on the ground (it hangs in the arming sequence, then is killed) and a
+    # new one starts: the flight computer, whose own record says the vehicle is on the ground,
+    # and the bridge see its new boot id, reset, and the flight is flown from the start to the
+    # landing. (A simulator that dies in the air is never taken as a restart: the flight
+    # computer's tests, "evidence: zero states of a new run in the air are no restart".)
     common=("${lcm[@]}" --key-file "$key")
     "$bin/hil/airtube-hil" "${common[@]}" --latency-ms 2 --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
     "$bin/hil/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
     fc=$!
-    "$bin/sim/airtube-sim" "${common[@]}" >"$work/sim1.log" 2>&1 &
+    "$bin/sim/airtube-sim" "${common[@]}" --hang-at 0.4 >"$work/sim1.log" 2>&1 &
     sim=$!
-    sleep 2
+    for _ in $(seq 100); do grep -q "hanging at" "$work/sim1.log" && break; sleep 0.1; done
+    grep -q "hanging at" "$work/sim1.log" || fail "the first simulator did not reach 0.4 s: $(cat "$work/sim1.log")"
     kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
     wait "$sim" 2>/dev/null || true
     timeout 120 "$bin/sim/airtube-sim" "${common[@]}" >"$work/sim2.log" 2>&1 ||
@@ -457,10 +461,10 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     ;;
   pil_sim_restart)
     # Processor in the loop over the emulated UART (the byte-at-a-time link a board has): the
-    # simulator dies mid-flight and a new one starts; the image sees the new run id in the
-    # states and flies again from the start to the landing. On the 1.2 km hop (930 steps; the
-    # short route's 1,594 took 7 s more of the UART, which moves a byte per emulator round trip,
-    # and the restart is the same): the first simulator dies in its cruise.
+    # simulator dies on the ground (it hangs in the arming sequence, then is killed) and a new
+    # one starts; the image, whose own record says the vehicle is on the ground, sees the new
+    # run id in the states and flies again from the start to the landing. On the 1.2 km hop
+    # (930 steps; the UART moves a byte per emulator round trip).
     route="$src/tools/routes/hop_test.toml"
     start_m7_on_uart
     "$bin/hil/airtube-hil" "${lcm[@]}" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
@@ -468,9 +472,10 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     hil=$!
     sleep 1
     "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
-      --max-rate 100 >"$work/sim1.log" 2>&1 &
+      --max-rate 100 --hang-at 0.4 >"$work/sim1.log" 2>&1 &
     sim=$!
-    sleep 5
+    for _ in $(seq 300); do grep -q "hanging at" "$work/sim1.log" && break; sleep 0.1; done
+    grep -q "hanging at" "$work/sim1.log" || fail "the first simulator did not reach 0.4 s: $(cat "$work/sim1.log")"
     kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
     wait "$sim" 2>/dev/null || true
     timeout 200 "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \

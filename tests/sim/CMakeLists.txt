@@ -7,6 +7,7 @@ airtube_add_test(airtube_sim_tests
     test_aero.cpp
     test_navigation.cpp
     test_motor_spread.cpp
+    test_ground_contact.cpp
   LIBS airtube_sim
 )
 airtube_precompiled_headers(airtube_sim_tests WITH_CATCH)

@@ -237,18 +237,23 @@ TEST_CASE("the run folder holds the report fields and one CSV row a step", "[fli
   CHECK(rows == f.report.steps);
 }
 
-TEST_CASE("the seed profile stays in the 50 m tube on the linear plant but rides low",
+TEST_CASE("the seed profile stays in the 50 m tube on the linear plant but rides low, into the ground",
           "[flight][seed]") {
   route::SpeedPlanOptions paper;  // the seed paper's model: no drag
   paper.drag = false;
   const Flown f = flyRoute("short_test.toml", "linear", 50.0, "seed", {}, paper);
   CHECK(f.report.drag_energy_kwh == 0);
   // The paper's R = 10 on the absolute forces makes every newton expensive: the vehicle sinks
-  // toward the tube's floor instead of tracking the reference. The plant's ground (z = 0) stops
-  // the sag at the last stop, inside the tube: the flight computer counts that as landed.
+  // toward the tube's floor instead of tracking the reference, and meets the ground at the last
+  // stop sinking at 5 m/s: inside the tube, and a landing to the flight computer, but a crash
+  // by the outcome rules (sim/ground_contact.hpp), and so reported.
   CHECK(f.report.tube_violation_steps == 0);
   CHECK(f.report.max_below_reference_m > 10.0);
-  CHECK(f.report.completed);
+  CHECK(f.report.crashed);
+  CHECK_FALSE(f.report.completed);
+  CHECK(f.report.crash_reason.find("m/s down") != std::string::npos);
+  REQUIRE_FALSE(f.report.contacts.empty());
+  CHECK(sim::worstContact(f.report.contacts)->down_mps > sim::kCrashDownMps);
 }
 
 TEST_CASE("a 10 m/s crosswind with 2 m/s gusts: the short route still holds the 10 m tube",

@@ -163,6 +163,8 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
       log.after_landing_max_height_m = std::max(log.after_landing_max_height_m, p(2));
     }
   }
+  log.contacts = plant.groundContacts();
+  log.contacts_from_plant = true;
   log.nav_rejected = core.navCounters().rejected;
   log.nav_resyncs = core.navCounters().resyncs;
   log.wall_time_s =

@@ -86,6 +86,10 @@ struct FlightLog {
   double nav_latency_s = 0;
   /// The flight computer's navigation filter: solutions replaced by its prediction, re-syncs.
   std::int64_t nav_rejected = 0, nav_resyncs = 0;
+  /// The vehicle's contacts with the ground. Exact (from the plant, at its sub-step) for an
+  /// in-process flight; for a log read back they are found in the recorded states.
+  std::vector<sim::GroundContact> contacts;
+  bool contacts_from_plant = false;
   bool has_after_landing = false;
   double after_landing_max_distance_m = 0;
   double after_landing_max_height_m = 0;

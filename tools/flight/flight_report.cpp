@@ -43,7 +43,19 @@ FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
   // A contouring flight keeps no clock of the plan's: its stops are found in order, and its
   // path points among the primitives of the leg it flies.
   const bool by_order = ctx.controller == "contouring";
-  r.completed = log.completed;
+  if (log.contacts_from_plant) {
+    r.contacts = log.contacts;
+  } else {
+    std::vector<sim::State> states;
+    states.reserve(log.steps.size());
+    for (const StepRecord& s : log.steps) states.push_back(s.x);
+    r.contacts = sim::contactsOfSamples(states, ctx.period_s);
+  }
+  if (const sim::GroundContact* worst = sim::worstContact(r.contacts)) {
+    r.crash_reason = worst->crashReason();
+    r.crashed = !r.crash_reason.empty();
+  }
+  r.completed = log.completed && !r.crashed;
   r.steps = static_cast<int>(log.steps.size());
   r.tube_radius_m = ctx.tube_radius_m;
   r.box_half_width_m = ctx.tube_radius_m - ctx.vehicle_width_m / 2;
@@ -250,6 +262,23 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   j["plant"] = r.plant;
   j["profile"] = r.profile;
   j["completed"] = r.completed;
+  j["outcome"] = r.outcome();
+  j["crashed"] = r.crashed;
+  j["crash_reason"] = r.crash_reason;
+  j["crash_limits"] = {{"down_mps", sim::kCrashDownMps},
+                       {"across_mps", sim::kCrashAcrossMps},
+                       {"tilt_deg", sim::kCrashTiltDeg}};
+  j["ground_contacts"] = nlohmann::ordered_json::array();
+  for (const sim::GroundContact& c : r.contacts) {
+    j["ground_contacts"].push_back({{"t_s", c.t_s},
+                                    {"down_mps", c.down_mps},
+                                    {"across_mps", c.across_mps},
+                                    {"roll_deg", c.roll_deg},
+                                    {"pitch_deg", c.pitch_deg},
+                                    {"x_m", c.x_m},
+                                    {"y_m", c.y_m},
+                                    {"crash", c.crashed()}});
+  }
   j["steps"] = r.steps;
   j["flight_time_s"] = r.flight_time_s;
   j["distance_flown_m"] = r.distance_flown_m;

@@ -118,6 +118,15 @@ struct FlightReport {
   /// Per receiver (simulator, flight computer, bridge), from its last signed heartbeat: messages
   /// it dropped for their signature (-1: no heartbeat heard).
   std::int64_t sim_auth_dropped = -1, fc_auth_dropped = -1, hil_auth_dropped = -1;
+  /// Every contact with the ground from the air, and the verdict (sim/ground_contact.hpp): a
+  /// flight with a crash is never completed, whatever the flight computer believed.
+  std::vector<sim::GroundContact> contacts;
+  bool crashed = false;
+  std::string crash_reason;  ///< of the worst contact; empty without a crash
+  /// "landed" (completed, no crash), "crashed", or "not completed".
+  [[nodiscard]] const char* outcome() const {
+    return crashed ? "crashed" : completed ? "landed" : "not completed";
+  }
   int max_rung = 0;           ///< highest failsafe rung reached (app::Rung)
   int ground_idle_steps = 0;  ///< steps at ground idle (dwell)
 };

@@ -52,7 +52,10 @@ void printProgress(const fly::StepRecord& s, double plan_duration_s, const route
 int main(int argc, char** argv) {
   airtube::cli::CommandLine app{
       "airtube-fly: flies a route with the firmware MPC controller in one process (no LCM) and "
-      "writes a run folder: report.json, trajectory.csv, reference.csv and PNG plots."};
+      "writes a run folder: report.json, trajectory.csv, reference.csv and PNG plots. Exit code: 0 "
+      "when the report is written (completed or not), 2 on bad options, 3 when the route or the "
+      "run "
+      "folder fails, 4 when the plots fail, 5 when the vehicle crashed (report.json says how)."};
   std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   std::string out_dir;
   std::string plant_name = "nonlinear";
@@ -305,14 +308,17 @@ int main(int argc, char** argv) {
       "energy %.1f kWh, solve median "
       "%.0f us / max %.0f us (%d iterations at most), %d fallbacks, highest rung %s; after the "
       "disarm %.2f m moved, %.2f m high at most; wall %.1f s\n",
-      out_dir.c_str(), report.completed ? "landed" : "NOT COMPLETED", report.flight_time_s,
-      report.steps, report.distance_flown_m / 1000, report.max_box_deviation_m,
-      report.box_half_width_m, report.tube_violation_steps, report.path_tube_violation_steps,
-      report.tube_frame.c_str(), report.max_roll_deg, report.max_pitch_deg, report.energy_kwh,
-      report.solve_us.median, report.solve_us.max, report.iterations_max, report.fallbacks,
+      out_dir.c_str(),
+      report.crashed ? ("CRASHED: " + report.crash_reason).c_str()
+                     : (report.completed ? "landed" : "NOT COMPLETED"),
+      report.flight_time_s, report.steps, report.distance_flown_m / 1000,
+      report.max_box_deviation_m, report.box_half_width_m, report.tube_violation_steps,
+      report.path_tube_violation_steps, report.tube_frame.c_str(), report.max_roll_deg,
+      report.max_pitch_deg, report.energy_kwh, report.solve_us.median, report.solve_us.max,
+      report.iterations_max, report.fallbacks,
       app::toString(static_cast<app::Rung>(report.max_rung)), report.after_landing_max_distance_m,
       report.after_landing_max_height_m, report.wall_time_s);
   std::fflush(stdout);
   if (!no_plots && !fly::drawPlots(out_dir, "airtube-fly")) return 4;
-  return 0;
+  return report.crashed ? 5 : 0;
 }

@@ -389,8 +389,10 @@ int main(int argc, char** argv) {
       "box deviation %.2f m, %d tube-violation steps, %d fallbacks, wall %.2f s (x%.0f "
       "real time)\n",
       out_dir.c_str(), events, undecodable, restarts, log_gaps, report.steps,
-      report.completed ? "landed" : "NOT COMPLETED", report.max_box_deviation_m,
-      report.tube_violation_steps, report.fallbacks, report.wall_time_s, report.real_time_factor);
+      report.crashed ? ("CRASHED: " + report.crash_reason).c_str()
+                     : (report.completed ? "landed" : "NOT COMPLETED"),
+      report.max_box_deviation_m, report.tube_violation_steps, report.fallbacks, report.wall_time_s,
+      report.real_time_factor);
   if (verifier) {
     const link::AuthCounters& a = verifier->counters();
     std::printf(

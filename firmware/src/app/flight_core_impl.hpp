@@ -32,6 +32,7 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
   if (setup_error_ == control::SetupError::kOk) setup_error_ = controller_.prepareRoute(plan_);
   if (setup_error_ != control::SetupError::kOk) return RouteLoad::kSetupError;
   if (!nav_.setup(params, config_.nav)) return RouteLoad::kNavConfig;
+  reckoning_.setup(params, kControlPeriodS);
   params_ = params;
   landing_tolerance_m_ = landing_tolerance_m > 0 ? landing_tolerance_m : 2.0;
   tube_half_m_ = mpc.tube_radius_m - params.vehicle_width_m / 2;
@@ -42,6 +43,7 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
   flown_ = false;
   stale_ = false;
   last_valid_t_s_ = -1;
+  ground_streak_ = 0;
   last_ = CoreCommand{};
   last_.phase = phase_;
   return RouteLoad::kOk;
@@ -52,6 +54,7 @@ void FlightCore<Scalar>::startFlight() {
   controller_.reset();
   controller_.restartProgress(last_t_s_);  // contouring: from the first stop, now
   nav_.reset();
+  reckoning_.reset();
   commander_.reset();
   phase_ = Phase::kFlying;
   phase_since_s_ = last_t_s_;
@@ -79,6 +82,17 @@ bool FlightCore<Scalar>::onGround(const Eigen::Matrix<double, 12, 1>& x) const {
 }
 
 template <typename Scalar>
+bool FlightCore<Scalar>::groundKnown() const {
+  const double weight_n = 4 * params_.hoverForcePerMotorN();
+  return groundConfirmed() && last_.force_n.sum() <= weight_n;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::confirmGround(const Eigen::Matrix<double, 12, 1>& x, bool valid) {
+  ground_streak_ = valid && onGround(x) ? ground_streak_ + 1 : 0;
+}
+
+template <typename Scalar>
 void FlightCore<Scalar>::enterRung(Rung r) {
   if (r == rung_) return;
   rung_ = r;
@@ -88,6 +102,7 @@ void FlightCore<Scalar>::enterRung(Rung r) {
   if (r == Rung::kOpenLoopDescent) {
     ++counters_.open_loop_descents;
     open_loop_s_ = 0;
+    open_loop_overrun_ = false;
   }
 }
 
@@ -97,18 +112,29 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
     ++counters_.no_route_states;
     return false;
   }
-  // Another run of the state source restarts the flight only on the ground: in the air a run id
-  // change with an airborne state is refused (a restarted simulator starts on the ground; three
-  // forged states must not restart a flight in the air, whose first act is the arming sequence).
+  // Another run of the state source restarts the flight only on the ground, and the ground is
+  // the core's own record, not the new run's claim: a restarted simulator starts on the ground,
+  // but zeros with a new run id in the air must not restart a flight whose first act is the
+  // arming sequence. In flight the record is the last states flown on the ground with the
+  // motors below the weight; the other phases are entered on the ground only.
   Eigen::Matrix<double, 12, 1> x;
   for (int i = 0; i < 12; ++i) x(i) = s.x[i];
   const bool valid = stateValid(x);
-  const bool restart_allowed = phase_ != Phase::kFlying || (valid && onGround(x));
+  const bool restart_allowed = valid && onGround(x) && (phase_ != Phase::kFlying || groundKnown());
   const IntakeVerdict v = intake_.offer(s.utime_us, s.boot_id, restart_allowed);
   last_verdict_ = v;
   if (v == IntakeVerdict::kRepeat) {
-    last_rx_us_ = now_us;
-    out = last_;  // only answers to states are kept there, never the clock's commands
+    // A repeat shows the link alive only for a while: a source that sends one state again and
+    // again is frozen, and after frozen_limit_s it is as stale as a silent one.
+    const auto frozen_us = static_cast<std::uint64_t>(config_.frozen_limit_s * 1e6);
+    if (now_us <= last_fresh_rx_us_ + frozen_us) {
+      last_rx_us_ = now_us;
+    } else if (!frozen_) {
+      frozen_ = true;  // counted once a frozen stretch
+      ++counters_.frozen_entries;
+    }
+    // Only answers to states are kept in last_; on the ladder's clock its last command.
+    out = stale_ ? last_tick_ : last_;
     return true;
   }
   if (!isNewState(v)) return false;
@@ -125,6 +151,7 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   const std::uint64_t previous_rx_us = last_fresh_rx_us_;
   last_rx_us_ = now_us;
   last_fresh_rx_us_ = now_us;
+  frozen_ = false;
   const double t_s =
       static_cast<double>((s.utime_us - intake_.runStartUtime()) / kControlPeriodUs) *
       kControlPeriodS;
@@ -145,13 +172,26 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
       }
     }
   }
-  if (valid && phase_ == Phase::kFlying && !onGround(x)) {
-    // The navigation solution is latency_s old: moved on with the last command. The jump gate
-    // needs the MPC's own prediction, which exists only on the nominal rung (nav_filter.hpp).
-    x = nav_.compensate(x, last_.force_n, controller_.extraAcceleration());
-    if (rung_ == Rung::kNominal) x = nav_.gate(x, controller_.prediction());
+  if (valid && phase_ == Phase::kFlying) {
+    // The navigation solution is latency_s old: moved on with the last command (not on the
+    // ground, where the model would sink it). The jump gate compares it with the MPC's own
+    // prediction on the nominal rung and with the core's dead reckoning on every other one; a
+    // state on the ground passes without the gate only where the vehicle is expected near it.
+    if (!onGround(x)) x = nav_.compensate(x, last_.force_n, controller_.extraAcceleration());
+    const Eigen::Matrix<double, 12, 1>* predicted =
+        rung_ == Rung::kNominal ? controller_.prediction()
+        : reckoning_.anchored() ? &reckoning_.predictAt(t_s)
+                                : nullptr;
+    const bool expected_near_ground =
+        predicted == nullptr || (*predicted)(model::kPosZ) <= config_.nav.gate_position_m;
+    if (!(onGround(x) && expected_near_ground)) x = nav_.gate(x, predicted);
   }
   step(x, t_s, valid, s.utime_us, out);
+  if (valid) {
+    reckoning_.anchor(x, t_s, out.force_n);
+  } else {
+    reckoning_.hold(out.force_n);
+  }
   last_ = out;
   return true;
 }
@@ -170,6 +210,7 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
                             0;
   ++counters_.steps;
   last_t_s_ = t_s;
+  confirmGround(x, valid);
   if (valid) {
     last_valid_x_ = x;
     last_valid_t_s_ = t_s;
@@ -201,7 +242,15 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
       }
       break;
     case Phase::kLanded:
-      if (t_s - phase_since_s_ >= config_.landed_idle_s - 1e-9) {
+      if (valid && !onGround(x)) {
+        // Not on the ground after all (the landing's states were wrong, or it bounced): the
+        // descent again, closed loop, and a landing needs its evidence anew.
+        ++counters_.liftoffs_in_landed;
+        phase_ = Phase::kFlying;
+        phase_since_s_ = t_s;
+        enterRung(Rung::kDescent);
+        descend(x, t_s, valid, out);
+      } else if (t_s - phase_since_s_ >= config_.landed_idle_s - 1e-9 && groundConfirmed()) {
         phase_ = Phase::kDisarmed;
         rung_ = Rung::kDisarmed;
         stopFrames(out);
@@ -240,7 +289,8 @@ void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double 
       return route::touchedDownAt(plan_.stop(stop), {x(0), x(1), x(2)}, {x(3), x(4), x(5)},
                                   landing_tolerance_m_, tube_half_m_, config_.touchdown_speed_mps);
     };
-    if (landingAt(last) && touchedDown(last)) {
+    // The ground is taken from consecutive states only (see confirmGround).
+    if (groundConfirmed() && landingAt(last) && touchedDown(last)) {
       phase_ = Phase::kLanded;
       phase_since_s_ = t_s;
       route_complete_ = true;
@@ -249,7 +299,7 @@ void FlightCore<Scalar>::flyRoute(const Eigen::Matrix<double, 12, 1>& x, double 
       return;
     }
     for (int i = 1; i < last; ++i) {
-      if (landingAt(i) && touchedDown(i)) {
+      if (groundConfirmed() && landingAt(i) && touchedDown(i)) {
         phase_ = Phase::kGroundIdle;
         phase_since_s_ = t_s;
         idle_stop_ = i;
@@ -288,7 +338,7 @@ void FlightCore<Scalar>::descend(const Eigen::Matrix<double, 12, 1>& x, double t
   if (valid || fresh_last) {
     const Eigen::Matrix<double, 12, 1>& xs = valid ? x : last_valid_x_;
     if (rung_ == Rung::kOpenLoopDescent) enterRung(Rung::kDescent);
-    if (valid && onGround(xs)) {
+    if (valid && onGround(xs) && groundConfirmed()) {
       phase_ = Phase::kLanded;
       phase_since_s_ = t_s;
       ++counters_.failsafe_landings;
@@ -306,14 +356,20 @@ void FlightCore<Scalar>::descend(const Eigen::Matrix<double, 12, 1>& x, double t
 
 template <typename Scalar>
 void FlightCore<Scalar>::openLoop(double t_s, CoreCommand& out) {
-  if (open_loop_s_ > config_.open_loop_max_s + 1e-9) {
-    phase_ = Phase::kDisarmed;
-    rung_ = Rung::kDisarmed;
-    stopFrames(out);
-    return;
+  // No state says where the ground is, so the open loop never ends by itself: past its bound it
+  // is counted (once) and flown on, since stopping the motors could be a fall from any height.
+  if (open_loop_s_ > config_.open_loop_max_s + 1e-9 && !open_loop_overrun_) {
+    open_loop_overrun_ = true;
+    ++counters_.open_loop_overruns;
   }
+  // The descent law on the dead reckoning: level, slowed, sinking at the descent rate as far as
+  // the model is right. With no state flown yet there is nothing to reckon from: level, below
+  // the weight.
   const Eigen::Vector4d f =
-      Eigen::Vector4d::Constant(config_.open_loop_share * params_.hoverForcePerMotorN());
+      reckoning_.anchored()
+          ? control::descentForces(params_, config_.descent, reckoning_.predictAt(t_s))
+          : Eigen::Vector4d::Constant(config_.open_loop_share * params_.hoverForcePerMotorN());
+  reckoning_.hold(f);
   frames(f, t_s, out);
 }
 
@@ -353,6 +409,7 @@ bool FlightCore<Scalar>::onTick(std::uint64_t now_us, CoreCommand& out) {
   }
   out.phase = phase_;
   out.rung = rung_;
+  last_tick_ = out;
   return true;
 }
 

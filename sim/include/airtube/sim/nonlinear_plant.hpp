@@ -48,7 +48,9 @@ class NonlinearPlant final : public Plant {
                        double dt_s);
 
  private:
-  void applyGroundContact(const Forces& forces_n);
+  /// `airborne_before`: the vehicle was above the ground before the sub-step ending at
+  /// contact_t_s (a contact is recorded when it meets it).
+  void applyGroundContact(const Forces& forces_n, bool airborne_before, double contact_t_s);
   /// rk4Step with the airspeed drag in every stage (the wind held over the step).
   State rk4StepWithDrag(const State& state, const Forces& forces_n, double dt_s) const;
 

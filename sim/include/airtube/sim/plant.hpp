@@ -4,7 +4,10 @@
 /// state. Implemented by the nonlinear plant (the desktop simulator) and by the linear plant
 /// (the seed paper's own model, used to reproduce its results).
 
+#include <vector>
+
 #include "airtube/sim/aero.hpp"
+#include "airtube/sim/ground_contact.hpp"
 #include "airtube/sim/nonlinear_dynamics.hpp"
 
 namespace airtube::sim {
@@ -35,6 +38,8 @@ class Plant {
   const Eigen::Vector3d& wind() const { return wind_mps_; }
   /// Work done against the airspeed drag since the start (J): what the rotors paid for it.
   double dragEnergyJ() const { return drag_energy_j_; }
+  /// Every contact with the ground from the air since the last reset, in order.
+  const std::vector<GroundContact>& groundContacts() const { return contacts_; }
 
  protected:
   /// The drag's acceleration (m/s^2) at a velocity; zero with airspeed drag off.
@@ -52,6 +57,10 @@ class Plant {
     if (aero_.airspeed_drag) drag_energy_j_ += dragPowerW(aero_, velocity_mps, wind_mps_) * dt_s;
   }
 
+  /// The state x has just met the ground at t_s (called by the plants' ground models).
+  void recordContact(const State& x, double t_s) { contacts_.push_back(contactOf(x, t_s)); }
+
+  std::vector<GroundContact> contacts_;
   Eigen::Vector3d external_force_n_ = Eigen::Vector3d::Zero();
   AeroConfig aero_;
   Eigen::Vector3d wind_mps_ = Eigen::Vector3d::Zero();

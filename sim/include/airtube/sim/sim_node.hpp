@@ -60,6 +60,9 @@ struct SimOptions {
   NavGrade nav_grade = NavGrade::kTruth;
   std::uint64_t nav_seed = 7;
   bool quiet = false;
+  /// Fault injection (lockstep): from this simulated time on the simulator hangs, sending
+  /// nothing, as a process that stopped does, until it is killed. Negative: never.
+  double hang_at_s = -1;
 };
 
 class SimulatorNode {
@@ -114,8 +117,11 @@ class SimulatorNode {
       recorder_->drain(100);  // the others' last heartbeats
       recorder_->close();
       if (!o_.quiet) std::fprintf(stderr, "%s\n", recorder_->summary().c_str());
-      if (recorder_->counters().write_errors > 0 && rc == 0) return 6;
     }
+    if (!o_.quiet) {
+      std::fprintf(stderr, "airtube-sim: %s\n", describeContacts(plant_.groundContacts()).c_str());
+    }
+    if (recorder_ && recorder_->counters().write_errors > 0 && rc == 0) return 6;
     return rc;
   }
 
@@ -132,6 +138,11 @@ class SimulatorNode {
     if (o_.realtime) return runRealtime(wall_start, max_steps);
     for (; k <= max_steps; ++k) {
       const std::int64_t utime = airtube::hil::stepUtime(k, period_us_);
+      if (o_.hang_at_s >= 0 && k * o_.period_s >= o_.hang_at_s - 1e-9) {
+        if (!o_.quiet)
+          std::fprintf(stderr, "airtube-sim: hanging at %.1f s (--hang-at)\n", k * o_.period_s);
+        for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+      }
       publishState(utime);
       if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
         heartbeat(airtube::hil::ProcessState::kRunning, utime);

@@ -13,12 +13,20 @@
 ///
 /// The failsafe ladder (README "The failsafe ladder" has the table):
 ///   nominal -> shifted plan (solve not optimal) -> position hold (10 in a row) -> descent
-///   (closed loop on fresh state; open loop at less than m g for a bounded time without) ->
-///   landed -> disarmed. Never open-loop hover thrust without end.
+///   (closed loop on fresh state; without, open loop: the descent law on the core's own dead
+///   reckoning) -> landed -> disarmed.
+///
+/// Evidence rules: the ground is never taken from one state. A landing (route or failsafe)
+/// needs `ground_confirm_states` consecutive states on the ground; the disarm after it needs
+/// every state of the idle on the ground too; a restart of the state source needs the core's
+/// own record of the vehicle on the ground with the motors below its weight; the open-loop
+/// descent never disarms (past its bound it says so, counts, and keeps descending). A state
+/// stream that only repeats itself for longer than `frozen_limit_s` is stale.
 /// No heap; one object, constructed statically.
 
 #include <cstdint>
 
+#include "airtube/firmware/app/dead_reckoning.hpp"
 #include "airtube/firmware/app/nav_filter.hpp"
 #include "airtube/firmware/app/state_intake.hpp"
 #include "airtube/firmware/control/descent_controller.hpp"
@@ -70,8 +78,17 @@ struct CoreConfig {
   double stale_resume_s = 2.0;        ///< a shorter gap resumes the route; a longer one descends
   double hold_max_s = 10.0;           ///< position hold at most this long, then the descent
   int hold_failures_to_descent = 10;  ///< failed solves in a row in the hold: the descent
-  double open_loop_share = 0.97;      ///< open-loop descent thrust, share of m g (level)
-  double open_loop_max_s = 30.0;      ///< open-loop descent at most this long, then disarmed
+  /// Thrust of the open-loop descent, share of m g per motor, when no state was flown yet
+  /// (nothing to dead-reckon from): level, below the weight.
+  double open_loop_share = 0.97;
+  /// The open-loop descent's expected longest time: past it the core counts an overrun (the
+  /// vehicle may still be airborne: it never disarms) and keeps flying the descent law.
+  double open_loop_max_s = 30.0;
+  /// Repeats of the last state keep the link alive this long after the last fresh state (ten
+  /// periods); a stream frozen for longer is stale.
+  double frozen_limit_s = 1.0;
+  /// Consecutive states on the ground that make a landing, and that a restart needs.
+  int ground_confirm_states = 3;
   double touchdown_height_m = route::kTouchdownHeightM;  ///< on the ground: below this ...
   double touchdown_speed_mps = route::kLandedSpeedMps;   ///< ... and slower than this
   double landed_idle_s = 1.0;          ///< ground idle after the last landing, then disarmed
@@ -114,6 +131,9 @@ struct CoreCounters {
   std::uint32_t stale_entries = 0, stale_recoveries = 0;
   std::uint32_t fallbacks = 0, holds = 0, descents = 0, open_loop_descents = 0;
   std::uint32_t failsafe_landings = 0, restarts = 0;
+  std::uint32_t frozen_entries = 0;      ///< repeats refused as alive (frozen stream)
+  std::uint32_t open_loop_overruns = 0;  ///< open-loop descents past open_loop_max_s
+  std::uint32_t liftoffs_in_landed = 0;  ///< airborne states while landed: back to the descent
 };
 
 enum class RouteLoad : std::uint8_t {
@@ -143,7 +163,9 @@ class FlightCore {
     intake_.reset();
     commander_.reset();
     last_ = CoreCommand{};
-    stale_ = false;
+    stale_ = frozen_ = false;
+    ground_streak_ = 0;
+    reckoning_.reset();
     route_complete_ = flown_ = false;
   }
 
@@ -200,6 +222,13 @@ class FlightCore {
   void idleFrames(double t_s, CoreCommand& out);
   void stopFrames(CoreCommand& out);
   bool onGround(const Eigen::Matrix<double, 12, 1>& x) const;
+  /// The core's own record of the vehicle on the ground: the last ground_confirm_states states
+  /// flown on it and the motors below its weight since.
+  bool groundKnown() const;
+  /// Counts x towards the ground record (a state off the ground, or invalid, clears it).
+  void confirmGround(const Eigen::Matrix<double, 12, 1>& x, bool valid);
+  /// ground_confirm_states consecutive states flown on the ground, the last one included.
+  bool groundConfirmed() const { return ground_streak_ >= config_.ground_confirm_states; }
   bool stateValid(const Eigen::Matrix<double, 12, 1>& x) const;
 
   CoreConfig config_;
@@ -218,6 +247,9 @@ class FlightCore {
   CoreCommand last_;
   CoreCounters counters_;
   NavFilter nav_;
+  DeadReckoning reckoning_;
+  CoreCommand last_tick_;  ///< the last command sent on the core's clock
+  int ground_streak_ = 0;  ///< consecutive valid states flown on the ground
   IntakeVerdict last_verdict_ = IntakeVerdict::kAccepted;
   Eigen::Matrix<double, 12, 1> last_valid_x_ = Eigen::Matrix<double, 12, 1>::Zero();
   double last_valid_t_s_ = -1;          ///< mission time of the last valid state; -1: none
@@ -227,11 +259,14 @@ class FlightCore {
   std::uint64_t stale_since_us_ = 0;
   std::uint64_t last_tick_us_ = 0;  ///< transport time of the last failsafe command
   bool stale_ = false;
-  double rung_since_s_ = 0;   ///< mission time the current rung began
-  double open_loop_s_ = 0;    ///< open-loop descent time used (bounded)
-  double phase_since_s_ = 0;  ///< mission time the current phase began
-  int idle_stop_ = 0;         ///< the stop of the ground idle
-  double departure_s_ = 0;    ///< contouring: the take-off from idle_stop_ (touchdown + dwell)
+  bool frozen_ = false;
+  bool open_loop_overrun_ = false;  ///< this open-loop descent is past open_loop_max_s  ///<
+                                    ///< repeats beyond frozen_limit_s: no longer taken as alive
+  double rung_since_s_ = 0;         ///< mission time the current rung began
+  double open_loop_s_ = 0;          ///< open-loop descent time used (bounded)
+  double phase_since_s_ = 0;        ///< mission time the current phase began
+  int idle_stop_ = 0;               ///< the stop of the ground idle
+  double departure_s_ = 0;  ///< contouring: the take-off from idle_stop_ (touchdown + dwell)
   int unarmed_frames_[4] = {0, 0, 0, 0};
   bool rearm_pending_[4] = {false, false, false, false};
   bool telemetry_ = false;  ///< this command asks for telemetry
