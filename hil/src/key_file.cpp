@@ -1,14 +1,22 @@
 #include "airtube/hil/key_file.hpp"
 
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <iostream>
-#include <iterator>
 
 namespace airtube::hil {
+
+void disableCoreDumps() {
+  struct rlimit none {};
+  ::setrlimit(RLIMIT_CORE, &none);  // the key would be in a core file of this process
+}
 
 KeyFileResult readKeyFile(const std::string& path) {
   KeyFileResult r;
@@ -16,20 +24,46 @@ KeyFileResult readKeyFile(const std::string& path) {
     r.error = "key file " + path + ": " + why;
     return r;
   };
+  disableCoreDumps();
+  // Opened once, and everything checked on the descriptor: a check by path and an open by path
+  // would race a rename between them. O_NOFOLLOW: a symbolic link is refused, not followed.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+  if (fd < 0) {
+    if (errno == ELOOP) return fail("is a symbolic link; give the key file itself");
+    return fail(std::string("cannot be read (") + std::strerror(errno) + ")");
+  }
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return fail("cannot be read (does it exist?)");
+  if (::fstat(fd, &st) != 0) return fail("cannot be examined");
   if (!S_ISREG(st.st_mode)) return fail("not a regular file");
+  if (st.st_uid != ::geteuid()) {
+    return fail("belongs to user " + std::to_string(st.st_uid) + ", not to this program's user " +
+                std::to_string(::geteuid()) + "; a key must be its user's own");
+  }
   if ((st.st_mode & 077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(st.st_mode & 0777));
     return fail(std::string("mode ") + mode +
                 " lets others read or change it; chmod 600 it (tools/keygen makes it so)");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail("cannot be opened");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A key and a newline; a little more is read so that a longer file is told apart.
+  char buffer[2 * link::kKeyBytes + 16];
+  std::size_t size = 0;
+  while (size < sizeof buffer) {
+    const ssize_t n = ::read(fd, buffer + size, sizeof buffer - size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return fail(std::string("cannot be read (") + std::strerror(errno) + ")");
+    if (n == 0) break;
+    size += static_cast<std::size_t>(n);
+  }
+  std::string text(buffer, size);
+  for (char& c : buffer) c = 0;
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   if (text.size() != 2 * link::kKeyBytes) {
+    for (char& c : text) c = 0;
     return fail("expected one line of " + std::to_string(2 * link::kKeyBytes) +
                 " hexadecimal digits, found " + std::to_string(text.size()) + " characters");
   }

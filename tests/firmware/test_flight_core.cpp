@@ -442,6 +442,10 @@ TEST_CASE("ladder: a long gap ended by a repeated state still descends", "[core]
   CHECK(c.rung == Rung::kOpenLoopDescent);
   REQUIRE(g_core.onState(last_state, last_us + 3010000, c));
   CHECK(g_core.lastVerdict() == app::IntakeVerdict::kRepeat);
+  // The repeat after a silence is a link back, not a frozen stream: answered as that state's
+  // (a lockstep source and its recorder match the answer by its state time).
+  CHECK(c.state_utime == last_state.utime_us);
+  CHECK_FALSE(c.from_tick);
   REQUIRE(g_core.onState(sampleOf(plant.x, k), last_us + 3020000, c));
   CHECK(c.rung == Rung::kDescent);
   CHECK(g_core.counters().stale_recoveries == recoveries_before);
@@ -582,7 +586,7 @@ TEST_CASE("evidence: a frozen state stream is stale", "[core][evidence]") {
       if (ms > 2000 && answer.rung == Rung::kNominal) ++nominal_answers_after_2_s;
     }
   }
-  CHECK(first_stale_ms == 1300);  // frozen after 1 s, stale 0.3 s later
+  CHECK(first_stale_ms == 1400);  // repeats from 0.1 s, frozen 1 s later, stale 0.3 s after
   CHECK(nominal_answers_after_2_s == 0);
   CHECK(g_core.counters().frozen_entries == frozen_before + 1);
   CHECK(g_core.rung() == Rung::kOpenLoopDescent);

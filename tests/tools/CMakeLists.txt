@@ -122,3 +122,8 @@ foreach(test tools:campaign_slurm tools:campaign_parallel tools:spy_decodes_chan
     set_tests_properties(${test} PROPERTIES COST 10)
   endif()
 endforeach()
+# tools/keygen's file rules (mode 600 from the first byte, no writing through links, atomic
+# replacement).
+add_test(NAME tools:keygen_file_rules
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/keygen_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/keygen)

@@ -125,16 +125,23 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   last_verdict_ = v;
   if (v == IntakeVerdict::kRepeat) {
     // A repeat shows the link alive only for a while: a source that sends one state again and
-    // again is frozen, and after frozen_limit_s it is as stale as a silent one.
+    // again for longer than frozen_limit_s is frozen, as stale as a silent one. The stretch is
+    // timed from its first repeat, so that a link back after a silence (the lockstep source
+    // asking again for the state it waits on) is taken as alive.
+    if (!repeating_) {
+      repeating_ = true;
+      repeats_since_us_ = now_us;
+    }
     const auto frozen_us = static_cast<std::uint64_t>(config_.frozen_limit_s * 1e6);
-    if (now_us <= last_fresh_rx_us_ + frozen_us) {
+    if (now_us <= repeats_since_us_ + frozen_us) {
       last_rx_us_ = now_us;
     } else if (!frozen_) {
       frozen_ = true;  // counted once a frozen stretch
       ++counters_.frozen_entries;
     }
-    // Only answers to states are kept in last_; on the ladder's clock its last command.
-    out = stale_ ? last_tick_ : last_;
+    // The answer to that state again; but a frozen stream on the ladder gets the ladder's
+    // command, never the nominal one it had before.
+    out = frozen_ && stale_ ? last_tick_ : last_;
     return true;
   }
   if (!isNewState(v)) return false;
@@ -151,7 +158,7 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   const std::uint64_t previous_rx_us = last_fresh_rx_us_;
   last_rx_us_ = now_us;
   last_fresh_rx_us_ = now_us;
-  frozen_ = false;
+  frozen_ = repeating_ = false;
   const double t_s =
       static_cast<double>((s.utime_us - intake_.runStartUtime()) / kControlPeriodUs) *
       kControlPeriodS;

@@ -84,7 +84,7 @@ struct CoreConfig {
   /// The open-loop descent's expected longest time: past it the core counts an overrun (the
   /// vehicle may still be airborne: it never disarms) and keeps flying the descent law.
   double open_loop_max_s = 30.0;
-  /// Repeats of the last state keep the link alive this long after the last fresh state (ten
+  /// Repeats of the last state keep the link alive this long, from the first of them (ten
   /// periods); a stream frozen for longer is stale.
   double frozen_limit_s = 1.0;
   /// Consecutive states on the ground that make a landing, and that a restart needs.
@@ -163,7 +163,7 @@ class FlightCore {
     intake_.reset();
     commander_.reset();
     last_ = CoreCommand{};
-    stale_ = frozen_ = false;
+    stale_ = frozen_ = repeating_ = false;
     ground_streak_ = 0;
     reckoning_.reset();
     route_complete_ = flown_ = false;
@@ -259,13 +259,14 @@ class FlightCore {
   std::uint64_t stale_since_us_ = 0;
   std::uint64_t last_tick_us_ = 0;  ///< transport time of the last failsafe command
   bool stale_ = false;
-  bool frozen_ = false;
-  bool open_loop_overrun_ = false;  ///< this open-loop descent is past open_loop_max_s  ///<
-                                    ///< repeats beyond frozen_limit_s: no longer taken as alive
-  double rung_since_s_ = 0;         ///< mission time the current rung began
-  double open_loop_s_ = 0;          ///< open-loop descent time used (bounded)
-  double phase_since_s_ = 0;        ///< mission time the current phase began
-  int idle_stop_ = 0;               ///< the stop of the ground idle
+  bool frozen_ = false;                 ///< repeats beyond frozen_limit_s: no longer taken as alive
+  bool repeating_ = false;              ///< repeats since the last fresh state
+  std::uint64_t repeats_since_us_ = 0;  ///< transport time of the first of them
+  bool open_loop_overrun_ = false;      ///< this open-loop descent is past open_loop_max_s
+  double rung_since_s_ = 0;             ///< mission time the current rung began
+  double open_loop_s_ = 0;              ///< open-loop descent time used (bounded)
+  double phase_since_s_ = 0;            ///< mission time the current phase began
+  int idle_stop_ = 0;                   ///< the stop of the ground idle
   double departure_s_ = 0;  ///< contouring: the take-off from idle_stop_ (touchdown + dwell)
   int unarmed_frames_[4] = {0, 0, 0, 0};
   bool rearm_pending_[4] = {false, false, false, false};
