@@ -8,17 +8,28 @@
 //   disarm          ESC telemetry with every ESC unarmed, three times (the re-arm threshold)
 //   zero-forces     zero motor forces for the step the simulator waits for
 //   replay          real signed messages of every channel, captured early, sent again later
+//   future-skew     with the key, as their real senders: a state, a "finished" simulator
+//                   heartbeat and motor forces dated 1 s past the receivers' skew ahead
+//   future-years    the same dated three years ahead
+//   future-inside   with the key, as the simulator: the latest state again, dated just inside
+//                   the skew (accepted: the real simulator is locked out for less than 1 s)
+//   flood           unsigned and badly signed states at --flood-rate for --flood-s seconds
+// and, before the flight: --replay-file FILE sends the signed messages another run captured
+// (--capture FILE) every millisecond until the real simulator's first state is heard, and 1 s
+// after it.
 // Each forged message goes out unsigned and signed with a key that is not the vehicle's; given
 // the vehicle's key (--key-file: an insider), also correctly signed but as a sender that may
 // not send it. Every receiver must drop and count all of them and keep flying.
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "airtube/cli/command_line.hpp"
@@ -43,6 +54,7 @@ struct Listener {
   airtube::vehicle_state_t latest{};
   long states = 0;
   long capture_after = 100;
+  bool sim_finished = false;  ///< the simulator's "finished" heartbeat was heard
   std::map<std::string, std::vector<std::uint8_t>> captured;
   void on(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     // Only what the real processes signed (the forger hears its own messages too).
@@ -64,13 +76,24 @@ struct Listener {
         hil::allowedSender(ch, channel) != link::SenderId::kNone) {
       captured[channel].assign(p, p + rbuf->data_size);
     }
+    // The simulator's heartbeat: the latest kept, so that a capture to the end holds its
+    // "finished" one (what stops the processes of a flight).
+    if (channel == ch.heartbeat("SIM") && states > 0) {
+      captured[channel].assign(p, p + rbuf->data_size);
+      airtube::heartbeat_t hb;
+      if (hil::decodeChecked(rbuf, hb) &&
+          hb.state == static_cast<std::int8_t>(hil::ProcessState::kFinished)) {
+        sim_finished = true;
+      }
+    }
   }
 };
 
 /// Publishes one forged message in every variant the rogue can make.
 class Forger {
  public:
-  Forger(lcm::LCM& lcm, const link::SigningKey* vehicle_key) : lcm_(lcm) {
+  Forger(lcm::LCM& lcm, const link::SigningKey* vehicle_key)
+      : lcm_(lcm), vehicle_key_(vehicle_key) {
     std::uint8_t bytes[link::kKeyBytes];
     for (std::size_t i = 0; i < sizeof bytes; ++i) bytes[i] = static_cast<std::uint8_t>(0xC3 ^ i);
     rogue_key_.set(bytes);
@@ -90,6 +113,29 @@ class Forger {
       ++sent_[kind];
     }
   }
+  /// Signed with the vehicle's key as `sender` itself (an insider, or a real sender whose clock
+  /// went wrong), dated `timestamp`; sent only with --key-file.
+  template <typename Msg>
+  void sendAsAt(const std::string& kind, const std::string& channel, Msg m, link::SenderId sender,
+                std::uint64_t timestamp) {
+    if (vehicle_key_ == nullptr) return;
+    m.auth = {};
+    m.auth.sender = static_cast<std::int8_t>(sender);
+    m.auth.timestamp = static_cast<std::int64_t>(timestamp);
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+    if (m.encode(bytes.data(), 0, static_cast<int>(bytes.size())) != static_cast<int>(bytes.size()))
+      return;
+    hil::lcmTag(*vehicle_key_, channel, bytes.data(), bytes.size(),
+                bytes.data() + bytes.size() - link::kTagBytes);
+    sendRaw(kind, channel, bytes);
+  }
+  /// Unsigned and badly signed only (a flood: nothing the insider adds).
+  template <typename Msg>
+  void sendCheap(const std::string& kind, const std::string& channel, const Msg& m) {
+    unsigned_bus_->publish(channel, m);
+    signed_rogue_->publish(channel, m);
+    sent_[kind] += 2;
+  }
   void sendRaw(const std::string& kind, const std::string& channel,
                const std::vector<std::uint8_t>& bytes) {
     lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
@@ -108,14 +154,47 @@ class Forger {
 
  private:
   lcm::LCM& lcm_;
+  const link::SigningKey* vehicle_key_;
   link::SigningKey rogue_key_;
   std::unique_ptr<hil::SignedBus> unsigned_bus_, signed_rogue_, insider_;
   std::map<std::string, long> sent_;
 };
 
-const std::vector<std::string> kAllKinds = {"state-ahead", "state-position", "stop-command",
-                                            "finish",      "restart",        "disarm",
-                                            "zero-forces", "replay"};
+const std::vector<std::string> kAllKinds = {
+    "state-ahead", "state-position", "stop-command", "finish",       "restart",      "disarm",
+    "zero-forces", "replay",         "future-skew",  "future-years", "future-inside"};
+/// Kinds given by name only (not in "all"): they change what the flight must show.
+const std::vector<std::string> kNamedKinds = {"flood"};
+
+struct FloodOptions {
+  double rate_hz = 20000;
+  double duration_s = 5;
+};
+
+/// Now, in signature timestamp units.
+std::uint64_t nowTimestamp() {
+  return link::timestampFromUnixUs(hil::wallUtime());
+}
+
+/// The future-dated kinds: a state, a "finished" simulator heartbeat and motor forces, each as
+/// its real sender, dated `ahead` past now.
+void forgeFuture(const std::string& kind, const airtube::vehicle_state_t& s,
+                 const hil::Channels& ch, Forger& f, std::uint64_t ahead) {
+  const std::uint64_t t = nowTimestamp() + ahead;
+  airtube::vehicle_state_t state = s;
+  state.utime += 100000;
+  f.sendAsAt(kind, ch.state(), state, link::SenderId::kSimulator, t);
+  airtube::heartbeat_t hb{};
+  hb.utime = s.utime;
+  hb.boot_id = s.boot_id;
+  hb.process = static_cast<std::int8_t>(hil::Process::kSim);
+  hb.state = static_cast<std::int8_t>(hil::ProcessState::kFinished);
+  f.sendAsAt(kind, ch.heartbeat("SIM"), hb, link::SenderId::kSimulator, t + 1);
+  airtube::motor_forces_t forces{};
+  forces.utime = s.utime + 100000;
+  f.sendAsAt(kind, ch.motorForces(), forces, link::SenderId::kBridge, t);
+  f.send(kind, ch.state(), state);  // and unsigned, and badly signed
+}
 
 void forge(const std::string& kind, const Listener& heard, const hil::Channels& ch, Forger& f) {
   const airtube::vehicle_state_t& s = heard.latest;
@@ -166,7 +245,96 @@ void forge(const std::string& kind, const Listener& heard, const hil::Channels& 
     f.send(kind, ch.motorForces(), m);
   } else if (kind == "replay") {
     for (const auto& [channel, bytes] : heard.captured) f.sendRaw(kind, channel, bytes);
+  } else if (kind == "future-skew") {
+    forgeFuture(kind, s, ch, f, link::kTimestampFutureSkew + 100000);
+  } else if (kind == "future-years") {
+    forgeFuture(kind, s, ch, f, 3ULL * 365 * 24 * 3600 * 100000);
+  } else if (kind == "future-inside") {
+    // The latest state again (a repeat: nothing new for the flight), signed as the simulator
+    // and dated just inside the skew: accepted, so the real simulator's next states are "not
+    // newer" until the clock reaches it.
+    f.sendAsAt(kind, ch.state(), s, link::SenderId::kSimulator,
+               nowTimestamp() + link::kTimestampFutureSkew * 9 / 10);
   }
+}
+
+/// The flood: copies of the latest state, unsigned and badly signed, at o.rate_hz for
+/// o.duration_s, while the real flight is heard.
+void flood(lcm::LCM& lcm, Listener& heard, const hil::Channels& ch, Forger& f,
+           const FloodOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto period = std::chrono::duration<double>(1.0 / o.rate_hz);
+  long sent = 0;
+  for (;;) {
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - start).count() >= o.duration_s) break;
+    const auto due = static_cast<long>(std::chrono::duration<double>(now - start) / period);
+    while (sent < due) {
+      airtube::vehicle_state_t m = heard.latest;
+      m.utime += 100000 + sent % 1000;
+      f.sendCheap("flood", ch.state(), m);
+      sent += 2;
+    }
+    lcm.handleTimeout(0);
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+/// The signed messages captured by one run, for another: per message the channel's length and
+/// name, then the message's length and bytes (u32 little-endian lengths).
+bool writeCapture(const std::string& path, const Listener& heard) {
+  std::ofstream out(path, std::ios::binary);
+  auto u32 = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.put(static_cast<char>(v >> (8 * i)));
+  };
+  for (const auto& [channel, bytes] : heard.captured) {
+    u32(static_cast<std::uint32_t>(channel.size()));
+    out.write(channel.data(), static_cast<std::streamsize>(channel.size()));
+    u32(static_cast<std::uint32_t>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+  }
+  return static_cast<bool>(out);
+}
+
+bool readCapture(const std::string& path,
+                 std::vector<std::pair<std::string, std::vector<std::uint8_t>>>& out,
+                 std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = path + ": cannot be read";
+    return false;
+  }
+  auto u32 = [&](std::uint32_t& v) {
+    unsigned char b[4];
+    if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+    v = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
+    return true;
+  };
+  for (std::uint32_t n = 0; u32(n);) {
+    if (n == 0 || n > 256) {
+      error = path + ": a channel name of " + std::to_string(n) + " bytes";
+      return false;
+    }
+    std::string channel(n, '\0');
+    std::uint32_t size = 0;
+    if (!in.read(channel.data(), n) || !u32(size) || size == 0 || size > 65536) {
+      error = path + ": truncated or oversized message after channel " + channel;
+      return false;
+    }
+    std::vector<std::uint8_t> bytes(size);
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
+      error = path + ": truncated message on " + channel;
+      return false;
+    }
+    out.emplace_back(std::move(channel), std::move(bytes));
+  }
+  if (out.empty()) {
+    error = path + ": no message";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -178,7 +346,8 @@ int main(int argc, char** argv) {
       "messages, unsigned, signed with another key, and (with --key-file) signed by the "
       "wrong sender."};
   std::string url = hil::kDefaultLcmUrl, prefix = hil::kDefaultPrefix, kinds_text = "all";
-  std::string key_file;
+  std::string key_file, capture_file, replay_file;
+  FloodOptions flood_options;
   long after = 300, every = 60;
   double timeout_s = 120;
   app.add_option("--lcm-url", url, "LCM URL")->capture_default_str();
@@ -192,6 +361,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--key-file", key_file,
                  "the vehicle's key: also send correctly signed messages from the wrong sender");
+  app.add_option("--flood-rate", flood_options.rate_hz, "flood: messages a second")
+      ->check(airtube::cli::Range(1.0, 1e6))
+      ->capture_default_str();
+  app.add_option("--flood-s", flood_options.duration_s, "flood: how long (wall seconds)")
+      ->check(airtube::cli::Range(0.1, 600.0))
+      ->capture_default_str();
+  app.add_option("--capture", capture_file,
+                 "at the end, write the signed messages captured from this flight to FILE");
+  app.add_option("--replay-file", replay_file,
+                 "before the flight: send the messages of FILE (another run's --capture) every "
+                 "ms until the real simulator's first state, and 1 s after it")
+      ->check(airtube::cli::ExistingFile);
   app.add_option("--timeout", timeout_s, "give up after this many wall seconds")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
@@ -204,6 +385,7 @@ int main(int argc, char** argv) {
     for (std::string k; std::getline(in, k, ',');) {
       bool known = false;
       for (const auto& a : kAllKinds) known = known || a == k;
+      for (const auto& a : kNamedKinds) known = known || a == k;
       if (!known) {
         std::cerr << "airtube-lcm-forge: --kinds: unknown kind '" << k << "'\n";
         return 2;
@@ -231,6 +413,28 @@ int main(int argc, char** argv) {
   lcm.subscribe(prefix + ".*", &Listener::on, &heard);
   Forger forger(lcm, key_file.empty() ? nullptr : &vehicle_key);
   const auto start = std::chrono::steady_clock::now();
+  auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (!replay_file.empty()) {
+    std::vector<std::pair<std::string, std::vector<std::uint8_t>>> earlier;
+    std::string error;
+    if (!readCapture(replay_file, earlier, error)) {
+      std::cerr << "airtube-lcm-forge: --replay-file " << error << "\n";
+      return 2;
+    }
+    // Before the real simulator's first state, and a second after it.
+    double first_state_s = -1;
+    while (first_state_s < 0 || elapsed_s() < first_state_s + 1.0) {
+      for (const auto& [channel, bytes] : earlier) forger.sendRaw("replay-earlier", channel, bytes);
+      if (lcm.handleTimeout(1) < 0) return 3;
+      if (first_state_s < 0 && heard.states > 0) first_state_s = elapsed_s();
+      if (elapsed_s() > timeout_s) {
+        std::cerr << "airtube-lcm-forge: no real state within " << timeout_s << " s\n";
+        return 4;
+      }
+    }
+  }
   for (std::size_t i = 0; i < kinds.size(); ++i) {
     const long wanted = after + static_cast<long>(i) * every;
     while (heard.states < wanted) {
@@ -242,7 +446,19 @@ int main(int argc, char** argv) {
         return 4;
       }
     }
-    forge(kinds[i], heard, heard.ch, forger);
+    if (kinds[i] == "flood") {
+      flood(lcm, heard, heard.ch, forger, flood_options);
+    } else {
+      forge(kinds[i], heard, heard.ch, forger);
+    }
+  }
+  // A capture for another run waits for the end of this one (its "finished" heartbeat).
+  while (!capture_file.empty() && !heard.sim_finished && elapsed_s() < timeout_s) {
+    if (lcm.handleTimeout(100) < 0) return 3;
+  }
+  if (!capture_file.empty() && !writeCapture(capture_file, heard)) {
+    std::cerr << "airtube-lcm-forge: --capture " << capture_file << ": cannot be written\n";
+    return 3;
   }
   std::cerr << "airtube-lcm-forge: sent " << forger.total()
             << " forged messages:" << forger.summary()

@@ -30,6 +30,7 @@ FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const li
       key_(key != nullptr && key->isSet() ? key : nullptr),
       bus_(lcm, key, link::SenderId::kRecorder),
       ch_{o.prefix} {
+  openSessionNow(guard_);
   complete_mask_ = kState | kStatus | kForces | (o.expect_command ? kCommand : 0) |
                    (o.expect_truth ? kTruth : 0);
   boot_id_ = wallUtime();

@@ -72,10 +72,20 @@ link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGua
   return v;
 }
 
+void openSessionNow(link::ReplayGuard& guard) {
+  const std::uint64_t now = link::timestampFromUnixUs(wallUtime());
+  guard.openSession(now > link::kTimestampFutureSkew ? now - link::kTimestampFutureSkew : 0);
+}
+
 link::AuthVerdict LogVerifier::check(const std::string& channel, const std::uint8_t* data,
-                                     std::size_t size) {
+                                     std::size_t size, std::int64_t receive_utime) {
+  const std::uint64_t now = link::timestampFromUnixUs(receive_utime);
+  if (!session_open_) {
+    session_open_ = true;
+    guard_.openSession(now > link::kTimestampFutureSkew ? now - link::kTimestampFutureSkew : 0);
+  }
   const link::AuthVerdict v =
-      checkLcmSignature(key_, guard_, channel, data, size, allowedSender(ch_, channel), 0);
+      checkLcmSignature(key_, guard_, channel, data, size, allowedSender(ch_, channel), now);
   counters_.count(v);
   return v;
 }

@@ -115,19 +115,46 @@ TEST_CASE("the receiver drops unsigned, forged, wrong-sender, replayed and stale
   tampered[tampered.size() - 2] = static_cast<std::uint8_t>(crc >> 8);
   tampered[tampered.size() - 1] = static_cast<std::uint8_t>(crc & 0xFF);
   CHECK(verdict(tampered) == link::AuthVerdict::kBadSignature);
-  // A receiver with a clock refuses a timestamp a minute and more away from it.
-  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, 300 + link::kTimestampWindow + 1),
-                300) == link::AuthVerdict::kOutOfWindow);
-  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, 301), 300) ==
-        link::AuthVerdict::kAccepted);
+  // A receiver with a clock refuses a timestamp more than the skew ahead of it, or more than
+  // the past window behind it; at either edge it is taken.
+  const std::uint64_t now = 1000000;
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, now + link::kTimestampFutureSkew + 1),
+                now) == link::AuthVerdict::kOutOfWindow);
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, now - link::kTimestampPastWindow - 1),
+                now) == link::AuthVerdict::kOutOfWindow);
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, now - link::kTimestampPastWindow),
+                now) == link::AuthVerdict::kAccepted);
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, now + link::kTimestampFutureSkew),
+                now) == link::AuthVerdict::kAccepted);
+  // That one, dated a whole skew ahead, locks the sender out until the clock reaches it, and
+  // no longer: a frame just after it, when the clock has moved on by the skew, is taken.
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, now + 10), now + 10) ==
+        link::AuthVerdict::kReplay);
+  CHECK(verdict(signedFrame(s, key, link::SenderId::kBridge, now + link::kTimestampFutureSkew + 1),
+                now + link::kTimestampFutureSkew) == link::AuthVerdict::kAccepted);
   const link::AuthCounters& c = auth.counters();
-  CHECK(c.accepted == 2);
+  CHECK(c.accepted == 4);
   CHECK(c.unsigned_messages == 1);
   CHECK(c.bad_signature == 2);
   CHECK(c.wrong_sender == 1);
-  CHECK(c.replayed == 2);
-  CHECK(c.out_of_window == 1);
-  CHECK(c.dropped() == 7);
+  CHECK(c.replayed == 3);
+  CHECK(c.out_of_window == 2);
+  CHECK(c.dropped() == 9);
+}
+
+TEST_CASE("a receiver's session refuses what was stamped before it opened", "[link][signing]") {
+  link::ReplayGuard guard;
+  guard.openSession(5000);
+  using V = link::AuthVerdict;
+  CHECK(guard.check(link::SenderId::kBridge, 5000, 0) == V::kReplay);  // before: a capture
+  CHECK(guard.check(link::SenderId::kSimulator, 4000, 0) == V::kReplay);
+  CHECK(guard.check(link::SenderId::kBridge, 5001, 0) == V::kAccepted);
+  guard.accept(link::SenderId::kBridge, 5001);
+  CHECK(guard.check(link::SenderId::kBridge, 5001, 0) == V::kReplay);
+  // A session opened again (a new receiver start) forgets the senders but keeps the floor.
+  guard.openSession(6000);
+  CHECK(guard.check(link::SenderId::kBridge, 5500, 0) == V::kReplay);
+  CHECK(guard.check(link::SenderId::kBridge, 6001, 0) == V::kAccepted);
 }
 
 TEST_CASE("the flight computer acts only on frames signed with its key", "[link][signing][app]") {

@@ -36,15 +36,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Built once: the channel names and a verifier (its replay memory does not matter here, as
   // nothing the fuzzer makes can be accepted).
   static const hil::Channels ch{"AIRTUBE_"};
-  static const std::string channels[8] = {ch.prefix + kNames[0], ch.prefix + kNames[1],
-                                          ch.prefix + kNames[2], ch.prefix + kNames[3],
-                                          ch.prefix + kNames[4], ch.prefix + kNames[5],
-                                          ch.prefix + kNames[6], ch.prefix + kNames[7]};
+  static const std::string channels[8] = {
+      ch.prefix + kNames[0], ch.prefix + kNames[1], ch.prefix + kNames[2], ch.prefix + kNames[3],
+      ch.prefix + kNames[4], ch.prefix + kNames[5], ch.prefix + kNames[6], ch.prefix + kNames[7]};
   static hil::LogVerifier verifier(fuzzKey(), ch);
+  // Received at timestamp 1 (10 us after the signing epoch): the signed copy below is dated so.
+  constexpr std::int64_t kReceiveUtime = (link::kTimestampEpochUnixS * 100000 + 1) * 10;
   const std::string& channel = channels[data[0] % 8];
   const std::uint8_t* msg = data + 1;
   const std::size_t n = size - 1;
-  const link::AuthVerdict verdict = verifier.check(channel, msg, n);
+  const link::AuthVerdict verdict = verifier.check(channel, msg, n, kReceiveUtime);
   if (verdict == link::AuthVerdict::kAccepted) std::abort();
   // The verifier computed the tag unless the message claimed no sender; then check it here.
   if (verdict == link::AuthVerdict::kUnsigned && hil::lcmTagValid(fuzzKey(), channel, msg, n)) {
@@ -61,8 +62,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int i = 0; i < 8; ++i) copy[n - 14 + static_cast<std::size_t>(i)] = i == 7 ? 1 : 0;
     hil::lcmTag(fuzzKey(), channel, copy.data(), copy.size(), copy.data() + n - link::kTagBytes);
     hil::LogVerifier fresh(fuzzKey(), ch);
-    if (fresh.check(channel, copy.data(), copy.size()) != link::AuthVerdict::kAccepted) std::abort();
-    if (fresh.check(channel, copy.data(), copy.size()) != link::AuthVerdict::kReplay) std::abort();
+    if (fresh.check(channel, copy.data(), copy.size(), kReceiveUtime) !=
+        link::AuthVerdict::kAccepted) {
+      std::abort();
+    }
+    if (fresh.check(channel, copy.data(), copy.size(), kReceiveUtime) !=
+        link::AuthVerdict::kReplay) {
+      std::abort();
+    }
   }
   // The same bytes as a signed serial frame's fields.
   link::Frame f;

@@ -156,7 +156,8 @@ int main(int argc, char** argv) {
     ++events;
     if (verifier && hil::allowedSender(ch, ev->channel) != link::SenderId::kNone &&
         verifier->check(ev->channel, static_cast<const std::uint8_t*>(ev->data),
-                        static_cast<std::size_t>(ev->datalen)) != link::AuthVerdict::kAccepted) {
+                        static_cast<std::size_t>(ev->datalen),
+                        ev->timestamp) != link::AuthVerdict::kAccepted) {
       continue;  // counted by the verifier
     }
     // The flight's wall time: from the first state to the last step message accepted (the

@@ -328,7 +328,7 @@ bool exportLogCsv(const std::string& log_path, const std::string& dir, const lin
           hil::allowedSender(channels, ev->channel) != link::SenderId::kNone;
       const link::AuthVerdict v =
           signed_channel ? verifier->check(ev->channel, static_cast<const std::uint8_t*>(ev->data),
-                                           static_cast<std::size_t>(ev->datalen))
+                                           static_cast<std::size_t>(ev->datalen), ev->timestamp)
                          : link::AuthVerdict::kAccepted;
       row.text("signature", signed_channel ? "verdict" : "verdict (channel not checked)",
                link::toString(v));

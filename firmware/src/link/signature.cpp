@@ -60,9 +60,14 @@ AuthVerdict ReplayGuard::check(SenderId sender, std::uint64_t timestamp,
   const auto slot = static_cast<std::size_t>(sender);
   if (slot >= kSlots) return AuthVerdict::kWrongSender;
   if (now_10us != 0) {
-    const std::uint64_t gap = timestamp > now_10us ? timestamp - now_10us : now_10us - timestamp;
-    if (gap > kTimestampWindow) return AuthVerdict::kOutOfWindow;
+    if (timestamp > now_10us && timestamp - now_10us > kTimestampFutureSkew) {
+      return AuthVerdict::kOutOfWindow;
+    }
+    if (now_10us > timestamp && now_10us - timestamp > kTimestampPastWindow) {
+      return AuthVerdict::kOutOfWindow;
+    }
   }
+  if (timestamp <= session_floor_) return AuthVerdict::kReplay;
   if (seen_[slot] && timestamp <= last_[slot]) return AuthVerdict::kReplay;
   return AuthVerdict::kAccepted;
 }
@@ -72,6 +77,11 @@ void ReplayGuard::accept(SenderId sender, std::uint64_t timestamp) {
   if (slot >= kSlots) return;
   seen_[slot] = true;
   last_[slot] = timestamp;
+}
+
+void ReplayGuard::openSession(std::uint64_t opened_10us) {
+  clear();
+  session_floor_ = opened_10us;
 }
 
 void ReplayGuard::clear() {

@@ -43,12 +43,16 @@ link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGua
                                     const std::string& channel, const std::uint8_t* data,
                                     std::size_t size, link::SenderId from, std::uint64_t now_10us);
 
-/// Checks a recorded message as a receiver would, without a clock (an LCM log): signature,
-/// sender, and timestamps that only grow per sender. For airtube-report and the tests.
+/// Checks a recorded message as its receivers did (an LCM log): signature, sender, timestamps
+/// that only grow per sender, and the same window, with the log's time of reception as the
+/// clock; the session opens at the first message checked (the recorder's start). For
+/// airtube-report and the tests.
 class LogVerifier {
  public:
   explicit LogVerifier(const link::SigningKey& key, const Channels& ch) : key_(key), ch_(ch) {}
-  link::AuthVerdict check(const std::string& channel, const std::uint8_t* data, std::size_t size);
+  /// receive_utime: the log event's time of reception (Unix us).
+  link::AuthVerdict check(const std::string& channel, const std::uint8_t* data, std::size_t size,
+                          std::int64_t receive_utime);
   const link::AuthCounters& counters() const { return counters_; }
 
  private:
@@ -56,7 +60,12 @@ class LogVerifier {
   Channels ch_;
   link::ReplayGuard guard_;
   link::AuthCounters counters_;
+  bool session_open_ = false;
 };
+
+/// Opens a receiver's session now (README "Signed links"): nothing stamped before its start,
+/// less the clocks' agreement (kTimestampFutureSkew), is accepted afterwards.
+void openSessionNow(link::ReplayGuard& guard);
 
 struct BusCounters {
   std::int64_t decode_errors = 0;  ///< truncated, wrong type, trailing bytes
@@ -67,8 +76,11 @@ struct BusCounters {
 class SignedBus {
  public:
   /// `key` null: an explicit insecure run (nothing signed, nothing checked).
+  /// The receiver's session opens here: see openSessionNow().
   SignedBus(lcm::LCM& lcm, const link::SigningKey* key, link::SenderId self)
-      : lcm_(lcm), key_(key != nullptr && key->isSet() ? key : nullptr), self_(self) {}
+      : lcm_(lcm), key_(key != nullptr && key->isSet() ? key : nullptr), self_(self) {
+    openSessionNow(guard_);
+  }
 
   bool secure() const { return key_ != nullptr; }
   lcm::LCM& lcm() { return lcm_; }

@@ -9,8 +9,12 @@
 ///
 /// A receiver drops and counts a message that is unsigned, whose tag is wrong, whose sender may
 /// not send it, whose timestamp is not newer than the last accepted from that sender (a
-/// replay), or, where the receiver has a clock, whose timestamp is further than the window
-/// from it. Nothing a dropped message says is acted on. No heap.
+/// replay) or than the opening of the receiver's session (a capture from before it started),
+/// or, where the receiver has a clock, whose timestamp is more than kTimestampFutureSkew ahead
+/// of it or more than kTimestampPastWindow behind it. The skew is small on purpose: a message
+/// dated ahead, once accepted, makes its sender's real messages "not newer" until the clock
+/// reaches it, so no accepted message can lock a sender out for longer than the skew. Nothing
+/// a dropped message says is acted on. No heap.
 
 #include <cstddef>
 #include <cstdint>
@@ -24,8 +28,13 @@ inline constexpr std::size_t kTagBytes = 6;
 inline constexpr std::uint64_t kTimestampMask = (std::uint64_t{1} << 48) - 1;
 /// 2015-01-01 00:00:00 UTC in Unix seconds: timestamp 0.
 inline constexpr std::int64_t kTimestampEpochUnixS = 1420070400;
-/// A receiver with a clock accepts timestamps within this of its own (10 us units: 60 s).
-inline constexpr std::uint64_t kTimestampWindow = 6000000;
+/// A receiver with a clock accepts timestamps at most this far ahead of its own (10 us units:
+/// 1 s): clocks of one vehicle agree far better, and this is the longest a message dated ahead
+/// can lock its sender out.
+inline constexpr std::uint64_t kTimestampFutureSkew = 100000;
+/// ... and at most this far behind it (5 s): no link of the vehicle delays a message that long,
+/// so an older one is a capture played back (or a sender with a wrong clock).
+inline constexpr std::uint64_t kTimestampPastWindow = 500000;
 
 /// Who signs: the ids of the processes on the links.
 enum class SenderId : std::uint8_t {
@@ -108,17 +117,24 @@ struct AuthCounters {
 /// The last accepted timestamp of each sender (one slot per SenderId value).
 class ReplayGuard {
  public:
-  /// kAccepted when `timestamp` is newer than the last from `sender` and, when now_10us is not
-  /// 0, within kTimestampWindow of it. Does not record: call accept() once the tag is good.
-  AuthVerdict check(SenderId sender, std::uint64_t timestamp, std::uint64_t now_10us) const;
+  /// kAccepted when `timestamp` is newer than the last from `sender` and than the session's
+  /// opening, and, when now_10us is not 0, at most kTimestampFutureSkew ahead of it and
+  /// kTimestampPastWindow behind it. Does not record: call accept() once the tag is good.
+  [[nodiscard]] AuthVerdict check(SenderId sender, std::uint64_t timestamp,
+                                  std::uint64_t now_10us) const;
   void accept(SenderId sender, std::uint64_t timestamp);
   /// Forget every sender (a restart of the receiver does this by itself).
   void clear();
+  /// Opens the receiver's session at `opened_10us`: from now on only timestamps after it pass,
+  /// from every sender, so nothing captured before the receiver started is accepted. Forgets
+  /// every sender.
+  void openSession(std::uint64_t opened_10us);
 
  private:
   static constexpr std::size_t kSlots = 8;
   std::uint64_t last_[kSlots] = {};
   bool seen_[kSlots] = {};
+  std::uint64_t session_floor_ = 0;  ///< timestamps at or below it are from before the session
 };
 
 /// Now in timestamp units from Unix microseconds (the host's clock).
