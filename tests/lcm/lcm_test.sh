@@ -18,7 +18,8 @@ prefix="AIRTUBE_TEST_${mode^^}_"
 # drop) the other's traffic. (lcm:loaded's two concurrent flights use 7681 and 7682, and the
 # fleet's vehicles 7671 on.)
 modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_restart
-       realtime_failsafe realtime_esc_cut startup_timeout insecure loaded pil pil_stale
+       realtime_failsafe realtime_esc_cut startup_timeout insecure loaded hostile_windows
+       replay_earlier_run flood pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring)
 port_index=0
 for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
@@ -546,6 +547,55 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     grep -q "the firmware's own clock: rung 4 (open-loop descent)" "$work/run/hil.log" ||
       fail "the image's failsafe during the gap: $(cat "$work/run/hil.log")"
     grep -h "wire bytes\|went away\|is back\|own clock\|after the reconnect" "$work/run/hil.log"
+    ;;
+  hostile_windows)
+    # Signed by a key holder as the real senders: a state, a "finished" simulator heartbeat and
+    # motor forces dated 1 s past the receivers' skew, and three years ahead: refused as out of
+    # the window by every receiver (and by the report); the latest state again just inside the
+    # skew: accepted, it locks the simulator's states out for under a second, and the flight
+    # completes in its tube all the same.
+    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds future-skew,future-years,future-inside \
+      --after 300 --every 100 --key-file "$key" 2>"$work/forge.log" &
+    forge=$!
+    fly --out "$work/run"
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
+    clean_flight "$work/run"
+    for p in fc hil; do
+      n=$(sed -n "s/.*signed links on: .* \([0-9]*\) out of window.*/\1/p" "$work/run/$p.log" | tail -1)
+      [[ ${n:-0} -gt 0 ]] || fail "$p dropped nothing as out of the window: $(cat "$work/run/$p.log")"
+    done
+    grep -q "states refused: 0 old, 0 ahead, 0 other run" "$work/run/fc.log" ||
+      fail "a future-dated state reached the core: $(cat "$work/run/fc.log")"
+    echo "forged: $(cat "$work/forge.log")"
+    grep -h "signed links on" "$work/run/"{sim,fc,hil}.log
+    ;;
+  replay_earlier_run)
+    # Run 1 is captured (its signed messages, the simulator's "finished" heartbeat among them);
+    # run 2's receivers are sent that capture every millisecond from before the real
+    # simulator's first state until a second after it. Every receiver's session opened at its
+    # start, so none of it is accepted, and run 2 flies to its landing.
+    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead --after 200 --every 10 \
+      --capture "$work/run1.capture" --timeout 200 2>"$work/forge1.log" &
+    forge=$!
+    fly --out "$work/run1"
+    wait "$forge" || fail "the capture did not run: $(cat "$work/forge1.log")"
+    [[ -s "$work/run1.capture" ]] || fail "nothing captured"
+    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead --after 50 --every 10 \
+      --replay-file "$work/run1.capture" --timeout 200 2>"$work/forge2.log" &
+    forge=$!
+    sleep 0.5  # the capture is on the channels before any process of run 2 has started
+    fly --out "$work/run2"
+    wait "$forge" || fail "the replay did not run: $(cat "$work/forge2.log")"
+    clean_flight "$work/run2"
+    replays=$(sed -n 's/.*replay-earlier \([0-9]*\);.*/\1/p' "$work/forge2.log")
+    [[ ${replays:-0} -gt 100 ]] || fail "only '${replays:-}' replayed: $(cat "$work/forge2.log")"
+    for p in sim fc hil; do
+      n=$(sed -n "s/.*signed links on: .* \([0-9]*\) replayed.*/\1/p" "$work/run2/$p.log" | tail -1)
+      [[ ${n:-0} -gt 0 ]] || fail "$p refused nothing as replayed: $(cat "$work/run2/$p.log")"
+    done
+    grep -q "states refused: 0 old, 0 ahead, 0 other run" "$work/run2/fc.log" ||
+      fail "a state of run 1 reached the core: $(cat "$work/run2/fc.log")"
+    echo "replayed into run 2: $replays messages; $(grep -h "signed links on" "$work/run2/fc.log")"
     ;;
   insecure)
     # An explicit unsigned run: every program says so at start, and the report says so.

@@ -63,8 +63,9 @@ class LogVerifier {
   bool session_open_ = false;
 };
 
-/// Opens a receiver's session now (README "Signed links"): nothing stamped before its start,
-/// less the clocks' agreement (kTimestampFutureSkew), is accepted afterwards.
+/// Opens a receiver's session now (README "Signed links"): nothing stamped before its start is
+/// accepted afterwards. Nothing was sent to it before it listened, so whatever is older is a
+/// capture played back (a sender whose clock is behind by d is refused for its first d).
 void openSessionNow(link::ReplayGuard& guard);
 
 struct BusCounters {
