@@ -4,6 +4,7 @@ add_library(airtube_sim STATIC
   src/nonlinear_plant.cpp
   src/linear_plant.cpp
   src/ground_contact.cpp
+  src/state_fault.cpp
   src/wind.cpp
   src/aero.cpp
   src/plant.cpp

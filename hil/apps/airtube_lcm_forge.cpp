@@ -161,10 +161,11 @@ class Forger {
 };
 
 const std::vector<std::string> kAllKinds = {
-    "state-ahead", "state-position", "stop-command", "finish",       "restart",      "disarm",
-    "zero-forces", "replay",         "future-skew",  "future-years", "future-inside"};
-/// Kinds given by name only (not in "all"): they change what the flight must show.
-const std::vector<std::string> kNamedKinds = {"flood"};
+    "state-ahead", "state-position", "stop-command", "finish",      "restart",
+    "disarm",      "zero-forces",    "replay",       "future-skew", "future-years"};
+/// Kinds given by name only (not in "all"): they change what the flight must show (the one
+/// just inside the skew is accepted by design; a flood loads the machine).
+const std::vector<std::string> kNamedKinds = {"future-inside", "flood"};
 
 struct FloodOptions {
   double rate_hz = 20000;

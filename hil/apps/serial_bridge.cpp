@@ -705,8 +705,11 @@ void SerialBridge::handleFrame(const link::Frame& f) {
 }
 
 void SerialBridge::heartbeat(ProcessState state, std::int64_t utime) {
+  // The flight computer's drops are the board's (on the serial link, from its status) and this
+  // bridge's, both sides of the serial link, and the LCM side's (the report's link_security).
   publishHeartbeat(bus_, ch_.heartbeat("FC"), Process::kFlightComputer, state, utime,
-                   heartbeat_seq_, boot_id_);
+                   heartbeat_seq_, boot_id_,
+                   static_cast<std::int64_t>(firmware_auth_dropped_) + auth_.counters().dropped());
 }
 
 void SerialBridge::printSummary() const {
@@ -731,7 +734,8 @@ void SerialBridge::printSummary() const {
                "airtube-hil: serial link %s; the firmware (%s) dropped %u frames for their "
                "signature, %lld forged frames were sent to it (%lld before its last status); "
                "the bridge dropped %u of the "
-               "firmware's (%u unsigned, %u bad signature, %u wrong sender, %u replayed); "
+               "firmware's (%u unsigned, %u bad signature, %u wrong sender, %u replayed, %u out "
+               "of window); "
                "signing per step (check the state, sign the answer) at most %lld instructions, "
                "worst step with signing %lld instructions (%.2f ms, %.2f %% of the period)\n",
                key_ != nullptr ? "signed" : "UNSIGNED (--insecure)",
@@ -741,7 +745,7 @@ void SerialBridge::printSummary() const {
                                          : "unknown",
                firmware_auth_dropped_, static_cast<long long>(forged_sent_),
                static_cast<long long>(forged_covered_), a.dropped(), a.unsigned_messages,
-               a.bad_signature, a.wrong_sender, a.replayed,
+               a.bad_signature, a.wrong_sender, a.replayed, a.out_of_window,
                static_cast<long long>(max_sign_instructions_),
                static_cast<long long>(max_step_with_signing_),
                max_step_with_signing_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3,

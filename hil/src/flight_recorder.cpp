@@ -68,8 +68,9 @@ bool FlightRecorder::spinOnce(int timeout_ms) {
   return !failed_;
 }
 
-void FlightRecorder::drain(int quiet_ms) {
-  while (lcm_.handleTimeout(quiet_ms) > 0) {
+void FlightRecorder::drain(int quiet_ms, int max_ms) {
+  const std::int64_t end_us = wallUtime() + static_cast<std::int64_t>(max_ms) * 1000;
+  while (wallUtime() < end_us && lcm_.handleTimeout(quiet_ms) > 0) {
   }
 }
 
@@ -118,7 +119,7 @@ bool FlightRecorder::stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& c
   return false;
 }
 
-bool FlightRecorder::counts(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+bool FlightRecorder::genuine(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   if (key_ == nullptr) return true;
   const link::AuthVerdict v = checkLcmSignature(
       *key_, guard_, channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size,
@@ -126,9 +127,7 @@ bool FlightRecorder::counts(const lcm::ReceiveBuffer* rbuf, const std::string& c
   return v == link::AuthVerdict::kAccepted;
 }
 
-void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-  if (!log_ || rbuf == nullptr || rbuf->data == nullptr) return;
-  // Written first, whatever it is: the record keeps forged and broken messages too.
+bool FlightRecorder::writeEvent(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   lcm::LogEvent ev{};
   ev.timestamp = rbuf->recv_utime;
   ev.channel = channel;
@@ -141,15 +140,35 @@ void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string
                 << "' failed: " << std::strerror(errno) << "\n";
     }
     failed_ = true;  // never acknowledge a step that is not in the log
-    return;
+    return false;
   }
   ++counters_.events;
   counters_.bytes += rbuf->data_size;
+  return true;
+}
 
+void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  if (!log_ || rbuf == nullptr || rbuf->data == nullptr) return;
+  // The vehicle's own messages are written, all of them; the rest (forged, replayed, broken:
+  // evidence) within the step's budget, so that no flood can grow the log without bound.
   StepMessage step;
-  if (!stepOf(rbuf, channel, step)) return;
+  const bool is_step = stepOf(rbuf, channel, step);
+  const bool own =
+      (is_step || allowedSender(ch_, channel) != link::SenderId::kNone) && genuine(rbuf, channel);
+  if (!own) {
+    const auto size = static_cast<std::int64_t>(rbuf->data_size);
+    if (evidence_bytes_this_step_ + size > o_.evidence_bytes_per_step) {
+      ++counters_.evidence_not_written;
+      if (is_step) ++counters_.not_counted;
+      return;
+    }
+    evidence_bytes_this_step_ += size;
+    ++counters_.evidence_written;
+  }
+  if (!writeEvent(rbuf, channel)) return;
+  if (!is_step) return;
   const std::int64_t utime = step.utime;
-  if (!counts(rbuf, channel)) {
+  if (!own) {
     ++counters_.not_counted;
     return;
   }
@@ -178,6 +197,7 @@ void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string
     return;
   }
   last_complete_utime_ = utime;
+  evidence_bytes_this_step_ = 0;
   parts_.erase(parts_.begin(), parts_.upper_bound(utime));
   ++counters_.steps_acknowledged;
   acknowledge(utime);
@@ -203,14 +223,18 @@ void FlightRecorder::heartbeat(ProcessState state) {
 }
 
 std::string FlightRecorder::summary() const {
-  char text[320];
+  char text[512];
   std::snprintf(text, sizeof text,
                 "airtube-recorder: %lld messages (%lld bytes) in %s; %lld steps held and "
                 "acknowledged; %lld messages not counted for a step (undecodable or refused "
-                "signature); %lld write errors",
+                "signature); evidence (messages not the vehicle's own): %lld written, %lld "
+                "over the budget of %lld bytes a step counted but not written; %lld write errors",
                 static_cast<long long>(counters_.events), static_cast<long long>(counters_.bytes),
                 o_.log_path.c_str(), static_cast<long long>(counters_.steps_acknowledged),
                 static_cast<long long>(counters_.not_counted),
+                static_cast<long long>(counters_.evidence_written),
+                static_cast<long long>(counters_.evidence_not_written),
+                static_cast<long long>(o_.evidence_bytes_per_step),
                 static_cast<long long>(counters_.write_errors));
   return text;
 }

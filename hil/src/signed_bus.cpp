@@ -73,18 +73,14 @@ link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGua
 }
 
 void openSessionNow(link::ReplayGuard& guard) {
-  guard.openSession(link::timestampFromUnixUs(wallUtime()));
+  // Just before now: a message stamped in this very 10 us is the receiver's to take.
+  const std::uint64_t now = link::timestampFromUnixUs(wallUtime());
+  guard.openSession(now > 0 ? now - 1 : 0);
 }
 
 link::AuthVerdict LogVerifier::check(const std::string& channel, const std::uint8_t* data,
                                      std::size_t size, std::int64_t receive_utime) {
   const std::uint64_t now = link::timestampFromUnixUs(receive_utime);
-  if (!session_open_) {
-    // The recorder's start: its first message was received after it, so the floor is just
-    // before that message's reception.
-    session_open_ = true;
-    guard_.openSession(now > 0 ? now - 1 : 0);
-  }
   const link::AuthVerdict v =
       checkLcmSignature(key_, guard_, channel, data, size, allowedSender(ch_, channel), now);
   counters_.count(v);

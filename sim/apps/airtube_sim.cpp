@@ -62,6 +62,16 @@ int main(int argc, char** argv) {
                  "fault injection: at this simulated time stop sending anything until killed "
                  "(lockstep; for the restart tests)")
       ->check(airtube::cli::NonNegativeNumber);
+  std::string state_fault;
+  app.add_option("--state-fault", state_fault,
+                 "fault injection of the state source: zeros-new-run@T (1 s of zero states of "
+                 "another run beside the real ones), bad-state@T (the state at T reads 0.2 m, at "
+                 "rest), freeze@T (the state of T again and again; --realtime), stop-above@H (no "
+                 "state once higher than H m; --realtime)");
+  app.add_option("--end-on-ground", o.end_on_ground_s,
+                 "real time: end the run this many seconds after the vehicle came to rest on the "
+                 "ground from the air (for the state-source faults)")
+      ->check(airtube::cli::NonNegativeNumber);
   app.add_option("--step-timeout", o.step_timeout_s, "wall seconds to wait for one step's forces")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
@@ -120,6 +130,18 @@ int main(int argc, char** argv) {
   airtube::hil::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   if (record_without_command) o.record_expects_command = false;
+  if (!state_fault.empty()) {
+    std::string error;
+    if (!sim::parseStateFault(state_fault, o.state_fault, error)) {
+      std::cerr << "airtube-sim: --state-fault " << error << "\n";
+      return 2;
+    }
+    if (o.state_fault.needsRealTime() && !o.realtime) {
+      std::cerr << "airtube-sim: --state-fault " << state_fault
+                << ": needs --realtime (a lockstep simulator steps on the answers to its states)\n";
+      return 2;
+    }
+  }
   o.aero.airspeed_drag = drag_options.drag == "on";
   o.nav_grade = airtube::sim::navGradeFromName(nav_grade);
   o.aero.drag_area_m2 = drag_options.speed.drag_area_m2;

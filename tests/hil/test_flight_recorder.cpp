@@ -3,10 +3,13 @@
 // message is written but never completes a step; a repeated state is acknowledged again (the
 // acknowledgement may have been lost); a simulator restart starts the steps again; and the log it
 // writes holds every message it heard, readable by LCM's own log reader.
+#include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdio>
 #include <lcm/lcm-cpp.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "airtube/controller_status_t.hpp"
@@ -174,4 +177,44 @@ TEST_CASE("a log that cannot be written is refused at open", "[recorder]") {
   o.log_path = "/nonexistent-dir/flight.lcmlog";
   hil::FlightRecorder recorder(lcm, o, &test::testKey());
   CHECK_FALSE(recorder.open());
+}
+
+TEST_CASE("a flood grows the log by the evidence budget a step at most, and drain ends",
+          "[recorder][flood]") {
+  Fixture f("flood");
+  hil::SignedBus unsigned_bus{f.lcm, nullptr, link::SenderId::kTool};
+  const int steps = 20, flood_per_step = 500;
+  for (int k = 0; k < steps; ++k) {
+    f.step(k);
+    airtube::vehicle_state_t m{};
+    for (int i = 0; i < flood_per_step; ++i) {
+      m.utime = k * 100000 + 1 + i;
+      unsigned_bus.publish(f.ch.state(), m);
+      f.rogue.publish(f.ch.state(), m);
+    }
+    f.spin();
+  }
+  const hil::RecorderCounters& c = f.recorder->counters();
+  CHECK(f.acks.utimes.size() == static_cast<std::size_t>(steps));
+  CHECK(c.evidence_written + c.evidence_not_written == 2 * steps * flood_per_step);
+  CHECK(c.evidence_not_written > 0);
+  // The vehicle's 5 messages a step and the recorder's own acknowledgement (and a heartbeat or
+  // two), and the evidence within its budget.
+  const std::int64_t state_bytes = airtube::vehicle_state_t{}.getEncodedSize();
+  CHECK(c.evidence_written * state_bytes <= (steps + 1) * f.options.evidence_bytes_per_step);
+  CHECK(c.events - c.evidence_written >= 6 * steps);
+  CHECK(c.events - c.evidence_written <= 6 * steps + 3);
+  // drain() ends while the flood goes on, within its limit.
+  std::atomic<bool> stop{false};
+  std::thread flooder([&] {
+    airtube::vehicle_state_t m{};
+    while (!stop) unsigned_bus.publish(f.ch.state(), m);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  f.recorder->drain(10, 300);
+  const double drain_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stop = true;
+  flooder.join();
+  CHECK(drain_s < 1.0);
 }

@@ -21,7 +21,8 @@ foreach(mode ${AIRTUBE_LCM_MODES})
                    ${PROJECT_BINARY_DIR})
   # Each a whole flight over LCM: started before the short tests (see airtube_add_test's COST).
   set_tests_properties(lcm:${mode} PROPERTIES TIMEOUT 400 COST 15)
-  if(mode STREQUAL "loaded")
+  # `flood` loads both cores with its 20,000 messages a second, as `loaded` does.
+  if(mode STREQUAL "loaded" OR mode STREQUAL "flood")
     set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS alone)
   elseif(mode IN_LIST AIRTUBE_LCM_ALONE)
     set_tests_properties(lcm:${mode} PROPERTIES RUN_SERIAL TRUE LABELS "alone;light")

@@ -597,6 +597,32 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
       fail "a state of run 1 reached the core: $(cat "$work/run2/fc.log")"
     echo "replayed into run 2: $replays messages; $(grep -h "signed links on" "$work/run2/fc.log")"
     ;;
+  flood)
+    # 20,000 unsigned and badly signed states a second through most of a lockstep flight paced
+    # at 200 steps a second (8 s): the flight is unchanged and completes; the flight computer's
+    # wall clock never enters the ladder (a step message the recorder lost to the flood is asked
+    # for again within 0.1 s); the log keeps the vehicle's messages and at most 16 KiB of
+    # evidence a step; the recorder's drain ends, so the launcher is done soon after the flight.
+    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds flood --after 100 --flood-rate 20000 \
+      --flood-s 8 2>"$work/forge.log" &
+    forge=$!
+    t0=$SECONDS
+    fly --out "$work/run" --max-rate 200
+    fly_s=$((SECONDS - t0))
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
+    clean_flight "$work/run"
+    grep -q " 0 failsafe entries, 0 recoveries" "$work/run/fc.log" ||
+      fail "the flood took the flight computer into the ladder: $(cat "$work/run/fc.log")"
+    sent=$(sed -n 's/.*flood \([0-9]*\);.*/\1/p' "$work/forge.log")
+    [[ ${sent:-0} -gt 100000 ]] || fail "the flood sent only '${sent:-}': $(cat "$work/forge.log")"
+    steps=$(report "$work/run" "['steps']")
+    bytes=$(stat -c %s "$work/run/flight.lcmlog")
+    per_step=$((bytes / steps))
+    [[ $per_step -le 20480 ]] || fail "the log holds $per_step bytes a step (bound 20480)"
+    [[ $fly_s -le 20 ]] || fail "the flight took $fly_s s of wall time (8 s flown, bound 20 s)"
+    echo "flood: $sent forged messages; log $bytes bytes ($per_step a step); $fly_s s of wall time"
+    grep -h "airtube-recorder" "$work/run/"*.log | head -1
+    ;;
   insecure)
     # An explicit unsigned run: every program says so at start, and the report says so.
     "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \

@@ -16,6 +16,12 @@
 /// With the vehicle key, only messages whose signature checks count towards a step (a forged
 /// message is written, as evidence, but never completes a step); without one (an --insecure
 /// run) every decodable message counts.
+///
+/// Floods are bounded: every message the vehicle's processes signed is written; of the rest
+/// (unsigned, forged, replayed, undecodable: evidence) at most `evidence_bytes_per_step` bytes
+/// are written between two acknowledged steps, and the others only counted. So the log grows
+/// by at most that much a step over what the flight itself sends, whatever arrives, and
+/// drain() ends within its time limit however much still arrives.
 
 #include <cstdint>
 #include <cstdio>
@@ -37,6 +43,9 @@ struct RecorderOptions {
   bool expect_truth = true;       ///< TRUTH (the simulator's true state) is part of a step
   bool acknowledge = true;        ///< publish RECORDER_ACK (false: a plain logger)
   double heartbeat_period_s = 1;  ///< wall time between the recorder's heartbeats
+  /// Evidence written between two acknowledged steps at most (bytes of messages that are not
+  /// the vehicle's own); the rest is counted, not written.
+  std::int64_t evidence_bytes_per_step = 16384;
   bool quiet = false;
 };
 
@@ -45,9 +54,11 @@ struct RecorderCounters {
   std::int64_t events = 0;  ///< messages written to the log
   std::int64_t bytes = 0;   ///< their payload bytes
   std::int64_t steps_acknowledged = 0;
-  std::int64_t step_messages = 0;  ///< messages that counted towards a step
-  std::int64_t not_counted = 0;    ///< written but refused for a step (undecodable, forged)
-  std::int64_t write_errors = 0;   ///< events the file refused (the recorder then fails)
+  std::int64_t step_messages = 0;         ///< messages that counted towards a step
+  std::int64_t not_counted = 0;           ///< written but refused for a step (undecodable, forged)
+  std::int64_t evidence_written = 0;      ///< messages that are not the vehicle's, written
+  std::int64_t evidence_not_written = 0;  ///< the same beyond the budget: counted only
+  std::int64_t write_errors = 0;          ///< events the file refused (the recorder then fails)
 };
 
 class FlightRecorder {
@@ -62,8 +73,9 @@ class FlightRecorder {
   bool open();
   /// Handles traffic for at most `timeout_ms`; false on an LCM or write error.
   bool spinOnce(int timeout_ms);
-  /// Writes whatever is still queued (a stop): handles until nothing arrives for `quiet_ms`.
-  void drain(int quiet_ms);
+  /// Writes whatever is still queued (a stop): handles until nothing arrives for `quiet_ms`, or
+  /// for `max_ms` in all (a flood never ends by itself).
+  void drain(int quiet_ms, int max_ms = 2000);
   /// Flushes and closes the log, publishes a finished heartbeat.
   void close();
 
@@ -83,7 +95,9 @@ class FlightRecorder {
   /// The step a message belongs to and its part of the step (decoded once); false for other
   /// messages.
   bool stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel, StepMessage& out) const;
-  bool counts(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  /// The signature check of a message (with the key; true without one).
+  bool genuine(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  bool writeEvent(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void acknowledge(std::int64_t utime);
   void heartbeat(ProcessState state);
 
@@ -98,6 +112,7 @@ class FlightRecorder {
   std::uint8_t complete_mask_ = 0;
   std::int64_t last_complete_utime_ = -1, heartbeat_seq_ = 0, boot_id_ = 0, state_boot_id_ = 0;
   std::int64_t last_heartbeat_wall_us_ = 0;
+  std::int64_t evidence_bytes_this_step_ = 0;  ///< since the last acknowledged step
   bool failed_ = false;
   RecorderCounters counters_;
 };

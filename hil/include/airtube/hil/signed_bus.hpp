@@ -45,8 +45,8 @@ link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGua
 
 /// Checks a recorded message as its receivers did (an LCM log): signature, sender, timestamps
 /// that only grow per sender, and the same window, with the log's time of reception as the
-/// clock; the session opens at the first message checked (the recorder's start). For
-/// airtube-report and the tests.
+/// clock (so a capture of an earlier run in the log is out of the window). For airtube-report
+/// and the tests.
 class LogVerifier {
  public:
   explicit LogVerifier(const link::SigningKey& key, const Channels& ch) : key_(key), ch_(ch) {}
@@ -60,7 +60,6 @@ class LogVerifier {
   Channels ch_;
   link::ReplayGuard guard_;
   link::AuthCounters counters_;
-  bool session_open_ = false;
 };
 
 /// Opens a receiver's session now (README "Signed links"): nothing stamped before its start is
@@ -142,10 +141,11 @@ class SignedBus {
 std::string describeAuth(const SignedBus& bus);
 
 /// Publishes one heartbeat of `process` (seq is the sender's counter, advanced here), with the
-/// bus's security and its count of messages dropped for their signature.
+/// bus's security and its count of messages dropped for their signature, plus `also_dropped`
+/// (a process speaking for another link too: the serial bridge for the board).
 inline void publishHeartbeat(SignedBus& bus, const std::string& channel, Process process,
                              ProcessState state, std::int64_t utime, std::int64_t& seq,
-                             std::int64_t boot_id) {
+                             std::int64_t boot_id, std::int64_t also_dropped = 0) {
   airtube::heartbeat_t hb{};
   hb.utime = utime;
   hb.wall_utime = wallUtime();
@@ -153,7 +153,7 @@ inline void publishHeartbeat(SignedBus& bus, const std::string& channel, Process
   hb.process = static_cast<std::int8_t>(process);
   hb.state = static_cast<std::int8_t>(state);
   hb.boot_id = boot_id;
-  hb.auth_dropped = bus.counters().auth.dropped();
+  hb.auth_dropped = bus.counters().auth.dropped() + also_dropped;
   hb.security = bus.secure() ? 0 : 1;
   bus.publish(channel, hb);
 }

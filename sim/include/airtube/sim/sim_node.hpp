@@ -26,6 +26,7 @@
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/sim/navigation.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
+#include "airtube/sim/state_fault.hpp"
 #include "airtube/sim/wind.hpp"
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
@@ -48,7 +49,10 @@ struct SimOptions {
   /// Lockstep: a step ends only once the flight recorder (airtube-recorder) has acknowledged
   /// that its log holds all of it; the recorder's heartbeat is awaited at start too.
   bool wait_for_recorder = false;
-  double recorder_retry_ms = 500;  ///< the state again after this long with forces but no ack
+  /// The state again after this long with forces but no acknowledgement: shorter than the
+  /// flight computer's stale limit (0.3 s), so that a step message lost to a flood is asked for
+  /// again before the flight computer's clock would enter the ladder.
+  double recorder_retry_ms = 100;
   /// Lockstep: the flight recorder inside this process (hil/flight_recorder.hpp) writes this
   /// LCM log, and a step ends only once it holds all of the step; empty: no log here.
   std::string record_path;
@@ -63,6 +67,12 @@ struct SimOptions {
   /// Fault injection (lockstep): from this simulated time on the simulator hangs, sending
   /// nothing, as a process that stopped does, until it is killed. Negative: never.
   double hang_at_s = -1;
+  /// Fault injection: a fault of the state source (state_fault.hpp).
+  StateFault state_fault;
+  /// Real time: end the run (successfully) once the vehicle has rested on the ground this long
+  /// after a contact from the air, whatever the flight computer does (0: never). For the
+  /// state-source faults, where the flight computer cannot know it has landed.
+  double end_on_ground_s = 0;
 };
 
 class SimulatorNode {
@@ -221,9 +231,19 @@ class SimulatorNode {
       }
       if (fc_finished_) break;
       advancePlant();
+      if (restedOnGround()) {
+        ended_on_ground_ = true;
+        if (!o_.quiet) {
+          std::fprintf(stderr,
+                       "airtube-sim: the vehicle has rested on the ground for %.1f s: the run "
+                       "ends (--end-on-ground)\n",
+                       o_.end_on_ground_s);
+        }
+        break;
+      }
     }
     const std::int64_t end_utime = airtube::hil::stepUtime(k, period_us_);
-    const int result = fc_finished_ ? 0 : 4;
+    const int result = fc_finished_ || ended_on_ground_ ? 0 : 4;
     for (int i = 0; i < 3; ++i) {
       heartbeat(
           result == 0 ? airtube::hil::ProcessState::kFinished : airtube::hil::ProcessState::kFailed,
@@ -328,7 +348,7 @@ class SimulatorNode {
     m.boot_id = boot_id_;  // the flight computer recognises a restart by it
     airtube::hil::fillState(nav_state_, m);
     m.on_ground = plant_.onGround();  // the skids' contact switch
-    bus_.publish(state_channel_, m);
+    publishFaulty(m);
     const State& x = plant_.state();
     airtube::truth_t t{};
     t.utime = utime;
@@ -345,6 +365,65 @@ class SimulatorNode {
     t.nav_grade = static_cast<std::int8_t>(nav_.grade());
     t.drag_energy_j = plant_.dragEnergyJ();
     bus_.publish(truth_channel_, t);
+  }
+
+  /// --end-on-ground: on the ground for end_on_ground_s since the last contact from the air.
+  bool restedOnGround() const {
+    if (o_.end_on_ground_s <= 0 || !plant_.onGround() || plant_.groundContacts().empty()) {
+      return false;
+    }
+    return plant_.timeS() - plant_.groundContacts().back().t_s >= o_.end_on_ground_s;
+  }
+
+  /// The state as the fault makes it (state_fault.hpp); unchanged without one.
+  void publishFaulty(airtube::vehicle_state_t m) {
+    using Kind = StateFault::Kind;
+    const StateFault& f = o_.state_fault;
+    const double t_s = static_cast<double>(m.utime) * 1e-6;
+    const bool from_at = t_s >= f.at_s - 1e-9;
+    switch (f.kind) {
+      case Kind::kNone:
+        break;
+      case Kind::kZerosNewRun:
+        bus_.publish(state_channel_, m);
+        if (from_at && t_s < f.at_s + 1.0) {
+          airtube::vehicle_state_t zeros{};
+          zeros.utime = m.utime - static_cast<std::int64_t>(std::llround(f.at_s * 1e6));
+          zeros.seq = m.seq;
+          zeros.boot_id = boot_id_ + 1;
+          zeros.on_ground = true;
+          bus_.publish(state_channel_, zeros);
+          ++faulty_states_;
+        }
+        return;
+      case Kind::kBadState:
+        if (from_at && (bad_state_utime_ < 0 || bad_state_utime_ == m.utime)) {
+          bad_state_utime_ = m.utime;  // the same state if asked for again
+          m.position_m[2] = 0.2;
+          for (double& v : m.velocity_mps) v = 0;
+          m.on_ground = true;
+          ++faulty_states_;
+        }
+        break;
+      case Kind::kFreeze:
+        if (from_at) {
+          if (!frozen_) {
+            frozen_ = true;
+            frozen_state_ = m;
+          }
+          m = frozen_state_;
+          ++faulty_states_;
+        }
+        break;
+      case Kind::kStopAbove:
+        stopped_ = stopped_ || plant_.state()(2) > f.height_m;
+        if (stopped_) {
+          ++faulty_states_;
+          return;  // the state source is gone
+        }
+        break;
+    }
+    bus_.publish(state_channel_, m);
   }
 
   void onForces(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -420,6 +499,10 @@ class SimulatorNode {
   std::int64_t period_us_ = 100000, wanted_utime_ = -1;
   std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
   std::int64_t recorder_retries_ = 0;
+  std::int64_t faulty_states_ = 0;     ///< states the fault changed, added or withheld
+  std::int64_t bad_state_utime_ = -1;  ///< kBadState: the state it replaced
+  bool frozen_ = false, stopped_ = false, ended_on_ground_ = false;
+  airtube::vehicle_state_t frozen_state_{};
   bool have_ack_ = false, recorder_seen_ = false;
   Forces forces_ = Forces::Zero();
   bool have_forces_ = false, fc_finished_ = false, fc_seen_ = false, hil_seen_ = false;
