@@ -146,17 +146,20 @@ int main(int argc, char** argv) {
   if (!quiet) {
     std::fprintf(stderr,
                  "airtube-fc: %s after %u steps, %u fallbacks, %lld messages dropped, %lld "
-                 "state retries answered, %u re-arms, %u simulator restarts, %u failsafe "
+                 "state retries answered, %lld command refreshes, %u re-arms, %u simulator "
+                 "restarts, %u failsafe "
                  "entries, %u recoveries; states refused: %u old, %u ahead, %u other run, %u "
                  "resyncs; ladder: %u holds, %u descents, %u open-loop descents (%u past their "
                  "bound), %u failsafe landings, %u lift-offs while landed, %u frozen streams; "
-                 "final rung %s\n",
+                 "navigation: %u solutions refused by the jump gate, %u re-syncs; final rung %s\n",
                  g_core.missionComplete() ? "landed" : (g_core.finished() ? "disarmed" : "stopped"),
                  c.steps, c.fallbacks, static_cast<long long>(node.messagesDropped()),
-                 static_cast<long long>(node.counters().repeats), c.rearms, c.restarts,
+                 static_cast<long long>(node.counters().repeats),
+                 static_cast<long long>(node.counters().refreshes), c.rearms, c.restarts,
                  c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run, in.resyncs,
                  c.holds, c.descents, c.open_loop_descents, c.open_loop_overruns,
                  c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries,
+                 g_core.navCounters().rejected, g_core.navCounters().resyncs,
                  app::toString(g_core.rung()));
     std::fprintf(stderr, "airtube-fc: %s\n", hil::describeAuth(node.bus()).c_str());
   }

@@ -30,7 +30,18 @@ int FlightComputerNode::spinOnce(int wait_ms, std::uint64_t now_us) {
     ++counters_.tick_commands;
     publish(c, 0);
   }
+  refreshCommand(now_us);
   return handled;
+}
+
+void FlightComputerNode::refreshCommand(std::uint64_t now_us) {
+  if (!have_command_ ||
+      now_us < last_command_us_ + static_cast<std::uint64_t>(app::kControlPeriodUs)) {
+    return;
+  }
+  bus_.publish(ch_.escCommand(), last_command_);
+  last_command_us_ = now_us;
+  ++counters_.refreshes;
 }
 
 void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -60,6 +71,9 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
 void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
   const airtube::esc_command_t cmd = toEscCommand(c, app::kControlPeriodUs);
   bus_.publish(ch_.escCommand(), cmd);
+  last_command_ = cmd;
+  have_command_ = true;
+  last_command_us_ = now_us_;
   airtube::controller_status_t s{};
   fillStatus(c, s);
   s.seq = status_seq_++;

@@ -175,11 +175,21 @@ void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string
   ++counters_.step_messages;
   if (step.part == kState) {
     if (step.boot_id != state_boot_id_) {
-      // A simulator (re)started: its steps begin again from zero.
+      // Another run id: a simulator (re)started, or one odd state. As the flight computer's
+      // gate does, the steps begin again from zero only after kRunConfirmStates states of that
+      // run in a row; until then it counts for no step (written all the same).
+      if (state_boot_id_ != 0 && !confirmRun(step.boot_id)) {
+        ++counters_.other_run_states;
+        return;
+      }
       state_boot_id_ = step.boot_id;
+      candidate_states_ = 0;
       parts_.clear();
       last_complete_utime_ = -1;
-    } else if (utime <= last_complete_utime_) {
+    } else {
+      candidate_states_ = 0;  // a state of the simulator's run breaks another run's streak
+    }
+    if (utime <= last_complete_utime_) {
       // Asked again: our acknowledgement (or something else of the step) was lost.
       acknowledge(utime);
       return;
@@ -201,6 +211,14 @@ void FlightRecorder::onMessage(const lcm::ReceiveBuffer* rbuf, const std::string
   parts_.erase(parts_.begin(), parts_.upper_bound(utime));
   ++counters_.steps_acknowledged;
   acknowledge(utime);
+}
+
+bool FlightRecorder::confirmRun(std::int64_t boot_id) {
+  if (boot_id != candidate_boot_id_) {
+    candidate_boot_id_ = boot_id;
+    candidate_states_ = 0;
+  }
+  return ++candidate_states_ >= kRunConfirmStates;
 }
 
 void FlightRecorder::acknowledge(std::int64_t utime) {

@@ -6,7 +6,8 @@ if(AIRTUBE_SANITIZE)
 else()
   set(AIRTUBE_LCM_MODES lockstep determinism corruption drops_latency garbage bridge_restart
       sim_restart realtime_failsafe realtime_esc_cut startup_timeout insecure loaded
-      hostile_windows replay_earlier_run flood)
+      hostile_windows replay_earlier_run flood state_faults_lockstep state_stop_realtime
+      state_freeze_realtime motor_stop_crash)
 endif()
 # Lockstep flights do not depend on the machine's speed (the record is part of the lockstep and
 # every mode has its own channel prefix), so they run beside the other tests. Alone: the
@@ -62,7 +63,8 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
   # states (its own timer), a simulator restart (over the UART link); and the second flight
   # computer, the Cortex-M4F image (needs the cortex-m4f preset); the path-frame tube on the M7
   # image (the headwind leg flown behind schedule).
-  foreach(mode pil_stale pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring)
+  foreach(mode pil_stale pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring
+               pil_state_faults)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR})

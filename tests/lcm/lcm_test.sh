@@ -19,8 +19,9 @@ prefix="AIRTUBE_TEST_${mode^^}_"
 # fleet's vehicles 7671 on.)
 modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_restart
        realtime_failsafe realtime_esc_cut startup_timeout insecure loaded hostile_windows
-       replay_earlier_run flood pil pil_stale
-       pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring)
+       replay_earlier_run flood state_faults_lockstep state_stop_realtime state_freeze_realtime
+       motor_stop_crash pil pil_stale
+       pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults)
 port_index=0
 for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
 [[ $port_index -lt ${#modes[@]} ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
@@ -314,6 +315,24 @@ PY
     # Everything but the wall clock and the forgeries' counts (the host flight had none).
     "$src/tools/compare-reports" "$work/host" "$work/pil" --ignore link_security. ||
       fail "the M7 report differs"
+    ;;
+  pil_state_faults)
+    # The state-source faults on the M7 image over the serial link, in lockstep, on the 1.2 km
+    # hop: zeros of another run id for 1 s at 20 s, then one state at 40 s reading 0.2 m and at
+    # rest. The image takes neither (no restart, no landing) and both flights complete in the
+    # tube.
+    route="$src/tools/routes/hop_test.toml"
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    for fault in zeros-new-run@20 bad-state@40; do
+      fly --out "$work/${fault%@*}" --pil --fw-image "$image" --state-fault "$fault"
+      [[ $(report "$work/${fault%@*}" "['completed']") == True ]] || fail "$fault: not completed"
+      [[ $(report "$work/${fault%@*}" "['tube_violation_steps']") == 0 ]] || fail "$fault: left the tube"
+      ! grep -q "the simulator restarted" "$work/${fault%@*}/hil.log" || fail "$fault: a restart"
+    done
+    refused=$(sed -n 's/.*the firmware refused \([0-9]*\) states.*/\1/p' "$work/zeros-new-run/hil.log")
+    [[ ${refused:-0} -ge 10 ]] || fail "the image refused only '${refused:-}' states of the other run"
+    echo "PIL: zeros of another run ($refused refused) and one bad state: both flights completed"
     ;;
   pil_path_frame)
     # The tube in the path's frame on the M7 image (issue 16), chosen by ROUTE_COMMIT's options
@@ -622,6 +641,54 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     [[ $fly_s -le 20 ]] || fail "the flight took $fly_s s of wall time (8 s flown, bound 20 s)"
     echo "flood: $sent forged messages; log $bytes bytes ($per_step a step); $fly_s s of wall time"
     grep -h "airtube-recorder" "$work/run/"*.log | head -1
+    ;;
+  state_faults_lockstep)
+    # Faults of the state source itself, in lockstep: 1 s of zero states of another run id
+    # beside the real ones at 30 s (in the climb to 100 m), then, in a second flight, one state
+    # at 60 s reading 0.2 m and at rest. Neither is taken: no restart, no landing; both flights
+    # complete in the tube.
+    fly --out "$work/zeros" --state-fault zeros-new-run@30
+    clean_flight "$work/zeros"
+    grep -q "0 simulator restarts" "$work/zeros/fc.log" || fail "zeros were a restart: $(cat "$work/zeros/fc.log")"
+    other=$(sed -n 's/.*states refused: [0-9]* old, [0-9]* ahead, \([0-9]*\) other run.*/\1/p' "$work/zeros/fc.log")
+    [[ ${other:-0} -ge 10 ]] || fail "only '${other:-}' states of the other run refused"
+    fly --out "$work/bad" --state-fault bad-state@60
+    clean_flight "$work/bad"
+    grep -q "navigation: 1 solutions refused by the jump gate" "$work/bad/fc.log" ||
+      fail "the bad state was not refused: $(cat "$work/bad/fc.log")"
+    grep -q " 0 failsafe landings" "$work/bad/fc.log" || fail "a landing from one state"
+    echo "zeros of another run: $other refused; one bad state: refused by the jump gate"
+    ;;
+  state_stop_realtime|state_freeze_realtime)
+    # Real time; the state source stops for good above 6 m in the climb (stop), or sends the
+    # state of 4 s again and again (freeze). The flight computer's open-loop descent on its
+    # dead reckoning lands the vehicle (slower than 3 m/s, level: every contact a landing) and
+    # never disarms it: it cannot know it has landed. The simulator ends the run 2 s after it.
+    if [[ $mode == state_stop_realtime ]]; then fault=stop-above@6; else fault=freeze@4; fi
+    rc=0; fly --out "$work/run" --realtime --state-fault "$fault" --end-on-ground 2 \
+      --max-time 150 >"$work/fly.out" 2>&1 || rc=$?
+    grep -q "rested on the ground for 2.0 s" "$work/run/sim.log" ||
+      fail "the vehicle did not come to rest (fly $rc): $(cat "$work/run/sim.log" "$work/run/fc.log")"
+    grep -q "ground contact(s), all landings" "$work/run/sim.log" ||
+      fail "not a landing: $(cat "$work/run/sim.log")"
+    grep -q "final rung open-loop descent" "$work/run/fc.log" ||
+      fail "the flight computer left the open loop: $(cat "$work/run/fc.log")"
+    [[ $(report "$work/run" "['crashed']") == False ]] || fail "the report says crashed"
+    grep -h "ground contact" "$work/run/sim.log"
+    ;;
+  motor_stop_crash)
+    # Motor 1 stops at 40 s in the climb: the vehicle cannot be held and hits the ground. The
+    # report calls it a crash, with the speed of the impact, whatever the flight computer
+    # believed; the flight computer disarms only on the ground.
+    rc=0; fly --out "$work/run" --stop-motor 1@40 --max-time 80 >"$work/fly.out" 2>&1 || rc=$?
+    [[ $(report "$work/run" "['outcome']") == crashed ]] ||
+      fail "not reported as a crash (fly $rc): $(cat "$work/fly.out")"
+    [[ $(report "$work/run" "['completed']") == False ]] || fail "a crash reported as completed"
+    down=$(report "$work/run" "['ground_contacts'][0]['down_mps']")
+    python3 -c "import sys; sys.exit(0 if $down > 3.0 else 1)" || fail "impact at $down m/s"
+    grep -q "CRASHED at" "$work/run/sim.log" || fail "the simulator did not call it a crash"
+    grep -q "CRASHED: " "$work/fly.out" || fail "airtube-report did not say CRASHED: $(cat "$work/fly.out")"
+    echo "motor stop: $(report "$work/run" "['crash_reason']")"
     ;;
   insecure)
     # An explicit unsigned run: every program says so at start, and the report says so.

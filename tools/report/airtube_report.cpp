@@ -13,6 +13,7 @@
 #include "airtube/cli/command_line.hpp"
 #include "airtube/controller_status_t.hpp"
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/security_cli.hpp"
 #include "airtube/hil/signed_bus.hpp"
@@ -148,6 +149,8 @@ int main(int argc, char** argv) {
   int failsafe_commands = 0;
   long events = 0, undecodable = 0, restarts = 0;
   std::int64_t last_state_utime = -1, last_boot_id = 0;
+  std::int64_t candidate_boot_id = 0;  // another run id in the states, and its states in a row
+  int candidate_states = 0;
   std::int64_t first_wall = -1, last_wall = -1;
   std::optional<hil::LogVerifier> verifier;
   if (!security.insecure) verifier.emplace(security.key, ch);
@@ -178,10 +181,23 @@ int main(int argc, char** argv) {
         ++undecodable;
       } else {
         if (last_state_utime >= 0 && m.boot_id != last_boot_id) {
+          // Another run id: taken as a restart, as the flight computer and the recorder take it,
+          // only after that many states of it in a row (one odd state, or zeros of another run
+          // beside the real states, is no restart, and belongs to no step).
+          if (m.boot_id != candidate_boot_id) {
+            candidate_boot_id = m.boot_id;
+            candidate_states = 0;
+          }
+          if (++candidate_states < hil::FlightRecorder::kRunConfirmStates) continue;
+        } else {
+          candidate_states = 0;
+        }
+        if (last_state_utime >= 0 && m.boot_id != last_boot_id) {
           // The simulator restarted (a new run id) and the flight began again: report the last
           // flight (the log keeps both). A time jump alone is not a restart: a forged state
           // far ahead is refused by the flight computer and never answered.
           ++restarts;
+          candidate_states = 0;
           states.clear();
           statuses.clear();
           forces.clear();

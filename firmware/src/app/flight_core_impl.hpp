@@ -397,7 +397,9 @@ bool FlightCore<Scalar>::onTick(std::uint64_t now_us, CoreCommand& out) {
   }
   last_tick_us_ = now_us;
   const double gap_s = static_cast<double>(now_us - last_rx_us_) * 1e-6;
-  const double t_s = last_t_s_ + gap_s;  // the commander's clock runs on
+  // The commander's clock and the dead reckoning run on from the last fresh state (repeats of
+  // a frozen stream say nothing of the time that has passed since).
+  const double t_s = last_t_s_ + static_cast<double>(now_us - last_fresh_rx_us_) * 1e-6;
   out = CoreCommand{};
   out.state_utime = last_.state_utime;
   out.t_s = last_.t_s;

@@ -6,6 +6,11 @@
 /// the node's loop (the failsafe when states stop). All flight behaviour is in the core; this
 /// file only translates (lcm_translate.hpp) and keeps the heartbeat. A library, so that its
 /// restart, repeat, stale and re-arm handling is tested in one process over memq://.
+///
+/// As a flight computer's DShot driver does, the node keeps the ESCs' signal alive: with no
+/// new command for a control period it sends the last one again, unchanged (its sequence
+/// number too, so a lockstep bridge takes it as a retry). Without it, a state source that
+/// stops would let the ESCs cut on signal loss (0.25 s) before the core's ladder (0.3 s).
 
 #include <chrono>
 #include <cstdint>
@@ -23,6 +28,7 @@ namespace airtube::hil {
 struct FcNodeCounters {
   std::int64_t off_grid = 0;  ///< states whose time is not on the control grid
   std::int64_t answers = 0, repeats = 0, tick_commands = 0, sim_restarts_seen = 0;
+  std::int64_t refreshes = 0;  ///< the last command sent again to keep the ESCs' signal
 };
 
 class FlightComputerNode {
@@ -50,6 +56,8 @@ class FlightComputerNode {
   void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void publish(const app::CoreCommand& c, double solve_us);
+  /// The last command again when none went out for a period (see above).
+  void refreshCommand(std::uint64_t now_us);
 
   lcm::LCM& lcm_;
   SignedBus bus_;
@@ -59,6 +67,9 @@ class FlightComputerNode {
   std::int64_t status_seq_ = 0, heartbeat_seq_ = 0, boot_id_ = 0, sim_boot_id_ = 0;
   std::int64_t last_utime_ = 0;
   bool sim_done_ = false;
+  airtube::esc_command_t last_command_{};
+  bool have_command_ = false;
+  std::uint64_t last_command_us_ = 0;  ///< the caller's clock at the last command sent
   FcNodeCounters counters_;
 };
 

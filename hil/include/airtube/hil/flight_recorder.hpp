@@ -58,11 +58,16 @@ struct RecorderCounters {
   std::int64_t not_counted = 0;           ///< written but refused for a step (undecodable, forged)
   std::int64_t evidence_written = 0;      ///< messages that are not the vehicle's, written
   std::int64_t evidence_not_written = 0;  ///< the same beyond the budget: counted only
+  std::int64_t other_run_states = 0;      ///< states of another run id, not (yet) confirmed
   std::int64_t write_errors = 0;          ///< events the file refused (the recorder then fails)
 };
 
 class FlightRecorder {
  public:
+  /// States of another run id in a row that make it the simulator's (as the flight computer's
+  /// state gate: app::StateIntake::Config::confirm_count); the report reads a log so too.
+  static constexpr int kRunConfirmStates = 3;
+
   /// `key` null: an insecure run (nothing signed or checked).
   FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const link::SigningKey* key);
   ~FlightRecorder();
@@ -98,7 +103,10 @@ class FlightRecorder {
   /// The signature check of a message (with the key; true without one).
   bool genuine(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   bool writeEvent(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  /// One more state of run `boot_id` in a row; true once kRunConfirmStates have come.
+  bool confirmRun(std::int64_t boot_id);
   void acknowledge(std::int64_t utime);
+
   void heartbeat(ProcessState state);
 
   lcm::LCM& lcm_;
@@ -113,6 +121,8 @@ class FlightRecorder {
   std::int64_t last_complete_utime_ = -1, heartbeat_seq_ = 0, boot_id_ = 0, state_boot_id_ = 0;
   std::int64_t last_heartbeat_wall_us_ = 0;
   std::int64_t evidence_bytes_this_step_ = 0;  ///< since the last acknowledged step
+  std::int64_t candidate_boot_id_ = 0;         ///< another run id seen in the states
+  int candidate_states_ = 0;                   ///< its states in a row
   bool failed_ = false;
   RecorderCounters counters_;
 };
