@@ -315,6 +315,7 @@ bool SerialBridge::start() {
   route_crc_ = commit.route_crc;
   route_ = d;
   commit_ = commit;
+  if (key_ != nullptr && !openSession(o_.ack_timeout_s)) return false;
   // Send the route until the firmware's CRC of what it received matches ours; the whole
   // hand-over has one deadline (a stream of unrelated bytes does not extend it).
   const double deadline = nowS() + o_.ack_timeout_s;
@@ -344,6 +345,27 @@ bool SerialBridge::start() {
   accepted_s_ = nowS();
   lcm_.subscribe(ch_.state(), &SerialBridge::onState, this);
   heartbeat(ProcessState::kRunning, 0);
+  return true;
+}
+
+bool SerialBridge::openSession(double timeout_s) {
+  // The hello: an opening of no number, which the firmware answers with its challenge (its
+  // arrival time is part of the number).
+  const double deadline = nowS() + timeout_s;
+  double last_hello_s = -1;
+  while (!session_answered_) {
+    if (nowS() >= deadline) {
+      std::cerr << "airtube-hil: the firmware sent no session challenge within " << timeout_s
+                << " s (does it hold the same key?)\n";
+      return false;
+    }
+    if (last_hello_s < 0 || nowS() - last_hello_s > 1.0) {
+      sendMsg(link::SessionOpenMsg{});
+      last_hello_s = nowS();
+    }
+    if (!poll()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   return true;
 }
 
@@ -435,7 +457,13 @@ bool SerialBridge::poll() {
     bytes_up_ += n;
     for (ssize_t i = 0; i < n; ++i) {
       if (!decoder_.push(buf[i], frame_)) continue;
-      const link::AuthVerdict v = auth_.check(frame_, link::timestampFromUnixUs(wallUtime()));
+      // A challenge is taken on its tag alone: the firmware has no time before a session, and
+      // an old one played back only earns an opening the firmware refuses.
+      const bool challenge =
+          frame_.id == static_cast<std::uint8_t>(link::MessageId::kSessionChallenge);
+      const link::AuthVerdict v = challenge
+                                      ? auth_.checkTag(frame_)
+                                      : auth_.check(frame_, link::timestampFromUnixUs(wallUtime()));
       if (v == link::AuthVerdict::kAccepted) {
         // A status (or a command) says the board is up and what it flies: states may go again.
         // Not its answer to the route: a board that went stale during the gap reports its
@@ -527,7 +555,24 @@ void SerialBridge::sendForgedFrames() {
   n = state.encode(payload, sizeof payload);
   forge(link::MessageId::kState, n, nullptr, link::SenderId::kBridge);
   forge(link::MessageId::kState, n, &other_key, link::SenderId::kBridge);
-  if (key_ != nullptr) forge(link::MessageId::kState, n, key_, link::SenderId::kTool);
+  if (key_ != nullptr) {
+    forge(link::MessageId::kState, n, key_, link::SenderId::kTool);
+    // Signed as this bridge (a key holder, or a bridge whose clock was wrong), dated a second
+    // past the firmware's skew and three years ahead: out of its window.
+    auto forgeAt = [&](std::uint64_t at) {
+      write(frame, link::encodeSignedFrame(link::MessageId::kState, tx_seq_, payload, n, *key_,
+                                           link::SenderId::kBridge, at, frame, sizeof frame));
+      ++forged_sent_;
+    };
+    const std::uint64_t now = link::timestampFromUnixUs(wallUtime());
+    forgeAt(now + link::kTimestampFutureSkew + 100000);
+    forgeAt(now + 3ULL * 365 * 24 * 3600 * 100000);
+    // The opening of the first session again: its number is spent.
+    if (first_opening_size_ > 0) {
+      write(first_opening_, first_opening_size_);
+      ++forged_sent_;
+    }
+  }
   if (captured_size_ > 0) {
     write(captured_, captured_size_);
     ++forged_sent_;
@@ -543,6 +588,30 @@ void SerialBridge::sendTelemetry(std::int64_t utime, std::uint8_t armed_mask) {
 
 void SerialBridge::handleFrame(const link::Frame& f) {
   switch (static_cast<link::MessageId>(f.id)) {
+    case link::MessageId::kSessionChallenge: {
+      link::SessionChallengeMsg c;
+      if (!c.decode(f) || key_ == nullptr) break;
+      link::SessionOpenMsg open;
+      open.nonce = c.nonce;
+      std::uint8_t payload[link::kMaxPayload], frame[link::kMaxFrame];
+      const std::size_t size = open.encode(payload, sizeof payload);
+      const std::size_t n =
+          encode(link::MessageId::kSessionOpen, payload, size, frame, sizeof frame);
+      if (first_opening_size_ == 0 && n <= sizeof first_opening_) {
+        std::copy(frame, frame + n, first_opening_);  // replayed later by --forge-frames-after
+        first_opening_size_ = n;
+      }
+      write(frame, n);
+      ++sessions_opened_;
+      session_answered_ = true;
+      if (sessions_opened_ > 1 || c.sessions_opened > 0) {
+        std::fprintf(stderr,
+                     "airtube-hil: the firmware asked for a new session (%u opened before); "
+                     "opened it\n",
+                     c.sessions_opened);
+      }
+      return;
+    }
     case link::MessageId::kRouteAck: {
       link::RouteAckMsg ack;
       if (!ack.decode(f)) break;
@@ -731,14 +800,16 @@ void SerialBridge::printSummary() const {
                o_.cycles_per_instruction, max_stack_);
   const link::AuthCounters& a = auth_.counters();
   std::fprintf(stderr,
-               "airtube-hil: serial link %s; the firmware (%s) dropped %u frames for their "
-               "signature, %lld forged frames were sent to it (%lld before its last status); "
+               "airtube-hil: serial link %s (%lld sessions opened); the firmware (%s) dropped %u "
+               "frames for their signature, %lld forged frames were sent to it (%lld before its "
+               "last status); "
                "the bridge dropped %u of the "
                "firmware's (%u unsigned, %u bad signature, %u wrong sender, %u replayed, %u out "
                "of window); "
                "signing per step (check the state, sign the answer) at most %lld instructions, "
                "worst step with signing %lld instructions (%.2f ms, %.2f %% of the period)\n",
                key_ != nullptr ? "signed" : "UNSIGNED (--insecure)",
+               static_cast<long long>(sessions_opened_),
                firmware_security_ == 0   ? "signed"
                : firmware_security_ == 1 ? "insecure"
                : firmware_security_ == 2 ? "NO KEY"

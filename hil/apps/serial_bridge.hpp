@@ -106,6 +106,15 @@ class SerialBridge {
   std::uint32_t firmware_auth_dropped_ = 0;
   double accepted_s_ = 0, last_forge_s_ = 0;
   std::int64_t forged_sent_ = 0;
+  /// Sessions (signed links): the firmware's challenges answered with an opening, the first
+  /// one awaited before the route goes out.
+  std::int64_t sessions_opened_ = 0;
+  std::uint8_t first_opening_[link::kMaxFrame] = {};  ///< the first SESSION_OPEN as sent
+  std::size_t first_opening_size_ = 0;
+  bool session_answered_ = false;
+  /// Waits (polling the link) for the firmware's first challenge and answers it, sending a
+  /// hello until it comes; false after `timeout_s`.
+  bool openSession(double timeout_s);
   std::int64_t forged_before_state_ = 0;  ///< forged frames written before the last state
   std::int64_t forged_covered_ = 0;       ///< ... before the state the last status answered
   std::int64_t last_state_utime_sent_ = -1;

@@ -46,6 +46,29 @@ TEST_CASE("frames match the byte-exact examples of PROTOCOL.md", "[link]") {
   t.armed_mask = 0x0F;
   CHECK(frameOf(t, 7) == std::vector<std::uint8_t>{0xA5, 0x5A, 0x09, 0x04, 0x07, 0xA0, 0xF9, 0x94,
                                                    0x49, 0x00, 0x00, 0x00, 0x00, 0x0F, 0x53, 0x0A});
+  SessionOpenMsg open;
+  open.nonce = 0x0123456789ABCDEFull;
+  CHECK(frameOf(open, 1) == std::vector<std::uint8_t>{0xA5, 0x5A, 0x08, 0x06, 0x01, 0xEF, 0xCD,
+                                                      0xAB, 0x89, 0x67, 0x45, 0x23, 0x01, 0xCE,
+                                                      0xE9});
+  // The challenge: the same number and the count after it, and both decode to what was sent.
+  SessionChallengeMsg challenge;
+  challenge.nonce = open.nonce;
+  challenge.sessions_opened = 3;
+  const std::vector<std::uint8_t> cf = frameOf(challenge, 2);
+  REQUIRE(cf.size() == 5 + 12 + 2);
+  CHECK(cf[3] == 0x05);
+  CHECK(cf[12] == 0x01);  // the high word's top byte ...
+  CHECK(cf[13] == 0x03);  // ... then the count
+  FrameDecoder challenge_decoder;
+  Frame challenge_frame;
+  bool got = false;
+  for (std::uint8_t b : cf) got = challenge_decoder.push(b, challenge_frame) || got;
+  REQUIRE(got);
+  SessionChallengeMsg challenge_back;
+  REQUIRE(challenge_back.decode(challenge_frame));
+  CHECK(challenge_back.nonce == challenge.nonce);
+  CHECK(challenge_back.sessions_opened == 3);
   CommandMsg c;
   c.state_utime = 100000;
   c.dshot[0] = 0x82C6;

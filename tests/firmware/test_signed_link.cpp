@@ -61,6 +61,57 @@ std::uint32_t fakeTicks() {
   return g_ticks += 1000;
 }
 
+using Fc = app::FlightComputer<double>;
+
+/// Feeds bytes to the flight computer; the frames it wrote back.
+std::vector<link::Frame> feed(Fc& fc, const std::vector<std::uint8_t>& in) {
+  std::vector<std::uint8_t> out(8192);
+  out.resize(fc.onBytes(in.data(), in.size(), out.data(), out.size()));
+  return decode(out, out.size());
+}
+
+/// The challenge among frames the flight computer wrote (nonce 0 and false when none).
+bool challengeIn(const std::vector<link::Frame>& frames, link::SessionChallengeMsg& out) {
+  for (const link::Frame& f : frames) {
+    if (out.decode(f)) return true;
+  }
+  return false;
+}
+
+/// The bridge's side of opening a session at timestamp t: the hello, the challenge, the
+/// opening. Returns the opening's frame (what a recorder of the wire would keep).
+std::vector<std::uint8_t> openSession(Fc& fc, const link::SigningKey& key, std::uint64_t t) {
+  link::SessionChallengeMsg c;
+  REQUIRE(challengeIn(
+      feed(fc, signedFrame(link::SessionOpenMsg{}, key, link::SenderId::kBridge, t)), c));
+  link::SessionOpenMsg open;
+  open.nonce = c.nonce;
+  const std::vector<std::uint8_t> frame = signedFrame(open, key, link::SenderId::kBridge, t + 1);
+  feed(fc, frame);
+  REQUIRE(fc.sessionOpen());
+  return frame;
+}
+
+constexpr std::uint32_t kHz = 25000000;
+/// Ticks of `s` seconds on the 25 MHz clock.
+constexpr std::uint32_t ticksOf(double s) {
+  return static_cast<std::uint32_t>(s * kHz);
+}
+
+const std::uint8_t* keyBytesOf(std::uint8_t first) {
+  static std::uint8_t bytes[link::kKeyBytes];
+  for (std::size_t i = 0; i < link::kKeyBytes; ++i) bytes[i] = static_cast<std::uint8_t>(first + i);
+  return bytes;
+}
+
+link::StateMsg groundState(std::int64_t k) {
+  link::StateMsg s;
+  s.utime = k * 100000;
+  s.boot_id = 7;
+  s.on_ground = 1;
+  return s;
+}
+
 }  // namespace
 
 TEST_CASE("a signed frame is byte for byte the protocol's vector", "[link][signing]") {
@@ -165,6 +216,7 @@ TEST_CASE("the flight computer acts only on frames signed with its key", "[link]
   for (std::size_t i = 0; i < link::kKeyBytes; ++i) key_bytes[i] = static_cast<std::uint8_t>(9 + i);
   fc.configureSecurity(app::FlightComputer<double>::Security::kSigned, key_bytes);
   REQUIRE(fc.security() == app::FlightComputer<double>::Security::kSigned);
+  openSession(fc, key, 900);
 
   route::RouteDescription d;
   d.num_stops = 2;
@@ -248,7 +300,9 @@ TEST_CASE("the flight computer acts only on frames signed with its key", "[link]
     CHECK(bridge_side.check(a, 0) == link::AuthVerdict::kAccepted);
   link::StatusMsg status;
   REQUIRE(status.decode(frames[1]));
+  // Every drop (the hello, an opening of no number, is none).
   CHECK(status.auth_dropped == fc.authCounters().dropped());
+  CHECK(fc.staleOpenings() == 0);
   CHECK(status.security == 0);
   CHECK(status.sign_ticks > 0);
 }
@@ -266,4 +320,146 @@ TEST_CASE("without a provisioned key the flight computer acts on nothing", "[lin
   CHECK(fc.onBytes(b.data(), b.size(), out.data(), out.size()) == 0);
   CHECK(fc.framesWithoutKey() == 2);
   CHECK(fc.steps() == 0);
+}
+
+TEST_CASE("signed links: nothing before a session, and a session only for the current number",
+          "[link][signing][session]") {
+  static Fc fc;
+  fc.init(app::Clock{&fakeTicks, kHz});
+  fc.configureSecurity(Fc::Security::kSigned, keyBytesOf(9));
+  const link::SigningKey key = keyOf(9);
+  // Nothing is acted on before a session: a real, signed state is dropped and answered with a
+  // challenge, not a command.
+  std::vector<link::Frame> out =
+      feed(fc, signedFrame(groundState(0), key, link::SenderId::kBridge, 50));
+  link::SessionChallengeMsg c;
+  REQUIRE(challengeIn(out, c));
+  CHECK(out.size() == 1);
+  CHECK(fc.framesWithoutSession() == 1);
+  CHECK(c.sessions_opened == 0);
+  // An opening of another number (one recorded from an earlier session) is refused.
+  link::SessionOpenMsg wrong;
+  wrong.nonce = c.nonce ^ 1;
+  feed(fc, signedFrame(wrong, key, link::SenderId::kBridge, 60));
+  CHECK_FALSE(fc.sessionOpen());
+  CHECK(fc.staleOpenings() == 1);
+  // Under another key, or unsigned, the right number opens nothing either.
+  link::SessionOpenMsg right;
+  right.nonce = c.nonce;
+  feed(fc, signedFrame(right, keyOf(10), link::SenderId::kBridge, 61));
+  feed(fc, unsignedFrame(right));
+  CHECK_FALSE(fc.sessionOpen());
+  // The right one opens it; the same opening again is refused (a new number after each).
+  const std::vector<std::uint8_t> opening = signedFrame(right, key, link::SenderId::kBridge, 70);
+  feed(fc, opening);
+  REQUIRE(fc.sessionOpen());
+  CHECK(fc.sessionsOpened() == 1);
+  feed(fc, opening);
+  CHECK(fc.staleOpenings() == 2);
+  CHECK(fc.sessionsOpened() == 1);
+}
+
+TEST_CASE(
+    "signed links: the board's clock refuses frames past the skew, and an accepted frame "
+    "ahead locks the bridge out for less than the skew",
+    "[link][signing][session]") {
+  static Fc fc;
+  fc.init(app::Clock{&fakeTicks, kHz});
+  fc.configureSecurity(Fc::Security::kSigned, keyBytesOf(9));
+  const link::SigningKey key = keyOf(9);
+  const std::uint64_t t0 = 10000000;  // the bridge's clock at the opening (100 s)
+  openSession(fc, key, t0);
+  const auto replayed_before = fc.authCounters().replayed;
+  auto stateAt = [&](std::uint64_t t) {
+    return feed(fc, signedFrame(groundState(0), key, link::SenderId::kBridge, t));
+  };
+  // Dated years ahead, and one skew and a second ahead: refused, nothing accepted.
+  stateAt(t0 + 3ULL * 365 * 24 * 3600 * 100000);
+  stateAt(fc.sessionNow10us() + link::kTimestampFutureSkew + 100000);
+  CHECK(fc.authCounters().out_of_window == 2);
+  CHECK(fc.steps() == 0);
+  // A real frame now is taken (through the signature check; the core then refuses a state
+  // without a route).
+  const std::uint64_t bridge_now = fc.sessionNow10us();
+  auto accepted = fc.authCounters().accepted;
+  stateAt(bridge_now + 10);
+  CHECK(fc.authCounters().accepted == accepted + 1);
+  // Just inside the skew (a key holder, or a bridge whose clock jumped ahead): accepted, so the
+  // real bridge's next frames are not newer ...
+  const std::uint64_t ahead = bridge_now + link::kTimestampFutureSkew - 1000;
+  stateAt(ahead);
+  stateAt(bridge_now + 50);
+  CHECK(fc.authCounters().replayed == replayed_before + 1);
+  // ... until the bridge's clock has passed it: at most the skew later, it is taken again.
+  g_ticks += ticksOf(1.0);
+  accepted = fc.authCounters().accepted;
+  stateAt(bridge_now + link::kTimestampFutureSkew + 10);
+  CHECK(fc.authCounters().accepted == accepted + 1);
+}
+
+TEST_CASE("signed links: a rebooted board takes nothing recorded before it started",
+          "[link][signing][session]") {
+  const link::SigningKey key = keyOf(9);
+  std::vector<std::vector<std::uint8_t>> recorded;
+  {
+    static Fc yesterday;
+    yesterday.init(app::Clock{&fakeTicks, kHz});
+    yesterday.configureSecurity(Fc::Security::kSigned, keyBytesOf(9));
+    recorded.push_back(openSession(yesterday, key, 5000));
+    for (std::uint64_t k = 0; k < 5; ++k) {
+      recorded.push_back(signedFrame(groundState(static_cast<std::int64_t>(k)), key,
+                                     link::SenderId::kBridge, 6000 + k));
+      feed(yesterday, recorded.back());
+    }
+  }
+  static Fc rebooted;
+  rebooted.init(app::Clock{&fakeTicks, kHz});
+  g_ticks += 12345;  // it boots at another time
+  rebooted.configureSecurity(Fc::Security::kSigned, keyBytesOf(9));
+  int answered = 0;
+  for (const std::vector<std::uint8_t>& f : recorded) {
+    for (const link::Frame& a : feed(rebooted, f)) {
+      link::SessionChallengeMsg c;
+      if (!c.decode(a)) ++answered;  // anything but a challenge would be acting on it
+    }
+  }
+  CHECK(answered == 0);
+  CHECK_FALSE(rebooted.sessionOpen());
+  CHECK(rebooted.staleOpenings() == 1);  // yesterday's opening: not today's number
+  CHECK(rebooted.sessionsOpened() == 0);
+  CHECK(rebooted.framesWithoutSession() == 5);
+}
+
+TEST_CASE("signed links: a bridge restarted with its clock 5 min behind is challenged again",
+          "[link][signing][session]") {
+  static Fc fc;
+  fc.init(app::Clock{&fakeTicks, kHz});
+  fc.configureSecurity(Fc::Security::kSigned, keyBytesOf(9));
+  const link::SigningKey key = keyOf(9);
+  const std::uint64_t t0 = 50000000;
+  openSession(fc, key, t0);
+  const auto accepted_first = fc.authCounters().accepted;
+  feed(fc, signedFrame(groundState(0), key, link::SenderId::kBridge, t0 + 100));
+  CHECK(fc.authCounters().accepted == accepted_first + 1);
+  // The new bridge's frames are 5 min behind: refused; once it has been locked out for longer
+  // than the core's stale limit, the board challenges again, and the new bridge opens a new
+  // session at its own time.
+  const std::uint64_t behind = fc.sessionNow10us() - 300ULL * 100000;
+  link::SessionChallengeMsg c;
+  bool challenged = false;
+  for (int i = 0; i < 8 && !challenged; ++i) {
+    g_ticks += ticksOf(0.1);
+    challenged = challengeIn(
+        feed(fc, signedFrame(groundState(1), key, link::SenderId::kBridge, behind + i)), c);
+  }
+  REQUIRE(challenged);
+  CHECK(c.sessions_opened == 1);
+  CHECK(fc.authCounters().out_of_window >= 3);
+  link::SessionOpenMsg open;
+  open.nonce = c.nonce;
+  feed(fc, signedFrame(open, key, link::SenderId::kBridge, behind + 20));
+  CHECK(fc.sessionsOpened() == 2);
+  const auto accepted_before = fc.authCounters().accepted;
+  feed(fc, signedFrame(groundState(2), key, link::SenderId::kBridge, behind + 30));
+  CHECK(fc.authCounters().accepted == accepted_before + 1);
 }

@@ -151,11 +151,19 @@ TEST_CASE("the LCM node keeps the failsafe on its own clock when states stop", "
   Fixture f;
   for (int k = 0; k < 30; ++k) f.sendState(stateAt(k, 5));
   const std::size_t answered = f.heard.commands.size();
-  // 0.25 s of silence: nothing; past 0.3 s: the open-loop descent, flagged as from the clock.
-  f.spin(250000);
-  CHECK(f.heard.commands.size() == answered);
-  f.spin(60000);
-  REQUIRE(f.heard.commands.size() == answered + 1);
+  const airtube::esc_command_t last = f.heard.commands.back();
+  // 0.25 s of silence: the last command again every period (the ESCs' signal kept alive, as a
+  // DShot driver does), unchanged; past 0.3 s: the open-loop descent, flagged as from the clock.
+  f.spin(120000);
+  f.spin(110000);
+  REQUIRE(f.heard.commands.size() == answered + 2);
+  for (std::size_t i = answered; i < answered + 2; ++i) {
+    CHECK(f.heard.commands[i].seq == last.seq);
+    for (int m = 0; m < 4; ++m) CHECK(f.heard.commands[i].dshot[m] == last.dshot[m]);
+  }
+  CHECK(f.node->counters().refreshes == 2);
+  f.spin(80000);
+  REQUIRE(f.heard.commands.size() == answered + 3);
   CHECK(f.heard.commands.back().seq == 29);  // for the last state: a lockstep bridge repeats
   const airtube::controller_status_t& s = f.heard.statuses.back();
   CHECK(s.from_tick);

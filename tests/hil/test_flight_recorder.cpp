@@ -164,11 +164,22 @@ TEST_CASE("a repeated state is acknowledged again, and a restart begins the step
   f.forces(1, f.bridge);  // the repeated answers change nothing
   CHECK(f.acks.utimes.size() == 3);
   CHECK(f.recorder->counters().steps_acknowledged == 2);
-  // A new simulator run: step 0 again, acknowledged again.
+  // A new simulator run: its first state twice is no restart yet (one odd state, or another
+  // run's beside the real ones, must not begin the steps again); the third makes it one, and
+  // step 0 is acknowledged again.
   f.boot_id = 99;
+  f.state(0);
+  f.state(0);
+  CHECK(f.recorder->counters().other_run_states == 2);
   f.step(0);
   CHECK(f.acks.utimes.size() == 4);
   CHECK(f.acks.utimes.back() == 0);
+  // One state of the old run in between: the new run is the recorder's now, and the old one's
+  // state counts for no step.
+  f.boot_id = 1234;
+  f.state(2);
+  CHECK(f.recorder->counters().other_run_states == 3);
+  CHECK(f.acks.utimes.size() == 4);
 }
 
 TEST_CASE("a log that cannot be written is refused at open", "[recorder]") {

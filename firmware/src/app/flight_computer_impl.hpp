@@ -20,6 +20,91 @@ void FlightComputer<Scalar>::configureSecurity(Security security, const std::uin
   if (security_ == Security::kSigned) key_.set(key);
   auth_.configure(security_ == Security::kSigned ? &key_ : nullptr, link::SenderId::kBridge);
   decoder_.setSequenceCheck(security_ == Security::kInsecure);
+  // The first challenge waits for the bridge's first frame: its arrival time is part of the
+  // number.
+  session_open_ = challenge_due_ = challenged_ = false;
+}
+
+template <typename Scalar>
+std::uint64_t FlightComputer<Scalar>::sessionNow10us() {
+  if (!session_open_) return 0;
+  return clock_anchor_10us_ + (nowUs() - clock_anchor_us_) / 10;
+}
+
+template <typename Scalar>
+void FlightComputer<Scalar>::mixArrival() {
+  const std::uint32_t t = clock_.ticks ? clock_.ticks() : 0;
+  std::uint8_t b[4];
+  for (int i = 0; i < 4; ++i) b[i] = static_cast<std::uint8_t>(t >> (8 * i));
+  crypto::Sha256 h;
+  h.update(entropy_, sizeof entropy_);
+  h.update(b, sizeof b);
+  h.finish(entropy_);
+}
+
+template <typename Scalar>
+void FlightComputer<Scalar>::newNonce() {
+  // Keyed, so that nobody without the key can tell the next number from the timings.
+  crypto::HmacSha256 h = key_.hmac();
+  h.begin();
+  static constexpr char kLabel[] = "airtube session";
+  h.update(reinterpret_cast<const std::uint8_t*>(kLabel), sizeof kLabel - 1);
+  h.update(entropy_, sizeof entropy_);
+  std::uint8_t b[12];
+  const std::uint64_t now = nowUs();
+  for (int i = 0; i < 8; ++i) b[i] = static_cast<std::uint8_t>(now >> (8 * i));
+  for (int i = 0; i < 4; ++i) b[8 + i] = static_cast<std::uint8_t>(sessions_opened_ >> (8 * i));
+  h.update(b, sizeof b);
+  std::uint8_t mac[crypto::kSha256DigestBytes];
+  h.finish(mac);
+  nonce_ = 0;
+  for (int i = 0; i < 8; ++i) nonce_ |= static_cast<std::uint64_t>(mac[i]) << (8 * i);
+  if (nonce_ == 0) nonce_ = 1;  // 0 is the bridge's hello
+}
+
+template <typename Scalar>
+void FlightComputer<Scalar>::onSessionOpen(const link::Frame& f) {
+  if (auth_.checkTag(f) != link::AuthVerdict::kAccepted) return;  // counted
+  // A new session is offered only to a bridge without one, or locked out of its own: a hello or
+  // an old opening played back beside a live bridge changes nothing.
+  const bool may_challenge = !session_open_ || nowUs() > last_accept_us_ + kLockedOutUs;
+  link::SessionOpenMsg m;
+  if (m.decode(f) && m.nonce == 0) {
+    challenge_due_ = challenge_due_ || may_challenge;  // the bridge's hello (no number is 0)
+    return;
+  }
+  if (!challenged_ || !m.decode(f) || m.nonce != nonce_) {
+    ++stale_opens_;  // an opening of another number: recorded earlier, or a probe
+    challenge_due_ = challenge_due_ || may_challenge;
+    return;
+  }
+  session_open_ = true;
+  clock_anchor_10us_ = f.timestamp;
+  clock_anchor_us_ = nowUs();
+  last_accept_us_ = clock_anchor_us_;
+  auth_.openSession(f.timestamp);
+  tx_time_.restartAt(f.timestamp);  // the bridge's clock may be behind the last session's
+  ++sessions_opened_;
+  challenge_due_ = false;
+  mixArrival();
+  newNonce();  // this opening cannot be used again
+}
+
+template <typename Scalar>
+std::size_t FlightComputer<Scalar>::challengeIfDue(std::uint8_t* out, std::size_t capacity) {
+  if (security_ != Security::kSigned || !challenge_due_) return 0;
+  const std::uint64_t now = nowUs();
+  if (challenged_ && now < last_challenge_us_ + static_cast<std::uint64_t>(kControlPeriodUs)) {
+    return 0;
+  }
+  if (!challenged_) newNonce();  // the same number until a session opens with it
+  challenged_ = true;
+  last_challenge_us_ = now;
+  challenge_due_ = !session_open_;  // again a period later until a session opens
+  link::SessionChallengeMsg c;
+  c.nonce = nonce_;
+  c.sessions_opened = sessions_opened_;
+  return send(c, out, capacity);
 }
 
 template <typename Scalar>
@@ -28,8 +113,28 @@ bool FlightComputer<Scalar>::authenticate(const link::Frame& f) {
     ++no_key_drops_;
     return false;
   }
-  // The board has no calendar clock: replays are refused by the timestamps only growing.
-  return auth_.check(f, 0) == link::AuthVerdict::kAccepted;
+  if (security_ != Security::kSigned) return auth_.check(f, 0) == link::AuthVerdict::kAccepted;
+  if (!session_open_) {
+    ++no_session_drops_;
+    challenge_due_ = true;
+    return false;
+  }
+  const std::uint64_t now_10us = sessionNow10us();
+  if (auth_.check(f, now_10us) == link::AuthVerdict::kAccepted) {
+    // The clock never runs behind the bridge's: a board timer slower than the bridge's clock
+    // (an emulator's, or a crystal's drift) is moved on; a frame dated ahead was refused above
+    // past the skew, so no frame moves it by more.
+    if (f.timestamp > now_10us) {
+      clock_anchor_10us_ = f.timestamp;
+      clock_anchor_us_ = nowUs();
+    }
+    last_accept_us_ = nowUs();
+    return true;
+  }
+  // Refused (counted). The bridge itself locked out (restarted, its clock moved): a new
+  // session. A stray frame beside a live bridge changes nothing.
+  if (nowUs() > last_accept_us_ + kLockedOutUs) challenge_due_ = true;
+  return false;
 }
 
 template <typename Scalar>
@@ -64,6 +169,12 @@ std::size_t FlightComputer<Scalar>::onBytes(const std::uint8_t* data, std::size_
   std::size_t written = 0;
   for (std::size_t i = 0; i < size; ++i) {
     if (!decoder_.push(data[i], frame_)) continue;
+    if (security_ == Security::kSigned && (!session_open_ || challenge_due_)) mixArrival();
+    if (security_ == Security::kSigned &&
+        frame_.id == static_cast<std::uint8_t>(link::MessageId::kSessionOpen)) {
+      onSessionOpen(frame_);
+      continue;
+    }
     const std::uint32_t t0 = clock_.ticks ? clock_.ticks() : 0;
     const bool accepted = authenticate(frame_);
     const std::uint32_t t1 = clock_.ticks ? clock_.ticks() : 0;
@@ -71,14 +182,15 @@ std::size_t FlightComputer<Scalar>::onBytes(const std::uint8_t* data, std::size_
     if (frame_.id == static_cast<std::uint8_t>(link::MessageId::kState)) sign_ticks_ = t1 - t0;
     written += handle(frame_, out + written, capacity - written);
   }
-  return written;
+  return written + challengeIfDue(out + written, capacity - written);
 }
 
 template <typename Scalar>
 std::size_t FlightComputer<Scalar>::onTick(std::uint8_t* out, std::size_t capacity) {
+  std::size_t written = challengeIfDue(out, capacity);
   CoreCommand c;
-  if (!core_.onTick(nowUs(), c)) return 0;
-  return answer(c, 0, out, capacity);
+  if (!core_.onTick(nowUs(), c)) return written;
+  return written + answer(c, 0, out + written, capacity - written);
 }
 
 template <typename Scalar>
@@ -209,7 +321,7 @@ std::size_t FlightComputer<Scalar>::answer(const CoreCommand& c, std::uint32_t s
   status.states_refused = static_cast<std::uint16_t>(refused > 0xFFFF ? 0xFFFF : refused);
   status.rx_frames_ok = lc.frames_ok;
   const link::AuthCounters& ac = auth_.counters();
-  status.auth_dropped = ac.dropped() + no_key_drops_;
+  status.auth_dropped = ac.dropped() + no_key_drops_ + no_session_drops_ + stale_opens_;
   status.security = static_cast<std::uint8_t>(security_);
   link::CommandMsg command;
   command.state_utime = c.state_utime;

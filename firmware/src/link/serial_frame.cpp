@@ -5,7 +5,7 @@
 namespace airtube::link {
 
 bool isKnownId(std::uint8_t id) {
-  return (id >= 0x01 && id <= 0x04) || (id >= 0x10 && id <= 0x14);
+  return (id >= 0x01 && id <= 0x06) || (id >= 0x10 && id <= 0x14);
 }
 
 std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc) {

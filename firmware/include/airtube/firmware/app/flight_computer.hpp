@@ -5,6 +5,16 @@
 /// as COMMAND and STATUS frames. The board calls onTick() from its own timer so that the
 /// failsafe runs when states stop arriving. The Cortex-M7 image runs it on its UART; the host
 /// tests run it on buffers. No heap; one object, constructed statically.
+///
+/// Signed links run in sessions (hil/PROTOCOL.md "Sessions"): the firmware acts on nothing
+/// until the bridge has answered its SESSION_CHALLENGE, a fresh number, with a signed
+/// SESSION_OPEN of that number. The opening's timestamp anchors the firmware's clock (its own
+/// timer from then on, never behind the newest frame accepted), and only later frames, at most
+/// kTimestampFutureSkew ahead of that clock and kTimestampPastWindow behind it, are accepted.
+/// So nothing recorded before the session (yesterday's frames, a rebooted board's) is taken, a
+/// frame dated ahead is refused past the skew and locks the bridge out for no longer, and a
+/// bridge locked out (restarted, or its clock moved) is challenged again and opens a new
+/// session.
 
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +42,9 @@ class FlightComputer {
   /// kNoKey: no key was provisioned and no insecure run was asked for: every frame is dropped
   /// (the vehicle cannot be commanded by anyone). Until configured: kInsecure (host tests).
   enum class Security : std::uint8_t { kSigned, kInsecure, kNoKey };
+  /// A session whose bridge has had no frame accepted for this long is challenged again (the
+  /// core's stale limit: the bridge has been locked out as long as a failsafe takes).
+  static constexpr std::uint64_t kLockedOutUs = 300000;
   void configureSecurity(Security security, const std::uint8_t* key = nullptr);
   Security security() const { return security_; }
 
@@ -53,6 +66,13 @@ class FlightComputer {
   bool routeReady() const { return core_.phase() != Phase::kNoRoute; }
   bool landed() const { return core_.missionComplete(); }
   std::uint32_t steps() const { return core_.counters().steps; }
+  bool sessionOpen() const { return session_open_; }
+  std::uint32_t sessionsOpened() const { return sessions_opened_; }
+  /// Signed frames dropped because no session was open, and openings of an old number.
+  std::uint32_t framesWithoutSession() const { return no_session_drops_; }
+  std::uint32_t staleOpenings() const { return stale_opens_; }
+  /// The firmware's clock in timestamp units (0: no session yet).
+  std::uint64_t sessionNow10us();
   const FlightCore<Scalar>& core() const { return core_; }
   /// Microseconds of the board's clock (the 32-bit tick counter extended to 64 bits).
   std::uint64_t nowUs();
@@ -66,6 +86,15 @@ class FlightComputer {
   std::size_t send(const Msg& m, std::uint8_t* out, std::size_t capacity);
   bool routeMessageAllowed();
   bool authenticate(const link::Frame& f);
+  /// A SESSION_OPEN frame: opens the session when it carries the current number.
+  void onSessionOpen(const link::Frame& f);
+  /// A SESSION_CHALLENGE when one is due (no session, or the bridge locked out), at most one a
+  /// control period.
+  std::size_t challengeIfDue(std::uint8_t* out, std::size_t capacity);
+  /// The timing of received frames, mixed in while a challenge may be needed: the number's
+  /// freshness on a board without a random source (its own arrival-time jitter).
+  void mixArrival();
+  void newNonce();
 
   Clock clock_;
   std::uint32_t (*stack_peak_)() = nullptr;
@@ -83,6 +112,14 @@ class FlightComputer {
   FlightCore<Scalar> core_;
   std::uint32_t payloads_rejected_ = 0, route_refused_ = 0;
   std::uint8_t tx_seq_ = 0;
+  // Sessions (signed links only).
+  bool session_open_ = false, challenge_due_ = false;
+  std::uint64_t nonce_ = 0;
+  std::uint8_t entropy_[crypto::kSha256DigestBytes] = {};
+  std::uint32_t sessions_opened_ = 0, no_session_drops_ = 0, stale_opens_ = 0;
+  std::uint64_t clock_anchor_10us_ = 0, clock_anchor_us_ = 0;
+  std::uint64_t last_accept_us_ = 0, last_challenge_us_ = 0;
+  bool challenged_ = false;  ///< a challenge has been sent at least once
 };
 
 extern template class FlightComputer<double>;

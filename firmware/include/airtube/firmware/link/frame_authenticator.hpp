@@ -24,11 +24,22 @@ class FrameAuthenticator {
   bool secure() const { return key_ != nullptr; }
   /// now_10us: the receiver's clock in timestamp units, 0 when it has none.
   AuthVerdict check(const Frame& f, std::uint64_t now_10us);
+  /// The tag and the sender only, not the timestamps (a session's opening, whose freshness is
+  /// its number, not its time). Counted like check().
+  AuthVerdict checkTag(const Frame& f);
+  /// A new session from `opened_10us` on: every sender forgotten, only later frames accepted.
+  void openSession(std::uint64_t opened_10us) {
+    guard_.openSession(opened_10us);
+    last_accepted_ = opened_10us;
+  }
   const AuthCounters& counters() const { return counters_; }
   /// The newest timestamp accepted (a receiver without a clock stamps its replies after it).
   std::uint64_t lastAccepted() const { return last_accepted_; }
 
  private:
+  /// kUnsigned, kBadSignature, kWrongSender or kAccepted.
+  AuthVerdict tagVerdict(const Frame& f) const;
+
   const SigningKey* key_ = nullptr;
   SenderId peer_ = SenderId::kNone;
   ReplayGuard guard_;

@@ -75,6 +75,28 @@ struct TelemetryMsg {
   bool decode(const Frame& f);
 };
 
+/// Firmware -> bridge: the number a session must be opened with (12 bytes). Sent (signed) while
+/// the firmware has no session, and when the bridge's frames have been refused for a while
+/// (a bridge restarted, or one whose clock jumped); a new number after every opening, so no
+/// opening can be used twice (hil/PROTOCOL.md "Sessions").
+struct SessionChallengeMsg {
+  static constexpr MessageId kId = MessageId::kSessionChallenge;
+  std::uint64_t nonce = 0;
+  std::uint32_t sessions_opened = 0;  ///< sessions opened since the firmware started
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
+/// Bridge -> firmware: opens the session of `nonce` (8 bytes). Its signed timestamp is the
+/// session's start: the firmware's clock is anchored on it, and only frames newer than it are
+/// accepted in the session.
+struct SessionOpenMsg {
+  static constexpr MessageId kId = MessageId::kSessionOpen;
+  std::uint64_t nonce = 0;
+  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  bool decode(const Frame& f);
+};
+
 /// Bridge -> firmware: the route's limits and its speed plan's drag, forecast wind and tilt
 /// limit (80 bytes; route_plan.hpp, PlanLimits).
 struct RouteLimitsMsg {

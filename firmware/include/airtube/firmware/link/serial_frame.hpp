@@ -24,15 +24,17 @@ inline constexpr std::size_t kMaxFrame = kMaxPayload + kOverhead + kSignatureByt
 
 /// Message ids (PROTOCOL.md lists their payloads).
 enum class MessageId : std::uint8_t {
-  kState = 0x01,        ///< bridge -> firmware: the vehicle state
-  kCommand = 0x02,      ///< firmware -> bridge: four DShot words
-  kStatus = 0x03,       ///< firmware -> bridge: timing and controller figures
-  kTelemetry = 0x04,    ///< bridge -> firmware: which ESCs are armed
-  kRouteLimits = 0x10,  ///< bridge -> firmware: the route's limits
-  kRouteStop = 0x11,    ///< bridge -> firmware: one stop
-  kRouteVia = 0x12,     ///< bridge -> firmware: one via point
-  kRouteCommit = 0x13,  ///< bridge -> firmware: build the plan, set up the controller
-  kRouteAck = 0x14,     ///< firmware -> bridge: the result
+  kState = 0x01,             ///< bridge -> firmware: the vehicle state
+  kCommand = 0x02,           ///< firmware -> bridge: four DShot words
+  kStatus = 0x03,            ///< firmware -> bridge: timing and controller figures
+  kTelemetry = 0x04,         ///< bridge -> firmware: which ESCs are armed
+  kSessionChallenge = 0x05,  ///< firmware -> bridge: a fresh number to open a session with
+  kSessionOpen = 0x06,       ///< bridge -> firmware: opens the session of that number
+  kRouteLimits = 0x10,       ///< bridge -> firmware: the route's limits
+  kRouteStop = 0x11,         ///< bridge -> firmware: one stop
+  kRouteVia = 0x12,          ///< bridge -> firmware: one via point
+  kRouteCommit = 0x13,       ///< bridge -> firmware: build the plan, set up the controller
+  kRouteAck = 0x14,          ///< firmware -> bridge: the result
 };
 bool isKnownId(std::uint8_t id);
 

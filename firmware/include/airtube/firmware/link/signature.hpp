@@ -90,6 +90,8 @@ class TimestampSource {
     if (t > last_) last_ = t;
   }
   std::uint64_t last() const { return last_; }
+  /// Starts again at `t` (a new session, whose peer's clock may be behind the old one's).
+  void restartAt(std::uint64_t t) { last_ = t; }
 
  private:
   std::uint64_t last_ = 0;
