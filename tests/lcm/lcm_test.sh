@@ -19,8 +19,7 @@ prefix="AIRTUBE_TEST_${mode^^}_"
 # fleet's vehicles 7671 on.)
 modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_restart
        realtime_failsafe realtime_esc_cut startup_timeout insecure loaded hostile_windows
-       replay_earlier_run flood state_faults_lockstep state_stop_realtime state_freeze_realtime
-       motor_stop_crash pil pil_stale
+       replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults)
 port_index=0
 for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
@@ -659,22 +658,31 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     grep -q " 0 failsafe landings" "$work/bad/fc.log" || fail "a landing from one state"
     echo "zeros of another run: $other refused; one bad state: refused by the jump gate"
     ;;
-  state_stop_realtime|state_freeze_realtime)
-    # Real time; the state source stops for good above 6 m in the climb (stop), or sends the
-    # state of 4 s again and again (freeze). The flight computer's open-loop descent on its
-    # dead reckoning lands the vehicle (slower than 3 m/s, level: every contact a landing) and
-    # never disarms it: it cannot know it has landed. The simulator ends the run 2 s after it.
-    if [[ $mode == state_stop_realtime ]]; then fault=stop-above@6; else fault=freeze@4; fi
-    rc=0; fly --out "$work/run" --realtime --state-fault "$fault" --end-on-ground 2 \
-      --max-time 150 >"$work/fly.out" 2>&1 || rc=$?
-    grep -q "rested on the ground for 2.0 s" "$work/run/sim.log" ||
-      fail "the vehicle did not come to rest (fly $rc): $(cat "$work/run/sim.log" "$work/run/fc.log")"
-    grep -q "ground contact(s), all landings" "$work/run/sim.log" ||
-      fail "not a landing: $(cat "$work/run/sim.log")"
-    grep -q "final rung open-loop descent" "$work/run/fc.log" ||
-      fail "the flight computer left the open loop: $(cat "$work/run/fc.log")"
-    [[ $(report "$work/run" "['crashed']") == False ]] || fail "the report says crashed"
-    grep -h "ground contact" "$work/run/sim.log"
+  state_realtime)
+    # Real time, two flights at once (each mostly waits on the wall clock): the state source
+    # stops for good above 6 m in the climb (stop), or sends the state of 4 s again and again
+    # (freeze). The flight computer's open-loop descent on its dead reckoning lands the vehicle
+    # (slower than 3 m/s, level: every contact a landing) and never disarms it: it cannot know
+    # it has landed. The simulator ends each run 2 s after the vehicle came to rest.
+    realtime_fault() {  # NAME FAULT PORT
+      local lcm=(--lcm-url "udpm://239.255.76.67:$3?ttl=0" --prefix "${prefix}$1_")
+      fly --out "$work/$1" --realtime --state-fault "$2" --end-on-ground 2 --max-time 150 \
+        >"$work/$1.out" 2>&1 || true
+    }
+    realtime_fault stop stop-above@6 $((7800 + port_index)) &
+    stop_pid=$!
+    realtime_fault freeze freeze@4 $((7900 + port_index))
+    wait "$stop_pid"
+    for run in stop freeze; do
+      grep -q "rested on the ground for 2.0 s" "$work/$run/sim.log" ||
+        fail "$run: the vehicle did not come to rest: $(cat "$work/$run/sim.log" "$work/$run/fc.log")"
+      grep -q "ground contact(s), all landings" "$work/$run/sim.log" ||
+        fail "$run: not a landing: $(cat "$work/$run/sim.log")"
+      grep -q "final rung open-loop descent" "$work/$run/fc.log" ||
+        fail "$run: the flight computer left the open loop: $(cat "$work/$run/fc.log")"
+      [[ $(report "$work/$run" "['crashed']") == False ]] || fail "$run: the report says crashed"
+      echo "$run: $(grep -h "ground contact" "$work/$run/sim.log")"
+    done
     ;;
   motor_stop_crash)
     # Motor 1 stops at 40 s in the climb: the vehicle cannot be held and hits the ground. The
