@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
                  "fault injection of the state source: zeros-new-run@T (1 s of zero states of "
                  "another run beside the real ones), bad-state@T (the state at T reads 0.2 m, at "
                  "rest), freeze@T (the state of T again and again; --realtime), stop-above@H (no "
-                 "state once higher than H m; --realtime)");
+                 "state once higher than H m; --realtime), pause@T (nothing for 3 s of wall time; "
+                 "lockstep); several separated by commas");
   app.add_option("--end-on-ground", o.end_on_ground_s,
                  "real time: end the run this many seconds after the vehicle came to rest on the "
                  "ground from the air (for the state-source faults)")
@@ -132,14 +133,22 @@ int main(int argc, char** argv) {
   if (record_without_command) o.record_expects_command = false;
   if (!state_fault.empty()) {
     std::string error;
-    if (!sim::parseStateFault(state_fault, o.state_fault, error)) {
+    if (!sim::parseStateFaults(state_fault, o.state_faults, error)) {
       std::cerr << "airtube-sim: --state-fault " << error << "\n";
       return 2;
     }
-    if (o.state_fault.needsRealTime() && !o.realtime) {
-      std::cerr << "airtube-sim: --state-fault " << state_fault
-                << ": needs --realtime (a lockstep simulator steps on the answers to its states)\n";
-      return 2;
+    for (const sim::StateFault& f : o.state_faults) {
+      if (f.needsRealTime() && !o.realtime) {
+        std::cerr << "airtube-sim: --state-fault " << state_fault
+                  << ": freeze and stop-above need --realtime (a lockstep simulator steps on "
+                     "the answers to its states)\n";
+        return 2;
+      }
+      if (f.kind == sim::StateFault::Kind::kPause && o.realtime) {
+        std::cerr << "airtube-sim: --state-fault " << state_fault
+                  << ": pause is for lockstep (in real time, stop-above or freeze)\n";
+        return 2;
+      }
     }
   }
   o.aero.airspeed_drag = drag_options.drag == "on";

@@ -26,9 +26,11 @@ bool parseStateFault(const std::string& text, StateFault& out, std::string& erro
     f.kind = StateFault::Kind::kFreeze;
   } else if (kind == "stop-above") {
     f.kind = StateFault::Kind::kStopAbove;
+  } else if (kind == "pause") {
+    f.kind = StateFault::Kind::kPause;
   } else {
     error = "'" + text + "': unknown fault '" + kind +
-            "' (zeros-new-run, bad-state, freeze or stop-above)";
+            "' (zeros-new-run, bad-state, freeze, pause or stop-above)";
     return false;
   }
   if (f.kind == StateFault::Kind::kStopAbove) {
@@ -38,6 +40,19 @@ bool parseStateFault(const std::string& text, StateFault& out, std::string& erro
   }
   out = f;
   return true;
+}
+
+bool parseStateFaults(const std::string& text, std::vector<StateFault>& out, std::string& error) {
+  out.clear();
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = text.find(',', begin);
+    StateFault f;
+    if (!parseStateFault(text.substr(begin, end - begin), f, error)) return false;
+    out.push_back(f);
+    if (end == std::string::npos) return true;
+    begin = end + 1;
+  }
 }
 
 }  // namespace airtube::sim

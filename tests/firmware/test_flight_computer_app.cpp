@@ -203,9 +203,18 @@ TEST_CASE("the firmware's own clock runs the failsafe when states stop", "[app][
   for (int k = 0; k < 20; ++k) answerOf(run(fc, frameOf(stateAt(k), seq++)));
   // Ticks while states arrive: nothing to send.
   CHECK(tick(fc).empty());
+  // 0.15 s without a state: not stale yet, but the ESCs need frames: the last COMMAND again,
+  // unchanged (the same state time, the same words), and nothing else.
+  g_ticks += kHz / 100 * 15;
+  const std::vector<link::Frame> refresh = tick(fc);
+  REQUIRE(refresh.size() == 1);
+  link::CommandMsg again;
+  REQUIRE(again.decode(refresh[0]));
+  CHECK(again.state_utime == 19 * 100000);
+  CHECK(fc.commandRefreshes() == 1);
   // 0.4 s without a state: the tick answers with the open-loop descent, flagged as from the
   // firmware's clock, below m g.
-  g_ticks += kHz / 10 * 4;
+  g_ticks += kHz / 100 * 25;
   const Answer a = answerOf(tick(fc));
   CHECK(a.status.rung == static_cast<std::uint8_t>(app::Rung::kOpenLoopDescent));
   CHECK((a.status.flags & link::StatusMsg::kFromTick) != 0);

@@ -582,7 +582,9 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
       n=$(sed -n "s/.*signed links on: .* \([0-9]*\) out of window.*/\1/p" "$work/run/$p.log" | tail -1)
       [[ ${n:-0} -gt 0 ]] || fail "$p dropped nothing as out of the window: $(cat "$work/run/$p.log")"
     done
-    grep -q "states refused: 0 old, 0 ahead, 0 other run" "$work/run/fc.log" ||
+    # The one inside the skew is a copy of a state already flown: the core may refuse it as old
+    # (the lockstep has moved on by the time it arrives) or answer it as a repeat; nothing ahead.
+    grep -Eq "states refused: [0-9]+ old, 0 ahead, 0 other run" "$work/run/fc.log" ||
       fail "a future-dated state reached the core: $(cat "$work/run/fc.log")"
     echo "forged: $(cat "$work/forge.log")"
     grep -h "signed links on" "$work/run/"{sim,fc,hil}.log
@@ -656,7 +658,23 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     grep -q "navigation: 1 solutions refused by the jump gate" "$work/bad/fc.log" ||
       fail "the bad state was not refused: $(cat "$work/bad/fc.log")"
     grep -q " 0 failsafe landings" "$work/bad/fc.log" || fail "a landing from one state"
-    echo "zeros of another run: $other refused; one bad state: refused by the jump gate"
+    # A third: the simulator pauses 3 s at 30 s (the flight computer's clock takes it into the
+    # open loop; the states that come back are flown by the closed-loop descent), and at 50 s,
+    # in the descent, one state reads 0.2 m at rest: refused, no landing from it; the descent
+    # lands on the ground (every contact a landing) and disarms only there.
+    rc=0; fly --out "$work/descent" --state-fault pause@30,bad-state@50 >"$work/descent.out" 2>&1 || rc=$?
+    grep -q "navigation: 1 solutions refused by the jump gate" "$work/descent/fc.log" ||
+      fail "the bad state in the descent was not refused: $(cat "$work/descent/fc.log")"
+    grep -q " 1 failsafe landings" "$work/descent/fc.log" || fail "not one landing: $(cat "$work/descent/fc.log")"
+    grep -q "ground contact(s), all landings" "$work/descent/sim.log" ||
+      fail "not a landing: $(cat "$work/descent/sim.log")"
+    [[ $(report "$work/descent" "['crashed']") == False ]] || fail "the report says crashed"
+    highest=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+                       $col["phase"] == 5 && $col["z_m"] > h { h = $col["z_m"] } END { print h + 0 }' \
+      "$work/descent/trajectory.csv")
+    python3 -c "import sys; sys.exit(0 if $highest <= 1.0 else 1)" || fail "disarmed at $highest m"
+    echo "zeros of another run: $other refused; one bad state: refused by the jump gate, in the"
+    echo "cruise and in the descent; $(grep -h "ground contact" "$work/descent/sim.log")"
     ;;
   state_realtime)
     # Real time, two flights at once (each mostly waits on the wall clock): the state source

@@ -189,8 +189,14 @@ template <typename Scalar>
 std::size_t FlightComputer<Scalar>::onTick(std::uint8_t* out, std::size_t capacity) {
   std::size_t written = challengeIfDue(out, capacity);
   CoreCommand c;
-  if (!core_.onTick(nowUs(), c)) return written;
-  return written + answer(c, 0, out + written, capacity - written);
+  const std::uint64_t now = nowUs();
+  if (core_.onTick(now, c)) return written + answer(c, 0, out + written, capacity - written);
+  if (have_command_ && now >= last_command_us_ + static_cast<std::uint64_t>(kControlPeriodUs)) {
+    last_command_us_ = now;
+    ++command_refreshes_;
+    written += send(last_command_, out + written, capacity - written);
+  }
+  return written;
 }
 
 template <typename Scalar>
@@ -331,6 +337,9 @@ std::size_t FlightComputer<Scalar>::answer(const CoreCommand& c, std::uint32_t s
   // status cannot carry the time of its own signing).
   const std::uint32_t t0 = clock_.ticks ? clock_.ticks() : 0;
   std::size_t n = send(command, out, capacity);
+  last_command_ = command;
+  have_command_ = true;
+  last_command_us_ = nowUs();
   const std::uint32_t t1 = clock_.ticks ? clock_.ticks() : 0;
   status.sign_ticks = c.from_tick ? 0 : sign_ticks_ + 2 * (t1 - t0);
   n += send(status, out + n, capacity - n);

@@ -163,6 +163,9 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
       static_cast<double>((s.utime_us - intake_.runStartUtime()) / kControlPeriodUs) *
       kControlPeriodS;
   if (!valid) ++counters_.invalid_states;
+  // After a gap the prediction is the open loop's guess over the whole gap: the first state
+  // back is taken as it is (a landing still needs consecutive states on the ground).
+  const bool after_gap = stale_;
   if (stale_) {
     // States are back after a gap: a short one resumes what was flown, a long one descends.
     stale_ = false;
@@ -191,7 +194,11 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
                                 : nullptr;
     const bool expected_near_ground =
         predicted == nullptr || (*predicted)(model::kPosZ) <= config_.nav.gate_position_m;
-    if (!(onGround(x) && expected_near_ground)) x = nav_.gate(x, predicted);
+    if (after_gap) {
+      nav_.reset();
+    } else if (!(onGround(x) && expected_near_ground)) {
+      x = nav_.gate(x, predicted);
+    }
   }
   step(x, t_s, valid, s.utime_us, out);
   if (valid) {

@@ -67,8 +67,8 @@ struct SimOptions {
   /// Fault injection (lockstep): from this simulated time on the simulator hangs, sending
   /// nothing, as a process that stopped does, until it is killed. Negative: never.
   double hang_at_s = -1;
-  /// Fault injection: a fault of the state source (state_fault.hpp).
-  StateFault state_fault;
+  /// Fault injection: faults of the state source (state_fault.hpp), applied in order.
+  std::vector<StateFault> state_faults;
   /// Real time: end the run (successfully) once the vehicle has rested on the ground this long
   /// after a contact from the air, whatever the flight computer does (0: never). For the
   /// state-source faults, where the flight computer cannot know it has landed.
@@ -148,6 +148,7 @@ class SimulatorNode {
     if (o_.realtime) return runRealtime(wall_start, max_steps);
     for (; k <= max_steps; ++k) {
       const std::int64_t utime = airtube::hil::stepUtime(k, period_us_);
+      pauseIfDue(k * o_.period_s);
       if (o_.hang_at_s >= 0 && k * o_.period_s >= o_.hang_at_s - 1e-9) {
         if (!o_.quiet)
           std::fprintf(stderr, "airtube-sim: hanging at %.1f s (--hang-at)\n", k * o_.period_s);
@@ -375,27 +376,49 @@ class SimulatorNode {
     return plant_.timeS() - plant_.groundContacts().back().t_s >= o_.end_on_ground_s;
   }
 
-  /// The state as the fault makes it (state_fault.hpp); unchanged without one.
+  /// kPause: the pause, once, when its time has come (lockstep).
+  void pauseIfDue(double t_s) {
+    for (std::size_t i = 0; i < o_.state_faults.size(); ++i) {
+      const StateFault& f = o_.state_faults[i];
+      if (f.kind != StateFault::Kind::kPause || paused_ || t_s < f.at_s - 1e-9) continue;
+      paused_ = true;
+      if (!o_.quiet) {
+        std::fprintf(stderr, "airtube-sim: pausing %.1f s of wall time at %.1f s (--state-fault)\n",
+                     StateFault::kPauseS, t_s);
+      }
+      std::this_thread::sleep_for(std::chrono::duration<double>(StateFault::kPauseS));
+    }
+  }
+
+  /// The state as the faults make it (state_fault.hpp), published; unchanged without one.
   void publishFaulty(airtube::vehicle_state_t m) {
+    bool send = true;
+    for (const StateFault& f : o_.state_faults) send = applyFault(f, m) && send;
+    if (send) bus_.publish(state_channel_, m);
+  }
+
+  /// One fault on the state about to go out; false when it must not go out.
+  bool applyFault(const StateFault& f, airtube::vehicle_state_t& m) {
     using Kind = StateFault::Kind;
-    const StateFault& f = o_.state_fault;
     const double t_s = static_cast<double>(m.utime) * 1e-6;
     const bool from_at = t_s >= f.at_s - 1e-9;
     switch (f.kind) {
       case Kind::kNone:
+      case Kind::kPause:
         break;
       case Kind::kZerosNewRun:
-        bus_.publish(state_channel_, m);
         if (from_at && t_s < f.at_s + 1.0) {
           airtube::vehicle_state_t zeros{};
           zeros.utime = m.utime - static_cast<std::int64_t>(std::llround(f.at_s * 1e6));
           zeros.seq = m.seq;
           zeros.boot_id = boot_id_ + 1;
           zeros.on_ground = true;
+          bus_.publish(state_channel_, m);  // the real state first, then the zeros
           bus_.publish(state_channel_, zeros);
           ++faulty_states_;
+          return false;
         }
-        return;
+        break;
       case Kind::kBadState:
         if (from_at && (bad_state_utime_ < 0 || bad_state_utime_ == m.utime)) {
           bad_state_utime_ = m.utime;  // the same state if asked for again
@@ -419,11 +442,11 @@ class SimulatorNode {
         stopped_ = stopped_ || plant_.state()(2) > f.height_m;
         if (stopped_) {
           ++faulty_states_;
-          return;  // the state source is gone
+          return false;  // the state source is gone
         }
         break;
     }
-    bus_.publish(state_channel_, m);
+    return true;
   }
 
   void onForces(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -501,7 +524,7 @@ class SimulatorNode {
   std::int64_t recorder_retries_ = 0;
   std::int64_t faulty_states_ = 0;     ///< states the fault changed, added or withheld
   std::int64_t bad_state_utime_ = -1;  ///< kBadState: the state it replaced
-  bool frozen_ = false, stopped_ = false, ended_on_ground_ = false;
+  bool frozen_ = false, stopped_ = false, ended_on_ground_ = false, paused_ = false;
   airtube::vehicle_state_t frozen_state_{};
   bool have_ack_ = false, recorder_seen_ = false;
   Forces forces_ = Forces::Zero();

@@ -5,6 +5,7 @@
 /// computer receives it; the plant flies on as commanded.
 
 #include <string>
+#include <vector>
 
 namespace airtube::sim {
 
@@ -17,7 +18,12 @@ struct StateFault {
     kFreeze,       ///< from at_s on: the state of at_s again and again (real time only)
     kStopAbove,    ///< once the vehicle is higher than height_m: no state ever again (real time
                    ///< only; the record keeps the truth)
+    kPause,        ///< at at_s: nothing for kPauseS of wall time, then on (lockstep: the flight
+                   ///< computer's clock takes it to the ladder, and the states that come back
+                   ///< are flown by the closed-loop descent)
   };
+  /// kPause's length: longer than the core's resume limit (CoreConfig::stale_resume_s, 2 s).
+  static constexpr double kPauseS = 3.0;
   Kind kind = Kind::kNone;
   double at_s = 0;
   double height_m = 0;
@@ -28,8 +34,11 @@ struct StateFault {
   }
 };
 
-/// Parses "zeros-new-run@T", "bad-state@T", "freeze@T" or "stop-above@H" (seconds, metres).
-/// False, with the reason in `error`, for anything else.
+/// Parses "zeros-new-run@T", "bad-state@T", "freeze@T", "pause@T" or "stop-above@H" (seconds,
+/// metres). False, with the reason in `error`, for anything else.
 [[nodiscard]] bool parseStateFault(const std::string& text, StateFault& out, std::string& error);
+/// A comma-separated list of them, e.g. "pause@30,bad-state@50" (applied in that order).
+[[nodiscard]] bool parseStateFaults(const std::string& text, std::vector<StateFault>& out,
+                                    std::string& error);
 
 }  // namespace airtube::sim

@@ -54,7 +54,9 @@ class FlightComputer {
   std::size_t onBytes(const std::uint8_t* data, std::size_t size, std::uint8_t* out,
                       std::size_t capacity);
   /// The board's timer (at least once a control period): when states have stopped, the
-  /// failsafe command and status frames are written to `out`.
+  /// failsafe command and status frames are written to `out`. Before that (no new command for
+  /// a period, but not yet stale), the last COMMAND again, unchanged, as a DShot driver keeps
+  /// the ESCs' signal: they cut on signal loss sooner than the failsafe begins.
   std::size_t onTick(std::uint8_t* out, std::size_t capacity);
 
   const link::LinkCounters& linkCounters() const { return decoder_.counters(); }
@@ -67,6 +69,8 @@ class FlightComputer {
   bool landed() const { return core_.missionComplete(); }
   std::uint32_t steps() const { return core_.counters().steps; }
   bool sessionOpen() const { return session_open_; }
+  /// COMMAND frames sent again on the timer to keep the ESCs' signal (see onTick).
+  std::uint32_t commandRefreshes() const { return command_refreshes_; }
   std::uint32_t sessionsOpened() const { return sessions_opened_; }
   /// Signed frames dropped because no session was open, and openings of an old number.
   std::uint32_t framesWithoutSession() const { return no_session_drops_; }
@@ -120,6 +124,10 @@ class FlightComputer {
   std::uint64_t clock_anchor_10us_ = 0, clock_anchor_us_ = 0;
   std::uint64_t last_accept_us_ = 0, last_challenge_us_ = 0;
   bool challenged_ = false;  ///< a challenge has been sent at least once
+  link::CommandMsg last_command_;
+  bool have_command_ = false;
+  std::uint64_t last_command_us_ = 0;
+  std::uint32_t command_refreshes_ = 0;
 };
 
 extern template class FlightComputer<double>;
