@@ -460,6 +460,19 @@ route::RouteDescription threeStopsAt(double altitude_m) {
   return d;
 }
 
+/// `count` states with a NaN velocity from step k on (after 0.3 s of them the open loop; the
+/// valid states after it are flown by the closed-loop descent). Returns the next step.
+std::int64_t nanStatesFor(app::FlightCore<double>& core, GroundPlant& plant, std::int64_t k,
+                          int count) {
+  Eigen::Matrix<double, 12, 1> bad = plant.x;
+  bad(4) = NAN;
+  for (int i = 0; i < count; ++i, ++k) {
+    app::StateSample s = sampleOf(bad, k);
+    stepLoop(core, plant, k, &s);
+  }
+  return k;
+}
+
 /// Watches a flight for the one outcome that must never happen: the motors stopped while the
 /// plant's vehicle is above 1 m.
 struct DisarmWatch {
@@ -502,13 +515,7 @@ TEST_CASE("evidence: one state on the ground in the descent is no landing", "[co
   DisarmWatch watch;
   std::int64_t k = flyTo(g_core, plant, 0, 400);
   const auto landings_before = g_core.counters().failsafe_landings;
-  // Four NaN states: open loop; valid states again: the closed-loop descent.
-  Eigen::Matrix<double, 12, 1> bad = plant.x;
-  bad(4) = NAN;
-  for (int i = 0; i < 4; ++i, ++k) {
-    app::StateSample s = sampleOf(bad, k);
-    stepLoop(g_core, plant, k, &s);
-  }
+  k = nanStatesFor(g_core, plant, k, 4);
   REQUIRE(stepLoop(g_core, plant, k++).rung == Rung::kDescent);
   while (plant.x(2) > 55) watch.see(stepLoop(g_core, plant, k++), plant);
   // One state at 0.2 m, at rest: what a single bad navigation solution says.
@@ -540,12 +547,7 @@ TEST_CASE("evidence: a landing needs consecutive states on the ground, and keeps
   GroundPlant plant;
   std::int64_t k = flyTo(g_core, plant, 0, 400);
   const auto landings_before = g_core.counters().failsafe_landings;
-  Eigen::Matrix<double, 12, 1> bad = plant.x;
-  bad(4) = NAN;
-  for (int i = 0; i < 4; ++i, ++k) {
-    app::StateSample s = sampleOf(bad, k);
-    stepLoop(g_core, plant, k, &s);
-  }
+  k = nanStatesFor(g_core, plant, k, 4);
   // The descent to the ground: the first state on it is not yet the landing.
   int ground_states_before_landing = 0;
   for (; k < 3000 && g_core.phase() == Phase::kFlying; ++k) {

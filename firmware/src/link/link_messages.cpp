@@ -125,8 +125,7 @@ bool TelemetryMsg::decode(const Frame& f) {
 
 std::size_t SessionChallengeMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   PayloadWriter w(buf, capacity);
-  w.u32(static_cast<std::uint32_t>(nonce));
-  w.u32(static_cast<std::uint32_t>(nonce >> 32));
+  w.i64(static_cast<std::int64_t>(nonce));  // the 8 bytes, little-endian
   w.u32(sessions_opened);
   return w.ok() ? w.size() : 0;
 }
@@ -134,8 +133,7 @@ bool SessionChallengeMsg::decode(const Frame& f) {
   if (!opened(f, kId)) return false;
   PayloadReader r(f.payload, f.size);
   SessionChallengeMsg m;
-  const std::uint64_t low = r.u32();
-  m.nonce = low | (static_cast<std::uint64_t>(r.u32()) << 32);
+  m.nonce = static_cast<std::uint64_t>(r.i64());
   m.sessions_opened = r.u32();
   if (!r.done()) return false;
   *this = m;
@@ -144,16 +142,14 @@ bool SessionChallengeMsg::decode(const Frame& f) {
 
 std::size_t SessionOpenMsg::encode(std::uint8_t* buf, std::size_t capacity) const {
   PayloadWriter w(buf, capacity);
-  w.u32(static_cast<std::uint32_t>(nonce));
-  w.u32(static_cast<std::uint32_t>(nonce >> 32));
+  w.i64(static_cast<std::int64_t>(nonce));
   return w.ok() ? w.size() : 0;
 }
 bool SessionOpenMsg::decode(const Frame& f) {
   if (!opened(f, kId)) return false;
   PayloadReader r(f.payload, f.size);
   SessionOpenMsg m;
-  const std::uint64_t low = r.u32();
-  m.nonce = low | (static_cast<std::uint64_t>(r.u32()) << 32);
+  m.nonce = static_cast<std::uint64_t>(r.i64());
   if (!r.done()) return false;
   *this = m;
   return true;
