@@ -63,7 +63,8 @@ target_link_libraries(airtube_hil PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_hil)
 
 # --- the LCM side ------------------------------------------------------------------------------
-add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp src/flight_recorder.cpp)
+add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp src/key_ring.cpp
+            src/flight_recorder.cpp)
 target_include_directories(airtube_lcm_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # airtube_cli: security_cli.hpp declares the --key-file / --insecure options on its command line.
 target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware airtube_cli)

@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-fc: cannot open LCM at " << url << "\n";
     return 3;
   }
-  hil::FlightComputerNode node(lcm, prefix, g_core, hil::keyOrNull(security));
+  hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security));
   auto last_traffic = Clock::now();
   auto last_beat = last_traffic - std::chrono::seconds(2);
   int rc = 0;

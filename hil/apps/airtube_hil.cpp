@@ -112,10 +112,10 @@ int main(int argc, char** argv) {
     return 3;
   }
   o.lcm_commands = serial.endpoint.empty();
-  hil::EscBridgeNode bridge(lcm, o, hil::keyOrNull(security));
+  hil::EscBridgeNode bridge(lcm, o, hil::keysOrNull(security));
   if (!serial.endpoint.empty()) {
     airtube::hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix},
-                                    hil::keyOrNull(security));
+                                    hil::keysOrNull(security));
     if (!link.start()) return 3;
     bridge.before_forces_ = [&](std::int64_t utime, std::uint8_t mask) {
       link.sendTelemetry(utime, mask);

@@ -14,6 +14,8 @@
 //   future-inside   with the key, as the simulator: the latest state again, dated just inside
 //                   the skew (accepted: the real simulator is locked out for less than 1 s)
 //   flood           unsigned and badly signed states at --flood-rate for --flood-s seconds
+//   other-sender-key  with a node's keyring (tools/keygen --provision), a state 9 m low signed
+//                   as the simulator under that node's own key
 // and, before the flight: --replay-file FILE sends the signed messages another run captured
 // (--capture FILE) every millisecond until the real simulator's first state is heard, and 1 s
 // after it.
@@ -27,6 +29,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -92,8 +95,7 @@ struct Listener {
 /// Publishes one forged message in every variant the rogue can make.
 class Forger {
  public:
-  Forger(lcm::LCM& lcm, const link::SigningKey* vehicle_key)
-      : lcm_(lcm), vehicle_key_(vehicle_key) {
+  Forger(lcm::LCM& lcm, const hil::KeyRing* vehicle_key) : lcm_(lcm), vehicle_key_(vehicle_key) {
     std::uint8_t bytes[link::kKeyBytes];
     for (std::size_t i = 0; i < sizeof bytes; ++i) bytes[i] = static_cast<std::uint8_t>(0xC3 ^ i);
     rogue_key_.set(bytes);
@@ -113,19 +115,23 @@ class Forger {
       ++sent_[kind];
     }
   }
-  /// Signed with the vehicle's key as `sender` itself (an insider, or a real sender whose clock
-  /// went wrong), dated `timestamp`; sent only with --key-file.
+  /// Signed as `sender` itself with the key the --key-file ring holds for it on the channel
+  /// (an insider, or a real sender whose clock went wrong), dated `timestamp`; with a ring that
+  /// has no such key (a node's own), under `fallback` instead: a key of another sender.
   template <typename Msg>
   void sendAsAt(const std::string& kind, const std::string& channel, Msg m, link::SenderId sender,
-                std::uint64_t timestamp) {
+                std::uint64_t timestamp, const link::SigningKey* fallback = nullptr) {
     if (vehicle_key_ == nullptr) return;
+    const link::SigningKey* key = vehicle_key_->key(sender, channel);
+    if (key == nullptr) key = fallback;
+    if (key == nullptr) return;
     m.auth = {};
     m.auth.sender = static_cast<std::int8_t>(sender);
     m.auth.timestamp = static_cast<std::int64_t>(timestamp);
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
     if (m.encode(bytes.data(), 0, static_cast<int>(bytes.size())) != static_cast<int>(bytes.size()))
       return;
-    hil::lcmTag(*vehicle_key_, channel, bytes.data(), bytes.size(),
+    hil::lcmTag(*key, channel, bytes.data(), bytes.size(),
                 bytes.data() + bytes.size() - link::kTagBytes);
     sendRaw(kind, channel, bytes);
   }
@@ -141,6 +147,7 @@ class Forger {
     lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
     ++sent_[kind];
   }
+  const hil::KeyRing* ring() const { return vehicle_key_; }
   long total() const {
     long n = 0;
     for (const auto& [kind, count] : sent_) n += count;
@@ -154,7 +161,7 @@ class Forger {
 
  private:
   lcm::LCM& lcm_;
-  const link::SigningKey* vehicle_key_;
+  const hil::KeyRing* vehicle_key_;
   link::SigningKey rogue_key_;
   std::unique_ptr<hil::SignedBus> unsigned_bus_, signed_rogue_, insider_;
   std::map<std::string, long> sent_;
@@ -165,7 +172,7 @@ const std::vector<std::string> kAllKinds = {
     "disarm",      "zero-forces",    "replay",       "future-skew", "future-years"};
 /// Kinds given by name only (not in "all"): they change what the flight must show (the one
 /// just inside the skew is accepted by design; a flood loads the machine).
-const std::vector<std::string> kNamedKinds = {"future-inside", "flood"};
+const std::vector<std::string> kNamedKinds = {"future-inside", "flood", "other-sender-key"};
 
 struct FloodOptions {
   double rate_hz = 20000;
@@ -250,6 +257,17 @@ void forge(const std::string& kind, const Listener& heard, const hil::Channels& 
     forgeFuture(kind, s, ch, f, link::kTimestampFutureSkew + 100000);
   } else if (kind == "future-years") {
     forgeFuture(kind, s, ch, f, 3ULL * 365 * 24 * 3600 * 100000);
+  } else if (kind == "other-sender-key") {
+    // A node's key holder (the bridge's ring) signs a state 9 m low as the simulator, with
+    // the one key it holds of its own (its motor forces'); with the vehicle's master key this
+    // is a state it could sign (one key for every node), and it is not sent.
+    airtube::vehicle_state_t low = s;
+    low.utime += 100000;
+    low.position_m[2] -= 9;
+    if (f.ring() != nullptr && !f.ring()->isMaster()) {
+      f.sendAsAt(kind, ch.state(), low, link::SenderId::kSimulator, nowTimestamp(),
+                 f.ring()->key(link::SenderId::kBridge, ch.motorForces()));
+    }
   } else if (kind == "future-inside") {
     // The latest state again (a repeat: nothing new for the flight), signed as the simulator
     // and dated just inside the skew: accepted, so the real simulator's next states are "not
@@ -394,14 +412,20 @@ int main(int argc, char** argv) {
       kinds.push_back(k);
     }
   }
-  link::SigningKey vehicle_key;
+  std::optional<hil::KeyRing> vehicle_key;  // a master's ring, or one node's
   if (!key_file.empty()) {
     hil::KeyFileResult k = hil::readKeyFile(key_file);
     if (!k.ok) {
       std::cerr << "airtube-lcm-forge: " << k.error << "\n";
       return 2;
     }
-    vehicle_key.set(k.key);
+    if (k.ring) {
+      vehicle_key = std::move(k.ring);
+    } else {
+      link::SigningKey master;
+      master.set(k.key);
+      vehicle_key = hil::KeyRing::fromMaster(master);
+    }
   }
   lcm::LCM lcm(url);
   if (!lcm.good()) {
@@ -412,7 +436,7 @@ int main(int argc, char** argv) {
   heard.ch = hil::Channels{prefix};
   heard.capture_after = after / 2;
   lcm.subscribe(prefix + ".*", &Listener::on, &heard);
-  Forger forger(lcm, key_file.empty() ? nullptr : &vehicle_key);
+  Forger forger(lcm, vehicle_key ? &*vehicle_key : nullptr);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed_s = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-recorder: cannot open LCM at " << o.url << "\n";
     return 3;
   }
-  hil::FlightRecorder recorder(lcm, o, hil::keyOrNull(security));
+  hil::FlightRecorder recorder(lcm, o, hil::keysOrNull(security));
   if (!recorder.open()) return 3;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -82,12 +82,12 @@ int connectTcp(const std::string& endpoint, double timeout_s) {
 }  // namespace
 
 SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels,
-                           const link::SigningKey* key)
+                           const KeyRing* keys)
     : o_(options),
       lcm_(lcm),
-      bus_(lcm, key, link::SenderId::kFlightComputer),
+      bus_(lcm, keys, link::SenderId::kFlightComputer),
       ch_(channels),
-      key_(key != nullptr && key->isSet() ? key : nullptr) {
+      key_(keys != nullptr ? keys->serialKey() : nullptr) {
   boot_id_ = wallUtime();
   auth_.configure(key_, link::SenderId::kFlightComputer);
   decoder_.setSequenceCheck(key_ == nullptr);

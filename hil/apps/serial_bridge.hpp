@@ -65,7 +65,7 @@ class SerialBridge {
   /// `key` null: an explicit insecure run (frames unsigned, the firmware provisioned "AINS").
   /// On LCM the bridge speaks for the flight computer (signs as SenderId::kFlightComputer).
   SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels,
-               const link::SigningKey* key);
+               const KeyRing* keys);
   ~SerialBridge();
   /// Connects, sends the route, waits for the firmware's acknowledgement. Prints why on failure.
   bool start();

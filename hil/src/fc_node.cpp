@@ -8,8 +8,8 @@
 namespace airtube::hil {
 
 FlightComputerNode::FlightComputerNode(lcm::LCM& lcm, const std::string& prefix,
-                                       app::FlightCore<double>& core, const link::SigningKey* key)
-    : lcm_(lcm), bus_(lcm, key, link::SenderId::kFlightComputer), core_(core), ch_{prefix} {
+                                       app::FlightCore<double>& core, const KeyRing* keys)
+    : lcm_(lcm), bus_(lcm, keys, link::SenderId::kFlightComputer), core_(core), ch_{prefix} {
   lcm_.subscribe(ch_.state(), &FlightComputerNode::onState, this);
   lcm_.subscribe(ch_.escTelemetry(), &FlightComputerNode::onTelemetry, this);
   lcm_.subscribe(ch_.heartbeat("SIM"), &FlightComputerNode::onSimHeartbeat, this);

@@ -24,11 +24,21 @@ std::string regexQuote(const std::string& text) {
 }
 }  // namespace
 
-FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const link::SigningKey* key)
+FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o,
+                               const link::SigningKey* master)
+    : FlightRecorder(lcm, o, static_cast<const KeyRing*>(nullptr)) {
+  if (master != nullptr && master->isSet()) {
+    owned_ = KeyRing::fromMaster(*master);
+    ring_ = &*owned_;
+    bus_ = std::make_unique<SignedBus>(lcm, ring_, link::SenderId::kRecorder);
+  }
+}
+
+FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const KeyRing* ring)
     : lcm_(lcm),
       o_(o),
-      key_(key != nullptr && key->isSet() ? key : nullptr),
-      bus_(lcm, key, link::SenderId::kRecorder),
+      ring_(ring),
+      bus_(std::make_unique<SignedBus>(lcm, ring, link::SenderId::kRecorder)),
       ch_{o.prefix} {
   openSessionNow(guard_);
   complete_mask_ = kState | kStatus | kForces | (o.expect_command ? kCommand : 0) |
@@ -120,9 +130,9 @@ bool FlightRecorder::stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& c
 }
 
 bool FlightRecorder::genuine(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-  if (key_ == nullptr) return true;
+  if (ring_ == nullptr) return true;
   const link::AuthVerdict v = checkLcmSignature(
-      *key_, guard_, channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size,
+      *ring_, guard_, channel, static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size,
       allowedSender(ch_, channel), link::timestampFromUnixUs(wallUtime()));
   return v == link::AuthVerdict::kAccepted;
 }
@@ -230,13 +240,13 @@ void FlightRecorder::acknowledge(std::int64_t utime) {
   hb.process = static_cast<std::int8_t>(Process::kRecorder);
   hb.state = static_cast<std::int8_t>(ProcessState::kRunning);
   hb.boot_id = boot_id_;
-  hb.security = bus_.secure() ? 0 : 1;
-  bus_.publish(ch_.recorderAck(), hb);
+  hb.security = bus_->secure() ? 0 : 1;
+  bus_->publish(ch_.recorderAck(), hb);
 }
 
 void FlightRecorder::heartbeat(ProcessState state) {
   last_heartbeat_wall_us_ = wallUtime();
-  publishHeartbeat(bus_, ch_.heartbeat("REC"), Process::kRecorder, state, last_complete_utime_,
+  publishHeartbeat(*bus_, ch_.heartbeat("REC"), Process::kRecorder, state, last_complete_utime_,
                    heartbeat_seq_, boot_id_);
 }
 

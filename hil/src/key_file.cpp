@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <sstream>
 
 namespace airtube::hil {
 
@@ -49,41 +50,122 @@ KeyFileResult readKeyFile(const std::string& path) {
     return fail(std::string("mode ") + mode +
                 " lets others read or change it; chmod 600 it (tools/keygen makes it so)");
   }
-  // A key and a newline; a little more is read so that a longer file is told apart.
-  char buffer[2 * link::kKeyBytes + 16];
+  // A key and a newline, or a keyring of a few dozen lines; a little more than the largest is
+  // read so that a longer file is told apart.
+  static constexpr std::size_t kMaxBytes = 16384;
+  std::string text(kMaxBytes + 1, '\0');
   std::size_t size = 0;
-  while (size < sizeof buffer) {
-    const ssize_t n = ::read(fd, buffer + size, sizeof buffer - size);
+  while (size < text.size()) {
+    const ssize_t n = ::read(fd, &text[size], text.size() - size);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) return fail(std::string("cannot be read (") + std::strerror(errno) + ")");
     if (n == 0) break;
     size += static_cast<std::size_t>(n);
   }
-  std::string text(buffer, size);
-  for (char& c : buffer) c = 0;
+  text.resize(size);
+  struct Wipe {
+    std::string& s;
+    ~Wipe() {
+      for (char& c : s) c = 0;
+    }
+  } wipe{text};
+  if (size > kMaxBytes) return fail("longer than " + std::to_string(kMaxBytes) + " bytes");
+  std::string error;
+  if (text.rfind(kKeyRingHeader, 0) == 0) {
+    KeyRing ring;
+    if (!parseKeyRing(text, ring, error)) return fail(error);
+    r.ring = std::move(ring);
+    r.ok = true;
+    return r;
+  }
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   if (text.size() != 2 * link::kKeyBytes) {
-    for (char& c : text) c = 0;
     return fail("expected one line of " + std::to_string(2 * link::kKeyBytes) +
-                " hexadecimal digits, found " + std::to_string(text.size()) + " characters");
+                " hexadecimal digits (or a keyring, first line \"" + kKeyRingHeader +
+                "\"), found " + std::to_string(text.size()) + " characters");
+  }
+  if (!parseHexKey(text, r.key, error)) return fail(error);
+  r.is_master = true;
+  r.ok = true;
+  return r;
+}
+
+bool parseHexKey(const std::string& hex, std::uint8_t out[link::kKeyBytes], std::string& error) {
+  if (hex.size() != 2 * link::kKeyBytes) {
+    error = "a key is " + std::to_string(2 * link::kKeyBytes) + " hexadecimal digits, not " +
+            std::to_string(hex.size());
+    return false;
   }
   for (std::size_t i = 0; i < link::kKeyBytes; ++i) {
     int byte = 0;
     for (int k = 0; k < 2; ++k) {
-      const char c = text[2 * i + static_cast<std::size_t>(k)];
+      const char c = hex[2 * i + static_cast<std::size_t>(k)];
       if (!std::isxdigit(static_cast<unsigned char>(c))) {
-        return fail("character " + std::to_string(2 * i + static_cast<std::size_t>(k) + 1) +
-                    " is not a hexadecimal digit");
+        error = "character " + std::to_string(2 * i + static_cast<std::size_t>(k) + 1) +
+                " is not a hexadecimal digit";
+        return false;
       }
       byte = byte * 16 + (std::isdigit(static_cast<unsigned char>(c))
                               ? c - '0'
                               : std::tolower(static_cast<unsigned char>(c)) - 'a' + 10);
     }
-    r.key[i] = static_cast<std::uint8_t>(byte);
+    out[i] = static_cast<std::uint8_t>(byte);
   }
-  for (char& c : text) c = 0;
-  r.ok = true;
-  return r;
+  return true;
+}
+
+bool parseKeyRing(const std::string& text, KeyRing& ring, std::string& error) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  std::uint8_t key[link::kKeyBytes];
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (number == 1 || line.empty() || line[0] == '#') continue;  // the header; comments
+    std::istringstream words(line);
+    std::string kind, hex, channel;
+    int sender = -1;
+    words >> kind;
+    const std::string where = "line " + std::to_string(number) + ": ";
+    if (kind == "serial") {
+      words >> hex;
+    } else if (kind == "key") {
+      words >> sender >> channel >> hex;
+      if (!words || sender <= 0 || static_cast<std::size_t>(sender) >= link::kMaxSenders ||
+          channel.empty()) {
+        error = where + "expected 'key SENDER CHANNEL HEX' with a sender id 1.." +
+                std::to_string(link::kMaxSenders - 1);
+        return false;
+      }
+    } else if (kind == "node") {
+      continue;  // for people: whose ring it is
+    } else {
+      error = where + "unknown entry '" + kind + "' (node, serial or key)";
+      return false;
+    }
+    std::string trailing;
+    if (words >> trailing) {
+      error = where + "unexpected '" + trailing + "' after the key";
+      return false;
+    }
+    std::string hex_error;
+    if (!parseHexKey(hex, key, hex_error)) {
+      error = where + hex_error;
+      return false;
+    }
+    if (kind == "serial") {
+      ring.addSerial(key);
+    } else {
+      ring.add(static_cast<link::SenderId>(sender), channel, key);
+    }
+  }
+  for (auto& b : key) b = 0;
+  if (ring.size() == 0 && ring.serialKey() == nullptr) {
+    error = "a keyring without a key";
+    return false;
+  }
+  return true;
 }
 
 bool resolveLinkSecurity(const LinkSecurityOptions& o, const char* program, LinkSecurity& out) {
@@ -108,7 +190,12 @@ bool resolveLinkSecurity(const LinkSecurityOptions& o, const char* program, Link
     std::cerr << program << ": " << k.error << "\n";
     return false;
   }
-  out.key.set(k.key);
+  if (k.ring) {
+    out.keys = std::move(k.ring);
+  } else {
+    out.key.set(k.key);
+    out.keys = KeyRing::fromMaster(out.key);
+  }
   for (auto& b : k.key) b = 0;
   return true;
 }

@@ -53,7 +53,7 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
   return link::SenderId::kNone;
 }
 
-link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGuard& guard,
+link::AuthVerdict checkLcmSignature(const KeyRing& ring, link::ReplayGuard& guard,
                                     const std::string& channel, const std::uint8_t* data,
                                     std::size_t size, link::SenderId from, std::uint64_t now_10us) {
   std::int8_t sender = 0;
@@ -61,7 +61,14 @@ link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGua
   if (!readSignature(data, size, sender, timestamp) || sender == 0) {
     return link::AuthVerdict::kUnsigned;
   }
-  if (!lcmTagValid(key, channel, data, size)) return link::AuthVerdict::kBadSignature;
+  // The key is the claimed sender's for this channel: one this ring does not hold (a sender
+  // this receiver takes nothing from there) cannot be checked: refused as the wrong sender.
+  if (sender < 0 || static_cast<std::size_t>(sender) >= link::kMaxSenders) {
+    return link::AuthVerdict::kWrongSender;
+  }
+  const link::SigningKey* key = ring.key(static_cast<link::SenderId>(sender), channel);
+  if (key == nullptr) return link::AuthVerdict::kWrongSender;
+  if (!lcmTagValid(*key, channel, data, size)) return link::AuthVerdict::kBadSignature;
   if (from == link::SenderId::kNone || sender != static_cast<std::int8_t>(from)) {
     return link::AuthVerdict::kWrongSender;
   }
@@ -82,23 +89,24 @@ link::AuthVerdict LogVerifier::check(const std::string& channel, const std::uint
                                      std::size_t size, std::int64_t receive_utime) {
   const std::uint64_t now = link::timestampFromUnixUs(receive_utime);
   const link::AuthVerdict v =
-      checkLcmSignature(key_, guard_, channel, data, size, allowedSender(ch_, channel), now);
+      checkLcmSignature(ring_, guard_, channel, data, size, allowedSender(ch_, channel), now);
   counters_.count(v);
   return v;
 }
 
 std::string describeAuth(const SignedBus& bus) {
   const BusCounters& c = bus.counters();
-  char text[256];
+  char text[384];
   std::snprintf(
       text, sizeof text,
       "signed links %s: %lld accepted, dropped %lld unsigned, %lld bad signature, "
-      "%lld wrong sender, %lld replayed, %lld out of window, %lld undecodable",
+      "%lld wrong sender, %lld replayed, %lld out of window, %lld undecodable; %lld not sent "
+      "(no key of this node for them)",
       bus.secure() ? "on" : "OFF (--insecure)", static_cast<long long>(c.auth.accepted),
       static_cast<long long>(c.auth.unsigned_messages),
       static_cast<long long>(c.auth.bad_signature), static_cast<long long>(c.auth.wrong_sender),
       static_cast<long long>(c.auth.replayed), static_cast<long long>(c.auth.out_of_window),
-      static_cast<long long>(c.decode_errors));
+      static_cast<long long>(c.decode_errors), static_cast<long long>(c.not_signable));
   return text;
 }
 

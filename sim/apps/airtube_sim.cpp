@@ -165,6 +165,6 @@ int main(int argc, char** argv) {
       o.inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
   airtube::hil::LinkSecurity security;
   if (!airtube::hil::resolveLinkSecurity(security_options, "airtube-sim", security)) return 2;
-  sim::SimulatorNode simulator(lcm, o, params, airtube::hil::keyOrNull(security));
+  sim::SimulatorNode simulator(lcm, o, params, airtube::hil::keysOrNull(security));
   return simulator.run();
 }

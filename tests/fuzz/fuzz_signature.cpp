@@ -60,7 +60,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<std::uint8_t> copy(msg, msg + n);
     copy[n - 15] = static_cast<std::uint8_t>(hil::allowedSender(ch, channel));
     for (int i = 0; i < 8; ++i) copy[n - 14 + static_cast<std::size_t>(i)] = i == 7 ? 1 : 0;
-    hil::lcmTag(fuzzKey(), channel, copy.data(), copy.size(), copy.data() + n - link::kTagBytes);
+    // Under the channel's key of its one sender, as the vehicle's processes sign.
+    static const hil::KeyRing ring = hil::KeyRing::fromMaster(fuzzKey());
+    hil::lcmTag(*ring.key(hil::allowedSender(ch, channel), channel), channel, copy.data(),
+                copy.size(), copy.data() + n - link::kTagBytes);
     hil::LogVerifier fresh(fuzzKey(), ch);
     if (fresh.check(channel, copy.data(), copy.size(), kReceiveUtime) !=
         link::AuthVerdict::kAccepted) {

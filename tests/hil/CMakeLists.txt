@@ -10,6 +10,7 @@ airtube_add_test(airtube_bridge_node_tests SOURCES test_bridge_node.cpp
 # Signing: the firmware's HMAC against OpenSSL's (host only), LCM signatures and SignedBus.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 airtube_add_test(airtube_signing_tests SOURCES test_signing_reference.cpp test_key_file.cpp
+  test_key_ring.cpp
                  LIBS airtube_lcm_bus OpenSSL::Crypto)
 target_compile_definitions(airtube_signing_tests PRIVATE
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -8,6 +8,7 @@
 #include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "test_key.hpp"
+#include "test_key_ring.hpp"
 
 using namespace airtube;
 
@@ -33,7 +34,7 @@ struct Fixture {
     options.prefix = ch.prefix;
     options.quiet = true;
     lcm.subscribe(ch.motorForces(), &Heard::on, &heard);
-    node = new hil::EscBridgeNode(lcm, options, &test::testKey());
+    node = new hil::EscBridgeNode(lcm, options, &test::testRing());
   }
   ~Fixture() { delete node; }
   Fixture(const Fixture&) = delete;

@@ -15,6 +15,7 @@
 #include "airtube/hil/lcm_translate.hpp"
 #include "airtube/vehicle_state_t.hpp"
 #include "test_key.hpp"
+#include "test_key_ring.hpp"
 
 using namespace airtube;
 
@@ -73,7 +74,7 @@ struct Fixture {
     REQUIRE(g_core.loadRoute(twoStops(), config, 2.0) == app::RouteLoad::kOk);
     lcm.subscribe(ch.escCommand(), &Listener::onCommand, &heard);
     lcm.subscribe(ch.controllerStatus(), &Listener::onStatus, &heard);
-    node = new hil::FlightComputerNode(lcm, ch.prefix, g_core, &test::testKey());
+    node = new hil::FlightComputerNode(lcm, ch.prefix, g_core, &test::testRing());
   }
   ~Fixture() { delete node; }
   Fixture(const Fixture&) = delete;

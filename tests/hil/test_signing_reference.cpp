@@ -91,16 +91,22 @@ TEST_CASE("LCM messages are signed as documented and checked by SignedBus", "[si
   REQUIRE(raw.messages.size() == 1);
   REQUIRE(inbox.accepted.size() == 1);
   CHECK(inbox.accepted[0].position_m[0] == 12.5);
-  // The tag, recomputed with OpenSSL from the documented construction.
+  // The tag, recomputed with OpenSSL from the documented construction: the key of the sender
+  // on the channel, HMAC-SHA-256(master, "airtube lcm key" 0 sender 0 channel), then the tag
+  // under it over the channel, a zero byte and the message before the tag.
   {
     const std::vector<std::uint8_t>& bytes = raw.messages[0];
-    std::vector<std::uint8_t> key_bytes(link::kKeyBytes);
+    std::vector<std::uint8_t> master(link::kKeyBytes);
     for (std::size_t i = 0; i < link::kKeyBytes; ++i)
-      key_bytes[i] = static_cast<std::uint8_t>(7 * i + 1);
+      master[i] = static_cast<std::uint8_t>(7 * i + 1);
+    const std::string label = std::string("airtube lcm key") + '\0' +
+                              static_cast<char>(link::SenderId::kSimulator) + '\0' + channel;
+    const std::vector<std::uint8_t> channel_key =
+        opensslHmac(master, std::vector<std::uint8_t>(label.begin(), label.end()));
     std::vector<std::uint8_t> signed_part(channel.begin(), channel.end());
     signed_part.push_back(0);
     signed_part.insert(signed_part.end(), bytes.begin(), bytes.end() - 6);
-    const std::vector<std::uint8_t> mac = opensslHmac(key_bytes, signed_part);
+    const std::vector<std::uint8_t> mac = opensslHmac(channel_key, signed_part);
     CHECK(std::equal(mac.begin(), mac.begin() + 6, bytes.end() - 6));
     std::int8_t sender = 0;
     std::int64_t timestamp = 0;

@@ -19,7 +19,8 @@ prefix="AIRTUBE_TEST_${mode^^}_"
 # fleet's vehicles 7671 on.)
 modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_restart
        realtime_failsafe realtime_esc_cut startup_timeout insecure loaded hostile_windows
-       replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash pil pil_stale
+       replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
+       pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults)
 port_index=0
 for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
@@ -715,6 +716,29 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     grep -q "CRASHED at" "$work/run/sim.log" || fail "the simulator did not call it a crash"
     grep -q "CRASHED: " "$work/fly.out" || fail "airtube-report did not say CRASHED: $(cat "$work/fly.out")"
     echo "motor stop: $(report "$work/run" "['crash_reason']")"
+    ;;
+  per_node_keys)
+    # Each program with its own keyring (tools/keygen --provision: the keys of what it sends
+    # and receives, no other): the flight completes as with one key. The bridge's ring in a key
+    # holder's hands cannot make a state: it holds no key of the simulator's state, and a state
+    # 9 m low signed as the simulator under the bridge's own key is refused by the flight
+    # computer as a bad signature.
+    "$src/tools/keygen" --provision "$key" "$work/keys" --prefix "$prefix"
+    ! grep -q "^key 1 ${prefix}STATE " "$work/keys/hil.keys" ||
+      fail "the bridge's ring holds the simulator's state key"
+    grep -q "^key 1 ${prefix}STATE " "$work/keys/fc.keys" || fail "the flight computer cannot check states"
+    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds other-sender-key,other-sender-key \
+      --after 300 --every 100 --key-file "$work/keys/hil.keys" 2>"$work/forge.log" &
+    forge=$!
+    fly --out "$work/run" --per-node-keys
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
+    clean_flight "$work/run"
+    grep -q "states refused: 0 old, 0 ahead, 0 other run" "$work/run/fc.log" ||
+      fail "a forged state reached the core: $(cat "$work/run/fc.log")"
+    bad=$(sed -n "s/.*signed links on: .* \([0-9]*\) bad signature.*/\1/p" "$work/run/fc.log" | tail -1)
+    [[ ${bad:-0} -ge 2 ]] || fail "the flight computer refused '${bad:-}' as badly signed: $(cat "$work/run/fc.log")"
+    grep -q "0 not sent (no key" "$work/run/fc.log" || fail "a program lacked a key it needed"
+    echo "per-node keys: $(cat "$work/forge.log"); the flight computer: $bad bad signatures"
     ;;
   insecure)
     # An explicit unsigned run: every program says so at start, and the report says so.

@@ -9,6 +9,7 @@
 
 #include "airtube/sim/sim_node.hpp"
 #include "test_key.hpp"
+#include "test_key_ring.hpp"
 
 using namespace airtube;
 
@@ -66,7 +67,7 @@ int flyWith(Peers& peers, sim::SimulatorNode*& out_node, lcm::LCM& lcm) {
   o.quiet = true;
   static sim::SimulatorNode* node = nullptr;
   delete node;
-  node = new sim::SimulatorNode(lcm, o, sim::Params{}, &test::testKey());
+  node = new sim::SimulatorNode(lcm, o, sim::Params{}, &test::testRing());
   out_node = node;
   // Both peers are there: their heartbeats are queued before the node starts.
   std::int64_t seq = 0;

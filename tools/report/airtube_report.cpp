@@ -90,9 +90,10 @@ int main(int argc, char** argv) {
     }
     report::CsvExport result;
     std::string error;
-    if (!report::exportLogCsv(log_path, csv_dir,
-                              security_options.key_file.empty() ? nullptr : &security.key,
-                              hil::Channels{prefix}, result, error)) {
+    if (!report::exportLogCsv(
+            log_path, csv_dir,
+            security_options.key_file.empty() ? nullptr : hil::keysOrNull(security),
+            hil::Channels{prefix}, result, error)) {
       std::cerr << "airtube-report: " << error << "\n";
       return 2;
     }
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
   int candidate_states = 0;
   std::int64_t first_wall = -1, last_wall = -1;
   std::optional<hil::LogVerifier> verifier;
-  if (!security.insecure) verifier.emplace(security.key, ch);
+  if (const hil::KeyRing* keys = hil::keysOrNull(security)) verifier.emplace(*keys, ch);
   std::map<std::string, std::int64_t> auth_dropped;  // heartbeat channel -> its last count
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;

@@ -268,7 +268,7 @@ struct OpenChannel {
 
 }  // namespace
 
-bool exportLogCsv(const std::string& log_path, const std::string& dir, const link::SigningKey* key,
+bool exportLogCsv(const std::string& log_path, const std::string& dir, const hil::KeyRing* keys,
                   const hil::Channels& channels, CsvExport& out, std::string& error) {
   out = CsvExport{};
   lcm::LogFile log(log_path, "r");
@@ -283,7 +283,7 @@ bool exportLogCsv(const std::string& log_path, const std::string& dir, const lin
     return false;
   }
   std::unique_ptr<hil::LogVerifier> verifier;
-  if (key != nullptr) verifier = std::make_unique<hil::LogVerifier>(*key, channels);
+  if (keys != nullptr) verifier = std::make_unique<hil::LogVerifier>(*keys, channels);
   std::map<std::string, OpenChannel> open;
   bool ok = true;
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {

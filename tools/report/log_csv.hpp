@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "airtube/firmware/link/signature.hpp"
+#include "airtube/hil/key_ring.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 
 namespace airtube::report {
@@ -30,12 +31,12 @@ struct CsvExport {
   std::int64_t events = 0;
 };
 
-/// Writes DIR/CHANNEL.csv for every channel of `log_path` (DIR is created). With `key`, every
+/// Writes DIR/CHANNEL.csv for every channel of `log_path` (DIR is created). With `keys`, every
 /// row also gets a `signature` column: the verdict a receiver would have given the message
 /// ("accepted", "unsigned", "bad signature", "wrong sender", "replayed", ...), so that a
 /// forged message in the record is visible, not silently mixed in. False with `error` on an
 /// unreadable log or an unwritable folder.
-bool exportLogCsv(const std::string& log_path, const std::string& dir, const link::SigningKey* key,
+bool exportLogCsv(const std::string& log_path, const std::string& dir, const hil::KeyRing* keys,
                   const hil::Channels& channels, CsvExport& out, std::string& error);
 
 }  // namespace airtube::report

@@ -58,8 +58,8 @@ inline double wallS() {
 class EscBridgeNode {
  public:
   /// `key` null: an explicit insecure run (nothing signed or checked).
-  EscBridgeNode(lcm::LCM& lcm, const BridgeOptions& o, const link::SigningKey* key)
-      : lcm_(lcm), bus_(lcm, key, link::SenderId::kBridge), o_(o), rng_(o.seed) {
+  EscBridgeNode(lcm::LCM& lcm, const BridgeOptions& o, const KeyRing* keys)
+      : lcm_(lcm), bus_(lcm, keys, link::SenderId::kBridge), o_(o), rng_(o.seed) {
     const Channels ch{o.prefix};
     if (o.lcm_commands) lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
     lcm_.subscribe(ch.heartbeat("SIM"), &EscBridgeNode::onSimHeartbeat, this);

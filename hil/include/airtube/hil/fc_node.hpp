@@ -35,7 +35,7 @@ class FlightComputerNode {
  public:
   /// `key` null: an explicit insecure run (nothing signed or checked).
   FlightComputerNode(lcm::LCM& lcm, const std::string& prefix, app::FlightCore<double>& core,
-                     const link::SigningKey* key);
+                     const KeyRing* keys);
 
   /// Handles LCM traffic for at most wait_ms, then runs the core's clock at now_us (a
   /// monotonic clock of the caller's). Returns the number of messages handled, -1 on error.

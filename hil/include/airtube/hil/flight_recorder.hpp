@@ -28,6 +28,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "airtube/hil/lcm_bus.hpp"
@@ -70,6 +71,11 @@ class FlightRecorder {
 
   /// `key` null: an insecure run (nothing signed or checked).
   FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const link::SigningKey* key);
+  /// With a key ring (one that holds every sender's keys for the prefix); null: insecure.
+  FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const KeyRing* ring);
+  /// Insecure: nothing checked.
+  FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, std::nullptr_t)
+      : FlightRecorder(lcm, o, static_cast<const KeyRing*>(nullptr)) {}
   ~FlightRecorder();
   FlightRecorder(const FlightRecorder&) = delete;
   FlightRecorder& operator=(const FlightRecorder&) = delete;
@@ -111,8 +117,9 @@ class FlightRecorder {
 
   lcm::LCM& lcm_;
   RecorderOptions o_;
-  const link::SigningKey* key_;
-  SignedBus bus_;
+  std::optional<KeyRing> owned_;  ///< the master's ring, when built from the master key
+  const KeyRing* ring_ = nullptr;
+  std::unique_ptr<SignedBus> bus_;
   Channels ch_;
   std::unique_ptr<lcm::LogFile> log_;
   link::ReplayGuard guard_;

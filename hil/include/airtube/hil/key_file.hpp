@@ -10,17 +10,34 @@
 #include <cstdint>
 #include <string>
 
+#include <optional>
+
 #include "airtube/firmware/link/signature.hpp"
+#include "airtube/hil/key_ring.hpp"
 
 namespace airtube::hil {
 
 struct KeyFileResult {
   bool ok = false;
   std::string error;  ///< "key file PATH: reason" when !ok
+  /// A master key file: the key (every key of the vehicle derives from it).
+  bool is_master = false;
   std::uint8_t key[link::kKeyBytes] = {};
+  /// A keyring file (tools/keygen --provision): the keys of one node.
+  std::optional<KeyRing> ring;
 };
 
 [[nodiscard]] KeyFileResult readKeyFile(const std::string& path);
+
+/// The first line of a keyring file. Then one entry a line: `node NAME` (for people),
+/// `serial HEX` (the serial link's key), `key SENDER CHANNEL HEX` (that sender's key on that
+/// channel, the full channel name); `#` starts a comment line.
+inline constexpr const char* kKeyRingHeader = "airtube-keyring 1";
+/// 64 hexadecimal digits into a key; false, with the reason, otherwise.
+[[nodiscard]] bool parseHexKey(const std::string& hex, std::uint8_t out[link::kKeyBytes],
+                               std::string& error);
+/// A keyring file's text (header included) into `ring`; false, with "line N: reason".
+[[nodiscard]] bool parseKeyRing(const std::string& text, KeyRing& ring, std::string& error);
 
 /// No core file for this process from now on (RLIMIT_CORE 0): every program that holds a key.
 void disableCoreDumps();
@@ -33,7 +50,8 @@ struct LinkSecurityOptions {
 };
 struct LinkSecurity {
   bool insecure = false;
-  link::SigningKey key;  ///< set unless insecure
+  link::SigningKey key;         ///< the master key, when the file was one (the report's check)
+  std::optional<KeyRing> keys;  ///< set unless insecure: the master's ring, or a node's ring
 };
 [[nodiscard]] bool resolveLinkSecurity(const LinkSecurityOptions& o, const char* program,
                                        LinkSecurity& out);

@@ -15,9 +15,9 @@ inline void addLinkSecurityOptions(airtube::cli::CommandLine& app, LinkSecurityO
                "run with unsigned links (any process on the network can command the vehicle)");
 }
 
-/// The key to hand to the nodes: null for an insecure run.
-inline const link::SigningKey* keyOrNull(const LinkSecurity& s) {
-  return s.insecure ? nullptr : &s.key;
+/// The keys to hand to the nodes: null for an insecure run.
+inline const KeyRing* keysOrNull(const LinkSecurity& s) {
+  return s.insecure || !s.keys ? nullptr : &*s.keys;
 }
 
 }  // namespace airtube::hil

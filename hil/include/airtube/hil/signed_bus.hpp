@@ -9,13 +9,16 @@
 /// undecodable, unsigned, badly signed, wrong-sender, replayed and out-of-window messages are
 /// dropped and counted, and the caller never sees them.
 
+#include <cstddef>
 #include <cstdint>
 #include <lcm/lcm-cpp.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "airtube/firmware/link/signature.hpp"
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/key_ring.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 
 namespace airtube::hil {
@@ -36,10 +39,12 @@ bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& send
 /// The one sender allowed on each airtube channel (kNone for a channel of no airtube role).
 link::SenderId allowedSender(const Channels& ch, const std::string& channel);
 
-/// The one check of a received message's signature: unsigned, tag, sender (`from`; kNone
-/// accepts no sender), then the sender's timestamps through `guard`, with the receiver's clock
-/// `now_10us` (0: none, order only). Records the timestamp when accepted.
-link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGuard& guard,
+/// The one check of a received message's signature: unsigned, sender (`from`, the one sender
+/// of the channel; kNone accepts no sender), the tag under that sender's key for the channel
+/// from `ring` (a ring without it: wrong sender, as this receiver takes nothing from it there),
+/// then the sender's timestamps through `guard`, with the receiver's clock `now_10us` (0: none,
+/// order only). Records the timestamp when accepted.
+link::AuthVerdict checkLcmSignature(const KeyRing& ring, link::ReplayGuard& guard,
                                     const std::string& channel, const std::uint8_t* data,
                                     std::size_t size, link::SenderId from, std::uint64_t now_10us);
 
@@ -49,14 +54,17 @@ link::AuthVerdict checkLcmSignature(const link::SigningKey& key, link::ReplayGua
 /// and the tests.
 class LogVerifier {
  public:
-  explicit LogVerifier(const link::SigningKey& key, const Channels& ch) : key_(key), ch_(ch) {}
+  /// The vehicle's master key (every key derived from it), or a ring that holds all.
+  LogVerifier(const link::SigningKey& master, const Channels& ch)
+      : ring_(KeyRing::fromMaster(master)), ch_(ch) {}
+  LogVerifier(const KeyRing& ring, const Channels& ch) : ring_(ring), ch_(ch) {}
   /// receive_utime: the log event's time of reception (Unix us).
   link::AuthVerdict check(const std::string& channel, const std::uint8_t* data, std::size_t size,
                           std::int64_t receive_utime);
   const link::AuthCounters& counters() const { return counters_; }
 
  private:
-  const link::SigningKey& key_;
+  KeyRing ring_;
   Channels ch_;
   link::ReplayGuard guard_;
   link::AuthCounters counters_;
@@ -69,27 +77,49 @@ void openSessionNow(link::ReplayGuard& guard);
 
 struct BusCounters {
   std::int64_t decode_errors = 0;  ///< truncated, wrong type, trailing bytes
+  std::int64_t not_signable = 0;   ///< publishes refused: the ring has no key for them
   link::AuthCounters auth;
   std::int64_t dropped() const { return decode_errors + auth.dropped(); }
 };
 
 class SignedBus {
  public:
-  /// `key` null: an explicit insecure run (nothing signed, nothing checked).
-  /// The receiver's session opens here: see openSessionNow().
-  SignedBus(lcm::LCM& lcm, const link::SigningKey* key, link::SenderId self)
-      : lcm_(lcm), key_(key != nullptr && key->isSet() ? key : nullptr), self_(self) {
+  /// `ring` null: an explicit insecure run (nothing signed, nothing checked). The receiver's
+  /// session opens here: see openSessionNow().
+  SignedBus(lcm::LCM& lcm, const KeyRing* ring, link::SenderId self)
+      : lcm_(lcm), ring_(ring), self_(self) {
     openSessionNow(guard_);
   }
+  /// With the vehicle's master key (every key derived from it); null: insecure.
+  SignedBus(lcm::LCM& lcm, const link::SigningKey* master, link::SenderId self)
+      : lcm_(lcm), self_(self) {
+    if (master != nullptr && master->isSet()) {
+      owned_ = KeyRing::fromMaster(*master);
+      ring_ = &*owned_;
+    }
+    openSessionNow(guard_);
+  }
+  /// Insecure (nothing signed, nothing checked).
+  SignedBus(lcm::LCM& lcm, std::nullptr_t, link::SenderId self)
+      : SignedBus(lcm, static_cast<const KeyRing*>(nullptr), self) {}
+  SignedBus(const SignedBus&) = delete;
+  SignedBus& operator=(const SignedBus&) = delete;
 
-  bool secure() const { return key_ != nullptr; }
+  bool secure() const { return ring_ != nullptr; }
   lcm::LCM& lcm() { return lcm_; }
 
-  /// Signs `msg` (its auth field is overwritten) and publishes it.
+  /// Signs `msg` (its auth field is overwritten) with this sender's key for the channel, and
+  /// publishes it. A ring without that key (a node provisioned for other channels) publishes
+  /// nothing and counts it.
   template <typename Msg>
   void publish(const std::string& channel, Msg msg) {
     msg.auth = {};
-    if (key_ != nullptr) {
+    const link::SigningKey* key = ring_ != nullptr ? ring_->key(self_, channel) : nullptr;
+    if (ring_ != nullptr && key == nullptr) {
+      ++counters_.not_signable;
+      return;
+    }
+    if (key != nullptr) {
       msg.auth.sender = static_cast<std::int8_t>(self_);
       msg.auth.timestamp =
           static_cast<std::int64_t>(timestamps_.next(link::timestampFromUnixUs(wallUtime())));
@@ -97,8 +127,8 @@ class SignedBus {
     const int size = msg.getEncodedSize();
     buffer_.resize(static_cast<std::size_t>(size));
     if (msg.encode(buffer_.data(), 0, size) != size) return;
-    if (key_ != nullptr) {
-      lcmTag(*key_, channel, buffer_.data(), buffer_.size(),
+    if (key != nullptr) {
+      lcmTag(*key, channel, buffer_.data(), buffer_.size(),
              buffer_.data() + buffer_.size() - link::kTagBytes);
     }
     lcm_.publish(channel, buffer_.data(), static_cast<unsigned>(size));
@@ -115,10 +145,11 @@ class SignedBus {
       return false;
     }
     const link::AuthVerdict v =
-        key_ == nullptr ? link::AuthVerdict::kAccepted
-                        : checkLcmSignature(
-                              *key_, guard_, channel, static_cast<const std::uint8_t*>(rbuf->data),
-                              rbuf->data_size, from, link::timestampFromUnixUs(wallUtime()));
+        ring_ == nullptr
+            ? link::AuthVerdict::kAccepted
+            : checkLcmSignature(*ring_, guard_, channel,
+                                static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size, from,
+                                link::timestampFromUnixUs(wallUtime()));
     counters_.auth.count(v);
     if (v != link::AuthVerdict::kAccepted) return false;
     out = m;
@@ -129,7 +160,8 @@ class SignedBus {
 
  private:
   lcm::LCM& lcm_;
-  const link::SigningKey* key_;
+  std::optional<KeyRing> owned_;  ///< the master's ring, when built from the master key
+  const KeyRing* ring_ = nullptr;
   link::SenderId self_;
   link::TimestampSource timestamps_;
   link::ReplayGuard guard_;

@@ -79,9 +79,9 @@ class SimulatorNode {
  public:
   /// `key` null: an explicit insecure run (nothing signed or checked).
   SimulatorNode(lcm::LCM& lcm, const SimOptions& o, const Params& params,
-                const airtube::link::SigningKey* key)
+                const airtube::hil::KeyRing* keys)
       : lcm_(lcm),
-        bus_(lcm, key, airtube::link::SenderId::kSimulator),
+        bus_(lcm, keys, airtube::link::SenderId::kSimulator),
         o_(o),
         plant_(params, PlantConfig{}),
         wind_(o.wind),
@@ -107,7 +107,7 @@ class SimulatorNode {
       r.expect_command = o.record_expects_command;
       r.acknowledge = false;  // in this process: the step loop asks it directly
       r.heartbeat_period_s = 1e9;
-      recorder_ = std::make_unique<airtube::hil::FlightRecorder>(lcm, r, key);
+      recorder_ = std::make_unique<airtube::hil::FlightRecorder>(lcm, r, keys);
     }
   }
 

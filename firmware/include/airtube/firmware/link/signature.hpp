@@ -36,6 +36,9 @@ inline constexpr std::uint64_t kTimestampFutureSkew = 100000;
 /// so an older one is a capture played back (or a sender with a wrong clock).
 inline constexpr std::uint64_t kTimestampPastWindow = 500000;
 
+/// Sender ids are below this (the replay guard's slots).
+inline constexpr std::size_t kMaxSenders = 8;
+
 /// Who signs: the ids of the processes on the links.
 enum class SenderId : std::uint8_t {
   kNone = 0,
@@ -133,7 +136,7 @@ class ReplayGuard {
   void openSession(std::uint64_t opened_10us);
 
  private:
-  static constexpr std::size_t kSlots = 8;
+  static constexpr std::size_t kSlots = kMaxSenders;
   std::uint64_t last_[kSlots] = {};
   bool seen_[kSlots] = {};
   std::uint64_t session_floor_ = 0;  ///< timestamps at or below it are from before the session
