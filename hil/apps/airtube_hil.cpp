@@ -84,6 +84,12 @@ int main(int argc, char** argv) {
                  "serial mode: for the time estimate")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--capture-frames", serial.capture_frames,
+                 "serial mode, for tests: also write every frame sent to the firmware to FILE");
+  app.add_option("--replay-frames", serial.replay_frames,
+                 "serial mode, for tests: first send the frames of FILE (another run's "
+                 "--capture-frames, at most 16 KiB) to the firmware")
+      ->check(airtube::cli::ExistingFile);
   app.add_option("--forge-frames-after", serial.forge_frames_after_s,
                  "serial mode, for tests: send forged route and state frames (unsigned, "
                  "another key, a replay) once a second from this many seconds after the route")

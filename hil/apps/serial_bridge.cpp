@@ -102,6 +102,7 @@ SerialBridge::~SerialBridge() {
   if (notify_fd_ >= 0) close(notify_fd_);
   if (fd_ >= 0) close(fd_);
   if (step_log_ != nullptr) std::fclose(step_log_);
+  if (capture_ != nullptr) std::fclose(capture_);
 }
 
 std::size_t SerialBridge::encode(link::MessageId id, const std::uint8_t* payload, std::size_t size,
@@ -123,7 +124,26 @@ void SerialBridge::send(link::MessageId id, const std::uint8_t* payload, std::si
   write(frame, n);
 }
 
+bool SerialBridge::replayRecordedFrames() {
+  std::FILE* in = std::fopen(o_.replay_frames.c_str(), "rb");
+  if (in == nullptr) {
+    std::cerr << "airtube-hil: --replay-frames " << o_.replay_frames << ": cannot be read\n";
+    return false;
+  }
+  std::uint8_t bytes[kMaxReplayBytes];
+  const std::size_t n = std::fread(bytes, 1, sizeof bytes, in);
+  std::fclose(in);
+  write(bytes, n);
+  replayed_bytes_ = static_cast<std::int64_t>(n);
+  std::fprintf(stderr,
+               "airtube-hil: played back %zu bytes of frames recorded earlier (%s) to the "
+               "firmware before anything else\n",
+               n, o_.replay_frames.c_str());
+  return true;
+}
+
 void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
+  if (capture_ != nullptr) std::fwrite(frame, 1, n, capture_);
   std::size_t done = 0;
   const double deadline = nowS() + o_.send_timeout_s;
   if (tty_link_) {
@@ -315,6 +335,14 @@ bool SerialBridge::start() {
   route_crc_ = commit.route_crc;
   route_ = d;
   commit_ = commit;
+  if (!o_.replay_frames.empty() && !replayRecordedFrames()) return false;
+  if (!o_.capture_frames.empty()) {
+    capture_ = std::fopen(o_.capture_frames.c_str(), "wb");
+    if (capture_ == nullptr) {
+      std::cerr << "airtube-hil: --capture-frames " << o_.capture_frames << ": cannot be written\n";
+      return false;
+    }
+  }
   if (key_ != nullptr && !openSession(o_.ack_timeout_s)) return false;
   // Send the route until the firmware's CRC of what it received matches ours; the whole
   // hand-over has one deadline (a stream of unrelated bytes does not extend it).

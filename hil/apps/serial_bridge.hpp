@@ -58,6 +58,12 @@ struct SerialOptions {
   /// replay of a frame sent earlier) of route and state messages go down the wire among the
   /// real ones, once a second from this many seconds after the route's acceptance (0: none).
   double forge_frames_after_s = 0;
+  /// For tests: every frame sent to the firmware is also appended to this file (another run's
+  /// --replay-frames), and the frames of this file (at most kMaxReplayBytes of them) are sent
+  /// to the firmware before anything else: what a recorder of the wire could play back to a
+  /// board that has just started.
+  std::string capture_frames;
+  std::string replay_frames;
 };
 
 class SerialBridge {
@@ -115,6 +121,11 @@ class SerialBridge {
   /// Waits (polling the link) for the firmware's first challenge and answers it, sending a
   /// hello until it comes; false after `timeout_s`.
   bool openSession(double timeout_s);
+  /// --replay-frames: the recorded bytes to the firmware; false, said why, when unreadable.
+  bool replayRecordedFrames();
+  static constexpr std::size_t kMaxReplayBytes = 16384;
+  std::FILE* capture_ = nullptr;
+  std::int64_t replayed_bytes_ = 0;
   std::int64_t forged_before_state_ = 0;  ///< forged frames written before the last state
   std::int64_t forged_covered_ = 0;       ///< ... before the state the last status answered
   std::int64_t last_state_utime_sent_ = -1;

@@ -21,7 +21,8 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
        realtime_failsafe realtime_esc_cut startup_timeout insecure loaded hostile_windows
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        pil pil_stale
-       pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults)
+       pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
+       pil_replay_earlier_run)
 port_index=0
 for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
 [[ $port_index -lt ${#modes[@]} ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
@@ -333,6 +334,29 @@ PY
     refused=$(sed -n 's/.*the firmware refused \([0-9]*\) states.*/\1/p' "$work/zeros-new-run/hil.log")
     [[ ${refused:-0} -ge 10 ]] || fail "the image refused only '${refused:-}' states of the other run"
     echo "PIL: zeros of another run ($refused refused) and one bad state: both flights completed"
+    ;;
+  pil_replay_earlier_run)
+    # What a recorder on the wire kept of one PIL flight (its opening, route and states) is
+    # played to the next flight's board, freshly started, before the bridge says anything: the
+    # board has no session, its number is new, so it acts on none of it; then the real bridge
+    # opens its session and the flight completes.
+    route="$src/tools/routes/hop_test.toml"
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    fly --out "$work/run1" --pil --fw-image "$image" --capture-frames "$work/wire.bin"
+    [[ $(report "$work/run1" "['completed']") == True ]] || fail "run 1: not completed"
+    [[ -s "$work/wire.bin" ]] || fail "nothing captured"
+    fly --out "$work/run2" --pil --fw-image "$image" --replay-frames "$work/wire.bin"
+    [[ $(report "$work/run2" "['completed']") == True ]] || fail "run 2: not completed"
+    grep -q "played back [0-9]* bytes of frames recorded earlier" "$work/run2/hil.log" ||
+      fail "nothing played back: $(cat "$work/run2/hil.log")"
+    grep -q "the firmware refused 0 states" "$work/run2/hil.log" ||
+      fail "a recorded state reached the image's core: $(cat "$work/run2/hil.log")"
+    dropped=$(sed -n 's/.*the firmware (signed) dropped \([0-9]*\) frames.*/\1/p' "$work/run2/hil.log")
+    [[ ${dropped:-0} -ge 10 ]] || fail "the image dropped only '${dropped:-}' of the recorded frames"
+    "$src/tools/compare-runs" "$work/run1" "$work/run2" --tol 0 ||
+      fail "the played-back frames changed the flight"
+    echo "PIL: $(grep -o "played back [0-9]* bytes" "$work/run2/hil.log"); the image dropped $dropped frames and flew the same flight"
     ;;
   pil_path_frame)
     # The tube in the path's frame on the M7 image (issue 16), chosen by ROUTE_COMMIT's options
