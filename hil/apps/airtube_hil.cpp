@@ -90,6 +90,13 @@ int main(int argc, char** argv) {
                  "serial mode, for tests: first send the frames of FILE (another run's "
                  "--capture-frames, at most 16 KiB) to the firmware")
       ->check(airtube::cli::ExistingFile);
+  app.add_option("--flood-frames-after", serial.flood_frames_after_s,
+                 "serial mode, for tests: from this many seconds after the route, unsigned and "
+                 "badly signed state frames at --flood-frames-rate a second")
+      ->check(airtube::cli::NonNegativeNumber);
+  app.add_option("--flood-frames-rate", serial.flood_frames_rate, "frames a second of the flood")
+      ->check(airtube::cli::Range(1.0, 100000.0))
+      ->capture_default_str();
   app.add_option("--forge-frames-after", serial.forge_frames_after_s,
                  "serial mode, for tests: send forged route and state frames (unsigned, "
                  "another key, a replay) once a second from this many seconds after the route")

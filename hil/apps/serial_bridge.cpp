@@ -510,6 +510,10 @@ bool SerialBridge::poll() {
     heartbeat(landed_ ? ProcessState::kFinished : ProcessState::kRunning, last_utime_);
     last_beat = nowS();
   }
+  if (o_.flood_frames_after_s > 0 && ack_ok_ && !landed_ &&
+      nowS() - accepted_s_ > o_.flood_frames_after_s) {
+    floodFrames();
+  }
   if (o_.forge_frames_after_s > 0 && ack_ok_ && !landed_ &&
       nowS() - accepted_s_ > o_.forge_frames_after_s && nowS() - last_forge_s_ > 1.0) {
     sendForgedFrames();
@@ -603,6 +607,33 @@ void SerialBridge::sendForgedFrames() {
   }
   if (captured_size_ > 0) {
     write(captured_, captured_size_);
+    ++forged_sent_;
+  }
+}
+
+void SerialBridge::floodFrames() {
+  const double since_s = nowS() - accepted_s_ - o_.flood_frames_after_s;
+  const auto due = static_cast<std::int64_t>(since_s * o_.flood_frames_rate);
+  link::StateMsg state;
+  state.utime = last_utime_ + 100000;
+  state.x[2] = -500;  // underground: taken, it would be a crash
+  std::uint8_t payload[link::kMaxPayload], frame[link::kMaxFrame];
+  const std::size_t n = state.encode(payload, sizeof payload);
+  std::uint8_t rogue_bytes[link::kKeyBytes];
+  for (std::size_t i = 0; i < sizeof rogue_bytes; ++i)
+    rogue_bytes[i] = static_cast<std::uint8_t>(0x3C ^ i);
+  link::SigningKey rogue;
+  rogue.set(rogue_bytes);
+  for (int burst = 0; flood_sent_ < due && burst < 64; ++burst) {
+    const bool signed_frame = flood_sent_ % 2 == 1;
+    const std::size_t size =
+        signed_frame
+            ? link::encodeSignedFrame(link::MessageId::kState, tx_seq_, payload, n, rogue,
+                                      link::SenderId::kBridge, tx_time_.last() + 1000, frame,
+                                      sizeof frame)
+            : link::encodeFrame(link::MessageId::kState, tx_seq_, payload, n, frame, sizeof frame);
+    write(frame, size);
+    ++flood_sent_;
     ++forged_sent_;
   }
 }

@@ -64,6 +64,10 @@ struct SerialOptions {
   /// board that has just started.
   std::string capture_frames;
   std::string replay_frames;
+  /// For tests: from this many seconds after the route (0: never), unsigned and badly signed
+  /// STATE frames at flood_frames_rate a second, to the end of the flight.
+  double flood_frames_after_s = 0;
+  double flood_frames_rate = 500;
 };
 
 class SerialBridge {
@@ -126,6 +130,9 @@ class SerialBridge {
   static constexpr std::size_t kMaxReplayBytes = 16384;
   std::FILE* capture_ = nullptr;
   std::int64_t replayed_bytes_ = 0;
+  /// --flood-frames-after: the frames due by now, sent.
+  void floodFrames();
+  std::int64_t flood_sent_ = 0;
   std::int64_t forged_before_state_ = 0;  ///< forged frames written before the last state
   std::int64_t forged_covered_ = 0;       ///< ... before the state the last status answered
   std::int64_t last_state_utime_sent_ = -1;

@@ -22,7 +22,7 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
-       pil_replay_earlier_run)
+       pil_replay_earlier_run pil_flood)
 port_index=0
 for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
 [[ $port_index -lt ${#modes[@]} ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
@@ -357,6 +357,26 @@ PY
     "$src/tools/compare-runs" "$work/run1" "$work/run2" --tol 0 ||
       fail "the played-back frames changed the flight"
     echo "PIL: $(grep -o "played back [0-9]* bytes" "$work/run2/hil.log"); the image dropped $dropped frames and flew the same flight"
+    ;;
+  pil_flood)
+    # Unsigned and badly signed state frames at 500 a second on the serial link from 1 s after
+    # the route to the landing (the emulated UART's rate is the limit): the image drops every
+    # one (the count equals those it had read), refuses no real state, never leaves the nominal
+    # rung, opens no session but the first, and the flight completes in the tube.
+    route="$src/tools/routes/hop_test.toml"
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    fly --out "$work/pil" --pil --fw-image "$image" --flood-frames-after 1 --flood-frames-rate 500
+    [[ $(report "$work/pil" "['completed']") == True ]] || fail "not completed"
+    [[ $(report "$work/pil" "['tube_violation_steps']") == 0 ]] || fail "left the tube"
+    grep -q "highest rung 0, the firmware refused 0 states" "$work/pil/hil.log" ||
+      fail "the flood reached the ladder or the core: $(cat "$work/pil/hil.log")"
+    grep -q "(1 sessions opened)" "$work/pil/hil.log" || fail "the flood opened sessions: $(cat "$work/pil/hil.log")"
+    forged=$(sed -n 's/.*(\([0-9]*\) before its last status).*/\1/p' "$work/pil/hil.log")
+    fw_dropped=$(sed -n 's/.*dropped \([0-9]*\) frames for their signature.*/\1/p' "$work/pil/hil.log")
+    [[ ${forged:-0} -ge 300 && ${fw_dropped:-0} -eq ${forged:-0} ]] ||
+      fail "flood frames: $forged sent, $fw_dropped dropped by the image"
+    echo "PIL flood: $forged frames, all dropped; the flight completed in the tube"
     ;;
   pil_path_frame)
     # The tube in the path's frame on the M7 image (issue 16), chosen by ROUTE_COMMIT's options

@@ -120,7 +120,8 @@ bool FlightComputer<Scalar>::authenticate(const link::Frame& f) {
     return false;
   }
   const std::uint64_t now_10us = sessionNow10us();
-  if (auth_.check(f, now_10us) == link::AuthVerdict::kAccepted) {
+  const link::AuthVerdict v = auth_.check(f, now_10us);
+  if (v == link::AuthVerdict::kAccepted) {
     // The clock never runs behind the bridge's: a board timer slower than the bridge's clock
     // (an emulator's, or a crystal's drift) is moved on; a frame dated ahead was refused above
     // past the skew, so no frame moves it by more.
@@ -131,9 +132,12 @@ bool FlightComputer<Scalar>::authenticate(const link::Frame& f) {
     last_accept_us_ = nowUs();
     return true;
   }
-  // Refused (counted). The bridge itself locked out (restarted, its clock moved): a new
-  // session. A stray frame beside a live bridge changes nothing.
-  if (nowUs() > last_accept_us_ + kLockedOutUs) challenge_due_ = true;
+  // Refused (counted). The bridge itself locked out (restarted, its clock moved: its frames
+  // carry a good tag but a time outside the session) is challenged again; forged frames
+  // (unsigned, another key), however many, change nothing.
+  const bool bridge_out_of_time =
+      v == link::AuthVerdict::kReplay || v == link::AuthVerdict::kOutOfWindow;
+  if (bridge_out_of_time && nowUs() > last_accept_us_ + kLockedOutUs) challenge_due_ = true;
   return false;
 }
 
