@@ -10,17 +10,14 @@
 #include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/route_transfer.hpp"
 #include "allocation_counter.hpp"
+#include "test_key.hpp"
 
 using namespace airtube;
 
 namespace {
 
 link::SigningKey keyOf(std::uint8_t first) {
-  std::uint8_t bytes[link::kKeyBytes];
-  for (std::size_t i = 0; i < link::kKeyBytes; ++i) bytes[i] = static_cast<std::uint8_t>(first + i);
-  link::SigningKey k;
-  k.set(bytes);
-  return k;
+  return test::keyCounting(first);
 }
 
 template <typename Msg>

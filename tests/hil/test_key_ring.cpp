@@ -11,17 +11,14 @@
 #include "airtube/hil/key_ring.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/vehicle_state_t.hpp"
+#include "test_key.hpp"
 
 using namespace airtube;
 
 namespace {
 
 link::SigningKey masterOf(std::uint8_t first) {
-  std::uint8_t bytes[link::kKeyBytes];
-  for (std::size_t i = 0; i < link::kKeyBytes; ++i) bytes[i] = static_cast<std::uint8_t>(first + i);
-  link::SigningKey k;
-  k.set(bytes);
-  return k;
+  return test::keyCounting(first);
 }
 
 std::string hexOf(const std::uint8_t* b, std::size_t n) {
