@@ -10,7 +10,8 @@ namespace airtube::hil {
 
 inline void addLinkSecurityOptions(airtube::cli::CommandLine& app, LinkSecurityOptions& o) {
   app.add_option("--key-file", o.key_file,
-                 "the vehicle's link key (64 hex digits, mode 600; make one with tools/keygen)");
+                 "the vehicle's link key (64 hex digits, mode 600; make one with tools/keygen), "
+                 "or this program's keyring (tools/keygen --provision)");
   app.add_flag("--insecure", o.insecure,
                "run with unsigned links (any process on the network can command the vehicle)");
 }
