@@ -26,19 +26,21 @@ std::string regexQuote(const std::string& text) {
 
 FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o,
                                const link::SigningKey* master)
-    : FlightRecorder(lcm, o, static_cast<const KeyRing*>(nullptr)) {
-  if (master != nullptr && master->isSet()) {
-    owned_ = KeyRing::fromMaster(*master);
-    ring_ = &*owned_;
-    bus_ = std::make_unique<SignedBus>(lcm, ring_, link::SenderId::kRecorder);
-  }
-}
+    : FlightRecorder(lcm, o, nullptr,
+                     master != nullptr && master->isSet()
+                         ? std::optional<KeyRing>(KeyRing::fromMaster(*master))
+                         : std::nullopt) {}
 
 FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const KeyRing* ring)
+    : FlightRecorder(lcm, o, ring, std::nullopt) {}
+
+FlightRecorder::FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const KeyRing* ring,
+                               std::optional<KeyRing> owned)
     : lcm_(lcm),
       o_(o),
-      ring_(ring),
-      bus_(std::make_unique<SignedBus>(lcm, ring, link::SenderId::kRecorder)),
+      owned_(std::move(owned)),
+      ring_(owned_ ? &*owned_ : ring),
+      bus_(lcm, ring_, link::SenderId::kRecorder),
       ch_{o.prefix} {
   openSessionNow(guard_);
   complete_mask_ = kState | kStatus | kForces | (o.expect_command ? kCommand : 0) |
@@ -240,13 +242,13 @@ void FlightRecorder::acknowledge(std::int64_t utime) {
   hb.process = static_cast<std::int8_t>(Process::kRecorder);
   hb.state = static_cast<std::int8_t>(ProcessState::kRunning);
   hb.boot_id = boot_id_;
-  hb.security = bus_->secure() ? 0 : 1;
-  bus_->publish(ch_.recorderAck(), hb);
+  hb.security = bus_.secure() ? 0 : 1;
+  bus_.publish(ch_.recorderAck(), hb);
 }
 
 void FlightRecorder::heartbeat(ProcessState state) {
   last_heartbeat_wall_us_ = wallUtime();
-  publishHeartbeat(*bus_, ch_.heartbeat("REC"), Process::kRecorder, state, last_complete_utime_,
+  publishHeartbeat(bus_, ch_.heartbeat("REC"), Process::kRecorder, state, last_complete_utime_,
                    heartbeat_seq_, boot_id_);
 }
 

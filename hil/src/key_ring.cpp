@@ -45,16 +45,18 @@ KeyRing KeyRing::fromMaster(const link::SigningKey& master) {
 }
 
 const link::SigningKey* KeyRing::key(link::SenderId sender, const std::string& channel) const {
-  const auto id = std::make_pair(static_cast<int>(sender), channel);
-  const auto it = keys_.find(id);
-  if (it != keys_.end()) return &it->second;
+  const auto slot = static_cast<std::size_t>(sender);
+  if (slot >= link::kMaxSenders) return nullptr;
+  auto it = keys_.find(channel);
+  if (it != keys_.end() && it->second[slot]) return &*it->second[slot];
   if (!master_) return nullptr;
+  if (it == keys_.end()) it = keys_.emplace(channel, SenderKeys{}).first;
   std::uint8_t k[link::kKeyBytes];
   deriveChannelKey(*master_, sender, channel, k);
-  link::SigningKey& derived = keys_[id];
-  derived.set(k);
+  it->second[slot].emplace();
+  it->second[slot]->set(k);
   std::memset(k, 0, sizeof k);
-  return &derived;
+  return &*it->second[slot];
 }
 
 const link::SigningKey* KeyRing::serialKey() const {
@@ -63,7 +65,12 @@ const link::SigningKey* KeyRing::serialKey() const {
 
 void KeyRing::add(link::SenderId sender, const std::string& channel,
                   const std::uint8_t key[link::kKeyBytes]) {
-  keys_[std::make_pair(static_cast<int>(sender), channel)].set(key);
+  const auto slot = static_cast<std::size_t>(sender);
+  if (slot >= link::kMaxSenders) return;  // the file reader refuses such ids first
+  std::optional<link::SigningKey>& k = keys_[channel][slot];
+  if (!k) ++count_;
+  k.emplace();
+  k->set(key);
 }
 
 void KeyRing::addSerial(const std::uint8_t key[link::kKeyBytes]) {

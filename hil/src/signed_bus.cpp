@@ -62,10 +62,8 @@ link::AuthVerdict checkLcmSignature(const KeyRing& ring, link::ReplayGuard& guar
     return link::AuthVerdict::kUnsigned;
   }
   // The key is the claimed sender's for this channel: one this ring does not hold (a sender
-  // this receiver takes nothing from there) cannot be checked: refused as the wrong sender.
-  if (sender < 0 || static_cast<std::size_t>(sender) >= link::kMaxSenders) {
-    return link::AuthVerdict::kWrongSender;
-  }
+  // this receiver takes nothing from there, or no sender at all) cannot be checked: refused as
+  // the wrong sender.
   const link::SigningKey* key = ring.key(static_cast<link::SenderId>(sender), channel);
   if (key == nullptr) return link::AuthVerdict::kWrongSender;
   if (!lcmTagValid(*key, channel, data, size)) return link::AuthVerdict::kBadSignature;

@@ -188,16 +188,16 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
     // prediction on the nominal rung and with the core's dead reckoning on every other one; a
     // state on the ground passes without the gate only where the vehicle is expected near it.
     if (!onGround(x)) x = nav_.compensate(x, last_.force_n, controller_.extraAcceleration());
-    const Eigen::Matrix<double, 12, 1>* predicted =
-        rung_ == Rung::kNominal ? controller_.prediction()
-        : reckoning_.anchored() ? &reckoning_.predictAt(t_s)
-                                : nullptr;
-    const bool expected_near_ground =
-        predicted == nullptr || (*predicted)(model::kPosZ) <= config_.nav.gate_position_m;
     if (after_gap) {
       nav_.reset();
-    } else if (!(onGround(x) && expected_near_ground)) {
-      x = nav_.gate(x, predicted);
+    } else {
+      const Eigen::Matrix<double, 12, 1>* predicted =
+          rung_ == Rung::kNominal ? controller_.prediction()
+          : reckoning_.anchored() ? &reckoning_.predictAt(t_s)
+                                  : nullptr;
+      const bool expected_near_ground =
+          predicted == nullptr || (*predicted)(model::kPosZ) <= config_.nav.gate_position_m;
+      if (!(onGround(x) && expected_near_ground)) x = nav_.gate(x, predicted);
     }
   }
   step(x, t_s, valid, s.utime_us, out);

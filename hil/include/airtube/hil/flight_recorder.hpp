@@ -76,6 +76,13 @@ class FlightRecorder {
   /// Insecure: nothing checked.
   FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, std::nullptr_t)
       : FlightRecorder(lcm, o, static_cast<const KeyRing*>(nullptr)) {}
+
+ private:
+  /// `owned`, when set, is the ring (built from a master key); else `ring`.
+  FlightRecorder(lcm::LCM& lcm, const RecorderOptions& o, const KeyRing* ring,
+                 std::optional<KeyRing> owned);
+
+ public:
   ~FlightRecorder();
   FlightRecorder(const FlightRecorder&) = delete;
   FlightRecorder& operator=(const FlightRecorder&) = delete;
@@ -119,7 +126,7 @@ class FlightRecorder {
   RecorderOptions o_;
   std::optional<KeyRing> owned_;  ///< the master's ring, when built from the master key
   const KeyRing* ring_ = nullptr;
-  std::unique_ptr<SignedBus> bus_;
+  SignedBus bus_;
   Channels ch_;
   std::unique_ptr<lcm::LogFile> log_;
   link::ReplayGuard guard_;

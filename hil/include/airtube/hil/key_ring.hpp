@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -41,7 +42,8 @@ class KeyRing {
   void add(link::SenderId sender, const std::string& channel,
            const std::uint8_t key[link::kKeyBytes]);
   void addSerial(const std::uint8_t key[link::kKeyBytes]);
-  [[nodiscard]] std::size_t size() const { return keys_.size(); }
+  /// Keys added to a provisioned ring.
+  [[nodiscard]] std::size_t size() const { return count_; }
 
   /// The derivations (for tools/keygen's provisioning and the tests).
   static void deriveChannelKey(const link::SigningKey& master, link::SenderId sender,
@@ -50,8 +52,11 @@ class KeyRing {
 
  private:
   std::optional<link::SigningKey> master_;
-  /// (sender, channel) -> key: all of a provisioned ring; a master ring's derived ones, cached.
-  mutable std::map<std::pair<int, std::string>, link::SigningKey> keys_;
+  /// channel -> the key of each sender on it (by SenderId): all of a provisioned ring; a master
+  /// ring's derived ones, cached. std::less<> finds a channel without copying its name.
+  using SenderKeys = std::array<std::optional<link::SigningKey>, link::kMaxSenders>;
+  mutable std::map<std::string, SenderKeys, std::less<>> keys_;
+  std::size_t count_ = 0;  ///< keys added (provisioned rings)
   std::optional<link::SigningKey> serial_;
 };
 
