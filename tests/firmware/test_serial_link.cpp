@@ -264,4 +264,21 @@ TEST_CASE("payloads of the wrong size or with NaN are refused", "[link]") {
   REQUIRE(back.decode(f));
   CHECK(back.name[0] == 'A');
   CHECK(back.name[1] == '\0');
+  // The name on the wire is its length, printable ASCII, then zeros: a byte left after the end
+  // (the fuzzer's find) or a control character inside it is refused.
+  std::uint8_t raw[kMaxPayload];
+  const std::size_t stop_size = stop.encode(raw, sizeof raw);
+  REQUIRE(stop_size == 66);
+  const std::size_t name_at = 1 + 8 + 8 + 1;
+  raw[name_at + 47] = 'x';
+  REQUIRE(feed(d, frameOf(MessageId::kRouteStop, 4, raw, stop_size), f) == 1);
+  CHECK_FALSE(back.decode(f));
+  raw[name_at + 47] = 0;
+  raw[name_at] = '\t';
+  REQUIRE(feed(d, frameOf(MessageId::kRouteStop, 5, raw, stop_size), f) == 1);
+  CHECK_FALSE(back.decode(f));
+  raw[name_at] = 'B';
+  REQUIRE(feed(d, frameOf(MessageId::kRouteStop, 6, raw, stop_size), f) == 1);
+  REQUIRE(back.decode(f));
+  CHECK(back.name[0] == 'B');
 }

@@ -54,7 +54,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                         telemetry.decode(f) + limits.decode(f) + stop.decode(f) + via.decode(f) +
                         commit.decode(f) + ack.decode(f);
     if (decoded > 1) std::abort();  // a frame is at most one message
-    if (stop.decode(f) && stop.name[47] != '\0' && stop.name[0] == '\0') std::abort();
+    if (stop.decode(f)) {           // a decoded name is printable text, then zeros to its end
+      int end = 0;
+      while (end < 48 && stop.name[end] != '\0') {
+        if (stop.name[end] < 0x20 || stop.name[end] > 0x7e) std::abort();
+        ++end;
+      }
+      if (end == 48) std::abort();
+      for (int i = end; i < 48; ++i) {
+        if (stop.name[i] != '\0') std::abort();
+      }
+    }
   }
   const LinkCounters& c = decoder.counters();
   if (c.frames_ok > size) std::abort();

@@ -215,9 +215,16 @@ bool RouteStopMsg::decode(const Frame& f) {
   m.x_m = r.f64();
   m.y_m = r.f64();
   const std::uint8_t len = r.u8();
-  for (int i = 0; i < 48; ++i) m.name[i] = static_cast<char>(r.u8());
-  if (!r.done() || len > 47 || !finite(m.x_m) || !finite(m.y_m)) return false;
-  m.name[len] = '\0';
+  // One byte string per name: printable ASCII up to the length, zeros after it, as the encoder
+  // writes it. Anything else is refused, so a stop's name (and the route's checksum over it)
+  // never carries bytes past its end.
+  bool canonical = true;
+  for (int i = 0; i < 48; ++i) {
+    const std::uint8_t byte = r.u8();
+    canonical = canonical && (i < len ? (byte >= 0x20 && byte <= 0x7e) : byte == 0);
+    m.name[i] = static_cast<char>(byte);
+  }
+  if (!r.done() || len > 47 || !canonical || !finite(m.x_m) || !finite(m.y_m)) return false;
   *this = m;
   return true;
 }
