@@ -52,9 +52,9 @@ if(NOT AIRTUBE_FIRMWARE_ONLY)
   find_package(CLI11 REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)  # LCM 1.3 ships no CMake config
-  add_subdirectory(tools/cli)  # before the programs that use it
-  add_subdirectory(hil)
+  # The layers, each using only those above it in this list (tools/check-layers checks it).
   add_subdirectory(sim)
+  add_subdirectory(hil)
   add_subdirectory(tools)
   if(AIRTUBE_BUILD_TESTS)
     enable_testing()

@@ -66,8 +66,7 @@ airtube_strict_warnings(airtube_hil)
 add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp src/key_ring.cpp
             src/flight_recorder.cpp)
 target_include_directories(airtube_lcm_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# airtube_cli: security_cli.hpp declares the --key-file / --insecure options on its command line.
-target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware airtube_cli)
+target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware)
 airtube_strict_warnings(airtube_lcm_bus)
 if(AIRTUBE_SANITIZE)
   # LCM 1.3's C++ header hands its subscription objects through the C library as void*; UBSan's
@@ -76,36 +75,17 @@ if(AIRTUBE_SANITIZE)
   target_compile_options(airtube_lcm_bus PUBLIC -fno-sanitize=vptr)
 endif()
 
-# The flight computer's LCM node (a library, tested in one process over memq://) and program.
+# The flight computer's LCM node (tested in one process over memq://).
 add_library(airtube_fc_node STATIC src/fc_node.cpp)
 target_link_libraries(airtube_fc_node PUBLIC airtube_firmware airtube_lcm_bus)
 airtube_strict_warnings(airtube_fc_node)
-add_executable(airtube-fc apps/airtube_fc.cpp)
-target_link_libraries(airtube-fc PRIVATE airtube_fc_node airtube_route airtube_cli)
-target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-airtube_strict_warnings(airtube-fc)
-airtube_light_optimisation(apps/airtube_fc.cpp)
 
-add_executable(airtube-hil apps/airtube_hil.cpp apps/serial_bridge.cpp apps/serial_port.cpp)
-target_link_libraries(airtube-hil PRIVATE airtube_hil airtube_lcm_bus airtube_route airtube_cli)
-target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-airtube_strict_warnings(airtube-hil)
-airtube_light_optimisation(apps/airtube_hil.cpp)
+# The simulator's LCM node: sim's plant, wind and navigation on the bus (header only).
+add_library(airtube_sim_node INTERFACE)
+target_link_libraries(airtube_sim_node INTERFACE airtube_sim airtube_lcm_bus)
 
-# The flight recorder: the lockstep's LCM log.
-add_executable(airtube-recorder apps/airtube_recorder.cpp)
-target_link_libraries(airtube-recorder PRIVATE airtube_lcm_bus airtube_cli)
-airtube_strict_warnings(airtube-recorder)
-airtube_light_optimisation(apps/airtube_recorder.cpp)
-
-# A fault injector for the tests: one forged far-future state.
-add_executable(airtube-lcm-forge apps/airtube_lcm_forge.cpp)
-target_link_libraries(airtube-lcm-forge PRIVATE airtube_lcm_bus airtube_cli)
-airtube_strict_warnings(airtube-lcm-forge)
-airtube_light_optimisation(apps/airtube_lcm_forge.cpp)
-
-# A fault injector for the tests: garbage on every channel.
-add_executable(airtube-lcm-noise apps/airtube_lcm_noise.cpp)
-target_link_libraries(airtube-lcm-noise PRIVATE airtube_lcm_bus airtube_cli)
-airtube_strict_warnings(airtube-lcm-noise)
-airtube_light_optimisation(apps/airtube_lcm_noise.cpp)
+# The serial bridge: a board's link (socket, emulator bulk link or tty), the route hand-over,
+# frames <-> LCM.
+add_library(airtube_serial_bridge STATIC src/serial_bridge.cpp src/serial_port.cpp)
+target_link_libraries(airtube_serial_bridge PUBLIC airtube_hil airtube_lcm_bus)
+airtube_strict_warnings(airtube_serial_bridge)

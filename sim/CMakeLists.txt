@@ -19,9 +19,3 @@ airtube_precompiled_headers(airtube_sim)
 if(AIRTUBE_SANITIZE)
   target_compile_options(airtube_sim PRIVATE -O1)  # the plant of every flight (top CMakeLists)
 endif()
-
-# airtube-sim: the plant over LCM.
-add_executable(airtube-sim apps/airtube_sim.cpp)
-target_link_libraries(airtube-sim PRIVATE airtube_sim airtube_lcm_bus airtube_route airtube_cli)
-airtube_strict_warnings(airtube-sim)
-airtube_light_optimisation(apps/airtube_sim.cpp)

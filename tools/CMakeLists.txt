@@ -2,7 +2,9 @@
 
 find_package(nlohmann_json 3.11 REQUIRED)
 
+add_subdirectory(cli)
 add_subdirectory(route)
+add_subdirectory(nodes)
 
 # The one-process flight: the study library (runner and report) and the program.
 add_library(airtube_flight STATIC flight/flight.cpp flight/flight_report.cpp)

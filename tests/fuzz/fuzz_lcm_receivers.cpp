@@ -19,8 +19,8 @@
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/hil/sim_node.hpp"
 #include "airtube/motor_forces_t.hpp"
-#include "airtube/sim/sim_node.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
 using namespace airtube;
@@ -64,7 +64,7 @@ struct World {
   app::FlightCore<double> core;
   hil::FlightComputerNode* fc = nullptr;
   hil::EscBridgeNode* bridge = nullptr;
-  sim::SimulatorNode* simulator = nullptr;
+  hil::SimulatorNode* simulator = nullptr;
   hil::FlightRecorder* recorder = nullptr;
   hil::SignedBus secure{lcm, &fuzzKey(), link::SenderId::kTool};
   SignedReceivers receivers;
@@ -75,11 +75,11 @@ struct World {
     bo.prefix = ch.prefix;
     bo.quiet = true;
     bridge = new hil::EscBridgeNode(lcm, bo, nullptr);
-    sim::SimOptions so;
+    hil::SimOptions so;
     so.prefix = ch.prefix;
     so.quiet = true;
     so.wait_for_recorder = true;  // its handler of the recorder's acknowledgements too
-    simulator = new sim::SimulatorNode(lcm, so, sim::Params{}, nullptr);
+    simulator = new hil::SimulatorNode(lcm, so, sim::Params{}, nullptr);
     hil::RecorderOptions ro;
     ro.prefix = ch.prefix;
     ro.log_path = "/dev/null";

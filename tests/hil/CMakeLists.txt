@@ -19,3 +19,6 @@ target_compile_definitions(airtube_signing_tests PRIVATE
 airtube_add_test(airtube_recorder_tests SOURCES test_flight_recorder.cpp LIBS airtube_lcm_bus)
 target_compile_definitions(airtube_recorder_tests PRIVATE
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# The simulator's LCM node in one process over memq://.
+airtube_add_test(airtube_sim_node_tests SOURCES test_sim_node.cpp LIBS airtube_sim_node)

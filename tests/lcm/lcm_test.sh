@@ -87,7 +87,7 @@ case "$mode" in
     # captured signed messages), unsigned, signed with its own key and, as an insider with the
     # vehicle key, from the wrong sender. Every receiver drops and counts them; nothing they say
     # is acted on, and the flight completes in its tube.
-    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --after 300 --every 60 --key-file "$key" \
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --after 300 --every 60 --key-file "$key" \
       2>"$work/forge.log" &
     forge=$!
     fly --out "$work/run"
@@ -230,7 +230,7 @@ PY
     [[ ${retries:-0} -gt 0 ]] || fail "the simulator never retried"
     ;;
   garbage)
-    "$bin/hil/airtube-lcm-noise" "${lcm[@]}" --duration 8 --rate 100 \
+    "$bin/tools/nodes/airtube-lcm-noise" "${lcm[@]}" --duration 8 --rate 100 \
       2>"$work/noise.log" &
     noise=$!
     fly --out "$work/run"
@@ -249,7 +249,7 @@ PY
     sleep 2.5
     pkill -f "airtube-hil --lcm-url .* --prefix $prefix" || fail "no bridge to kill"
     sleep 0.5
-    "$bin/hil/airtube-hil" "${lcm[@]}" --latency-ms 4 --key-file "$key" >"$work/hil2.log" 2>&1 &
+    "$bin/tools/nodes/airtube-hil" "${lcm[@]}" --latency-ms 4 --key-file "$key" >"$work/hil2.log" 2>&1 &
     wait "$flight" || true  # the first bridge's exit is reported as a failure: it was killed
     wait || true
     clean_flight "$work/run"
@@ -284,7 +284,7 @@ PY
     # With forged states on LCM (dropped by the bridge) and forged route and state frames on the
     # serial link (unsigned, another key, the wrong sender, a replay) once a second from 2 s:
     # the image drops every one, and the trajectory is still the host's to the last bit.
-    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead,state-position,replay \
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead,state-position,replay \
       --after 300 --every 100 --key-file "$key" 2>"$work/forge.log" &
     forge=$!
     start_s=$(date +%s.%N)
@@ -454,17 +454,17 @@ PY
     # landing. (A simulator that dies in the air is never taken as a restart: the flight
     # computer's tests, "evidence: zero states of a new run in the air are no restart".)
     common=("${lcm[@]}" --key-file "$key")
-    "$bin/hil/airtube-hil" "${common[@]}" --latency-ms 2 --idle-timeout 60 >"$work/hil.log" 2>&1 &
+    "$bin/tools/nodes/airtube-hil" "${common[@]}" --latency-ms 2 --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
-    "$bin/hil/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
+    "$bin/tools/nodes/airtube-fc" "${common[@]}" --route "$route" --idle-timeout 60 >"$work/fc.log" 2>&1 &
     fc=$!
-    "$bin/sim/airtube-sim" "${common[@]}" --hang-at 0.4 >"$work/sim1.log" 2>&1 &
+    "$bin/tools/nodes/airtube-sim" "${common[@]}" --hang-at 0.4 >"$work/sim1.log" 2>&1 &
     sim=$!
     for _ in $(seq 100); do grep -q "hanging at" "$work/sim1.log" && break; sleep 0.1; done
     grep -q "hanging at" "$work/sim1.log" || fail "the first simulator did not reach 0.4 s: $(cat "$work/sim1.log")"
     kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
     wait "$sim" 2>/dev/null || true
-    timeout 120 "$bin/sim/airtube-sim" "${common[@]}" >"$work/sim2.log" 2>&1 ||
+    timeout 120 "$bin/tools/nodes/airtube-sim" "${common[@]}" >"$work/sim2.log" 2>&1 ||
       fail "the second simulator failed: $(cat "$work/sim2.log")"
     fc_rc=0; wait "$fc" || fc_rc=$?
     hil_rc=0; wait "$hil" || hil_rc=$?
@@ -531,18 +531,18 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # (930 steps; the UART moves a byte per emulator round trip).
     route="$src/tools/routes/hop_test.toml"
     start_m7_on_uart
-    "$bin/hil/airtube-hil" "${lcm[@]}" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
+    "$bin/tools/nodes/airtube-hil" "${lcm[@]}" --key-file "$key" --serial "tcp:127.0.0.1:$port" \
       --route "$route" --idle-timeout 60 >"$work/hil.log" 2>&1 &
     hil=$!
     sleep 1
-    "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
+    "$bin/tools/nodes/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
       --max-rate 100 --hang-at 0.4 >"$work/sim1.log" 2>&1 &
     sim=$!
     for _ in $(seq 300); do grep -q "hanging at" "$work/sim1.log" && break; sleep 0.1; done
     grep -q "hanging at" "$work/sim1.log" || fail "the first simulator did not reach 0.4 s: $(cat "$work/sim1.log")"
     kill -KILL "$sim" 2>/dev/null || fail "the first simulator ended before it could be killed"
     wait "$sim" 2>/dev/null || true
-    timeout 200 "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
+    timeout 200 "$bin/tools/nodes/airtube-sim" "${lcm[@]}" --key-file "$key" --retry-ms 1000 --step-timeout 60 \
       >"$work/sim2.log" 2>&1 || fail "the second simulator failed: $(cat "$work/sim2.log" "$work/hil.log")"
     hil_rc=0; wait "$hil" || hil_rc=$?
     kill "$qemu" 2>/dev/null || true
@@ -581,7 +581,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
       grep -q "firmware ready" "$work/run/hil.log" 2>/dev/null && break; sleep 0.1
     done
     # A second bridge on the same device is refused: the first holds it exclusively.
-    rc=0; "$bin/hil/airtube-hil" --insecure --lcm-url memq:// --serial "$tty" >"$work/second.log" 2>&1 || rc=$?
+    rc=0; "$bin/tools/nodes/airtube-hil" --insecure --lcm-url memq:// --serial "$tty" >"$work/second.log" 2>&1 || rc=$?
     [[ $rc -ne 0 ]] && grep -q "$tty: busy (another program has it open)" "$work/second.log" ||
       fail "a second bridge on the device: rc $rc, $(cat "$work/second.log")"
     sleep 4
@@ -617,7 +617,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # the window by every receiver (and by the report); the latest state again just inside the
     # skew: accepted, it locks the simulator's states out for under a second, and the flight
     # completes in its tube all the same.
-    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds future-skew,future-years,future-inside \
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds future-skew,future-years,future-inside \
       --after 300 --every 100 --key-file "$key" 2>"$work/forge.log" &
     forge=$!
     fly --out "$work/run"
@@ -639,13 +639,13 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # run 2's receivers are sent that capture every millisecond from before the real
     # simulator's first state until a second after it. Every receiver's session opened at its
     # start, so none of it is accepted, and run 2 flies to its landing.
-    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead --after 200 --every 10 \
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead --after 200 --every 10 \
       --capture "$work/run1.capture" --timeout 200 2>"$work/forge1.log" &
     forge=$!
     fly --out "$work/run1"
     wait "$forge" || fail "the capture did not run: $(cat "$work/forge1.log")"
     [[ -s "$work/run1.capture" ]] || fail "nothing captured"
-    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead --after 50 --every 10 \
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds state-ahead --after 50 --every 10 \
       --replay-file "$work/run1.capture" --timeout 200 2>"$work/forge2.log" &
     forge=$!
     sleep 0.5  # the capture is on the channels before any process of run 2 has started
@@ -668,7 +668,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # wall clock never enters the ladder (a step message the recorder lost to the flood is asked
     # for again within 0.1 s); the log keeps the vehicle's messages and at most 16 KiB of
     # evidence a step; the recorder's drain ends, so the launcher is done soon after the flight.
-    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds flood --after 100 --flood-rate 20000 \
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds flood --after 100 --flood-rate 20000 \
       --flood-s 8 2>"$work/forge.log" &
     forge=$!
     t0=$SECONDS
@@ -771,7 +771,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     ! grep -q "^key 1 ${prefix}STATE " "$work/keys/hil.keys" ||
       fail "the bridge's ring holds the simulator's state key"
     grep -q "^key 1 ${prefix}STATE " "$work/keys/fc.keys" || fail "the flight computer cannot check states"
-    "$bin/hil/airtube-lcm-forge" "${lcm[@]}" --kinds other-sender-key,other-sender-key \
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds other-sender-key,other-sender-key \
       --after 300 --every 100 --key-file "$work/keys/hil.keys" 2>"$work/forge.log" &
     forge=$!
     fly --out "$work/run" --per-node-keys
@@ -800,7 +800,7 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     ;;
   startup_timeout)
     rc=0
-    "$bin/sim/airtube-sim" "${lcm[@]}" --key-file "$key" --start-timeout 1 2>"$work/err" || rc=$?
+    "$bin/tools/nodes/airtube-sim" "${lcm[@]}" --key-file "$key" --start-timeout 1 2>"$work/err" || rc=$?
     [[ $rc -eq 3 ]] || fail "expected exit 3, got $rc"
     grep -q "no heartbeat within 1 s from airtube-fc airtube-hil" "$work/err" ||
       fail "message: $(cat "$work/err")"

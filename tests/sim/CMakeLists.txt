@@ -12,5 +12,3 @@ airtube_add_test(airtube_sim_tests
 )
 airtube_precompiled_headers(airtube_sim_tests WITH_CATCH)
 
-# The simulator's LCM node in one process over memq://.
-airtube_add_test(airtube_sim_node_tests SOURCES test_sim_node.cpp LIBS airtube_sim airtube_lcm_bus)

@@ -127,3 +127,7 @@ endforeach()
 add_test(NAME tools:keygen_file_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/keygen_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/keygen)
+# The layers look down (tools/check-layers), and the checker names planted upward edges.
+add_test(NAME tools:check_layers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/check_layers)

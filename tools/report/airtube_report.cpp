@@ -15,7 +15,7 @@
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/lcm_bus.hpp"
-#include "airtube/hil/security_cli.hpp"
+#include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/route/controller_cli.hpp"
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   route::SpeedPlanCli speed_options;
   route::addSpeedPlanOptions(app, speed_options);
   hil::LinkSecurityOptions security_options;
-  hil::addLinkSecurityOptions(app, security_options);
+  cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   if (ctx.controller == "contouring") ctx.tube_frame = "path";  // its tube is always the path's
   if (!csv_dir.empty()) {

@@ -15,15 +15,15 @@ namespace airtube::hil {
 
 /// Documented behaviour of the modelled ESC and motor (README "The ESC bridge").
 struct EscConfig {
-  double arming_time_s = 0.3;       ///< valid value-0 frames for this long arm the ESC
-  double signal_timeout_s = 0.25;   ///< no valid frame for this long: motor cut, disarmed
-  double time_constant_s = 0.05;    ///< rotor-speed lag (first order)
-  double max_force_n = 9000;        ///< thrust at full throttle
-  double max_rpm = 600;             ///< rotor speed at full throttle
-  int pole_pairs = 7;               ///< eRPM = rpm x pole pairs
-  double bus_voltage_v = 400;       ///< battery bus, sagging with load (below)
+  double arming_time_s = 0.3;      ///< valid value-0 frames for this long arm the ESC
+  double signal_timeout_s = 0.25;  ///< no valid frame for this long: motor cut, disarmed
+  double time_constant_s = 0.05;   ///< rotor-speed lag (first order)
+  double max_force_n = 9000;       ///< thrust at full throttle
+  double max_rpm = 600;            ///< rotor speed at full throttle
+  int pole_pairs = 7;              ///< eRPM = rpm x pole pairs
+  double bus_voltage_v = 400;      ///< battery bus, sagging with load (below)
   double bus_resistance_ohm = 0.05;
-  double efficiency = 0.8;          ///< electrical to ideal induced power
+  double efficiency = 0.8;  ///< electrical to ideal induced power
   double rotor_disk_area_m2 = 12.566;
   double air_density_kgpm3 = 1.225;
   double ambient_c = 20;
@@ -34,9 +34,9 @@ struct EscConfig {
 /// What one ESC has counted since reset.
 struct EscCounters {
   std::uint32_t frames_ok = 0;
-  std::uint32_t bad_checksum = 0;        ///< dropped: checksum mismatch
-  std::uint32_t commands_ignored = 0;    ///< values 1..47: not applied (no special commands)
-  std::uint32_t throttle_disarmed = 0;   ///< throttle frames before arming: not applied
+  std::uint32_t bad_checksum = 0;       ///< dropped: checksum mismatch
+  std::uint32_t commands_ignored = 0;   ///< values 1..47: not applied (no special commands)
+  std::uint32_t throttle_disarmed = 0;  ///< throttle frames before arming: not applied
   std::uint32_t signal_loss_cuts = 0;
   std::uint32_t telemetry_requests = 0;
 };
@@ -44,10 +44,10 @@ struct EscCounters {
 /// KISS-style telemetry of one ESC (the values of its 10-byte frame).
 struct EscTelemetry {
   std::int32_t temperature_c = 0;
-  std::int32_t voltage_cv = 0;      ///< 0.01 V
-  std::int32_t current_ca = 0;      ///< 0.01 A
+  std::int32_t voltage_cv = 0;  ///< 0.01 V
+  std::int32_t current_ca = 0;  ///< 0.01 A
   std::int32_t consumption_mah = 0;
-  std::int32_t erpm_hundreds = 0;   ///< eRPM / 100
+  std::int32_t erpm_hundreds = 0;  ///< eRPM / 100
 };
 
 class Esc {

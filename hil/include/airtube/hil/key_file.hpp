@@ -56,4 +56,9 @@ struct LinkSecurity {
 [[nodiscard]] bool resolveLinkSecurity(const LinkSecurityOptions& o, const char* program,
                                        LinkSecurity& out);
 
+/// The keys to hand to the nodes: null for an insecure run.
+[[nodiscard]] inline const KeyRing* keysOrNull(const LinkSecurity& s) {
+  return s.insecure || !s.keys ? nullptr : &*s.keys;
+}
+
 }  // namespace airtube::hil

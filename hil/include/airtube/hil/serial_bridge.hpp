@@ -15,9 +15,8 @@
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/serial_port.hpp"
 #include "airtube/hil/signed_bus.hpp"
-#include "airtube/route/speed_plan_cli.hpp"
-#include "serial_port.hpp"
 
 namespace airtube::hil {
 
@@ -31,13 +30,14 @@ struct SerialOptions {
   /// Serial device: how long the bridge waits for a device that disappeared (a board reset, a
   /// cable pulled) to come back before it gives up; it tries to reopen it every 100 ms.
   double reconnect_timeout_s = 30;
-  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  /// The mission handed over to the firmware: the route as the flight computer holds it (read
+  /// from its file and speed-planned by the program that starts the bridge) and what it flies.
+  route::RouteDescription route;
   std::string profile = "default";
   std::string tube_frame = "world";     ///< the tube the firmware flies: world or path
   std::string controller = "tracking";  ///< tracking or contouring (its default settings)
-  double tube_radius_m = NAN;
+  double tube_radius_m = NAN;           ///< required: the route's radius unless overridden
   double attitude_limit_deg = 30;
-  route::SpeedPlanCli speed;  ///< the speed plan's options (speed_plan_cli.hpp)
   double landing_tolerance_m = 2;
   double connect_timeout_s = 20;
   double ack_timeout_s = 20;   ///< the whole route hand-over (all resends), absolute

@@ -31,13 +31,11 @@
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
-namespace airtube::sim {
-
-using Clock = std::chrono::steady_clock;
+namespace airtube::hil {
 
 struct SimOptions {
-  std::string url = airtube::hil::kDefaultLcmUrl;
-  std::string prefix = airtube::hil::kDefaultPrefix;
+  std::string url = kDefaultLcmUrl;
+  std::string prefix = kDefaultPrefix;
   double period_s = 0.1;
   double max_time_s = 3600;
   double step_timeout_s = 10;   ///< wall time to wait for the forces of one state
@@ -57,18 +55,18 @@ struct SimOptions {
   /// LCM log, and a step ends only once it holds all of the step; empty: no log here.
   std::string record_path;
   bool record_expects_command = true;  ///< a step's record includes ESC_COMMAND
-  WindConfig wind;
-  AeroConfig aero;  ///< the vehicle's drag (airspeed drag on unless --drag off)
+  sim::WindConfig wind;
+  sim::AeroConfig aero;  ///< the vehicle's drag (airspeed drag on unless --drag off)
   /// The navigation unit whose solution is published as the state (navigation.hpp); the truth
   /// goes to the record only, on TRUTH.
-  NavGrade nav_grade = NavGrade::kTruth;
+  sim::NavGrade nav_grade = sim::NavGrade::kTruth;
   std::uint64_t nav_seed = 7;
   bool quiet = false;
   /// Fault injection (lockstep): from this simulated time on the simulator hangs, sending
   /// nothing, as a process that stopped does, until it is killed. Negative: never.
   double hang_at_s = -1;
   /// Fault injection: faults of the state source (state_fault.hpp), applied in order.
-  std::vector<StateFault> state_faults;
+  std::vector<sim::StateFault> state_faults;
   /// Real time: end the run (successfully) once the vehicle has rested on the ground this long
   /// after a contact from the air, whatever the flight computer does (0: never). For the
   /// state-source faults, where the flight computer cannot know it has landed.
@@ -76,18 +74,19 @@ struct SimOptions {
 };
 
 class SimulatorNode {
+  using Clock = std::chrono::steady_clock;
+
  public:
   /// `key` null: an explicit insecure run (nothing signed or checked).
-  SimulatorNode(lcm::LCM& lcm, const SimOptions& o, const Params& params,
-                const airtube::hil::KeyRing* keys)
+  SimulatorNode(lcm::LCM& lcm, const SimOptions& o, const sim::Params& params, const KeyRing* keys)
       : lcm_(lcm),
-        bus_(lcm, keys, airtube::link::SenderId::kSimulator),
+        bus_(lcm, keys, link::SenderId::kSimulator),
         o_(o),
-        plant_(params, PlantConfig{}),
+        plant_(params, sim::PlantConfig{}),
         wind_(o.wind),
         nav_(o.nav_grade, o.nav_seed) {
     plant_.setAero(o.aero);
-    const airtube::hil::Channels ch{o.prefix};
+    const Channels ch{o.prefix};
     state_channel_ = ch.state();
     truth_channel_ = ch.truth();
     heartbeat_channel_ = ch.heartbeat("SIM");
@@ -99,26 +98,26 @@ class SimulatorNode {
       lcm_.subscribe(ch.heartbeat("REC"), &SimulatorNode::onRecorderHeartbeat, this);
     }
     period_us_ = static_cast<std::int64_t>(o.period_s * 1e6 + 0.5);
-    boot_id_ = airtube::hil::wallUtime();
+    boot_id_ = wallUtime();
     if (!o.record_path.empty()) {
-      airtube::hil::RecorderOptions r;
+      RecorderOptions r;
       r.prefix = o.prefix;
       r.log_path = o.record_path;
       r.expect_command = o.record_expects_command;
       r.acknowledge = false;  // in this process: the step loop asks it directly
       r.heartbeat_period_s = 1e9;
-      recorder_ = std::make_unique<airtube::hil::FlightRecorder>(lcm, r, keys);
+      recorder_ = std::make_unique<FlightRecorder>(lcm, r, keys);
     }
   }
 
   /// The in-process recorder (null without record_path).
-  const airtube::hil::FlightRecorder* recorder() const { return recorder_.get(); }
+  const FlightRecorder* recorder() const { return recorder_.get(); }
 
   std::int64_t retries() const { return retries_; }
   std::int64_t recorderRetries() const { return recorder_retries_; }
   std::int64_t dropped() const { return dropped_ + bus_.counters().dropped(); }
-  const airtube::hil::BusCounters& busCounters() const { return bus_.counters(); }
-  const NonlinearPlant& plant() const { return plant_; }
+  const BusCounters& busCounters() const { return bus_.counters(); }
+  const sim::NonlinearPlant& plant() const { return plant_; }
 
   int run() {
     if (recorder_ && !recorder_->open()) return 3;
@@ -129,7 +128,8 @@ class SimulatorNode {
       if (!o_.quiet) std::fprintf(stderr, "%s\n", recorder_->summary().c_str());
     }
     if (!o_.quiet) {
-      std::fprintf(stderr, "airtube-sim: %s\n", describeContacts(plant_.groundContacts()).c_str());
+      std::fprintf(stderr, "airtube-sim: %s\n",
+                   sim::describeContacts(plant_.groundContacts()).c_str());
     }
     if (recorder_ && recorder_->counters().write_errors > 0 && rc == 0) return 6;
     return rc;
@@ -138,7 +138,7 @@ class SimulatorNode {
  private:
   int runFlight() {
     if (!waitForPeers()) return 3;
-    plant_.reset(State::Zero(), 0.0);
+    plant_.reset(sim::State::Zero(), 0.0);
     nav_state_ = nav_.measure(plant_.state(), o_.period_s);
     nav_error_ = nav_state_ - plant_.state();
     const auto wall_start = Clock::now();
@@ -147,7 +147,7 @@ class SimulatorNode {
     int result = 0;
     if (o_.realtime) return runRealtime(wall_start, max_steps);
     for (; k <= max_steps; ++k) {
-      const std::int64_t utime = airtube::hil::stepUtime(k, period_us_);
+      const std::int64_t utime = stepUtime(k, period_us_);
       pauseIfDue(k * o_.period_s);
       if (o_.hang_at_s >= 0 && k * o_.period_s >= o_.hang_at_s - 1e-9) {
         if (!o_.quiet)
@@ -156,7 +156,7 @@ class SimulatorNode {
       }
       publishState(utime);
       if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
-        heartbeat(airtube::hil::ProcessState::kRunning, utime);
+        heartbeat(ProcessState::kRunning, utime);
       }
       if (!waitForStep(utime)) {
         result = 3;
@@ -176,11 +176,9 @@ class SimulatorNode {
                 << " s without the flight computer finishing\n";
       result = 4;
     }
-    const std::int64_t end_utime = airtube::hil::stepUtime(k, period_us_);
+    const std::int64_t end_utime = stepUtime(k, period_us_);
     for (int i = 0; i < 3; ++i) {  // repeated: a heartbeat may be dropped
-      heartbeat(
-          result == 0 ? airtube::hil::ProcessState::kFinished : airtube::hil::ProcessState::kFailed,
-          end_utime);
+      heartbeat(result == 0 ? ProcessState::kFinished : ProcessState::kFailed, end_utime);
     }
     const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
     if (!o_.quiet) {
@@ -190,7 +188,7 @@ class SimulatorNode {
                    static_cast<long long>(k), k * o_.period_s, wall,
                    wall > 0 ? k * o_.period_s / wall : 0.0, static_cast<long long>(retries_),
                    static_cast<long long>(recorder_retries_), static_cast<long long>(dropped()),
-                   airtube::hil::describeAuth(bus_).c_str());
+                   describeAuth(bus_).c_str());
     }
     return result;
   }
@@ -202,13 +200,13 @@ class SimulatorNode {
     std::vector<double> latency_ms;
     const auto period = std::chrono::duration<double>(o_.period_s);
     for (; k <= max_steps && !fc_finished_; ++k) {
-      const std::int64_t utime = airtube::hil::stepUtime(k, period_us_);
+      const std::int64_t utime = stepUtime(k, period_us_);
       wanted_utime_ = utime;
       answered_ = false;
       state_sent_ = Clock::now();
       publishState(utime);
       if (k % static_cast<std::int64_t>(std::lround(1.0 / o_.period_s)) == 0) {
-        heartbeat(airtube::hil::ProcessState::kRunning, utime);
+        heartbeat(ProcessState::kRunning, utime);
       }
       auto tick_end =
           wall_start + std::chrono::duration_cast<Clock::duration>(period * double(k + 1));
@@ -243,12 +241,10 @@ class SimulatorNode {
         break;
       }
     }
-    const std::int64_t end_utime = airtube::hil::stepUtime(k, period_us_);
+    const std::int64_t end_utime = stepUtime(k, period_us_);
     const int result = fc_finished_ || ended_on_ground_ ? 0 : 4;
     for (int i = 0; i < 3; ++i) {
-      heartbeat(
-          result == 0 ? airtube::hil::ProcessState::kFinished : airtube::hil::ProcessState::kFailed,
-          end_utime);
+      heartbeat(result == 0 ? ProcessState::kFinished : ProcessState::kFailed, end_utime);
     }
     std::sort(latency_ms.begin(), latency_ms.end());
     auto pct = [&](double p) {
@@ -264,7 +260,7 @@ class SimulatorNode {
                    fc_finished_ ? "the flight computer finished" : "time limit", pct(0.5),
                    pct(0.99), pct(1.0), static_cast<long long>(misses),
                    static_cast<long long>(clock_resets), static_cast<long long>(dropped()),
-                   airtube::hil::describeAuth(bus_).c_str());
+                   describeAuth(bus_).c_str());
     }
     return result;
   }
@@ -276,7 +272,7 @@ class SimulatorNode {
     while (!(fc_seen_ && hil_seen_ && (recorder_seen_ || !need_recorder))) {
       // Ten a second, whatever arrives meanwhile (the record hears our own heartbeats too).
       if (Clock::now() - last_beat >= std::chrono::milliseconds(100)) {
-        heartbeat(airtube::hil::ProcessState::kStarting, 0);
+        heartbeat(ProcessState::kStarting, 0);
         last_beat = Clock::now();
       }
       lcm_.handleTimeout(20);
@@ -337,7 +333,7 @@ class SimulatorNode {
   /// solution of the next step is valid (latency_s before it), the solution, the rest.
   void advancePlant() {
     if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
-    nav_state_ = advanceAndMeasure(plant_, nav_, forces_, o_.period_s, nav_error_);
+    nav_state_ = sim::advanceAndMeasure(plant_, nav_, forces_, o_.period_s, nav_error_);
   }
 
   /// The step's state (the navigation solution), then its truth for the record. A repeat sends
@@ -347,10 +343,10 @@ class SimulatorNode {
     m.utime = utime;
     m.seq = state_seq_++;
     m.boot_id = boot_id_;  // the flight computer recognises a restart by it
-    airtube::hil::fillState(nav_state_, m);
+    fillState(nav_state_, m);
     m.on_ground = plant_.onGround();  // the skids' contact switch
     publishFaulty(m);
-    const State& x = plant_.state();
+    const sim::State& x = plant_.state();
     airtube::truth_t t{};
     t.utime = utime;
     t.seq = truth_seq_++;
@@ -379,27 +375,27 @@ class SimulatorNode {
   /// kPause: the pause, once, when its time has come (lockstep).
   void pauseIfDue(double t_s) {
     for (std::size_t i = 0; i < o_.state_faults.size(); ++i) {
-      const StateFault& f = o_.state_faults[i];
-      if (f.kind != StateFault::Kind::kPause || paused_ || t_s < f.at_s - 1e-9) continue;
+      const sim::StateFault& f = o_.state_faults[i];
+      if (f.kind != sim::StateFault::Kind::kPause || paused_ || t_s < f.at_s - 1e-9) continue;
       paused_ = true;
       if (!o_.quiet) {
         std::fprintf(stderr, "airtube-sim: pausing %.1f s of wall time at %.1f s (--state-fault)\n",
-                     StateFault::kPauseS, t_s);
+                     sim::StateFault::kPauseS, t_s);
       }
-      std::this_thread::sleep_for(std::chrono::duration<double>(StateFault::kPauseS));
+      std::this_thread::sleep_for(std::chrono::duration<double>(sim::StateFault::kPauseS));
     }
   }
 
   /// The state as the faults make it (state_fault.hpp), published; unchanged without one.
   void publishFaulty(airtube::vehicle_state_t m) {
     bool send = true;
-    for (const StateFault& f : o_.state_faults) send = applyFault(f, m) && send;
+    for (const sim::StateFault& f : o_.state_faults) send = applyFault(f, m) && send;
     if (send) bus_.publish(state_channel_, m);
   }
 
   /// One fault on the state about to go out; false when it must not go out.
-  bool applyFault(const StateFault& f, airtube::vehicle_state_t& m) {
-    using Kind = StateFault::Kind;
+  bool applyFault(const sim::StateFault& f, airtube::vehicle_state_t& m) {
+    using Kind = sim::StateFault::Kind;
     const double t_s = static_cast<double>(m.utime) * 1e-6;
     const bool from_at = t_s >= f.at_s - 1e-9;
     switch (f.kind) {
@@ -451,14 +447,14 @@ class SimulatorNode {
 
   void onForces(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::motor_forces_t m;
-    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kBridge, m)) return;  // counted
+    if (!bus_.receive(rbuf, channel, link::SenderId::kBridge, m)) return;  // counted
     if (o_.realtime) {
       // The latest command holds, as on real ESCs; only an older one is ignored.
       if (m.utime < last_forces_utime_) return;
     } else if (m.utime != wanted_utime_ || have_forces_) {
       return;  // an old answer or a duplicate
     }
-    Forces f;
+    sim::Forces f;
     for (int i = 0; i < 4; ++i) f(i) = m.force_n[i];
     if (!f.allFinite() || f.minCoeff() < 0 ||
         f.maxCoeff() > plant_.params().motor_force_max_n + 1) {
@@ -477,9 +473,9 @@ class SimulatorNode {
 
   void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kFlightComputer, hb)) return;
+    if (!bus_.receive(rbuf, channel, link::SenderId::kFlightComputer, hb)) return;
     fc_seen_ = true;
-    if (hb.state == static_cast<std::int8_t>(airtube::hil::ProcessState::kFinished) &&
+    if (hb.state == static_cast<std::int8_t>(ProcessState::kFinished) &&
         (hb.utime == wanted_utime_ ||
          (o_.realtime && hb.utime >= 0 && hb.utime <= wanted_utime_))) {
       fc_finished_ = true;
@@ -488,35 +484,35 @@ class SimulatorNode {
 
   void onHilHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kBridge, hb)) return;
+    if (!bus_.receive(rbuf, channel, link::SenderId::kBridge, hb)) return;
     hil_seen_ = true;
   }
 
   void onRecorderAck(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kRecorder, hb)) return;
+    if (!bus_.receive(rbuf, channel, link::SenderId::kRecorder, hb)) return;
     if (hb.utime == wanted_utime_) have_ack_ = true;
   }
 
   void onRecorderHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!bus_.receive(rbuf, channel, airtube::link::SenderId::kRecorder, hb)) return;
+    if (!bus_.receive(rbuf, channel, link::SenderId::kRecorder, hb)) return;
     recorder_seen_ = true;
   }
 
-  void heartbeat(airtube::hil::ProcessState state, std::int64_t utime) {
-    airtube::hil::publishHeartbeat(bus_, heartbeat_channel_, airtube::hil::Process::kSim, state,
-                                   utime, heartbeat_seq_, boot_id_);
+  void heartbeat(ProcessState state, std::int64_t utime) {
+    publishHeartbeat(bus_, heartbeat_channel_, Process::kSim, state, utime, heartbeat_seq_,
+                     boot_id_);
   }
 
   lcm::LCM& lcm_;
-  airtube::hil::SignedBus bus_;
-  std::unique_ptr<airtube::hil::FlightRecorder> recorder_;
+  SignedBus bus_;
+  std::unique_ptr<FlightRecorder> recorder_;
   SimOptions o_;
-  NonlinearPlant plant_;
-  Wind wind_;
-  NavigationUnit nav_;
-  State nav_state_ = State::Zero(), nav_error_ = State::Zero();
+  sim::NonlinearPlant plant_;
+  sim::Wind wind_;
+  sim::NavigationUnit nav_;
+  sim::State nav_state_ = sim::State::Zero(), nav_error_ = sim::State::Zero();
   std::int64_t truth_seq_ = 0;
   std::string state_channel_, truth_channel_, heartbeat_channel_;
   std::int64_t period_us_ = 100000, wanted_utime_ = -1;
@@ -527,7 +523,7 @@ class SimulatorNode {
   bool frozen_ = false, stopped_ = false, ended_on_ground_ = false, paused_ = false;
   airtube::vehicle_state_t frozen_state_{};
   bool have_ack_ = false, recorder_seen_ = false;
-  Forces forces_ = Forces::Zero();
+  sim::Forces forces_ = sim::Forces::Zero();
   bool have_forces_ = false, fc_finished_ = false, fc_seen_ = false, hil_seen_ = false;
   std::int64_t last_forces_utime_ = -1;
   bool answered_ = false;
@@ -535,4 +531,4 @@ class SimulatorNode {
   Clock::time_point state_sent_{};
 };
 
-}  // namespace airtube::sim
+}  // namespace airtube::hil

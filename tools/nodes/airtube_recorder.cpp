@@ -7,8 +7,8 @@
 #include <iostream>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/flight_recorder.hpp"
-#include "airtube/hil/security_cli.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-ack", no_ack, "record only: publish no step acknowledgements");
   app.add_flag("--quiet", o.quiet, "no summary");
   hil::LinkSecurityOptions security_options;
-  hil::addLinkSecurityOptions(app, security_options);
+  cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   o.expect_command = !no_command;
   o.acknowledge = !no_ack;

@@ -1,4 +1,4 @@
-#include "serial_bridge.hpp"
+#include "airtube/hil/serial_bridge.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -23,7 +23,6 @@
 #include "airtube/firmware/link/route_transfer.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_translate.hpp"
-#include "airtube/route/flight_plan.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
 namespace airtube::hil {
@@ -314,21 +313,17 @@ bool SerialBridge::start() {
                  "solver_status,flags,stack_peak_bytes,precision_bytes,sign_instructions,"
                  "step_with_signing_instructions\n");
   }
-  route::LocalRoute local;
-  route::RouteDescription d;
-  try {
-    d = route::loadRouteDescription(o_.route_file, local,
-                                    route::toSpeedPlan(o_.speed, o_.attitude_limit_deg));
-  } catch (const route::RouteError& e) {
-    std::cerr << "airtube-hil: " << e.what() << "\n";
+  if (!std::isfinite(o_.tube_radius_m) || o_.tube_radius_m <= 0 || o_.route.num_stops < 2) {
+    std::cerr << "airtube-hil: the mission handed to the bridge has no route or no tube radius\n";
     return false;
   }
+  const route::RouteDescription& d = o_.route;
   link::RouteCommitMsg commit;
   commit.num_stops = static_cast<std::uint8_t>(d.num_stops);
   commit.profile = o_.profile == "seed" ? 1 : 0;
   commit.tube_frame = o_.tube_frame == "path" ? 1 : 0;
   commit.controller = o_.controller == "contouring" ? 1 : 0;
-  commit.tube_radius_m = std::isnan(o_.tube_radius_m) ? local.spec.tube_radius_m : o_.tube_radius_m;
+  commit.tube_radius_m = o_.tube_radius_m;
   commit.attitude_limit_deg = o_.attitude_limit_deg;
   commit.landing_tolerance_m = o_.landing_tolerance_m;
   commit.route_crc = link::routeCrc32(d, commit);

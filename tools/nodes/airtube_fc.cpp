@@ -7,10 +7,10 @@
 #include <iostream>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/link_security_options.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/lcm_bus.hpp"
-#include "airtube/hil/security_cli.hpp"
 #include "airtube/route/controller_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       ->check(airtube::cli::Range(0.0, 100.0))
       ->capture_default_str();
   hil::LinkSecurityOptions security_options;
-  hil::addLinkSecurityOptions(app, security_options);
+  cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   static hil::LinkSecurity security;  // static: the keyed hash states stay off the stack
   if (!hil::resolveLinkSecurity(security_options, "airtube-fc", security)) return 2;

@@ -1,13 +1,16 @@
 // airtube-hil: the ESC bridge as a process: the LCM node of hil/esc_bridge_node.hpp, and in
 // processor-in-the-loop mode the serial link to the firmware image (serial_bridge.hpp).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/esc_bridge_node.hpp"
-#include "airtube/hil/security_cli.hpp"
+#include "airtube/hil/serial_bridge.hpp"
+#include "airtube/route/flight_plan.hpp"
+#include "airtube/route/speed_plan_cli.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
-#include "serial_bridge.hpp"
 
 using namespace airtube;
 
@@ -58,7 +61,8 @@ int main(int argc, char** argv) {
                  "there yet")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--route", serial.route_file, "serial mode: the route sent to the firmware")
+  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  app.add_option("--route", route_file, "serial mode: the route sent to the firmware")
       ->check(airtube::cli::ExistingFile);
   app.add_option("--profile", serial.profile, "serial mode: default or seed")
       ->check(airtube::cli::IsMember({"default", "seed"}))
@@ -101,9 +105,10 @@ int main(int argc, char** argv) {
                  "serial mode, for tests: send forged route and state frames (unsigned, "
                  "another key, a replay) once a second from this many seconds after the route")
       ->check(airtube::cli::NonNegativeNumber);
-  route::addSpeedPlanOptions(app, serial.speed);
+  route::SpeedPlanCli speed;
+  route::addSpeedPlanOptions(app, speed);
   hil::LinkSecurityOptions security_options;
-  hil::addLinkSecurityOptions(app, security_options);
+  cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   hil::LinkSecurity security;
   if (!hil::resolveLinkSecurity(security_options, "airtube-hil", security)) return 2;
@@ -118,6 +123,17 @@ int main(int argc, char** argv) {
     }
     o.stop_motor = motor;
     o.stop_at_s = at;
+  }
+  if (!serial.endpoint.empty()) {
+    route::LocalRoute local;
+    try {
+      serial.route = route::loadRouteDescription(
+          route_file, local, route::toSpeedPlan(speed, serial.attitude_limit_deg));
+    } catch (const route::RouteError& e) {
+      std::cerr << "airtube-hil: " << e.what() << "\n";
+      return 2;
+    }
+    if (std::isnan(serial.tube_radius_m)) serial.tube_radius_m = local.spec.tube_radius_m;
   }
   lcm::LCM lcm(o.url);
   if (!lcm.good()) {

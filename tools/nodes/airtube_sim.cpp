@@ -4,15 +4,15 @@
 #include <iostream>
 
 #include "airtube/cli/command_line.hpp"
-#include "airtube/hil/security_cli.hpp"
+#include "airtube/cli/link_security_options.hpp"
+#include "airtube/hil/sim_node.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
-#include "airtube/sim/sim_node.hpp"
 
 namespace {
 
 using namespace airtube;
 using Clock = std::chrono::steady_clock;
-using sim::SimOptions;
+using hil::SimOptions;
 
 std::string multicastHint() {
   return "\n  UDP multicast does not work here. As root, route it over loopback:\n"
@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
                "only check that a message published on the URL comes back (multicast on this "
                "machine works), then exit");
   airtube::hil::LinkSecurityOptions security_options;
-  airtube::hil::addLinkSecurityOptions(app, security_options);
+  airtube::cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   if (record_without_command) o.record_expects_command = false;
   if (!state_fault.empty()) {
@@ -165,6 +165,6 @@ int main(int argc, char** argv) {
       o.inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
   airtube::hil::LinkSecurity security;
   if (!airtube::hil::resolveLinkSecurity(security_options, "airtube-sim", security)) return 2;
-  sim::SimulatorNode simulator(lcm, o, params, airtube::hil::keysOrNull(security));
+  hil::SimulatorNode simulator(lcm, o, params, airtube::hil::keysOrNull(security));
   return simulator.run();
 }

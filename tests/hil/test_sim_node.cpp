@@ -7,7 +7,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <vector>
 
-#include "airtube/sim/sim_node.hpp"
+#include "airtube/hil/sim_node.hpp"
 #include "test_key.hpp"
 #include "test_key_ring.hpp"
 
@@ -58,16 +58,16 @@ struct Peers {
   }
 };
 
-int flyWith(Peers& peers, sim::SimulatorNode*& out_node, lcm::LCM& lcm) {
-  sim::SimOptions o;
+int flyWith(Peers& peers, hil::SimulatorNode*& out_node, lcm::LCM& lcm) {
+  hil::SimOptions o;
   o.prefix = peers.ch.prefix;
   o.retry_ms = 5;
   o.step_timeout_s = 2;
   o.start_timeout_s = 2;
   o.quiet = true;
-  static sim::SimulatorNode* node = nullptr;
+  static hil::SimulatorNode* node = nullptr;
   delete node;
-  node = new sim::SimulatorNode(lcm, o, sim::Params{}, &test::testRing());
+  node = new hil::SimulatorNode(lcm, o, sim::Params{}, &test::testRing());
   out_node = node;
   // Both peers are there: their heartbeats are queued before the node starts.
   std::int64_t seq = 0;
@@ -91,7 +91,7 @@ TEST_CASE("the simulator steps in lockstep and asks again for a lost answer", "[
   peers.bridge = &bridge_bus;
   peers.drop_once_at = 3;
   lcm.subscribe(peers.ch.state(), &Peers::on, &peers);
-  sim::SimulatorNode* node = nullptr;
+  hil::SimulatorNode* node = nullptr;
   CHECK(flyWith(peers, node, lcm) == 0);
   // Steps 0..10 (1 s), step 3 twice (its first answer was lost).
   REQUIRE(peers.states.size() == 12);
@@ -119,7 +119,7 @@ TEST_CASE("the simulator refuses NaN and out-of-range forces and ignores old ans
   peers.bad_first = true;
   peers.finish_at_utime = 300000;
   lcm.subscribe(peers.ch.state(), &Peers::on, &peers);
-  sim::SimulatorNode* node = nullptr;
+  hil::SimulatorNode* node = nullptr;
   CHECK(flyWith(peers, node, lcm) == 0);
   CHECK(peers.states.size() == 4);
   // NaN and 20 kN refused at steps 0..2; the old step's answer ignored; at step 3 the flight

@@ -1,14 +1,14 @@
 #pragma once
 /// @file
-/// The --key-file / --insecure options every LCM program has (README "Signed links").
+/// The --key-file / --insecure options every LCM program has (README "Signed links"); what they
+/// resolve to is hil's (key_file.hpp).
 
 #include "airtube/cli/command_line.hpp"
-
 #include "airtube/hil/key_file.hpp"
 
-namespace airtube::hil {
+namespace airtube::cli {
 
-inline void addLinkSecurityOptions(airtube::cli::CommandLine& app, LinkSecurityOptions& o) {
+inline void addLinkSecurityOptions(CommandLine& app, hil::LinkSecurityOptions& o) {
   app.add_option("--key-file", o.key_file,
                  "the vehicle's link key (64 hex digits, mode 600; make one with tools/keygen), "
                  "or this program's keyring (tools/keygen --provision)");
@@ -16,9 +16,4 @@ inline void addLinkSecurityOptions(airtube::cli::CommandLine& app, LinkSecurityO
                "run with unsigned links (any process on the network can command the vehicle)");
 }
 
-/// The keys to hand to the nodes: null for an insecure run.
-inline const KeyRing* keysOrNull(const LinkSecurity& s) {
-  return s.insecure || !s.keys ? nullptr : &*s.keys;
-}
-
-}  // namespace airtube::hil
+}  // namespace airtube::cli

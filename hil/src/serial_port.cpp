@@ -1,4 +1,4 @@
-#include "serial_port.hpp"
+#include "airtube/hil/serial_port.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
