@@ -4,6 +4,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 
 add_subdirectory(cli)
 add_subdirectory(route)
+add_subdirectory(mission)
 add_subdirectory(nodes)
 
 # The one-process flight: the study library (runner and report) and the program.
@@ -46,9 +47,14 @@ if(NOT AIRTUBE_SANITIZE)
   airtube_strict_warnings(airtube-bench-contouring)
 endif()
 
-# The report of an LCM log (the same files as airtube-fly).
+# The report of an LCM log (the same files as airtube-fly); the record's mission as a library
+# of its own (tested without a flight).
+add_library(airtube_recorded_mission STATIC report/recorded_mission.cpp)
+target_include_directories(airtube_recorded_mission PUBLIC report)
+target_link_libraries(airtube_recorded_mission PUBLIC airtube_mission airtube_lcm_bus)
+airtube_strict_warnings(airtube_recorded_mission)
 add_executable(airtube-report report/airtube_report.cpp report/log_csv.cpp)
-target_link_libraries(airtube-report PRIVATE airtube_flight airtube_lcm_bus airtube_cli)
+target_link_libraries(airtube-report PRIVATE airtube_flight airtube_recorded_mission)
 target_compile_definitions(airtube-report PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-report)
 airtube_light_optimisation(report/airtube_report.cpp)

@@ -58,7 +58,8 @@ double Esc::advance(double t_s, double dt_s) {
   if (tau > 0 && dt_s > 0) {
     const double e1 = std::exp(-dt_s / tau);
     const double e2 = e1 * e1;
-    mean_sq = st * st + 2 * st * d * (tau / dt_s) * (1 - e1) + d * d * (tau / (2 * dt_s)) * (1 - e2);
+    mean_sq =
+        st * st + 2 * st * d * (tau / dt_s) * (1 - e1) + d * d * (tau / (2 * dt_s)) * (1 - e2);
     speed_ = st + d * e1;
   } else {
     speed_ = st;
@@ -74,13 +75,15 @@ double Esc::advance(double t_s, double dt_s) {
   consumed_mah_ += current_a_ * dt_s / 3.6;
   const double loss_kw = electrical_w * (1 - config_.efficiency) / 1000;
   const double steady_c = config_.ambient_c + config_.temperature_rise_c_per_kw * loss_kw;
-  temperature_c_ += (steady_c - temperature_c_) * (1 - std::exp(-dt_s / config_.thermal_time_constant_s));
+  temperature_c_ +=
+      (steady_c - temperature_c_) * (1 - std::exp(-dt_s / config_.thermal_time_constant_s));
   return mean_force;
 }
 
 EscTelemetry Esc::telemetry() const {
   EscTelemetry t;
-  t.temperature_c = static_cast<std::int32_t>(std::lround(temperature_set_ ? temperature_c_ : config_.ambient_c));
+  t.temperature_c =
+      static_cast<std::int32_t>(std::lround(temperature_set_ ? temperature_c_ : config_.ambient_c));
   const double voltage = config_.bus_voltage_v - current_a_ * config_.bus_resistance_ohm;
   t.voltage_cv = static_cast<std::int32_t>(std::lround(voltage * 100));
   t.current_ca = static_cast<std::int32_t>(std::lround(current_a_ * 100));

@@ -134,6 +134,15 @@ void FlightComputerNode::heartbeat() {
   publishHeartbeat(bus_, ch_.heartbeat("FC"), Process::kFlightComputer,
                    core_.finished() ? ProcessState::kFinished : ProcessState::kRunning, last_utime_,
                    heartbeat_seq_, boot_id_);
+  if (mission_) {
+    mission_->utime = last_utime_;
+    mission_->boot_id = boot_id_;
+    bus_.publish(ch_.mission(), *mission_);
+  }
+}
+
+void FlightComputerNode::setMission(const airtube::mission_t& mission) {
+  mission_ = std::make_unique<airtube::mission_t>(mission);
 }
 
 }  // namespace airtube::hil

@@ -313,19 +313,20 @@ bool SerialBridge::start() {
                  "solver_status,flags,stack_peak_bytes,precision_bytes,sign_instructions,"
                  "step_with_signing_instructions\n");
   }
-  if (!std::isfinite(o_.tube_radius_m) || o_.tube_radius_m <= 0 || o_.route.num_stops < 2) {
+  if (!std::isfinite(o_.mission.tube_radius_m) || o_.mission.tube_radius_m <= 0 ||
+      o_.route.num_stops < 2) {
     std::cerr << "airtube-hil: the mission handed to the bridge has no route or no tube radius\n";
     return false;
   }
   const route::RouteDescription& d = o_.route;
   link::RouteCommitMsg commit;
   commit.num_stops = static_cast<std::uint8_t>(d.num_stops);
-  commit.profile = o_.profile == "seed" ? 1 : 0;
-  commit.tube_frame = o_.tube_frame == "path" ? 1 : 0;
-  commit.controller = o_.controller == "contouring" ? 1 : 0;
-  commit.tube_radius_m = o_.tube_radius_m;
-  commit.attitude_limit_deg = o_.attitude_limit_deg;
-  commit.landing_tolerance_m = o_.landing_tolerance_m;
+  commit.profile = static_cast<std::uint8_t>(o_.mission.profile == 1 ? 1 : 0);
+  commit.tube_frame = static_cast<std::uint8_t>(o_.mission.tube_frame == 1 ? 1 : 0);
+  commit.controller = static_cast<std::uint8_t>(o_.mission.controller == 1 ? 1 : 0);
+  commit.tube_radius_m = o_.mission.tube_radius_m;
+  commit.attitude_limit_deg = o_.mission.attitude_limit_deg;
+  commit.landing_tolerance_m = o_.mission.landing_tolerance_m;
   commit.route_crc = link::routeCrc32(d, commit);
   route_crc_ = commit.route_crc;
   route_ = d;
@@ -759,7 +760,7 @@ void SerialBridge::handleFrame(const link::Frame& f) {
         max_rung_ = s.rung;
       }
       s.leg = st.leg;
-      if (o_.controller == "contouring") {
+      if (o_.mission.controller == 1) {
         // The progress decision's reference is the firmware's and not on the link: unknown.
         for (int i = 0; i < 3; ++i) {
           s.reference_position_m[i] = std::numeric_limits<double>::quiet_NaN();
@@ -833,6 +834,11 @@ void SerialBridge::heartbeat(ProcessState state, std::int64_t utime) {
   publishHeartbeat(bus_, ch_.heartbeat("FC"), Process::kFlightComputer, state, utime,
                    heartbeat_seq_, boot_id_,
                    static_cast<std::int64_t>(firmware_auth_dropped_) + auth_.counters().dropped());
+  if (o_.mission.route_text_bytes > 0) {
+    o_.mission.utime = utime;
+    o_.mission.boot_id = boot_id_;
+    bus_.publish(ch_.mission(), o_.mission);
+  }
 }
 
 void SerialBridge::printSummary() const {

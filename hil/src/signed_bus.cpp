@@ -40,7 +40,7 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
     return link::SenderId::kSimulator;
   }
   if (channel == ch.escCommand() || channel == ch.controllerStatus() ||
-      channel == ch.heartbeat("FC")) {
+      channel == ch.heartbeat("FC") || channel == ch.mission()) {
     return link::SenderId::kFlightComputer;
   }
   if (channel == ch.motorForces() || channel == ch.escTelemetry() ||

@@ -20,7 +20,7 @@ prefix="AIRTUBE_TEST_${mode^^}_"
 modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_restart
        realtime_failsafe realtime_esc_cut startup_timeout insecure loaded hostile_windows
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
-       pil pil_stale
+       report_from_record pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
        pil_replay_earlier_run pil_flood)
 port_index=0
@@ -132,7 +132,7 @@ import csv, glob, os, sys
 d, prefix, steps, refused, traj = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
 files = {os.path.basename(f)[len(prefix):-4]: f for f in glob.glob(f"{d}/{prefix}*.csv")}
 for ch in ("STATE", "TRUTH", "CONTROLLER_STATUS", "ESC_COMMAND", "MOTOR_FORCES", "ESC_TELEMETRY",
-           "HEARTBEAT_SIM", "HEARTBEAT_FC", "HEARTBEAT_HIL"):
+           "HEARTBEAT_SIM", "HEARTBEAT_FC", "HEARTBEAT_HIL", "MISSION"):
     assert ch in files, f"no {ch}.csv: {sorted(files)}"
 not_accepted = 0
 for ch, f in files.items():
@@ -420,7 +420,36 @@ PY
     fly --out "$work/host" "${opts[@]}"
     "$src/tools/compare-runs" "$work/host" "$work/pil" --tol 0 ||
       fail "the M7 flight differs from the host flight"
+    # Both reports came from their records alone (the bridge speaks for the board's mission):
+    # each equals the report told the mission on its command line.
+    for run in pil host; do
+      "$bin/tools/airtube-report" "$work/$run/flight.lcmlog" --key-file "$key" --prefix "$prefix" \
+        --route "$route" "${opts[@]}" --out "$work/$run-told" --no-plots 2>/dev/null ||
+        fail "the $run report told the mission"
+      "$src/tools/compare-reports" "$work/$run" "$work/$run-told" ||
+        fail "the $run report from the record differs from the one told the mission"
+    done
     grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/pil/hil.log"
+    ;;
+  report_from_record)
+    # The record holds the mission the flight computer flew: the report made from the record
+    # alone equals, field for field, the one told the mission on its command line, and an
+    # option given there overrides the record's (and the report says so).
+    opts=(--tube-radius 7 --attitude-limit-deg 25 --tilt-margin-deg 4 --forecast-wind-east 2
+          --drag-area 1.8)
+    fly --out "$work/run" "${opts[@]}"
+    clean_flight "$work/run"
+    [[ $(report "$work/run" "['tube_radius_m']") == 7.0 ]] || fail "the record's tube radius was not used"
+    "$bin/tools/airtube-report" "$work/run/flight.lcmlog" --key-file "$key" --prefix "$prefix" \
+      --route "$route" "${opts[@]}" --out "$work/told" --no-plots 2>"$work/told.err" ||
+      fail "the report told the mission: $(cat "$work/told.err")"
+    grep -q "given here instead: --route --tube-radius --attitude-limit-deg" "$work/told.err" ||
+      fail "the report does not say which options it took: $(cat "$work/told.err")"
+    "$src/tools/compare-reports" "$work/run" "$work/told" || fail "the report from the record differs"
+    "$bin/tools/airtube-report" "$work/run/flight.lcmlog" --key-file "$key" --prefix "$prefix" \
+      --tube-radius 5 --out "$work/other" --no-plots 2>"$work/other.err" || fail "the report with --tube-radius 5"
+    [[ $(report "$work/other" "['tube_radius_m']") == 5.0 ]] || fail "--tube-radius did not override the record"
+    grep -q "the mission from the record" "$work/other.err" || fail "no mission found in the record"
     ;;
   pil_m4f)
     # The second flight computer: the float image on the STM32F405 (Cortex-M4F, QEMU

@@ -131,3 +131,7 @@ add_test(NAME tools:keygen_file_rules
 add_test(NAME tools:check_layers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/check_layers)
+# The mission: its record, its command-line overrides, and the report's reading of it.
+airtube_add_test(airtube_mission_tests SOURCES test_mission.cpp LIBS airtube_recorded_mission)
+target_compile_definitions(airtube_mission_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -11,9 +11,7 @@
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/lcm_bus.hpp"
-#include "airtube/route/controller_cli.hpp"
-#include "airtube/route/flight_plan.hpp"
-#include "airtube/route/speed_plan_cli.hpp"
+#include "airtube/mission/mission_config.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
 
 namespace {
@@ -37,29 +35,11 @@ int main(int argc, char** argv) {
       "airtube-fc: the flight computer over LCM: the firmware's flight core (route "
       "plan, MPC controller, ESC arming, failsafe ladder) behind a thin LCM node."};
   std::string url = hil::kDefaultLcmUrl, prefix = hil::kDefaultPrefix;
-  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
-  std::string profile = "default";
-  double tube_radius_m = NAN, attitude_limit_deg = 30.0, landing_tolerance_m = 2.0;
+  mission::MissionConfig mission;
+  mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  mission::addMissionOptions(app, mission, mission::MissionOptions::kAll);
   double idle_timeout_s = 30, stale_limit_s = 0.3;
   bool quiet = false;
-  app.add_option("--route", route_file, "route file (TOML)")
-      ->check(airtube::cli::ExistingFile)
-      ->capture_default_str();
-  app.add_option("--profile", profile, "default or seed")
-      ->check(airtube::cli::IsMember({"default", "seed"}))
-      ->capture_default_str();
-  app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
-      ->check(airtube::cli::PositiveNumber);
-  std::string tube_frame = "world";
-  route::addTubeFrameOption(app, tube_frame, "the tube flown");
-  route::ControllerCli controller_options;
-  route::addControllerOptions(app, controller_options);
-  app.add_option("--attitude-limit-deg", attitude_limit_deg, "0 turns it off")
-      ->check(airtube::cli::Range(0.0, 89.0))
-      ->capture_default_str();
-  app.add_option("--landing-tolerance", landing_tolerance_m, "m")
-      ->check(airtube::cli::PositiveNumber)
-      ->capture_default_str();
   app.add_option("--lcm-url", url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
   app.add_option("--idle-timeout", idle_timeout_s, "exit when nothing arrives for this long (s)")
@@ -70,8 +50,6 @@ int main(int argc, char** argv) {
       ->check(airtube::cli::Range(0.05, 10.0))
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary");
-  route::SpeedPlanCli speed_options;
-  route::addSpeedPlanOptions(app, speed_options);
   double nav_latency_ms = 0;
   app.add_option("--nav-latency-ms", nav_latency_ms,
                  "the navigation unit's documented latency, compensated by the core (gnss-ins "
@@ -86,27 +64,34 @@ int main(int argc, char** argv) {
 
   route::RouteDescription description;
   route::LocalRoute local;
-  const route::SpeedPlanOptions speed = route::toSpeedPlan(speed_options, attitude_limit_deg);
+  airtube::mission_t record;
+  std::string record_error;
   try {
-    description = route::loadRouteDescription(route_file, local, speed);
+    mission::readRouteText(mission);
+    description = mission::describeMission(mission, local);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fc: " << e.what() << "\n";
     return 2;
   }
+  if (!mission::toRecord(mission, record, record_error)) {
+    std::cerr << "airtube-fc: " << record_error << "\n";
+    return 2;
+  }
+  const route::SpeedPlanOptions speed = mission::speedPlan(mission);
   app::CoreConfig core_config;
   core_config.stale_limit_s = stale_limit_s;
   core_config.nav.latency_s = nav_latency_ms * 1e-3;
   g_core.configure(core_config);
   control::MpcConfig config;
-  config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
-  config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
-  config.attitude_limit_deg = attitude_limit_deg;
-  config.tube_frame = route::tubeFrameFromName(tube_frame);
-  route::applyControllerOptions(controller_options, speed.drag_area_m2, speed.air_density_kgpm3,
+  config.weights = mission.profile == "seed" ? control::seedWeights() : control::defaultWeights();
+  config.tube_radius_m = mission.tube_radius_m;
+  config.attitude_limit_deg = mission.attitude_limit_deg;
+  config.tube_frame = route::tubeFrameFromName(mission.tube_frame);
+  route::applyControllerOptions(mission.controller, speed.drag_area_m2, speed.air_density_kgpm3,
                                 config);
-  const app::RouteLoad load = g_core.loadRoute(description, config, landing_tolerance_m);
+  const app::RouteLoad load = g_core.loadRoute(description, config, mission.landing_tolerance_m);
   if (load != app::RouteLoad::kOk) {
-    std::cerr << "airtube-fc: route " << route_file << ": " << app::toString(load) << " ("
+    std::cerr << "airtube-fc: route " << mission.route_file << ": " << app::toString(load) << " ("
               << route::toString(g_core.planError()) << "; "
               << control::toString(g_core.setupError()) << ")\n";
     return 2;
@@ -117,6 +102,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security));
+  node.setMission(record);
   auto last_traffic = Clock::now();
   auto last_beat = last_traffic - std::chrono::seconds(2);
   int rc = 0;

@@ -1,6 +1,5 @@
 // airtube-hil: the ESC bridge as a process: the LCM node of hil/esc_bridge_node.hpp, and in
 // processor-in-the-loop mode the serial link to the firmware image (serial_bridge.hpp).
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -8,9 +7,7 @@
 #include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/serial_bridge.hpp"
-#include "airtube/route/flight_plan.hpp"
-#include "airtube/route/speed_plan_cli.hpp"
-#include "airtube/route/tube_frame_cli.hpp"
+#include "airtube/mission/mission_config.hpp"
 
 using namespace airtube;
 
@@ -61,23 +58,9 @@ int main(int argc, char** argv) {
                  "there yet")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
-  app.add_option("--route", route_file, "serial mode: the route sent to the firmware")
-      ->check(airtube::cli::ExistingFile);
-  app.add_option("--profile", serial.profile, "serial mode: default or seed")
-      ->check(airtube::cli::IsMember({"default", "seed"}))
-      ->capture_default_str();
-  app.add_option("--tube-radius", serial.tube_radius_m, "serial mode: tube radius (m)")
-      ->check(airtube::cli::PositiveNumber);
-  route::addTubeFrameOption(app, serial.tube_frame, "serial mode: the tube the firmware flies");
-  app.add_option("--controller", serial.controller,
-                 "serial mode: tracking or contouring (the firmware's default progress settings: "
-                 "minimum time, its comfort limits; the tube in the path's frame)")
-      ->check(airtube::cli::IsMember({"tracking", "contouring"}))
-      ->capture_default_str();
-  app.add_option("--attitude-limit-deg", serial.attitude_limit_deg, "serial mode")
-      ->check(airtube::cli::Range(0.0, 89.0))
-      ->capture_default_str();
+  mission::MissionConfig mission;  // serial mode: what the board is told to fly
+  mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  mission::addMissionOptions(app, mission, mission::MissionOptions::kWithoutProgressSettings);
   app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
   app.add_option("--cpu-hz", serial.cpu_hz,
                  "serial mode: the clock of the processor the image stands for (480e6 for the "
@@ -105,8 +88,6 @@ int main(int argc, char** argv) {
                  "serial mode, for tests: send forged route and state frames (unsigned, "
                  "another key, a replay) once a second from this many seconds after the route")
       ->check(airtube::cli::NonNegativeNumber);
-  route::SpeedPlanCli speed;
-  route::addSpeedPlanOptions(app, speed);
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
@@ -126,14 +107,18 @@ int main(int argc, char** argv) {
   }
   if (!serial.endpoint.empty()) {
     route::LocalRoute local;
+    std::string error;
     try {
-      serial.route = route::loadRouteDescription(
-          route_file, local, route::toSpeedPlan(speed, serial.attitude_limit_deg));
+      mission::readRouteText(mission);
+      serial.route = mission::describeMission(mission, local);
     } catch (const route::RouteError& e) {
       std::cerr << "airtube-hil: " << e.what() << "\n";
       return 2;
     }
-    if (std::isnan(serial.tube_radius_m)) serial.tube_radius_m = local.spec.tube_radius_m;
+    if (!mission::toRecord(mission, serial.mission, error)) {
+      std::cerr << "airtube-hil: " << error << "\n";
+      return 2;
+    }
   }
   lcm::LCM lcm(o.url);
   if (!lcm.good()) {

@@ -11,22 +11,20 @@
 #include <vector>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/link_security_options.hpp"
 #include "airtube/controller_status_t.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/lcm_bus.hpp"
-#include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/mission/mission_config.hpp"
 #include "airtube/motor_forces_t.hpp"
-#include "airtube/route/controller_cli.hpp"
-#include "airtube/route/flight_plan.hpp"
-#include "airtube/route/speed_plan_cli.hpp"
-#include "airtube/route/tube_frame_cli.hpp"
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 #include "flight.hpp"
 #include "flight_report.hpp"
 #include "log_csv.hpp"
+#include "recorded_mission.hpp"
 
 namespace {
 
@@ -39,6 +37,21 @@ bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
   return ev->data != nullptr && msg.decode(ev->data, 0, size) == size;
 }
 
+using report::RecordedMission;
+
+void describeMissionSource(RecordedMission recorded, const std::vector<std::string>& overridden,
+                           const std::string& route_name) {
+  std::string text = recorded == RecordedMission::kFound
+                         ? "the mission from the record (route '" + route_name + "')"
+                         : "no mission in the record: the mission of the command line (route '" +
+                               route_name + "')";
+  if (!overridden.empty()) {
+    text += "; given here instead:";
+    for (const std::string& o : overridden) text += " " + o;
+  }
+  std::fprintf(stderr, "airtube-report: %s\n", text.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,41 +59,27 @@ int main(int argc, char** argv) {
       "airtube-report: report.json, trajectory.csv, reference.csv and plots of a flight "
       "recorded by lcm-logger."};
   std::string log_path, out_dir;
-  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   std::string prefix = hil::kDefaultPrefix;
   fly::ReportContext ctx;
   ctx.plant = "nonlinear";
-  ctx.profile = "default";
-  double tube_radius_m = NAN;
+  // What was flown: the record's own copy of the mission; an option given here overrides it
+  // (and is all there is for a record without one).
+  mission::MissionConfig typed;
+  typed.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   bool no_plots = false;
   app.add_option("log", log_path, "LCM log file")->required()->check(airtube::cli::ExistingFile);
-  app.add_option("--route", route_file, "the route flown")
-      ->check(airtube::cli::ExistingFile)
-      ->capture_default_str();
   app.add_option("--out", out_dir, "run folder (default: LOG.report)");
   app.add_option("--prefix", prefix, "channel prefix")->capture_default_str();
-  app.add_option("--profile", ctx.profile, "the weight profile flown (for the report)")
-      ->capture_default_str();
-  app.add_option("--tube-radius", tube_radius_m, "the tube radius flown (default: the route's)");
-  route::addTubeFrameOption(app, ctx.tube_frame, "the tube flown (for the report)");
-  route::addControllerChoice(app, ctx.controller,
-                             "the controller flown: tracking (the reference is the plan's at each "
-                             "step's time) or contouring (the leg is the flight computer's, from "
-                             "its status messages; the box around the closest path point)");
-  app.add_option("--attitude-limit-deg", ctx.attitude_limit_deg, "the attitude limit flown")
-      ->capture_default_str();
+  mission::addMissionOptions(app, typed, mission::MissionOptions::kAll);
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   std::string csv_dir;
   app.add_option("--csv", csv_dir,
                  "instead of the report: every channel of the log as DIR/CHANNEL.csv (one column "
                  "a field, units in the headers; with --key-file a column says each message's "
                  "signature verdict)");
-  route::SpeedPlanCli speed_options;
-  route::addSpeedPlanOptions(app, speed_options);
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
-  if (ctx.controller == "contouring") ctx.tube_frame = "path";  // its tube is always the path's
   if (!csv_dir.empty()) {
     // The export needs no route; the key is optional (without it the rows are the raw record).
     hil::LinkSecurity security;
@@ -120,18 +119,38 @@ int main(int argc, char** argv) {
   hil::LinkSecurity security;
   if (!hil::resolveLinkSecurity(security_options, "airtube-report", security)) return 2;
 
+  mission::MissionConfig flown;
+  std::string mission_error;
+  const RecordedMission recorded = report::findMission(
+      log_path, hil::Channels{prefix}, hil::keysOrNull(security), flown, mission_error);
+  if (recorded == RecordedMission::kUnreadable) {
+    std::cerr << "airtube-report: " << log_path << ": " << mission_error << "\n";
+    return 2;
+  }
+  std::vector<std::string> overridden;
+  if (recorded == RecordedMission::kFound) {
+    overridden = mission::overrideWithGiven(app, typed, flown);
+  } else {
+    flown = typed;
+  }
   route::LocalRoute local;
   try {
-    local = route::loadRoute(route_file, g_plan,
-                             route::toSpeedPlan(speed_options, ctx.attitude_limit_deg));
+    if (flown.route_text.empty()) mission::readRouteText(flown);
+    local = mission::planMission(flown, g_plan);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-report: " << e.what() << "\n";
     return 2;
   }
+  describeMissionSource(recorded, overridden, local.spec.name);
   ctx.route_name = local.spec.name;
-  ctx.options.aero.airspeed_drag = speed_options.drag == "on";
-  ctx.options.aero.drag_area_m2 = speed_options.speed.drag_area_m2;
-  ctx.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
+  ctx.profile = flown.profile;
+  ctx.tube_frame = flown.tube_frame;
+  ctx.controller = flown.controller.controller;
+  if (ctx.controller == "contouring") ctx.tube_frame = "path";  // its tube is always the path's
+  ctx.attitude_limit_deg = flown.attitude_limit_deg;
+  ctx.options.aero.airspeed_drag = flown.speed.drag == "on";
+  ctx.options.aero.drag_area_m2 = flown.speed.speed.drag_area_m2;
+  ctx.tube_radius_m = flown.tube_radius_m;
   if (out_dir.empty()) out_dir = log_path + ".report";
 
   lcm::LogFile log(log_path, "r");

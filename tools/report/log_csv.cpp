@@ -13,6 +13,7 @@
 #include "airtube/esc_telemetry_t.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/mission_t.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
@@ -200,6 +201,29 @@ void columns(Row& r, const airtube::heartbeat_t& m) {
   r.signature(m.auth);
 }
 
+void columns(Row& r, const airtube::mission_t& m) {
+  r.integer("utime", "us", m.utime);
+  r.integer("boot_id", "id", m.boot_id);
+  r.integer("profile", "enum: 0 default 1 seed", m.profile);
+  r.integer("tube_frame", "enum: 0 world 1 path", m.tube_frame);
+  r.integer("controller", "enum: 0 tracking 1 contouring", m.controller);
+  r.real("tube_radius_m", "m", m.tube_radius_m);
+  r.real("attitude_limit_deg", "deg", m.attitude_limit_deg);
+  r.real("landing_tolerance_m", "m", m.landing_tolerance_m);
+  r.real("time_energy_weight", "0 min energy .. 1 min time", m.time_energy_weight);
+  r.real("jerk_limit_mps3", "m/s^3", m.jerk_limit_mps3);
+  r.flag("drag", m.drag != 0);
+  r.real("drag_area_m2", "m^2", m.drag_area_m2);
+  r.flag("tilt_check", m.tilt_check != 0);
+  r.real("tilt_margin_deg", "deg", m.tilt_margin_deg);
+  r.integer("forecast_wind_given", "bits: 1 east 2 north", m.forecast_wind_given);
+  r.real("forecast_wind_east_mps", "m/s", m.forecast_wind_east_mps);
+  r.real("forecast_wind_north_mps", "m/s", m.forecast_wind_north_mps);
+  // The route's text stays out of the table (airtube-report reads it from the record).
+  r.integer("route_text_bytes", "bytes", m.route_text_bytes);
+  r.signature(m.auth);
+}
+
 // --- recognising a message by its fingerprint ---------------------------------------------------
 
 /// Decodes `data` as Msg and fills the row; false for a truncated or malformed body.
@@ -235,6 +259,7 @@ const std::vector<KnownType>& knownTypes() {
       known<airtube::esc_telemetry_t>("airtube.esc_telemetry_t"),
       known<airtube::motor_forces_t>("airtube.motor_forces_t"),
       known<airtube::heartbeat_t>("airtube.heartbeat_t"),
+      known<airtube::mission_t>("airtube.mission_t"),
   };
   return types;
 }

@@ -104,6 +104,10 @@ Option* CommandLine::add_flag(const std::string& names, bool& value, const std::
   return keep(app_->add_flag(names, value, help));
 }
 
+bool CommandLine::given(const std::string& name) const {
+  return app_->count(name) > 0;
+}
+
 std::optional<int> CommandLine::parse(int argc, char** argv) {
   try {
     app_->parse(argc, argv);

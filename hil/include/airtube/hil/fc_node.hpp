@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <lcm/lcm-cpp.hpp>
+#include <memory>
 #include <string>
 
 #include "airtube/controller_status_t.hpp"
@@ -22,6 +23,7 @@
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/mission_t.hpp"
 
 namespace airtube::hil {
 
@@ -40,8 +42,12 @@ class FlightComputerNode {
   /// Handles LCM traffic for at most wait_ms, then runs the core's clock at now_us (a
   /// monotonic clock of the caller's). Returns the number of messages handled, -1 on error.
   int spinOnce(int wait_ms, std::uint64_t now_us);
-  /// Publishes the heartbeat (running, or finished once the core is disarmed after flying).
+  /// Publishes the heartbeat (running, or finished once the core is disarmed after flying),
+  /// and with it the mission, when one was set.
   void heartbeat();
+  /// The mission this computer flies (its program's record of it): sent with every heartbeat,
+  /// so that the flight record holds it.
+  void setMission(const airtube::mission_t& mission);
 
   bool simulatorDone() const { return sim_done_; }
   const FcNodeCounters& counters() const { return counters_; }
@@ -71,6 +77,7 @@ class FlightComputerNode {
   bool have_command_ = false;
   std::uint64_t last_command_us_ = 0;  ///< the caller's clock at the last command sent
   FcNodeCounters counters_;
+  std::unique_ptr<airtube::mission_t> mission_;  ///< on the heap: 8 KiB of route text
 };
 
 }  // namespace airtube::hil

@@ -26,6 +26,7 @@ struct Channels {
   std::string escTelemetry() const { return prefix + "ESC_TELEMETRY"; }          // bridge -> fc
   std::string controllerStatus() const { return prefix + "CONTROLLER_STATUS"; }  // fc -> log
   std::string recorderAck() const { return prefix + "RECORDER_ACK"; }            // recorder -> sim
+  std::string mission() const { return prefix + "MISSION"; }                     // fc -> log
   std::string heartbeat(const std::string& process) const {
     return prefix + "HEARTBEAT_" + process;  // SIM, FC, HIL, REC
   }

@@ -17,6 +17,7 @@
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/serial_port.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/mission_t.hpp"
 
 namespace airtube::hil {
 
@@ -31,14 +32,11 @@ struct SerialOptions {
   /// cable pulled) to come back before it gives up; it tries to reopen it every 100 ms.
   double reconnect_timeout_s = 30;
   /// The mission handed over to the firmware: the route as the flight computer holds it (read
-  /// from its file and speed-planned by the program that starts the bridge) and what it flies.
+  /// from its file and speed-planned by the program that starts the bridge), and the mission's
+  /// record (tools/mission), whose profile, tube, controller and limits go into the route's
+  /// commit and which the bridge publishes, as the flight computer does, for the flight record.
   route::RouteDescription route;
-  std::string profile = "default";
-  std::string tube_frame = "world";     ///< the tube the firmware flies: world or path
-  std::string controller = "tracking";  ///< tracking or contouring (its default settings)
-  double tube_radius_m = NAN;           ///< required: the route's radius unless overridden
-  double attitude_limit_deg = 30;
-  double landing_tolerance_m = 2;
+  airtube::mission_t mission{};
   double connect_timeout_s = 20;
   double ack_timeout_s = 20;   ///< the whole route hand-over (all resends), absolute
   int route_attempts = 5;      ///< route transfers until the CRCs match

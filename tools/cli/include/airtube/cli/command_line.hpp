@@ -97,6 +97,8 @@ class CommandLine {
   /// returned code: 0 after --help (printed on stdout), CLI11's code after a bad command line
   /// (its message on stderr, naming the option and the value).
   std::optional<int> parse(int argc, char** argv);
+  /// After parse(): whether the option `name` (e.g. "--profile") was on the command line.
+  [[nodiscard]] bool given(const std::string& name) const;
 
  private:
   Option* keep(CLI::Option* option);
