@@ -19,7 +19,7 @@ target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_
 airtube_strict_warnings(airtube_flight)
 
 add_executable(airtube-fly flight/main.cpp)
-target_link_libraries(airtube-fly PRIVATE airtube_flight airtube_cli)
+target_link_libraries(airtube-fly PRIVATE airtube_flight airtube_mission)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
 airtube_light_optimisation(flight/main.cpp)

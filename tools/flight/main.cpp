@@ -14,9 +14,7 @@
 #include "airtube/cli/command_line.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
-#include "airtube/route/controller_cli.hpp"
-#include "airtube/route/flight_plan.hpp"
-#include "airtube/route/speed_plan_cli.hpp"
+#include "airtube/mission/mission_config.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
 #include "airtube/sim/linear_plant.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
@@ -56,38 +54,18 @@ int main(int argc, char** argv) {
       "when the report is written (completed or not), 2 on bad options, 3 when the route or the "
       "run "
       "folder fails, 4 when the plots fail, 5 when the vehicle crashed (report.json says how)."};
-  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  mission::MissionConfig mission;
+  mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  mission.landing_tolerance_m = fly::FlightOptions{}.landing_tolerance_m;
   std::string out_dir;
   std::string plant_name = "nonlinear";
-  std::string profile = "default";
   std::string inertia = "table1";
-  double tube_radius_m = NAN;
-  double attitude_limit_deg = 30.0;
   fly::ReportContext ctx;
   bool no_plots = false, quiet = false;
-  app.add_option("--route", route_file, "route file (TOML)")
-      ->check(airtube::cli::ExistingFile)
-      ->capture_default_str();
+  mission::addMissionOptions(app, mission, mission::MissionOptions::kAll);
   app.add_option("--out", out_dir, "run folder (default runs/ROUTE-PLANT-PROFILE)");
   app.add_option("--plant", plant_name, "plant: nonlinear (the simulator) or linear (the paper's)")
       ->check(airtube::cli::IsMember({"linear", "nonlinear"}))
-      ->capture_default_str();
-  app.add_option("--profile", profile, "weight profile: default or seed (the paper's weights)")
-      ->check(airtube::cli::IsMember({"default", "seed"}))
-      ->capture_default_str();
-  app.add_option("--tube-radius", tube_radius_m, "tube radius in m (default: the route file's)")
-      ->check(airtube::cli::PositiveNumber);
-  std::string tube_frame = "world";
-  route::addTubeFrameOption(app, tube_frame, "the tube's box");
-  route::ControllerCli controller_options;
-  route::addControllerOptions(app, controller_options);
-  app.add_option("--attitude-limit-deg", attitude_limit_deg,
-                 "|roll|, |pitch| limit in degrees; 0 turns it off")
-      ->check(airtube::cli::Range(0.0, 89.0))
-      ->capture_default_str();
-  app.add_option("--landing-tolerance", ctx.options.landing_tolerance_m,
-                 "landed when within this many metres of the stop")
-      ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
   app.add_option("--inertia", inertia, "inertia set: table1 (paper Table 1) or point-masses")
       ->check(airtube::cli::IsMember({"table1", "point-masses"}))
@@ -122,8 +100,6 @@ int main(int argc, char** argv) {
   app.add_flag("--float", use_float,
                "fly the single-precision controller (the core of the float firmware images, "
                "e.g. the Cortex-M4F's)");
-  route::SpeedPlanCli speed_options;
-  route::addSpeedPlanOptions(app, speed_options);
   std::string nav_grade = "truth";
   app.add_option("--nav-grade", nav_grade,
                  "the navigation unit the flight computer reads: truth, gnss-ins (SBAS GNSS + "
@@ -168,6 +144,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
+  const std::string& profile = mission.profile;
+  std::string tube_frame = mission.tube_frame;
+  ctx.options.landing_tolerance_m = mission.landing_tolerance_m;
   ctx.options.nav_grade = sim::navGradeFromName(nav_grade);
   if (!motor_scale.empty()) {
     for (int i = 0; i < 4; ++i) ctx.options.motors.thrust_scale(i) = motor_scale[i];
@@ -200,7 +179,7 @@ int main(int argc, char** argv) {
     g_core.configure(core_config);
     g_core_float.configure(core_config);
   }
-  const route::SpeedPlanOptions speed = route::toSpeedPlan(speed_options, attitude_limit_deg);
+  const route::SpeedPlanOptions speed = mission::speedPlan(mission);
   ctx.options.aero.airspeed_drag = speed.drag;
   ctx.options.aero.drag_area_m2 = speed.drag_area_m2;
   ctx.options.aero.air_density_kgpm3 = speed.air_density_kgpm3;
@@ -208,7 +187,8 @@ int main(int argc, char** argv) {
   route::LocalRoute local;
   route::RouteDescription description;
   try {
-    description = route::loadRouteDescription(route_file, local, speed);
+    mission::readRouteText(mission);
+    description = mission::describeMission(mission, local);
   } catch (const route::RouteError& e) {
     std::cerr << "airtube-fly: " << e.what() << "\n";
     return 2;
@@ -223,11 +203,11 @@ int main(int argc, char** argv) {
   plant_params.jzz_kgm2 *= plant_inertia_scale;
   control::MpcConfig config;
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
-  config.tube_radius_m = std::isnan(tube_radius_m) ? local.spec.tube_radius_m : tube_radius_m;
+  config.tube_radius_m = mission.tube_radius_m;
   config.disturbance_gain = disturbance_gain;
-  config.attitude_limit_deg = attitude_limit_deg;
+  config.attitude_limit_deg = mission.attitude_limit_deg;
   config.tube_frame = route::tubeFrameFromName(tube_frame);
-  route::applyControllerOptions(controller_options, speed.drag_area_m2, speed.air_density_kgpm3,
+  route::applyControllerOptions(mission.controller, speed.drag_area_m2, speed.air_density_kgpm3,
                                 config);
   if (config.controller == control::ControllerKind::kContouring) tube_frame = "path";
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
@@ -239,7 +219,7 @@ int main(int argc, char** argv) {
     const route::PlanError plan_error = use_float ? g_core_float.planError() : g_core.planError();
     const control::SetupError setup_error =
         use_float ? g_core_float.setupError() : g_core.setupError();
-    std::cerr << "airtube-fly: " << route_file << ": " << app::toString(load) << ": "
+    std::cerr << "airtube-fly: " << mission.route_file << ": " << app::toString(load) << ": "
               << (load == app::RouteLoad::kPlanError ? route::toString(plan_error)
                                                      : control::toString(setup_error))
               << " (tube radius " << config.tube_radius_m << " m)\n";
@@ -258,11 +238,11 @@ int main(int argc, char** argv) {
   ctx.plant = plant_name;
   ctx.profile = profile;
   ctx.tube_frame = tube_frame;
-  ctx.controller = controller_options.controller;
-  ctx.time_energy_weight = controller_options.time_energy_weight;
+  ctx.controller = mission.controller.controller;
+  ctx.time_energy_weight = mission.controller.time_energy_weight;
   ctx.tube_radius_m = config.tube_radius_m;
   ctx.vehicle_width_m = params.vehicle_width_m;
-  ctx.attitude_limit_deg = attitude_limit_deg;
+  ctx.attitude_limit_deg = mission.attitude_limit_deg;
   ctx.iteration_cap = config.max_iterations;
   if (!quiet) {
     std::fprintf(stderr,
@@ -270,7 +250,7 @@ int main(int argc, char** argv) {
                  "tube %.1f m, attitude limit %.0f deg, %s controller\n",
                  local.spec.name.c_str(), g_plan.numStops(), g_plan.pathLengthM() / 1000,
                  g_plan.durationS(), plant_name.c_str(), profile.c_str(), config.tube_radius_m,
-                 attitude_limit_deg, controller_options.controller.c_str());
+                 mission.attitude_limit_deg, mission.controller.controller.c_str());
   }
   const bool tty = isatty(STDERR_FILENO) != 0;
   double distance_m = 0;

@@ -37,10 +37,12 @@ void addMissionOptions(cli::CommandLine& app, MissionConfig& m, MissionOptions w
                                "tracking or contouring (the board's default progress settings: "
                                "minimum time, its comfort limits; the tube in the path's frame)");
   }
-  app.add_option("--attitude-limit-deg", m.attitude_limit_deg, "0 turns it off")
+  app.add_option("--attitude-limit-deg", m.attitude_limit_deg,
+                 "|roll|, |pitch| limit in degrees; 0 turns it off")
       ->check(cli::Range(0.0, 89.0))
       ->capture_default_str();
-  app.add_option("--landing-tolerance", m.landing_tolerance_m, "m")
+  app.add_option("--landing-tolerance", m.landing_tolerance_m,
+                 "landed when within this many metres of the stop")
       ->check(cli::PositiveNumber)
       ->capture_default_str();
   route::addSpeedPlanOptions(app, m.speed);
