@@ -22,6 +22,7 @@
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/link/route_transfer.hpp"
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/frame_translate.hpp"
 #include "airtube/hil/lcm_translate.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
@@ -525,18 +526,10 @@ bool SerialBridge::poll() {
 void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
   airtube::vehicle_state_t m;
   if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, m)) return;  // counted
-  // The LCM message through the one translation (lcm_translate.hpp) into the frame's fields.
-  const app::StateSample sample = toStateSample(m);
   link::StateMsg s;
-  s.utime = sample.utime_us;
-  s.boot_id = sample.boot_id;
-  for (int i = 0; i < 12; ++i) s.x[i] = sample.x[i];
-  s.on_ground = sample.on_ground ? 1 : 0;
-  for (double v : s.x) {
-    if (!std::isfinite(v)) {
-      ++bad_payloads_;  // never sent down the wire: the firmware would refuse it anyway
-      return;
-    }
+  if (!toStateFrame(m, s)) {
+    ++bad_payloads_;  // never sent down the wire: the firmware would refuse it anyway
+    return;
   }
   if (awaiting_board_) {
     ++states_held_;  // the simulator asks again for it
@@ -716,12 +709,7 @@ void SerialBridge::handleFrame(const link::Frame& f) {
     case link::MessageId::kCommand: {
       link::CommandMsg c;
       if (!c.decode(f)) break;
-      airtube::esc_command_t cmd{};
-      cmd.utime = c.state_utime;
-      cmd.seq = c.state_utime / 100000;  // one per step: a repeat is recognised by the bridge
-      cmd.state_utime = c.state_utime;
-      for (int i = 0; i < 4; ++i) cmd.dshot[i] = static_cast<std::int16_t>(c.dshot[i]);
-      cmd.armed = c.armed != 0;
+      const airtube::esc_command_t cmd = toEscCommand(c);
       ++commands_;
       // Held until its STATUS (sent right after it) tells whether the flight is over: then the
       // heartbeat goes out before the forces (see handleFrame, kStatus).
@@ -732,45 +720,16 @@ void SerialBridge::handleFrame(const link::Frame& f) {
     case link::MessageId::kStatus: {
       link::StatusMsg st;
       if (!st.decode(f)) break;
-      const double ns_per_tick = 1e9 / static_cast<double>(st.tick_hz ? st.tick_hz : 1);
-      const double instructions =
-          st.step_ticks * ns_per_tick / static_cast<double>(1 << o_.icount_shift);
-      const double estimated_us = instructions * o_.cycles_per_instruction / o_.cpu_hz * 1e6;
-      const double sign_instructions =
-          st.sign_ticks * ns_per_tick / static_cast<double>(1 << o_.icount_shift);
-      airtube::controller_status_t s{};
-      s.utime = st.state_utime;
+      const StepCost cost = stepCost(st, o_.clock);
+      const double instructions = cost.instructions, estimated_us = cost.estimated_us;
+      const double sign_instructions = cost.sign_instructions;
+      airtube::controller_status_t s = toControllerStatus(st, cost, o_.mission.controller == 1);
       s.seq = status_seq_++;
-      s.state_utime = st.state_utime;
-      s.solve_us = estimated_us;
-      s.iterations = st.iterations;
-      s.solver_status = static_cast<std::int8_t>(st.solver_status);
-      s.fallback = (st.flags & link::StatusMsg::kFallback) != 0;
-      s.holding = (st.flags & link::StatusMsg::kHolding) != 0;
-      s.landed = (st.flags & link::StatusMsg::kLanded) != 0;
-      s.from_tick = (st.flags & link::StatusMsg::kFromTick) != 0;
-      s.rung = static_cast<std::int8_t>(st.rung);
-      s.phase = static_cast<std::int8_t>(st.phase);
-      s.failsafe = st.rung >= static_cast<std::uint8_t>(app::Rung::kDescent) &&
-                   st.phase == static_cast<std::uint8_t>(app::Phase::kFlying);
-      s.states_refused = st.states_refused;
       if (st.states_refused > max_states_refused_) max_states_refused_ = st.states_refused;
       const bool finished = (st.flags & link::StatusMsg::kFinished) != 0;
       if (st.phase == static_cast<std::uint8_t>(app::Phase::kFlying) && s.rung > max_rung_) {
         max_rung_ = s.rung;
       }
-      s.leg = st.leg;
-      if (o_.mission.controller == 1) {
-        // The progress decision's reference is the firmware's and not on the link: unknown.
-        for (int i = 0; i < 3; ++i) {
-          s.reference_position_m[i] = std::numeric_limits<double>::quiet_NaN();
-          s.reference_velocity_mps[i] = std::numeric_limits<double>::quiet_NaN();
-        }
-      }
-      s.active_state_bounds = st.active_state_bounds;
-      s.messages_dropped = st.rx_dropped;
-      s.step_instructions = static_cast<std::int64_t>(instructions);
-      s.stack_peak_bytes = static_cast<std::int32_t>(st.stack_peak_bytes);
       if (s.from_tick) {
         ++tick_statuses_;
         if (!in_firmware_failsafe_) {
@@ -856,31 +815,31 @@ void SerialBridge::printSummary() const {
                static_cast<long long>(send_timeouts_), static_cast<long long>(tick_statuses_),
                static_cast<int>(max_rung_), max_states_refused_,
                static_cast<long long>(max_instructions_),
-               max_instructions_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3, o_.cpu_hz / 1e6,
-               o_.cycles_per_instruction, max_stack_);
+               max_instructions_ * o_.clock.cycles_per_instruction / o_.clock.cpu_hz * 1e3,
+               o_.clock.cpu_hz / 1e6, o_.clock.cycles_per_instruction, max_stack_);
   const link::AuthCounters& a = auth_.counters();
-  std::fprintf(stderr,
-               "airtube-hil: serial link %s (%lld sessions opened); the firmware (%s) dropped %u "
-               "frames for their signature, %lld forged frames were sent to it (%lld before its "
-               "last status); "
-               "the bridge dropped %u of the "
-               "firmware's (%u unsigned, %u bad signature, %u wrong sender, %u replayed, %u out "
-               "of window); "
-               "signing per step (check the state, sign the answer) at most %lld instructions, "
-               "worst step with signing %lld instructions (%.2f ms, %.2f %% of the period)\n",
-               key_ != nullptr ? "signed" : "UNSIGNED (--insecure)",
-               static_cast<long long>(sessions_opened_),
-               firmware_security_ == 0   ? "signed"
-               : firmware_security_ == 1 ? "insecure"
-               : firmware_security_ == 2 ? "NO KEY"
-                                         : "unknown",
-               firmware_auth_dropped_, static_cast<long long>(forged_sent_),
-               static_cast<long long>(forged_covered_), a.dropped(), a.unsigned_messages,
-               a.bad_signature, a.wrong_sender, a.replayed, a.out_of_window,
-               static_cast<long long>(max_sign_instructions_),
-               static_cast<long long>(max_step_with_signing_),
-               max_step_with_signing_ * o_.cycles_per_instruction / o_.cpu_hz * 1e3,
-               max_step_with_signing_ * o_.cycles_per_instruction / o_.cpu_hz / 0.1 * 100);
+  std::fprintf(
+      stderr,
+      "airtube-hil: serial link %s (%lld sessions opened); the firmware (%s) dropped %u "
+      "frames for their signature, %lld forged frames were sent to it (%lld before its "
+      "last status); "
+      "the bridge dropped %u of the "
+      "firmware's (%u unsigned, %u bad signature, %u wrong sender, %u replayed, %u out "
+      "of window); "
+      "signing per step (check the state, sign the answer) at most %lld instructions, "
+      "worst step with signing %lld instructions (%.2f ms, %.2f %% of the period)\n",
+      key_ != nullptr ? "signed" : "UNSIGNED (--insecure)",
+      static_cast<long long>(sessions_opened_),
+      firmware_security_ == 0   ? "signed"
+      : firmware_security_ == 1 ? "insecure"
+      : firmware_security_ == 2 ? "NO KEY"
+                                : "unknown",
+      firmware_auth_dropped_, static_cast<long long>(forged_sent_),
+      static_cast<long long>(forged_covered_), a.dropped(), a.unsigned_messages, a.bad_signature,
+      a.wrong_sender, a.replayed, a.out_of_window, static_cast<long long>(max_sign_instructions_),
+      static_cast<long long>(max_step_with_signing_),
+      max_step_with_signing_ * o_.clock.cycles_per_instruction / o_.clock.cpu_hz * 1e3,
+      max_step_with_signing_ * o_.clock.cycles_per_instruction / o_.clock.cpu_hz / 0.1 * 100);
   std::fprintf(stderr, "airtube-hil: LCM (for the flight computer): %s\n",
                describeAuth(bus_).c_str());
   // What the wire carried a step, against what the line carries in one control period.

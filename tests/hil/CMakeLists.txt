@@ -22,3 +22,7 @@ target_compile_definitions(airtube_recorder_tests PRIVATE
 
 # The simulator's LCM node in one process over memq://.
 airtube_add_test(airtube_sim_node_tests SOURCES test_sim_node.cpp LIBS airtube_sim_node)
+
+# The serial bridge against the board's own core on a pseudo terminal, LCM over memq://.
+airtube_add_test(airtube_serial_bridge_tests SOURCES test_serial_bridge.cpp test_frame_translate.cpp
+                 LIBS airtube_serial_bridge)

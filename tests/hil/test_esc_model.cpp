@@ -64,10 +64,9 @@ TEST_CASE("bad checksums and commands are dropped, counted and never applied", "
   const double before = escs.esc(0).forceN();
   CHECK(before == Approx(1962).epsilon(0.01));
   // A flipped bit in motor 1's word, a command (value 5) for motor 2.
-  const int dropped = escs.onFrames(
-      {static_cast<std::uint16_t>(throttle(9000) ^ 0x0100), esc::encodeDshot(5, false),
-       throttle(1962), throttle(1962)},
-      1.5);
+  const int dropped = escs.onFrames({static_cast<std::uint16_t>(throttle(9000) ^ 0x0100),
+                                     esc::encodeDshot(5, false), throttle(1962), throttle(1962)},
+                                    1.5);
   CHECK(dropped == 1);
   for (int k = 0; k < 4; ++k) escs.advance(1.5 + 0.05 * k, 0.05);
   CHECK(escs.esc(0).forceN() == Approx(before));  // the corrupted word was not applied
@@ -90,7 +89,8 @@ TEST_CASE("a corrupted word that passes the checksum lasts one frame, no longer"
   }
   const double before = escs.esc(0).forceN();
   const std::uint16_t good = throttle(1962);
-  const auto bad = static_cast<std::uint16_t>(good ^ (1u << 14) ^ (1u << 10));  // bit 2 of nibbles 3 and 2
+  const auto bad =
+      static_cast<std::uint16_t>(good ^ (1u << 14) ^ (1u << 10));  // bit 2 of nibbles 3 and 2
   esc::DshotFrame f;
   REQUIRE(esc::decodeDshot(bad, f));  // passes the checksum, as another throttle
   REQUIRE(f.value >= esc::kDshotMinThrottle);

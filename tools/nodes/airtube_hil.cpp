@@ -62,12 +62,12 @@ int main(int argc, char** argv) {
   mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   mission::addMissionOptions(app, mission, mission::MissionOptions::kWithoutProgressSettings);
   app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
-  app.add_option("--cpu-hz", serial.cpu_hz,
+  app.add_option("--cpu-hz", serial.clock.cpu_hz,
                  "serial mode: the clock of the processor the image stands for (480e6 for the "
                  "STM32H7-class M7, 168e6 for the STM32F405), for the time estimate")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--cycles-per-instruction", serial.cycles_per_instruction,
+  app.add_option("--cycles-per-instruction", serial.clock.cycles_per_instruction,
                  "serial mode: for the time estimate")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();

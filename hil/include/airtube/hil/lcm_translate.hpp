@@ -57,6 +57,12 @@ inline airtube::esc_command_t toEscCommand(const app::CoreCommand& c, std::int64
   return m;
 }
 
+/// A failsafe step: flying on the ladder's descent or below it (the core enters Rung::kLanded
+/// only after Phase::kLanded, so a landed vehicle is never counted).
+inline bool isFailsafe(app::Rung rung, app::Phase phase) {
+  return rung >= app::Rung::kDescent && rung != app::Rung::kLanded && phase == app::Phase::kFlying;
+}
+
 /// The status fields every transport knows from the command (the rest is the caller's).
 inline void fillStatus(const app::CoreCommand& c, airtube::controller_status_t& s) {
   s.utime = c.state_utime;
@@ -67,8 +73,7 @@ inline void fillStatus(const app::CoreCommand& c, airtube::controller_status_t& 
   s.holding = c.rung == app::Rung::kPositionHold;
   s.rung = static_cast<std::int8_t>(c.rung);
   s.phase = static_cast<std::int8_t>(c.phase);
-  s.failsafe = c.rung >= app::Rung::kDescent && c.rung != app::Rung::kLanded &&
-               c.phase == app::Phase::kFlying;
+  s.failsafe = isFailsafe(c.rung, c.phase);
   s.from_tick = c.from_tick;
   s.leg = c.leg;
   s.active_state_bounds = c.solved ? c.control.active_state_bounds : 0;

@@ -14,6 +14,7 @@
 #include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
+#include "airtube/hil/frame_translate.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/serial_port.hpp"
 #include "airtube/hil/signed_bus.hpp"
@@ -43,14 +44,11 @@ struct SerialOptions {
   double send_timeout_s = 1;   ///< one frame into the socket
   double link_timeout_s = 30;  ///< no byte from the firmware for this long: the link is dead
   /// Instructions to time on a 480 MHz Cortex-M7 (or, with cpu_hz 168e6, the STM32F405's
-  /// M4F): QEMU's -icount shift=S gives 2^S ns of virtual time per instruction; the M7 is
-  /// dual-issue, but double-precision FP (3-cycle multiply-add latency) and flash wait states
-  /// make 1.5 cycles per instruction a conservative figure; the M4F is single-issue with
-  /// 1-cycle single-precision FP, and its flash accelerator hides most wait states, so 1.5
-  /// holds there too. The result is an estimate, not a measurement of silicon.
-  int icount_shift = 0;
-  double cycles_per_instruction = 1.5;
-  double cpu_hz = 480e6;
+  /// M4F): the M7 is dual-issue, but double-precision FP (3-cycle multiply-add latency) and
+  /// flash wait states make 1.5 cycles per instruction a conservative figure; the M4F is
+  /// single-issue with 1-cycle single-precision FP, and its flash accelerator hides most wait
+  /// states, so 1.5 holds there too (frame_translate.hpp).
+  InstructionClock clock;
   std::string step_log;  ///< CSV of every step's timing (optional)
   /// Test only: during the flight, forged frames (unsigned, signed with another key, and a
   /// replay of a frame sent earlier) of route and state messages go down the wire among the
