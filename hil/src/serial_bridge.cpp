@@ -33,57 +33,12 @@ double nowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-/// connect() that gives up after timeout_s (a blocking connect can wait minutes for a SYN).
-bool connectWithin(int fd, const sockaddr* addr, socklen_t len, double timeout_s) {
-  const int flags = fcntl(fd, F_GETFL, 0);
-  fcntl(fd, F_SETFL, flags | O_NONBLOCK);
-  bool ok = connect(fd, addr, len) == 0;
-  if (!ok && errno == EINPROGRESS) {
-    pollfd p{fd, POLLOUT, 0};
-    const int ms = timeout_s > 0 ? static_cast<int>(timeout_s * 1000) : 0;
-    int err = 0;
-    socklen_t err_len = sizeof err;
-    ok = ::poll(&p, 1, ms) == 1 && getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &err_len) == 0 &&
-         err == 0;
-  }
-  fcntl(fd, F_SETFL, flags);  // blocking again; every later wait has its own timeout
-  return ok;
-}
-
-int connectTcp(const std::string& endpoint, double timeout_s) {
-  // tcp:HOST:PORT
-  if (endpoint.rfind("tcp:", 0) != 0) return -2;
-  const std::string rest = endpoint.substr(4);
-  const auto colon = rest.rfind(':');
-  if (colon == std::string::npos) return -2;
-  const std::string host = rest.substr(0, colon), port = rest.substr(colon + 1);
-  const double start = nowS();
-  while (nowS() - start < timeout_s) {
-    addrinfo hints{};
-    hints.ai_family = AF_INET;
-    hints.ai_socktype = SOCK_STREAM;
-    addrinfo* res = nullptr;
-    if (getaddrinfo(host.c_str(), port.c_str(), &hints, &res) == 0 && res != nullptr) {
-      const int fd = socket(res->ai_family, res->ai_socktype, res->ai_protocol);
-      if (fd >= 0 && connectWithin(fd, res->ai_addr, res->ai_addrlen, start + timeout_s - nowS())) {
-        freeaddrinfo(res);
-        const int one = 1;
-        setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-        return fd;
-      }
-      if (fd >= 0) close(fd);
-      freeaddrinfo(res);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return -1;
-}
-
 }  // namespace
 
 SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Channels& channels,
                            const KeyRing* keys)
     : o_(options),
+      link_(options.link),
       lcm_(lcm),
       bus_(lcm, keys, link::SenderId::kFlightComputer),
       ch_(channels),
@@ -94,13 +49,6 @@ SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Ch
 }
 
 SerialBridge::~SerialBridge() {
-  if (tty_link_) {  // the port owns the descriptor
-    port_.close();
-    fd_ = rx_fd_ = -1;
-  }
-  if (rx_fd_ >= 0 && rx_fd_ != fd_) close(rx_fd_);
-  if (notify_fd_ >= 0) close(notify_fd_);
-  if (fd_ >= 0) close(fd_);
   if (step_log_ != nullptr) std::fclose(step_log_);
   if (capture_ != nullptr) std::fclose(capture_);
 }
@@ -144,64 +92,7 @@ bool SerialBridge::replayRecordedFrames() {
 
 void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
   if (capture_ != nullptr) std::fwrite(frame, 1, n, capture_);
-  std::size_t done = 0;
-  const double deadline = nowS() + o_.send_timeout_s;
-  if (tty_link_) {
-    if (fd_ < 0) {
-      ++frames_lost_unplugged_;  // a lost state is asked for again by the simulator
-      return;
-    }
-    while (done < n) {
-      pollfd p{fd_, POLLOUT, 0};
-      const int left_ms = static_cast<int>((deadline - nowS()) * 1000);
-      if (left_ms <= 0 || ::poll(&p, 1, left_ms) <= 0) {
-        ++send_timeouts_;  // the line is slower than the frames (see the frame budget)
-        return;
-      }
-      if ((p.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
-        unplugged("hung up while writing");
-        ++frames_lost_unplugged_;
-        return;
-      }
-      const ssize_t w = ::write(fd_, frame + done, n - done);
-      if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
-      if (w <= 0) {
-        unplugged(w < 0 ? std::strerror(errno) : "write returned 0");
-        ++frames_lost_unplugged_;
-        return;
-      }
-      done += static_cast<std::size_t>(w);
-      bytes_down_ += w;
-    }
-    return;
-  }
-  if (file_link_) {
-    // A regular file takes everything at once; a short write means the disk is full.
-    while (done < n) {
-      const ssize_t w = ::write(fd_, frame + done, n - done);
-      if (w <= 0) {
-        ++send_timeouts_;
-        return;
-      }
-      done += static_cast<std::size_t>(w);
-      bytes_down_ += w;
-    }
-    return;
-  }
-  while (done < n) {
-    // Wait until the socket takes bytes, never longer than the send timeout in all.
-    pollfd p{fd_, POLLOUT, 0};
-    const int left_ms = static_cast<int>((deadline - nowS()) * 1000);
-    if (left_ms <= 0 || ::poll(&p, 1, left_ms) <= 0) {
-      ++send_timeouts_;
-      return;  // the frame is lost; a lost state is asked for again by the simulator
-    }
-    const ssize_t w = ::send(fd_, frame + done, n - done, MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
-    if (w <= 0) return;  // a broken link shows up in poll()
-    done += static_cast<std::size_t>(w);
-    bytes_down_ += w;
-  }
+  link_.write(frame, n);
 }
 
 void SerialBridge::sendRoute(const route::RouteDescription& d, const link::RouteCommitMsg& commit) {
@@ -213,37 +104,6 @@ void SerialBridge::sendRoute(const route::RouteDescription& d, const link::Route
   sendMsg(commit);
 }
 
-bool SerialBridge::openFileLink(const std::string& dir) {
-  const std::string in = dir + "/airtube-link.in", out = dir + "/airtube-link.out";
-  fd_ = ::open(in.c_str(), O_WRONLY | O_APPEND);
-  rx_fd_ = ::open(out.c_str(), O_RDONLY | O_NONBLOCK);
-  if (fd_ < 0 || rx_fd_ < 0) {
-    std::cerr << "airtube-hil: the bulk link needs " << in << " and " << out
-              << " (made before QEMU starts): " << std::strerror(errno) << "\n";
-    return false;
-  }
-  notify_fd_ = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
-  if (notify_fd_ < 0 || inotify_add_watch(notify_fd_, out.c_str(), IN_MODIFY) < 0) {
-    std::cerr << "airtube-hil: cannot watch " << out << ": " << std::strerror(errno) << "\n";
-    return false;
-  }
-  file_link_ = true;
-  return true;
-}
-
-bool SerialBridge::openTty(bool first) {
-  std::string error;
-  if (!port_.open(tty_spec_, error)) {
-    // While reconnecting, each new reason is said once (start() says its own).
-    if (!first && error != last_open_error_) std::cerr << "airtube-hil: " << error << "\n";
-    last_open_error_ = error;
-    return false;
-  }
-  last_open_error_.clear();
-  fd_ = rx_fd_ = port_.fd();
-  return true;
-}
-
 void SerialBridge::handOverAgain() {
   handover_after_reconnect_ = true;
   ++handover_attempts_;
@@ -251,58 +111,8 @@ void SerialBridge::handOverAgain() {
   sendRoute(route_, commit_);
 }
 
-void SerialBridge::unplugged(const char* why) {
-  if (!tty_link_ || fd_ < 0) return;
-  port_.close();
-  fd_ = rx_fd_ = -1;
-  unplugged_since_s_ = nowS();
-  last_reopen_s_ = unplugged_since_s_;
-  std::cerr << "airtube-hil: the serial device " << tty_spec_.path << " went away (" << why
-            << "); trying to reopen it every 100 ms for up to " << o_.reconnect_timeout_s
-            << " s (the firmware's own clock keeps it safe meanwhile)\n";
-}
-
 bool SerialBridge::start() {
-  const bool tcp = o_.endpoint.rfind("tcp:", 0) == 0;
-  if (o_.endpoint.rfind("file:", 0) == 0) {
-    if (!openFileLink(o_.endpoint.substr(5))) return false;
-  } else if (tcp) {
-    fd_ = connectTcp(o_.endpoint, o_.connect_timeout_s);
-    rx_fd_ = fd_;
-  } else {
-    std::string error;
-    if (!parseSerialDevice(o_.endpoint, tty_spec_, error)) {
-      std::cerr << "airtube-hil: " << error << "\n";
-      return false;
-    }
-    tty_spec_.rtscts = o_.rtscts;
-    tty_link_ = true;
-    // A device that is not there yet may still be enumerating (a board just plugged in):
-    // wait for it up to the connect timeout; any other error is final at once.
-    const double give_up = nowS() + o_.connect_timeout_s;
-    while (!openTty(true)) {
-      const bool absent = ::access(tty_spec_.path.c_str(), F_OK) != 0;
-      if (!absent || nowS() >= give_up) {
-        std::cerr << "airtube-hil: cannot open the serial device: " << last_open_error_;
-        if (absent) std::cerr << " (waited " << o_.connect_timeout_s << " s for it)";
-        std::cerr << "\n";
-        return false;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    std::fprintf(stderr, "airtube-hil: serial device %s open: %d baud 8N1, %s flow control\n",
-                 tty_spec_.path.c_str(), tty_spec_.baud, tty_spec_.rtscts ? "RTS/CTS" : "no");
-  }
-  if (fd_ == -2) {
-    std::cerr << "airtube-hil: --serial wants tcp:HOST:PORT or file:DIR, got '" << o_.endpoint
-              << "'\n";
-    return false;
-  }
-  if (fd_ < 0) {
-    std::cerr << "airtube-hil: cannot connect to the firmware's UART at " << o_.endpoint
-              << " within " << o_.connect_timeout_s << " s (is qemu-system-arm running?)\n";
-    return false;
-  }
+  if (!link_.open()) return false;
   if (!o_.step_log.empty()) {
     step_log_ = std::fopen(o_.step_log.c_str(), "w");
     if (step_log_ == nullptr) {
@@ -396,28 +206,24 @@ bool SerialBridge::openSession(double timeout_s) {
 
 bool SerialBridge::poll() {
   std::uint8_t buf[4096];
-  if (tty_link_ && fd_ < 0) {
-    // Unplugged: reopen every 100 ms; the firmware flies on its own clock meanwhile (the
+  if (link_.unplugged()) {
+    // Unplugged: reopened every 100 ms; the firmware flies on its own clock meanwhile (the
     // failsafe ladder), and the simulator asks again for the step that was lost.
-    const double now = nowS();
-    if (now - unplugged_since_s_ > o_.reconnect_timeout_s) {
-      std::cerr << "airtube-hil: the serial device " << tty_spec_.path
-                << " did not come back within " << o_.reconnect_timeout_s << " s\n";
-      return false;
+    switch (link_.reconnect()) {
+      case BoardLink::Reconnect::kGaveUp:
+        return false;
+      case BoardLink::Reconnect::kWaiting:
+        return true;
+      case BoardLink::Reconnect::kBack:
+        break;
     }
-    if (now - last_reopen_s_ < 0.1) return true;
-    last_reopen_s_ = now;
-    if (!openTty(false)) return true;
-    const double gone_s = nowS() - unplugged_since_s_;
-    longest_unplug_s_ = std::max(longest_unplug_s_, gone_s);
-    ++reconnects_;
-    unplugged_since_s_ = -1;
     last_rx_s_ = nowS();
     std::fprintf(stderr,
                  "airtube-hil: the serial device %s is back after %.2f s (reconnect %lld); "
                  "handing the route over again (a board that was reset needs it; one that kept "
                  "flying refuses it as locked)\n",
-                 tty_spec_.path.c_str(), gone_s, static_cast<long long>(reconnects_));
+                 link_.device().path.c_str(), link_.lastAbsenceS(),
+                 static_cast<long long>(link_.counters().reconnects));
     decoder_.dropPartialFrame();  // bytes of a frame cut by the unplug are not a frame
     awaiting_board_ = true;
     reconnected_s_ = nowS();
@@ -442,45 +248,14 @@ bool SerialBridge::poll() {
                  "forwarding states again\n",
                  kAwaitBoardS);
   }
-  if (file_link_) {
-    std::uint8_t events[4096];
-    while (::read(notify_fd_, events, sizeof events) > 0) {
-    }
-  }
   for (;;) {
-    ssize_t n = 0;
-    if (file_link_) {
-      n = ::read(rx_fd_, buf, sizeof buf);
-      if (n == 0 || (n < 0 && errno == EAGAIN)) break;  // nothing more yet
-    } else if (tty_link_) {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 0) <= 0) break;
-      n = ::read(fd_, buf, sizeof buf);
-      if (n < 0 && (errno == EAGAIN || errno == EINTR)) break;
-      if (n <= 0) {
-        // The other end went away: a USB device unplugged or reset gives EIO, a pseudo
-        // terminal whose master closed gives EIO or a hang-up (bytes that came before it
-        // were read and decoded on the earlier rounds).
-        unplugged(n < 0 ? std::strerror(errno) : "hang-up");
-        return true;
-      }
-    } else {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 0) <= 0) break;
-      n = recv(fd_, buf, sizeof buf, 0);
-    }
-    // QEMU writes the UART a byte at a time, and its socket may delay small writes until they
-    // are acknowledged (Nagle); acknowledging at once keeps a step from waiting 40 ms for the
-    // delayed ACK.
-    const int one = 1;
-    if (!file_link_ && !tty_link_) setsockopt(fd_, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
-    if (n <= 0) {
-      std::cerr << "airtube-hil: the serial link to the firmware closed\n";
-      return false;
-    }
+    std::size_t n = 0;
+    const BoardLink::Read r = link_.read(buf, sizeof buf, n);
+    if (r == BoardLink::Read::kNothing) break;
+    if (r == BoardLink::Read::kUnplugged) return true;
+    if (r == BoardLink::Read::kClosed) return false;
     last_rx_s_ = nowS();
-    bytes_up_ += n;
-    for (ssize_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (!decoder_.push(buf[i], frame_)) continue;
       // A challenge is taken on its tag alone: the firmware has no time before a session, and
       // an old one played back only earns an opening the firmware refuses.
@@ -812,9 +587,9 @@ void SerialBridge::printSummary() const {
                static_cast<long long>(states_sent_), static_cast<long long>(commands_), c.frames_ok,
                c.bad_crc, c.bad_length, c.unknown_id, c.out_of_order, c.resyncs,
                static_cast<long long>(bad_payloads_), static_cast<long long>(route_resends_),
-               static_cast<long long>(send_timeouts_), static_cast<long long>(tick_statuses_),
-               static_cast<int>(max_rung_), max_states_refused_,
-               static_cast<long long>(max_instructions_),
+               static_cast<long long>(link_.counters().send_timeouts),
+               static_cast<long long>(tick_statuses_), static_cast<int>(max_rung_),
+               max_states_refused_, static_cast<long long>(max_instructions_),
                max_instructions_ * o_.clock.cycles_per_instruction / o_.clock.cpu_hz * 1e3,
                o_.clock.cpu_hz / 1e6, o_.clock.cycles_per_instruction, max_stack_);
   const link::AuthCounters& a = auth_.counters();
@@ -843,19 +618,22 @@ void SerialBridge::printSummary() const {
   std::fprintf(stderr, "airtube-hil: LCM (for the flight computer): %s\n",
                describeAuth(bus_).c_str());
   // What the wire carried a step, against what the line carries in one control period.
-  const double down = states_sent_ > 0 ? double(bytes_down_) / double(states_sent_) : 0;
-  const double up = commands_ > 0 ? double(bytes_up_) / double(commands_) : 0;
+  const BoardLinkCounters& wire = link_.counters();
+  const double down = states_sent_ > 0 ? double(wire.bytes_down) / double(states_sent_) : 0;
+  const double up = commands_ > 0 ? double(wire.bytes_up) / double(commands_) : 0;
   std::fprintf(stderr, "airtube-hil: wire bytes: %lld down (%.1f a step), %lld up (%.1f a step)",
-               static_cast<long long>(bytes_down_), down, static_cast<long long>(bytes_up_), up);
-  if (tty_link_) {
-    const double budget = bytesPerSecond8N1(tty_spec_.baud) * 0.1;
+               static_cast<long long>(wire.bytes_down), down, static_cast<long long>(wire.bytes_up),
+               up);
+  if (link_.isSerialDevice()) {
+    const SerialDeviceSpec& tty = link_.device();
+    const double budget = bytesPerSecond8N1(tty.baud) * 0.1;
     std::fprintf(stderr,
                  "; at %d baud 8N1 a 100 ms period carries %.0f bytes each way (%.0f %% used "
                  "down, %.0f %% up); serial device %s: %lld reconnects, longest absence %.2f s, "
                  "%lld frames lost while it was away, %lld states held until it spoke",
-                 tty_spec_.baud, budget, 100 * down / budget, 100 * up / budget,
-                 tty_spec_.path.c_str(), static_cast<long long>(reconnects_), longest_unplug_s_,
-                 static_cast<long long>(frames_lost_unplugged_),
+                 tty.baud, budget, 100 * down / budget, 100 * up / budget, tty.path.c_str(),
+                 static_cast<long long>(wire.reconnects), wire.longest_unplug_s,
+                 static_cast<long long>(wire.frames_lost_unplugged),
                  static_cast<long long>(states_held_));
   }
   std::fprintf(stderr, "\n");

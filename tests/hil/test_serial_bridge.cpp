@@ -134,8 +134,8 @@ TEST_CASE("the serial bridge flies the board's core over a pseudo terminal", "[s
   lcm.subscribe(heard.ch.mission(), &Heard::onMission, &heard);
 
   hil::SerialOptions o;
-  o.endpoint = board.device();
-  o.connect_timeout_s = 5;
+  o.link.endpoint = board.device();
+  o.link.connect_timeout_s = 5;
   o.ack_timeout_s = 10;
   o.route = testing::twoLegTestRoute();
   o.mission.tube_radius_m = 10;

@@ -39,21 +39,21 @@ int main(int argc, char** argv) {
                "run the ESCs on the bridge's own clock (real-time flights): the 250 ms "
                "signal-loss cut happens even when nothing arrives");
   airtube::hil::SerialOptions serial;
-  app.add_option("--serial", serial.endpoint,
+  app.add_option("--serial", serial.link.endpoint,
                  "processor in the loop: a serial device PATH[@BAUD] (a board's port, e.g. "
                  "/dev/ttyACM0@921600; raw 8N1, default 115200 baud; reopened when it "
                  "disappears and comes back), the firmware's UART at tcp:HOST:PORT (QEMU's "
                  "-serial tcp server), or file:DIR for the emulator's bulk link "
                  "(DIR/airtube-link.in and .out); the bridge then speaks for the flight computer "
                  "on LCM");
-  app.add_flag("--rtscts", serial.rtscts,
+  app.add_flag("--rtscts", serial.link.rtscts,
                "serial device: hardware flow control (RTS/CTS); default none");
-  app.add_option("--reconnect-timeout", serial.reconnect_timeout_s,
+  app.add_option("--reconnect-timeout", serial.link.reconnect_timeout_s,
                  "serial device: give up when a device that went away is not back within this "
                  "many seconds")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--connect-timeout", serial.connect_timeout_s,
+  app.add_option("--connect-timeout", serial.link.connect_timeout_s,
                  "serial mode: wait this long for the firmware's socket or a device that is not "
                  "there yet")
       ->check(airtube::cli::PositiveNumber)
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
     o.stop_motor = motor;
     o.stop_at_s = at;
   }
-  if (!serial.endpoint.empty()) {
+  if (!serial.link.endpoint.empty()) {
     route::LocalRoute local;
     std::string error;
     try {
@@ -125,9 +125,9 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-hil: cannot open LCM at " << o.url << "\n";
     return 3;
   }
-  o.lcm_commands = serial.endpoint.empty();
+  o.lcm_commands = serial.link.endpoint.empty();
   hil::EscBridgeNode bridge(lcm, o, hil::keysOrNull(security));
-  if (!serial.endpoint.empty()) {
+  if (!serial.link.endpoint.empty()) {
     airtube::hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix},
                                     hil::keysOrNull(security));
     if (!link.start()) return 3;

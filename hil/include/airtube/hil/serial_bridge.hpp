@@ -14,34 +14,24 @@
 #include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
+#include "airtube/hil/board_link.hpp"
 #include "airtube/hil/frame_translate.hpp"
 #include "airtube/hil/lcm_bus.hpp"
-#include "airtube/hil/serial_port.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/mission_t.hpp"
 
 namespace airtube::hil {
 
 struct SerialOptions {
-  /// tcp:HOST:PORT (QEMU's UART as a TCP server, a byte per emulator round trip), file:DIR
-  /// (the emulator's bulk link: DIR/airtube-link.in and DIR/airtube-link.out, made by the
-  /// launcher before QEMU starts; firmware/board/mps2_an500/emulator_link.hpp), or a serial
-  /// device PATH[@BAUD] (a board on /dev/ttyACM0, a pseudo terminal; serial_port.hpp).
-  std::string endpoint;
-  bool rtscts = false;  ///< serial device: hardware flow control (RTS/CTS)
-  /// Serial device: how long the bridge waits for a device that disappeared (a board reset, a
-  /// cable pulled) to come back before it gives up; it tries to reopen it every 100 ms.
-  double reconnect_timeout_s = 30;
+  BoardLinkOptions link;  ///< the board's endpoint and its timeouts (board_link.hpp)
   /// The mission handed over to the firmware: the route as the flight computer holds it (read
   /// from its file and speed-planned by the program that starts the bridge), and the mission's
   /// record (tools/mission), whose profile, tube, controller and limits go into the route's
   /// commit and which the bridge publishes, as the flight computer does, for the flight record.
   route::RouteDescription route;
   airtube::mission_t mission{};
-  double connect_timeout_s = 20;
   double ack_timeout_s = 20;   ///< the whole route hand-over (all resends), absolute
   int route_attempts = 5;      ///< route transfers until the CRCs match
-  double send_timeout_s = 1;   ///< one frame into the socket
   double link_timeout_s = 30;  ///< no byte from the firmware for this long: the link is dead
   /// Instructions to time on a 480 MHz Cortex-M7 (or, with cpu_hz 168e6, the STM32F405's
   /// M4F): the M7 is dual-issue, but double-precision FP (3-cycle multiply-add latency) and
@@ -78,7 +68,7 @@ class SerialBridge {
   /// Reads what the firmware sent; false when the link is broken or silent too long.
   bool poll();
   /// A descriptor that becomes readable when the firmware has sent something (for poll(2)).
-  int waitDescriptor() const { return file_link_ ? notify_fd_ : fd_; }
+  int waitDescriptor() const { return link_.waitDescriptor(); }
   void sendTelemetry(std::int64_t utime, std::uint8_t armed_mask);
   void printSummary() const;
 
@@ -102,6 +92,7 @@ class SerialBridge {
   void write(const std::uint8_t* frame, std::size_t n);
 
   SerialOptions o_;
+  BoardLink link_;  ///< the bytes, and their counts for the frame budget (README "Bench rig")
   lcm::LCM& lcm_;
   SignedBus bus_;
   Channels ch_;
@@ -134,15 +125,7 @@ class SerialBridge {
   std::int64_t last_state_utime_sent_ = -1;
   std::uint8_t captured_[link::kMaxFrame] = {};  ///< a real signed frame, replayed as a forgery
   std::size_t captured_size_ = 0;
-  // A serial device: its spec, the open port, and the unplug/replug bookkeeping.
-  bool tty_link_ = false;
-  SerialDeviceSpec tty_spec_;
-  SerialPort port_;
-  double unplugged_since_s_ = -1;  ///< wall time the device went away (-1: connected)
-  double last_reopen_s_ = 0;
-  std::string last_open_error_;
-  std::int64_t reconnects_ = 0, frames_lost_unplugged_ = 0;
-  double longest_unplug_s_ = 0;
+  // After a serial device came back: the route handed over again.
   bool handover_after_reconnect_ = false;
   int handover_attempts_ = 0;
   double handover_sent_s_ = 0;
@@ -156,15 +139,6 @@ class SerialBridge {
   static constexpr double kAwaitBoardS = 1.0;
   route::RouteDescription route_;  ///< the route as handed over (again after a reconnect)
   link::RouteCommitMsg commit_;
-  /// Bytes on the wire, for the frame budget per period (README, "Bench rig").
-  std::int64_t bytes_down_ = 0, bytes_up_ = 0;
-  bool openTty(bool first);
-  void unplugged(const char* why);
-  int fd_ = -1;         ///< bytes to the firmware (the socket, the bulk link's in-file, the tty)
-  int rx_fd_ = -1;      ///< bytes from the firmware (the socket, or the out-file)
-  int notify_fd_ = -1;  ///< bulk link: inotify on the out-file
-  bool file_link_ = false;
-  bool openFileLink(const std::string& dir);
   link::FrameDecoder decoder_;
   link::Frame frame_;
   std::uint8_t tx_seq_ = 0;
@@ -173,7 +147,7 @@ class SerialBridge {
   double last_rx_s_ = 0;
   bool landed_ = false, ack_ok_ = false, have_ack_ = false, ack_refused_ = false;
   std::uint32_t route_crc_ = 0;
-  std::int64_t route_resends_ = 0, send_timeouts_ = 0, tick_statuses_ = 0;
+  std::int64_t route_resends_ = 0, tick_statuses_ = 0;
   std::int8_t max_rung_ = 0;
   airtube::esc_command_t pending_command_{};
   bool have_pending_command_ = false;
