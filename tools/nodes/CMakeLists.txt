@@ -7,7 +7,8 @@ airtube_strict_warnings(airtube-sim)
 airtube_light_optimisation(airtube_sim.cpp)
 
 add_executable(airtube-fc airtube_fc.cpp)
-target_link_libraries(airtube-fc PRIVATE airtube_fc_node airtube_mission)
+# airtube_sim: the navigation grades' documented latencies (navigation.hpp), defined once.
+target_link_libraries(airtube-fc PRIVATE airtube_fc_node airtube_mission airtube_sim)
 target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fc)
 airtube_light_optimisation(airtube_fc.cpp)

@@ -13,6 +13,7 @@
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/mission/mission_config.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
+#include "airtube/sim/navigation.hpp"
 
 namespace {
 
@@ -50,12 +51,16 @@ int main(int argc, char** argv) {
       ->check(airtube::cli::Range(0.05, 10.0))
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary");
-  double nav_latency_ms = 0;
-  app.add_option("--nav-latency-ms", nav_latency_ms,
-                 "the navigation unit's documented latency, compensated by the core (gnss-ins "
-                 "50, rtk 20; README \"Navigation\")")
-      ->check(airtube::cli::Range(0.0, 100.0))
+  std::string nav_grade = "truth";
+  app.add_option("--nav-grade", nav_grade,
+                 "the navigation unit the states come from (truth, gnss-ins or rtk; README "
+                 "\"Navigation\"): the core compensates its documented latency")
+      ->check(airtube::cli::IsMember({"truth", "gnss-ins", "rtk"}))
       ->capture_default_str();
+  double nav_latency_ms = -1;
+  app.add_option("--nav-latency-ms", nav_latency_ms,
+                 "the latency the core compensates instead (default: the grade's)")
+      ->check(airtube::cli::Range(0.0, 100.0));
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
@@ -80,7 +85,9 @@ int main(int argc, char** argv) {
   const route::SpeedPlanOptions speed = mission::speedPlan(mission);
   app::CoreConfig core_config;
   core_config.stale_limit_s = stale_limit_s;
-  core_config.nav.latency_s = nav_latency_ms * 1e-3;
+  core_config.nav.latency_s = nav_latency_ms >= 0
+                                  ? nav_latency_ms * 1e-3
+                                  : sim::navErrorLevels(sim::navGradeFromName(nav_grade)).latency_s;
   g_core.configure(core_config);
   control::MpcConfig config;
   config.weights = mission.profile == "seed" ? control::seedWeights() : control::defaultWeights();
