@@ -2,8 +2,14 @@
 # LCM integration tests: three processes over UDP multicast in lockstep. Each mode uses its own
 # channel prefix, so tests may run in parallel on one LCM network.
 #   lcm_test.sh MODE SOURCE_DIR BUILD_DIR
+# Each mode runs on three UDP ports of its own, leased on this machine for as long as it runs
+# (tools/lcm-lease): its flight's, and two for flights beside it.
 set -euo pipefail
 mode=$1 src=$2 bin=$3
+if [[ $# -lt 6 ]]; then
+  exec "$src/tools/lcm-lease" --count 3 -- bash "$0" "$mode" "$src" "$bin" {url} {url2} {url3}
+fi
+url=$4 url2=$5 url3=$6
 work="$bin/lcm-tests/$mode"
 rm -rf "$work"
 mkdir -p "$work"
@@ -14,19 +20,13 @@ key="$work/link.key"
 # Unpaced: the flight record is part of the lockstep (a step ends only once the record holds
 # it), so it keeps every message at any speed and any load.
 prefix="AIRTUBE_TEST_${mode^^}_"
-# ... and its own UDP port, so that the flights that run side by side do not each read (and
-# drop) the other's traffic. (lcm:loaded's two concurrent flights use 7681 and 7682, and the
-# fleet's vehicles 7671 on.)
 modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_restart
        realtime_failsafe realtime_esc_cut startup_timeout insecure loaded hostile_windows
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        report_from_record pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
        pil_replay_earlier_run pil_flood)
-port_index=0
-for m in "${modes[@]}"; do [[ $m == "$mode" ]] && break; port_index=$((port_index + 1)); done
-[[ $port_index -lt ${#modes[@]} ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
-url="udpm://239.255.76.67:$((7700 + port_index))?ttl=0"
+[[ " ${modes[*]} " == *" $mode "* ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
           --quiet --sim-timeout 300 --key-file "$key" "$@"; }
@@ -171,10 +171,10 @@ PY
     # A failed run must not leave the load (or the other flight) behind.
     trap 'kill "$load" ${loaded:-} 2>/dev/null || true' EXIT
     sleep 0.5
-    (lcm=(--lcm-url "udpm://239.255.76.67:7681?ttl=0" --prefix "${prefix}SIM_RECORD_")
+    (lcm=(--lcm-url "$url2" --prefix "${prefix}SIM_RECORD_")
      fly --route "$bay" --out "$work/loaded") >"$work/loaded.out" 2>&1 &
     loaded=$!
-    (lcm=(--lcm-url "udpm://239.255.76.67:7682?ttl=0" --prefix "${prefix}RECORDER_")
+    (lcm=(--lcm-url "$url3" --prefix "${prefix}RECORDER_")
      fly --route "$bay" --out "$work/loaded-process" --recorder-process) \
       >"$work/loaded-process.out" 2>&1 ||
       fail "the flight with the recorder process: $(cat "$work/loaded-process.out")"
@@ -756,14 +756,14 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # (freeze). The flight computer's open-loop descent on its dead reckoning lands the vehicle
     # (slower than 3 m/s, level: every contact a landing) and never disarms it: it cannot know
     # it has landed. The simulator ends each run 2 s after the vehicle came to rest.
-    realtime_fault() {  # NAME FAULT PORT
-      local lcm=(--lcm-url "udpm://239.255.76.67:$3?ttl=0" --prefix "${prefix}$1_")
+    realtime_fault() {  # NAME FAULT URL
+      local lcm=(--lcm-url "$3" --prefix "${prefix}$1_")
       fly --out "$work/$1" --realtime --state-fault "$2" --end-on-ground 2 --max-time 150 \
         >"$work/$1.out" 2>&1 || true
     }
-    realtime_fault stop stop-above@6 $((7800 + port_index)) &
+    realtime_fault stop stop-above@6 "$url2" &
     stop_pid=$!
-    realtime_fault freeze freeze@4 $((7900 + port_index))
+    realtime_fault freeze freeze@4 "$url3"
     wait "$stop_pid"
     for run in stop freeze; do
       grep -q "rested on the ground for 2.0 s" "$work/$run/sim.log" ||

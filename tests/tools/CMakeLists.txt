@@ -135,3 +135,8 @@ add_test(NAME tools:check_layers
 airtube_add_test(airtube_mission_tests SOURCES test_mission.cpp LIBS airtube_recorded_mission)
 target_compile_definitions(airtube_mission_tests PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# One port allocation: leases, and two campaigns and a fleet side by side on one machine.
+add_test(NAME tools:lcm_ports
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_ports_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_ports)
+set_tests_properties(tools:lcm_ports PROPERTIES TIMEOUT 300 COST 15)

@@ -7,6 +7,9 @@
 #   fleet_netns_test.sh SOURCE_DIR WORK_DIR
 set -euo pipefail
 src="$1" work="$2"
+# The fleet's ten ports, leased on this machine (tools/lcm-lease).
+[[ $# -ge 3 ]] || exec "$src/tools/lcm-lease" --count 10 -- bash "$0" "$src" "$work" {url}
+first_port=$(sed -n 's/.*:\([0-9]*\)?.*/\1/p' <<<"$3")
 fail() { echo "FAILED: $*" >&2; exit 1; }
 [[ $(id -u) -eq 0 ]] || { echo "skipped: network namespaces need root"; exit 77; }
 command -v ip >/dev/null || fail "ip not installed (iproute2)"
@@ -67,13 +70,13 @@ ip netns exec "${names[1]}" ip route add 224.0.0.0/4 dev "vn1$tag" 2>/dev/null |
 probe "${names[0]}" "${names[1]}" || fail "multicast does not cross the bridge after the link came back"
 echo "netns: ${names[*]} on bridge $bridge ($subnet.0/24), multicast routed to the veths"
 
-url="udpm://239.255.76.67:7671?ttl=1"  # TTL 1: leaves the namespace, stays on the segment
+url="${3/ttl=0/ttl=1}"  # TTL 1: leaves the namespace, stays on the segment
 "$src/tools/fleet" run "$src/tools/fleets/bay_crossing.toml" \
   --netns "$(IFS=,; echo "${names[*]}")" --lcm-url "$url" --out "$work/fleet" 2>&1 |
   tee "$work/fleet.out" || fail "the fleet across namespaces failed"
-python3 - "$work/fleet" "${names[@]}" <<'PY' || fail "the fleet report"
+python3 - "$work/fleet" "$first_port" "${names[@]}" <<'PY' || fail "the fleet report"
 import json, sys
-folder, names = sys.argv[1], sys.argv[2:]
+folder, first_port, names = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
 r = json.load(open(f"{folder}/fleet.json"))
 assert r["passed"], r
 assert len(r["vehicles"]) == 10 and all(v["completed"] for v in r["vehicles"]), r["vehicles"]
@@ -84,7 +87,7 @@ assert r["run"]["netns"] == names, r["run"]
 # Each vehicle on its own port of the one group (the URL's port + its index): a process reads
 # its own vehicle's traffic only.
 ports = [int(u.split(":")[2].split("?")[0]) for u in r["run"]["vehicle_lcm_urls"].values()]
-assert ports == list(range(7671, 7681)), r["run"]["vehicle_lcm_urls"]
+assert ports == list(range(first_port, first_port + 10)), r["run"]["vehicle_lcm_urls"]
 print(f"across namespaces: 10 vehicles completed, closest {r['separation']['flown_min_distance']['distance_m']:.1f} m, "
       f"fleet log {r['run']['fleet_log_events']} events")
 PY

@@ -7,6 +7,9 @@
 #   spy_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1 bin=$2
+# A port of its own (tools/lcm-lease): only this flight's channels.
+[[ $# -ge 3 ]] || exec "$src/tools/lcm-lease" -- bash "$0" "$src" "$bin" {url}
+url=$3
 work="$bin/spy-test"
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAILED: $*" >&2; exit 1; }
@@ -22,7 +25,6 @@ for _ in $(seq 50); do [[ -s "$work/display" ]] && break; sleep 0.1; done
 [[ -s "$work/display" ]] || fail "Xvfb did not start: $(cat "$work/xvfb.log")"
 export DISPLAY=":$(head -1 "$work/display")"
 
-url="udpm://239.255.76.67:7691?ttl=0"  # a port of its own: only this flight's channels
 prefix="AIRTUBE_SPY_"
 # Paced so that the flight outlasts the spy's listening (about 14 s for the short route).
 "$src/tools/lcm-flight" --bin-dir "$bin" --route "$src/tools/routes/short_test.toml" \
