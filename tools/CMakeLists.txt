@@ -5,6 +5,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 add_subdirectory(cli)
 add_subdirectory(route)
 add_subdirectory(mission)
+add_subdirectory(world)
 add_subdirectory(nodes)
 
 # The one-process flight: the study library (runner and report) and the program.
@@ -19,7 +20,7 @@ target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_
 airtube_strict_warnings(airtube_flight)
 
 add_executable(airtube-fly flight/main.cpp)
-target_link_libraries(airtube-fly PRIVATE airtube_flight airtube_mission)
+target_link_libraries(airtube-fly PRIVATE airtube_flight airtube_mission airtube_world)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
 airtube_light_optimisation(flight/main.cpp)

@@ -25,7 +25,7 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        report_from_record pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
-       pil_replay_earlier_run pil_flood)
+       pil_replay_earlier_run pil_flood pil_world)
 [[ " ${modes[*]} " == *" $mode "* ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
@@ -450,6 +450,35 @@ PY
       --tube-radius 5 --out "$work/other" --no-plots 2>"$work/other.err" || fail "the report with --tube-radius 5"
     [[ $(report "$work/other" "['tube_radius_m']") == 5.0 ]] || fail "--tube-radius did not override the record"
     grep -q "the mission from the record" "$work/other.err" || fail "no mission found in the record"
+    ;;
+  pil_world)
+    # One world on every flight kind: the vehicle as built (heavier, softer, unequal motors with
+    # a lag), wind with gusts and a navigation jump, flown in one process, over LCM and by the
+    # M7 image; the three trajectories are one, to the last bit. What a kind cannot fly is
+    # refused before anything starts, with the reason.
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    world=(--wind-east 5 --gust-std 1 --plant-mass-scale 1.1 --plant-inertia-scale 1.2
+           --motor-scale 0.95,1,1.03,0.97 --motor-lag-ms 50 --nav-jump-from 60 --nav-jump-s 0.3
+           --nav-jump-m 40)
+    "$bin/tools/airtube-fly" --route "$route" --esc-chain "${world[@]}" --out "$work/in-process" \
+      --no-plots --quiet >/dev/null
+    [[ $(report "$work/in-process" "['completed']") == True ]] || fail "in process: not completed"
+    fly --out "$work/lcm" "${world[@]}"
+    clean_flight "$work/lcm"
+    "$src/tools/compare-runs" "$work/in-process" "$work/lcm" --tol 0 ||
+      fail "the LCM flight in this world differs from the in-process one"
+    fly --out "$work/pil" --pil --fw-image "$image" "${world[@]}"
+    clean_flight "$work/pil"
+    "$src/tools/compare-runs" "$work/lcm" "$work/pil" --tol 0 ||
+      fail "the M7 flight in this world differs from the LCM one"
+    rc=0; out=$(fly --out "$work/gap" --stale-from 30 --stale-gap 1 2>&1) || rc=$?
+    [[ $rc == 2 && $out == *"--stale-from on the LCM flight: in lockstep"* ]] ||
+      fail "a state gap over LCM was not refused (exit $rc): $out"
+    [[ ! -e "$work/gap/flight.lcmlog" ]] || fail "the refused flight started"
+    rc=0; out=$("$bin/tools/airtube-fly" --route "$route" --latency-ms 5 --no-plots 2>&1) || rc=$?
+    [[ $rc == 2 && $out == *"--latency-ms on the in-process flight"* ]] ||
+      fail "a latency in process was not refused (exit $rc): $out"
     ;;
   pil_m4f)
     # The second flight computer: the float image on the STM32F405 (Cortex-M4F, QEMU

@@ -49,6 +49,40 @@ for r in c["runs"]:
     fc = open(f"{sys.argv[1]}/run-{r['index']:05d}/fc.log").read()
     assert "firmware image" in fc, fc  # flown by the image, not airtube-fc
 PY
+# The world's items on every kind: a PIL campaign with unequal motors passes, each run flown by
+# the image with the motors drawn; an in-process campaign with lost states and a motor stop
+# runs every flight, and calls the motor stops crashes.
+"$src/tools/campaign" run "$src/tools/campaigns/short_pil_motors.toml" --out "$work/pil-motors" \
+  --jobs 2 || fail "the PIL campaign with unequal motors did not pass"
+python3 - "$work/pil-motors" <<'PY' || fail "the PIL campaign with unequal motors"
+import json, sys
+c = json.load(open(f"{sys.argv[1]}/campaign.json"))
+assert c["summary"]["kind"] == "pil" and c["summary"]["passed"] == 2, c["summary"]
+for r in c["runs"]:
+    assert len(r["params"]["motor_scale"]) == 4 and len(set(r["params"]["motor_scale"])) == 4, r
+    run = json.load(open(f"{sys.argv[1]}/run-{r['index']:05d}/run.json"))
+    assert "--motor-scale" in run["command"] and "--pil" in run["command"], run["command"]
+PY
+rc=0
+"$src/tools/campaign" run "$src/tools/campaigns/short_motor_stop.toml" --out "$work/motor-stop" \
+  --jobs 2 >"$work/motor-stop.log" 2>&1 || rc=$?
+python3 - "$work/motor-stop" "$rc" <<'PY' || fail "the in-process campaign with a motor stop"
+import json, sys
+c = json.load(open(f"{sys.argv[1]}/campaign.json"))
+runs = c["runs"]
+assert c["summary"]["kind"] == "in-process" and len(runs) == 4, c["summary"]
+stopped = [r for r in runs if "motor_stop" in r["params"]]
+assert 0 < len(stopped) < 4, [r["params"] for r in runs]
+for r in runs:
+    assert 0.01 <= r["params"]["drop_rate"] <= 0.05, r["params"]
+    report = json.load(open(f"{sys.argv[1]}/run-{r['index']:05d}/report.json"))
+    if "motor_stop" in r["params"]:
+        assert report["crashed"], (r["index"], report["outcome"])
+    else:
+        assert report["completed"] and not report["crashed"], (r["index"], report["outcome"])
+assert int(sys.argv[2]) == 1, "the campaign with crashes must not exit 0"
+print(f"motor stops: {len(stopped)} of 4 runs, each a crash; lost states in all, the others landed")
+PY
 # A bad campaign file: refused with file, line and key, exit 2.
 cat >"$work/bad.toml" <<'TOML'
 name = "bad"

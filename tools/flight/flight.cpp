@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -75,12 +76,19 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
   sim::State nav_error = nav_state - plant.state();  // against the truth at its validity time
   // The motors as built (motor_spread.hpp): what the plant gets of the forces applied.
   sim::MotorSpread motors(options.motors, model::VehicleParams<double>{});
+  double t_plant_s = 0;  // the plant's time at the start of the period it is advanced over
   auto advancePlant = [&](const Eigen::Vector4d& applied_n) {
-    const Eigen::Vector4d u =
+    Eigen::Vector4d u =
         options.motors.active() ? motors.apply(applied_n, options.period_s) : applied_n;
+    if (options.stopped_motor > 0 && t_plant_s >= options.stop_at_s - 1e-9) {
+      u(options.stopped_motor - 1) = 0;  // the fault: the motor gives no thrust
+    }
+    t_plant_s += options.period_s;
     if (options.wind.enabled()) plant.setWind(wind.next(options.period_s));
     nav_state = sim::advanceAndMeasure(plant, nav, u, options.period_s, nav_error);
   };
+  std::mt19937_64 faults(options.fault_seed);
+  std::uniform_real_distribution<double> drops(0.0, 1.0);
   int k = 0;
   for (; k <= max_steps; ++k) {
     StepRecord rec;
@@ -95,8 +103,10 @@ FlightLog runFlight(app::FlightCore<Scalar>& core, const FlightOptions& options,
     // The transport's clock is the simulated one here: every state arrives on time, unless a
     // gap is injected, when only the core's own clock ticks.
     const auto now_us = static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(period_us);
-    const bool gap = options.stale_from_s >= 0 && rec.t_s >= options.stale_from_s &&
-                     rec.t_s < options.stale_from_s + options.stale_gap_s;
+    const bool lost = options.drop_rate > 0 && drops(faults) < options.drop_rate;
+    const bool gap = (options.stale_from_s >= 0 && rec.t_s >= options.stale_from_s &&
+                      rec.t_s < options.stale_from_s + options.stale_gap_s) ||
+                     lost;
     rec.nav_x = nav_state;
     rec.nav_error = nav_error;
     if (options.nav_jump_from_s >= 0 && rec.t_s >= options.nav_jump_from_s &&

@@ -46,6 +46,13 @@ struct FlightOptions {
   double nav_jump_from_s = -1, nav_jump_s = 0, nav_jump_m = 0;
   /// The motors as built: per-motor thrust scale and lag between the forces and the plant.
   sim::MotorSpreadConfig motors;
+  /// Fault injection: motor `stopped_motor` (1..4; 0: none) gives no thrust from stop_at_s on.
+  int stopped_motor = 0;
+  double stop_at_s = 0;
+  /// Fault injection: each state is lost on its way to the flight computer with this chance
+  /// (seeded by fault_seed); the period passes on the core's own clock, as in a gap.
+  double drop_rate = 0;
+  std::uint64_t fault_seed = 1;
 };
 
 /// One control period: the state measured at t_s, the reference at t_s, the command applied

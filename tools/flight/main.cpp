@@ -18,6 +18,7 @@
 #include "airtube/route/tube_frame_cli.hpp"
 #include "airtube/sim/linear_plant.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
+#include "airtube/world/world_config.hpp"
 #include "flight.hpp"
 #include "flight_report.hpp"
 
@@ -58,18 +59,12 @@ int main(int argc, char** argv) {
   mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   mission.landing_tolerance_m = fly::FlightOptions{}.landing_tolerance_m;
   std::string out_dir;
-  std::string plant_name = "nonlinear";
-  std::string inertia = "table1";
+  world::WorldConfig world;
   fly::ReportContext ctx;
   bool no_plots = false, quiet = false;
   mission::addMissionOptions(app, mission, mission::MissionOptions::kAll);
   app.add_option("--out", out_dir, "run folder (default runs/ROUTE-PLANT-PROFILE)");
-  app.add_option("--plant", plant_name, "plant: nonlinear (the simulator) or linear (the paper's)")
-      ->check(airtube::cli::IsMember({"linear", "nonlinear"}))
-      ->capture_default_str();
-  app.add_option("--inertia", inertia, "inertia set: table1 (paper Table 1) or point-masses")
-      ->check(airtube::cli::IsMember({"table1", "point-masses"}))
-      ->capture_default_str();
+  world::addWorldOptions(app, world, world::kWholeWorld);
   app.add_option("--rotor-disk-area", ctx.rotor_disk_area_m2,
                  "rotor disk area in m^2 for the momentum-theory energy")
       ->check(airtube::cli::PositiveNumber)
@@ -80,97 +75,53 @@ int main(int argc, char** argv) {
       ->check(airtube::cli::PositiveNumber);
   app.add_flag("--esc-chain", ctx.options.esc_chain,
                "fly through the DShot frames and the ESC model, as the LCM flight does");
-  app.add_option("--wind-east", ctx.options.wind.mean_east_mps, "mean wind toward east, m/s");
-  app.add_option("--wind-north", ctx.options.wind.mean_north_mps, "mean wind toward north, m/s");
-  app.add_option("--gust-std", ctx.options.wind.gust_std_mps, "gust standard deviation, m/s")
-      ->check(airtube::cli::NonNegativeNumber);
-  app.add_option("--gust-tau", ctx.options.wind.gust_tau_s, "gust correlation time, s")
-      ->check(airtube::cli::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--wind-seed", ctx.options.wind.seed, "seed of the gusts")->capture_default_str();
   app.add_option("--after-landing", ctx.options.after_landing_s,
                  "seconds the plant keeps running after the disarm (fly-away check)")
       ->check(airtube::cli::Range(0.0, 600.0))
       ->capture_default_str();
-  app.add_option("--stale-from", ctx.options.stale_from_s,
-                 "fault: from this mission time (s) no state reaches the flight computer ...");
-  app.add_option("--stale-gap", ctx.options.stale_gap_s, "... for this long (s)")
-      ->check(airtube::cli::NonNegativeNumber);
   bool use_float = false;
   app.add_flag("--float", use_float,
                "fly the single-precision controller (the core of the float firmware images, "
                "e.g. the Cortex-M4F's)");
-  std::string nav_grade = "truth";
-  app.add_option("--nav-grade", nav_grade,
-                 "the navigation unit the flight computer reads: truth, gnss-ins (SBAS GNSS + "
-                 "MEMS INS) or rtk (README \"Navigation\"); the core compensates its latency")
-      ->check(airtube::cli::IsMember({"truth", "gnss-ins", "rtk"}))
-      ->capture_default_str();
   double nav_latency_ms = -1;
   app.add_option("--nav-latency-ms", nav_latency_ms,
                  "the latency the flight computer compensates (default: the grade's)")
       ->check(airtube::cli::Range(0.0, 100.0));
-  app.add_option("--nav-seed", ctx.options.nav_seed, "seed of the navigation errors")
-      ->capture_default_str();
-  app.add_option("--nav-jump-from", ctx.options.nav_jump_from_s,
-                 "fault: from this mission time (s) the solution jumps east ...");
-  app.add_option("--nav-jump-s", ctx.options.nav_jump_s, "... for this long (s) ...")
-      ->check(airtube::cli::NonNegativeNumber);
-  app.add_option("--nav-jump-m", ctx.options.nav_jump_m, "... by this many metres");
-  // The vehicle as built against the one the controller assumes (README "Vehicle spread").
-  double plant_mass_scale = 1, plant_inertia_scale = 1;
   double disturbance_gain = control::MpcConfig{}.disturbance_gain;
   app.add_option("--disturbance-gain", disturbance_gain,
                  "the offset-free estimator's gain a step (0 turns it off)")
       ->check(airtube::cli::Range(0.0, 1.0))
       ->capture_default_str();
-  std::vector<double> motor_scale, motor_lag_ms;
-  app.add_option("--plant-mass-scale", plant_mass_scale,
-                 "the plant's mass over the controller's (e.g. 1.1: 80 kg of unplanned payload)")
-      ->check(airtube::cli::Range(0.7, 1.3))
-      ->capture_default_str();
-  app.add_option("--plant-inertia-scale", plant_inertia_scale,
-                 "the plant's moments of inertia over the controller's")
-      ->check(airtube::cli::Range(0.5, 2.0))
-      ->capture_default_str();
-  app.add_option("--motor-scale", motor_scale,
-                 "four thrust scales, motors 1..4 (each in [0.5, 1.5]; e.g. 0.95,1,1.03,0.97)")
-      ->delimiter(',')
-      ->expected(4);
-  app.add_option("--motor-lag-ms", motor_lag_ms,
-                 "motor time constants in ms: one for all four, or four (each in [0, 1000])")
-      ->delimiter(',')
-      ->expected(1, 4);
   app.add_flag("--no-plots", no_plots, "do not draw the PNG plots");
   app.add_flag("--quiet", quiet, "no progress bar");
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   const std::string& profile = mission.profile;
   std::string tube_frame = mission.tube_frame;
   ctx.options.landing_tolerance_m = mission.landing_tolerance_m;
-  ctx.options.nav_grade = sim::navGradeFromName(nav_grade);
-  if (!motor_scale.empty()) {
-    for (int i = 0; i < 4; ++i) ctx.options.motors.thrust_scale(i) = motor_scale[i];
-  }
-  if (motor_lag_ms.size() == 1) motor_lag_ms.assign(4, motor_lag_ms[0]);
-  if (motor_lag_ms.size() == 2 || motor_lag_ms.size() == 3) {
-    std::cerr << "airtube-fly: --motor-lag-ms wants one value or four, got " << motor_lag_ms.size()
-              << "\n";
+  std::string world_error;
+  if (!world::finishWorld(world, world_error)) {
+    std::cerr << "airtube-fly: " << world_error << "\n";
     return 2;
   }
-  for (std::size_t i = 0; i < motor_lag_ms.size(); ++i) {
-    ctx.options.motors.lag_s(static_cast<int>(i)) = motor_lag_ms[i] * 1e-3;
-  }
-  try {
-    ctx.options.motors.validate();
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "airtube-fly: " << e.what() << "\n";
+  world_error = world::unsupportedOn(world, world::FlightKind::kInProcess);
+  if (!world_error.empty()) {
+    std::cerr << "airtube-fly: " << world_error << "\n";
     return 2;
   }
-  if (plant_name == "linear" && sim::navErrorLevels(ctx.options.nav_grade).latency_s > 0) {
-    std::cerr << "airtube-fly: --nav-grade " << nav_grade
-              << " has a latency, which needs the nonlinear plant (--plant nonlinear)\n";
-    return 2;
-  }
+  const std::string& plant_name = world.plant;
+  ctx.options.wind = world.wind;
+  ctx.options.nav_grade = world.navGrade();
+  ctx.options.nav_seed = world.nav_seed;
+  ctx.options.motors = world.motors;
+  ctx.options.stale_from_s = world.stale_from_s;
+  ctx.options.stale_gap_s = world.stale_gap_s;
+  ctx.options.nav_jump_from_s = world.nav_jump_from_s;
+  ctx.options.nav_jump_s = world.nav_jump_s;
+  ctx.options.nav_jump_m = world.nav_jump_m;
+  ctx.options.stopped_motor = world.stopped_motor;
+  ctx.options.stop_at_s = world.stop_at_s;
+  ctx.options.drop_rate = world.drop_rate;
+  ctx.options.fault_seed = world.fault_seed;
   {
     app::CoreConfig core_config;
     core_config.nav.latency_s = nav_latency_ms >= 0
@@ -194,13 +145,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto params = model::VehicleParams<double>::withInertia(
-      inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
+      world.inertia == "table1" ? model::InertiaSet::kTable1
+                                : model::InertiaSet::kMotorPointMasses);
   // The plant's vehicle: the controller's, with the spread asked for.
   model::VehicleParams<double> plant_params = params;
-  plant_params.mass_kg *= plant_mass_scale;
-  plant_params.jxx_kgm2 *= plant_inertia_scale;
-  plant_params.jyy_kgm2 *= plant_inertia_scale;
-  plant_params.jzz_kgm2 *= plant_inertia_scale;
+  plant_params.mass_kg *= world.mass_scale;
+  plant_params.jxx_kgm2 *= world.inertia_scale;
+  plant_params.jyy_kgm2 *= world.inertia_scale;
+  plant_params.jzz_kgm2 *= world.inertia_scale;
   control::MpcConfig config;
   config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
   config.tube_radius_m = mission.tube_radius_m;

@@ -2,7 +2,7 @@
 # of hil/ (the nodes) and the command line and route files of tools/.
 
 add_executable(airtube-sim airtube_sim.cpp)
-target_link_libraries(airtube-sim PRIVATE airtube_sim_node airtube_route airtube_cli)
+target_link_libraries(airtube-sim PRIVATE airtube_sim_node airtube_route airtube_world)
 airtube_strict_warnings(airtube-sim)
 airtube_light_optimisation(airtube_sim.cpp)
 
@@ -14,7 +14,7 @@ airtube_strict_warnings(airtube-fc)
 airtube_light_optimisation(airtube_fc.cpp)
 
 add_executable(airtube-hil airtube_hil.cpp)
-target_link_libraries(airtube-hil PRIVATE airtube_serial_bridge airtube_mission)
+target_link_libraries(airtube-hil PRIVATE airtube_serial_bridge airtube_mission airtube_world)
 target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-hil)
 airtube_light_optimisation(airtube_hil.cpp)

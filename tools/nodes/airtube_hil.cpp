@@ -8,6 +8,7 @@
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/serial_bridge.hpp"
 #include "airtube/mission/mission_config.hpp"
+#include "airtube/world/world_config.hpp"
 
 using namespace airtube;
 
@@ -17,20 +18,10 @@ int main(int argc, char** argv) {
       "four ESCs (arming, signal loss, thrust curve, lag), publishes motor forces and "
       "telemetry over LCM."};
   hil::BridgeOptions o;
-  std::string stop_motor;
   app.add_option("--lcm-url", o.url, "LCM URL")->capture_default_str();
   app.add_option("--prefix", o.prefix, "channel prefix")->capture_default_str();
-  app.add_option("--drop-rate", o.drop_rate, "share of messages dropped (in and out)")
-      ->check(airtube::cli::Range(0.0, 0.5))
-      ->capture_default_str();
-  app.add_option("--corrupt-rate", o.corrupt_rate, "share of DShot words with one bit flipped")
-      ->check(airtube::cli::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--latency-ms", o.latency_ms, "delay added before every publication")
-      ->check(airtube::cli::Range(0.0, 1000.0))
-      ->capture_default_str();
-  app.add_option("--stop-motor", stop_motor, "MOTOR@SECONDS: motor 1..4 stops at that time");
-  app.add_option("--seed", o.seed, "seed of the fault injection")->capture_default_str();
+  world::WorldConfig world;  // the link's part: the plant's is airtube-sim's
+  world::addWorldOptions(app, world, world::kLinkPart);
   app.add_option("--idle-timeout", o.idle_timeout_s, "exit when nothing arrives for this long (s)")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
@@ -93,18 +84,17 @@ int main(int argc, char** argv) {
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   hil::LinkSecurity security;
   if (!hil::resolveLinkSecurity(security_options, "airtube-hil", security)) return 2;
-  if (!stop_motor.empty()) {
-    int motor = 0;
-    double at = 0;
-    if (std::sscanf(stop_motor.c_str(), "%d@%lf", &motor, &at) != 2 || motor < 1 || motor > 4 ||
-        at < 0) {
-      std::cerr << "airtube-hil: --stop-motor wants MOTOR@SECONDS with MOTOR 1..4, got '"
-                << stop_motor << "'\n";
-      return 2;
-    }
-    o.stop_motor = motor;
-    o.stop_at_s = at;
+  std::string world_error;
+  if (!world::finishWorld(world, world_error)) {
+    std::cerr << "airtube-hil: " << world_error << "\n";
+    return 2;
   }
+  o.drop_rate = world.drop_rate;
+  o.corrupt_rate = world.corrupt_rate;
+  o.latency_ms = world.latency_ms;
+  o.seed = world.fault_seed;
+  o.stop_motor = world.stopped_motor;
+  o.stop_at_s = world.stop_at_s;
   if (!serial.link.endpoint.empty()) {
     route::LocalRoute local;
     std::string error;

@@ -7,6 +7,7 @@
 #include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/sim_node.hpp"
 #include "airtube/route/speed_plan_cli.hpp"
+#include "airtube/world/world_config.hpp"
 
 namespace {
 
@@ -82,26 +83,10 @@ int main(int argc, char** argv) {
   app.add_option("--start-timeout", o.start_timeout_s, "wall seconds to wait for the peers")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--inertia", o.inertia, "table1 or point-masses")
-      ->check(airtube::cli::IsMember({"table1", "point-masses"}))
-      ->capture_default_str();
-  app.add_option("--wind-east", o.wind.mean_east_mps, "mean wind toward east, m/s");
-  app.add_option("--wind-north", o.wind.mean_north_mps, "mean wind toward north, m/s");
-  app.add_option("--gust-std", o.wind.gust_std_mps, "gust standard deviation, m/s")
-      ->check(airtube::cli::NonNegativeNumber);
-  app.add_option("--gust-tau", o.wind.gust_tau_s, "gust correlation time, s")
-      ->check(airtube::cli::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--wind-seed", o.wind.seed, "seed of the gusts")->capture_default_str();
   airtube::route::SpeedPlanCli drag_options;
   airtube::route::addDragOptions(app, drag_options);
-  std::string nav_grade = "truth";
-  app.add_option("--nav-grade", nav_grade,
-                 "publish a navigation solution, not the truth: truth, gnss-ins or rtk (README "
-                 "\"Navigation\"; the truth goes to the record on TRUTH)")
-      ->check(airtube::cli::IsMember({"truth", "gnss-ins", "rtk"}))
-      ->capture_default_str();
-  app.add_option("--nav-seed", o.nav_seed, "seed of the navigation errors")->capture_default_str();
+  world::WorldConfig world;  // the plant's part: the link's is airtube-hil's
+  world::addWorldOptions(app, world, world::kPlantPart);
   app.add_option("--max-rate", o.max_rate_hz,
                  "lockstep: at most this many steps a wall second (0: as fast as possible)")
       ->check(airtube::cli::NonNegativeNumber)
@@ -123,6 +108,10 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", o.realtime,
                "run on the wall clock (one period per 100 ms) instead of lockstep");
   app.add_flag("--quiet", o.quiet, "no summary");
+  bool check_world = false;
+  app.add_flag("--check-world", check_world,
+               "only check the world's options (each item can be flown over LCM), then exit: "
+               "the launcher asks before it starts anything");
   bool check_only = false;
   app.add_flag("--check-lcm", check_only,
                "only check that a message published on the URL comes back (multicast on this "
@@ -151,8 +140,22 @@ int main(int argc, char** argv) {
       }
     }
   }
+  std::string world_error;
+  if (!world::finishWorld(world, world_error) ||
+      !(world_error = world::unsupportedOn(world, world::FlightKind::kLcm)).empty()) {
+    std::cerr << "airtube-sim: " << world_error << "\n";
+    return 2;
+  }
+  if (check_world) return 0;
+  o.inertia = world.inertia;
+  o.wind = world.wind;
+  o.nav_grade = world.navGrade();
+  o.nav_seed = world.nav_seed;
+  o.motors = world.motors;
+  o.nav_jump_from_s = world.nav_jump_from_s;
+  o.nav_jump_s = world.nav_jump_s;
+  o.nav_jump_m = world.nav_jump_m;
   o.aero.airspeed_drag = drag_options.drag == "on";
-  o.nav_grade = airtube::sim::navGradeFromName(nav_grade);
   o.aero.drag_area_m2 = drag_options.speed.drag_area_m2;
   lcm::LCM lcm(o.url);
   if (!lcm.good()) {
@@ -161,8 +164,13 @@ int main(int argc, char** argv) {
     return 3;
   }
   if (check_only) return checkLoopback(lcm, o) ? 0 : 5;
-  const auto params = sim::Params::withInertia(
+  // The vehicle as built: the controller's, with the spread asked for (as airtube-fly's plant).
+  auto params = sim::Params::withInertia(
       o.inertia == "table1" ? model::InertiaSet::kTable1 : model::InertiaSet::kMotorPointMasses);
+  params.mass_kg *= world.mass_scale;
+  params.jxx_kgm2 *= world.inertia_scale;
+  params.jyy_kgm2 *= world.inertia_scale;
+  params.jzz_kgm2 *= world.inertia_scale;
   airtube::hil::LinkSecurity security;
   if (!airtube::hil::resolveLinkSecurity(security_options, "airtube-sim", security)) return 2;
   hil::SimulatorNode simulator(lcm, o, params, airtube::hil::keysOrNull(security));

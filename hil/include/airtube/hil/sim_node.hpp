@@ -24,6 +24,7 @@
 #include "airtube/hil/lcm_translate.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "airtube/sim/motor_spread.hpp"
 #include "airtube/sim/navigation.hpp"
 #include "airtube/sim/nonlinear_plant.hpp"
 #include "airtube/sim/state_fault.hpp"
@@ -65,6 +66,11 @@ struct SimOptions {
   /// Fault injection (lockstep): from this simulated time on the simulator hangs, sending
   /// nothing, as a process that stopped does, until it is killed. Negative: never.
   double hang_at_s = -1;
+  /// The motors as built (motor_spread.hpp): what the plant gets of the forces it is sent.
+  sim::MotorSpreadConfig motors;
+  /// Fault injection: from this simulated time on, for nav_jump_s, the published solution is
+  /// nav_jump_m east of where the unit put it (a multipath jump). Negative: never.
+  double nav_jump_from_s = -1, nav_jump_s = 0, nav_jump_m = 0;
   /// Fault injection: faults of the state source (state_fault.hpp), applied in order.
   std::vector<sim::StateFault> state_faults;
   /// Real time: end the run (successfully) once the vehicle has rested on the ground this long
@@ -83,6 +89,7 @@ class SimulatorNode {
         bus_(lcm, keys, link::SenderId::kSimulator),
         o_(o),
         plant_(params, sim::PlantConfig{}),
+        motors_(o.motors, sim::Params{}),
         wind_(o.wind),
         nav_(o.nav_grade, o.nav_seed) {
     plant_.setAero(o.aero);
@@ -333,7 +340,8 @@ class SimulatorNode {
   /// solution of the next step is valid (latency_s before it), the solution, the rest.
   void advancePlant() {
     if (o_.wind.enabled()) plant_.setWind(wind_.next(o_.period_s));
-    nav_state_ = sim::advanceAndMeasure(plant_, nav_, forces_, o_.period_s, nav_error_);
+    const sim::Forces u = o_.motors.active() ? motors_.apply(forces_, o_.period_s) : forces_;
+    nav_state_ = sim::advanceAndMeasure(plant_, nav_, u, o_.period_s, nav_error_);
   }
 
   /// The step's state (the navigation solution), then its truth for the record. A repeat sends
@@ -344,6 +352,11 @@ class SimulatorNode {
     m.seq = state_seq_++;
     m.boot_id = boot_id_;  // the flight computer recognises a restart by it
     fillState(nav_state_, m);
+    const double t_s = static_cast<double>(utime) * 1e-6;
+    if (o_.nav_jump_from_s >= 0 && t_s >= o_.nav_jump_from_s - 1e-9 &&
+        t_s < o_.nav_jump_from_s + o_.nav_jump_s - 1e-9) {
+      m.position_m[0] += o_.nav_jump_m;  // the fault: the solution jumps east
+    }
     m.on_ground = plant_.onGround();  // the skids' contact switch
     publishFaulty(m);
     const sim::State& x = plant_.state();
@@ -510,6 +523,7 @@ class SimulatorNode {
   std::unique_ptr<FlightRecorder> recorder_;
   SimOptions o_;
   sim::NonlinearPlant plant_;
+  sim::MotorSpread motors_;
   sim::Wind wind_;
   sim::NavigationUnit nav_;
   sim::State nav_state_ = sim::State::Zero(), nav_error_ = sim::State::Zero();
