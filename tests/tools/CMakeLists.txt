@@ -140,3 +140,5 @@ add_test(NAME tools:lcm_ports
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_ports_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lcm_ports)
 set_tests_properties(tools:lcm_ports PROPERTIES TIMEOUT 300 COST 15)
+# The world: its options, their checks, and each flight kind's refusals.
+airtube_add_test(airtube_world_tests SOURCES test_world.cpp LIBS airtube_world)
