@@ -142,3 +142,7 @@ add_test(NAME tools:lcm_ports
 set_tests_properties(tools:lcm_ports PROPERTIES TIMEOUT 300 COST 15)
 # The world: its options, their checks, and each flight kind's refusals.
 airtube_add_test(airtube_world_tests SOURCES test_world.cpp LIBS airtube_world)
+# One options file (--options-file) for every flight kind.
+add_test(NAME tools:options_file
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/options_file_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/options_file)

@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
   mission::addMissionOptions(app, mission, mission::MissionOptions::kAll);
   app.add_option("--out", out_dir, "run folder (default runs/ROUTE-PLANT-PROFILE)");
   world::addWorldOptions(app, world, world::kWholeWorld);
+  app.add_options_file("--options-file",
+                       "the mission's and the world's options (any of this program's) from a TOML "
+                       "file: each key an option's long name, e.g. tube-radius = 8, motor-scale = "
+                       "[0.95, 1, 1.03, 0.97], stop-motor = \"1@40\"; the command line wins");
   app.add_option("--rotor-disk-area", ctx.rotor_disk_area_m2,
                  "rotor disk area in m^2 for the momentum-theory energy")
       ->check(airtube::cli::PositiveNumber)

@@ -2,6 +2,7 @@
 #include "airtube/cli/command_line.hpp"
 
 #include <CLI/CLI.hpp>
+#include <iostream>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -104,6 +105,13 @@ Option* CommandLine::add_flag(const std::string& names, bool& value, const std::
   return keep(app_->add_flag(names, value, help));
 }
 
+Option* CommandLine::add_options_file(const std::string& names, const std::string& help) {
+  app_->allow_config_extras(false);
+  CLI::Option* option = app_->set_config(names, "", help);
+  option->check(CLI::ExistingFile);
+  return keep(option);
+}
+
 bool CommandLine::given(const std::string& name) const {
   return app_->count(name) > 0;
 }
@@ -111,6 +119,12 @@ bool CommandLine::given(const std::string& name) const {
 std::optional<int> CommandLine::parse(int argc, char** argv) {
   try {
     app_->parse(argc, argv);
+  } catch (const CLI::ConfigError& e) {
+    // CLI11 names the key but not the file: say which, and what a stray key usually is.
+    const CLI::Option* file = app_->get_config_ptr();
+    std::cerr << (file != nullptr && file->count() > 0 ? file->as<std::string>() : "options file")
+              << ": " << e.what() << " (not an option of this program: a typo?)\n";
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     return app_->exit(e);  // --help: the help text and 0; else the message and CLI11's code
   }

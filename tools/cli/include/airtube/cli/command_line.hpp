@@ -92,6 +92,10 @@ class CommandLine {
   Option* add_option(const std::string& names, T& value, const std::string& help);
   /// A flag: `value` becomes true when it is given.
   Option* add_flag(const std::string& names, bool& value, const std::string& help);
+  /// An option naming a TOML file of options (CLI11's config file): each key is an option's
+  /// long name (`tube-radius = 8`, `motor-scale = [0.95, 1, 1.03, 0.97]`), checked as on the
+  /// command line; an unknown key is refused; what the command line gives wins.
+  Option* add_options_file(const std::string& names, const std::string& help);
 
   /// Parses the arguments. Empty: the program goes on. Otherwise the program ends with the
   /// returned code: 0 after --help (printed on stdout), CLI11's code after a bad command line
