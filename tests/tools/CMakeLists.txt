@@ -146,3 +146,8 @@ airtube_add_test(airtube_world_tests SOURCES test_world.cpp LIBS airtube_world)
 add_test(NAME tools:options_file
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/options_file_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/options_file)
+# The one launcher: its refusals, and the in-process kind's pass-through.
+add_test(NAME tools:launch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/launch)
+add_test(NAME tools:launch_help COMMAND ${PROJECT_SOURCE_DIR}/tools/launch --help)

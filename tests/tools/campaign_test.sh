@@ -61,7 +61,8 @@ assert c["summary"]["kind"] == "pil" and c["summary"]["passed"] == 2, c["summary
 for r in c["runs"]:
     assert len(r["params"]["motor_scale"]) == 4 and len(set(r["params"]["motor_scale"])) == 4, r
     run = json.load(open(f"{sys.argv[1]}/run-{r['index']:05d}/run.json"))
-    assert "--motor-scale" in run["command"] and "--pil" in run["command"], run["command"]
+    cmd = run["command"]
+    assert "--motor-scale" in cmd and cmd[cmd.index("--kind") + 1] == "pil", cmd
 PY
 rc=0
 "$src/tools/campaign" run "$src/tools/campaigns/short_motor_stop.toml" --out "$work/motor-stop" \

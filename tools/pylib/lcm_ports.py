@@ -8,8 +8,8 @@ launcher leaks nothing. The first free block is taken from FIRST_PORT up: a lone
 the URL LCM's tools expect by default (lcm-spy, lcm-logger, and hil::kDefaultLcmUrl, which a
 ctest holds equal to url(FIRST_PORT)).
 
-Used by tools/lcm-lease (flights, LCM tests), tools/fleet (a block for a fleet) and
-tools/campaign (through tools/lcm-flight).
+Used by tools/launch (a flight's port), tools/lcm-lease (the LCM tests), tools/fleet (a block for a fleet) and
+tools/campaign (through tools/launch).
 """
 import fcntl
 import os
