@@ -15,6 +15,9 @@ export AIRTUBE_LCM_LOCK_DIR="$work/locks"
 first=$(python3 -c "import sys; sys.path.insert(0, '$src/tools/pylib'); import lcm_ports; print(lcm_ports.url(lcm_ports.FIRST_PORT))")
 "$bin/tools/nodes/airtube-sim" --help | grep -qF -- "--lcm-url TEXT=$first" ||
   fail "airtube-sim's default URL is not the allocator's first ($first)"
+prefix=$(python3 -c "import sys; sys.path.insert(0, '$src/tools/pylib'); import lcm_ports; print(lcm_ports.DEFAULT_PREFIX)")
+"$bin/tools/nodes/airtube-sim" --help | grep -qF -- "--prefix TEXT=$prefix" ||
+  fail "airtube-sim's default prefix is not the launcher's and keygen's ($prefix)"
 
 # Held ports are not leased again; a block skips past them.
 "$lease" --count 2 -- sleep 5 &

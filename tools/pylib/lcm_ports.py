@@ -17,6 +17,8 @@ import tempfile
 
 GROUP = "239.255.76.67"
 FIRST_PORT = 7667
+# The channel prefix of a flight not given one: hil::kDefaultPrefix (a ctest holds them equal).
+DEFAULT_PREFIX = "AIRTUBE_"
 LAST_PORT = 8666
 LOCK_DIR = os.environ.get("AIRTUBE_LCM_LOCK_DIR",
                           os.path.join(tempfile.gettempdir(), "airtube-lcm-ports"))
