@@ -87,6 +87,6 @@ target_link_libraries(airtube_sim_node INTERFACE airtube_sim airtube_lcm_bus)
 # The serial bridge: a board's link (socket, emulator bulk link or tty), the route hand-over,
 # frames <-> LCM.
 add_library(airtube_serial_bridge STATIC src/serial_bridge.cpp src/board_link.cpp
-            src/serial_port.cpp src/frame_translate.cpp)
+            src/serial_port.cpp src/frame_translate.cpp src/route_handover.cpp)
 target_link_libraries(airtube_serial_bridge PUBLIC airtube_hil airtube_lcm_bus)
 airtube_strict_warnings(airtube_serial_bridge)

@@ -39,6 +39,7 @@ SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Ch
                            const KeyRing* keys)
     : o_(options),
       link_(options.link),
+      handover_(options.route, options.mission),
       lcm_(lcm),
       bus_(lcm, keys, link::SenderId::kFlightComputer),
       ch_(channels),
@@ -95,20 +96,15 @@ void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
   link_.write(frame, n);
 }
 
-void SerialBridge::sendRoute(const route::RouteDescription& d, const link::RouteCommitMsg& commit) {
-  sendMsg(link::limitsMessage(d));
-  for (int i = 0; i < d.num_stops; ++i) {
-    sendMsg(link::stopMessage(d, i));
-    for (int v = 0; v < d.num_via[i]; ++v) sendMsg(link::viaMessage(d, i, v));
-  }
-  sendMsg(commit);
+void SerialBridge::sendRoute() {
+  handover_.transfer([this](const auto& message) { sendMsg(message); });
 }
 
 void SerialBridge::handOverAgain() {
   handover_after_reconnect_ = true;
   ++handover_attempts_;
   handover_sent_s_ = nowS();
-  sendRoute(route_, commit_);
+  sendRoute();
 }
 
 bool SerialBridge::start() {
@@ -129,19 +125,6 @@ bool SerialBridge::start() {
     std::cerr << "airtube-hil: the mission handed to the bridge has no route or no tube radius\n";
     return false;
   }
-  const route::RouteDescription& d = o_.route;
-  link::RouteCommitMsg commit;
-  commit.num_stops = static_cast<std::uint8_t>(d.num_stops);
-  commit.profile = static_cast<std::uint8_t>(o_.mission.profile == 1 ? 1 : 0);
-  commit.tube_frame = static_cast<std::uint8_t>(o_.mission.tube_frame == 1 ? 1 : 0);
-  commit.controller = static_cast<std::uint8_t>(o_.mission.controller == 1 ? 1 : 0);
-  commit.tube_radius_m = o_.mission.tube_radius_m;
-  commit.attitude_limit_deg = o_.mission.attitude_limit_deg;
-  commit.landing_tolerance_m = o_.mission.landing_tolerance_m;
-  commit.route_crc = link::routeCrc32(d, commit);
-  route_crc_ = commit.route_crc;
-  route_ = d;
-  commit_ = commit;
   if (!o_.replay_frames.empty() && !replayRecordedFrames()) return false;
   if (!o_.capture_frames.empty()) {
     capture_ = std::fopen(o_.capture_frames.c_str(), "wb");
@@ -161,7 +144,7 @@ bool SerialBridge::start() {
       return false;
     }
     have_ack_ = false;
-    sendRoute(d, commit);
+    sendRoute();
     const double attempt_deadline =
         std::min(deadline, nowS() + o_.ack_timeout_s / o_.route_attempts);
     while (!have_ack_ && nowS() < attempt_deadline) {
@@ -324,7 +307,7 @@ void SerialBridge::sendForgedFrames() {
   // first real state frame. The firmware must act on none of them.
   link::RouteCommitMsg commit;
   commit.num_stops = 2;
-  commit.route_crc = route_crc_;
+  commit.route_crc = handover_.crc();
   link::StateMsg state;
   state.utime = last_utime_ + 5000000;  // 5 s ahead
   state.x[0] = 2000;                    // 2 km east of the vehicle
@@ -441,15 +424,14 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       if (handover_after_reconnect_) {
         // After a reconnect: either the firmware kept its route (it is flying: locked), or it
         // was reset and took the route again; either way the flight goes on.
-        if (ack.result == link::RouteAckMsg::kCrcMismatch &&
-            handover_attempts_ < o_.route_attempts) {
+        const RouteHandover::Answer answer = handover_.answer(ack);
+        if (answer == RouteHandover::Answer::kResend && handover_attempts_ < o_.route_attempts) {
           handOverAgain();  // a frame of it was lost on the fresh line
           return;
         }
         handover_after_reconnect_ = false;
-        const bool again =
-            ack.result == link::RouteAckMsg::kAccepted && ack.route_crc == route_crc_;
-        const bool kept = ack.result == link::RouteAckMsg::kLocked;
+        const bool again = answer == RouteHandover::Answer::kAccepted;
+        const bool kept = answer == RouteHandover::Answer::kLocked;
         std::fprintf(stderr, "airtube-hil: after the reconnect the firmware %s\n",
                      again  ? "took the route again (it had been reset)"
                      : kept ? "kept its route (locked: armed or airborne)"
@@ -457,15 +439,15 @@ void SerialBridge::handleFrame(const link::Frame& f) {
         return;
       }
       have_ack_ = true;
-      ack_ok_ = ack.result == link::RouteAckMsg::kAccepted && ack.route_crc == route_crc_;
-      ack_refused_ = ack.result != link::RouteAckMsg::kAccepted &&
-                     ack.result != link::RouteAckMsg::kCrcMismatch;
-      if (ack.result == link::RouteAckMsg::kCrcMismatch ||
-          (ack.result == link::RouteAckMsg::kAccepted && ack.route_crc != route_crc_)) {
+      const RouteHandover::Answer answer = handover_.answer(ack);
+      ack_ok_ = answer == RouteHandover::Answer::kAccepted;
+      ack_refused_ =
+          answer == RouteHandover::Answer::kLocked || answer == RouteHandover::Answer::kRefused;
+      if (answer == RouteHandover::Answer::kResend) {
         std::fprintf(stderr,
                      "airtube-hil: route CRC %08X at the firmware, %08X sent: sending "
                      "it again\n",
-                     ack.route_crc, route_crc_);
+                     ack.route_crc, handover_.crc());
       } else if (ack_refused_) {
         std::cerr << "airtube-hil: the firmware refused the route: result " << int(ack.result)
                   << (ack.result == link::RouteAckMsg::kLocked ? " (locked: armed or airborne)"

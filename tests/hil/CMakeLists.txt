@@ -26,6 +26,7 @@ airtube_add_test(airtube_sim_node_tests SOURCES test_sim_node.cpp LIBS airtube_s
 # The serial bridge against the board's own core on a pseudo terminal, LCM over memq://.
 airtube_add_test(airtube_serial_bridge_tests
                  SOURCES test_serial_bridge.cpp test_frame_translate.cpp test_board_link.cpp
+                         test_route_handover.cpp
                  LIBS airtube_serial_bridge)
 target_compile_definitions(airtube_serial_bridge_tests PRIVATE
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -17,6 +17,7 @@
 #include "airtube/hil/board_link.hpp"
 #include "airtube/hil/frame_translate.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/route_handover.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/mission_t.hpp"
 
@@ -76,7 +77,7 @@ class SerialBridge {
 
  private:
   void send(link::MessageId id, const std::uint8_t* payload, std::size_t size);
-  void sendRoute(const route::RouteDescription& d, const link::RouteCommitMsg& commit);
+  void sendRoute();  ///< one transfer of the route (handover_)
   template <typename Msg>
   void sendMsg(const Msg& m) {
     std::uint8_t payload[link::kMaxPayload];
@@ -93,6 +94,7 @@ class SerialBridge {
 
   SerialOptions o_;
   BoardLink link_;  ///< the bytes, and their counts for the frame budget (README "Bench rig")
+  RouteHandover handover_;  ///< the route and its commit, as handed over (again after a reconnect)
   lcm::LCM& lcm_;
   SignedBus bus_;
   Channels ch_;
@@ -137,8 +139,6 @@ class SerialBridge {
   double reconnected_s_ = 0;
   std::int64_t states_held_ = 0;
   static constexpr double kAwaitBoardS = 1.0;
-  route::RouteDescription route_;  ///< the route as handed over (again after a reconnect)
-  link::RouteCommitMsg commit_;
   link::FrameDecoder decoder_;
   link::Frame frame_;
   std::uint8_t tx_seq_ = 0;
@@ -146,7 +146,6 @@ class SerialBridge {
   std::int64_t states_sent_ = 0, commands_ = 0, bad_payloads_ = 0, last_utime_ = -1;
   double last_rx_s_ = 0;
   bool landed_ = false, ack_ok_ = false, have_ack_ = false, ack_refused_ = false;
-  std::uint32_t route_crc_ = 0;
   std::int64_t route_resends_ = 0, tick_statuses_ = 0;
   std::int8_t max_rung_ = 0;
   airtube::esc_command_t pending_command_{};
