@@ -19,8 +19,16 @@ target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route airtube_hi
 target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube_flight)
 
+# The in-process flight of a mission in a world: a library of its own (airtube-fly's main is the
+# options only).
+add_library(airtube_fly_mission STATIC flight/fly_mission.cpp)
+target_link_libraries(airtube_fly_mission PUBLIC airtube_flight airtube_mission airtube_world)
+target_compile_definitions(airtube_fly_mission PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+airtube_strict_warnings(airtube_fly_mission)
+airtube_light_optimisation(flight/fly_mission.cpp)
+
 add_executable(airtube-fly flight/main.cpp)
-target_link_libraries(airtube-fly PRIVATE airtube_flight airtube_mission airtube_world)
+target_link_libraries(airtube-fly PRIVATE airtube_fly_mission)
 target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
 airtube_light_optimisation(flight/main.cpp)
