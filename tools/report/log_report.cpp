@@ -1,0 +1,428 @@
+#include "log_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <iterator>
+#include <lcm/lcm-cpp.hpp>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "airtube/controller_status_t.hpp"
+#include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/flight_recorder.hpp"
+#include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/signed_bus.hpp"
+#include "airtube/motor_forces_t.hpp"
+#include "airtube/truth_t.hpp"
+#include "airtube/vehicle_state_t.hpp"
+#include "flight.hpp"
+#include "flight_report.hpp"
+#include "log_csv.hpp"
+#include "recorded_mission.hpp"
+
+namespace airtube::report {
+namespace {
+route::RoutePlan g_plan;
+
+template <typename Msg>
+bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
+  const int size = static_cast<int>(ev->datalen);
+  return ev->data != nullptr && msg.decode(ev->data, 0, size) == size;
+}
+
+void describeMissionSource(RecordedMission recorded, const std::vector<std::string>& overridden,
+                           const std::string& route_name) {
+  std::string text = recorded == RecordedMission::kFound
+                         ? "the mission from the record (route '" + route_name + "')"
+                         : "no mission in the record: the mission of the command line (route '" +
+                               route_name + "')";
+  if (!overridden.empty()) {
+    text += "; given here instead:";
+    for (const std::string& o : overridden) text += " " + o;
+  }
+  std::fprintf(stderr, "airtube-report: %s\n", text.c_str());
+}
+
+}  // namespace
+
+int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
+  const std::string& log_path = request.log_path;
+  std::string out_dir = request.out_dir;
+  const std::string& prefix = request.prefix;
+  const std::string& csv_dir = request.csv_dir;
+  const bool no_plots = request.no_plots;
+  const mission::MissionConfig& typed = request.typed;
+  const hil::LinkSecurityOptions& security_options = request.security;
+  fly::ReportContext ctx;
+  ctx.plant = "nonlinear";
+  if (!csv_dir.empty()) {
+    // The export needs no route; the key is optional (without it the rows are the raw record).
+    hil::LinkSecurity security;
+    if (!security_options.key_file.empty() &&
+        !hil::resolveLinkSecurity(security_options, "airtube-report", security)) {
+      return 2;
+    }
+    CsvExport result;
+    std::string error;
+    if (!exportLogCsv(log_path, csv_dir,
+                      security_options.key_file.empty() ? nullptr : hil::keysOrNull(security),
+                      hil::Channels{prefix}, result, error)) {
+      std::cerr << "airtube-report: " << error << "\n";
+      return 2;
+    }
+    std::printf("airtube-report: %lld messages of %s as CSV in %s:\n",
+                static_cast<long long>(result.events), log_path.c_str(), csv_dir.c_str());
+    for (const CsvChannel& c : result.channels) {
+      if (c.file.empty()) {
+        std::printf("  %-40s skipped: %lld messages of a type airtube does not define\n",
+                    c.channel.c_str(), static_cast<long long>(c.skipped));
+        continue;
+      }
+      std::printf("  %-40s %-30s %7lld rows %4d columns", c.channel.c_str(), c.type.c_str(),
+                  static_cast<long long>(c.rows), c.columns);
+      if (c.undecodable > 0 || c.skipped > 0) {
+        std::printf(" (%lld undecodable, %lld of another type, left out)",
+                    static_cast<long long>(c.undecodable), static_cast<long long>(c.skipped));
+      }
+      std::printf("\n");
+    }
+    return 0;
+  }
+  // With the key, the report believes only what the receivers would have acted on: a forged or
+  // replayed message in the log is counted, never plotted.
+  hil::LinkSecurity security;
+  if (!hil::resolveLinkSecurity(security_options, "airtube-report", security)) return 2;
+
+  mission::MissionConfig flown;
+  std::string mission_error;
+  const RecordedMission recorded =
+      findMission(log_path, hil::Channels{prefix}, hil::keysOrNull(security), flown, mission_error);
+  if (recorded == RecordedMission::kUnreadable) {
+    std::cerr << "airtube-report: " << log_path << ": " << mission_error << "\n";
+    return 2;
+  }
+  std::vector<std::string> overridden;
+  if (recorded == RecordedMission::kFound) {
+    overridden = mission::overrideWithGiven(app, typed, flown);
+  } else {
+    flown = typed;
+  }
+  route::LocalRoute local;
+  try {
+    if (flown.route_text.empty()) mission::readRouteText(flown);
+    local = mission::planMission(flown, g_plan);
+  } catch (const route::RouteError& e) {
+    std::cerr << "airtube-report: " << e.what() << "\n";
+    return 2;
+  }
+  describeMissionSource(recorded, overridden, local.spec.name);
+  ctx.route_name = local.spec.name;
+  ctx.profile = flown.profile;
+  ctx.tube_frame = flown.tube_frame;
+  ctx.controller = flown.controller.controller;
+  if (ctx.controller == "contouring") ctx.tube_frame = "path";  // its tube is always the path's
+  ctx.attitude_limit_deg = flown.attitude_limit_deg;
+  ctx.options.aero.airspeed_drag = flown.speed.drag == "on";
+  ctx.options.aero.drag_area_m2 = flown.speed.speed.drag_area_m2;
+  ctx.tube_radius_m = flown.tube_radius_m;
+  if (out_dir.empty()) out_dir = log_path + ".report";
+
+  lcm::LogFile log(log_path, "r");
+  if (!log.good()) {
+    std::cerr << "airtube-report: cannot read LCM log " << log_path << "\n";
+    return 2;
+  }
+  const hil::Channels ch{prefix};
+  const auto period_us = static_cast<std::int64_t>(ctx.period_s * 1e6 + 0.5);
+  std::map<std::int64_t, airtube::vehicle_state_t> states;
+  std::map<std::int64_t, airtube::controller_status_t> statuses;
+  std::map<std::int64_t, airtube::motor_forces_t> forces;
+  std::map<std::int64_t, airtube::truth_t> truths;  // the simulator's truth, when recorded
+  // Wall-clock arrival at the logger of the first copy of each state and of its answer.
+  std::map<std::int64_t, std::int64_t> state_heard_us, forces_heard_us;
+  int failsafe_commands = 0;
+  long events = 0, undecodable = 0, restarts = 0;
+  std::int64_t last_state_utime = -1, last_boot_id = 0;
+  std::int64_t candidate_boot_id = 0;  // another run id in the states, and its states in a row
+  int candidate_states = 0;
+  std::int64_t first_wall = -1, last_wall = -1;
+  std::optional<hil::LogVerifier> verifier;
+  if (const hil::KeyRing* keys = hil::keysOrNull(security)) verifier.emplace(*keys, ch);
+  std::map<std::string, std::int64_t> auth_dropped;  // heartbeat channel -> its last count
+  for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
+    ++events;
+    if (verifier && hil::allowedSender(ch, ev->channel) != link::SenderId::kNone &&
+        verifier->check(ev->channel, static_cast<const std::uint8_t*>(ev->data),
+                        static_cast<std::size_t>(ev->datalen),
+                        ev->timestamp) != link::AuthVerdict::kAccepted) {
+      continue;  // counted by the verifier
+    }
+    // The flight's wall time: from the first state to the last step message accepted (the
+    // start-up and shut-down heartbeats are not part of it).
+    const bool step_message = ev->channel == ch.state() || ev->channel == ch.controllerStatus() ||
+                              ev->channel == ch.motorForces();
+    if (step_message && first_wall < 0 && ev->channel == ch.state()) first_wall = ev->timestamp;
+    if (step_message && first_wall >= 0) last_wall = ev->timestamp;
+    if (ev->channel == ch.heartbeat("SIM") || ev->channel == ch.heartbeat("FC") ||
+        ev->channel == ch.heartbeat("HIL")) {
+      airtube::heartbeat_t hb;
+      if (decodeEvent(ev, hb)) auth_dropped[ev->channel] = hb.auth_dropped;
+      continue;
+    }
+    if (ev->channel == ch.state()) {
+      airtube::vehicle_state_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        if (last_state_utime >= 0 && m.boot_id != last_boot_id) {
+          // Another run id: taken as a restart, as the flight computer and the recorder take it,
+          // only after that many states of it in a row (one odd state, or zeros of another run
+          // beside the real states, is no restart, and belongs to no step).
+          if (m.boot_id != candidate_boot_id) {
+            candidate_boot_id = m.boot_id;
+            candidate_states = 0;
+          }
+          if (++candidate_states < hil::FlightRecorder::kRunConfirmStates) continue;
+        } else {
+          candidate_states = 0;
+        }
+        if (last_state_utime >= 0 && m.boot_id != last_boot_id) {
+          // The simulator restarted (a new run id) and the flight began again: report the last
+          // flight (the log keeps both). A time jump alone is not a restart: a forged state
+          // far ahead is refused by the flight computer and never answered.
+          ++restarts;
+          candidate_states = 0;
+          states.clear();
+          statuses.clear();
+          forces.clear();
+          truths.clear();
+          state_heard_us.clear();
+          forces_heard_us.clear();
+        }
+        last_state_utime = m.utime;
+        last_boot_id = m.boot_id;
+        states.emplace(m.utime, m);  // first copy wins (retries repeat the same state)
+        state_heard_us.emplace(m.utime, ev->timestamp);
+      }
+    } else if (ev->channel == ch.controllerStatus()) {
+      airtube::controller_status_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        statuses.emplace(m.state_utime, m);
+        if (m.failsafe) ++failsafe_commands;
+      }
+    } else if (ev->channel == ch.truth()) {
+      airtube::truth_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        truths.emplace(m.utime, m);
+      }
+    } else if (ev->channel == ch.motorForces()) {
+      airtube::motor_forces_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        forces.emplace(m.utime, m);
+        forces_heard_us.emplace(m.utime, ev->timestamp);
+      }
+    }
+  }
+  if (states.empty()) {
+    std::cerr << "airtube-report: " << log_path << " holds no " << ch.state()
+              << " messages (wrong prefix?)\n";
+    return 2;
+  }
+  fly::FlightLog flight;
+  // With the simulator's truth in the record the tube is scored on it, and the navigation
+  // error and the drag's work come from it; without (an older record) on the state the flight
+  // computer got.
+  const bool have_truth = !truths.empty();
+  const char* const kGradeNames[] = {"truth", "gnss-ins", "rtk"};
+  if (have_truth) {
+    const airtube::truth_t& t = truths.begin()->second;
+    flight.nav_grade = t.nav_grade >= 0 && t.nav_grade <= 2 ? kGradeNames[t.nav_grade] : "unknown";
+    flight.nav_latency_s = t.nav_latency_s;
+  } else {
+    flight.nav_grade = "not in the record";
+    ctx.drag_energy_known = false;
+  }
+  // The flight computer's navigation filter does not report its counts over LCM: unknown here.
+  flight.nav_rejected = -1;
+  flight.nav_resyncs = -1;
+  Eigen::Vector4d last_u = Eigen::Vector4d::Zero();
+  for (const auto& [utime, s] : states) {
+    const auto st = statuses.find(utime);
+    if (st == statuses.end()) continue;  // not answered (the flight ended before it)
+    fly::StepRecord r;
+    r.t_s = static_cast<double>(utime / period_us) * ctx.period_s;
+    for (int i = 0; i < 3; ++i) {
+      r.x(i) = s.position_m[i];
+      r.x(3 + i) = s.velocity_mps[i];
+      r.x(6 + i) = s.euler_rad[i];
+      r.x(9 + i) = s.body_rate_radps[i];
+    }
+    r.nav_x = r.x;
+    if (have_truth) {
+      const auto t = truths.find(utime);
+      if (t == truths.end()) continue;  // (counted among the log's gaps below)
+      for (int i = 0; i < 3; ++i) {
+        r.x(i) = t->second.position_m[i];
+        r.x(3 + i) = t->second.velocity_mps[i];
+        r.x(6 + i) = t->second.euler_rad[i];
+        r.x(9 + i) = t->second.body_rate_radps[i];
+      }
+      for (int i = 0; i < 12; ++i) r.nav_error(i) = t->second.nav_error[i];
+      r.drag_energy_j = t->second.drag_energy_j;
+    }
+    const airtube::controller_status_t& c = st->second;
+    const route::ReferenceSample ref = g_plan.sample(r.t_s);
+    r.ref_position_m = Eigen::Vector3d(ref.position_m.x, ref.position_m.y, ref.position_m.z);
+    r.ref_velocity_mps =
+        Eigen::Vector3d(ref.velocity_mps.x, ref.velocity_mps.y, ref.velocity_mps.z);
+    r.leg = ref.leg;
+    if (ctx.controller == "contouring") {
+      // No clock of the plan's: the reference is the progress decision's, as the flight
+      // computer reported it.
+      for (int i = 0; i < 3; ++i) {
+        r.ref_position_m(i) = c.reference_position_m[i];
+        r.ref_velocity_mps(i) = c.reference_velocity_mps[i];
+      }
+      r.leg = c.leg;
+    }
+    if (c.landed) {
+      r.u_n = last_u;
+      flight.steps.push_back(r);
+      flight.completed = true;
+      flight.disarmed = true;
+      break;
+    }
+    r.solve_us = c.solve_us;
+    r.iterations = c.iterations;
+    r.status = c.solver_status;
+    r.fallback = c.fallback;
+    r.holding = c.holding;
+    r.active_state_bounds = c.active_state_bounds;
+    r.rung = c.rung;
+    r.phase = c.phase;
+    const auto f = forces.find(utime);
+    if (f != forces.end()) {
+      for (int i = 0; i < 4; ++i) r.u_n(i) = f->second.force_n[i];
+    }
+    last_u = r.u_n;
+    flight.steps.push_back(r);
+  }
+  flight.wall_time_s = (last_wall - first_wall) * 1e-6;
+  // Steps the log misses: a state between the first and the last without its status or forces
+  // (the logger lost them), or a step number skipped altogether.
+  long log_gaps = 0, unanswered = 0;
+  {
+    // Among the answered states (a refused state, e.g. a forged one, has no answer and is only
+    // counted): a step number skipped, or an answered state whose forces are missing.
+    std::int64_t expected = -1;
+    for (const auto& [utime, s] : states) {
+      (void)s;
+      const auto st = statuses.find(utime);
+      if (st == statuses.end()) {
+        ++unanswered;
+        continue;
+      }
+      const std::int64_t k = utime / period_us;
+      if (expected >= 0 && k > expected) log_gaps += k - expected;
+      expected = k + 1;
+      if (!st->second.landed && forces.find(utime) == forces.end()) ++log_gaps;
+      if (have_truth && truths.find(utime) == truths.end()) ++log_gaps;
+      if (st->second.landed) expected = -1;  // the flight is over; later states are not steps
+    }
+  }
+  fly::FlightReport report = fly::computeReport(flight, g_plan, ctx);
+  {
+    std::vector<double> latency, jitter;
+    std::int64_t previous = -1;
+    for (const auto& [utime, heard] : state_heard_us) {
+      if (previous >= 0)
+        jitter.push_back(std::fabs((heard - previous) * 1e-3 - ctx.period_s * 1e3));
+      previous = heard;
+      const auto f = forces_heard_us.find(utime);
+      if (f == forces_heard_us.end()) {
+        if (statuses.count(utime) && !statuses[utime].landed) ++report.late_answers;
+        continue;
+      }
+      const double ms = (f->second - heard) * 1e-3;
+      latency.push_back(ms);
+      if (ms > ctx.period_s * 1e3) ++report.late_answers;
+    }
+    auto stats = [](std::vector<double> v) {
+      fly::Stats st;
+      if (v.empty()) return st;
+      std::sort(v.begin(), v.end());
+      st.median = v[v.size() / 2];
+      st.p99 = v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
+      st.max = v.back();
+      return st;
+    };
+    report.has_loop_timing = true;
+    report.latency_ms = stats(latency);
+    report.period_jitter_ms = stats(jitter);
+    report.failsafe_commands = failsafe_commands;
+    report.log_gaps = static_cast<int>(log_gaps);
+  }
+  report.has_link_security = true;
+  report.links_signed = !security.insecure;
+  if (verifier) {
+    const link::AuthCounters& a = verifier->counters();
+    report.log_unsigned = a.unsigned_messages;
+    report.log_bad_signature = a.bad_signature;
+    report.log_wrong_sender = a.wrong_sender;
+    report.log_replayed = a.replayed + a.out_of_window;
+  }
+  auto dropped = [&](const std::string& process) {
+    const auto it = auth_dropped.find(ch.heartbeat(process));
+    return it == auth_dropped.end() ? std::int64_t{-1} : it->second;
+  };
+  report.sim_auth_dropped = dropped("SIM");
+  report.fc_auth_dropped = dropped("FC");
+  report.hil_auth_dropped = dropped("HIL");
+  try {
+    fly::writeRunFolder(out_dir, report, flight, g_plan, ctx);
+  } catch (const std::exception& e) {
+    std::cerr << "airtube-report: " << e.what() << "\n";
+    return 3;
+  }
+  if (log_gaps > 0) {
+    std::fprintf(stderr, "airtube-report: the log misses %ld steps (the logger lost messages)\n",
+                 log_gaps);
+  }
+  std::printf(
+      "%s: %ld log events (%ld undecodable, %ld simulator restarts, %ld steps missing), %d steps, "
+      "%s, max "
+      "box deviation %.2f m, %d tube-violation steps, %d fallbacks, wall %.2f s (x%.0f "
+      "real time)\n",
+      out_dir.c_str(), events, undecodable, restarts, log_gaps, report.steps,
+      report.crashed ? ("CRASHED: " + report.crash_reason).c_str()
+                     : (report.completed ? "landed" : "NOT COMPLETED"),
+      report.max_box_deviation_m, report.tube_violation_steps, report.fallbacks, report.wall_time_s,
+      report.real_time_factor);
+  if (verifier) {
+    const link::AuthCounters& a = verifier->counters();
+    std::printf(
+        "%s: signed links; the log holds %u messages not acted on (%u unsigned, %u bad "
+        "signature, %u wrong sender, %u replayed); receivers dropped for the signature: sim "
+        "%lld, fc %lld, hil %lld\n",
+        out_dir.c_str(), a.dropped(), a.unsigned_messages, a.bad_signature, a.wrong_sender,
+        a.replayed + a.out_of_window, static_cast<long long>(report.sim_auth_dropped),
+        static_cast<long long>(report.fc_auth_dropped),
+        static_cast<long long>(report.hil_auth_dropped));
+  } else {
+    std::printf("%s: INSECURE: the links were unsigned (--insecure)\n", out_dir.c_str());
+  }
+  std::fflush(stdout);
+  if (!no_plots && !fly::drawPlots(out_dir, "airtube-report")) return 4;
+  return 0;
+}
+
+}  // namespace airtube::report
