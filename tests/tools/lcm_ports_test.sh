@@ -13,10 +13,12 @@ lease="$src/tools/lcm-lease"
 export AIRTUBE_LCM_LOCK_DIR="$work/locks"
 
 first=$(python3 -c "import sys; sys.path.insert(0, '$src/tools/pylib'); import lcm_ports; print(lcm_ports.url(lcm_ports.FIRST_PORT))")
-"$bin/tools/nodes/airtube-sim" --help | grep -qF -- "--lcm-url TEXT=$first" ||
+# (The help is read whole first: grep -q stopping early would break the pipe under pipefail.)
+help=$("$bin/tools/nodes/airtube-sim" --help)
+[[ $help == *"--lcm-url TEXT=$first"* ]] ||
   fail "airtube-sim's default URL is not the allocator's first ($first)"
 prefix=$(python3 -c "import sys; sys.path.insert(0, '$src/tools/pylib'); import lcm_ports; print(lcm_ports.DEFAULT_PREFIX)")
-"$bin/tools/nodes/airtube-sim" --help | grep -qF -- "--prefix TEXT=$prefix" ||
+[[ $help == *"--prefix TEXT=$prefix"* ]] ||
   fail "airtube-sim's default prefix is not the launcher's and keygen's ($prefix)"
 
 # Held ports are not leased again; a block skips past them.
