@@ -37,6 +37,18 @@ std::string readAllOf(hil::BoardLink& link, std::size_t want) {
   return got;
 }
 
+/// What the link reads next once it reads anything (up to 2 s).
+hil::BoardLink::Read nextNonEmptyRead(hil::BoardLink& link) {
+  std::uint8_t buf[16];
+  std::size_t n = 0;
+  hil::BoardLink::Read r = hil::BoardLink::Read::kNothing;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (r == hil::BoardLink::Read::kNothing && std::chrono::steady_clock::now() < deadline) {
+    r = link.read(buf, sizeof buf, n);
+  }
+  return r;
+}
+
 const std::uint8_t kFrame[] = {0xA5, 0x5A, 0x01, 0x02, 0x03};
 
 }  // namespace
@@ -91,14 +103,7 @@ TEST_CASE("QEMU's UART over TCP: bytes both ways, then the close ends the link",
   REQUIRE(send(board, "up", 2, 0) == 2);
   CHECK(readAllOf(link, 2) == "up");
   close(board);
-  std::uint8_t buf[16];
-  std::size_t n = 0;
-  hil::BoardLink::Read r = hil::BoardLink::Read::kNothing;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (r == hil::BoardLink::Read::kNothing && std::chrono::steady_clock::now() < deadline) {
-    r = link.read(buf, sizeof buf, n);
-  }
-  CHECK(r == hil::BoardLink::Read::kClosed);
+  CHECK(nextNonEmptyRead(link) == hil::BoardLink::Read::kClosed);
   close(server);
 }
 
@@ -135,14 +140,7 @@ TEST_CASE("a serial device that goes away is unplugged, retried, and given up af
   CHECK(readAllOf(link, 2) == "ok");
 
   close(master);  // the board is gone (its pseudo terminal with it)
-  std::uint8_t buf[16];
-  std::size_t n = 0;
-  hil::BoardLink::Read r = hil::BoardLink::Read::kNothing;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (r == hil::BoardLink::Read::kNothing && std::chrono::steady_clock::now() < deadline) {
-    r = link.read(buf, sizeof buf, n);
-  }
-  REQUIRE(r == hil::BoardLink::Read::kUnplugged);
+  REQUIRE(nextNonEmptyRead(link) == hil::BoardLink::Read::kUnplugged);
   CHECK(link.unplugged());
   link.write(kFrame, sizeof kFrame);  // lost, and counted
   CHECK(link.counters().frames_lost_unplugged == 1);

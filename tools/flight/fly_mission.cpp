@@ -96,11 +96,9 @@ int flyInProcess(mission::MissionConfig mission, world::WorldConfig world,
 
   route::LocalRoute local;
   route::RouteDescription description;
-  try {
-    mission::readRouteText(mission);
-    description = mission::describeMission(mission, local);
-  } catch (const route::RouteError& e) {
-    std::cerr << "airtube-fly: " << e.what() << "\n";
+  std::string route_error;
+  if (!mission::loadMission(mission, local, description, route_error)) {
+    std::cerr << "airtube-fly: " << route_error << "\n";
     return 2;
   }
   const auto params = model::VehicleParams<double>::withInertia(
@@ -112,14 +110,8 @@ int flyInProcess(mission::MissionConfig mission, world::WorldConfig world,
   plant_params.jxx_kgm2 *= world.inertia_scale;
   plant_params.jyy_kgm2 *= world.inertia_scale;
   plant_params.jzz_kgm2 *= world.inertia_scale;
-  control::MpcConfig config;
-  config.weights = profile == "seed" ? control::seedWeights() : control::defaultWeights();
-  config.tube_radius_m = mission.tube_radius_m;
+  control::MpcConfig config = mission::controllerConfig(mission);
   config.disturbance_gain = disturbance_gain;
-  config.attitude_limit_deg = mission.attitude_limit_deg;
-  config.tube_frame = route::tubeFrameFromName(tube_frame);
-  route::applyControllerOptions(mission.controller, speed.drag_area_m2, speed.air_density_kgpm3,
-                                config);
   if (config.controller == control::ControllerKind::kContouring) tube_frame = "path";
   if (!std::isnan(tube_weight)) config.weights.tube_weight_per_m = tube_weight;
   const app::RouteLoad load =

@@ -70,32 +70,19 @@ int main(int argc, char** argv) {
   route::RouteDescription description;
   route::LocalRoute local;
   airtube::mission_t record;
-  std::string record_error;
-  try {
-    mission::readRouteText(mission);
-    description = mission::describeMission(mission, local);
-  } catch (const route::RouteError& e) {
-    std::cerr << "airtube-fc: " << e.what() << "\n";
+  std::string error;
+  if (!mission::loadMission(mission, local, description, error) ||
+      !mission::toRecord(mission, record, error)) {
+    std::cerr << "airtube-fc: " << error << "\n";
     return 2;
   }
-  if (!mission::toRecord(mission, record, record_error)) {
-    std::cerr << "airtube-fc: " << record_error << "\n";
-    return 2;
-  }
-  const route::SpeedPlanOptions speed = mission::speedPlan(mission);
   app::CoreConfig core_config;
   core_config.stale_limit_s = stale_limit_s;
   core_config.nav.latency_s = nav_latency_ms >= 0
                                   ? nav_latency_ms * 1e-3
                                   : sim::navErrorLevels(sim::navGradeFromName(nav_grade)).latency_s;
   g_core.configure(core_config);
-  control::MpcConfig config;
-  config.weights = mission.profile == "seed" ? control::seedWeights() : control::defaultWeights();
-  config.tube_radius_m = mission.tube_radius_m;
-  config.attitude_limit_deg = mission.attitude_limit_deg;
-  config.tube_frame = route::tubeFrameFromName(mission.tube_frame);
-  route::applyControllerOptions(mission.controller, speed.drag_area_m2, speed.air_density_kgpm3,
-                                config);
+  const control::MpcConfig config = mission::controllerConfig(mission);
   const app::RouteLoad load = g_core.loadRoute(description, config, mission.landing_tolerance_m);
   if (load != app::RouteLoad::kOk) {
     std::cerr << "airtube-fc: route " << mission.route_file << ": " << app::toString(load) << " ("

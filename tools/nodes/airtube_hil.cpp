@@ -98,11 +98,8 @@ int main(int argc, char** argv) {
   if (!serial.link.endpoint.empty()) {
     route::LocalRoute local;
     std::string error;
-    try {
-      mission::readRouteText(mission);
-      serial.route = mission::describeMission(mission, local);
-    } catch (const route::RouteError& e) {
-      std::cerr << "airtube-hil: " << e.what() << "\n";
+    if (!mission::loadMission(mission, local, serial.route, error)) {
+      std::cerr << "airtube-hil: " << error << "\n";
       return 2;
     }
     if (!mission::toRecord(mission, serial.mission, error)) {

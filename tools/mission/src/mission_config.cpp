@@ -109,6 +109,29 @@ route::RouteDescription describeMission(MissionConfig& m, route::LocalRoute& loc
   return route::makeRouteDescription(local, m.route_file, speedPlan(m));
 }
 
+bool loadMission(MissionConfig& m, route::LocalRoute& local, route::RouteDescription& out,
+                 std::string& error) {
+  try {
+    readRouteText(m);
+    out = describeMission(m, local);
+  } catch (const route::RouteError& e) {
+    error = e.what();
+    return false;
+  }
+  return true;
+}
+
+control::MpcConfig controllerConfig(const MissionConfig& m) {
+  const route::SpeedPlanOptions speed = speedPlan(m);
+  control::MpcConfig config;
+  config.weights = m.profile == "seed" ? control::seedWeights() : control::defaultWeights();
+  config.tube_radius_m = m.tube_radius_m;
+  config.attitude_limit_deg = m.attitude_limit_deg;
+  config.tube_frame = route::tubeFrameFromName(m.tube_frame);
+  route::applyControllerOptions(m.controller, speed.drag_area_m2, speed.air_density_kgpm3, config);
+  return config;
+}
+
 bool toRecord(const MissionConfig& m, airtube::mission_t& out, std::string& error) {
   if (m.route_text.empty() || m.route_text.size() > static_cast<std::size_t>(kRouteTextCapacity)) {
     error = m.route_file + ": the route file has " + std::to_string(m.route_text.size()) +

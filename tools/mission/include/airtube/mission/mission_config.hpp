@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/mission_t.hpp"
 #include "airtube/route/controller_cli.hpp"
 #include "airtube/route/flight_plan.hpp"
@@ -57,6 +58,16 @@ void readRouteText(MissionConfig& m);
 route::LocalRoute planMission(MissionConfig& m, route::RoutePlan& plan);
 /// The same, as the firmware's description of the route (what a flight computer loads).
 route::RouteDescription describeMission(MissionConfig& m, route::LocalRoute& local);
+
+/// Reads the route file into `m.route_text` and describes it (describeMission). False, with the
+/// reason (the file and the problem) in `error`, when it cannot.
+[[nodiscard]] bool loadMission(MissionConfig& m, route::LocalRoute& local,
+                               route::RouteDescription& out, std::string& error);
+
+/// The flight computer's controller for `m` (once its tube radius is resolved: describeMission,
+/// planMission, loadMission): the profile's weights, the tube and its frame, the attitude limit,
+/// the controller and its progress settings with the speed plan's drag.
+[[nodiscard]] control::MpcConfig controllerConfig(const MissionConfig& m);
 
 /// The record's copy (utime and boot id left 0, signature unset). False, with the reason in
 /// `error`, when the route text does not fit the message.
