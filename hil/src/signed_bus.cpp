@@ -36,7 +36,8 @@ bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& send
 }
 
 link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
-  if (channel == ch.state() || channel == ch.truth() || channel == ch.heartbeat("SIM")) {
+  if (channel == ch.state() || channel == ch.truth() || channel == ch.heartbeat("SIM") ||
+      channel == ch.world("SIM")) {
     return link::SenderId::kSimulator;
   }
   if (channel == ch.escCommand() || channel == ch.controllerStatus() ||
@@ -44,7 +45,7 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
     return link::SenderId::kFlightComputer;
   }
   if (channel == ch.motorForces() || channel == ch.escTelemetry() ||
-      channel == ch.heartbeat("HIL")) {
+      channel == ch.heartbeat("HIL") || channel == ch.world("HIL")) {
     return link::SenderId::kBridge;
   }
   if (channel == ch.recorderAck() || channel == ch.heartbeat("REC")) {

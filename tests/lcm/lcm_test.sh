@@ -437,9 +437,17 @@ PY
     # option given there overrides the record's (and the report says so).
     opts=(--tube-radius 7 --attitude-limit-deg 25 --tilt-margin-deg 4 --forecast-wind-east 2
           --drag-area 1.8)
-    fly --out "$work/run" "${opts[@]}"
+    # ... and the world: each process's part of it, as the report says.
+    fly --out "$work/run" "${opts[@]}" --wind-east 2 --plant-mass-scale 1.05 \
+      --motor-scale 0.98,1,1.02,1 --drop-rate 0.01 --seed 4
     clean_flight "$work/run"
     [[ $(report "$work/run" "['tube_radius_m']") == 7.0 ]] || fail "the record's tube radius was not used"
+    [[ $(report "$work/run" "['world']['vehicle_as_built']['mass_scale']") == 1.05 &&
+       $(report "$work/run" "['world']['vehicle_as_built']['motor_scale']") == "[0.98, 1.0, 1.02, 1.0]" &&
+       $(report "$work/run" "['world']['wind']['east_mps']") == 2.0 &&
+       $(report "$work/run" "['world']['faults']['drop_rate']") == 0.01 &&
+       $(report "$work/run" "['world']['faults']['seed']") == 4 ]] ||
+      fail "the report does not state the world flown: $(report "$work/run" "['world']")"
     "$bin/tools/airtube-report" "$work/run/flight.lcmlog" --key-file "$key" --prefix "$prefix" \
       --route "$route" "${opts[@]}" --out "$work/told" --no-plots 2>"$work/told.err" ||
       fail "the report told the mission: $(cat "$work/told.err")"

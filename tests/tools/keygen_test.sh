@@ -37,7 +37,7 @@ out=$("$keygen" --slot "$work/target" "$work/slot" 2>&1) && fail "a mode-644 fil
 echo "keygen: every file rule holds"
 
 # --provision: one keyring a node, mode 600; the bridge's holds no key of the simulator's
-# states, the flight computer's does (to check them), the recorder's holds every channel's (12).
+# states, the flight computer's does (to check them), the recorder's holds every channel's (14).
 "$keygen" --provision "$work/a.key" "$work/keys" --prefix T_
 for node in sim fc hil pil-bridge recorder; do
   [[ $(stat -c %a "$work/keys/$node.keys") == 600 ]] || fail "$node.keys mode"
@@ -45,7 +45,7 @@ for node in sim fc hil pil-bridge recorder; do
 done
 ! grep -q "^key 1 T_STATE " "$work/keys/hil.keys" || fail "the bridge can sign states"
 grep -q "^key 1 T_STATE " "$work/keys/fc.keys" || fail "the flight computer cannot check states"
-[[ $(grep -c "^key " "$work/keys/recorder.keys") -eq 12 ]] || fail "the recorder's ring is not complete"
+[[ $(grep -c "^key " "$work/keys/recorder.keys") -eq 14 ]] || fail "the recorder's ring is not complete"
 grep -q "^serial " "$work/keys/hil.keys" && ! grep -q "^serial " "$work/keys/fc.keys" ||
   fail "the serial link's key is the bridge's only"
 echo "keygen: the provisioned rings hold what their nodes need and no more"

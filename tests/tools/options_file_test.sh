@@ -36,6 +36,14 @@ fly="$bin/tools/airtube-fly"
   fail "the LCM flight from the file: $(tail -5 "$work/lcm.log")"
 "$src/tools/compare-runs" "$work/file" "$work/lcm" --tol 0 ||
   fail "the LCM flight from the same file differs from the in-process one"
+# Both reports state the one world: the in-process from its options, the LCM one from the
+# record (each process's part).
+python3 - "$work/file/report.json" "$work/lcm/report.json" <<'PY' || fail "the reports' worlds differ"
+import json, sys
+a, b = (json.load(open(p))["world"] for p in sys.argv[1:3])
+assert a == b, (a, b)
+assert a["vehicle_as_built"]["mass_scale"] == 1.1 and a["nav_jump"]["m"] == 40, a
+PY
 "$fly" --options-file "$work/flight.toml" --tube-radius 9 --out "$work/override" --no-plots \
   --quiet >/dev/null
 python3 -c "import json,sys; r=json.load(open('$work/override/report.json')); sys.exit(r['tube_radius_m'] != 9)" ||

@@ -34,6 +34,7 @@ std::ofstream openOrThrow(const std::filesystem::path& path) {
 FlightReport computeReport(const FlightLog& log, const route::RoutePlan& plan,
                            const ReportContext& ctx) {
   FlightReport r;
+  r.world = ctx.world;
   r.route = ctx.route_name;
   r.plant = ctx.plant;
   r.profile = ctx.profile;
@@ -331,6 +332,35 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
                     {"max_tilt_deg", leg.max_tilt_deg}});
   }
   j["legs"] = legs;
+  const WorldSummary& w = r.world;
+  nlohmann::ordered_json world;
+  if (w.plant_part_known) {
+    world["plant"] = w.plant;
+    world["inertia"] = w.inertia;
+    world["drag"] = {{"on", w.drag}, {"area_m2", w.drag_area_m2}};
+    world["wind"] = {{"east_mps", w.wind_east_mps},
+                     {"north_mps", w.wind_north_mps},
+                     {"gust_std_mps", w.gust_std_mps},
+                     {"gust_tau_s", w.gust_tau_s},
+                     {"seed", w.wind_seed}};
+    world["navigation"] = {{"grade", w.nav_grade}, {"seed", w.nav_seed}};
+    world["vehicle_as_built"] = {{"mass_scale", w.mass_scale},
+                                 {"inertia_scale", w.inertia_scale},
+                                 {"motor_scale", w.motor_scale},
+                                 {"motor_lag_s", w.motor_lag_s}};
+    world["nav_jump"] = {{"from_s", w.nav_jump_from_s}, {"s", w.nav_jump_s}, {"m", w.nav_jump_m}};
+    world["state_gap"] = {{"from_s", w.stale_from_s}, {"s", w.stale_gap_s}};
+  } else {
+    world["plant"] = "not in the record";
+  }
+  if (w.link_part_known) {
+    world["faults"] = {{"stop_motor", w.stop_motor},     {"stop_at_s", w.stop_at_s},
+                       {"drop_rate", w.drop_rate},       {"latency_ms", w.latency_ms},
+                       {"corrupt_rate", w.corrupt_rate}, {"seed", w.fault_seed}};
+  } else {
+    world["faults"] = "not in the record";
+  }
+  j["world"] = world;
   j["navigation"] = {{"grade", r.nav_grade},
                      {"latency_s", r.nav_latency_s},
                      {"position_error_m",

@@ -4,6 +4,8 @@
 /// the same code serves the in-process flight and, later, flights read back from LCM logs), and
 /// the files of a run folder (report.json, trajectory.csv, reference.csv).
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,26 @@
 namespace airtube::fly {
 
 /// What the report needs to know besides the steps.
+/// The world a flight was flown in, as report.json states it (tools/world's items; over LCM as
+/// the flight record holds them: each process's part, or unknown).
+struct WorldSummary {
+  bool plant_part_known = true, link_part_known = true;
+  std::string plant = "nonlinear", inertia = "table1";
+  bool drag = true;
+  double drag_area_m2 = 1.5;
+  double wind_east_mps = 0, wind_north_mps = 0, gust_std_mps = 0, gust_tau_s = 0;
+  std::uint64_t wind_seed = 0;
+  std::string nav_grade = "truth";
+  std::uint64_t nav_seed = 0;
+  double mass_scale = 1, inertia_scale = 1;
+  std::array<double, 4> motor_scale{1, 1, 1, 1}, motor_lag_s{0, 0, 0, 0};
+  double nav_jump_from_s = -1, nav_jump_s = 0, nav_jump_m = 0;
+  double stale_from_s = -1, stale_gap_s = 0;
+  int stop_motor = 0;
+  double stop_at_s = 0, drop_rate = 0, latency_ms = 0, corrupt_rate = 0;
+  std::uint64_t fault_seed = 0;
+};
+
 struct ReportContext {
   std::string route_name;
   std::string plant;                 ///< "linear" | "nonlinear"
@@ -33,6 +55,7 @@ struct ReportContext {
   int iteration_cap = control::MpcConfig{}.max_iterations;  ///< the controller's cap (passes)
   bool drag_energy_known = true;  ///< false: from an LCM log (no airspeed recorded)
   FlightOptions options;
+  WorldSummary world;
 };
 
 struct Stats {
@@ -50,6 +73,7 @@ struct LegReport {
 };
 
 struct FlightReport {
+  WorldSummary world;
   std::string route, plant, profile;
   std::string tube_frame = "world";
   std::string controller = "tracking";

@@ -81,6 +81,33 @@ int flyInProcess(mission::MissionConfig mission, world::WorldConfig world,
   ctx.options.stop_at_s = world.stop_at_s;
   ctx.options.drop_rate = world.drop_rate;
   ctx.options.fault_seed = world.fault_seed;
+  WorldSummary& w = ctx.world;
+  w.plant = world.plant;
+  w.inertia = world.inertia;
+  w.wind_east_mps = world.wind.mean_east_mps;
+  w.wind_north_mps = world.wind.mean_north_mps;
+  w.gust_std_mps = world.wind.gust_std_mps;
+  w.gust_tau_s = world.wind.gust_tau_s;
+  w.wind_seed = world.wind.seed;
+  w.nav_grade = world.nav_grade;
+  w.nav_seed = world.nav_seed;
+  w.mass_scale = world.mass_scale;
+  w.inertia_scale = world.inertia_scale;
+  for (int i = 0; i < 4; ++i) {
+    w.motor_scale[static_cast<std::size_t>(i)] = world.motors.thrust_scale(i);
+    w.motor_lag_s[static_cast<std::size_t>(i)] = world.motors.lag_s(i);
+  }
+  w.nav_jump_from_s = world.nav_jump_from_s;
+  w.nav_jump_s = world.nav_jump_s;
+  w.nav_jump_m = world.nav_jump_m;
+  w.stale_from_s = world.stale_from_s;
+  w.stale_gap_s = world.stale_gap_s;
+  w.stop_motor = world.stopped_motor;
+  w.stop_at_s = world.stop_at_s;
+  w.drop_rate = world.drop_rate;
+  w.latency_ms = world.latency_ms;
+  w.corrupt_rate = world.corrupt_rate;
+  w.fault_seed = world.fault_seed;
   {
     app::CoreConfig core_config;
     core_config.nav.latency_s = nav_latency_ms >= 0
@@ -93,6 +120,8 @@ int flyInProcess(mission::MissionConfig mission, world::WorldConfig world,
   ctx.options.aero.airspeed_drag = speed.drag;
   ctx.options.aero.drag_area_m2 = speed.drag_area_m2;
   ctx.options.aero.air_density_kgpm3 = speed.air_density_kgpm3;
+  ctx.world.drag = speed.drag;
+  ctx.world.drag_area_m2 = speed.drag_area_m2;
 
   route::LocalRoute local;
   route::RouteDescription description;

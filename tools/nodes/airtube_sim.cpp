@@ -152,6 +152,8 @@ int main(int argc, char** argv) {
   o.nav_grade = world.navGrade();
   o.nav_seed = world.nav_seed;
   o.motors = world.motors;
+  o.mass_scale = world.mass_scale;
+  o.inertia_scale = world.inertia_scale;
   o.nav_jump_from_s = world.nav_jump_from_s;
   o.nav_jump_s = world.nav_jump_s;
   o.nav_jump_m = world.nav_jump_m;

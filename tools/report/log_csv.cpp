@@ -17,6 +17,7 @@
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
+#include "airtube/world_t.hpp"
 
 namespace airtube::report {
 namespace {
@@ -224,6 +225,35 @@ void columns(Row& r, const airtube::mission_t& m) {
   r.signature(m.auth);
 }
 
+void columns(Row& r, const airtube::world_t& m) {
+  r.integer("utime", "us", m.utime);
+  r.integer("part", "enum: 1 the simulator's 2 the bridge's", m.part);
+  r.integer("inertia", "enum: 0 table1 1 point-masses", m.inertia);
+  r.flag("drag", m.drag != 0);
+  r.real("drag_area_m2", "m^2", m.drag_area_m2);
+  r.real("wind_east_mps", "m/s", m.wind_east_mps);
+  r.real("wind_north_mps", "m/s", m.wind_north_mps);
+  r.real("gust_std_mps", "m/s", m.gust_std_mps);
+  r.real("gust_tau_s", "s", m.gust_tau_s);
+  r.integer("wind_seed", "seed", m.wind_seed);
+  r.integer("nav_grade", "enum: 0 truth 1 gnss-ins 2 rtk", m.nav_grade);
+  r.integer("nav_seed", "seed", m.nav_seed);
+  r.real("mass_scale", "ratio", m.mass_scale);
+  r.real("inertia_scale", "ratio", m.inertia_scale);
+  r.reals("motor_scale", "ratio", m.motor_scale);
+  r.reals("motor_lag_s", "s", m.motor_lag_s);
+  r.real("nav_jump_from_s", "s", m.nav_jump_from_s);
+  r.real("nav_jump_s", "s", m.nav_jump_s);
+  r.real("nav_jump_m", "m", m.nav_jump_m);
+  r.integer("stop_motor", "motor 1..4 (0: none)", m.stop_motor);
+  r.real("stop_at_s", "s", m.stop_at_s);
+  r.real("drop_rate", "share", m.drop_rate);
+  r.real("latency_ms", "ms", m.latency_ms);
+  r.real("corrupt_rate", "share", m.corrupt_rate);
+  r.integer("fault_seed", "seed", m.fault_seed);
+  r.signature(m.auth);
+}
+
 // --- recognising a message by its fingerprint ---------------------------------------------------
 
 /// Decodes `data` as Msg and fills the row; false for a truncated or malformed body.
@@ -260,6 +290,7 @@ const std::vector<KnownType>& knownTypes() {
       known<airtube::motor_forces_t>("airtube.motor_forces_t"),
       known<airtube::heartbeat_t>("airtube.heartbeat_t"),
       known<airtube::mission_t>("airtube.mission_t"),
+      known<airtube::world_t>("airtube.world_t"),
   };
   return types;
 }

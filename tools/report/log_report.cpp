@@ -18,6 +18,7 @@
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
+#include "airtube/world_t.hpp"
 #include "flight.hpp"
 #include "flight_report.hpp"
 #include "log_csv.hpp"
@@ -31,6 +32,41 @@ template <typename Msg>
 bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
   const int size = static_cast<int>(ev->datalen);
   return ev->data != nullptr && msg.decode(ev->data, 0, size) == size;
+}
+
+/// A process's part of the world from the record (the first of each part counts).
+void takeWorld(const airtube::world_t& m, fly::WorldSummary& w, unsigned& parts) {
+  if (m.part < 1 || m.part > 2 || (parts & (1u << (m.part - 1))) != 0) return;
+  parts |= 1u << (m.part - 1);
+  if (m.part == 1) {
+    const char* const kGrades[] = {"truth", "gnss-ins", "rtk"};
+    w.inertia = m.inertia == 0 ? "table1" : "point-masses";
+    w.drag = m.drag != 0;
+    w.drag_area_m2 = m.drag_area_m2;
+    w.wind_east_mps = m.wind_east_mps;
+    w.wind_north_mps = m.wind_north_mps;
+    w.gust_std_mps = m.gust_std_mps;
+    w.gust_tau_s = m.gust_tau_s;
+    w.wind_seed = static_cast<std::uint64_t>(m.wind_seed);
+    w.nav_grade = m.nav_grade >= 0 && m.nav_grade <= 2 ? kGrades[m.nav_grade] : "unknown";
+    w.nav_seed = static_cast<std::uint64_t>(m.nav_seed);
+    w.mass_scale = m.mass_scale;
+    w.inertia_scale = m.inertia_scale;
+    for (std::size_t i = 0; i < 4; ++i) {
+      w.motor_scale[i] = m.motor_scale[i];
+      w.motor_lag_s[i] = m.motor_lag_s[i];
+    }
+    w.nav_jump_from_s = m.nav_jump_from_s;
+    w.nav_jump_s = m.nav_jump_s;
+    w.nav_jump_m = m.nav_jump_m;
+    return;
+  }
+  w.stop_motor = m.stop_motor;
+  w.stop_at_s = m.stop_at_s;
+  w.drop_rate = m.drop_rate;
+  w.latency_ms = m.latency_ms;
+  w.corrupt_rate = m.corrupt_rate;
+  w.fault_seed = static_cast<std::uint64_t>(m.fault_seed);
 }
 
 void describeMissionSource(RecordedMission recorded, const std::vector<std::string>& overridden,
@@ -152,6 +188,7 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
   std::optional<hil::LogVerifier> verifier;
   if (const hil::KeyRing* keys = hil::keysOrNull(security)) verifier.emplace(*keys, ch);
   std::map<std::string, std::int64_t> auth_dropped;  // heartbeat channel -> its last count
+  unsigned world_parts = 0;                          // bit p-1: world part p seen
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;
     if (verifier && hil::allowedSender(ch, ev->channel) != link::SenderId::kNone &&
@@ -166,6 +203,11 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
                               ev->channel == ch.motorForces();
     if (step_message && first_wall < 0 && ev->channel == ch.state()) first_wall = ev->timestamp;
     if (step_message && first_wall >= 0) last_wall = ev->timestamp;
+    if (ev->channel == ch.world("SIM") || ev->channel == ch.world("HIL")) {
+      airtube::world_t w;
+      if (decodeEvent(ev, w)) takeWorld(w, ctx.world, world_parts);
+      continue;
+    }
     if (ev->channel == ch.heartbeat("SIM") || ev->channel == ch.heartbeat("FC") ||
         ev->channel == ch.heartbeat("HIL")) {
       airtube::heartbeat_t hb;
@@ -232,6 +274,8 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
       }
     }
   }
+  ctx.world.plant_part_known = (world_parts & 1u) != 0;
+  ctx.world.link_part_known = (world_parts & 2u) != 0;
   if (states.empty()) {
     std::cerr << "airtube-report: " << log_path << " holds no " << ch.state()
               << " messages (wrong prefix?)\n";

@@ -26,6 +26,7 @@
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "airtube/world_t.hpp"
 
 namespace airtube::hil {
 
@@ -66,6 +67,7 @@ class EscBridgeNode {
     forces_channel_ = ch.motorForces();
     telemetry_channel_ = ch.escTelemetry();
     heartbeat_channel_ = ch.heartbeat("HIL");
+    world_channel_ = ch.world("HIL");
     boot_id_ = wallUtime();
   }
 
@@ -376,6 +378,17 @@ class EscBridgeNode {
   void heartbeat(ProcessState state) {
     publishHeartbeat(bus_, heartbeat_channel_, Process::kBridge, state, last_forces_.utime,
                      heartbeat_seq_, boot_id_);
+    // The bridge's part of the world, for the record (world_t.lcm).
+    airtube::world_t w{};
+    w.utime = last_forces_.utime;
+    w.part = 2;
+    w.stop_motor = static_cast<std::int8_t>(o_.stop_motor);
+    w.stop_at_s = o_.stop_at_s;
+    w.drop_rate = o_.drop_rate;
+    w.latency_ms = o_.latency_ms;
+    w.corrupt_rate = o_.corrupt_rate;
+    w.fault_seed = static_cast<std::int64_t>(o_.seed);
+    bus_.publish(world_channel_, w);
   }
 
   lcm::LCM& lcm_;
@@ -383,7 +396,7 @@ class EscBridgeNode {
   BridgeOptions o_;
   std::mt19937_64 rng_;
   EscBridgeModel escs_;
-  std::string forces_channel_, telemetry_channel_, heartbeat_channel_;
+  std::string forces_channel_, telemetry_channel_, heartbeat_channel_, world_channel_;
   airtube::motor_forces_t last_forces_{};
   std::int64_t last_seq_ = -1, out_seq_ = 0, telemetry_seq_ = 0, heartbeat_seq_ = 0;
   std::int64_t commands_ = 0, dropped_ = 0, stale_ = 0, injected_drops_ = 0, boot_id_ = 0;

@@ -27,6 +27,9 @@ struct Channels {
   std::string controllerStatus() const { return prefix + "CONTROLLER_STATUS"; }  // fc -> log
   std::string recorderAck() const { return prefix + "RECORDER_ACK"; }            // recorder -> sim
   std::string mission() const { return prefix + "MISSION"; }                     // fc -> log
+  std::string world(const std::string& process) const {
+    return prefix + "WORLD_" + process;  // SIM, HIL: each one's part of the world -> log
+  }
   std::string heartbeat(const std::string& process) const {
     return prefix + "HEARTBEAT_" + process;  // SIM, FC, HIL, REC
   }

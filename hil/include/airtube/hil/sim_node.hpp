@@ -31,6 +31,7 @@
 #include "airtube/sim/wind.hpp"
 #include "airtube/truth_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
+#include "airtube/world_t.hpp"
 
 namespace airtube::hil {
 
@@ -68,6 +69,9 @@ struct SimOptions {
   double hang_at_s = -1;
   /// The motors as built (motor_spread.hpp): what the plant gets of the forces it is sent.
   sim::MotorSpreadConfig motors;
+  /// The vehicle as built against the controller's (the plant's parameters are already scaled;
+  /// these go into the record's world).
+  double mass_scale = 1, inertia_scale = 1;
   /// Fault injection: from this simulated time on, for nav_jump_s, the published solution is
   /// nav_jump_m east of where the unit put it (a multipath jump). Negative: never.
   double nav_jump_from_s = -1, nav_jump_s = 0, nav_jump_m = 0;
@@ -97,6 +101,7 @@ class SimulatorNode {
     state_channel_ = ch.state();
     truth_channel_ = ch.truth();
     heartbeat_channel_ = ch.heartbeat("SIM");
+    world_channel_ = ch.world("SIM");
     lcm_.subscribe(ch.motorForces(), &SimulatorNode::onForces, this);
     lcm_.subscribe(ch.heartbeat("FC"), &SimulatorNode::onFcHeartbeat, this);
     lcm_.subscribe(ch.heartbeat("HIL"), &SimulatorNode::onHilHeartbeat, this);
@@ -516,6 +521,34 @@ class SimulatorNode {
   void heartbeat(ProcessState state, std::int64_t utime) {
     publishHeartbeat(bus_, heartbeat_channel_, Process::kSim, state, utime, heartbeat_seq_,
                      boot_id_);
+    publishWorld(utime);
+  }
+
+  /// The simulator's part of the world, for the record (world_t.lcm).
+  void publishWorld(std::int64_t utime) {
+    airtube::world_t w{};
+    w.utime = utime;
+    w.part = 1;
+    w.inertia = static_cast<std::int8_t>(o_.inertia == "table1" ? 0 : 1);
+    w.drag = static_cast<std::int8_t>(o_.aero.airspeed_drag ? 1 : 0);
+    w.drag_area_m2 = o_.aero.drag_area_m2;
+    w.wind_east_mps = o_.wind.mean_east_mps;
+    w.wind_north_mps = o_.wind.mean_north_mps;
+    w.gust_std_mps = o_.wind.gust_std_mps;
+    w.gust_tau_s = o_.wind.gust_tau_s;
+    w.wind_seed = static_cast<std::int64_t>(o_.wind.seed);
+    w.nav_grade = static_cast<std::int8_t>(o_.nav_grade);
+    w.nav_seed = static_cast<std::int64_t>(o_.nav_seed);
+    w.mass_scale = o_.mass_scale;
+    w.inertia_scale = o_.inertia_scale;
+    for (int i = 0; i < 4; ++i) {
+      w.motor_scale[i] = o_.motors.thrust_scale(i);
+      w.motor_lag_s[i] = o_.motors.lag_s(i);
+    }
+    w.nav_jump_from_s = o_.nav_jump_from_s;
+    w.nav_jump_s = o_.nav_jump_s;
+    w.nav_jump_m = o_.nav_jump_m;
+    bus_.publish(world_channel_, w);
   }
 
   lcm::LCM& lcm_;
@@ -528,7 +561,7 @@ class SimulatorNode {
   sim::NavigationUnit nav_;
   sim::State nav_state_ = sim::State::Zero(), nav_error_ = sim::State::Zero();
   std::int64_t truth_seq_ = 0;
-  std::string state_channel_, truth_channel_, heartbeat_channel_;
+  std::string state_channel_, truth_channel_, heartbeat_channel_, world_channel_;
   std::int64_t period_us_ = 100000, wanted_utime_ = -1;
   std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
   std::int64_t recorder_retries_ = 0;
