@@ -90,3 +90,8 @@ add_library(airtube_serial_bridge STATIC src/serial_bridge.cpp src/board_link.cp
             src/serial_port.cpp src/frame_translate.cpp src/route_handover.cpp)
 target_link_libraries(airtube_serial_bridge PUBLIC airtube_hil airtube_lcm_bus)
 airtube_strict_warnings(airtube_serial_bridge)
+
+# The rogue publisher of the tests (airtube-lcm-forge): forged, replayed and flooding messages.
+add_library(airtube_lcm_forger STATIC src/lcm_forger.cpp)
+target_link_libraries(airtube_lcm_forger PUBLIC airtube_lcm_bus)
+airtube_strict_warnings(airtube_lcm_forger)

@@ -1,5 +1,9 @@
 #include "airtube/hil/fc_node.hpp"
 
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
 #include "airtube/esc_telemetry_t.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_translate.hpp"
@@ -143,6 +147,59 @@ void FlightComputerNode::heartbeat() {
 
 void FlightComputerNode::setMission(const airtube::mission_t& mission) {
   mission_ = std::make_unique<airtube::mission_t>(mission);
+}
+
+int FlightComputerNode::run(double idle_timeout_s, const std::string& url) {
+  using Clock = std::chrono::steady_clock;
+  auto monotonicUs = [] {
+    return static_cast<std::uint64_t>(
+        std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
+            .count());
+  };
+  auto last_traffic = Clock::now();
+  auto last_beat = last_traffic - std::chrono::seconds(2);
+  while (!simulatorDone()) {
+    // 10 ms waits: the core's clock runs at ten times the control rate.
+    const int handled = spinOnce(10, monotonicUs());
+    if (handled < 0) {
+      std::cerr << "airtube-fc: LCM error on " << url << "\n";
+      return 3;
+    }
+    const auto now = Clock::now();
+    if (handled > 0) last_traffic = now;
+    if (now - last_beat > std::chrono::seconds(1)) {
+      heartbeat();
+      last_beat = now;
+    }
+    if (std::chrono::duration<double>(now - last_traffic).count() > idle_timeout_s) {
+      std::cerr << "airtube-fc: no message for " << idle_timeout_s
+                << " s; is airtube-sim running on " << url << "?\n";
+      return 3;
+    }
+  }
+  return 0;
+}
+
+std::string FlightComputerNode::summary() const {
+  const app::CoreCounters& c = core_.counters();
+  const app::IntakeCounters& in = core_.intakeCounters();
+  char text[2048];
+  std::snprintf(
+      text, sizeof text,
+      "airtube-fc: %s after %u steps, %u fallbacks, %lld messages dropped, %lld state retries "
+      "answered, %lld command refreshes, %u re-arms, %u simulator restarts, %u failsafe entries, "
+      "%u recoveries; states refused: %u old, %u ahead, %u other run, %u resyncs; ladder: %u "
+      "holds, %u descents, %u open-loop descents (%u past their bound), %u failsafe landings, %u "
+      "lift-offs while landed, %u frozen streams; navigation: %u solutions refused by the jump "
+      "gate, %u re-syncs; final rung %s\nairtube-fc: %s",
+      core_.missionComplete() ? "landed" : (core_.finished() ? "disarmed" : "stopped"), c.steps,
+      c.fallbacks, static_cast<long long>(messagesDropped()),
+      static_cast<long long>(counters_.repeats), static_cast<long long>(counters_.refreshes),
+      c.rearms, c.restarts, c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run,
+      in.resyncs, c.holds, c.descents, c.open_loop_descents, c.open_loop_overruns,
+      c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries, core_.navCounters().rejected,
+      core_.navCounters().resyncs, app::toString(core_.rung()), describeAuth(bus_).c_str());
+  return text;
 }
 
 }  // namespace airtube::hil

@@ -621,4 +621,21 @@ void SerialBridge::printSummary() const {
   std::fprintf(stderr, "\n");
 }
 
+int flyBoard(EscBridgeNode& bridge, SerialBridge& link) {
+  if (!link.start()) return 3;
+  bridge.before_forces_ = [&](std::int64_t utime, std::uint8_t mask) {
+    link.sendTelemetry(utime, mask);
+  };
+  link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.processCommand(cmd); };
+  bridge.poll_ = [&]() {
+    const bool ok = link.poll();
+    bridge.link_fd_ = link.waitDescriptor();  // a serial device reopened has a new one
+    return ok;
+  };
+  bridge.link_fd_ = link.waitDescriptor();
+  const int rc = bridge.run();
+  link.printSummary();
+  return rc;
+}
+
 }  // namespace airtube::hil

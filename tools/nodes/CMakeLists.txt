@@ -27,7 +27,7 @@ airtube_light_optimisation(airtube_recorder.cpp)
 
 # Fault injectors for the tests: forged, replayed and flooding messages; garbage on every channel.
 add_executable(airtube-lcm-forge airtube_lcm_forge.cpp)
-target_link_libraries(airtube-lcm-forge PRIVATE airtube_lcm_bus airtube_cli)
+target_link_libraries(airtube-lcm-forge PRIVATE airtube_lcm_forger airtube_cli)
 airtube_strict_warnings(airtube-lcm-forge)
 airtube_light_optimisation(airtube_lcm_forge.cpp)
 

@@ -18,16 +18,9 @@
 namespace {
 
 using namespace airtube;
-using Clock = std::chrono::steady_clock;
 
 // The firmware's core, in static storage as on the flight computer.
 app::FlightCore<double> g_core;
-
-std::uint64_t monotonicUs() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
-          .count());
-}
 
 }  // namespace
 
@@ -97,52 +90,8 @@ int main(int argc, char** argv) {
   }
   hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security));
   node.setMission(record);
-  auto last_traffic = Clock::now();
-  auto last_beat = last_traffic - std::chrono::seconds(2);
-  int rc = 0;
-  while (!node.simulatorDone()) {
-    // 10 ms waits: the core's clock runs at ten times the control rate.
-    const int handled = node.spinOnce(10, monotonicUs());
-    if (handled < 0) {
-      std::cerr << "airtube-fc: LCM error on " << url << "\n";
-      rc = 3;
-      break;
-    }
-    const auto now = Clock::now();
-    if (handled > 0) last_traffic = now;
-    if (now - last_beat > std::chrono::seconds(1)) {
-      node.heartbeat();
-      last_beat = now;
-    }
-    if (std::chrono::duration<double>(now - last_traffic).count() > idle_timeout_s) {
-      std::cerr << "airtube-fc: no message for " << idle_timeout_s
-                << " s; is airtube-sim running on " << url << "?\n";
-      rc = 3;
-      break;
-    }
-  }
-  const app::CoreCounters& c = g_core.counters();
-  const app::IntakeCounters& in = g_core.intakeCounters();
-  if (!quiet) {
-    std::fprintf(stderr,
-                 "airtube-fc: %s after %u steps, %u fallbacks, %lld messages dropped, %lld "
-                 "state retries answered, %lld command refreshes, %u re-arms, %u simulator "
-                 "restarts, %u failsafe "
-                 "entries, %u recoveries; states refused: %u old, %u ahead, %u other run, %u "
-                 "resyncs; ladder: %u holds, %u descents, %u open-loop descents (%u past their "
-                 "bound), %u failsafe landings, %u lift-offs while landed, %u frozen streams; "
-                 "navigation: %u solutions refused by the jump gate, %u re-syncs; final rung %s\n",
-                 g_core.missionComplete() ? "landed" : (g_core.finished() ? "disarmed" : "stopped"),
-                 c.steps, c.fallbacks, static_cast<long long>(node.messagesDropped()),
-                 static_cast<long long>(node.counters().repeats),
-                 static_cast<long long>(node.counters().refreshes), c.rearms, c.restarts,
-                 c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run, in.resyncs,
-                 c.holds, c.descents, c.open_loop_descents, c.open_loop_overruns,
-                 c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries,
-                 g_core.navCounters().rejected, g_core.navCounters().resyncs,
-                 app::toString(g_core.rung()));
-    std::fprintf(stderr, "airtube-fc: %s\n", hil::describeAuth(node.bus()).c_str());
-  }
+  const int rc = node.run(idle_timeout_s, url);
+  if (!quiet) std::fprintf(stderr, "%s\n", node.summary().c_str());
   if (rc != 0) return rc;
   return g_core.finished() ? 0 : 4;
 }

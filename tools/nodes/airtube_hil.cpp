@@ -115,22 +115,9 @@ int main(int argc, char** argv) {
   o.lcm_commands = serial.link.endpoint.empty();
   hil::EscBridgeNode bridge(lcm, o, hil::keysOrNull(security));
   if (!serial.link.endpoint.empty()) {
-    airtube::hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix},
-                                    hil::keysOrNull(security));
-    if (!link.start()) return 3;
-    bridge.before_forces_ = [&](std::int64_t utime, std::uint8_t mask) {
-      link.sendTelemetry(utime, mask);
-    };
-    link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.processCommand(cmd); };
-    bridge.poll_ = [&]() {
-      const bool ok = link.poll();
-      bridge.link_fd_ = link.waitDescriptor();  // a serial device reopened has a new one
-      return ok;
-    };
-    bridge.link_fd_ = link.waitDescriptor();
-    const int rc = bridge.run();
-    link.printSummary();
-    return rc;
+    hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix},
+                           hil::keysOrNull(security));
+    return hil::flyBoard(bridge, link);
   }
   return bridge.run();
 }

@@ -45,6 +45,13 @@ class FlightComputerNode {
   /// Publishes the heartbeat (running, or finished once the core is disarmed after flying),
   /// and with it the mission, when one was set.
   void heartbeat();
+  /// The process's loop: spins (the core's clock at ten times the control rate), a heartbeat a
+  /// second, until the simulator is done. 0, or 3 on an LCM error or when nothing arrived for
+  /// idle_timeout_s (said on stderr, naming `url`).
+  [[nodiscard]] int run(double idle_timeout_s, const std::string& url);
+  /// The flight computer's account: the core's outcome and counters, then the links'.
+  [[nodiscard]] std::string summary() const;
+
   /// The mission this computer flies (its program's record of it): sent with every heartbeat,
   /// so that the flight record holds it.
   void setMission(const airtube::mission_t& mission);

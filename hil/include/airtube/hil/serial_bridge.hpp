@@ -15,6 +15,7 @@
 #include "airtube/firmware/link/link_messages.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "airtube/hil/board_link.hpp"
+#include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/frame_translate.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/route_handover.hpp"
@@ -157,5 +158,11 @@ class SerialBridge {
   std::int64_t max_instructions_ = 0, max_sign_instructions_ = 0, max_step_with_signing_ = 0;
   std::uint32_t max_stack_ = 0;
 };
+
+/// The ESC bridge flown by a board over the serial link: the link started (a session, the route
+/// handed over), the board's commands into the ESCs, their arming back to it as telemetry, until
+/// the bridge ends; then the link's summary. The bridge's exit code, 3 when the link does not
+/// start.
+[[nodiscard]] int flyBoard(EscBridgeNode& bridge, SerialBridge& link);
 
 }  // namespace airtube::hil
