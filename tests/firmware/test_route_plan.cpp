@@ -138,7 +138,7 @@ TEST_CASE("landed: within the tolerance of the stop and slower than 0.5 m/s", "[
   CHECK(landedAt(stop, {100, 200, 0}, {0, 0, -0.6}, 2.0, 1.0));
 }
 
-// --- the speed plan against the attitude limit (README "Speed plan") ----------------------------
+// --- the speed plan against the attitude limit (docs/flying.md "Speed plan") ----------------------------
 
 namespace {
 

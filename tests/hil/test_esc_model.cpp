@@ -78,7 +78,7 @@ TEST_CASE("bad checksums and commands are dropped, counted and never applied", "
 TEST_CASE("a corrupted word that passes the checksum lasts one frame, no longer", "[esc]") {
   // Two bits flipped at the same place of two nibbles pass the 4-bit checksum (test_dshot.cpp
   // counts them): the ESC takes that throttle until the next good frame, and then the right one.
-  // No plausibility limit is put in front of it (README "DShot errors"): a legitimate command
+  // No plausibility limit is put in front of it (docs/lcm.md "The ESC bridge"): a legitimate command
   // falls by 870 steps in one period at touchdown, which a limit would hold back with the
   // vehicle on the ground.
   hil::EscBridgeModel escs;

@@ -30,7 +30,7 @@ TEST_CASE("the drag is -1/2 rho CdA |v - w| (v - w), its power 1/2 rho CdA |v - 
   CHECK((f + 0.5 * 1.225 * 1.5 * air.norm() * air).norm() < 1e-9);
   CHECK(f.dot(air) < 0);  // against the airspeed
   CHECK(dragPowerW(aero, v, w) == Approx(-f.dot(air)).epsilon(1e-12));
-  // At the default drag area, 50 m/s in still air takes 2.3 kN (the README's figure).
+  // At the default drag area, 50 m/s in still air takes 2.3 kN (docs/flying.md's figure).
   CHECK(dragForceN(aero, v, Eigen::Vector3d::Zero()).norm() == Approx(2296.9).epsilon(1e-4));
   aero.drag_area_m2 = -1;
   CHECK_THROWS_AS(aero.validate(), std::invalid_argument);

@@ -151,3 +151,22 @@ add_test(NAME tools:launch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/launch)
 add_test(NAME tools:launch_help COMMAND ${PROJECT_SOURCE_DIR}/tools/launch --help)
+# The documentation: links, programs, the README's length, no issue numbers or outside paths
+# (tools/check-docs); the options reference equal to every program's --help
+# (tools/options-reference); and both checkers failing on planted defects.
+add_test(NAME docs:check
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/check-docs --bin-dir ${PROJECT_BINARY_DIR})
+add_test(NAME docs:options_reference
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/options-reference --check
+                 --bin-dir ${PROJECT_BINARY_DIR})
+add_test(NAME docs:checkers_catch_defects
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs)
+# The README's quick tour runs and prints what the README says (it flies the short route three
+# ways and a 12-run campaign, so after the other tests; alone: PIL and the campaign's two jobs).
+add_test(NAME docs:readme_tour
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_tour_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs:readme_tour PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS alone)
+add_test(NAME docs:run_folder_reference
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_doc_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_folder_doc)

@@ -385,7 +385,7 @@ TEST_CASE("a 40 m jump of the solution is refused for its 0.3 s, a lasting one r
   // A jump that lasts 3 s: five periods are refused, then the flight computer takes the
   // solution again (it cannot tell which is right). Believing itself 40 m out of the tube it
   // flies back toward it; its QP then fails (the working set fills) and the failsafe ladder
-  // lands it: the mission is lost, the vehicle is not (README "Navigation").
+  // lands it: the mission is lost, the vehicle is not (docs/flying.md "Navigation").
   const Flown lasting =
       flyRoute("short_test.toml", "nonlinear", 10.0, "default", {}, {}, [](fly::FlightOptions& o) {
         o.nav_jump_from_s = 60;

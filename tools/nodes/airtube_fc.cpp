@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no summary");
   std::string nav_grade = "truth";
   app.add_option("--nav-grade", nav_grade,
-                 "the navigation unit the states come from (truth, gnss-ins or rtk; README "
-                 "\"Navigation\"): the core compensates its documented latency")
+                 "the navigation unit the states come from (truth, gnss-ins or rtk; "
+                 "docs/flying.md): the core compensates its documented latency")
       ->check(airtube::cli::IsMember({"truth", "gnss-ins", "rtk"}))
       ->capture_default_str();
   double nav_latency_ms = -1;

@@ -220,7 +220,7 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
   }
   if (warm_) solver_.shiftWarmStart();
   solver::SolverSettings<Scalar> settings;
-  // A cold start at a piece's start needs about 100 passes (README "Contouring"); beyond the cap
+  // A cold start at a piece's start needs about 100 passes (docs/path-frame-and-contouring.md "Contouring"); beyond the cap
   // the last decision, shifted, is flown.
   settings.max_iterations = kMaxIterations;
   const solver::SolveStatus s = solver_.solve(qp_, warm_, settings);

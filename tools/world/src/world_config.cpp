@@ -23,7 +23,7 @@ void addWorldOptions(cli::CommandLine& app, WorldConfig& w, unsigned parts) {
     app.add_option("--wind-seed", w.wind.seed, "seed of the gusts")->capture_default_str();
     app.add_option("--nav-grade", w.nav_grade,
                    "the navigation unit the flight computer reads: truth, gnss-ins (SBAS GNSS + "
-                   "MEMS INS) or rtk (README \"Navigation\"); the truth goes to the record")
+                   "MEMS INS) or rtk (docs/flying.md); the truth goes to the record")
         ->check(cli::IsMember({"truth", "gnss-ins", "rtk"}))
         ->capture_default_str();
     app.add_option("--nav-seed", w.nav_seed, "seed of the navigation errors")

@@ -13,7 +13,7 @@
 
 namespace airtube::hil {
 
-/// Documented behaviour of the modelled ESC and motor (README "The ESC bridge").
+/// Documented behaviour of the modelled ESC and motor (docs/lcm.md "The ESC bridge").
 struct EscConfig {
   double arming_time_s = 0.3;      ///< valid value-0 frames for this long arm the ESC
   double signal_timeout_s = 0.25;  ///< no valid frame for this long: motor cut, disarmed

@@ -16,7 +16,7 @@ namespace airtube::hil {
 inline const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 inline const char* kDefaultPrefix = "AIRTUBE_";
 
-/// Channel names: PREFIX + the name. README "Messages" lists who publishes what.
+/// Channel names: PREFIX + the name. docs/lcm.md "Messages" lists who publishes what.
 struct Channels {
   std::string prefix = kDefaultPrefix;
   std::string state() const { return prefix + "STATE"; }                         // sim -> fc

@@ -94,7 +94,7 @@ class SerialBridge {
   void write(const std::uint8_t* frame, std::size_t n);
 
   SerialOptions o_;
-  BoardLink link_;  ///< the bytes, and their counts for the frame budget (README "Bench rig")
+  BoardLink link_;  ///< the bytes, and their counts for the frame budget (docs/bench-rig.md "Bench rig")
   RouteHandover handover_;  ///< the route and its commit, as handed over (again after a reconnect)
   lcm::LCM& lcm_;
   SignedBus bus_;

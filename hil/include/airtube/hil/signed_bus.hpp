@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Signing and checking of LCM messages (README "Signed links"). Every airtube message ends
+/// Signing and checking of LCM messages (docs/signed-links.md "Signed links"). Every airtube message ends
 /// with an `auth` signature_t, so the tag is the last 6 bytes of its encoding; it covers the
 /// channel name, a zero byte and every byte before it, so a message cannot be moved to another
 /// channel either. The log keeps the signed bytes: it stays decodable and checkable.
@@ -70,7 +70,7 @@ class LogVerifier {
   link::AuthCounters counters_;
 };
 
-/// Opens a receiver's session now (README "Signed links"): nothing stamped before its start is
+/// Opens a receiver's session now (docs/signed-links.md "Signed links"): nothing stamped before its start is
 /// accepted afterwards. Nothing was sent to it before it listened, so whatever is older is a
 /// capture played back (a sender whose clock is behind by d is refused for its first d).
 void openSessionNow(link::ReplayGuard& guard);

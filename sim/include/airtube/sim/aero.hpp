@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The vehicle's aerodynamic drag on its airspeed (README "Drag").
+/// The vehicle's aerodynamic drag on its airspeed (docs/flying.md "Drag").
 ///
 ///   F_drag = -1/2 rho CdA |v - w| (v - w)      (N, world frame; v ground velocity, w wind)
 ///

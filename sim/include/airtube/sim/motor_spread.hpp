@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The motors as built rather than as the controller assumes them (README "Vehicle spread"):
+/// The motors as built rather than as the controller assumes them (docs/flying.md "The vehicle as built"):
 /// each motor's thrust is its commanded force times a scale (manufacturing, wear, a damaged
 /// blade), reached through a first-order lag (rotor inertia, ESC response), and held within the
 /// motor's range. Applied between the forces commanded for a period and the plant.

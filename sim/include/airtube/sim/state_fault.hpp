@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Faults of the state source, injected by the simulator for the flight computer's tests
-/// (README "Evidence rules"). Each is one fault of the navigation solution as the flight
+/// (docs/flight-core.md "Evidence rules"). Each is one fault of the navigation solution as the flight
 /// computer receives it; the plant flies on as commanded.
 
 #include <string>

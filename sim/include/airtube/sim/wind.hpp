@@ -2,7 +2,7 @@
 /// @file
 /// Wind and gusts, seeded and deterministic.
 ///
-/// Model (README "Wind"): the wind velocity is a mean (east, north) plus a gust on each of the
+/// Model (docs/lcm.md "Wind"): the wind velocity is a mean (east, north) plus a gust on each of the
 /// three axes, a first-order Gauss-Markov process (the simplest Dryden-like filter) with standard
 /// deviation gust_std_mps and correlation time gust_tau_s, updated exactly once a period:
 ///   g(k+1) = e^{-T/tau} g(k) + gust_std sqrt(1 - e^{-2T/tau}) n(k),   n ~ N(0, 1).

@@ -7,7 +7,7 @@
 ///    there), so that one implausible state is refused on every rung, the descent included;
 ///  - the open-loop descent, which flies the descent law on this prediction: without fresh
 ///    states the vehicle is still levelled, slowed and sunk at the descent rate, as far as the
-///    model is right (README "The failsafe ladder").
+///    model is right (docs/flight-core.md "The failsafe ladder").
 /// The model is exact for the attitude and the vertical axis of the nominal vehicle; it knows
 /// no drag and no wind, so the horizontal prediction drifts with them. No heap.
 

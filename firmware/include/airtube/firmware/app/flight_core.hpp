@@ -11,7 +11,7 @@
 /// control grid (kControlPeriodUs). The transport's clock (`now_us`, monotonic) is used only to
 /// notice that states have stopped arriving (onTick).
 ///
-/// The failsafe ladder (README "The failsafe ladder" has the table):
+/// The failsafe ladder (docs/flight-core.md "The failsafe ladder" has the table):
 ///   nominal -> shifted plan (solve not optimal) -> position hold (10 in a row) -> descent
 ///   (closed loop on fresh state; without, open loop: the descent law on the core's own dead
 ///   reckoning) -> landed -> disarmed.
@@ -71,7 +71,7 @@ struct StateSample {
   bool on_ground = false;
 };
 
-/// Tunables of the core (defaults are what every transport flies; README lists them).
+/// Tunables of the core (defaults are what every transport flies; docs/flight-core.md lists them).
 struct CoreConfig {
   StateIntake::Config intake;
   double stale_limit_s = 0.3;         ///< no state for this long (transport clock): failsafe

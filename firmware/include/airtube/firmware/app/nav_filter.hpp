@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// What the flight computer does with a navigation solution before it flies it (README
+/// What the flight computer does with a navigation solution before it flies it (docs/flying.md
 /// "Navigation"):
 ///  1. **Latency.** The unit's solution is `latency_s` old when it arrives (documented by the
 ///     unit). It is moved on to the present with the controller's own model: the linear model

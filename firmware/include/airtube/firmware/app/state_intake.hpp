@@ -3,7 +3,7 @@
 /// The flight computer's time and sequence gate for vehicle states, the same on every transport.
 ///
 /// A state carries the source's time (utime, us) and the source's run id (boot id, changed at every
-/// start of the simulator or estimator). Rules (README "The flight-computer core"):
+/// start of the simulator or estimator). Rules (docs/flight-core.md "The flight-computer core"):
 ///  - same run, utime equal to the last accepted: a repeat (answered again, never re-flown);
 ///  - same run, newer than the last and at most `window_ahead_us` ahead of it: accepted;
 ///  - same run, older, or further ahead: refused and counted; the next good state is flown;

@@ -3,7 +3,7 @@
 /// The failsafe's closed-loop descent: a fixed-gain state feedback that needs no QP and so
 /// always computes. It levels the vehicle, brings its horizontal velocity to zero, sinks at
 /// `descent_rate_mps` (slower near the ground) and damps the yaw rate. It is the rung of the
-/// failsafe ladder below the position hold (README "The failsafe ladder").
+/// failsafe ladder below the position hold (docs/flight-core.md "The failsafe ladder").
 ///
 /// Law (small angles about hover, the linear model's structure):
 ///  - vertical: a_z = k_vz (v_z,ref - v_z), thrust C = m (g + a_z) / (cos roll cos pitch);

@@ -25,7 +25,7 @@ struct MpcWeights {
   bool terminal_position_equality = false;
   /// Exact L1 penalty on leaving the tube, per m and stage. It reproduces the hard tube whenever
   /// that is feasible only if it exceeds the hard tube's multipliers, which scale with the force
-  /// weight: the seed's R = 10 on hover forces of 1962 N needs about 2.5e6 (see README).
+  /// weight: the seed's R = 10 on hover forces of 1962 N needs about 2.5e6 (see docs/flying.md).
   double tube_weight_per_m = 1e4;
   double terminal_weight_per_m = 1e5;  ///< seed terminal equality (L1)
 };
@@ -116,7 +116,7 @@ struct MpcConfig {
   double attitude_limit_deg = 30.0;  ///< |roll|, |pitch| bound; <= 0: none
   double attitude_weight_per_rad = 1e5;
   /// Solver passes per step. The largest count a flight's QPs needed in the wind campaigns
-  /// (README "The solver on the failure path") was 327 passes (15 m/s, gusts, at a corner);
+  /// (docs/flight-core.md "The solver on the failure path") was 327 passes (15 m/s, gusts, at a corner);
   /// the cap leaves 1.5 times that. A pass is about 2.2 us on the host; a 500-pass step is
   /// estimated at about 72 ms on a 480 MHz Cortex-M7, still inside the 100 ms period.
   int max_iterations = 500;

@@ -5,7 +5,7 @@
 /// it warm-started from the last step, and returns the first motor forces.
 ///
 /// Positions in the QP are relative to the vehicle (x_0 has zero position), which keeps the
-/// numbers small in float. Robustness (see README "The controller"):
+/// numbers small in float. Robustness (see docs/seed-paper.md "The controller"):
 ///  - a state or time that is not finite or out of range is rejected: the step is a fallback;
 ///  - a solve that is not optimal (iteration cap, numerical failure, working set full) falls back
 ///    to the previous optimal plan shifted by the steps since it was computed;

@@ -5,7 +5,7 @@
 /// acceleration, with the jerk as its input. Every control period it decides how far along the path
 /// each of the N + 1 stages of the vehicle's MPC should be, under the speed limit and the comfort
 /// limits, and hands the vehicle's MPC that window (positions and velocities on the path). The
-/// vehicle's MPC then keeps the vehicle in the path-frame tube around it. See README "Contouring".
+/// vehicle's MPC then keeps the vehicle in the path-frame tube around it. See docs/path-frame-and-contouring.md "Contouring".
 ///
 ///   state (sigma m, v m/s, a m/s^2), input j (m/s^3), exact zero-order-hold triple integrator
 ///   min  sum_k  1/2 q_v (v_k - v_target_k)^2 + 1/2 q_a a_k^2 + 1/2 r_j j_k^2

@@ -3,7 +3,7 @@
 /// The flight plan inside the firmware: a route turned into a timed reference (position and
 /// velocity at any time), in fixed-capacity storage, sampled on the fly by the controller.
 ///
-/// Shape of a plan (see README "The reference"): for each leg from stop i to stop i + 1
+/// Shape of a plan (see docs/flying.md "The reference"): for each leg from stop i to stop i + 1
 ///  1. vertical take-off from the ground to the first cruise point, rest to rest;
 ///  2. a short hover (settle_s);
 ///  3. the cruise polyline (above stop i, the via points, above stop i + 1), its corners
@@ -28,7 +28,7 @@ namespace airtube::route {
 inline constexpr int kMaxStops = 16;      ///< stops in a route
 inline constexpr int kMaxViaPerLeg = 16;  ///< via points on the way to one stop
 /// Lines, arcs and holds of the whole plan. A board with little RAM may build the library with
-/// fewer (AIRTUBE_MAX_PLAN_PRIMITIVES): the STM32F405 image has 160 (README "A second flight
+/// fewer (AIRTUBE_MAX_PLAN_PRIMITIVES): the STM32F405 image has 160 (docs/pil.md "A second flight
 /// computer"); a route that needs more is refused there with kTooManyPrimitives.
 #ifndef AIRTUBE_MAX_PLAN_PRIMITIVES
 #define AIRTUBE_MAX_PLAN_PRIMITIVES 256
@@ -47,7 +47,7 @@ struct PlanLimits {
   double gravity_mps2 = 9.81;
   double settle_s = 2.0;  ///< hover between climb, cruise and descent
   double dwell_s = 30.0;  ///< on the ground at each intermediate stop
-  /// The speed plan against the attitude limit (README "Speed plan"). The vehicle's drag per
+  /// The speed plan against the attitude limit (docs/flying.md "Speed plan"). The vehicle's drag per
   /// unit mass, k = 1/2 rho CdA / m (1/m): its drag acceleration is -k |v - w| (v - w). 0: no
   /// drag (the seed paper's model). The controller uses the same k and forecast for its drag
   /// feed-forward.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The --key-file / --insecure options every LCM program has (README "Signed links"); what they
+/// The --key-file / --insecure options every LCM program has (docs/signed-links.md "Signed links"); what they
 /// resolve to is hil's (key_file.hpp).
 
 #include "airtube/cli/command_line.hpp"

@@ -11,7 +11,7 @@
 
 namespace airtube::route {
 
-/// How the speed plan sees the vehicle and the weather (README "Speed plan"): the plan's drag per
+/// How the speed plan sees the vehicle and the weather (docs/flying.md "Speed plan"): the plan's drag per
 /// unit mass k = 1/2 rho CdA / m, the forecast wind, the tilt limit. Every program that builds
 /// or loads a plan (airtube-fly, airtube-fc, airtube-hil, airtube-report) must be given the same
 /// options (speed_plan_cli.hpp), so that they all see the flight computer's plan.
@@ -23,7 +23,7 @@ struct SpeedPlanOptions {
   /// Unset: the route file's forecast (forecast_wind_east_mps, forecast_wind_north_mps).
   std::optional<double> forecast_wind_east_mps, forecast_wind_north_mps;
   double tilt_limit_deg = 30;  ///< the controller's attitude limit; 0: no tilt check
-  double tilt_margin_deg = 5;  ///< kept below it for gusts and tracking (README)
+  double tilt_margin_deg = 5;  ///< kept below it for gusts and tracking (docs/flying.md)
 };
 
 /// The firmware's description of `route`: stops, via points (their alt_m as z), the route's

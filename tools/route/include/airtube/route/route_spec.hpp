@@ -2,7 +2,7 @@
 /// @file
 /// A route as written in its TOML file (geodetic), and its reader.
 ///
-/// File format (all keys documented in the README):
+/// File format (all keys documented in docs/reference/route-files.md):
 ///   name = "bay_area"              required
 ///   cruise_altitude_m = 100        above ground, default 100
 ///   cruise_speed_mps = 50          default 50

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The speed plan's options (README "Speed plan"), the same in every program that builds or
+/// The speed plan's options (docs/flying.md "Speed plan"), the same in every program that builds or
 /// loads a plan, and --drag in the simulator too: one spelling, one meaning.
 
 #include <string>
