@@ -151,6 +151,9 @@ add_test(NAME tools:launch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/launch)
 add_test(NAME tools:launch_help COMMAND ${PROJECT_SOURCE_DIR}/tools/launch --help)
+# The documentation's tests read the release build's programs (the sanitizer build has no
+# benchmarks), and the tour flies from the checkout: release build only.
+if(NOT AIRTUBE_SANITIZE)
 # The documentation: links, programs, the README's length, no issue numbers or outside paths
 # (tools/check-docs); the options reference equal to every program's --help
 # (tools/options-reference); and both checkers failing on planted defects.
@@ -170,3 +173,4 @@ set_tests_properties(docs:readme_tour PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LAB
 add_test(NAME docs:run_folder_reference
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_doc_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_folder_doc)
+endif()
