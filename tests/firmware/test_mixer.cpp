@@ -1,4 +1,6 @@
+#include <Eigen/LU>
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "airtube/firmware/model/mixer.hpp"
 
@@ -62,4 +64,43 @@ TEST_CASE("parameter sets: Table 1 default and motor point masses", "[model][par
   bad = table1;
   bad.motor_force_max_n = 1000.0;  // four motors cannot lift 800 kg
   CHECK_FALSE(bad.isValid());
+}
+
+// The figures of docs/motor-loss.md: with one motor gone, the only thrusts that hold the vehicle
+// level with no roll or pitch torque also stop the opposite motor and share the weight between
+// the other two, which leaves a yaw torque nothing can balance (Mueller and D'Andrea's case).
+TEST_CASE("a lost motor: level hover needs the opposite one off, and leaves an unbalanced yaw",
+          "[model][mixer][motor-loss]") {
+  const VehicleParams<double> p;
+  const double weight_n = p.mass_kg * p.gravity_mps2;
+  const Matrix4<double> m = mixerMatrix(p);
+  for (int lost = 0; lost < 4; ++lost) {
+    // Thrust = weight, roll = pitch = 0, the lost motor's force = 0: four equations, one answer.
+    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+    a.topRows<3>() = m.topRows<3>();
+    a(3, lost) = 1;
+    const Eigen::Vector4d f = a.fullPivLu().solve(Eigen::Vector4d(weight_n, 0, 0, 0));
+    int opposite = -1;
+    for (int i = 0; i < 4; ++i) {
+      if (i != lost && std::abs(f(i)) < 1e-6) opposite = i;
+    }
+    REQUIRE(opposite >= 0);  // the diagonal partner must stop too
+    CHECK((m.col(lost) + m.col(opposite)).segment<2>(1).norm() < 1e-9);  // it is the diagonal
+    for (int i = 0; i < 4; ++i) {
+      if (i == lost || i == opposite) continue;
+      CHECK(f(i) == Approx(weight_n / 2));  // 3,924 N each
+      CHECK(f(i) <= p.motor_force_max_n);   // within the motors' 9,000 N
+    }
+    const double yaw_torque_nm = (m * f)(3);
+    CHECK(std::abs(yaw_torque_nm) == Approx(p.yaw_torque_per_thrust_m * weight_n));  // 78.5 N m
+    const double yaw_accel_radps2 = yaw_torque_nm / p.jzz_kgm2;
+    CHECK(std::abs(yaw_accel_radps2) == Approx(2.725e-3).epsilon(1e-3));
+  }
+  // The spin that a spinning reduced-attitude flight needs builds this slowly: about 6 min from
+  // rest to 1 rad/s with Table 1's inertia, 23 s with the point masses'.
+  const double accel_table1 = p.yaw_torque_per_thrust_m * weight_n / p.jzz_kgm2;
+  CHECK(1.0 / accel_table1 == Approx(367).epsilon(2e-3));
+  const auto point = VehicleParams<double>::withInertia(InertiaSet::kMotorPointMasses);
+  CHECK(1.0 / (point.yaw_torque_per_thrust_m * weight_n / point.jzz_kgm2) ==
+        Approx(22.9).epsilon(2e-3));
 }

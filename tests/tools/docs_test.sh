@@ -9,7 +9,7 @@ src=$1 bin=$2 work=$3
 fail() { echo "FAILED: $*" >&2; exit 1; }
 rm -rf "$work" && mkdir -p "$work/tree"
 # A copy of the checkout's files (tests/fuzz's corpus left out: thousands of small files).
-(cd "$src" && git ls-files -z -- . ':!tests/fuzz/corpus' | xargs -0 cp --parents -t "$work/tree")
+(cd "$src" && git ls-files -z --cached --others --exclude-standard -- . ':!tests/fuzz/corpus' | xargs -0 cp --parents -t "$work/tree")
 tree=$work/tree
 "$src/tools/check-docs" --root "$tree" --bin-dir "$bin" >/dev/null || fail "the unchanged copy fails"
 
