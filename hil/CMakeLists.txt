@@ -95,3 +95,8 @@ airtube_strict_warnings(airtube_serial_bridge)
 add_library(airtube_lcm_forger STATIC src/lcm_forger.cpp)
 target_link_libraries(airtube_lcm_forger PUBLIC airtube_lcm_bus)
 airtube_strict_warnings(airtube_lcm_forger)
+
+# Which of two flight computers commands the ESCs (the hot standby's selector).
+add_library(airtube_command_selector STATIC src/command_selector.cpp)
+target_link_libraries(airtube_command_selector PUBLIC airtube_lcm_bus)
+airtube_strict_warnings(airtube_command_selector)

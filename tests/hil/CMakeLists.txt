@@ -30,3 +30,7 @@ airtube_add_test(airtube_serial_bridge_tests
                  LIBS airtube_serial_bridge)
 target_compile_definitions(airtube_serial_bridge_tests PRIVATE
                            AIRTUBE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# The hot standby's command selector, on its own.
+airtube_add_test(airtube_selector_tests SOURCES test_command_selector.cpp
+                 LIBS airtube_command_selector)
