@@ -17,6 +17,7 @@ refused() {  # EXPECTED ARG...: exit 2 and the message
 }
 refused "--realtime is for the distributed flights" --kind in-process --realtime
 refused "--lcm-url is for the distributed flights" --kind in-process --lcm-url memq://
+refused "--prefix is for the distributed flights" --kind in-process --prefix X_
 refused "--kind wants in-process, lcm, pil or serial, got 'boat'" --kind boat
 refused "--kind lcm with --pil" --kind lcm --pil
 refused "--serial-device needs --key-file" --serial-device /dev/null
