@@ -84,11 +84,21 @@ airtube_strict_warnings(airtube_fc_node)
 add_library(airtube_sim_node INTERFACE)
 target_link_libraries(airtube_sim_node INTERFACE airtube_sim airtube_lcm_bus)
 
+# Which of two flight computers commands the ESCs (the hot standby's selector).
+add_library(airtube_command_selector STATIC src/command_selector.cpp)
+target_link_libraries(airtube_command_selector PUBLIC airtube_lcm_bus)
+airtube_strict_warnings(airtube_command_selector)
+
+# The ESC bridge's LCM node (header only: esc_bridge_node.hpp), with the selector it consults.
+add_library(airtube_esc_bridge_node INTERFACE)
+target_link_libraries(airtube_esc_bridge_node INTERFACE airtube_hil airtube_lcm_bus
+                      airtube_command_selector)
+
 # The serial bridge: a board's link (socket, emulator bulk link or tty), the route hand-over,
 # frames <-> LCM.
 add_library(airtube_serial_bridge STATIC src/serial_bridge.cpp src/board_link.cpp
             src/serial_port.cpp src/frame_translate.cpp src/route_handover.cpp)
-target_link_libraries(airtube_serial_bridge PUBLIC airtube_hil airtube_lcm_bus)
+target_link_libraries(airtube_serial_bridge PUBLIC airtube_esc_bridge_node)
 airtube_strict_warnings(airtube_serial_bridge)
 
 # The rogue publisher of the tests (airtube-lcm-forge): forged, replayed and flooding messages.
@@ -96,7 +106,3 @@ add_library(airtube_lcm_forger STATIC src/lcm_forger.cpp)
 target_link_libraries(airtube_lcm_forger PUBLIC airtube_lcm_bus)
 airtube_strict_warnings(airtube_lcm_forger)
 
-# Which of two flight computers commands the ESCs (the hot standby's selector).
-add_library(airtube_command_selector STATIC src/command_selector.cpp)
-target_link_libraries(airtube_command_selector PUBLIC airtube_lcm_bus)
-airtube_strict_warnings(airtube_command_selector)

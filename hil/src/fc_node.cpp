@@ -12,8 +12,15 @@
 namespace airtube::hil {
 
 FlightComputerNode::FlightComputerNode(lcm::LCM& lcm, const std::string& prefix,
-                                       app::FlightCore<double>& core, const KeyRing* keys)
-    : lcm_(lcm), bus_(lcm, keys, link::SenderId::kFlightComputer), core_(core), ch_{prefix} {
+                                       app::FlightCore<double>& core, const KeyRing* keys,
+                                       Computer computer)
+    : lcm_(lcm),
+      computer_(computer),
+      bus_(lcm, keys,
+           computer == Computer::kB ? link::SenderId::kStandbyComputer
+                                    : link::SenderId::kFlightComputer),
+      core_(core),
+      ch_{prefix} {
   lcm_.subscribe(ch_.state(), &FlightComputerNode::onState, this);
   lcm_.subscribe(ch_.escTelemetry(), &FlightComputerNode::onTelemetry, this);
   lcm_.subscribe(ch_.heartbeat("SIM"), &FlightComputerNode::onSimHeartbeat, this);
@@ -43,7 +50,7 @@ void FlightComputerNode::refreshCommand(std::uint64_t now_us) {
       now_us < last_command_us_ + static_cast<std::uint64_t>(app::kControlPeriodUs)) {
     return;
   }
-  bus_.publish(ch_.escCommand(), last_command_);
+  bus_.publish(ch_.escCommand(computer_), last_command_);
   last_command_us_ = now_us;
   ++counters_.refreshes;
 }
@@ -55,6 +62,7 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
     ++counters_.off_grid;  // not on the control grid: not a state of this system
     return;
   }
+  if (before_state_) before_state_(m.utime);
   const auto t0 = std::chrono::steady_clock::now();
   app::CoreCommand c;
   if (!core_.onState(toStateSample(m), now_us_, c)) return;  // refused, counted by the core
@@ -74,7 +82,7 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
 
 void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
   const airtube::esc_command_t cmd = toEscCommand(c, app::kControlPeriodUs);
-  bus_.publish(ch_.escCommand(), cmd);
+  bus_.publish(ch_.escCommand(computer_), cmd);
   last_command_ = cmd;
   have_command_ = true;
   last_command_us_ = now_us_;
@@ -109,7 +117,7 @@ void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
       for (int i = 0; i < 3; ++i) s.predicted_position_m[k][i] = p(i);
     }
   }
-  bus_.publish(ch_.controllerStatus(), s);
+  bus_.publish(ch_.controllerStatus(computer_), s);
 }
 
 void FlightComputerNode::onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -135,13 +143,13 @@ void FlightComputerNode::onSimHeartbeat(const lcm::ReceiveBuffer* rbuf,
 }
 
 void FlightComputerNode::heartbeat() {
-  publishHeartbeat(bus_, ch_.heartbeat("FC"), Process::kFlightComputer,
+  publishHeartbeat(bus_, ch_.fcHeartbeat(computer_), Process::kFlightComputer,
                    core_.finished() ? ProcessState::kFinished : ProcessState::kRunning, last_utime_,
                    heartbeat_seq_, boot_id_);
   if (mission_) {
     mission_->utime = last_utime_;
     mission_->boot_id = boot_id_;
-    bus_.publish(ch_.mission(), *mission_);
+    bus_.publish(ch_.mission(computer_), *mission_);
   }
 }
 
@@ -183,22 +191,23 @@ int FlightComputerNode::run(double idle_timeout_s, const std::string& url) {
 std::string FlightComputerNode::summary() const {
   const app::CoreCounters& c = core_.counters();
   const app::IntakeCounters& in = core_.intakeCounters();
+  const char* name = computer_ == Computer::kB ? "airtube-fc B" : "airtube-fc";
   char text[2048];
   std::snprintf(
       text, sizeof text,
-      "airtube-fc: %s after %u steps, %u fallbacks, %lld messages dropped, %lld state retries "
+      "%s: %s after %u steps, %u fallbacks, %lld messages dropped, %lld state retries "
       "answered, %lld command refreshes, %u re-arms, %u simulator restarts, %u failsafe entries, "
       "%u recoveries; states refused: %u old, %u ahead, %u other run, %u resyncs; ladder: %u "
       "holds, %u descents, %u open-loop descents (%u past their bound), %u failsafe landings, %u "
       "lift-offs while landed, %u frozen streams; navigation: %u solutions refused by the jump "
-      "gate, %u re-syncs; final rung %s\nairtube-fc: %s",
-      core_.missionComplete() ? "landed" : (core_.finished() ? "disarmed" : "stopped"), c.steps,
-      c.fallbacks, static_cast<long long>(messagesDropped()),
+      "gate, %u re-syncs; final rung %s\n%s: %s",
+      name, core_.missionComplete() ? "landed" : (core_.finished() ? "disarmed" : "stopped"),
+      c.steps, c.fallbacks, static_cast<long long>(messagesDropped()),
       static_cast<long long>(counters_.repeats), static_cast<long long>(counters_.refreshes),
       c.rearms, c.restarts, c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run,
       in.resyncs, c.holds, c.descents, c.open_loop_descents, c.open_loop_overruns,
       c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries, core_.navCounters().rejected,
-      core_.navCounters().resyncs, app::toString(core_.rung()), describeAuth(bus_).c_str());
+      core_.navCounters().resyncs, app::toString(core_.rung()), name, describeAuth(bus_).c_str());
   return text;
 }
 

@@ -110,13 +110,15 @@ bool FlightRecorder::stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& c
       return true;
     });
   }
-  if (channel == ch_.escCommand()) {
+  // A hot standby's computers: either one's command and status complete a step (the record
+  // keeps both; the forces say whose reached the motors).
+  if (channel == ch_.escCommand() || channel == ch_.escCommand(Computer::kB)) {
     return decode(airtube::esc_command_t{}, [&](const auto& m) {
       out = {m.state_utime, kCommand, 0};
       return true;
     });
   }
-  if (channel == ch_.controllerStatus()) {
+  if (channel == ch_.controllerStatus() || channel == ch_.controllerStatus(Computer::kB)) {
     return decode(airtube::controller_status_t{}, [&](const auto& m) {
       out = {m.state_utime, kStatus, 0};
       return !m.from_tick;  // a status of the FC's own clock answers no step

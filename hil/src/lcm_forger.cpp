@@ -13,6 +13,9 @@
 //   future-years    the same dated three years ahead
 //   future-inside   with the key, as the simulator: the latest state again, dated just inside
 //                   the skew (accepted: the real simulator is locked out for less than 1 s)
+//   failsafe-command  ESC commands for the next step on both flight computers' channels
+//                   reporting the failsafe descent with the lowest throttle, and a failsafe
+//                   controller status (a hot standby's selector would switch on a real one)
 //   flood           unsigned and badly signed states at --flood-rate for --flood-s seconds
 //   other-sender-key  with a node's keyring (tools/keygen --provision), a state 9 m low signed
 //                   as the simulator under that node's own key
@@ -37,8 +40,10 @@
 #include <thread>
 #include <vector>
 
+#include "airtube/controller_status_t.hpp"
 #include "airtube/esc_command_t.hpp"
 #include "airtube/esc_telemetry_t.hpp"
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/key_file.hpp"
@@ -172,7 +177,8 @@ const std::vector<std::string> kAllKinds = {
     "disarm",      "zero-forces",    "replay",       "future-skew", "future-years"};
 /// Kinds given by name only (not in "all"): they change what the flight must show (the one
 /// just inside the skew is accepted by design; a flood loads the machine).
-const std::vector<std::string> kNamedKinds = {"future-inside", "flood", "other-sender-key"};
+const std::vector<std::string> kNamedKinds = {"future-inside", "flood", "other-sender-key",
+                                              "failsafe-command"};
 
 struct FloodOptions {
   double rate_hz = 20000;
@@ -267,6 +273,29 @@ void forge(const std::string& kind, const Listener& heard, const hil::Channels& 
     if (f.ring() != nullptr && !f.ring()->isMaster()) {
       f.sendAsAt(kind, ch.state(), low, link::SenderId::kSimulator, nowTimestamp(),
                  f.ring()->key(link::SenderId::kBridge, ch.motorForces()));
+    }
+  } else if (kind == "failsafe-command") {
+    airtube::esc_command_t m{};
+    m.utime = m.state_utime = s.utime + 100000;  // the step still to come
+    m.seq = m.state_utime / 100000;
+    for (auto& w : m.dshot)
+      w = static_cast<std::int16_t>(esc::encodeDshot(esc::kDshotMinThrottle, false));
+    m.armed = true;
+    m.rung = static_cast<std::int8_t>(app::Rung::kDescent);
+    m.phase = static_cast<std::int8_t>(app::Phase::kFlying);
+    airtube::controller_status_t st{};
+    st.utime = st.state_utime = m.state_utime;
+    st.failsafe = true;
+    st.rung = m.rung;
+    st.phase = m.phase;
+    for (const hil::Computer c : {hil::Computer::kA, hil::Computer::kB}) {
+      f.send(kind, ch.escCommand(c), m);
+      f.send(kind, ch.controllerStatus(c), st);
+      // An insider signing as the other computer: the right key for that sender, the wrong
+      // sender for the channel.
+      const link::SenderId other = c == hil::Computer::kA ? link::SenderId::kStandbyComputer
+                                                          : link::SenderId::kFlightComputer;
+      f.sendAsAt(kind, ch.escCommand(c), m, other, nowTimestamp());
     }
   } else if (kind == "future-inside") {
     // The latest state again (a repeat: nothing new for the flight), signed as the simulator

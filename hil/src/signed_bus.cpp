@@ -44,6 +44,10 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
       channel == ch.heartbeat("FC") || channel == ch.mission()) {
     return link::SenderId::kFlightComputer;
   }
+  if (channel == ch.escCommand(Computer::kB) || channel == ch.controllerStatus(Computer::kB) ||
+      channel == ch.fcHeartbeat(Computer::kB) || channel == ch.mission(Computer::kB)) {
+    return link::SenderId::kStandbyComputer;
+  }
   if (channel == ch.motorForces() || channel == ch.escTelemetry() ||
       channel == ch.heartbeat("HIL") || channel == ch.world("HIL")) {
     return link::SenderId::kBridge;

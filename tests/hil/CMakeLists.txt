@@ -5,7 +5,7 @@ airtube_add_test(airtube_fc_node_tests SOURCES test_fc_node.cpp LIBS airtube_fc_
 
 # The ESC bridge's LCM node in one process over memq://.
 airtube_add_test(airtube_bridge_node_tests SOURCES test_bridge_node.cpp
-                 LIBS airtube_hil airtube_lcm_bus)
+                 LIBS airtube_esc_bridge_node)
 
 # Signing: the firmware's HMAC against OpenSSL's (host only), LCM signatures and SignedBus.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)

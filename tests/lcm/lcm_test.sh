@@ -25,7 +25,7 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        report_from_record pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
-       pil_replay_earlier_run pil_flood pil_world)
+       pil_replay_earlier_run pil_flood pil_world standby)
 [[ " ${modes[*]} " == *" $mode "* ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
@@ -699,6 +699,60 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
       fail "a future-dated state reached the core: $(cat "$work/run/fc.log")"
     echo "forged: $(cat "$work/forge.log")"
     grep -h "signed links on" "$work/run/"{sim,fc,hil}.log
+    ;;
+  standby)
+    # A hot standby (docs/hot-standby.md): two airtube-fc, each with its own key. The active
+    # one (A) is killed (SIGKILL) at a random time: the bridge's selector gives command to B
+    # at that very step, and the flight is the undisturbed one's (same commands: both run the
+    # core on every state). Killing the standby changes nothing. Forged failsafe commands and
+    # statuses for both computers, and replays of their real commands, switch nothing.
+    fly --out "$work/alone"
+    fly --out "$work/both" --standby --per-node-keys
+    clean_flight "$work/both"
+    [[ $(report "$work/both" "['command_selection']['steps_by_b']") == 0 ]] ||
+      fail "B commanded in an undisturbed flight"
+    [[ $(report "$work/both" "['command_selection']['switches']") == "[]" ]] ||
+      fail "a switch in an undisturbed flight"
+    kill_s=$(printf "%d.%02d" $((10 + RANDOM % 130)) $((RANDOM % 100)))
+    echo "killing A at t = $kill_s s"
+    fly --out "$work/kill_a" --standby --kill-computer "a@$kill_s"
+    clean_flight "$work/kill_a"
+    grep -q "killed at the state of t" "$work/kill_a/fc.log" || fail "A was not killed"
+    [[ $(report "$work/kill_a" "['command_selection']['steps_without_command']") == 0 ]] ||
+      fail "a step without a command"
+    [[ $(report "$work/kill_a" "['command_selection']['switches'][0]['reason']") == missing ]] ||
+      fail "the switch's reason"
+    [[ $(report "$work/kill_a" "['command_selection']['switches'][0]['to']") == B ]] ||
+      fail "command did not go to B"
+    switches=$(report "$work/kill_a" "['command_selection']['switches']")
+    [[ $(grep -o "t_s" <<<"$switches" | wc -l) == 1 ]] || fail "not one switch: $switches"
+    switch_t=$(report "$work/kill_a" "['command_selection']['switches'][0]['t_s']")
+    # Within one period: B commands the first step A did not answer (its state at or after
+    # the kill), so no step went without a command.
+    python3 -c "import math,sys; k=math.ceil($kill_s*10-1e-9)/10; sys.exit(abs(k-$switch_t) > 1e-6)" ||
+      fail "the switch at t = $switch_t s, the kill at $kill_s s"
+    deviation=$("$src/tools/compare-runs" --tol 0.5 "$work/alone" "$work/kill_a") ||
+      fail "the flight with A killed is more than 0.5 m off the undisturbed one: $deviation"
+    echo "A killed at $kill_s s: B commands from t = $switch_t s; against the undisturbed flight: $deviation"
+    fly --out "$work/kill_b" --standby --kill-computer "b@$kill_s"
+    clean_flight "$work/kill_b"
+    [[ $(report "$work/kill_b" "['command_selection']['steps_by_b']") == 0 ]] ||
+      fail "B commanded after it was killed"
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds failsafe-command,replay,failsafe-command \
+      --after 200 --every 300 --key-file "$key" --timeout 200 2>"$work/forge.log" &
+    forge=$!
+    fly --out "$work/forged" --standby
+    wait "$forge" || fail "the forger did not run: $(cat "$work/forge.log")"
+    clean_flight "$work/forged"
+    grep -q "failsafe-command [1-9]" "$work/forge.log" || fail "nothing forged: $(cat "$work/forge.log")"
+    [[ $(report "$work/forged" "['command_selection']['switches']") == "[]" ]] ||
+      fail "a forged failsafe or a replayed command switched: $(cat "$work/forged/hil.log")"
+    [[ $(report "$work/forged" "['command_selection']['steps_by_b']") == 0 ]] || fail "B commanded"
+    counts=$(sed -n 's/.*signed links on: [0-9]* accepted, dropped \([0-9]*\) unsigned, \([0-9]*\) bad signature, \([0-9]*\) wrong sender, \([0-9]*\) replayed.*/\1 \2 \3 \4/p' "$work/forged/hil.log")
+    read -r unsigned bad wrong replayed <<<"$counts"
+    [[ ${unsigned:-0} -gt 0 && ${bad:-0} -gt 0 && ${wrong:-0} -gt 0 && ${replayed:-0} -gt 0 ]] ||
+      fail "the bridge did not drop each kind: '$counts'"
+    echo "forged and replayed: the bridge dropped $unsigned unsigned, $bad badly signed, $wrong from the wrong sender, $replayed replayed; no switch"
     ;;
   replay_earlier_run)
     # Run 1 is captured (its signed messages, the simulator's "finished" heartbeat among them);

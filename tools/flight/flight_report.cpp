@@ -411,6 +411,17 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
         {"receivers_dropped",
          {{"sim", r.sim_auth_dropped}, {"fc", r.fc_auth_dropped}, {"hil", r.hil_auth_dropped}}}};
   }
+  if (r.has_command_selection) {
+    nlohmann::ordered_json switches = nlohmann::ordered_json::array();
+    for (const auto& sw : r.command_switches) {
+      switches.push_back({{"t_s", sw.t_s}, {"to", std::string(1, sw.to)}, {"reason", sw.reason}});
+    }
+    j["command_selection"] = {{"steps_by_a", r.steps_by_a},
+                              {"steps_by_b", r.steps_by_b},
+                              {"steps_without_command", r.steps_without_command},
+                              {"ladder_steps", r.ladder_steps},
+                              {"switches", switches}};
+  }
   j["landing_tolerance_m"] = ctx.options.landing_tolerance_m;
   nlohmann::ordered_json stops = nlohmann::ordered_json::array();
   for (int i = 0; i < plan.numStops(); ++i) {

@@ -142,6 +142,16 @@ struct FlightReport {
   /// Per receiver (simulator, flight computer, bridge), from its last signed heartbeat: messages
   /// it dropped for their signature (-1: no heartbeat heard).
   std::int64_t sim_auth_dropped = -1, fc_auth_dropped = -1, hil_auth_dropped = -1;
+  /// Set from an LCM log of a hot standby (two flight computers): who commanded each step, from
+  /// the bridge's forces (motor_forces_t.commander).
+  bool has_command_selection = false;
+  int steps_by_a = 0, steps_by_b = 0, steps_without_command = 0, ladder_steps = 0;
+  struct CommandSwitch {
+    double t_s = 0;
+    char to = 'A';
+    std::string reason;  ///< "missing" or "failsafe"
+  };
+  std::vector<CommandSwitch> command_switches;
   /// Every contact with the ground from the air, and the verdict (sim/ground_contact.hpp): a
   /// flight with a crash is never completed, whatever the flight computer believed.
   std::vector<sim::GroundContact> contacts;

@@ -3,6 +3,7 @@
 // the serial bridge, the other transport that speaks for the flight computer.
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -54,6 +55,18 @@ int main(int argc, char** argv) {
   app.add_option("--nav-latency-ms", nav_latency_ms,
                  "the latency the core compensates instead (default: the grade's)")
       ->check(airtube::cli::Range(0.0, 100.0));
+  std::string computer_name = "a";
+  app.add_option("--computer", computer_name,
+                 "which flight computer of a hot standby this is: a (commands first; the only "
+                 "one without a standby) or b (the standby: signs with its own key, publishes "
+                 "on the _B channels)")
+      ->check(airtube::cli::IsMember({"a", "b"}))
+      ->capture_default_str();
+  double die_at_s = -1;
+  app.add_option("--die-at", die_at_s,
+                 "fault injection: the process kills itself (SIGKILL, no last word) on the first "
+                 "state at or after this simulated time (s), before answering it")
+      ->check(airtube::cli::NonNegativeNumber);
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
@@ -88,7 +101,18 @@ int main(int argc, char** argv) {
     std::cerr << "airtube-fc: cannot open LCM at " << url << "\n";
     return 3;
   }
-  hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security));
+  const hil::Computer computer = computer_name == "b" ? hil::Computer::kB : hil::Computer::kA;
+  hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security), computer);
+  if (die_at_s >= 0) {
+    const auto die_at_utime = static_cast<std::int64_t>(std::llround(die_at_s * 1e6));
+    node.before_state_ = [die_at_utime](std::int64_t state_utime) {
+      if (state_utime < die_at_utime) return;
+      std::fprintf(stderr, "airtube-fc: --die-at: killed at the state of t = %.2f s\n",
+                   static_cast<double>(state_utime) * 1e-6);
+      std::fflush(stderr);
+      ::raise(SIGKILL);
+    };
+  }
   node.setMission(record);
   const int rc = node.run(idle_timeout_s, url);
   if (!quiet) std::fprintf(stderr, "%s\n", node.summary().c_str());

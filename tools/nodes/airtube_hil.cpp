@@ -29,6 +29,24 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", o.realtime,
                "run the ESCs on the bridge's own clock (real-time flights): the 250 ms "
                "signal-loss cut happens even when nothing arrives");
+  app.add_flag("--standby", o.standby,
+               "a hot standby: take commands from two flight computers (airtube-fc --computer a "
+               "and b, each with its own key) and let the command selector choose whose reach "
+               "the ESCs (docs/hot-standby.md); lockstep only");
+  double standby_wait_ms = o.standby_wait_s * 1e3;
+  app.add_option("--standby-wait-ms", standby_wait_ms,
+                 "hot standby: a step's period, wall time, once its first command is in: a "
+                 "computer that has not answered by then is missing")
+      ->check(airtube::cli::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--disagreement-bound", o.selector.disagreement_bound_n,
+                 "hot standby: the largest difference (N) on any motor force the two may have")
+      ->check(airtube::cli::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--disagreement-steps", o.selector.disagreement_steps,
+                 "hot standby: steps in a row beyond the bound before the verdict is the ladder")
+      ->check(airtube::cli::Range(1, 1000))
+      ->capture_default_str();
   airtube::hil::SerialOptions serial;
   app.add_option("--serial", serial.link.endpoint,
                  "processor in the loop: a serial device PATH[@BAUD] (a board's port, e.g. "
@@ -82,6 +100,11 @@ int main(int argc, char** argv) {
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
+  o.standby_wait_s = standby_wait_ms * 1e-3;
+  if (o.standby && o.realtime) {
+    std::cerr << "airtube-hil: --standby flies in lockstep only (not with --realtime)\n";
+    return 2;
+  }
   hil::LinkSecurity security;
   if (!hil::resolveLinkSecurity(security_options, "airtube-hil", security)) return 2;
   std::string world_error;

@@ -1,6 +1,7 @@
 #include "log_report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -32,6 +33,41 @@ template <typename Msg>
 bool decodeEvent(const lcm::LogEvent* ev, Msg& msg) {
   const int size = static_cast<int>(ev->datalen);
   return ev->data != nullptr && msg.decode(ev->data, 0, size) == size;
+}
+
+using StatusByStep = std::map<std::int64_t, airtube::controller_status_t>;
+
+/// Who commanded the steps of a hot standby, from the bridge's forces.
+struct CommandSelection {
+  std::array<int, 2> steps_by{0, 0};
+  int steps_without = 0, ladder_steps = 0;
+  /// step time -> (the computer command went to, why)
+  std::vector<std::pair<std::int64_t, std::pair<char, std::string>>> switches;
+};
+
+/// A hot standby's record: each step's status is its commander's (B's where B commanded, or
+/// where A did not answer at all). Without B's statuses nothing changes.
+CommandSelection takeCommanderStatuses(
+    const std::map<std::int64_t, airtube::motor_forces_t>& forces, const StatusByStep& standby,
+    StatusByStep& statuses) {
+  CommandSelection out;
+  if (standby.empty()) return out;
+  for (const auto& [utime, f] : forces) {
+    if (f.commander == 0 || f.commander == 1) {
+      ++out.steps_by[static_cast<std::size_t>(f.commander)];
+    } else {
+      ++out.steps_without;
+    }
+    if (f.ladder) ++out.ladder_steps;
+    if (f.switch_reason != 0) {
+      out.switches.push_back(
+          {utime, {f.commander == 1 ? 'B' : 'A', f.switch_reason == 1 ? "missing" : "failsafe"}});
+    }
+    const auto b = standby.find(utime);
+    if (f.commander == 1 && b != standby.end()) statuses[utime] = b->second;
+  }
+  for (const auto& [utime, m] : standby) statuses.emplace(utime, m);  // A silent there
+  return out;
 }
 
 /// A process's part of the world from the record (the first of each part counts).
@@ -174,7 +210,7 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
   const hil::Channels ch{prefix};
   const auto period_us = static_cast<std::int64_t>(ctx.period_s * 1e6 + 0.5);
   std::map<std::int64_t, airtube::vehicle_state_t> states;
-  std::map<std::int64_t, airtube::controller_status_t> statuses;
+  StatusByStep statuses, standby_statuses;  // A's, and a hot standby's B's
   std::map<std::int64_t, airtube::motor_forces_t> forces;
   std::map<std::int64_t, airtube::truth_t> truths;  // the simulator's truth, when recorded
   // Wall-clock arrival at the logger of the first copy of each state and of its answer.
@@ -239,6 +275,7 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
           candidate_states = 0;
           states.clear();
           statuses.clear();
+          standby_statuses.clear();
           forces.clear();
           truths.clear();
           state_heard_us.clear();
@@ -257,6 +294,13 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
         statuses.emplace(m.state_utime, m);
         if (m.failsafe) ++failsafe_commands;
       }
+    } else if (ev->channel == ch.controllerStatus(hil::Computer::kB)) {
+      airtube::controller_status_t m;
+      if (!decodeEvent(ev, m)) {
+        ++undecodable;
+      } else {
+        standby_statuses.emplace(m.state_utime, m);
+      }
     } else if (ev->channel == ch.truth()) {
       airtube::truth_t m;
       if (!decodeEvent(ev, m)) {
@@ -274,6 +318,7 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
       }
     }
   }
+  const CommandSelection selection = takeCommanderStatuses(forces, standby_statuses, statuses);
   ctx.world.plant_part_known = (world_parts & 1u) != 0;
   ctx.world.link_part_known = (world_parts & 2u) != 0;
   if (states.empty()) {
@@ -415,6 +460,17 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
     report.failsafe_commands = failsafe_commands;
     report.log_gaps = static_cast<int>(log_gaps);
   }
+  if (!standby_statuses.empty()) {
+    report.has_command_selection = true;
+    report.steps_by_a = selection.steps_by[0];
+    report.steps_by_b = selection.steps_by[1];
+    report.steps_without_command = selection.steps_without;
+    report.ladder_steps = selection.ladder_steps;
+    for (const auto& sw : selection.switches) {
+      report.command_switches.push_back({static_cast<double>(sw.first / period_us) * ctx.period_s,
+                                         sw.second.first, sw.second.second});
+    }
+  }
   report.has_link_security = true;
   report.links_signed = !security.insecure;
   if (verifier) {
@@ -451,6 +507,18 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
                      : (report.completed ? "landed" : "NOT COMPLETED"),
       report.max_box_deviation_m, report.tube_violation_steps, report.fallbacks, report.wall_time_s,
       report.real_time_factor);
+  if (report.has_command_selection) {
+    std::string switches;
+    for (const auto& sw : report.command_switches) {
+      char text[96];
+      std::snprintf(text, sizeof text, "; at t = %.1f s to %c (%s)", sw.t_s, sw.to,
+                    sw.reason.c_str());
+      switches += text;
+    }
+    std::printf("%s: hot standby: A commanded %d steps, B %d, neither %d, %d ladder steps%s\n",
+                out_dir.c_str(), report.steps_by_a, report.steps_by_b, report.steps_without_command,
+                report.ladder_steps, switches.c_str());
+  }
   if (verifier) {
     const link::AuthCounters& a = verifier->counters();
     std::printf(

@@ -15,10 +15,9 @@
 #include <optional>
 
 #include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/hil/lcm_bus.hpp"
 
 namespace airtube::hil {
-
-enum class Computer : std::uint8_t { kA = 0, kB = 1 };
 
 /// One computer's command for a step, with what its status said.
 struct OfferedCommand {

@@ -21,7 +21,9 @@
 
 #include "airtube/esc_command_t.hpp"
 #include "airtube/esc_telemetry_t.hpp"
+#include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/command_selector.hpp"
 #include "airtube/hil/esc_model.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
@@ -49,6 +51,14 @@ struct BridgeOptions {
   /// Take ESC commands from LCM. Off in processor-in-the-loop: the commands come over the
   /// serial link, and the bridge itself publishes them on LCM for the record.
   bool lcm_commands = true;
+  /// A hot standby: commands come from two flight computers (A on ESC_COMMAND, B on
+  /// ESC_COMMAND_B, each with its own key) and the command selector (command_selector.hpp)
+  /// chooses whose reach the ESCs. Lockstep only.
+  bool standby = false;
+  /// Hot standby: how long (wall time) a step's period lasts once the first command for it
+  /// is in: a computer that has not answered by then is missing for that step.
+  double standby_wait_s = 0.1;
+  SelectorConfig selector;
 };
 
 using WallClock = std::chrono::steady_clock;
@@ -60,9 +70,16 @@ class EscBridgeNode {
  public:
   /// `key` null: an explicit insecure run (nothing signed or checked).
   EscBridgeNode(lcm::LCM& lcm, const BridgeOptions& o, const KeyRing* keys)
-      : lcm_(lcm), bus_(lcm, keys, link::SenderId::kBridge), o_(o), rng_(o.seed) {
+      : lcm_(lcm),
+        bus_(lcm, keys, link::SenderId::kBridge),
+        o_(o),
+        rng_(o.seed),
+        selector_(o.selector) {
     const Channels ch{o.prefix};
     if (o.lcm_commands) lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
+    if (o.lcm_commands && o.standby) {
+      lcm_.subscribe(ch.escCommand(Computer::kB), &EscBridgeNode::onStandbyCommand, this);
+    }
     lcm_.subscribe(ch.heartbeat("SIM"), &EscBridgeNode::onSimHeartbeat, this);
     forces_channel_ = ch.motorForces();
     telemetry_channel_ = ch.escTelemetry();
@@ -76,6 +93,7 @@ class EscBridgeNode {
   int spinOnce(int wait_ms) {
     const int handled = lcm_.handleTimeout(wait_ms);
     if (o_.realtime) clockTick(wallS());
+    endStepAtDeadline(wallS());
     return handled;
   }
   const EscBridgeModel& escs() const { return escs_; }
@@ -84,6 +102,9 @@ class EscBridgeNode {
   const BusCounters& busCounters() const { return bus_.counters(); }
   std::int64_t commandResyncs() const { return resyncs_; }
   std::int64_t simulatorRestarts() const { return sim_restarts_; }
+  const CommandSelector& selector() const { return selector_; }
+  /// Hot standby: steps a computer that had been answering missed (its period ended first).
+  std::int64_t missedAnswers(Computer c) const { return missed_[slot(c)]; }
 
   int run() {
     auto last_traffic = std::chrono::steady_clock::now();
@@ -100,9 +121,10 @@ class EscBridgeNode {
         ::poll(fds, 2, 1);
         handled = (fds[0].revents & POLLIN) != 0 ? lcm_.handleTimeout(0) : 0;
       } else {
-        handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime ? 10 : 100));
+        handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime || o_.standby ? 10 : 100));
       }
       if (o_.realtime) clockTick(wallS());
+      endStepAtDeadline(wallS());
       if (handled < 0) {
         std::cerr << "airtube-hil: LCM error on " << o_.url << "\n";
         return 3;
@@ -135,6 +157,18 @@ class EscBridgeNode {
                    static_cast<long long>(dropped_ + stale_ + bus_.counters().dropped()),
                    static_cast<long long>(dropped_), static_cast<long long>(injected_drops_),
                    worst_cut_s_, describeAuth(bus_).c_str());
+      if (o_.standby) {
+        const SelectorCounters& sc = selector_.counters();
+        std::fprintf(
+            stderr,
+            "airtube-hil: hot standby: %lld steps decided, %lld switches on a missing "
+            "command, %lld on a failsafe, %lld ladder steps, %lld stale commands "
+            "ignored, answers missed: A %lld, B %lld; computer %s commands at the end\n",
+            static_cast<long long>(sc.steps), static_cast<long long>(sc.switches_missing),
+            static_cast<long long>(sc.switches_failsafe), static_cast<long long>(sc.ladder_steps),
+            static_cast<long long>(sc.stale_offers), static_cast<long long>(missed_[0]),
+            static_cast<long long>(missed_[1]), selector_.active() == Computer::kA ? "A" : "B");
+      }
     }
     return 0;
   }
@@ -176,7 +210,83 @@ class EscBridgeNode {
     }
     airtube::esc_command_t cmd;
     if (!bus_.receive(rbuf, channel, link::SenderId::kFlightComputer, cmd)) return;  // counted
-    processCommand(cmd);
+    if (o_.standby) {
+      offerCommand(Computer::kA, cmd);
+    } else {
+      processCommand(cmd);
+    }
+  }
+
+  void onStandbyCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    if (chance(o_.drop_rate)) {
+      ++injected_drops_;
+      return;
+    }
+    airtube::esc_command_t cmd;
+    if (!bus_.receive(rbuf, channel, link::SenderId::kStandbyComputer, cmd)) return;  // counted
+    offerCommand(Computer::kB, cmd);
+  }
+
+  static std::size_t slot(Computer c) { return static_cast<std::size_t>(c); }
+
+  /// Hot standby: a verified command of `from`. The step it answers is decided once every
+  /// computer that has been answering has answered, or when its period ends (the deadline);
+  /// a command for the step already decided is a retry (the same forces again).
+  void offerCommand(Computer from, const airtube::esc_command_t& cmd) {
+    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
+      ++dropped_;  // not on the control grid: not a command of this system
+      return;
+    }
+    answering_[slot(from)] = true;
+    if (have_last_ && cmd.state_utime == decided_utime_) {
+      if (cmd.seq == last_seq_) publishWithFaults(forces_channel_, last_forces_);  // a retry
+      return;
+    }
+    if (pending_ && cmd.state_utime > pending_utime_) endStep();  // a later step: this one is over
+    OfferedCommand offer;
+    offer.state_utime = cmd.state_utime;
+    const esc::ThrustCurve curve;
+    for (std::size_t i = 0; i < 4; ++i) {
+      esc::DshotFrame frame;
+      const bool valid = esc::decodeDshot(static_cast<std::uint16_t>(cmd.dshot[i]), frame);
+      offer.force_n[i] =
+          valid && frame.value >= esc::kDshotMinThrottle ? curve.forceAt(frame.value) : 0.0;
+    }
+    offer.rung = static_cast<app::Rung>(cmd.rung);
+    offer.phase = static_cast<app::Phase>(cmd.phase);
+    selector_.offer(from, offer);  // a stale one (a replay) is counted and ignored there
+    if (cmd.state_utime <= decided_utime_) return;
+    pending_command_[slot(from)] = cmd;
+    offered_[slot(from)] = true;
+    if (!pending_) {
+      pending_ = true;
+      pending_utime_ = cmd.state_utime;
+      step_deadline_s_ = wallS() + o_.standby_wait_s;
+    }
+    const bool all_in = (offered_[0] || !answering_[0]) && (offered_[1] || !answering_[1]);
+    if (all_in) endStep();
+  }
+
+  void endStepAtDeadline(double now_s) {
+    if (pending_ && now_s >= step_deadline_s_) endStep();
+  }
+
+  /// The pending step's period is over: the selector says whose command the ESCs take.
+  void endStep() {
+    pending_ = false;
+    for (std::size_t c = 0; c < 2; ++c) {
+      if (answering_[c] && !offered_[c]) {
+        ++missed_[c];  // it had been answering: missing now (dead, reset or late)
+        answering_[c] = false;
+      }
+    }
+    const StepVerdict v = selector_.decide(pending_utime_);
+    decided_utime_ = pending_utime_;
+    verdict_ = v;
+    if (v.commander) processCommand(pending_command_[slot(*v.commander)]);
+    offered_ = {false, false};
+    verdict_ = StepVerdict{};
   }
 
  public:
@@ -210,6 +320,11 @@ class EscBridgeNode {
       out.force_n[i] = stopped ? 0.0 : f[static_cast<std::size_t>(i)];
       out.motor_running[i] = !stopped && escs_.esc(i).armed();
     }
+    // Whose command these forces answer (A alone without a standby).
+    out.commander = static_cast<std::int8_t>(
+        o_.standby ? (verdict_.commander ? static_cast<int>(*verdict_.commander) : -1) : 0);
+    out.switch_reason = static_cast<std::int8_t>(verdict_.switched);
+    out.ladder = verdict_.ladder;
     last_forces_ = out;
     last_seq_ = cmd.seq;
     have_last_ = true;
@@ -365,6 +480,10 @@ class EscBridgeNode {
       // The simulator restarted: its flight starts again, with ESCs that are off.
       escs_ = EscBridgeModel();
       have_last_ = false;
+      selector_ = CommandSelector(o_.selector);  // the new run's steps start again at 0
+      pending_ = false;
+      decided_utime_ = -1;
+      offered_ = {false, false};
       ++sim_restarts_;
       std::fprintf(stderr, "airtube-hil: the simulator restarted; ESCs reset\n");
     }
@@ -409,6 +528,17 @@ class EscBridgeNode {
   int older_streak_ = 0;
   std::int64_t older_last_seq_ = 0, resyncs_ = 0;
   std::int64_t latest_utime_ = 0;
+  // Hot standby (lockstep): the step being decided and what each computer offered for it.
+  CommandSelector selector_;
+  StepVerdict verdict_;  ///< of the step whose command is being processed
+  std::array<airtube::esc_command_t, 2> pending_command_{};
+  std::array<bool, 2> offered_{false, false};
+  std::array<bool, 2> answering_{true,
+                                 true};  ///< answered its last step (expected until it misses one)
+  std::array<std::int64_t, 2> missed_{0, 0};
+  bool pending_ = false;
+  std::int64_t pending_utime_ = -1, decided_utime_ = -1;
+  double step_deadline_s_ = 0;
 };
 
 }  // namespace airtube::hil

@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
@@ -35,9 +36,10 @@ struct FcNodeCounters {
 
 class FlightComputerNode {
  public:
-  /// `key` null: an explicit insecure run (nothing signed or checked).
+  /// `key` null: an explicit insecure run (nothing signed or checked). `computer`: which of a
+  /// hot standby's two it is (its sender id and its channels); A when it is the only one.
   FlightComputerNode(lcm::LCM& lcm, const std::string& prefix, app::FlightCore<double>& core,
-                     const KeyRing* keys);
+                     const KeyRing* keys, Computer computer = Computer::kA);
 
   /// Handles LCM traffic for at most wait_ms, then runs the core's clock at now_us (a
   /// monotonic clock of the caller's). Returns the number of messages handled, -1 on error.
@@ -63,6 +65,11 @@ class FlightComputerNode {
   const BusCounters& busCounters() const { return bus_.counters(); }
   const SignedBus& bus() const { return bus_; }
   std::int64_t bootId() const { return boot_id_; }
+  Computer computer() const { return computer_; }
+
+  /// Called with each state's time before the core gets it (fault injection: airtube-fc's
+  /// --die-at ends the process there, as a computer that dies mid-step).
+  std::function<void(std::int64_t state_utime)> before_state_;
 
  private:
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
@@ -73,6 +80,7 @@ class FlightComputerNode {
   void refreshCommand(std::uint64_t now_us);
 
   lcm::LCM& lcm_;
+  Computer computer_;
   SignedBus bus_;
   app::FlightCore<double>& core_;
   Channels ch_;

@@ -16,17 +16,31 @@ namespace airtube::hil {
 inline const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 inline const char* kDefaultPrefix = "AIRTUBE_";
 
-/// Channel names: PREFIX + the name. docs/lcm.md "Messages" lists who publishes what.
+/// The two flight computers of a hot standby: A commands first, B is the standby. A alone is
+/// the vehicle's only computer.
+enum class Computer : std::uint8_t { kA = 0, kB = 1 };
+
+/// Channel names: PREFIX + the name. docs/lcm.md "Messages" lists who publishes what. What a
+/// flight computer publishes has a channel per computer: A's plain, B's with the suffix _B.
 struct Channels {
   std::string prefix = kDefaultPrefix;
-  std::string state() const { return prefix + "STATE"; }                         // sim -> fc
-  std::string truth() const { return prefix + "TRUTH"; }                         // sim -> log
-  std::string escCommand() const { return prefix + "ESC_COMMAND"; }              // fc -> bridge
-  std::string motorForces() const { return prefix + "MOTOR_FORCES"; }            // bridge -> sim
-  std::string escTelemetry() const { return prefix + "ESC_TELEMETRY"; }          // bridge -> fc
-  std::string controllerStatus() const { return prefix + "CONTROLLER_STATUS"; }  // fc -> log
-  std::string recorderAck() const { return prefix + "RECORDER_ACK"; }            // recorder -> sim
-  std::string mission() const { return prefix + "MISSION"; }                     // fc -> log
+  std::string state() const { return prefix + "STATE"; }     // sim -> fc
+  std::string truth() const { return prefix + "TRUTH"; }     // sim -> log
+  std::string escCommand(Computer c = Computer::kA) const {  // fc -> bridge
+    return prefix + "ESC_COMMAND" + suffix(c);
+  }
+  std::string motorForces() const { return prefix + "MOTOR_FORCES"; }    // bridge -> sim
+  std::string escTelemetry() const { return prefix + "ESC_TELEMETRY"; }  // bridge -> fc
+  std::string controllerStatus(Computer c = Computer::kA) const {        // fc -> log
+    return prefix + "CONTROLLER_STATUS" + suffix(c);
+  }
+  std::string recorderAck() const { return prefix + "RECORDER_ACK"; }  // recorder -> sim
+  std::string mission(Computer c = Computer::kA) const {               // fc -> log
+    return prefix + "MISSION" + suffix(c);
+  }
+  /// A flight computer's heartbeat (HEARTBEAT_FC, HEARTBEAT_FC_B).
+  std::string fcHeartbeat(Computer c = Computer::kA) const { return heartbeat("FC" + suffix(c)); }
+  static std::string suffix(Computer c) { return c == Computer::kB ? "_B" : ""; }
   std::string world(const std::string& process) const {
     return prefix + "WORLD_" + process;  // SIM, HIL: each one's part of the world -> log
   }

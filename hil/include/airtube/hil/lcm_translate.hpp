@@ -54,6 +54,8 @@ inline airtube::esc_command_t toEscCommand(const app::CoreCommand& c, std::int64
   m.state_utime = c.state_utime;
   for (int i = 0; i < 4; ++i) m.dshot[i] = static_cast<std::int16_t>(c.dshot[i]);
   m.armed = c.armed;
+  m.rung = static_cast<std::int8_t>(c.rung);
+  m.phase = static_cast<std::int8_t>(c.phase);
   return m;
 }
 

@@ -103,7 +103,10 @@ class SimulatorNode {
     heartbeat_channel_ = ch.heartbeat("SIM");
     world_channel_ = ch.world("SIM");
     lcm_.subscribe(ch.motorForces(), &SimulatorNode::onForces, this);
-    lcm_.subscribe(ch.heartbeat("FC"), &SimulatorNode::onFcHeartbeat, this);
+    lcm_.subscribe(ch.fcHeartbeat(Computer::kA), &SimulatorNode::onFcHeartbeat, this);
+    // A hot standby's: either computer's word that the flight is over ends it (A may be dead).
+    standby_heartbeat_channel_ = ch.fcHeartbeat(Computer::kB);
+    lcm_.subscribe(standby_heartbeat_channel_, &SimulatorNode::onFcHeartbeat, this);
     lcm_.subscribe(ch.heartbeat("HIL"), &SimulatorNode::onHilHeartbeat, this);
     if (o.wait_for_recorder && !o.realtime) {
       lcm_.subscribe(ch.recorderAck(), &SimulatorNode::onRecorderAck, this);
@@ -491,7 +494,10 @@ class SimulatorNode {
 
   void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
-    if (!bus_.receive(rbuf, channel, link::SenderId::kFlightComputer, hb)) return;
+    const link::SenderId from = channel == standby_heartbeat_channel_
+                                    ? link::SenderId::kStandbyComputer
+                                    : link::SenderId::kFlightComputer;
+    if (!bus_.receive(rbuf, channel, from, hb)) return;
     fc_seen_ = true;
     if (hb.state == static_cast<std::int8_t>(ProcessState::kFinished) &&
         (hb.utime == wanted_utime_ ||
@@ -571,6 +577,7 @@ class SimulatorNode {
   airtube::vehicle_state_t frozen_state_{};
   bool have_ack_ = false, recorder_seen_ = false;
   sim::Forces forces_ = sim::Forces::Zero();
+  std::string standby_heartbeat_channel_;
   bool have_forces_ = false, fc_finished_ = false, fc_seen_ = false, hil_seen_ = false;
   std::int64_t last_forces_utime_ = -1;
   bool answered_ = false;

@@ -47,6 +47,7 @@ enum class SenderId : std::uint8_t {
   kBridge = 3,
   kTool = 4,      ///< launchers and test programs (never accepted by the flight processes)
   kRecorder = 5,  ///< the flight recorder: only its step acknowledgements are acted on (sim)
+  kStandbyComputer = 6,  ///< the second flight computer (hot standby): a key of its own
 };
 
 /// The vehicle's secret, kept only as the two keyed hash states.
