@@ -38,7 +38,18 @@ StepVerdict CommandSelector::decide(std::int64_t state_utime) {
   };
   const OfferedCommand* mine = forStep(active_);
   const OfferedCommand* theirs = forStep(other(active_));
-  if (mine == nullptr && theirs != nullptr) {
+  const bool mine_restarted =
+      mine != nullptr && boot_id_[slot(active_)] != 0 && mine->boot_id != boot_id_[slot(active_)];
+  for (const Computer c : {Computer::kA, Computer::kB}) {
+    if (const OfferedCommand* o = forStep(c)) boot_id_[slot(c)] = o->boot_id;
+  }
+  if (mine_restarted && theirs != nullptr && nominal(*theirs)) {
+    // Back from a restart, cold (no warm start, no estimate of its own): the standby flies on.
+    active_ = other(active_);
+    v.switched = SwitchReason::kRestarted;
+    ++counters_.switches_restarted;
+    disagreeing_steps_ = 0;
+  } else if (mine == nullptr && theirs != nullptr) {
     active_ = other(active_);
     v.switched = SwitchReason::kMissing;
     ++counters_.switches_missing;

@@ -62,7 +62,7 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
     ++counters_.off_grid;  // not on the control grid: not a state of this system
     return;
   }
-  if (before_state_) before_state_(m.utime);
+  if (before_state_ && !before_state_(m.utime)) return;  // not heard (still booting)
   const auto t0 = std::chrono::steady_clock::now();
   app::CoreCommand c;
   if (!core_.onState(toStateSample(m), now_us_, c)) return;  // refused, counted by the core
@@ -81,7 +81,8 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
 }
 
 void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
-  const airtube::esc_command_t cmd = toEscCommand(c, app::kControlPeriodUs);
+  airtube::esc_command_t cmd = toEscCommand(c, app::kControlPeriodUs);
+  cmd.boot_id = boot_id_;
   bus_.publish(ch_.escCommand(computer_), cmd);
   last_command_ = cmd;
   have_command_ = true;

@@ -126,7 +126,11 @@ bool FlightRecorder::stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& c
   }
   if (channel == ch_.motorForces()) {
     return decode(airtube::motor_forces_t{}, [&](const auto& m) {
-      out = {m.utime, kForces, 0};
+      // Forces of a step whose period ended with no command (bounded periods): no computer
+      // answered it, so it has no command or status to wait for.
+      out = {m.utime,
+             static_cast<std::uint8_t>(m.commander < 0 ? kForces | kCommand | kStatus : kForces),
+             0};
       return true;
     });
   }

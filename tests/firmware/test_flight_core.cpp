@@ -638,3 +638,48 @@ TEST_CASE("evidence: states stop at 300 m: the open loop lands softly and never 
   CHECK(g_core.counters().open_loop_overruns == overruns_before + 1);
   CHECK(g_core.rung() == Rung::kOpenLoopDescent);
 }
+
+TEST_CASE("a computer reset in flight rejoins at the run's mission time with the ESCs running",
+          "[core][rejoin]") {
+  // The flight to step 400 (40 s, in the cruise) on one core: what the vehicle is doing when
+  // a second one, just powered on after a reset, gets its first state.
+  load(g_core, config());
+  GroundPlant plant;
+  const std::int64_t k_reset = 400;
+  REQUIRE(flyTo(g_core, plant, 0, k_reset) == k_reset);
+  REQUIRE(plant.x(2) > 30);  // airborne
+  const app::CoreCommand before = stepLoop(g_core, plant, k_reset);
+  REQUIRE(before.armed);
+
+  static app::FlightCore<double> rejoined;
+  SECTION("told it was reset: it flies on at once, at the plan's time") {
+    load(rejoined, config());
+    rejoined.rejoinAfterReset(0);
+    app::CoreCommand c;
+    REQUIRE(rejoined.onState(sampleOf(plant.x, k_reset + 1), 0, c));
+    CHECK(c.phase == Phase::kFlying);
+    CHECK(c.rung == Rung::kNominal);
+    CHECK(c.armed);  // every frame carries throttle: no arming sequence in the air
+    CHECK(c.throttle_mask == 0xF);
+    CHECK(c.t_s == Approx((k_reset + 1) * 0.1));  // the run's clock, not this computer's
+    // About the force the undisturbed core asks for (within 15 % of the vehicle's weight).
+    CHECK(std::fabs(c.force_n.sum() - before.force_n.sum()) < 0.15 * 800 * 9.81);
+    plant.step(c.force_n);
+    // And it flies the rest of the route to its landing.
+    std::int64_t k = k_reset + 2;
+    for (; k < 6000 && !rejoined.finished(); ++k) {
+      REQUIRE(rejoined.onState(sampleOf(plant.x, k), static_cast<std::uint64_t>(k * kPeriodUs), c));
+      plant.step(c.force_n);
+    }
+    CHECK(rejoined.missionComplete());
+    CHECK(rejoined.counters().fallbacks == 0);
+  }
+  SECTION("not told: it starts a flight of its own, with stop frames to arm (the defect)") {
+    load(rejoined, config());
+    app::CoreCommand c;
+    REQUIRE(rejoined.onState(sampleOf(plant.x, k_reset + 1), 0, c));
+    CHECK_FALSE(c.armed);
+    CHECK(c.force_n.isZero());
+    CHECK(c.t_s == 0.0);
+  }
+}

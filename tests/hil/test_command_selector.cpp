@@ -14,7 +14,8 @@ namespace {
 
 constexpr std::int64_t kPeriod = app::kControlPeriodUs;
 
-hil::OfferedCommand command(int step, double force_n = 1962, app::Rung rung = app::Rung::kNominal) {
+hil::OfferedCommand command(std::int64_t step, double force_n = 1962,
+                            app::Rung rung = app::Rung::kNominal) {
   hil::OfferedCommand c;
   c.state_utime = step * kPeriod;
   c.force_n = {force_n, force_n, force_n, force_n};
@@ -125,4 +126,37 @@ TEST_CASE("a replayed command changes nothing", "[selector]") {
   s.offer(Computer::kA, command(3));
   CHECK(s.decide(3 * kPeriod).commander == Computer::kA);
   CHECK(s.counters().switches_missing == 0);
+}
+
+TEST_CASE("a computer back from a restart rejoins as the standby", "[selector]") {
+  hil::CommandSelector s;
+  auto booted = [](std::int64_t k, std::int64_t boot_id, double force_n = 1962) {
+    hil::OfferedCommand c = command(k, force_n);
+    c.boot_id = boot_id;
+    return c;
+  };
+  for (std::int64_t k = 0; k < 5; ++k) {
+    s.offer(Computer::kA, booted(k, 11));
+    s.offer(Computer::kB, booted(k, 22));
+    REQUIRE(s.decide(k * kPeriod).commander == Computer::kA);
+  }
+  // A restarted between steps 4 and 5: it answers again, with a new boot id, but cold.
+  s.offer(Computer::kA, booted(5, 12, 1962 + 80));
+  s.offer(Computer::kB, booted(5, 22));
+  const hil::StepVerdict v = s.decide(5 * kPeriod);
+  CHECK(v.commander == Computer::kB);
+  CHECK(v.switched == hil::SwitchReason::kRestarted);
+  CHECK(s.counters().switches_restarted == 1);
+  // Its new boot id is now the one it has: no further switch, B keeps command.
+  for (std::int64_t k = 6; k < 10; ++k) {
+    s.offer(Computer::kA, booted(k, 12));
+    s.offer(Computer::kB, booted(k, 22));
+    const hil::StepVerdict w = s.decide(k * kPeriod);
+    CHECK(w.commander == Computer::kB);
+    CHECK(w.switched == hil::SwitchReason::kNone);
+  }
+  // The standby's restart takes nothing from the active computer.
+  s.offer(Computer::kA, booted(10, 13));
+  s.offer(Computer::kB, booted(10, 22));
+  CHECK(s.decide(10 * kPeriod).commander == Computer::kB);
 }

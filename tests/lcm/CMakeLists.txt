@@ -7,7 +7,7 @@ else()
   set(AIRTUBE_LCM_MODES lockstep determinism corruption drops_latency garbage bridge_restart
       sim_restart realtime_failsafe realtime_esc_cut startup_timeout insecure loaded
       hostile_windows replay_earlier_run flood state_faults_lockstep state_realtime
-      motor_stop_crash per_node_keys report_from_record standby)
+      motor_stop_crash per_node_keys report_from_record standby computer_reset)
 endif()
 # Lockstep flights do not depend on the machine's speed (the record is part of the lockstep and
 # every mode has its own channel prefix), so they run beside the other tests. Alone: the

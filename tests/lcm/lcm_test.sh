@@ -25,7 +25,7 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        report_from_record pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
-       pil_replay_earlier_run pil_flood pil_world standby)
+       pil_replay_earlier_run pil_flood pil_world standby computer_reset)
 [[ " ${modes[*]} " == *" $mode "* ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
@@ -699,6 +699,56 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
       fail "a future-dated state reached the core: $(cat "$work/run/fc.log")"
     echo "forged: $(cat "$work/forge.log")"
     grep -h "signed links on" "$work/run/"{sim,fc,hil}.log
+    ;;
+  computer_reset)
+    # A flight computer reset in flight (docs/hot-standby.md): the process replaces itself with
+    # a fresh one told that it was reset, which boots for 300 ms of simulated time (it hears no
+    # state meanwhile) and rejoins at the states' mission time with the ESCs taken as running.
+    # Periods are bounded (100 ms of wall time): while it is away the ESCs run on without a
+    # frame, and cut after 250 ms, as the plant feels it.
+    fly --out "$work/undisturbed"
+    reset_s=$(printf "%d.%02d" $((20 + RANDOM % 120)) $((RANDOM % 100)))
+    echo "resetting A at t = $reset_s s"
+    # Alone: it takes command back by itself, 0.3 s later; the ESCs had cut at 0.25 s and are
+    # re-armed one by one, so the vehicle sinks meanwhile (inside the tube).
+    fly --out "$work/alone" --reset-computer "a@$reset_s" --reset-boot-ms 300
+    clean_flight "$work/alone"
+    grep -q "reset in flight: rejoining" "$work/alone/fc.log" || fail "A did not rejoin"
+    gap=$(report "$work/alone" "['command_selection']['steps_without_command']")
+    [[ $gap == 3 ]] || fail "$gap steps without a command (the 0.3 s boot: 3)"
+    cuts=$(grep -o "[0-9]* signal-loss cuts" "$work/alone/hil.log")
+    [[ $cuts == "4 signal-loss cuts" ]] || fail "the ESCs' cut after 0.25 s: '$cuts'"
+    deviation=$("$src/tools/compare-runs" --position --tol 1e9 "$work/undisturbed" "$work/alone")
+    echo "alone: $gap steps without a command ($cuts, re-armed); $deviation"
+    # A restart within a period (no boot time), alone: no step goes without a command.
+    fly --out "$work/alone_fast" --reset-computer "a@$reset_s"
+    clean_flight "$work/alone_fast"
+    [[ $(report "$work/alone_fast" "['command_selection']['steps_without_command']" 2>/dev/null ||
+         echo 0) == 0 ]] || fail "a step without a command"
+    deviation=$("$src/tools/compare-runs" --position --tol 0.5 "$work/undisturbed" "$work/alone_fast") ||
+      fail "more than 0.5 m off the undisturbed flight: $deviation"
+    echo "alone, restarted within a period: $deviation"
+    # With a standby: B takes command at the step A missed; A rejoins as the standby.
+    fly --out "$work/standby" --standby --reset-computer "a@$reset_s" --reset-boot-ms 300
+    clean_flight "$work/standby"
+    grep -q "reset in flight: rejoining" "$work/standby/fc.log" || fail "A did not rejoin"
+    grep -q "airtube-fc: landed after" "$work/standby/fc.log" || fail "A did not fly on as the standby"
+    [[ $(report "$work/standby" "['command_selection']['steps_without_command']") == 0 ]] ||
+      fail "a step without a command"
+    switches=$(report "$work/standby" "['command_selection']['switches']")
+    [[ $switches == "[{'t_s': "*", 'to': 'B', 'reason': 'missing'}]" ]] ||
+      fail "not one switch to B: $switches"
+    deviation=$("$src/tools/compare-runs" --position --tol 0.5 "$work/undisturbed" "$work/standby") ||
+      fail "more than 0.5 m off the undisturbed flight: $deviation"
+    echo "with a standby: $switches; $deviation"
+    # Restarted within a period: A answers every step, but with a new boot id, and cold: the
+    # standby takes command all the same.
+    fly --out "$work/fast" --standby --reset-computer "a@$reset_s"
+    clean_flight "$work/fast"
+    switches=$(report "$work/fast" "['command_selection']['switches']")
+    [[ $switches == "[{'t_s': "*", 'to': 'B', 'reason': 'restarted'}]" ]] ||
+      fail "not one switch to B on the restart: $switches"
+    echo "with a standby, restarted within a period: $switches"
     ;;
   standby)
     # A hot standby (docs/hot-standby.md): two airtube-fc, each with its own key. The active

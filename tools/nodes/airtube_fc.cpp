@@ -4,6 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
 #include <cstdio>
 #include <iostream>
 
@@ -67,6 +71,27 @@ int main(int argc, char** argv) {
                  "fault injection: the process kills itself (SIGKILL, no last word) on the first "
                  "state at or after this simulated time (s), before answering it")
       ->check(airtube::cli::NonNegativeNumber);
+  double reset_at_s = -1;
+  app.add_option("--reset-at", reset_at_s,
+                 "fault injection: the computer resets on the first state at or after this "
+                 "simulated time (s), before answering it: the process replaces itself with a "
+                 "fresh one (no memory, a new boot id) told by --rejoin that it was reset")
+      ->check(airtube::cli::NonNegativeNumber);
+  double boot_ms = 0;
+  app.add_option("--reset-boot-ms", boot_ms,
+                 "fault injection with --reset-at: the computer after its reset boots for this "
+                 "long (simulated time) before it hears states again")
+      ->check(airtube::cli::Range(0.0, 60000.0));
+  double booting_until_s = -1;
+  app.add_option("--booting-until", booting_until_s,
+                 "with --rejoin: states before this simulated time (s) are not heard (the "
+                 "computer is still booting; --reset-at sets it)")
+      ->check(airtube::cli::NonNegativeNumber);
+  bool rejoin = false;
+  app.add_flag("--rejoin", rejoin,
+               "this computer was reset in flight (its reset cause): it rejoins the flight under "
+               "way at the states' mission time, with the ESCs taken as running, instead of "
+               "starting one (tracking controller only)");
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
@@ -96,6 +121,16 @@ int main(int argc, char** argv) {
               << control::toString(g_core.setupError()) << ")\n";
     return 2;
   }
+  if (rejoin) {
+    if (g_core.controller().contouring()) {
+      std::cerr << "airtube-fc: --rejoin flies the tracking controller only (the contouring "
+                   "progress has no clock to rejoin at)\n";
+      return 2;
+    }
+    g_core.rejoinAfterReset(0);  // the simulator's run starts at utime 0
+    std::fprintf(stderr, "airtube-fc: reset in flight: rejoining with the route of %s\n",
+                 mission.route_file.c_str());
+  }
   lcm::LCM lcm(url);
   if (!lcm.good()) {
     std::cerr << "airtube-fc: cannot open LCM at " << url << "\n";
@@ -103,14 +138,54 @@ int main(int argc, char** argv) {
   }
   const hil::Computer computer = computer_name == "b" ? hil::Computer::kB : hil::Computer::kA;
   hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security), computer);
+  if (reset_at_s >= 0) {
+    // The command line of the computer after its reset: the same, told that it was reset.
+    static std::vector<std::string> words;
+    for (int i = 0; i < argc; ++i) {
+      const std::string word = argv[i];
+      if (word == "--reset-at" || word == "--booting-until") {
+        ++i;  // and its value
+      } else if (word.rfind("--reset-at=", 0) != 0 && word.rfind("--booting-until=", 0) != 0 &&
+                 word != "--rejoin") {
+        words.push_back(word);
+      }
+    }
+    words.push_back("--rejoin");
+    const auto reset_at_utime = static_cast<std::int64_t>(std::llround(reset_at_s * 1e6));
+    node.before_state_ = [reset_at_utime, boot_ms](std::int64_t state_utime) {
+      if (state_utime < reset_at_utime) return true;
+      std::fprintf(stderr, "airtube-fc: --reset-at: reset at the state of t = %.2f s\n",
+                   static_cast<double>(state_utime) * 1e-6);
+      std::fflush(stderr);
+      char until[32];
+      std::snprintf(until, sizeof until, "%.6f",
+                    static_cast<double>(state_utime) * 1e-6 + boot_ms * 1e-3);
+      words.push_back("--booting-until");
+      words.push_back(until);
+      std::vector<char*> args;
+      for (auto& w : words) args.push_back(w.data());
+      args.push_back(nullptr);
+      ::execv("/proc/self/exe", args.data());
+      std::perror("airtube-fc: --reset-at: execv");
+      std::_Exit(5);
+      return false;
+    };
+  }
+  if (rejoin && booting_until_s > 0) {
+    const auto booted_utime = static_cast<std::int64_t>(std::llround(booting_until_s * 1e6));
+    node.before_state_ = [booted_utime](std::int64_t state_utime) {
+      return state_utime >= booted_utime;
+    };
+  }
   if (die_at_s >= 0) {
     const auto die_at_utime = static_cast<std::int64_t>(std::llround(die_at_s * 1e6));
     node.before_state_ = [die_at_utime](std::int64_t state_utime) {
-      if (state_utime < die_at_utime) return;
+      if (state_utime < die_at_utime) return true;
       std::fprintf(stderr, "airtube-fc: --die-at: killed at the state of t = %.2f s\n",
                    static_cast<double>(state_utime) * 1e-6);
       std::fflush(stderr);
       ::raise(SIGKILL);
+      return false;
     };
   }
   node.setMission(record);

@@ -33,12 +33,14 @@ int main(int argc, char** argv) {
                "a hot standby: take commands from two flight computers (airtube-fc --computer a "
                "and b, each with its own key) and let the command selector choose whose reach "
                "the ESCs (docs/hot-standby.md); lockstep only");
-  double standby_wait_ms = o.standby_wait_s * 1e3;
-  app.add_option("--standby-wait-ms", standby_wait_ms,
-                 "hot standby: a step's period, wall time, once its first command is in: a "
-                 "computer that has not answered by then is missing")
-      ->check(airtube::cli::Range(1.0, 10000.0))
-      ->capture_default_str();
+  double step_wait_ms = 0;
+  app.add_option("--step-wait-ms", step_wait_ms,
+                 "lockstep: a step's period, wall time from its state: a flight computer that has "
+                 "not answered by then is missing for that step, and with no command at all the "
+                 "ESCs run on without a new frame (their 250 ms signal-loss cut counts), so a "
+                 "computer that dies or restarts is felt by the plant (default 100 with "
+                 "--standby; without, 0: the step waits for its command)")
+      ->check(airtube::cli::Range(0.0, 10000.0));
   app.add_option("--disagreement-bound", o.selector.disagreement_bound_n,
                  "hot standby: the largest difference (N) on any motor force the two may have")
       ->check(airtube::cli::PositiveNumber)
@@ -100,9 +102,9 @@ int main(int argc, char** argv) {
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
-  o.standby_wait_s = standby_wait_ms * 1e-3;
-  if (o.standby && o.realtime) {
-    std::cerr << "airtube-hil: --standby flies in lockstep only (not with --realtime)\n";
+  o.step_wait_s = step_wait_ms * 1e-3;
+  if ((o.standby || o.step_wait_s > 0) && o.realtime) {
+    std::cerr << "airtube-hil: --standby and --step-wait-ms are for lockstep (not --realtime)\n";
     return 2;
   }
   hil::LinkSecurity security;
@@ -118,6 +120,11 @@ int main(int argc, char** argv) {
   o.seed = world.fault_seed;
   o.stop_motor = world.stopped_motor;
   o.stop_at_s = world.stop_at_s;
+  if (!serial.link.endpoint.empty() && (o.standby || o.step_wait_s > 0)) {
+    std::cerr << "airtube-hil: --standby and --step-wait-ms are for flight computers over LCM, "
+                 "not with --serial\n";
+    return 2;
+  }
   if (!serial.link.endpoint.empty()) {
     route::LocalRoute local;
     std::string error;

@@ -51,7 +51,6 @@ CommandSelection takeCommanderStatuses(
     const std::map<std::int64_t, airtube::motor_forces_t>& forces, const StatusByStep& standby,
     StatusByStep& statuses) {
   CommandSelection out;
-  if (standby.empty()) return out;
   for (const auto& [utime, f] : forces) {
     if (f.commander == 0 || f.commander == 1) {
       ++out.steps_by[static_cast<std::size_t>(f.commander)];
@@ -61,7 +60,10 @@ CommandSelection takeCommanderStatuses(
     if (f.ladder) ++out.ladder_steps;
     if (f.switch_reason != 0) {
       out.switches.push_back(
-          {utime, {f.commander == 1 ? 'B' : 'A', f.switch_reason == 1 ? "missing" : "failsafe"}});
+          {utime,
+           {f.commander == 1 ? 'B' : 'A', f.switch_reason == 1   ? "missing"
+                                          : f.switch_reason == 2 ? "failsafe"
+                                                                 : "restarted"}});
     }
     const auto b = standby.find(utime);
     if (f.commander == 1 && b != standby.end()) statuses[utime] = b->second;
@@ -344,9 +346,21 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
   flight.nav_rejected = -1;
   flight.nav_resyncs = -1;
   Eigen::Vector4d last_u = Eigen::Vector4d::Zero();
+  airtube::controller_status_t unanswered_status{};  // a step no computer answered
   for (const auto& [utime, s] : states) {
-    const auto st = statuses.find(utime);
-    if (st == statuses.end()) continue;  // not answered (the flight ended before it)
+    auto st = statuses.find(utime);
+    if (st == statuses.end()) {
+      // Not answered: the flight ended before it, or (bounded periods) its period ended with no
+      // command and the ESCs ran on; that step is flown with what the previous status said.
+      const auto f = forces.find(utime);
+      if (f == forces.end() || f->second.commander >= 0 || flight.steps.empty()) continue;
+      unanswered_status.landed = false;
+      unanswered_status.solve_us = 0;
+      unanswered_status.iterations = 0;
+      unanswered_status.fallback = false;
+      st = statuses.emplace(utime, unanswered_status).first;
+    }
+    unanswered_status = st->second;
     fly::StepRecord r;
     r.t_s = static_cast<double>(utime / period_us) * ctx.period_s;
     for (int i = 0; i < 3; ++i) {
@@ -460,7 +474,8 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
     report.failsafe_commands = failsafe_commands;
     report.log_gaps = static_cast<int>(log_gaps);
   }
-  if (!standby_statuses.empty()) {
+  // A hot standby's record, or steps whose period ended with no command (bounded periods).
+  if (!standby_statuses.empty() || selection.steps_without > 0) {
     report.has_command_selection = true;
     report.steps_by_a = selection.steps_by[0];
     report.steps_by_b = selection.steps_by[1];
@@ -515,9 +530,11 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
                     sw.reason.c_str());
       switches += text;
     }
-    std::printf("%s: hot standby: A commanded %d steps, B %d, neither %d, %d ladder steps%s\n",
-                out_dir.c_str(), report.steps_by_a, report.steps_by_b, report.steps_without_command,
-                report.ladder_steps, switches.c_str());
+    std::printf(
+        "%s: who commanded: A %d steps, B %d, neither %d (the ESCs ran on without a frame), "
+        "%d ladder steps%s\n",
+        out_dir.c_str(), report.steps_by_a, report.steps_by_b, report.steps_without_command,
+        report.ladder_steps, switches.c_str());
   }
   if (verifier) {
     const link::AuthCounters& a = verifier->counters();

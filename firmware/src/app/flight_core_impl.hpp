@@ -39,6 +39,7 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
   intake_.reset();
   commander_.reset();
   phase_ = Phase::kReady;
+  rejoining_ = false;
   route_complete_ = false;
   flown_ = false;
   stale_ = false;
@@ -229,7 +230,12 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
     last_valid_x_ = x;
     last_valid_t_s_ = t_s;
   }
-  if (phase_ == Phase::kReady) startFlight();
+  if (phase_ == Phase::kReady) {
+    startFlight();
+    // Rejoining in the air: the ESCs are running; stop frames to arm them would cut them.
+    if (rejoining_ && valid && !onGround(x)) commander_.assumeArmed(t_s);
+    rejoining_ = false;
+  }
   switch (phase_) {
     case Phase::kFlying:
       if (rung_ == Rung::kDescent || rung_ == Rung::kOpenLoopDescent) {

@@ -27,6 +27,7 @@ const char* toString(IntakeVerdict v) {
 void StateIntake::reset() {
   started_ = false;
   streak_ = Streak{};
+  join_run_start_utime_ = -1;
 }
 
 bool StateIntake::extend(Streak& s, std::int64_t utime_us, std::uint32_t boot_id) const {
@@ -54,7 +55,9 @@ IntakeVerdict StateIntake::offer(std::int64_t utime_us, std::uint32_t boot_id,
     started_ = true;
     boot_id_ = boot_id;
     last_utime_ = utime_us;
-    run_start_utime_ = utime_us;
+    run_start_utime_ = join_run_start_utime_ >= 0 && join_run_start_utime_ <= utime_us
+                           ? join_run_start_utime_
+                           : utime_us;
     streak_ = Streak{};
     ++counters_.accepted;
     return IntakeVerdict::kAccepted;

@@ -5,6 +5,8 @@
 /// - its command for a step is missing when the step's period ends, and the standby's is there;
 /// - it reports a failsafe rung (flying on the ladder's descent or below) while the standby is
 ///   nominal;
+/// - it restarted (its boot id changed: it comes back cold) while the standby is nominal: it
+///   rejoins as the standby;
 /// - the two disagree beyond a bound on any motor force for a number of steps in a row. Neither
 ///   side can then be shown healthy, so the verdict is the ladder, never a vote of one.
 /// It decides on what it is offered only: the caller offers verified messages (signed, fresh),
@@ -25,6 +27,7 @@ struct OfferedCommand {
   std::array<double, 4> force_n{};  ///< the four motor forces it commands (N)
   app::Rung rung = app::Rung::kNominal;
   app::Phase phase = app::Phase::kFlying;
+  std::int64_t boot_id = 0;  ///< the computer's run: a change is a restart
 };
 
 struct SelectorConfig {
@@ -32,7 +35,7 @@ struct SelectorConfig {
   int disagreement_steps = 3;         ///< steps in a row beyond it before the ladder
 };
 
-enum class SwitchReason : std::uint8_t { kNone, kMissing, kFailsafe };
+enum class SwitchReason : std::uint8_t { kNone, kMissing, kFailsafe, kRestarted };
 
 struct StepVerdict {
   std::int64_t state_utime = 0;
@@ -42,7 +45,8 @@ struct StepVerdict {
 };
 
 struct SelectorCounters {
-  std::int64_t steps = 0, switches_missing = 0, switches_failsafe = 0, ladder_steps = 0;
+  std::int64_t steps = 0, switches_missing = 0, switches_failsafe = 0, switches_restarted = 0;
+  std::int64_t ladder_steps = 0;
   std::int64_t stale_offers = 0;  ///< commands for a step already decided (replays), ignored
 };
 
@@ -62,6 +66,7 @@ class CommandSelector {
   SelectorConfig config_;
   Computer active_ = Computer::kA;
   std::array<std::optional<OfferedCommand>, 2> pending_{};
+  std::array<std::int64_t, 2> boot_id_{0, 0};  ///< each computer's run, as last decided
   std::int64_t last_decided_utime_ = -1;
   int disagreeing_steps_ = 0;
   bool ladder_ = false;

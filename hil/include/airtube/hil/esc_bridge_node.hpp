@@ -28,6 +28,7 @@
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/motor_forces_t.hpp"
+#include "airtube/vehicle_state_t.hpp"
 #include "airtube/world_t.hpp"
 
 namespace airtube::hil {
@@ -55,9 +56,14 @@ struct BridgeOptions {
   /// ESC_COMMAND_B, each with its own key) and the command selector (command_selector.hpp)
   /// chooses whose reach the ESCs. Lockstep only.
   bool standby = false;
-  /// Hot standby: how long (wall time) a step's period lasts once the first command for it
-  /// is in: a computer that has not answered by then is missing for that step.
-  double standby_wait_s = 0.1;
+  /// Lockstep: how long (wall time) a step's period lasts from its state (or its first
+  /// command): a computer that has not answered by then is missing for that step, and with no
+  /// command at all the ESCs run on without a new frame (their signal-loss cut counts), so a
+  /// computer that dies or restarts is felt by the plant. 0: the step waits for its command
+  /// (the lossless lockstep). A hot standby needs a bound (stepWaitS()).
+  double step_wait_s = 0;
+  double stepWaitS() const { return step_wait_s > 0 ? step_wait_s : (standby ? 0.1 : 0.0); }
+  bool periodBounded() const { return stepWaitS() > 0 && !realtime; }
   SelectorConfig selector;
 };
 
@@ -79,6 +85,11 @@ class EscBridgeNode {
     if (o.lcm_commands) lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
     if (o.lcm_commands && o.standby) {
       lcm_.subscribe(ch.escCommand(Computer::kB), &EscBridgeNode::onStandbyCommand, this);
+    }
+    answering_ = {true, o.standby};
+    // A bounded period starts with its state: heard here as the flight computers hear it.
+    if (o.lcm_commands && o.periodBounded()) {
+      lcm_.subscribe(ch.state(), &EscBridgeNode::onState, this);
     }
     lcm_.subscribe(ch.heartbeat("SIM"), &EscBridgeNode::onSimHeartbeat, this);
     forces_channel_ = ch.motorForces();
@@ -103,6 +114,8 @@ class EscBridgeNode {
   std::int64_t commandResyncs() const { return resyncs_; }
   std::int64_t simulatorRestarts() const { return sim_restarts_; }
   const CommandSelector& selector() const { return selector_; }
+  /// Bounded periods: steps that ended with no command (the ESCs ran on without a frame).
+  std::int64_t stepsWithoutCommand() const { return steps_without_command_; }
   /// Hot standby: steps a computer that had been answering missed (its period ended first).
   std::int64_t missedAnswers(Computer c) const { return missed_[slot(c)]; }
 
@@ -121,7 +134,7 @@ class EscBridgeNode {
         ::poll(fds, 2, 1);
         handled = (fds[0].revents & POLLIN) != 0 ? lcm_.handleTimeout(0) : 0;
       } else {
-        handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime || o_.standby ? 10 : 100));
+        handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime || o_.periodBounded() ? 10 : 100));
       }
       if (o_.realtime) clockTick(wallS());
       endStepAtDeadline(wallS());
@@ -157,15 +170,22 @@ class EscBridgeNode {
                    static_cast<long long>(dropped_ + stale_ + bus_.counters().dropped()),
                    static_cast<long long>(dropped_), static_cast<long long>(injected_drops_),
                    worst_cut_s_, describeAuth(bus_).c_str());
+      if (o_.periodBounded()) {
+        std::fprintf(stderr,
+                     "airtube-hil: bounded periods of %.0f ms: %lld steps without a command (the "
+                     "ESCs ran on without a frame)\n",
+                     o_.stepWaitS() * 1e3, static_cast<long long>(steps_without_command_));
+      }
       if (o_.standby) {
         const SelectorCounters& sc = selector_.counters();
         std::fprintf(
             stderr,
             "airtube-hil: hot standby: %lld steps decided, %lld switches on a missing "
-            "command, %lld on a failsafe, %lld ladder steps, %lld stale commands "
-            "ignored, answers missed: A %lld, B %lld; computer %s commands at the end\n",
+            "command, %lld on a failsafe, %lld on a restart, %lld ladder steps, %lld stale "
+            "commands ignored, answers missed: A %lld, B %lld; computer %s commands at the end\n",
             static_cast<long long>(sc.steps), static_cast<long long>(sc.switches_missing),
-            static_cast<long long>(sc.switches_failsafe), static_cast<long long>(sc.ladder_steps),
+            static_cast<long long>(sc.switches_failsafe),
+            static_cast<long long>(sc.switches_restarted), static_cast<long long>(sc.ladder_steps),
             static_cast<long long>(sc.stale_offers), static_cast<long long>(missed_[0]),
             static_cast<long long>(missed_[1]), selector_.active() == Computer::kA ? "A" : "B");
       }
@@ -210,7 +230,7 @@ class EscBridgeNode {
     }
     airtube::esc_command_t cmd;
     if (!bus_.receive(rbuf, channel, link::SenderId::kFlightComputer, cmd)) return;  // counted
-    if (o_.standby) {
+    if (o_.periodBounded()) {
       offerCommand(Computer::kA, cmd);
     } else {
       processCommand(cmd);
@@ -255,17 +275,30 @@ class EscBridgeNode {
     }
     offer.rung = static_cast<app::Rung>(cmd.rung);
     offer.phase = static_cast<app::Phase>(cmd.phase);
+    offer.boot_id = cmd.boot_id;
     selector_.offer(from, offer);  // a stale one (a replay) is counted and ignored there
     if (cmd.state_utime <= decided_utime_) return;
     pending_command_[slot(from)] = cmd;
     offered_[slot(from)] = true;
-    if (!pending_) {
-      pending_ = true;
-      pending_utime_ = cmd.state_utime;
-      step_deadline_s_ = wallS() + o_.standby_wait_s;
-    }
+    if (!pending_) openStep(cmd.state_utime);
     const bool all_in = (offered_[0] || !answering_[0]) && (offered_[1] || !answering_[1]);
     if (all_in) endStep();
+  }
+
+  /// A bounded period: the simulator's state opens its step.
+  void onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    airtube::vehicle_state_t state;
+    if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, state)) return;  // counted
+    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    if (state.utime < 0 || state.utime % period_us != 0 || state.utime <= decided_utime_) return;
+    if (pending_ && state.utime > pending_utime_) endStep();
+    if (!pending_) openStep(state.utime);
+  }
+
+  void openStep(std::int64_t utime) {
+    pending_ = true;
+    pending_utime_ = utime;
+    step_deadline_s_ = wallS() + o_.stepWaitS();
   }
 
   void endStepAtDeadline(double now_s) {
@@ -284,7 +317,11 @@ class EscBridgeNode {
     const StepVerdict v = selector_.decide(pending_utime_);
     decided_utime_ = pending_utime_;
     verdict_ = v;
-    if (v.commander) processCommand(pending_command_[slot(*v.commander)]);
+    if (v.commander) {
+      processCommand(pending_command_[slot(*v.commander)]);
+    } else {
+      runOnWithoutCommand(pending_utime_);
+    }
     offered_ = {false, false};
     verdict_ = StepVerdict{};
   }
@@ -322,7 +359,7 @@ class EscBridgeNode {
     }
     // Whose command these forces answer (A alone without a standby).
     out.commander = static_cast<std::int8_t>(
-        o_.standby ? (verdict_.commander ? static_cast<int>(*verdict_.commander) : -1) : 0);
+        o_.periodBounded() ? (verdict_.commander ? static_cast<int>(*verdict_.commander) : -1) : 0);
     out.switch_reason = static_cast<std::int8_t>(verdict_.switched);
     out.ladder = verdict_.ladder;
     last_forces_ = out;
@@ -336,6 +373,28 @@ class EscBridgeNode {
     for (int i = 0; i < 4; ++i) requested = escs_.esc(i).takeTelemetryRequest() || requested;
     if (requested) publishTelemetry(cmd.state_utime);
     if (before_forces_) before_forces_(cmd.state_utime, armedMask());
+    publishWithFaults(forces_channel_, out);
+  }
+
+  /// A step whose period ended with no command: the ESCs run on without a new frame (an ESC
+  /// whose last frame is older than its timeout cuts its motor) and the forces go out.
+  void runOnWithoutCommand(std::int64_t utime) {
+    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    const double t_s = static_cast<double>(utime / period_us) * o_.period_s;
+    const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
+    ++steps_without_command_;
+    airtube::motor_forces_t out{};
+    out.utime = utime;
+    out.seq = out_seq_++;
+    out.command_seq = -1;
+    for (int i = 0; i < 4; ++i) {
+      const bool stopped = o_.stop_motor == i + 1 && t_s >= o_.stop_at_s;
+      out.force_n[i] = stopped ? 0.0 : f[static_cast<std::size_t>(i)];
+      out.motor_running[i] = !stopped && escs_.esc(i).armed();
+    }
+    out.commander = -1;
+    out.ladder = verdict_.ladder;
+    last_forces_ = out;
     publishWithFaults(forces_channel_, out);
   }
 
@@ -536,6 +595,7 @@ class EscBridgeNode {
   std::array<bool, 2> answering_{true,
                                  true};  ///< answered its last step (expected until it misses one)
   std::array<std::int64_t, 2> missed_{0, 0};
+  std::int64_t steps_without_command_ = 0;
   bool pending_ = false;
   std::int64_t pending_utime_ = -1, decided_utime_ = -1;
   double step_deadline_s_ = 0;

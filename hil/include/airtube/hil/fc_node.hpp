@@ -67,9 +67,10 @@ class FlightComputerNode {
   std::int64_t bootId() const { return boot_id_; }
   Computer computer() const { return computer_; }
 
-  /// Called with each state's time before the core gets it (fault injection: airtube-fc's
-  /// --die-at ends the process there, as a computer that dies mid-step).
-  std::function<void(std::int64_t state_utime)> before_state_;
+  /// Called with each state's time before the core gets it; false: the state is not heard.
+  /// Fault injection: airtube-fc's --die-at and --reset-at end the process there, as a
+  /// computer that dies or resets mid-step, and a computer still booting hears nothing.
+  std::function<bool(std::int64_t state_utime)> before_state_;
 
  private:
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel);

@@ -106,9 +106,9 @@ class FlightRecorder {
   enum StepPart : std::uint8_t { kState = 1, kCommand = 2, kStatus = 4, kForces = 8, kTruth = 16 };
   void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   struct StepMessage {
-    std::int64_t utime = 0;  ///< the step (the state's utime)
-    StepPart part = kState;
-    std::int64_t boot_id = 0;  ///< the simulator's run id (states only)
+    std::int64_t utime = 0;      ///< the step (the state's utime)
+    std::uint8_t part = kState;  ///< StepPart bits
+    std::int64_t boot_id = 0;    ///< the simulator's run id (states only)
   };
   /// The step a message belongs to and its part of the step (decoded once); false for other
   /// messages.

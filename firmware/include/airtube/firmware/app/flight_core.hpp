@@ -167,12 +167,21 @@ class FlightCore {
     ground_streak_ = 0;
     reckoning_.reset();
     route_complete_ = flown_ = false;
+    rejoining_ = false;
   }
 
   /// Loads a route and the controller's configuration; refused while armed or airborne.
   RouteLoad loadRoute(const route::RouteDescription& route, const control::MpcConfig& mpc,
                       double landing_tolerance_m,
                       const model::VehicleParams<double>& params = model::VehicleParams<double>());
+  /// After loadRoute: this computer was reset in flight (its reset cause said so) and rejoins
+  /// the run of states under way since `run_start_utime`. Its first state flies at that run's
+  /// mission time; airborne, with the ESCs taken as armed (no arming sequence of stop frames
+  /// in the air). Tracking only: the contouring progress has no clock to rejoin at.
+  void rejoinAfterReset(std::int64_t run_start_utime) {
+    intake_.joinRunStartedAt(run_start_utime);
+    rejoining_ = true;
+  }
   /// True when a route may be loaded now (not armed, not airborne).
   bool routeUnlocked() const {
     return phase_ == Phase::kNoRoute || phase_ == Phase::kReady || phase_ == Phase::kDisarmed;
@@ -272,6 +281,7 @@ class FlightCore {
   bool rearm_pending_[4] = {false, false, false, false};
   bool telemetry_ = false;  ///< this command asks for telemetry
   bool route_complete_ = false, flown_ = false;
+  bool rejoining_ = false;  ///< rejoinAfterReset: the first state is taken in flight
 };
 
 extern template class FlightCore<double>;

@@ -59,6 +59,9 @@ class StateIntake {
   IntakeVerdict offer(std::int64_t utime_us, std::uint32_t boot_id, bool restart_allowed = true);
   /// Forgets everything: the next state is accepted as the first of its run.
   void reset();
+  /// The next first state belongs to a run already under way since `run_start_utime` (a flight
+  /// computer reset in flight): its mission time counts from there, not from that state.
+  void joinRunStartedAt(std::int64_t run_start_utime) { join_run_start_utime_ = run_start_utime; }
 
   bool started() const { return started_; }
   std::uint32_t bootId() const { return boot_id_; }
@@ -81,6 +84,7 @@ class StateIntake {
   bool started_ = false;
   std::uint32_t boot_id_ = 0;
   std::int64_t last_utime_ = 0, run_start_utime_ = 0;
+  std::int64_t join_run_start_utime_ = -1;  ///< -1: the first state starts the run
   Streak streak_;
   IntakeCounters counters_;
 };

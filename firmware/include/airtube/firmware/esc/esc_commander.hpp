@@ -37,6 +37,15 @@ class EscCommander {
   void reset() {
     for (bool& s : started_) s = false;
   }
+  /// Every ESC taken as armed at t_s (its arming sequence done): a flight computer that rejoins
+  /// a flight after a reset finds the ESCs running (one that is not says so in its telemetry
+  /// and is re-armed alone).
+  void assumeArmed(double t_s) {
+    for (int i = 0; i < kNumEscs; ++i) {
+      started_[i] = true;
+      start_s_[i] = t_s - arming_s_;
+    }
+  }
   /// ESC `esc` alone runs its arming sequence again from t_s (it reported itself unarmed).
   void rearm(int esc, double t_s);
   /// True when every ESC's arming sequence is complete at t_s.
