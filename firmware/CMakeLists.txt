@@ -35,6 +35,7 @@ add_library(airtube_firmware STATIC
   src/app/state_intake.cpp
   src/app/nav_filter.cpp
   src/app/dead_reckoning.cpp
+  src/app/motor_monitor.cpp
   src/app/flight_core_names.cpp
   src/control/descent_controller.cpp
   src/control/mpc_controller_checks.cpp

@@ -127,6 +127,12 @@ void FlightComputerNode::onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::
   std::uint8_t mask = 0;
   for (int i = 0; i < 4; ++i) mask = static_cast<std::uint8_t>(mask | (t.armed[i] ? 1u << i : 0u));
   core_.onTelemetry(t.utime, mask);
+  app::MotorTelemetry speeds;
+  for (int i = 0; i < 4; ++i) {
+    speeds.erpm[i] = static_cast<double>(t.erpm[i]);
+    speeds.current_a[i] = t.current_a[i];
+  }
+  core_.onMotorTelemetry(t.utime, speeds);
 }
 
 void FlightComputerNode::onSimHeartbeat(const lcm::ReceiveBuffer* rbuf,

@@ -132,6 +132,7 @@ void columns(Row& r, const airtube::controller_status_t& m) {
   r.flag("failsafe", m.failsafe);
   r.integer("rung", "enum: app::Rung", m.rung);
   r.integer("phase", "enum: app::Phase", m.phase);
+  r.integer("motor_lost", "0 none, 1..4", m.motor_lost);
   r.flag("from_tick", m.from_tick);
   r.integer("states_refused", "count", m.states_refused);
   r.flag("landed", m.landed);
@@ -160,6 +161,9 @@ void columns(Row& r, const airtube::esc_command_t& m) {
               static_cast<std::uint16_t>(m.dshot[i]));
   }
   r.flag("armed", m.armed);
+  r.integer("rung", "enum: app::Rung", m.rung);
+  r.integer("phase", "enum: app::Phase", m.phase);
+  r.integer("boot_id", "run id", m.boot_id);
   r.signature(m.auth);
 }
 
@@ -187,6 +191,9 @@ void columns(Row& r, const airtube::motor_forces_t& m) {
   r.integer("command_seq", "count", m.command_seq);
   r.reals("force_n", "N", m.force_n);
   r.flags("motor_running", m.motor_running);
+  r.integer("commander", "0 A, 1 B, -1 none", m.commander);
+  r.integer("switch_reason", "0 none, 1 missing, 2 failsafe, 3 restarted", m.switch_reason);
+  r.flag("ladder", m.ladder);
   r.signature(m.auth);
 }
 

@@ -342,6 +342,23 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
     flight.nav_grade = "not in the record";
     ctx.drag_energy_known = false;
   }
+  // The plant's own ground contacts, as the simulator recorded them step by step: a contact
+  // between two samples (a skim or a bounce) is known only from them.
+  if (have_truth) {
+    flight.contacts_from_plant = true;
+    for (const auto& [utime, t] : truths) {
+      if (t.contacts_in_period <= 0) continue;
+      sim::GroundContact c;
+      c.t_s = t.contact_t_s;
+      c.down_mps = t.contact_down_mps;
+      c.across_mps = t.contact_across_mps;
+      c.roll_deg = t.contact_roll_deg;
+      c.pitch_deg = t.contact_pitch_deg;
+      c.x_m = t.contact_x_m;
+      c.y_m = t.contact_y_m;
+      flight.contacts.push_back(c);
+    }
+  }
   // The flight computer's navigation filter does not report its counts over LCM: unknown here.
   flight.nav_rejected = -1;
   flight.nav_resyncs = -1;

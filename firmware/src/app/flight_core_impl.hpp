@@ -33,6 +33,8 @@ RouteLoad FlightCore<Scalar>::loadRoute(const route::RouteDescription& route,
   if (setup_error_ != control::SetupError::kOk) return RouteLoad::kSetupError;
   if (!nav_.setup(params, config_.nav)) return RouteLoad::kNavConfig;
   reckoning_.setup(params, kControlPeriodS);
+  motor_monitor_.configure(params, config_.motor_monitor, kControlPeriodS);
+  lost_motor_ = MotorMonitor::kNone;
   params_ = params;
   landing_tolerance_m_ = landing_tolerance_m > 0 ? landing_tolerance_m : 2.0;
   tube_half_m_ = mpc.tube_radius_m - params.vehicle_width_m / 2;
@@ -57,6 +59,8 @@ void FlightCore<Scalar>::startFlight() {
   nav_.reset();
   reckoning_.reset();
   commander_.reset();
+  motor_monitor_.reset();
+  lost_motor_ = MotorMonitor::kNone;
   phase_ = Phase::kFlying;
   phase_since_s_ = last_t_s_;
   rung_ = Rung::kNominal;
@@ -199,6 +203,10 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
       const bool expected_near_ground =
           predicted == nullptr || (*predicted)(model::kPosZ) <= config_.nav.gate_position_m;
       if (!(onGround(x) && expected_near_ground)) x = nav_.gate(x, predicted);
+      // The residual against the MPC's own prediction: a motor that delivers less than asked.
+      if (rung_ == Rung::kNominal && predicted != nullptr && !onGround(x)) {
+        motor_monitor_.onResidual(x, *predicted, last_.force_n);
+      }
     }
   }
   step(x, t_s, valid, s.utime_us, out);
@@ -217,7 +225,7 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
   out = CoreCommand{};
   out.state_utime = utime_us;
   out.t_s = t_s;
-  bool doubt = false;
+  bool doubt = motor_monitor_.suspect() != MotorMonitor::kNone;
   for (int i = 0; i < 4; ++i) doubt = doubt || unarmed_frames_[i] > 0;
   telemetry_ = doubt || counters_.steps % static_cast<std::uint32_t>(config_.telemetry_every > 0
                                                                          ? config_.telemetry_every
@@ -229,6 +237,13 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
   if (valid) {
     last_valid_x_ = x;
     last_valid_t_s_ = t_s;
+  }
+  if (motor_monitor_.lost() != MotorMonitor::kNone && lost_motor_ == MotorMonitor::kNone) {
+    // A motor lost: the route is over; the descent without it is the best left (its rate and
+    // allocation: descent_controller.hpp).
+    lost_motor_ = motor_monitor_.lost();
+    ++counters_.motor_losses;
+    if (phase_ == Phase::kFlying && rung_ != Rung::kOpenLoopDescent) enterRung(Rung::kDescent);
   }
   if (phase_ == Phase::kReady) {
     startFlight();
@@ -287,6 +302,7 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
   }
   out.phase = phase_;
   out.rung = rung_;
+  out.motor_lost = static_cast<std::int8_t>(lost_motor_);
   // Contouring: the leg is the progress's, on the ground too (no clock of the plan's to say it).
   if (controller_.contouring()) out.leg = controller_.progress().leg();
 }
@@ -366,7 +382,7 @@ void FlightCore<Scalar>::descend(const Eigen::Matrix<double, 12, 1>& x, double t
       idleFrames(t_s, out);
       return;
     }
-    frames(control::descentForces(params_, config_.descent, xs), t_s, out);
+    frames(control::descentForces(params_, config_.descent, xs, lost_motor_), t_s, out);
     return;
   }
   enterRung(Rung::kOpenLoopDescent);
@@ -387,7 +403,8 @@ void FlightCore<Scalar>::openLoop(double t_s, CoreCommand& out) {
   // the weight.
   const Eigen::Vector4d f =
       reckoning_.anchored()
-          ? control::descentForces(params_, config_.descent, reckoning_.predictAt(t_s))
+          ? control::descentForces(params_, config_.descent, reckoning_.predictAt(t_s),
+                                   lost_motor_)
           : Eigen::Vector4d::Constant(config_.open_loop_share * params_.hoverForcePerMotorN());
   reckoning_.hold(f);
   frames(f, t_s, out);
@@ -452,6 +469,12 @@ void FlightCore<Scalar>::onTelemetry(std::int64_t utime, std::uint8_t armed_mask
       unarmed_frames_[i] = 0;
     }
   }
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::onMotorTelemetry(std::int64_t utime, const MotorTelemetry& t) {
+  if (phase_ != Phase::kFlying || utime != last_.state_utime) return;
+  motor_monitor_.onTelemetry(t, last_.force_n);
 }
 
 template <typename Scalar>

@@ -508,6 +508,11 @@ class EscBridgeNode {
     publishWithFaults(forces_channel_, out);
   }
 
+  /// --stop-motor: motor i (0..3) stands still from stop_at_s on (simulated time).
+  bool motorStopped(int i, double t_s) const {
+    return o_.stop_motor == i + 1 && t_s >= o_.stop_at_s;
+  }
+
   void publishTelemetry(std::int64_t utime) {
     airtube::esc_telemetry_t t{};
     t.utime = utime;
@@ -521,6 +526,11 @@ class EscBridgeNode {
       t.current_a[i] = v.current_ca / 100.0;
       t.consumption_mah[i] = v.consumption_mah;
       t.armed[i] = esc.armed();
+      if (motorStopped(i, static_cast<double>(utime) * 1e-6)) {
+        // The stopped motor's rotor stands still and draws nothing, whatever its ESC is told.
+        t.erpm[i] = 0;
+        t.current_a[i] = 0;
+      }
     }
     const EscCounters c = totals();
     t.frames_ok = c.frames_ok;

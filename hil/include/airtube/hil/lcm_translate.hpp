@@ -75,6 +75,7 @@ inline void fillStatus(const app::CoreCommand& c, airtube::controller_status_t& 
   s.holding = c.rung == app::Rung::kPositionHold;
   s.rung = static_cast<std::int8_t>(c.rung);
   s.phase = static_cast<std::int8_t>(c.phase);
+  s.motor_lost = static_cast<std::int8_t>(c.motor_lost + 1);
   s.failsafe = isFailsafe(c.rung, c.phase);
   s.from_tick = c.from_tick;
   s.leg = c.leg;

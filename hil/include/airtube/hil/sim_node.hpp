@@ -154,6 +154,7 @@ class SimulatorNode {
   int runFlight() {
     if (!waitForPeers()) return 3;
     plant_.reset(sim::State::Zero(), 0.0);
+    contacts_published_ = 0;
     nav_state_ = nav_.measure(plant_.state(), o_.period_s);
     nav_error_ = nav_state_ - plant_.state();
     const auto wall_start = Clock::now();
@@ -382,6 +383,21 @@ class SimulatorNode {
     t.nav_latency_s = nav_.levels().latency_s;
     t.nav_grade = static_cast<std::int8_t>(nav_.grade());
     t.drag_energy_j = plant_.dragEnergyJ();
+    const std::vector<sim::GroundContact>& contacts = plant_.groundContacts();
+    if (contacts.size() > contacts_published_) {
+      const std::vector<sim::GroundContact> fresh(
+          contacts.begin() + static_cast<std::ptrdiff_t>(contacts_published_), contacts.end());
+      const sim::GroundContact& c = *sim::worstContact(fresh);
+      t.contacts_in_period = static_cast<std::int32_t>(fresh.size());
+      t.contact_t_s = c.t_s;
+      t.contact_down_mps = c.down_mps;
+      t.contact_across_mps = c.across_mps;
+      t.contact_roll_deg = c.roll_deg;
+      t.contact_pitch_deg = c.pitch_deg;
+      t.contact_x_m = c.x_m;
+      t.contact_y_m = c.y_m;
+      contacts_published_ = contacts.size();
+    }
     bus_.publish(truth_channel_, t);
   }
 
@@ -570,6 +586,7 @@ class SimulatorNode {
   std::string state_channel_, truth_channel_, heartbeat_channel_, world_channel_;
   std::int64_t period_us_ = 100000, wanted_utime_ = -1;
   std::int64_t state_seq_ = 0, heartbeat_seq_ = 0, retries_ = 0, dropped_ = 0, boot_id_ = 0;
+  std::size_t contacts_published_ = 0;  ///< the plant's contacts already in a truth_t
   std::int64_t recorder_retries_ = 0;
   std::int64_t faulty_states_ = 0;     ///< states the fault changed, added or withheld
   std::int64_t bad_state_utime_ = -1;  ///< kBadState: the state it replaced

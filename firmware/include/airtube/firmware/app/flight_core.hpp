@@ -27,6 +27,7 @@
 #include <cstdint>
 
 #include "airtube/firmware/app/dead_reckoning.hpp"
+#include "airtube/firmware/app/motor_monitor.hpp"
 #include "airtube/firmware/app/nav_filter.hpp"
 #include "airtube/firmware/app/state_intake.hpp"
 #include "airtube/firmware/control/descent_controller.hpp"
@@ -98,6 +99,7 @@ struct CoreConfig {
   int rearm_confirm_frames = 3;        ///< telemetry frames that must show an ESC unarmed
   int telemetry_every = 10;            ///< telemetry request cadence (steps); every step on doubt
   control::DescentConfig descent;
+  MotorMonitorConfig motor_monitor;  ///< a stopped or failing motor (motor_monitor.hpp)
   NavFilterConfig nav;  ///< latency compensation and jump gate of the navigation solution
 };
 
@@ -117,6 +119,9 @@ struct CoreCommand {
   bool solved = false;     ///< an MPC QP was solved for this command
   bool from_tick = false;  ///< sent on the core's own clock (no fresh state)
   int leg = 0;
+  /// The motor (0..3) found lost (motor_monitor.hpp): the vehicle flies the descent without it.
+  /// -1: none.
+  std::int8_t motor_lost = -1;
   control::ControlOutput control;  ///< valid when `solved`
 };
 
@@ -134,6 +139,7 @@ struct CoreCounters {
   std::uint32_t frozen_entries = 0;      ///< repeats refused as alive (frozen stream)
   std::uint32_t open_loop_overruns = 0;  ///< open-loop descents past open_loop_max_s
   std::uint32_t liftoffs_in_landed = 0;  ///< airborne states while landed: back to the descent
+  std::uint32_t motor_losses = 0;        ///< motors found lost in flight
 };
 
 enum class RouteLoad : std::uint8_t {
@@ -168,6 +174,8 @@ class FlightCore {
     reckoning_.reset();
     route_complete_ = flown_ = false;
     rejoining_ = false;
+    motor_monitor_.reset();
+    lost_motor_ = MotorMonitor::kNone;
   }
 
   /// Loads a route and the controller's configuration; refused while armed or airborne.
@@ -196,6 +204,10 @@ class FlightCore {
   bool onTick(std::uint64_t now_us, CoreCommand& out);
   /// ESC telemetry answering the command for state utime: which ESCs report armed.
   void onTelemetry(std::int64_t utime, std::uint8_t armed_mask);
+  /// The same frame's speeds and currents, for the motor monitor (after the armed mask).
+  void onMotorTelemetry(std::int64_t utime, const MotorTelemetry& t);
+  /// The motor found lost (0..3), or MotorMonitor::kNone.
+  [[nodiscard]] int lostMotor() const { return lost_motor_; }
 
   Phase phase() const { return phase_; }
   Rung rung() const { return rung_; }
@@ -257,6 +269,8 @@ class FlightCore {
   CoreCounters counters_;
   NavFilter nav_;
   DeadReckoning reckoning_;
+  MotorMonitor motor_monitor_;
+  int lost_motor_ = MotorMonitor::kNone;
   CoreCommand last_tick_;  ///< the last command sent on the core's clock
   int ground_streak_ = 0;  ///< consecutive valid states flown on the ground
   IntakeVerdict last_verdict_ = IntakeVerdict::kAccepted;

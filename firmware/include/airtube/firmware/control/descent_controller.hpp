@@ -30,10 +30,30 @@ struct DescentConfig {
   double k_rate_per_s = 4.0;        ///< attitude damping (1/s): critically damped
   double k_yaw_rate_per_s = 1.0;
   double max_vertical_accel_mps2 = 3.0;
+  /// With a motor lost: the sink rate above slow_height_m. The attitude about the lost motor's
+  /// diagonal can then be pushed one way only, so a tilt that has begun keeps growing: a
+  /// quicker descent ends it sooner (docs/motor-loss.md "Flying what is left").
+  double motor_loss_rate_mps = 4.0;
 };
 
+inline constexpr int kNoLostMotor = -1;
+
 /// Motor forces (N) of the descent law for state x (position, velocity, Euler angles, rates).
-Eigen::Vector4d descentForces(const model::VehicleParams<double>& params,
-                              const DescentConfig& config, const Eigen::Matrix<double, 12, 1>& x);
+/// With `lost_motor` (0..3) that motor gets nothing: the thrust and the roll and pitch torques
+/// go to the other three, the yaw torque is given up (it cannot be had without them), and where
+/// that asks a negative force of the motor opposite the lost one, the pair left on the other
+/// diagonal carries the thrust and the torque about the one axis it can turn.
+[[nodiscard]] Eigen::Vector4d descentForces(const model::VehicleParams<double>& params,
+                                            const DescentConfig& config,
+                                            const Eigen::Matrix<double, 12, 1>& x,
+                                            int lost_motor = kNoLostMotor);
+/// The motor diagonally opposite motor i (0..3): 0-2, 1-3.
+[[nodiscard]] constexpr int oppositeMotor(int i) {
+  return (i + 2) % 4;
+}
+/// Forces that give `wrench`'s thrust and roll and pitch torques without motor `lost`, as
+/// descentForces does (not yet clamped to the motors' range).
+[[nodiscard]] Eigen::Vector4d forcesWithoutMotor(const model::VehicleParams<double>& params,
+                                                 const Eigen::Vector4d& wrench, int lost);
 
 }  // namespace airtube::control
