@@ -207,14 +207,15 @@ std::string FlightComputerNode::summary() const {
       "%u recoveries; states refused: %u old, %u ahead, %u other run, %u resyncs; ladder: %u "
       "holds, %u descents, %u open-loop descents (%u past their bound), %u failsafe landings, %u "
       "lift-offs while landed, %u frozen streams; navigation: %u solutions refused by the jump "
-      "gate, %u re-syncs; final rung %s\n%s: %s",
+      "gate, %u re-syncs; %u motors found lost; final rung %s\n%s: %s",
       name, core_.missionComplete() ? "landed" : (core_.finished() ? "disarmed" : "stopped"),
       c.steps, c.fallbacks, static_cast<long long>(messagesDropped()),
       static_cast<long long>(counters_.repeats), static_cast<long long>(counters_.refreshes),
       c.rearms, c.restarts, c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run,
       in.resyncs, c.holds, c.descents, c.open_loop_descents, c.open_loop_overruns,
       c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries, core_.navCounters().rejected,
-      core_.navCounters().resyncs, app::toString(core_.rung()), name, describeAuth(bus_).c_str());
+      core_.navCounters().resyncs, c.motor_losses, app::toString(core_.rung()), name,
+      describeAuth(bus_).c_str());
   return text;
 }
 

@@ -12,6 +12,7 @@ airtube_add_test(airtube_firmware_tests
     test_serial_link.cpp
     test_flight_computer_app.cpp
     test_flight_core.cpp
+    test_motor_monitor.cpp
     test_nav_filter.cpp
     test_sha256.cpp
     test_signed_link.cpp

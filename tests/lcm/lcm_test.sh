@@ -918,18 +918,31 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     done
     ;;
   motor_stop_crash)
-    # Motor 1 stops at 40 s in the climb: the vehicle cannot be held and hits the ground. The
-    # report calls it a crash, with the speed of the impact, whatever the flight computer
-    # believed; the flight computer disarms only on the ground.
-    rc=0; fly --out "$work/run" --stop-motor 1@40 --max-time 80 >"$work/fly.out" 2>&1 || rc=$?
+    # Motor 1 stops at 60 s, in the cruise (docs/motor-loss.md). The flight computer finds it
+    # from the residual and the ESC telemetry within 0.2 s, says so in its status, and flies
+    # the quick descent on the three motors left. The analysis's prediction: with Table 1's
+    # inertia the tilt about the lost motor's diagonal cannot be taken back, so the vehicle
+    # meets the ground tilted and moving: a crash, which the report calls one, with the speed
+    # of the impact; but upright and far slower than with no descent (38-43 m/s, inverted).
+    rc=0; fly --out "$work/run" --stop-motor 1@60 --max-time 120 >"$work/fly.out" 2>&1 || rc=$?
+    [[ $(report "$work/run" "['motor_loss']['motor']") == 1 ]] ||
+      fail "the lost motor not found (fly $rc): $(cat "$work/fly.out")"
+    detection=$(report "$work/run" "['motor_loss']['detection_s']")
+    python3 -c "import sys; sys.exit(0 if 0 < $detection <= 0.2 + 1e-9 else 1)" ||
+      fail "found $detection s after the stop (bound 0.2 s)"
+    grep -q "1 motors found lost" "$work/run/fc.log" || fail "the flight computer's summary: $(cat "$work/run/fc.log")"
     [[ $(report "$work/run" "['outcome']") == crashed ]] ||
       fail "not reported as a crash (fly $rc): $(cat "$work/fly.out")"
     [[ $(report "$work/run" "['completed']") == False ]] || fail "a crash reported as completed"
+    contact="$(report "$work/run" "['ground_contacts'][0]")"
     down=$(report "$work/run" "['ground_contacts'][0]['down_mps']")
-    python3 -c "import sys; sys.exit(0 if $down > 3.0 else 1)" || fail "impact at $down m/s"
+    roll=$(report "$work/run" "['ground_contacts'][0]['roll_deg']")
+    pitch=$(report "$work/run" "['ground_contacts'][0]['pitch_deg']")
+    python3 -c "import sys; sys.exit(0 if 3.0 < $down < 20 and abs($roll) < 60 and abs($pitch) < 60 else 1)" ||
+      fail "the impact: $contact"
     grep -q "CRASHED at" "$work/run/sim.log" || fail "the simulator did not call it a crash"
     grep -q "CRASHED: " "$work/fly.out" || fail "airtube-report did not say CRASHED: $(cat "$work/fly.out")"
-    echo "motor stop: $(report "$work/run" "['crash_reason']")"
+    echo "motor stop at 60 s: found after $detection s; $(report "$work/run" "['crash_reason']")"
     ;;
   per_node_keys)
     # Each program with its own keyring (tools/keygen --provision: the keys of what it sends

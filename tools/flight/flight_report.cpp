@@ -411,6 +411,15 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
         {"receivers_dropped",
          {{"sim", r.sim_auth_dropped}, {"fc", r.fc_auth_dropped}, {"hil", r.hil_auth_dropped}}}};
   }
+  if (r.motor_lost > 0) {
+    nlohmann::ordered_json loss = {{"motor", r.motor_lost},
+                                   {"detected_at_s", r.motor_lost_detected_t_s}};
+    if (ctx.world.link_part_known && ctx.world.stop_motor == r.motor_lost) {
+      loss["stopped_at_s"] = ctx.world.stop_at_s;
+      loss["detection_s"] = r.motor_lost_detected_t_s - ctx.world.stop_at_s;
+    }
+    j["motor_loss"] = loss;
+  }
   if (r.has_command_selection) {
     nlohmann::ordered_json switches = nlohmann::ordered_json::array();
     for (const auto& sw : r.command_switches) {

@@ -142,6 +142,9 @@ struct FlightReport {
   /// Per receiver (simulator, flight computer, bridge), from its last signed heartbeat: messages
   /// it dropped for their signature (-1: no heartbeat heard).
   std::int64_t sim_auth_dropped = -1, fc_auth_dropped = -1, hil_auth_dropped = -1;
+  /// Set from an LCM log: the motor the flight computer found lost (1..4; 0: none) and when.
+  int motor_lost = 0;
+  double motor_lost_detected_t_s = 0;
   /// Set from an LCM log of a hot standby (two flight computers): who commanded each step, from
   /// the bridge's forces (motor_forces_t.commander).
   bool has_command_selection = false;

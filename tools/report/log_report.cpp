@@ -492,6 +492,13 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
     report.log_gaps = static_cast<int>(log_gaps);
   }
   // A hot standby's record, or steps whose period ended with no command (bounded periods).
+  for (const auto& [utime, st] : statuses) {
+    if (st.motor_lost > 0) {
+      report.motor_lost = st.motor_lost;
+      report.motor_lost_detected_t_s = static_cast<double>(utime / period_us) * ctx.period_s;
+      break;
+    }
+  }
   if (!standby_statuses.empty() || selection.steps_without > 0) {
     report.has_command_selection = true;
     report.steps_by_a = selection.steps_by[0];
@@ -539,6 +546,10 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
                      : (report.completed ? "landed" : "NOT COMPLETED"),
       report.max_box_deviation_m, report.tube_violation_steps, report.fallbacks, report.wall_time_s,
       report.real_time_factor);
+  if (report.motor_lost > 0) {
+    std::printf("%s: motor %d found lost at t = %.1f s\n", out_dir.c_str(), report.motor_lost,
+                report.motor_lost_detected_t_s);
+  }
   if (report.has_command_selection) {
     std::string switches;
     for (const auto& sw : report.command_switches) {

@@ -403,8 +403,7 @@ void FlightCore<Scalar>::openLoop(double t_s, CoreCommand& out) {
   // the weight.
   const Eigen::Vector4d f =
       reckoning_.anchored()
-          ? control::descentForces(params_, config_.descent, reckoning_.predictAt(t_s),
-                                   lost_motor_)
+          ? control::descentForces(params_, config_.descent, reckoning_.predictAt(t_s), lost_motor_)
           : Eigen::Vector4d::Constant(config_.open_loop_share * params_.hoverForcePerMotorN());
   reckoning_.hold(f);
   frames(f, t_s, out);

@@ -44,11 +44,17 @@ Eigen::Vector4d descentForces(const model::VehicleParams<double>& p, const Desce
   using namespace model;
   const double g = p.gravity_mps2;
   const bool motor_lost = lost_motor >= 0 && lost_motor < 4;
-  const double sink = x(kPosZ) > c.slow_height_m
-                          ? (motor_lost ? c.motor_loss_rate_mps : c.descent_rate_mps)
-                          : c.slow_rate_mps;
-  const double az = clamp(c.k_vertical_per_s * (-sink - x(kVelZ)), -c.max_vertical_accel_mps2,
-                          c.max_vertical_accel_mps2);
+  double sink = x(kPosZ) > c.slow_height_m ? c.descent_rate_mps : c.slow_rate_mps;
+  double accel_bound = c.max_vertical_accel_mps2;
+  if (motor_lost) {
+    // As fast as the brake from the ground up allows: v = slow + sqrt(2 a z).
+    const double height_m = x(kPosZ) > 0 ? x(kPosZ) : 0;
+    sink = std::fmin(c.motor_loss_rate_mps,
+                     c.slow_rate_mps + std::sqrt(2 * c.motor_loss_brake_mps2 * height_m));
+    accel_bound = c.motor_loss_brake_mps2;
+  }
+  const double k_vertical = motor_lost ? c.motor_loss_k_vertical_per_s : c.k_vertical_per_s;
+  const double az = clamp(k_vertical * (-sink - x(kVelZ)), -accel_bound, accel_bound);
   // Horizontal: stop, do not return anywhere (the position is not trusted any more than needed).
   const double ax = -c.k_horizontal_per_s * x(kVelX);
   const double ay = -c.k_horizontal_per_s * x(kVelY);
@@ -57,7 +63,7 @@ Eigen::Vector4d descentForces(const model::VehicleParams<double>& p, const Desce
   const double roll_ref = clamp((sy * ax - cy * ay) / g, -c.max_tilt_rad, c.max_tilt_rad);
   const double tilt = std::cos(x(kRoll)) * std::cos(x(kPitch));
   const double thrust_n = clamp(p.mass_kg * (g + az) / (tilt > 0.5 ? tilt : 0.5),
-                                0.3 * p.mass_kg * g, 1.5 * p.mass_kg * g);
+                                0.3 * p.mass_kg * g, (motor_lost ? 2.2 : 1.5) * p.mass_kg * g);
   Eigen::Vector4d wrench;
   wrench(0) = thrust_n;
   wrench(1) = p.jxx_kgm2 * (c.k_angle_per_s2 * (roll_ref - x(kRoll)) - c.k_rate_per_s * x(kRateP));

@@ -52,7 +52,8 @@ class MotorMonitor {
   /// The residual of one step: the state measured now against the controller's prediction of
   /// it, made with `commanded_n` over the last period.
   void onResidual(const Eigen::Matrix<double, 12, 1>& measured,
-                  const Eigen::Matrix<double, 12, 1>& predicted, const Eigen::Vector4d& commanded_n);
+                  const Eigen::Matrix<double, 12, 1>& predicted,
+                  const Eigen::Vector4d& commanded_n);
   /// A telemetry frame answering the command of `commanded_n`.
   void onTelemetry(const MotorTelemetry& t, const Eigen::Vector4d& commanded_n);
 

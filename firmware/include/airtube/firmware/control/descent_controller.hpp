@@ -33,7 +33,12 @@ struct DescentConfig {
   /// With a motor lost: the sink rate above slow_height_m. The attitude about the lost motor's
   /// diagonal can then be pushed one way only, so a tilt that has begun keeps growing: a
   /// quicker descent ends it sooner (docs/motor-loss.md "Flying what is left").
-  double motor_loss_rate_mps = 4.0;
+  double motor_loss_rate_mps = 30.0;
+  /// With a motor lost: the sink rate follows a braking profile from the ground up, at this
+  /// deceleration (the two motors left can give well over the weight), to slow_rate_mps at
+  /// touchdown; the vertical acceleration is bounded by it too.
+  double motor_loss_brake_mps2 = 8.0;
+  double motor_loss_k_vertical_per_s = 3.0;  ///< the vertical gain that flies that profile
 };
 
 inline constexpr int kNoLostMotor = -1;
