@@ -1,6 +1,8 @@
 // airtube-hil: the ESC bridge as a process: the LCM node of hil/esc_bridge_node.hpp, and in
 // processor-in-the-loop mode the serial link to the firmware image (serial_bridge.hpp).
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <iostream>
 
 #include "airtube/cli/command_line.hpp"
@@ -48,6 +50,14 @@ int main(int argc, char** argv) {
   app.add_option("--disagreement-steps", o.selector.disagreement_steps,
                  "hot standby: steps in a row beyond the bound before the verdict is the ladder")
       ->check(airtube::cli::Range(1, 1000))
+      ->capture_default_str();
+  std::string link_cut;
+  app.add_option("--link-cut", link_cut,
+                 "fault injection: a|b@T: the link from flight computer A (or B) to the bridge is "
+                 "cut for --link-cut-s from simulated time T (needs bounded periods: "
+                 "--step-wait-ms or --standby)");
+  app.add_option("--link-cut-s", o.link_cut_s, "how long the link is cut (s)")
+      ->check(airtube::cli::Range(0.0, 3600.0))
       ->capture_default_str();
   airtube::hil::SerialOptions serial;
   app.add_option("--serial", serial.link.endpoint,
@@ -103,6 +113,25 @@ int main(int argc, char** argv) {
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
   o.step_wait_s = step_wait_ms * 1e-3;
+  if (!link_cut.empty()) {
+    const auto at = link_cut.find('@');
+    char* end = nullptr;
+    const double from_s = at == std::string::npos ? -1 : std::strtod(link_cut.c_str() + at + 1, &end);
+    const std::string who = link_cut.substr(0, at == std::string::npos ? 0 : at);
+    if ((who != "a" && who != "b") || !(from_s >= 0) || end == nullptr || *end != '\0') {
+      std::cerr << "airtube-hil: --link-cut wants a@SECONDS or b@SECONDS, got '" << link_cut
+                << "'\n";
+      return 2;
+    }
+    o.link_cut_computer = who == "b" ? hil::Computer::kB : hil::Computer::kA;
+    o.link_cut_from_s = from_s;
+    if (o.link_cut_s <= 0) o.link_cut_s = 2.0;
+    if (!o.periodBounded()) {
+      std::cerr << "airtube-hil: --link-cut needs bounded periods (--step-wait-ms or --standby): "
+                   "in the lossless lockstep a step waits for its command\n";
+      return 2;
+    }
+  }
   if ((o.standby || o.step_wait_s > 0) && o.realtime) {
     std::cerr << "airtube-hil: --standby and --step-wait-ms are for lockstep (not --realtime)\n";
     return 2;

@@ -51,7 +51,7 @@ class Row {
   }
   /// The signature every message carries as its last field.
   void signature(const airtube::signature_t& s) {
-    integer("auth_sender", "enum: 1 sim 2 fc 3 bridge 4 tool", s.sender);
+    integer("auth_sender", "enum: 1 sim 2 fc 3 bridge 4 tool 5 recorder 6 fc B", s.sender);
     integer("auth_timestamp", "10 us since 2015-01-01 UTC", s.timestamp);
     char hex[13];
     for (int i = 0; i < 6; ++i) {
@@ -132,7 +132,7 @@ void columns(Row& r, const airtube::controller_status_t& m) {
   r.flag("failsafe", m.failsafe);
   r.integer("rung", "enum: app::Rung", m.rung);
   r.integer("phase", "enum: app::Phase", m.phase);
-  r.integer("motor_lost", "0 none, 1..4", m.motor_lost);
+  r.integer("motor_lost", "0 none or motor 1..4", m.motor_lost);
   r.flag("from_tick", m.from_tick);
   r.integer("states_refused", "count", m.states_refused);
   r.flag("landed", m.landed);
@@ -191,8 +191,8 @@ void columns(Row& r, const airtube::motor_forces_t& m) {
   r.integer("command_seq", "count", m.command_seq);
   r.reals("force_n", "N", m.force_n);
   r.flags("motor_running", m.motor_running);
-  r.integer("commander", "0 A, 1 B, -1 none", m.commander);
-  r.integer("switch_reason", "0 none, 1 missing, 2 failsafe, 3 restarted", m.switch_reason);
+  r.integer("commander", "0 A 1 B -1 none", m.commander);
+  r.integer("switch_reason", "enum: 0 none 1 missing 2 failsafe 3 restarted", m.switch_reason);
   r.flag("ladder", m.ladder);
   r.signature(m.auth);
 }

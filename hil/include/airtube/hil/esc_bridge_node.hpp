@@ -65,6 +65,10 @@ struct BridgeOptions {
   double stepWaitS() const { return step_wait_s > 0 ? step_wait_s : (standby ? 0.1 : 0.0); }
   bool periodBounded() const { return stepWaitS() > 0 && !realtime; }
   SelectorConfig selector;
+  /// Fault injection: the link from flight computer `link_cut_computer` to the bridge is cut
+  /// for link_cut_s from simulated time link_cut_from_s (its commands do not arrive).
+  double link_cut_from_s = -1, link_cut_s = 0;
+  Computer link_cut_computer = Computer::kA;
 };
 
 using WallClock = std::chrono::steady_clock;
@@ -173,8 +177,9 @@ class EscBridgeNode {
       if (o_.periodBounded()) {
         std::fprintf(stderr,
                      "airtube-hil: bounded periods of %.0f ms: %lld steps without a command (the "
-                     "ESCs ran on without a frame)\n",
-                     o_.stepWaitS() * 1e3, static_cast<long long>(steps_without_command_));
+                     "ESCs ran on without a frame); %lld commands lost to the link cut\n",
+                     o_.stepWaitS() * 1e3, static_cast<long long>(steps_without_command_),
+                     static_cast<long long>(link_cut_commands_));
       }
       if (o_.standby) {
         const SelectorCounters& sc = selector_.counters();
@@ -230,6 +235,7 @@ class EscBridgeNode {
     }
     airtube::esc_command_t cmd;
     if (!bus_.receive(rbuf, channel, link::SenderId::kFlightComputer, cmd)) return;  // counted
+    if (linkCut(Computer::kA, cmd.state_utime)) return;
     if (o_.periodBounded()) {
       offerCommand(Computer::kA, cmd);
     } else {
@@ -244,10 +250,22 @@ class EscBridgeNode {
     }
     airtube::esc_command_t cmd;
     if (!bus_.receive(rbuf, channel, link::SenderId::kStandbyComputer, cmd)) return;  // counted
+    if (linkCut(Computer::kB, cmd.state_utime)) return;
     offerCommand(Computer::kB, cmd);
   }
 
   static std::size_t slot(Computer c) { return static_cast<std::size_t>(c); }
+
+  /// --link-cut: that computer's commands for states in the window do not arrive (counted).
+  bool linkCut(Computer from, std::int64_t state_utime) {
+    const double t_s = static_cast<double>(state_utime) * 1e-6;
+    if (o_.link_cut_s <= 0 || from != o_.link_cut_computer || t_s < o_.link_cut_from_s - 1e-9 ||
+        t_s >= o_.link_cut_from_s + o_.link_cut_s - 1e-9) {
+      return false;
+    }
+    ++link_cut_commands_;
+    return true;
+  }
 
   /// Hot standby: a verified command of `from`. The step it answers is decided once every
   /// computer that has been answering has answered, or when its period ends (the deadline);
@@ -605,7 +623,7 @@ class EscBridgeNode {
   std::array<bool, 2> answering_{true,
                                  true};  ///< answered its last step (expected until it misses one)
   std::array<std::int64_t, 2> missed_{0, 0};
-  std::int64_t steps_without_command_ = 0;
+  std::int64_t steps_without_command_ = 0, link_cut_commands_ = 0;
   bool pending_ = false;
   std::int64_t pending_utime_ = -1, decided_utime_ = -1;
   double step_deadline_s_ = 0;
