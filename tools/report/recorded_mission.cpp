@@ -21,7 +21,12 @@ RecordedMission findMission(const std::string& log_path, const hil::Channels& ch
   if (keys != nullptr) verifier.emplace(*keys, ch);
   const auto m = std::make_unique<airtube::mission_t>();  // 8 KiB of route text
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
-    if (ev->channel != ch.mission() || ev->data == nullptr) continue;
+    // Either flight computer's (a hot standby's B flies the same mission; A may have died
+    // before its first one reached the record).
+    if ((ev->channel != ch.mission() && ev->channel != ch.mission(hil::Computer::kB)) ||
+        ev->data == nullptr) {
+      continue;
+    }
     if (verifier && verifier->check(ev->channel, static_cast<const std::uint8_t*>(ev->data),
                                     static_cast<std::size_t>(ev->datalen),
                                     ev->timestamp) != link::AuthVerdict::kAccepted) {
