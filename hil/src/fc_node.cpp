@@ -5,8 +5,10 @@
 #include <iostream>
 
 #include "airtube/esc_telemetry_t.hpp"
+#include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/lcm_translate.hpp"
+#include "airtube/motor_forces_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
 namespace airtube::hil {
@@ -24,6 +26,7 @@ FlightComputerNode::FlightComputerNode(lcm::LCM& lcm, const std::string& prefix,
   lcm_.subscribe(ch_.state(), &FlightComputerNode::onState, this);
   lcm_.subscribe(ch_.escTelemetry(), &FlightComputerNode::onTelemetry, this);
   lcm_.subscribe(ch_.heartbeat("SIM"), &FlightComputerNode::onSimHeartbeat, this);
+  lcm_.subscribe(ch_.motorForces(), &FlightComputerNode::onForces, this);
   boot_id_ = wallUtime();
 }
 
@@ -83,6 +86,17 @@ void FlightComputerNode::onState(const lcm::ReceiveBuffer* rbuf, const std::stri
 void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
   airtube::esc_command_t cmd = toEscCommand(c, app::kControlPeriodUs);
   cmd.boot_id = boot_id_;
+  if (command_bias_from_s_ >= 0 &&
+      static_cast<double>(c.state_utime) * 1e-6 >= command_bias_from_s_) {
+    // The fault: motor 1 asked for more than the core computed (its telemetry bit kept).
+    esc::DshotFrame frame;
+    if (esc::decodeDshot(static_cast<std::uint16_t>(cmd.dshot[0]), frame) &&
+        frame.value >= esc::kDshotMinThrottle) {
+      const esc::ThrustCurve curve;
+      const std::uint16_t value = curve.throttleFor(curve.forceAt(frame.value) + command_bias_n_);
+      cmd.dshot[0] = static_cast<std::int16_t>(esc::encodeDshot(value, frame.telemetry));
+    }
+  }
   bus_.publish(ch_.escCommand(computer_), cmd);
   last_command_ = cmd;
   have_command_ = true;
@@ -133,6 +147,15 @@ void FlightComputerNode::onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::
     speeds.current_a[i] = t.current_a[i];
   }
   core_.onMotorTelemetry(t.utime, speeds);
+}
+
+void FlightComputerNode::onForces(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  airtube::motor_forces_t f;
+  if (!bus_.receive(rbuf, channel, link::SenderId::kBridge, f)) return;  // counted
+  if (f.ladder && !ladder_heard_) {
+    ladder_heard_ = true;  // latched at the bridge: once is enough
+    core_.descendOnVerdict();
+  }
 }
 
 void FlightComputerNode::onSimHeartbeat(const lcm::ReceiveBuffer* rbuf,
@@ -207,15 +230,16 @@ std::string FlightComputerNode::summary() const {
       "%u recoveries; states refused: %u old, %u ahead, %u other run, %u resyncs; ladder: %u "
       "holds, %u descents, %u open-loop descents (%u past their bound), %u failsafe landings, %u "
       "lift-offs while landed, %u frozen streams; navigation: %u solutions refused by the jump "
-      "gate, %u re-syncs; %u motors found lost; final rung %s\n%s: %s",
+      "gate, %u re-syncs; %u motors found lost; %u descents on the selector's verdict; final rung "
+      "%s\n%s: %s",
       name, core_.missionComplete() ? "landed" : (core_.finished() ? "disarmed" : "stopped"),
       c.steps, c.fallbacks, static_cast<long long>(messagesDropped()),
       static_cast<long long>(counters_.repeats), static_cast<long long>(counters_.refreshes),
       c.rearms, c.restarts, c.stale_entries, c.stale_recoveries, in.old, in.ahead, in.other_run,
       in.resyncs, c.holds, c.descents, c.open_loop_descents, c.open_loop_overruns,
       c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries, core_.navCounters().rejected,
-      core_.navCounters().resyncs, c.motor_losses, app::toString(core_.rung()), name,
-      describeAuth(bus_).c_str());
+      core_.navCounters().resyncs, c.motor_losses, c.descent_verdicts, app::toString(core_.rung()),
+      name, describeAuth(bus_).c_str());
   return text;
 }
 

@@ -803,6 +803,24 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     [[ ${unsigned:-0} -gt 0 && ${bad:-0} -gt 0 && ${wrong:-0} -gt 0 && ${replayed:-0} -gt 0 ]] ||
       fail "the bridge did not drop each kind: '$counts'"
     echo "forged and replayed: the bridge dropped $unsigned unsigned, $bad badly signed, $wrong from the wrong sender, $replayed replayed; no switch"
+    # B computes wrongly from 60 s on (motor 1 asked 800 N more): the two disagree beyond the
+    # 500 N bound, and neither can be shown healthy, so there is no switch (no vote of one):
+    # the selector's verdict is the ladder, both computers fly the descent and land.
+    fly --out "$work/disagree" --standby --command-bias b@60
+    [[ $(report "$work/disagree" "['outcome']") == "not completed" ]] ||
+      fail "the disagreement: $(report "$work/disagree" "['outcome']")"
+    [[ $(report "$work/disagree" "['command_selection']['switches']") == "[]" ]] ||
+      fail "a switch on a disagreement"
+    [[ $(report "$work/disagree" "['command_selection']['steps_by_b']") == 0 ]] || fail "B commanded"
+    ladder=$(report "$work/disagree" "['command_selection']['ladder_steps']")
+    [[ $ladder -gt 0 ]] || fail "no ladder verdict"
+    for log in fc fc-b; do
+      grep -q "1 descents on the selector's verdict" "$work/disagree/$log.log" ||
+        fail "$log did not descend on the verdict: $(cat "$work/disagree/$log.log")"
+    done
+    down=$(report "$work/disagree" "['ground_contacts'][-1]['down_mps']")
+    python3 -c "import sys; sys.exit(0 if $down < 1.0 else 1)" || fail "the landing at $down m/s"
+    echo "disagreement: $ladder ladder steps, both computers descended, landed at $down m/s"
     ;;
   replay_earlier_run)
     # Run 1 is captured (its signed messages, the simulator's "finished" heartbeat among them);

@@ -84,6 +84,49 @@ for r in runs:
 assert int(sys.argv[2]) == 1, "the campaign with crashes must not exit 0"
 print(f"motor stops: {len(stopped)} of 4 runs, each a crash; lost states in all, the others landed")
 PY
+# One single failure a run over LCM with the hot standby (the first 10 runs of the 1,000-run
+# file: two computers killed, a reset, link cuts, navigation jumps and a motor stop): every run
+# but the motor stop completes with no crash, the motor stop crashes and is counted on its own,
+# and so the campaign exits 0.
+rc=0
+"$src/tools/campaign" run "$src/tools/campaigns/short_single_failures.toml" --runs 10   --out "$work/single" --jobs 2 >"$work/single.log" 2>&1 || rc=$?
+python3 - "$work/single" "$rc" <<'PY' || fail "the single-failure campaign: $(tail -3 "$work/single.log")"
+import json, sys
+c = json.load(open(f"{sys.argv[1]}/campaign.json"))
+s = c["summary"]
+kinds = {r["params"]["single_failure"]["kind"] for r in c["runs"]}
+assert {"motor_stop", "computer_killed", "link_cut", "nav_jump"} <= kinds, kinds
+for r in c["runs"]:
+    f = r["params"]["single_failure"]
+    report = json.load(open(f"{sys.argv[1]}/run-{r['index']:05d}/report.json"))
+    if f["kind"] == "motor_stop":
+        assert report["crashed"], (r["index"], report["outcome"])
+        continue
+    assert report["completed"] and not report["crashed"] and report["tube_violation_steps"] == 0, \
+        (r["index"], f, report["outcome"])
+    switches = report["command_selection"]["switches"]
+    if f["kind"] in ("computer_killed", "link_cut"):
+        assert [w["to"] for w in switches] == ["B"], (r["index"], f, switches)
+        assert report["command_selection"]["steps_without_command"] == 0, (r["index"], f)
+stops = s["single_failures"]["motor_stop"]
+assert stops["crashed"] == stops["runs"] > 0, stops
+assert s["counted_runs"] == 10 - stops["runs"] and s["counted_passed"] == s["counted_runs"], s
+assert s["counted_crashed"] == 0, s
+assert int(sys.argv[2]) == 0, "a campaign whose only failures are motor stops must pass"
+print(f"single failures: {s['counted_passed']} of {s['counted_runs']} passed; "
+      f"{stops['runs']} motor stop(s), each a crash, counted on their own")
+PY
+grep -q "| motor_stop | " "$work/single/summary.md" || fail "no motor-stop row in summary.md"
+for bad in 'kind = "in-process"\nstandby = true' \
+           'kind = "lcm"\n[single_failure]\nkinds = ["computer_killed"]'; do
+  printf 'name = "bad"\nroute = "tools/routes/short_test.toml"\n%b\n' "$bad" >"$work/bad-sf.toml"
+  set +e
+  msg=$("$src/tools/campaign" run "$work/bad-sf.toml" --out "$work/bad-sf" 2>&1)
+  rc=$?
+  set -e
+  [[ $rc -eq 2 && ( "$msg" == *"kind lcm only"* || "$msg" == *"needs standby = true"* ) ]] ||
+    fail "a single-failure file that cannot fly: exit $rc: $msg"
+done
 # A bad campaign file: refused with file, line and key, exit 2.
 cat >"$work/bad.toml" <<'TOML'
 name = "bad"

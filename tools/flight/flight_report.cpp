@@ -415,8 +415,11 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
     nlohmann::ordered_json loss = {{"motor", r.motor_lost},
                                    {"detected_at_s", r.motor_lost_detected_t_s}};
     if (ctx.world.link_part_known && ctx.world.stop_motor == r.motor_lost) {
-      loss["stopped_at_s"] = ctx.world.stop_at_s;
-      loss["detection_s"] = r.motor_lost_detected_t_s - ctx.world.stop_at_s;
+      // The bridge stops the motor from the first step at or after the time asked for.
+      const double stopped_s = std::ceil(ctx.world.stop_at_s / ctx.period_s - 1e-9) * ctx.period_s;
+      loss["stop_asked_at_s"] = ctx.world.stop_at_s;
+      loss["stopped_at_s"] = stopped_s;
+      loss["detection_s"] = r.motor_lost_detected_t_s - stopped_s;
     }
     j["motor_loss"] = loss;
   }

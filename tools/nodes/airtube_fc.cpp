@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,11 @@ int main(int argc, char** argv) {
                  "with --rejoin: states before this simulated time (s) are not heard (the "
                  "computer is still booting; --reset-at sets it)")
       ->check(airtube::cli::NonNegativeNumber);
+  std::string command_bias;
+  app.add_option("--command-bias", command_bias,
+                 "fault injection: N@S: from simulated time S, motor 1's command is N newtons more "
+                 "than the core computed (a computer that computes wrongly: a hot standby's "
+                 "selector finds the two disagreeing)");
   bool rejoin = false;
   app.add_flag("--rejoin", rejoin,
                "this computer was reset in flight (its reset cause): it rejoins the flight under "
@@ -138,6 +144,22 @@ int main(int argc, char** argv) {
   }
   const hil::Computer computer = computer_name == "b" ? hil::Computer::kB : hil::Computer::kA;
   hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security), computer);
+  if (!command_bias.empty()) {
+    const auto at = command_bias.find('@');
+    char* end_n = nullptr;
+    char* end_s = nullptr;
+    const double bias_n = std::strtod(command_bias.c_str(), &end_n);
+    const double from_s =
+        at == std::string::npos ? -1 : std::strtod(command_bias.c_str() + at + 1, &end_s);
+    if (at == std::string::npos || end_n != command_bias.c_str() + at || !(from_s >= 0) ||
+        end_s == nullptr || *end_s != '\0' || !std::isfinite(bias_n)) {
+      std::cerr << "airtube-fc: --command-bias wants NEWTONS@SECONDS, got '" << command_bias
+                << "'\n";
+      return 2;
+    }
+    node.command_bias_n_ = bias_n;
+    node.command_bias_from_s_ = from_s;
+  }
   if (reset_at_s >= 0) {
     // The command line of the computer after its reset: the same, told that it was reset.
     static std::vector<std::string> words;

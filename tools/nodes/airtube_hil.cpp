@@ -2,8 +2,8 @@
 // processor-in-the-loop mode the serial link to the firmware image (serial_bridge.hpp).
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <iostream>
+#include <string>
 
 #include "airtube/cli/command_line.hpp"
 #include "airtube/cli/link_security_options.hpp"
@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
   if (!link_cut.empty()) {
     const auto at = link_cut.find('@');
     char* end = nullptr;
-    const double from_s = at == std::string::npos ? -1 : std::strtod(link_cut.c_str() + at + 1, &end);
+    const double from_s =
+        at == std::string::npos ? -1 : std::strtod(link_cut.c_str() + at + 1, &end);
     const std::string who = link_cut.substr(0, at == std::string::npos ? 0 : at);
     if ((who != "a" && who != "b") || !(from_s >= 0) || end == nullptr || *end != '\0') {
       std::cerr << "airtube-hil: --link-cut wants a@SECONDS or b@SECONDS, got '" << link_cut

@@ -245,6 +245,14 @@ void FlightCore<Scalar>::step(const Eigen::Matrix<double, 12, 1>& x, double t_s,
     ++counters_.motor_losses;
     if (phase_ == Phase::kFlying && rung_ != Rung::kOpenLoopDescent) enterRung(Rung::kDescent);
   }
+  if (descent_verdict_) {
+    descent_verdict_ = false;
+    if (phase_ == Phase::kFlying &&
+        (rung_ == Rung::kNominal || rung_ == Rung::kShiftedPlan || rung_ == Rung::kPositionHold)) {
+      ++counters_.descent_verdicts;
+      enterRung(Rung::kDescent);
+    }
+  }
   if (phase_ == Phase::kReady) {
     startFlight();
     // Rejoining in the air: the ESCs are running; stop frames to arm them would cut them.

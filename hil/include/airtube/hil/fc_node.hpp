@@ -71,11 +71,16 @@ class FlightComputerNode {
   /// Fault injection: airtube-fc's --die-at and --reset-at end the process there, as a
   /// computer that dies or resets mid-step, and a computer still booting hears nothing.
   std::function<bool(std::int64_t state_utime)> before_state_;
+  /// Fault injection: from this simulated time, motor 1's command is this much higher (N): a
+  /// computer that computes wrongly (airtube-fc --command-bias).
+  double command_bias_from_s_ = -1, command_bias_n_ = 0;
 
  private:
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  /// The bridge's forces: a hot standby's ladder verdict reaches the core through them.
+  void onForces(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void publish(const app::CoreCommand& c, double solve_us);
   /// The last command again when none went out for a period (see above).
   void refreshCommand(std::uint64_t now_us);
@@ -89,6 +94,7 @@ class FlightComputerNode {
   std::int64_t status_seq_ = 0, heartbeat_seq_ = 0, boot_id_ = 0, sim_boot_id_ = 0;
   std::int64_t last_utime_ = 0;
   bool sim_done_ = false;
+  bool ladder_heard_ = false;
   airtube::esc_command_t last_command_{};
   bool have_command_ = false;
   std::uint64_t last_command_us_ = 0;  ///< the caller's clock at the last command sent

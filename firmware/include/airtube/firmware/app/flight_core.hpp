@@ -140,6 +140,7 @@ struct CoreCounters {
   std::uint32_t open_loop_overruns = 0;  ///< open-loop descents past open_loop_max_s
   std::uint32_t liftoffs_in_landed = 0;  ///< airborne states while landed: back to the descent
   std::uint32_t motor_losses = 0;        ///< motors found lost in flight
+  std::uint32_t descent_verdicts = 0;    ///< descents on a verdict from outside (descendOnVerdict)
 };
 
 enum class RouteLoad : std::uint8_t {
@@ -174,6 +175,7 @@ class FlightCore {
     reckoning_.reset();
     route_complete_ = flown_ = false;
     rejoining_ = false;
+    descent_verdict_ = false;
     motor_monitor_.reset();
     lost_motor_ = MotorMonitor::kNone;
   }
@@ -204,6 +206,10 @@ class FlightCore {
   bool onTick(std::uint64_t now_us, CoreCommand& out);
   /// ESC telemetry answering the command for state utime: which ESCs report armed.
   void onTelemetry(std::int64_t utime, std::uint8_t armed_mask);
+  /// A verdict from outside this computer: a hot standby's command selector found the two
+  /// computers disagreeing with neither shown healthy. From the next state the core flies the
+  /// failsafe descent (a rung already below it stays).
+  void descendOnVerdict() { descent_verdict_ = true; }
   /// The same frame's speeds and currents, for the motor monitor (after the armed mask).
   void onMotorTelemetry(std::int64_t utime, const MotorTelemetry& t);
   /// The motor found lost (0..3), or MotorMonitor::kNone.
@@ -295,7 +301,8 @@ class FlightCore {
   bool rearm_pending_[4] = {false, false, false, false};
   bool telemetry_ = false;  ///< this command asks for telemetry
   bool route_complete_ = false, flown_ = false;
-  bool rejoining_ = false;  ///< rejoinAfterReset: the first state is taken in flight
+  bool rejoining_ = false;        ///< rejoinAfterReset: the first state is taken in flight
+  bool descent_verdict_ = false;  ///< descendOnVerdict: not yet flown
 };
 
 extern template class FlightCore<double>;
