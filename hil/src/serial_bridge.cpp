@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/inotify.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <iostream>
 #include <limits>
@@ -293,6 +295,16 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     ++states_held_;  // the simulator asks again for it
     return;
   }
+  if (o_.kill_board_at_s >= 0 && o_.board_pid > 0 &&
+      static_cast<double>(m.utime) * 1e-6 >= o_.kill_board_at_s - 1e-9) {
+    std::fprintf(stderr,
+                 "airtube-hil: --kill-board-at: the board (process %d) killed at the state "
+                 "of t = %.2f s\n",
+                 o_.board_pid, static_cast<double>(m.utime) * 1e-6);
+    ::kill(o_.board_pid, SIGKILL);
+    o_.kill_board_at_s = -1;
+    return;  // this state never reaches it
+  }
   forged_before_state_ = forged_sent_;
   last_state_utime_sent_ = s.utime;
   sendMsg(s);
@@ -532,6 +544,11 @@ void SerialBridge::handleFrame(const link::Frame& f) {
       }
       if (have_pending_command_ && pending_command_.state_utime == st.state_utime) {
         have_pending_command_ = false;
+        // The board's health beside its command, as airtube-fc sends it (a hot standby's
+        // selector reads it); a new session is a new run of the board.
+        pending_command_.rung = static_cast<std::int8_t>(st.rung);
+        pending_command_.phase = static_cast<std::int8_t>(st.phase);
+        pending_command_.boot_id = sessions_opened_;
         // On LCM as airtube-fc would publish it: the record holds the DShot words in PIL too.
         bus_.publish(ch_.escCommand(), pending_command_);
         if (on_command_) on_command_(pending_command_);
@@ -626,7 +643,7 @@ int flyBoard(EscBridgeNode& bridge, SerialBridge& link) {
   bridge.before_forces_ = [&](std::int64_t utime, std::uint8_t mask) {
     link.sendTelemetry(utime, mask);
   };
-  link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.processCommand(cmd); };
+  link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.boardCommand(cmd); };
   bridge.poll_ = [&]() {
     const bool ok = link.poll();
     bridge.link_fd_ = link.waitDescriptor();  // a serial device reopened has a new one

@@ -25,7 +25,7 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        report_from_record pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
-       pil_replay_earlier_run pil_flood pil_world standby computer_reset)
+       pil_replay_earlier_run pil_flood pil_world standby computer_reset pil_standby)
 [[ " ${modes[*]} " == *" $mode "* ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
@@ -62,7 +62,10 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 clean_flight() {  # completed, no violation, no fallback
   [[ $(report "$1" "['completed']") == True ]] || fail "$1: not completed"
   [[ $(report "$1" "['tube_violation_steps']") == 0 ]] || fail "$1: tube violations"
-  [[ $(report "$1" "['stops_reached']") == "['A', 'B']" ]] || fail "$1: stops"
+  # Every stop of the route: the short route's two, or the bay route's three.
+  local stops; stops=$(report "$1" "['stops_reached']")
+  [[ $stops == "['A', 'B']" || ( $(report "$1" "['stops_total']") == 3 && $stops == "["*", "*", "*"]" ) ]] ||
+    fail "$1: stops $stops"
   [[ $(report "$1" "['loop_timing']['log_missing_steps']") == 0 ]] || fail "$1: the log lost steps"
 }
 
@@ -316,6 +319,34 @@ PY
     # Everything but the wall clock and the forgeries' counts (the host flight had none).
     "$src/tools/compare-reports" "$work/host" "$work/pil" --ignore link_security. ||
       fail "the M7 report differs"
+    ;;
+  pil_standby)
+    # The emulated M7 board is flight computer A, airtube-fc B the hot standby. On the bay route
+    # the board's emulator is killed (SIGKILL) at a random time: B commands from the step the
+    # board missed, and the flight is the undisturbed host flight to the last bit (the board
+    # and the host compute alike, and B ran the core on every state).
+    route="$src/tools/routes/bay_area.toml"
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    kill_s=$(printf "%d.%02d" $((30 + RANDOM % 1300)) $((RANDOM % 100)))
+    echo "killing the board at t = $kill_s s"
+    fly --out "$work/pil" --pil --fw-image "$image" --standby --kill-computer "a@$kill_s"
+    clean_flight "$work/pil"
+    grep -q "the board (process [0-9]*) killed at the state" "$work/pil/hil.log" ||
+      fail "the board was not killed: $(cat "$work/pil/hil.log")"
+    [[ $(report "$work/pil" "['command_selection']['steps_without_command']") == 0 ]] ||
+      fail "a step without a command"
+    switches=$(report "$work/pil" "['command_selection']['switches']")
+    [[ $switches == "[{'t_s': "*", 'to': 'B', 'reason': 'missing'}]" ]] || fail "the switches: $switches"
+    switch_t=$(report "$work/pil" "['command_selection']['switches'][0]['t_s']")
+    python3 -c "import math,sys; k=math.ceil($kill_s*10-1e-9)/10; sys.exit(abs(k-$switch_t) > 1e-6)" ||
+      fail "the switch at t = $switch_t s, the kill at $kill_s s"
+    fly --out "$work/host"
+    deviation=$("$src/tools/compare-runs" --tol 0.5 --position "$work/host" "$work/pil") ||
+      fail "more than 0.5 m off the undisturbed flight: $deviation"
+    "$src/tools/compare-runs" --tol 0 "$work/host" "$work/pil" ||
+      fail "not the undisturbed flight to the bit"
+    echo "the board killed at $kill_s s: B commands from t = $switch_t s; $deviation"
     ;;
   pil_state_faults)
     # The state-source faults on the M7 image over the serial link, in lockstep, on the 1.2 km
@@ -756,16 +787,18 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # at that very step, and the flight is the undisturbed one's (same commands: both run the
     # core on every state). Killing the standby changes nothing. Forged failsafe commands and
     # statuses for both computers, and replays of their real commands, switch nothing.
-    fly --out "$work/alone"
     fly --out "$work/both" --standby --per-node-keys
     clean_flight "$work/both"
     [[ $(report "$work/both" "['command_selection']['steps_by_b']") == 0 ]] ||
       fail "B commanded in an undisturbed flight"
     [[ $(report "$work/both" "['command_selection']['switches']") == "[]" ]] ||
       fail "a switch in an undisturbed flight"
-    kill_s=$(printf "%d.%02d" $((10 + RANDOM % 130)) $((RANDOM % 100)))
-    echo "killing A at t = $kill_s s"
-    fly --out "$work/kill_a" --standby --kill-computer "a@$kill_s"
+    # The kill on the bay route (about 1,420 s), against its undisturbed flight.
+    bay="$src/tools/routes/bay_area.toml"
+    fly --out "$work/bay" --route "$bay"
+    kill_s=$(printf "%d.%02d" $((30 + RANDOM % 1300)) $((RANDOM % 100)))
+    echo "killing A at t = $kill_s s of the bay route"
+    fly --out "$work/kill_a" --route "$bay" --standby --kill-computer "a@$kill_s"
     clean_flight "$work/kill_a"
     grep -q "killed at the state of t" "$work/kill_a/fc.log" || fail "A was not killed"
     [[ $(report "$work/kill_a" "['command_selection']['steps_without_command']") == 0 ]] ||
@@ -781,8 +814,10 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     # the kill), so no step went without a command.
     python3 -c "import math,sys; k=math.ceil($kill_s*10-1e-9)/10; sys.exit(abs(k-$switch_t) > 1e-6)" ||
       fail "the switch at t = $switch_t s, the kill at $kill_s s"
-    deviation=$("$src/tools/compare-runs" --tol 0.5 "$work/alone" "$work/kill_a") ||
+    deviation=$("$src/tools/compare-runs" --tol 0.5 --position "$work/bay" "$work/kill_a") ||
       fail "the flight with A killed is more than 0.5 m off the undisturbed one: $deviation"
+    "$src/tools/compare-runs" --tol 0 "$work/bay" "$work/kill_a" ||
+      fail "the flight with A killed is not the undisturbed one to the bit"
     echo "A killed at $kill_s s: B commands from t = $switch_t s; against the undisturbed flight: $deviation"
     fly --out "$work/kill_b" --standby --kill-computer "b@$kill_s"
     clean_flight "$work/kill_b"

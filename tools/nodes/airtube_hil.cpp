@@ -109,6 +109,12 @@ int main(int argc, char** argv) {
                  "serial mode, for tests: send forged route and state frames (unsigned, "
                  "another key, a replay) once a second from this many seconds after the route")
       ->check(airtube::cli::NonNegativeNumber);
+  app.add_option("--kill-board-at", serial.kill_board_at_s,
+                 "serial mode, fault injection: at the first state at or after this simulated "
+                 "time, kill the board's emulator (--board-pid) with SIGKILL")
+      ->check(airtube::cli::NonNegativeNumber);
+  app.add_option("--board-pid", serial.board_pid, "serial mode: the emulator's process id")
+      ->check(airtube::cli::Range(1, 1 << 22));
   hil::LinkSecurityOptions security_options;
   cli::addLinkSecurityOptions(app, security_options);
   if (const auto exit_code = app.parse(argc, argv)) return *exit_code;
@@ -150,9 +156,13 @@ int main(int argc, char** argv) {
   o.seed = world.fault_seed;
   o.stop_motor = world.stopped_motor;
   o.stop_at_s = world.stop_at_s;
-  if (!serial.link.endpoint.empty() && (o.standby || o.step_wait_s > 0)) {
-    std::cerr << "airtube-hil: --standby and --step-wait-ms are for flight computers over LCM, "
-                 "not with --serial\n";
+  if (!serial.link.endpoint.empty() && (o.step_wait_s > 0 || !link_cut.empty()) && !o.standby) {
+    std::cerr << "airtube-hil: --step-wait-ms and --link-cut are for flight computers over LCM "
+                 "(or a board with --standby)\n";
+    return 2;
+  }
+  if (serial.kill_board_at_s >= 0 && (serial.link.endpoint.empty() || serial.board_pid <= 0)) {
+    std::cerr << "airtube-hil: --kill-board-at needs --serial and --board-pid\n";
     return 2;
   }
   if (!serial.link.endpoint.empty()) {

@@ -87,12 +87,13 @@ class EscBridgeNode {
         selector_(o.selector) {
     const Channels ch{o.prefix};
     if (o.lcm_commands) lcm_.subscribe(ch.escCommand(), &EscBridgeNode::onCommand, this);
-    if (o.lcm_commands && o.standby) {
+    // The standby: over LCM beside airtube-fc A, or beside a board on the serial link.
+    if (o.standby) {
       lcm_.subscribe(ch.escCommand(Computer::kB), &EscBridgeNode::onStandbyCommand, this);
     }
     answering_ = {true, o.standby};
     // A bounded period starts with its state: heard here as the flight computers hear it.
-    if (o.lcm_commands && o.periodBounded()) {
+    if (o.periodBounded()) {
       lcm_.subscribe(ch.state(), &EscBridgeNode::onState, this);
     }
     lcm_.subscribe(ch.heartbeat("SIM"), &EscBridgeNode::onSimHeartbeat, this);
@@ -128,8 +129,14 @@ class EscBridgeNode {
     auto last_beat = last_traffic - std::chrono::seconds(2);
     while (!done_) {
       if (poll_ && !poll_()) {
-        heartbeat(ProcessState::kFailed);
-        return 3;
+        if (!o_.standby) {
+          heartbeat(ProcessState::kFailed);
+          return 3;
+        }
+        // The board was computer A: with a standby, the flight goes on without it.
+        std::fprintf(stderr, "airtube-hil: the board's link is dead; the standby flies on\n");
+        poll_ = nullptr;
+        link_fd_ = -1;
       }
       int handled = 0;
       if (link_fd_ >= 0) {
@@ -282,6 +289,9 @@ class EscBridgeNode {
       return;
     }
     if (pending_ && cmd.state_utime > pending_utime_) endStep();  // a later step: this one is over
+    // The first answer for the step counts: a computer's later command for the same state (its
+    // own clock's, when states seem to have stopped) answers no state.
+    if (pending_ && cmd.state_utime == pending_utime_ && offered_[slot(from)]) return;
     OfferedCommand offer;
     offer.state_utime = cmd.state_utime;
     const esc::ThrustCurve curve;
@@ -345,6 +355,15 @@ class EscBridgeNode {
   }
 
  public:
+  /// Serial mode: the board's command. With a standby the board is computer A, and its command
+  /// is offered to the selector; without, it goes to the ESCs.
+  void boardCommand(const airtube::esc_command_t& cmd) {
+    if (o_.periodBounded()) {
+      offerCommand(Computer::kA, cmd);
+    } else {
+      processCommand(cmd);
+    }
+  }
   /// Runs one command through the ESCs and publishes the forces (and telemetry). Used for LCM
   /// commands and, in serial mode, for the firmware's commands.
   void processCommand(const airtube::esc_command_t& cmd) {

@@ -56,6 +56,10 @@ struct SerialOptions {
   /// STATE frames at flood_frames_rate a second, to the end of the flight.
   double flood_frames_after_s = 0;
   double flood_frames_rate = 500;
+  /// Fault injection: at the first state at or after this simulated time the board's emulator
+  /// (process board_pid) is killed (SIGKILL), as a flight computer that dies (-1: never).
+  double kill_board_at_s = -1;
+  int board_pid = 0;
 };
 
 class SerialBridge {
@@ -94,7 +98,8 @@ class SerialBridge {
   void write(const std::uint8_t* frame, std::size_t n);
 
   SerialOptions o_;
-  BoardLink link_;  ///< the bytes, and their counts for the frame budget (docs/bench-rig.md "Bench rig")
+  BoardLink
+      link_;  ///< the bytes, and their counts for the frame budget (docs/bench-rig.md "Bench rig")
   RouteHandover handover_;  ///< the route and its commit, as handed over (again after a reconnect)
   lcm::LCM& lcm_;
   SignedBus bus_;
