@@ -112,3 +112,79 @@ TEST_CASE("the bridge resets its ESCs when the simulator restarts", "[bridge]") 
   f.command(0, 0);
   CHECK(f.heard.forces.back().utime == 0);
 }
+
+TEST_CASE("a hot standby: a step waits for both computers, then its period ends without one",
+          "[bridge][standby]") {
+  lcm::LCM lcm{"memq://"};
+  REQUIRE(lcm.good());
+  const hil::Channels ch{"STANDBY_TEST_"};
+  Heard heard;
+  lcm.subscribe(ch.motorForces(), &Heard::on, &heard);
+  hil::BridgeOptions options;
+  options.prefix = ch.prefix;
+  options.quiet = true;
+  options.standby = true;
+  options.step_wait_s = 0.05;
+  hil::EscBridgeNode node(lcm, options, &test::testRing());
+  hil::SignedBus a{lcm, &test::testKey(), link::SenderId::kFlightComputer};
+  hil::SignedBus b{lcm, &test::testKey(), link::SenderId::kStandbyComputer};
+  hil::SignedBus sim{lcm, &test::testKey(), link::SenderId::kSimulator};
+  auto spin = [&] {
+    for (int i = 0; i < 10; ++i) {
+      if (node.spinOnce(0) <= 0) break;
+    }
+  };
+  auto send = [&](hil::SignedBus& bus, hil::Computer c, std::int64_t k) {
+    airtube::esc_command_t m{};
+    m.utime = m.state_utime = k * 100000;
+    m.seq = k;
+    for (auto& w : m.dshot) w = static_cast<std::int16_t>(esc::encodeDshot(0, false));
+    bus.publish(ch.escCommand(c), m);
+    spin();
+  };
+  auto state = [&](std::int64_t k) {
+    airtube::vehicle_state_t s{};
+    s.utime = k * 100000;
+    sim.publish(ch.state(), s);
+    spin();
+  };
+  auto waitPast = [&](double s) {
+    const double until = hil::wallS() + s;
+    while (hil::wallS() < until) node.spinOnce(5);
+  };
+  // Both answer: each step is decided as soon as the second is in, for A.
+  for (std::int64_t k = 0; k < 3; ++k) {
+    state(k);
+    send(a, hil::Computer::kA, k);
+    CHECK(heard.forces.size() == static_cast<std::size_t>(k));  // B still to come
+    send(b, hil::Computer::kB, k);
+    REQUIRE(heard.forces.size() == static_cast<std::size_t>(k + 1));
+    CHECK(heard.forces.back().commander == 0);
+  }
+  // A falls silent at step 3: the step waits its period for A, then B commands it.
+  state(3);
+  send(b, hil::Computer::kB, 3);
+  CHECK(heard.forces.size() == 3);
+  waitPast(0.1);
+  REQUIRE(heard.forces.size() == 4);
+  CHECK(heard.forces.back().commander == 1);
+  CHECK(heard.forces.back().switch_reason == 1);  // A's command was missing
+  CHECK(node.missedAnswers(hil::Computer::kA) == 1);
+  // A is no longer waited for: B's answer decides the next step at once.
+  state(4);
+  send(b, hil::Computer::kB, 4);
+  REQUIRE(heard.forces.size() == 5);
+  CHECK(heard.forces.back().commander == 1);
+  CHECK(heard.forces.back().switch_reason == 0);
+  // Neither answers step 5: its period ends with the ESCs running on, and the forces say so.
+  state(5);
+  CHECK(heard.forces.size() == 5);
+  waitPast(0.1);
+  REQUIRE(heard.forces.size() == 6);
+  CHECK(heard.forces.back().commander == -1);
+  CHECK(heard.forces.back().command_seq == -1);
+  CHECK(node.stepsWithoutCommand() == 1);
+  // A command for a step already decided (a replay, or a late answer) is no new decision.
+  send(b, hil::Computer::kB, 4);
+  CHECK(heard.forces.size() == 6);
+}

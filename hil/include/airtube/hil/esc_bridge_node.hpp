@@ -236,29 +236,29 @@ class EscBridgeNode {
   }
 
   void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    takeCommand(rbuf, channel, Computer::kA);
+  }
+  void onStandbyCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    takeCommand(rbuf, channel, Computer::kB);
+  }
+
+  /// A flight computer's command from LCM: checked as that computer's (its own key), then to
+  /// the selector (bounded periods, a hot standby) or straight to the ESCs.
+  void takeCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Computer from) {
     if (chance(o_.drop_rate)) {
       ++injected_drops_;
       return;
     }
     airtube::esc_command_t cmd;
-    if (!bus_.receive(rbuf, channel, link::SenderId::kFlightComputer, cmd)) return;  // counted
-    if (linkCut(Computer::kA, cmd.state_utime)) return;
+    const link::SenderId sender =
+        from == Computer::kB ? link::SenderId::kStandbyComputer : link::SenderId::kFlightComputer;
+    if (!bus_.receive(rbuf, channel, sender, cmd)) return;  // counted
+    if (linkCut(from, cmd.state_utime)) return;
     if (o_.periodBounded()) {
-      offerCommand(Computer::kA, cmd);
+      offerCommand(from, cmd);
     } else {
       processCommand(cmd);
     }
-  }
-
-  void onStandbyCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    if (chance(o_.drop_rate)) {
-      ++injected_drops_;
-      return;
-    }
-    airtube::esc_command_t cmd;
-    if (!bus_.receive(rbuf, channel, link::SenderId::kStandbyComputer, cmd)) return;  // counted
-    if (linkCut(Computer::kB, cmd.state_utime)) return;
-    offerCommand(Computer::kB, cmd);
   }
 
   static std::size_t slot(Computer c) { return static_cast<std::size_t>(c); }
