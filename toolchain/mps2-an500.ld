@@ -55,6 +55,11 @@ SECTIONS
     . = ALIGN(8);
     _ebss = .;
   } > RAM
+  /* Kept through a reset: not loaded, not zeroed (firmware/board/common/flight_loop.hpp). */
+  .noinit (NOLOAD) : ALIGN(8) {
+    *(.noinit*)
+    . = ALIGN(8);
+  } > RAM
   .stack (NOLOAD) : ALIGN(8) {
     _sstack = .;
     . = . + _stack_size;

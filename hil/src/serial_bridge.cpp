@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <sys/inotify.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -100,6 +101,25 @@ void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
 
 void SerialBridge::sendRoute() {
   handover_.transfer([this](const auto& message) { sendMsg(message); });
+}
+
+bool resetBoard(const std::string& monitor_path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  if (fd < 0) return false;
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  if (monitor_path.size() >= sizeof address.sun_path) {
+    ::close(fd);
+    return false;
+  }
+  std::strcpy(address.sun_path, monitor_path.c_str());
+  bool ok = ::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  const char command[] = "system_reset\n";
+  ok = ok && ::write(fd, command, sizeof command - 1) == static_cast<ssize_t>(sizeof command - 1);
+  // Give the monitor the line before the socket closes.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::close(fd);
+  return ok;
 }
 
 void SerialBridge::handOverAgain() {
@@ -305,6 +325,17 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string& ch
     o_.kill_board_at_s = -1;
     return;  // this state never reaches it
   }
+  if (o_.reset_board_at_s >= 0 &&
+      static_cast<double>(m.utime) * 1e-6 >= o_.reset_board_at_s - 1e-9) {
+    o_.reset_board_at_s = -1;
+    std::fprintf(stderr,
+                 "airtube-hil: --reset-board-at: the emulator resets the board at the "
+                 "state of t = %.2f s: %s\n",
+                 static_cast<double>(m.utime) * 1e-6,
+                 resetBoard(o_.board_monitor) ? "done" : "FAILED");
+    reset_sent_s_ = nowS();
+    return;  // this state never reaches it
+  }
   forged_before_state_ = forged_sent_;
   last_state_utime_sent_ = s.utime;
   sendMsg(s);
@@ -427,6 +458,18 @@ void SerialBridge::handleFrame(const link::Frame& f) {
                      "airtube-hil: the firmware asked for a new session (%u opened before); "
                      "opened it\n",
                      c.sessions_opened);
+      }
+      if (sessions_opened_ > 1 && c.sessions_opened == 0 && ack_ok_) {
+        // A board that has opened no session before, after this bridge had one with it: it
+        // was reset. The route goes to it again (signed, CRC-checked; it takes it only as a
+        // board without one). States go on: the ones before the route are refused there.
+        std::fprintf(stderr,
+                     "airtube-hil: the board was reset (%.3f s after the reset was asked); "
+                     "handing the route over again\n",
+                     reset_sent_s_ > 0 ? nowS() - reset_sent_s_ : -1.0);
+        handover_attempts_ = 0;
+        ++board_resets_;
+        handOverAgain();
       }
       return;
     }

@@ -64,7 +64,7 @@ if(AIRTUBE_QEMU_ARM AND NOT AIRTUBE_SANITIZE)
   # computer, the Cortex-M4F image (needs the cortex-m4f preset); the path-frame tube on the M7
   # image (the headwind leg flown behind schedule).
   foreach(mode pil_stale pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring
-               pil_state_faults pil_replay_earlier_run pil_flood pil_world pil_standby)
+               pil_state_faults pil_replay_earlier_run pil_flood pil_world pil_standby pil_reset)
     add_test(NAME pil:${mode}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_test.sh ${mode} ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR})

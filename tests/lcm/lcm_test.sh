@@ -25,7 +25,7 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
        replay_earlier_run flood state_faults_lockstep state_realtime motor_stop_crash per_node_keys
        report_from_record pil pil_stale
        pil_sim_restart pil_m4f pil_tty pil_path_frame pil_contouring pil_state_faults
-       pil_replay_earlier_run pil_flood pil_world standby computer_reset pil_standby)
+       pil_replay_earlier_run pil_flood pil_world standby computer_reset pil_standby pil_reset)
 [[ " ${modes[*]} " == *" $mode "* ]] || { echo "lcm_test.sh: unknown mode '$mode'" >&2; exit 2; }
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
@@ -347,6 +347,37 @@ PY
     "$src/tools/compare-runs" --tol 0 "$work/host" "$work/pil" ||
       fail "not the undisturbed flight to the bit"
     echo "the board killed at $kill_s s: B commands from t = $switch_t s; $deviation"
+    ;;
+  pil_reset)
+    # The emulated M7 board reset in flight by the emulator (QEMU's system_reset): the image
+    # learns from memory a reset keeps that it was in flight, asks for a session, is handed the
+    # route again (signed, CRC-checked) and rejoins at the states' mission time with the ESCs
+    # taken as running. Alone, the ESCs run on their last frames meanwhile (bounded periods);
+    # with airtube-fc as the standby, B commands from the step the board missed.
+    image="$src/build-cortex-m7/firmware/airtube-fw-double.elf"
+    [[ -f "$image" ]] || fail "$image not built: run the cortex-m7 preset first (./tools/test does)"
+    reset_s=$(printf "%d.%02d" $((20 + RANDOM % 120)) $((RANDOM % 100)))
+    echo "resetting the board at t = $reset_s s"
+    fly --out "$work/host"
+    for setup in alone standby; do
+      extra=()
+      [[ $setup == standby ]] && extra=(--standby)
+      fly --out "$work/$setup" --pil --fw-image "$image" --reset-computer "a@$reset_s" "${extra[@]}"
+      clean_flight "$work/$setup"
+      grep -q "the emulator resets the board at the state of t = .*: done" "$work/$setup/hil.log" ||
+        fail "$setup: no reset: $(cat "$work/$setup/hil.log")"
+      grep -q "the board was reset" "$work/$setup/hil.log" ||
+        fail "$setup: the bridge did not see the reset: $(cat "$work/$setup/hil.log")"
+      grep -q "took the route again (it had been reset)" "$work/$setup/hil.log" ||
+        fail "$setup: the route was not handed back: $(cat "$work/$setup/hil.log")"
+      gap=$(report "$work/$setup" "['command_selection']['steps_without_command']" 2>/dev/null || echo 0)
+      deviation=$("$src/tools/compare-runs" --position --tol 1e9 "$work/host" "$work/$setup")
+      echo "$setup: $gap steps without a command; $(grep -o "the board was reset ([0-9.]* s" "$work/$setup/hil.log"); $deviation"
+    done
+    [[ $(report "$work/standby" "['command_selection']['steps_without_command']") == 0 ]] ||
+      fail "with a standby a step went without a command"
+    "$src/tools/compare-runs" --position --tol 0.5 "$work/host" "$work/standby" ||
+      fail "with a standby more than 0.5 m off the undisturbed flight"
     ;;
   pil_state_faults)
     # The state-source faults on the M7 image over the serial link, in lockstep, on the 1.2 km

@@ -113,6 +113,12 @@ int main(int argc, char** argv) {
                  "serial mode, fault injection: at the first state at or after this simulated "
                  "time, kill the board's emulator (--board-pid) with SIGKILL")
       ->check(airtube::cli::NonNegativeNumber);
+  app.add_option("--reset-board-at", serial.reset_board_at_s,
+                 "serial mode, fault injection: at the first state at or after this simulated "
+                 "time, the emulator resets the board (system_reset on --board-monitor)")
+      ->check(airtube::cli::NonNegativeNumber);
+  app.add_option("--board-monitor", serial.board_monitor,
+                 "serial mode: the emulator's monitor socket (QEMU -monitor unix:PATH,server)");
   app.add_option("--board-pid", serial.board_pid, "serial mode: the emulator's process id")
       ->check(airtube::cli::Range(1, 1 << 22));
   hil::LinkSecurityOptions security_options;
@@ -156,9 +162,13 @@ int main(int argc, char** argv) {
   o.seed = world.fault_seed;
   o.stop_motor = world.stopped_motor;
   o.stop_at_s = world.stop_at_s;
-  if (!serial.link.endpoint.empty() && (o.step_wait_s > 0 || !link_cut.empty()) && !o.standby) {
-    std::cerr << "airtube-hil: --step-wait-ms and --link-cut are for flight computers over LCM "
-                 "(or a board with --standby)\n";
+  if (!serial.link.endpoint.empty() && !link_cut.empty()) {
+    std::cerr << "airtube-hil: --link-cut is for flight computers over LCM\n";
+    return 2;
+  }
+  if (serial.reset_board_at_s >= 0 &&
+      (serial.link.endpoint.empty() || serial.board_monitor.empty())) {
+    std::cerr << "airtube-hil: --reset-board-at needs --serial and --board-monitor\n";
     return 2;
   }
   if (serial.kill_board_at_s >= 0 && (serial.link.endpoint.empty() || serial.board_pid <= 0)) {

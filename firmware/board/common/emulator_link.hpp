@@ -40,10 +40,14 @@ inline int semihost(int operation, const void* arguments) {
 class BulkLink {
  public:
   /// Opens both files; false when either is missing (the bridge makes them before QEMU starts).
-  bool open() {
+  /// After a reset (`warm`), reading starts at the end of what the bridge has written so far:
+  /// those bytes were for the image before the reset. A fresh start reads everything.
+  bool open(bool warm) {
     in_ = openFile("airtube-link.in", kModeReadBinary);
     out_ = openFile("airtube-link.out", kModeAppendBinary);
-    return in_ >= 0 && out_ >= 0;
+    // Writing starts at the end as well: the emulator opens "ab" without appending, so a
+    // second opening would write over the start of what the bridge has already read.
+    return in_ >= 0 && out_ >= 0 && (!warm || seekToEnd(in_)) && seekToEnd(out_);
   }
   /// Up to `capacity` bytes that have arrived; 0 when there are none. Never waits.
   std::size_t read(std::uint8_t* data, std::size_t capacity) {
@@ -62,8 +66,17 @@ class BulkLink {
   }
 
  private:
-  static constexpr int kSysOpen = 0x01, kSysWrite = 0x05, kSysRead = 0x06;
+  static constexpr int kSysOpen = 0x01, kSysWrite = 0x05, kSysRead = 0x06, kSysSeek = 0x0A,
+                       kSysFlen = 0x0C;
   static constexpr std::uintptr_t kModeReadBinary = 1, kModeAppendBinary = 9;  // "rb", "ab"
+  static bool seekToEnd(int handle) {
+    const std::uintptr_t file[1] = {static_cast<std::uintptr_t>(handle)};
+    const int length = semihost(kSysFlen, file);
+    if (length <= 0) return length == 0;
+    const std::uintptr_t seek[2] = {static_cast<std::uintptr_t>(handle),
+                                    static_cast<std::uintptr_t>(length)};
+    return semihost(kSysSeek, seek) == 0;
+  }
   static int openFile(const char* name, std::uintptr_t mode) {
     std::size_t length = 0;
     while (name[length] != '\0') ++length;

@@ -40,7 +40,35 @@ inline std::uint32_t g_tx_dropped = 0;             // bytes the link would not t
 inline BulkLink g_bulk;
 inline bool g_use_bulk = false;
 inline constexpr std::uint32_t kBulkPollUs = 250;  ///< the bulk link's poll period
+/// Kept through a reset (.noinit: neither loaded nor zeroed at start): the word and its
+/// complement say the image was in flight when it was reset. Two words, so that a power-on's
+/// random RAM is not taken for it.
+inline constexpr std::uint32_t kInFlightMarker = 0x21594C46;  // "FLY!"
+[[gnu::section(".noinit")]] inline volatile std::uint32_t g_in_flight[2];
+/// The same for "this image has booted before": a reset, not a power-on (the emulator's RAM
+/// starts zeroed).
+inline constexpr std::uint32_t kBootedMarker = 0x544F4F42;  // "BOOT"
+[[gnu::section(".noinit")]] inline volatile std::uint32_t g_booted[2];
 }  // namespace loop
+
+/// True once per boot, at its start: the image had booted before (a reset); marks this boot.
+inline bool bootedBefore() {
+  const bool before =
+      loop::g_booted[0] == loop::kBootedMarker && loop::g_booted[1] == ~loop::kBootedMarker;
+  loop::g_booted[0] = loop::kBootedMarker;
+  loop::g_booted[1] = ~loop::kBootedMarker;
+  return before;
+}
+
+/// The in-flight marker, after every frame or tick handled.
+inline void markFlight(bool in_flight) {
+  loop::g_in_flight[0] = in_flight ? loop::kInFlightMarker : 0u;
+  loop::g_in_flight[1] = in_flight ? ~loop::kInFlightMarker : 0u;
+}
+inline bool wasInFlight() {
+  return loop::g_in_flight[0] == loop::kInFlightMarker &&
+         loop::g_in_flight[1] == ~loop::kInFlightMarker;
+}
 
 /// From the board's UART receive interrupt: one byte into the ring.
 inline void rxByte(std::uint8_t byte) {
@@ -97,6 +125,10 @@ template <typename Board>
   using namespace loop;
   Board::init();
   g_fc.init(airtube::app::Clock{&Board::ticks, Board::kTickHz}, &airtubeStackPeakBytes);
+  // A reset in flight (the watchdog's, or the emulator's): the route handed back rejoins it.
+  const bool warm = bootedBefore();
+  g_fc.setResetInFlight(warm && wasInFlight());
+  markFlight(false);
   {
     using Security = airtube::app::FlightComputer<AIRTUBE_FW_SCALAR>::Security;
     ProvisionedKey k = readKeySlot();
@@ -106,7 +138,7 @@ template <typename Board>
                            k.signed_link ? k.key : nullptr);
     for (std::uint8_t& b : k.key) b = 0;  // the keyed hash states are all that is kept
   }
-  g_use_bulk = bulkLinkRequested() && g_bulk.open();
+  g_use_bulk = bulkLinkRequested() && g_bulk.open(warm);
   if (g_use_bulk) {
     constexpr std::uint32_t poll_ticks = Board::kSysTickHz / 1000000u * kBulkPollUs;
     for (;;) {
@@ -118,6 +150,7 @@ template <typename Board>
       SysTick::stop();
       serviceBulkLink<Board>();
       runClock<Board>();
+      markFlight(g_fc.inFlight());
     }
   }
   for (;;) {
@@ -132,6 +165,7 @@ template <typename Board>
       transmit<Board>(g_fc.onBytes(&byte, 1, g_tx, sizeof g_tx));
     }
     runClock<Board>();
+    markFlight(g_fc.inFlight());
   }
 }
 

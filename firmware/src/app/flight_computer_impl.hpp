@@ -291,6 +291,10 @@ std::size_t FlightComputer<Scalar>::onCommit(const link::RouteCommitMsg& m, std:
   config.controller =
       m.controller == 1 ? control::ControllerKind::kContouring : control::ControllerKind::kTracking;
   const RouteLoad r = core_.loadRoute(staged_, config, m.landing_tolerance_m);
+  if (r == RouteLoad::kOk && reset_in_flight_ && !core_.controller().contouring()) {
+    core_.rejoinAfterReset(0);  // the states' run began at 0: its mission time goes on
+    reset_in_flight_ = false;
+  }
   ack.plan_error = static_cast<std::uint8_t>(core_.planError());
   ack.setup_error = static_cast<std::uint8_t>(core_.setupError());
   ack.result = r == RouteLoad::kOk          ? link::RouteAckMsg::kAccepted

@@ -60,6 +60,11 @@ struct SerialOptions {
   /// (process board_pid) is killed (SIGKILL), as a flight computer that dies (-1: never).
   double kill_board_at_s = -1;
   int board_pid = 0;
+  /// Fault injection: at the first state at or after this simulated time the emulator resets
+  /// the board (QEMU's `system_reset`, sent to its monitor socket board_monitor), before the
+  /// board answers that state (-1: never).
+  double reset_board_at_s = -1;
+  std::string board_monitor;
 };
 
 class SerialBridge {
@@ -144,6 +149,8 @@ class SerialBridge {
   bool awaiting_board_ = false;
   double reconnected_s_ = 0;
   std::int64_t states_held_ = 0;
+  std::int64_t board_resets_ = 0;  ///< fresh sessions of a board that had been running
+  double reset_sent_s_ = 0;        ///< --reset-board-at: when the reset was asked (wall clock)
   static constexpr double kAwaitBoardS = 1.0;
   link::FrameDecoder decoder_;
   link::Frame frame_;
@@ -163,6 +170,9 @@ class SerialBridge {
   std::int64_t max_instructions_ = 0, max_sign_instructions_ = 0, max_step_with_signing_ = 0;
   std::uint32_t max_stack_ = 0;
 };
+
+/// Asks QEMU, through its monitor socket, to reset the machine (its `system_reset`).
+[[nodiscard]] bool resetBoard(const std::string& monitor_path);
 
 /// The ESC bridge flown by a board over the serial link: the link started (a session, the route
 /// handed over), the board's commands into the ESCs, their arming back to it as telemetry, until

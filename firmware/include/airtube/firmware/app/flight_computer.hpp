@@ -66,6 +66,13 @@ class FlightComputer {
   std::uint32_t payloadsRejected() const { return payloads_rejected_; }
   std::uint32_t routeMessagesRefused() const { return route_refused_; }
   bool routeReady() const { return core_.phase() != Phase::kNoRoute; }
+  /// The board was reset in flight (it learnt so at boot, from memory a reset keeps): the next
+  /// route accepted rejoins the flight under way (FlightCore::rejoinAfterReset).
+  void setResetInFlight(bool reset_in_flight) { reset_in_flight_ = reset_in_flight; }
+  /// Airborne or between two legs: a reset now is a reset in flight.
+  [[nodiscard]] bool inFlight() const {
+    return core_.phase() == Phase::kFlying || core_.phase() == Phase::kGroundIdle;
+  }
   bool landed() const { return core_.missionComplete(); }
   std::uint32_t steps() const { return core_.counters().steps; }
   bool sessionOpen() const { return session_open_; }
@@ -124,6 +131,7 @@ class FlightComputer {
   std::uint64_t clock_anchor_10us_ = 0, clock_anchor_us_ = 0;
   std::uint64_t last_accept_us_ = 0, last_challenge_us_ = 0;
   bool challenged_ = false;  ///< a challenge has been sent at least once
+  bool reset_in_flight_ = false;
   link::CommandMsg last_command_;
   bool have_command_ = false;
   std::uint64_t last_command_us_ = 0;
