@@ -16,6 +16,9 @@
 //   failsafe-command  ESC commands for the next step on both flight computers' channels
 //                   reporting the failsafe descent with the lowest throttle, and a failsafe
 //                   controller status (a hot standby's selector would switch on a real one)
+//   rogue-bridge    from its turn to the end of the flight: whenever a flight computer's
+//                   heartbeat says it is starting (reset in flight, asking for its route), a
+//                   mission of another route on ROUTE_HANDOVER, before the real bridge answers
 //   flood           unsigned and badly signed states at --flood-rate for --flood-s seconds
 //   other-sender-key  with a node's keyring (tools/keygen --provision), a state 9 m low signed
 //                   as the simulator under that node's own key
@@ -45,10 +48,12 @@
 #include "airtube/esc_telemetry_t.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/esc/dshot.hpp"
+#include "airtube/firmware/link/serial_frame.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/key_file.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/mission_t.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
@@ -63,6 +68,7 @@ struct Listener {
   long states = 0;
   long capture_after = 100;
   bool sim_finished = false;  ///< the simulator's "finished" heartbeat was heard
+  long starting_heard = 0;    ///< flight computers' heartbeats saying they are starting
   std::map<std::string, std::vector<std::uint8_t>> captured;
   void on(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     // Only what the real processes signed (the forger hears its own messages too).
@@ -83,6 +89,14 @@ struct Listener {
     if (states >= capture_after && captured.count(channel) == 0 &&
         hil::allowedSender(ch, channel) != link::SenderId::kNone) {
       captured[channel].assign(p, p + rbuf->data_size);
+    }
+    if (channel == ch.fcHeartbeat(hil::Computer::kA) ||
+        channel == ch.fcHeartbeat(hil::Computer::kB)) {
+      airtube::heartbeat_t hb;
+      if (hil::decodeChecked(rbuf, hb) &&
+          hb.state == static_cast<std::int8_t>(hil::ProcessState::kStarting)) {
+        ++starting_heard;
+      }
     }
     // The simulator's heartbeat: the latest kept, so that a capture to the end holds its
     // "finished" one (what stops the processes of a flight).
@@ -178,7 +192,7 @@ const std::vector<std::string> kAllKinds = {
 /// Kinds given by name only (not in "all"): they change what the flight must show (the one
 /// just inside the skew is accepted by design; a flood loads the machine).
 const std::vector<std::string> kNamedKinds = {"future-inside", "flood", "other-sender-key",
-                                              "failsafe-command"};
+                                              "failsafe-command", "rogue-bridge"};
 
 struct FloodOptions {
   double rate_hz = 20000;
@@ -455,6 +469,25 @@ int runForger(const ForgeOptions& o, const KeyRing* vehicle_key) {
     }
     if (o.kinds[i] == "flood") {
       flood(lcm, heard, heard.ch, forger, FloodOptions{o.flood_rate_hz, o.flood_s});
+    } else if (o.kinds[i] == "rogue-bridge") {
+      // A mission of another route, its CRC right, for every request heard, to the end.
+      static airtube::mission_t rogue{};
+      const char text[] = "name = \"rogue\"\n";
+      rogue.route_text_bytes = static_cast<std::int32_t>(sizeof text - 1);
+      std::copy(text, text + sizeof text - 1, rogue.route_text);
+      rogue.route_text_crc32 = static_cast<std::int32_t>(
+          link::crc32(reinterpret_cast<const std::uint8_t*>(text), sizeof text - 1));
+      rogue.tube_radius_m = 10;
+      long answered = heard.starting_heard;
+      while (!heard.sim_finished && elapsed_s() < o.timeout_s) {
+        if (lcm.handleTimeout(2) < 0) return 3;
+        if (heard.starting_heard > answered) {
+          answered = heard.starting_heard;
+          forger.send("rogue-bridge", heard.ch.routeHandover(), rogue);
+          forger.sendAsAt("rogue-bridge", heard.ch.routeHandover(), rogue,
+                          link::SenderId::kFlightComputer, nowTimestamp());
+        }
+      }
     } else {
       forge(o.kinds[i], heard, heard.ch, forger);
     }

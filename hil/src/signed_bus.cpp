@@ -49,7 +49,8 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel) {
     return link::SenderId::kStandbyComputer;
   }
   if (channel == ch.motorForces() || channel == ch.escTelemetry() ||
-      channel == ch.heartbeat("HIL") || channel == ch.world("HIL")) {
+      channel == ch.heartbeat("HIL") || channel == ch.world("HIL") ||
+      channel == ch.routeHandover()) {
     return link::SenderId::kBridge;
   }
   if (channel == ch.recorderAck() || channel == ch.heartbeat("REC")) {

@@ -772,10 +772,21 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     reset_s=$(printf "%d.%02d" $((20 + RANDOM % 120)) $((RANDOM % 100)))
     echo "resetting A at t = $reset_s s"
     # Alone: it takes command back by itself, 0.3 s later; the ESCs had cut at 0.25 s and are
-    # re-armed one by one, so the vehicle sinks meanwhile (inside the tube).
+    # re-armed one by one, so the vehicle sinks meanwhile (inside the tube). A rogue bridge
+    # answers its request for the route first, with another route (unsigned, another key, the
+    # vehicle's key as the wrong sender): it takes none of them.
+    "$bin/tools/nodes/airtube-lcm-forge" "${lcm[@]}" --kinds rogue-bridge --after 1 \
+      --key-file "$key" --timeout 200 2>"$work/forge.log" &
+    forge=$!
     fly --out "$work/alone" --reset-computer "a@$reset_s" --reset-boot-ms 300
+    wait "$forge" || fail "the rogue bridge did not run: $(cat "$work/forge.log")"
+    grep -q "rogue-bridge [1-9]" "$work/forge.log" || fail "the rogue bridge sent nothing: $(cat "$work/forge.log")"
     clean_flight "$work/alone"
     grep -q "reset in flight: rejoining" "$work/alone/fc.log" || fail "A did not rejoin"
+    # Its route came back from the bridge, signed and CRC-checked, not from the route file.
+    grep -q "reset in flight: the route handed over by the bridge (signed, CRC-32 checked" \
+      "$work/alone/fc.log" || fail "the route was not handed back: $(cat "$work/alone/fc.log")"
+    grep -q "its route handed over" "$work/alone/hil.log" || fail "the bridge handed nothing over"
     gap=$(report "$work/alone" "['command_selection']['steps_without_command']")
     [[ $gap == 3 ]] || fail "$gap steps without a command (the 0.3 s boot: 3)"
     cuts=$(grep -o "[0-9]* signal-loss cuts" "$work/alone/hil.log")

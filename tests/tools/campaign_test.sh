@@ -117,6 +117,23 @@ print(f"single failures: {s['counted_passed']} of {s['counted_runs']} passed; "
       f"{stops['runs']} motor stop(s), each a crash, counted on their own")
 PY
 grep -q "| motor_stop | " "$work/single/summary.md" || fail "no motor-stop row in summary.md"
+# The same on the emulated M7 board as A, airtube-fc as B: the board's emulator killed in one
+# run, the board reset by the emulator in the other; both fly on with no step lost.
+"$src/tools/campaign" run "$src/tools/campaigns/short_pil_single_failures.toml" --runs 2 \
+  --out "$work/pil-single" --jobs 2 >"$work/pil-single.log" 2>&1 ||
+  fail "the PIL single-failure campaign: $(tail -3 "$work/pil-single.log")"
+python3 - "$work/pil-single" <<'PY' || fail "the PIL single-failure campaign's runs"
+import json, sys
+c = json.load(open(f"{sys.argv[1]}/campaign.json"))
+kinds = sorted(r["params"]["single_failure"]["kind"] for r in c["runs"])
+assert kinds == ["computer_killed", "computer_reset"], kinds
+for r in c["runs"]:
+    report = json.load(open(f"{sys.argv[1]}/run-{r['index']:05d}/report.json"))
+    assert report["completed"] and not report["crashed"] and report["tube_violation_steps"] == 0, r
+    assert report["command_selection"]["steps_without_command"] == 0, r
+    assert [w["to"] for w in report["command_selection"]["switches"]] == ["B"], r
+print("PIL single failures: the board killed, and reset; B flew on both times")
+PY
 for bad in 'kind = "in-process"\nstandby = true' \
            'kind = "lcm"\n[single_failure]\nkinds = ["computer_killed"]'; do
   printf 'name = "bad"\nroute = "tools/routes/short_test.toml"\n%b\n' "$bad" >"$work/bad-sf.toml"
@@ -124,7 +141,7 @@ for bad in 'kind = "in-process"\nstandby = true' \
   msg=$("$src/tools/campaign" run "$work/bad-sf.toml" --out "$work/bad-sf" 2>&1)
   rc=$?
   set -e
-  [[ $rc -eq 2 && ( "$msg" == *"kind lcm only"* || "$msg" == *"needs standby = true"* ) ]] ||
+  [[ $rc -eq 2 && ( "$msg" == *"kind lcm or pil only"* || "$msg" == *"needs standby = true"* ) ]] ||
     fail "a single-failure file that cannot fly: exit $rc: $msg"
 done
 # A bad campaign file: refused with file, line and key, exit 2.

@@ -37,8 +37,8 @@ out=$("$keygen" --slot "$work/target" "$work/slot" 2>&1) && fail "a mode-644 fil
 echo "keygen: every file rule holds"
 
 # --provision: one keyring a node, mode 600; the bridge's holds no key of the simulator's
-# states, the flight computer's does (to check them), the recorder's holds every channel's (18:
-# the hot standby's four among them); the standby signs as itself only.
+# states, the flight computer's does (to check them), the recorder's holds every channel's (19:
+# the hot standby's four and the route handover among them); the standby signs as itself only.
 "$keygen" --provision "$work/a.key" "$work/keys" --prefix T_
 for node in sim fc fc-b hil pil-bridge recorder; do
   [[ $(stat -c %a "$work/keys/$node.keys") == 600 ]] || fail "$node.keys mode"
@@ -46,7 +46,7 @@ for node in sim fc fc-b hil pil-bridge recorder; do
 done
 ! grep -q "^key 1 T_STATE " "$work/keys/hil.keys" || fail "the bridge can sign states"
 grep -q "^key 1 T_STATE " "$work/keys/fc.keys" || fail "the flight computer cannot check states"
-[[ $(grep -c "^key " "$work/keys/recorder.keys") -eq 18 ]] || fail "the recorder's ring is not complete"
+[[ $(grep -c "^key " "$work/keys/recorder.keys") -eq 19 ]] || fail "the recorder's ring is not complete"
 grep -q "^key 6 T_ESC_COMMAND_B " "$work/keys/fc-b.keys" || fail "the standby cannot sign its commands"
 ! grep -q "^key 2 T_ESC_COMMAND " "$work/keys/fc-b.keys" || fail "the standby can sign as A"
 ! grep -q "^key 6 " "$work/keys/fc.keys" || fail "A can sign as the standby"

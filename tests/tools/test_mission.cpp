@@ -122,6 +122,9 @@ TEST_CASE("a record that cannot be a mission is refused, naming the field", "[mi
       {"attitude_limit_deg", [](airtube::mission_t& r) { r.attitude_limit_deg = 95; }},
       {"drag_area_m2", [](airtube::mission_t& r) { r.drag_area_m2 = INFINITY; }},
       {"forecast_wind_given", [](airtube::mission_t& r) { r.forecast_wind_given = 4; }},
+      // The route's text with one bit changed (a handover's copy damaged): its CRC-32 says so.
+      {"route_text_crc32", [](airtube::mission_t& r) { r.route_text[10] ^= 1; }},
+      {"route_text_crc32", [](airtube::mission_t& r) { r.route_text_crc32 ^= 1; }},
   };
   for (const Case& c : cases) {
     const auto bad = std::make_unique<airtube::mission_t>(*good);

@@ -1,23 +1,25 @@
 // airtube-fc: the flight computer as a process. The firmware's FlightCore (route plan, MPC,
 // ESC arming, failsafe ladder) behind the thin LCM node of hil/fc_node.hpp. It lives beside
 // the serial bridge, the other transport that speaks for the flight computer.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-#include <cstdio>
-#include <iostream>
 
 #include "airtube/cli/command_line.hpp"
 #include "airtube/cli/link_security_options.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/fc_node.hpp"
 #include "airtube/hil/lcm_bus.hpp"
+#include "airtube/hil/signed_bus.hpp"
 #include "airtube/mission/mission_config.hpp"
+#include "airtube/mission_t.hpp"
 #include "airtube/route/tube_frame_cli.hpp"
 #include "airtube/sim/navigation.hpp"
 
@@ -27,6 +29,47 @@ using namespace airtube;
 
 // The firmware's core, in static storage as on the flight computer.
 app::FlightCore<double> g_core;
+
+/// A flight computer reset in flight, with no route: asks the bridge for it (heartbeats that
+/// say it is starting) and takes the first mission it hands over on ROUTE_HANDOVER, signed by
+/// the bridge, its route's CRC-32 checked. False, said why, after `timeout_s`.
+bool receiveHandedRoute(lcm::LCM& lcm, const std::string& prefix, const hil::KeyRing* keys,
+                        hil::Computer computer, double timeout_s, mission::MissionConfig& out,
+                        std::int64_t& dropped, std::string& error) {
+  static airtube::mission_t handed;  // static: 8 KiB of route text
+  struct Receiver {
+    hil::SignedBus* bus;
+    bool got = false;
+    void on(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+      if (!got && bus->receive(rbuf, channel, link::SenderId::kBridge, handed)) got = true;
+    }
+  };
+  const hil::Channels ch{prefix};
+  hil::SignedBus bus(lcm, keys,
+                     computer == hil::Computer::kB ? link::SenderId::kStandbyComputer
+                                                   : link::SenderId::kFlightComputer);
+  Receiver receiver{&bus};
+  lcm::Subscription* sub = lcm.subscribe(ch.routeHandover(), &Receiver::on, &receiver);
+  std::int64_t seq = 0;
+  const std::int64_t boot_id = hil::wallUtime();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  auto next_ask = std::chrono::steady_clock::now();
+  while (!receiver.got && std::chrono::steady_clock::now() < until) {
+    if (std::chrono::steady_clock::now() >= next_ask) {
+      hil::publishHeartbeat(bus, ch.fcHeartbeat(computer), hil::Process::kFlightComputer,
+                            hil::ProcessState::kStarting, -1, seq, boot_id);
+      next_ask += std::chrono::milliseconds(50);
+    }
+    lcm.handleTimeout(10);
+  }
+  lcm.unsubscribe(sub);
+  dropped = bus.counters().dropped();
+  if (!receiver.got) {
+    error = "no route handed over by the bridge within " + std::to_string(timeout_s) + " s";
+    return false;
+  }
+  return mission::fromRecord(handed, out, error);  // the CRC-32 checked there
+}
 
 }  // namespace
 
@@ -93,6 +136,10 @@ int main(int argc, char** argv) {
                  "fault injection: N@S: from simulated time S, motor 1's command is N newtons more "
                  "than the core computed (a computer that computes wrongly: a hot standby's "
                  "selector finds the two disagreeing)");
+  bool route_from_bridge = false;
+  app.add_flag("--route-from-bridge", route_from_bridge,
+               "with --rejoin: the route is the one the bridge hands over (airtube-hil "
+               "--hand-over-route: signed, its CRC-32 checked), not the route file's");
   bool rejoin = false;
   app.add_flag("--rejoin", rejoin,
                "this computer was reset in flight (its reset cause): it rejoins the flight under "
@@ -104,12 +151,40 @@ int main(int argc, char** argv) {
   static hil::LinkSecurity security;  // static: the keyed hash states stay off the stack
   if (!hil::resolveLinkSecurity(security_options, "airtube-fc", security)) return 2;
 
+  const hil::Computer computer = computer_name == "b" ? hil::Computer::kB : hil::Computer::kA;
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::cerr << "airtube-fc: cannot open LCM at " << url << "\n";
+    return 3;
+  }
   route::RouteDescription description;
   route::LocalRoute local;
-  airtube::mission_t record;
+  static airtube::mission_t record;  // static: 8 KiB of route text
   std::string error;
-  if (!mission::loadMission(mission, local, description, error) ||
-      !mission::toRecord(mission, record, error)) {
+  if (rejoin && route_from_bridge) {
+    // Reset in flight, with no route: the bridge's, signed and CRC-checked.
+    std::int64_t dropped = 0;
+    if (!receiveHandedRoute(lcm, prefix, hil::keysOrNull(security), computer, 5.0, mission, dropped,
+                            error)) {
+      std::cerr << "airtube-fc: reset in flight: " << error << "\n";
+      return 2;
+    }
+    try {
+      description = mission::describeMission(mission, local);
+    } catch (const route::RouteError& e) {
+      std::cerr << "airtube-fc: the route handed over: " << e.what() << "\n";
+      return 2;
+    }
+    if (!mission::toRecord(mission, record, error)) {
+      std::cerr << "airtube-fc: " << error << "\n";
+      return 2;
+    }
+    std::fprintf(stderr,
+                 "airtube-fc: reset in flight: the route handed over by the bridge (signed, "
+                 "CRC-32 checked; %lld messages dropped meanwhile for their signature)\n",
+                 static_cast<long long>(dropped));
+  } else if (!mission::loadMission(mission, local, description, error) ||
+             !mission::toRecord(mission, record, error)) {
     std::cerr << "airtube-fc: " << error << "\n";
     return 2;
   }
@@ -137,12 +212,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "airtube-fc: reset in flight: rejoining with the route of %s\n",
                  mission.route_file.c_str());
   }
-  lcm::LCM lcm(url);
-  if (!lcm.good()) {
-    std::cerr << "airtube-fc: cannot open LCM at " << url << "\n";
-    return 3;
-  }
-  const hil::Computer computer = computer_name == "b" ? hil::Computer::kB : hil::Computer::kA;
   hil::FlightComputerNode node(lcm, prefix, g_core, hil::keysOrNull(security), computer);
   if (!command_bias.empty()) {
     const auto at = command_bias.find('@');

@@ -79,7 +79,11 @@ int main(int argc, char** argv) {
                  "there yet")
       ->check(airtube::cli::PositiveNumber)
       ->capture_default_str();
-  mission::MissionConfig mission;  // serial mode: what the board is told to fly
+  bool hand_over_route = false;
+  app.add_flag("--hand-over-route", hand_over_route,
+               "LCM mode: hold the mission (--route ...) and hand it, signed, to a flight computer "
+               "reset in flight that asks for it (airtube-fc --rejoin --route-from-bridge)");
+  mission::MissionConfig mission;  // serial mode (and --hand-over-route): the mission flown
   mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
   mission::addMissionOptions(app, mission, mission::MissionOptions::kWithoutProgressSettings);
   app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
@@ -194,6 +198,22 @@ int main(int argc, char** argv) {
   }
   o.lcm_commands = serial.link.endpoint.empty();
   hil::EscBridgeNode bridge(lcm, o, hil::keysOrNull(security));
+  if (hand_over_route) {
+    if (!serial.link.endpoint.empty()) {
+      std::cerr << "airtube-hil: --hand-over-route is for LCM mode (a board gets its route on "
+                   "the serial link)\n";
+      return 2;
+    }
+    static route::RouteDescription description;  // static: the plan's description is large
+    route::LocalRoute local;
+    std::string error;
+    if (!mission::loadMission(mission, local, description, error) ||
+        !mission::toRecord(mission, serial.mission, error)) {
+      std::cerr << "airtube-hil: " << error << "\n";
+      return 2;
+    }
+    bridge.setRouteHandover(serial.mission);
+  }
   if (!serial.link.endpoint.empty()) {
     hil::SerialBridge link(serial, bridge.lcm(), hil::Channels{o.prefix},
                            hil::keysOrNull(security));

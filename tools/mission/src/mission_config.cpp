@@ -1,5 +1,7 @@
 #include "airtube/mission/mission_config.hpp"
 
+#include "airtube/firmware/link/serial_frame.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -158,6 +160,8 @@ bool toRecord(const MissionConfig& m, airtube::mission_t& out, std::string& erro
   out.forecast_wind_north_mps = north.value_or(0.0);
   out.route_text_bytes = static_cast<std::int32_t>(m.route_text.size());
   std::copy(m.route_text.begin(), m.route_text.end(), out.route_text);
+  out.route_text_crc32 = static_cast<std::int32_t>(
+      link::crc32(reinterpret_cast<const std::uint8_t*>(m.route_text.data()), m.route_text.size()));
   return true;
 }
 
@@ -199,6 +203,9 @@ bool fromRecord(const airtube::mission_t& in, MissionConfig& out, std::string& e
   m.route_file = "the flight record's route";
   m.route_text.assign(reinterpret_cast<const char*>(in.route_text),
                       static_cast<std::size_t>(in.route_text_bytes));
+  const auto crc = static_cast<std::int32_t>(
+      link::crc32(reinterpret_cast<const std::uint8_t*>(m.route_text.data()), m.route_text.size()));
+  if (crc != in.route_text_crc32) return refuse("route_text_crc32", in.route_text_crc32);
   m.profile = in.profile == 1 ? "seed" : "default";
   m.tube_radius_m = in.tube_radius_m;
   m.tube_frame = in.tube_frame == 1 ? "path" : "world";

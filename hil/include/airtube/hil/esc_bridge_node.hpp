@@ -13,6 +13,7 @@
 #include <functional>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
+#include <memory>
 #include <random>
 #include <string>
 #include <thread>
@@ -27,6 +28,7 @@
 #include "airtube/hil/esc_model.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/mission_t.hpp"
 #include "airtube/motor_forces_t.hpp"
 #include "airtube/vehicle_state_t.hpp"
 #include "airtube/world_t.hpp"
@@ -119,6 +121,16 @@ class EscBridgeNode {
   std::int64_t commandResyncs() const { return resyncs_; }
   std::int64_t simulatorRestarts() const { return sim_restarts_; }
   const CommandSelector& selector() const { return selector_; }
+  /// The mission to hand to a flight computer reset in flight: one whose heartbeat says it is
+  /// starting (it has no route) gets it on ROUTE_HANDOVER, signed by the bridge. A computer
+  /// that has a route never asks, and would refuse it as locked.
+  void setRouteHandover(const airtube::mission_t& mission) {
+    handover_ = std::make_unique<airtube::mission_t>(mission);
+    const Channels ch{o_.prefix};
+    lcm_.subscribe(ch.fcHeartbeat(Computer::kA), &EscBridgeNode::onFcHeartbeat, this);
+    lcm_.subscribe(ch.fcHeartbeat(Computer::kB), &EscBridgeNode::onFcHeartbeat, this);
+  }
+  std::int64_t routeHandovers() const { return handovers_; }
   /// Bounded periods: steps that ended with no command (the ESCs ran on without a frame).
   std::int64_t stepsWithoutCommand() const { return steps_without_command_; }
   /// Hot standby: steps a computer that had been answering missed (its period ended first).
@@ -579,6 +591,25 @@ class EscBridgeNode {
     bus_.publish(telemetry_channel_, t);
   }
 
+  void onFcHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    const Channels ch{o_.prefix};
+    const link::SenderId from = channel == ch.fcHeartbeat(Computer::kB)
+                                    ? link::SenderId::kStandbyComputer
+                                    : link::SenderId::kFlightComputer;
+    airtube::heartbeat_t hb;
+    if (!bus_.receive(rbuf, channel, from, hb)) return;  // counted
+    if (hb.state != static_cast<std::int8_t>(ProcessState::kStarting) || !handover_) return;
+    const double now = wallS();
+    if (now < last_handover_s_ + 0.05) return;  // it asks every 50 ms: one answer is enough
+    last_handover_s_ = now;
+    bus_.publish(Channels{o_.prefix}.routeHandover(), *handover_);
+    if (handovers_++ == 0) {
+      std::fprintf(stderr,
+                   "airtube-hil: a flight computer without a route asked; its route "
+                   "handed over (signed, CRC-32 of the route)\n");
+    }
+  }
+
   void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::heartbeat_t hb;
     if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, hb)) return;  // counted
@@ -643,6 +674,9 @@ class EscBridgeNode {
                                  true};  ///< answered its last step (expected until it misses one)
   std::array<std::int64_t, 2> missed_{0, 0};
   std::int64_t steps_without_command_ = 0, link_cut_commands_ = 0;
+  std::unique_ptr<airtube::mission_t> handover_;  ///< on the heap: 8 KiB of route text
+  std::int64_t handovers_ = 0;
+  double last_handover_s_ = -1;
   bool pending_ = false;
   std::int64_t pending_utime_ = -1, decided_utime_ = -1;
   double step_deadline_s_ = 0;

@@ -34,8 +34,9 @@ struct Channels {
   std::string controllerStatus(Computer c = Computer::kA) const {        // fc -> log
     return prefix + "CONTROLLER_STATUS" + suffix(c);
   }
-  std::string recorderAck() const { return prefix + "RECORDER_ACK"; }  // recorder -> sim
-  std::string mission(Computer c = Computer::kA) const {               // fc -> log
+  std::string recorderAck() const { return prefix + "RECORDER_ACK"; }      // recorder -> sim
+  std::string routeHandover() const { return prefix + "ROUTE_HANDOVER"; }  // bridge -> fc
+  std::string mission(Computer c = Computer::kA) const {                   // fc -> log
     return prefix + "MISSION" + suffix(c);
   }
   /// A flight computer's heartbeat (HEARTBEAT_FC, HEARTBEAT_FC_B).
