@@ -229,6 +229,12 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
   unsigned world_parts = 0;                          // bit p-1: world part p seen
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;
+    // A step message decoded, or counted as undecodable.
+    auto decoded = [&](auto& msg) {
+      if (decodeEvent(ev, msg)) return true;
+      ++undecodable;
+      return false;
+    };
     if (verifier && hil::allowedSender(ch, ev->channel) != link::SenderId::kNone &&
         verifier->check(ev->channel, static_cast<const std::uint8_t*>(ev->data),
                         static_cast<std::size_t>(ev->datalen),
@@ -254,9 +260,7 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
     }
     if (ev->channel == ch.state()) {
       airtube::vehicle_state_t m;
-      if (!decodeEvent(ev, m)) {
-        ++undecodable;
-      } else {
+      if (decoded(m)) {
         if (last_state_utime >= 0 && m.boot_id != last_boot_id) {
           // Another run id: taken as a restart, as the flight computer and the recorder take it,
           // only after that many states of it in a row (one odd state, or zeros of another run
@@ -290,31 +294,19 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
       }
     } else if (ev->channel == ch.controllerStatus()) {
       airtube::controller_status_t m;
-      if (!decodeEvent(ev, m)) {
-        ++undecodable;
-      } else {
+      if (decoded(m)) {
         statuses.emplace(m.state_utime, m);
         if (m.failsafe) ++failsafe_commands;
       }
     } else if (ev->channel == ch.controllerStatus(hil::Computer::kB)) {
       airtube::controller_status_t m;
-      if (!decodeEvent(ev, m)) {
-        ++undecodable;
-      } else {
-        standby_statuses.emplace(m.state_utime, m);
-      }
+      if (decoded(m)) standby_statuses.emplace(m.state_utime, m);
     } else if (ev->channel == ch.truth()) {
       airtube::truth_t m;
-      if (!decodeEvent(ev, m)) {
-        ++undecodable;
-      } else {
-        truths.emplace(m.utime, m);
-      }
+      if (decoded(m)) truths.emplace(m.utime, m);
     } else if (ev->channel == ch.motorForces()) {
       airtube::motor_forces_t m;
-      if (!decodeEvent(ev, m)) {
-        ++undecodable;
-      } else {
+      if (decoded(m)) {
         forces.emplace(m.utime, m);
         forces_heard_us.emplace(m.utime, ev->timestamp);
       }

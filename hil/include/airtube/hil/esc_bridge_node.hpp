@@ -397,20 +397,7 @@ class EscBridgeNode {
     escs_.onFrames(wordsOnTheWire(cmd), t_s);
     const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
     ++commands_;
-    airtube::motor_forces_t out{};
-    out.utime = cmd.state_utime;
-    out.seq = out_seq_++;
-    out.command_seq = cmd.seq;
-    for (int i = 0; i < 4; ++i) {
-      const bool stopped = o_.stop_motor == i + 1 && t_s >= o_.stop_at_s;
-      out.force_n[i] = stopped ? 0.0 : f[static_cast<std::size_t>(i)];
-      out.motor_running[i] = !stopped && escs_.esc(i).armed();
-    }
-    // Whose command these forces answer (A alone without a standby).
-    out.commander = static_cast<std::int8_t>(
-        o_.periodBounded() ? (verdict_.commander ? static_cast<int>(*verdict_.commander) : -1) : 0);
-    out.switch_reason = static_cast<std::int8_t>(verdict_.switched);
-    out.ladder = verdict_.ladder;
+    const airtube::motor_forces_t out = forcesOf(cmd.state_utime, t_s, f, cmd.seq);
     last_forces_ = out;
     last_seq_ = cmd.seq;
     have_last_ = true;
@@ -432,19 +419,28 @@ class EscBridgeNode {
     const double t_s = static_cast<double>(utime / period_us) * o_.period_s;
     const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
     ++steps_without_command_;
+    last_forces_ = forcesOf(utime, t_s, f, -1);  // the verdict has no commander: -1
+    publishWithFaults(forces_channel_, last_forces_);
+  }
+
+  /// The forces message of the step at `utime` (t_s): the ESCs' forces `f` (a stopped motor's
+  /// 0), and whose command they answer (A alone without bounded periods) with the verdict.
+  airtube::motor_forces_t forcesOf(std::int64_t utime, double t_s, const std::array<double, 4>& f,
+                                   std::int64_t command_seq) {
     airtube::motor_forces_t out{};
     out.utime = utime;
     out.seq = out_seq_++;
-    out.command_seq = -1;
+    out.command_seq = command_seq;
     for (int i = 0; i < 4; ++i) {
-      const bool stopped = o_.stop_motor == i + 1 && t_s >= o_.stop_at_s;
+      const bool stopped = motorStopped(i, t_s);
       out.force_n[i] = stopped ? 0.0 : f[static_cast<std::size_t>(i)];
       out.motor_running[i] = !stopped && escs_.esc(i).armed();
     }
-    out.commander = -1;
+    out.commander = static_cast<std::int8_t>(
+        o_.periodBounded() ? (verdict_.commander ? static_cast<int>(*verdict_.commander) : -1) : 0);
+    out.switch_reason = static_cast<std::int8_t>(verdict_.switched);
     out.ladder = verdict_.ladder;
-    last_forces_ = out;
-    publishWithFaults(forces_channel_, out);
+    return out;
   }
 
   std::uint8_t armedMask() const {
@@ -540,7 +536,7 @@ class EscBridgeNode {
     out.command_seq = command_seq;
     for (int i = 0; i < 4; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      const bool stopped = o_.stop_motor == i + 1 && latest_utime_ * 1e-6 >= o_.stop_at_s;
+      const bool stopped = motorStopped(i, static_cast<double>(latest_utime_) * 1e-6);
       out.force_n[i] = stopped ? 0.0 : f[u];
       out.motor_running[i] = !stopped && escs_.esc(i).armed();
       if (armed_before[u] && !escs_.esc(i).armed()) {
@@ -602,7 +598,7 @@ class EscBridgeNode {
     const double now = wallS();
     if (now < last_handover_s_ + 0.05) return;  // it asks every 50 ms: one answer is enough
     last_handover_s_ = now;
-    bus_.publish(Channels{o_.prefix}.routeHandover(), *handover_);
+    bus_.publish(ch.routeHandover(), *handover_);
     if (handovers_++ == 0) {
       std::fprintf(stderr,
                    "airtube-hil: a flight computer without a route asked; its route "
