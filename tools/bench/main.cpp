@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -21,13 +22,15 @@
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/mixer.hpp"
 #include "airtube/firmware/route/path_frame.hpp"
+#include "airtube/firmware/units.hpp"
+// The horizon study instantiates the solver at other horizons than the flight one.
+#include "airtube/firmware/solver/dual_active_set_impl.hpp"
 #include "airtube/firmware/solver/flight_solver.hpp"
 #include "reference_path.hpp"
 
 namespace {
 
 using namespace airtube;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTs = 0.1;
 
 /// Weights and bounds of a scenario.
@@ -300,7 +303,10 @@ void riccatiFloor(double& factor_us, double& solve_us) {
   std::vector<double> tf, ts;
   for (int i = 0; i < 2000; ++i) {
     auto a = std::chrono::steady_clock::now();
-    f.factor(qp);
+    if (!f.factor(qp)) {
+      std::fprintf(stderr, "airtube-bench: the Riccati factorisation failed\n");
+      std::exit(1);
+    }
     auto b = std::chrono::steady_clock::now();
     f.solve(qp.q_linear, qp.r_linear, &qp.c, &qp.x0, 35, d, out);
     auto c = std::chrono::steady_clock::now();

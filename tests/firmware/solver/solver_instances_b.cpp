@@ -1,3 +1,4 @@
+#include "airtube/firmware/solver/dual_active_set_impl.hpp"
 #include "solver_instances.hpp"
 
 #define AIRTUBE_DEFINE_SOLVER(S, NX, NU, N, NXB, CAP) \

@@ -14,6 +14,7 @@
 /// own gather lists (the columns' entries), for the same reason.
 
 #include <Eigen/Core>
+#include <cstddef>
 
 namespace airtube::solver {
 
@@ -25,7 +26,7 @@ class FixedSparse {
 
   /// Records m's diagonal and its off-diagonal nonzeros. Returns false (and holds none) if a
   /// row or a column has more than MaxPerLine of them: such a matrix is better multiplied dense.
-  bool assign(const Eigen::Matrix<Scalar, Size, Size>& m) {
+  [[nodiscard]] bool assign(const Eigen::Matrix<Scalar, Size, Size>& m) {
     count_ = 0;
     row_width_ = 0;
     column_width_ = 0;
@@ -38,7 +39,7 @@ class FixedSparse {
         column_source_[t][i] = static_cast<unsigned char>(i);
       }
     }
-    int in_row[Size] = {}, in_column[Size] = {};
+    int in_row[std::size_t{Size}] = {}, in_column[std::size_t{Size}] = {};
     for (int i = 0; i < Size; ++i) {
       for (int j = 0; j < Size; ++j) {
         if (i == j || m(i, j) == Scalar(0)) continue;
@@ -86,8 +87,9 @@ class FixedSparse {
  private:
   /// d .* v + sum_t weight_t .* v[source_t], computed in registers and returned whole.
   template <typename Col>
-  Vec gathered(const Col& v, const Vec (&weight)[MaxPerLine],
-               const unsigned char (&source)[MaxPerLine][Size], int width) const {
+  Vec gathered(const Col& v, const Vec (&weight)[std::size_t{MaxPerLine}],
+               const unsigned char (&source)[std::size_t{MaxPerLine}][std::size_t{Size}],
+               int width) const {
     Vec sum = diagonal_.cwiseProduct(v);
     for (int t = 0; t < width; ++t) {
       Vec picked;
@@ -100,10 +102,10 @@ class FixedSparse {
   Vec diagonal_ = Vec::Zero();
   // Slot t of row i: (M v)(i) += row_weight_[t](i) v(row_source_[t][i]); of column j:
   // (M' v)(j) += column_weight_[t](j) v(column_source_[t][j]). Unused slots weigh 0.
-  Vec row_weight_[MaxPerLine] = {};
-  Vec column_weight_[MaxPerLine] = {};
-  unsigned char row_source_[MaxPerLine][Size] = {};
-  unsigned char column_source_[MaxPerLine][Size] = {};
+  Vec row_weight_[std::size_t{MaxPerLine}] = {};
+  Vec column_weight_[std::size_t{MaxPerLine}] = {};
+  unsigned char row_source_[std::size_t{MaxPerLine}][std::size_t{Size}] = {};
+  unsigned char column_source_[std::size_t{MaxPerLine}][std::size_t{Size}] = {};
   int row_width_ = 0, column_width_ = 0, count_ = 0;
 };
 

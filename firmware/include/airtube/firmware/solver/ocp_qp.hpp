@@ -21,6 +21,7 @@
 /// penalty exact.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <limits>
 
 namespace airtube::solver {
@@ -52,18 +53,18 @@ struct OcpQp {
   Eigen::Matrix<Scalar, NXB, N> x_upper;
   Eigen::Matrix<Scalar, NXB, N> x_soft_weight;  ///< L1 weight per unit; +inf = hard bound
   /// L2 weight per unit squared of each bounded component's violation (soft rows only), >= 0.
-  Scalar x_soft_quadratic[NXB];
-  int state_bound_index[NXB];  ///< which state component row j bounds (its first term)
+  Scalar x_soft_quadratic[std::size_t{NXB}];
+  int state_bound_index[std::size_t{NXB}];  ///< which state component row j bounds (its first term)
   /// Further components of a directional row j (-1: none; a row whose first entry is -1 is a
   /// plain row, x_k[state_bound_index[j]]).
-  int state_row_extra_index[NXB][kMaxRowTerms - 1];
+  int state_row_extra_index[std::size_t{NXB}][std::size_t{kMaxRowTerms - 1}];
   /// Coefficients of the directional rows: column (k - 1) NXB + j holds row j's at stage k, in
   /// the order state_bound_index[j], state_row_extra_index[j][0], ... (unused terms ignored).
   /// Not read for plain rows. (NXB N kMaxRowTerms numbers: 4.2 KB in double at flight sizes.)
   Eigen::Matrix<Scalar, kMaxRowTerms, NXB * N> x_row_coeff;
 
   /// True when row j combines more than one component.
-  bool isDirectionalRow(int j) const { return state_row_extra_index[j][0] >= 0; }
+  [[nodiscard]] bool isDirectionalRow(int j) const { return state_row_extra_index[j][0] >= 0; }
 
   /// A problem with zero data, identity weights, no bounds (all infinite), hard state rows on
   /// the first NXB state components.

@@ -4,6 +4,7 @@
 /// and shrunk by deleting any row, in packed lower-triangular storage of fixed capacity.
 
 #include <cmath>
+#include <cstddef>
 
 namespace airtube::solver {
 
@@ -47,7 +48,7 @@ class PackedCholesky {
 
   /// Appends a row: `l` is L^-1 m (from forwardSolve of the new column m), diag the square root
   /// of the Schur complement. Returns false when full.
-  bool append(const Scalar* l, Scalar diag) {
+  [[nodiscard]] bool append(const Scalar* l, Scalar diag) {
     if (n_ >= Capacity) return false;
     Scalar* row = rowPtr(n_);
     for (int j = 0; j < n_; ++j) row[j] = l[j];
@@ -60,13 +61,13 @@ class PackedCholesky {
   /// L33'^T = L33 L33^T + l32 l32^T. O(size^2).
   void remove(int q) {
     // Column q below the diagonal becomes the update vector.
-    Scalar x[Capacity];
+    Scalar x[std::size_t{Capacity}];
     const int tail = n_ - q - 1;
     for (int i = 0; i < tail; ++i) x[i] = rowPtr(q + 1 + i)[q];
     // Shift rows q+1.. up by one and drop column q.
     for (int i = q + 1; i < n_; ++i) {
       const Scalar* src = rowPtr(i);
-      Scalar tmp[Capacity];
+      Scalar tmp[std::size_t{Capacity}];
       for (int j = 0; j < i; ++j) tmp[j] = (j < q) ? src[j] : src[j + 1];
       Scalar* dst = rowPtr(i - 1);
       for (int j = 0; j < i; ++j) dst[j] = tmp[j];
@@ -100,7 +101,7 @@ class PackedCholesky {
   Scalar* rowPtr(int i) { return data_ + i * (i + 1) / 2; }
   const Scalar* rowPtr(int i) const { return data_ + i * (i + 1) / 2; }
 
-  Scalar data_[Capacity * (Capacity + 1) / 2];
+  Scalar data_[std::size_t{Capacity * (Capacity + 1) / 2}];
   int n_ = 0;
 };
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstddef>
 
 #include "airtube/firmware/solver/fixed_sparse.hpp"
 #include "airtube/firmware/solver/ocp_qp.hpp"
@@ -32,7 +33,7 @@ class RiccatiFactorization {
   /// Factors the problem's matrices. Returns false if some R + B'P B is not positive definite
   /// or a value is not finite.
   template <int NXB>
-  bool factor(const OcpQp<Scalar, NX, NU, N, NXB>& qp) {
+  [[nodiscard]] bool factor(const OcpQp<Scalar, NX, NU, N, NXB>& qp) {
     a_ = qp.a;
     // A's gathered form pays off when its rows and columns hold at most two off-diagonal
     // entries each and at most a quarter of its entries are nonzero: each gathered entry costs
@@ -266,7 +267,7 @@ class RiccatiFactorization {
  private:
   /// m = L L' in place (L lower, the upper triangle is left as it was). False when m is not
   /// positive definite or not finite.
-  static bool choleskyInPlace(MatU& m) {
+  [[nodiscard]] static bool choleskyInPlace(MatU& m) {
     for (int j = 0; j < NU; ++j) {
       Scalar diag = m(j, j);
       for (int t = 0; t < j; ++t) diag -= m(j, t) * m(j, t);
@@ -285,7 +286,7 @@ class RiccatiFactorization {
   /// inverse = (L L')^-1, column by column: L y = e_c, then L' x = y.
   static void invertFromCholesky(const MatU& l, MatU& inverse) {
     for (int c = 0; c < NU; ++c) {
-      Scalar y[NU];
+      Scalar y[std::size_t{NU}] = {};
       for (int i = 0; i < NU; ++i) {
         Scalar sum = (i == c) ? Scalar(1) : Scalar(0);
         for (int t = 0; t < i; ++t) sum -= l(i, t) * y[t];
@@ -311,7 +312,7 @@ class RiccatiFactorization {
   /// by column: 3 of 12 columns is a quarter of the work of the full packed product.
   template <typename Derived>
   void addAffineTerm(int k, const Eigen::MatrixBase<Derived>& v, VecX& w) const {
-    int nonzero[NX];
+    int nonzero[std::size_t{NX}];
     int count = 0;
     for (int j = 0; j < NX; ++j) {
       if (v(j) != Scalar(0)) nonzero[count++] = j;
@@ -353,9 +354,9 @@ class RiccatiFactorization {
   bool q_fits_ = false;
   // By rows: u = K x is then NU independent dot products (short addition trees) instead of a
   // chain of NX column updates, and K'g a sum of NU columns.
-  GainMatrix gain_[N];
-  MatU re_inverse_[N];
-  Scalar packed_[N][kPacked];
+  GainMatrix gain_[std::size_t{N}];
+  MatU re_inverse_[std::size_t{N}];
+  Scalar packed_[std::size_t{N}][std::size_t{kPacked}];
 };
 
 }  // namespace airtube::solver

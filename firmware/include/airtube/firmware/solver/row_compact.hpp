@@ -7,6 +7,7 @@
 /// the dense work, and each piece is one or two SIMD operations where the host has them.
 
 #include <Eigen/Core>
+#include <cstddef>
 
 namespace airtube::solver {
 
@@ -45,7 +46,7 @@ class RowCompactMatrix {
 
  private:
   Eigen::Matrix<Scalar, Cols, Rows> rows_transposed_;  // column r: nonzero row r, transposed
-  unsigned char row_index_[Rows] = {};
+  unsigned char row_index_[std::size_t{Rows}] = {};
   int count_ = 0;
 };
 
