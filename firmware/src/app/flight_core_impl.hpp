@@ -122,93 +122,33 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   // but zeros with a new run id in the air must not restart a flight whose first act is the
   // arming sequence. In flight the record is the last states flown on the ground with the
   // motors below the weight; the other phases are entered on the ground only.
-  Eigen::Matrix<double, 12, 1> x;
-  for (int i = 0; i < 12; ++i) x(i) = s.x[i];
+  Eigen::Matrix<double, model::kNumStates, 1> x;
+  for (int i = 0; i < model::kNumStates; ++i) x(i) = s.x[i];
   const bool valid = stateValid(x);
   const bool restart_allowed = valid && onGround(x) && (phase_ != Phase::kFlying || groundKnown());
   const IntakeVerdict v = intake_.offer(s.utime_us, s.boot_id, restart_allowed);
   last_verdict_ = v;
   if (v == IntakeVerdict::kRepeat) {
-    // A repeat shows the link alive only for a while: a source that sends one state again and
-    // again for longer than frozen_limit_s is frozen, as stale as a silent one. The stretch is
-    // timed from its first repeat, so that a link back after a silence (the lockstep source
-    // asking again for the state it waits on) is taken as alive.
-    if (!repeating_) {
-      repeating_ = true;
-      repeats_since_us_ = now_us;
-    }
-    const auto frozen_us = static_cast<std::uint64_t>(config_.frozen_limit_s * 1e6);
-    if (now_us <= repeats_since_us_ + frozen_us) {
-      last_rx_us_ = now_us;
-    } else if (!frozen_) {
-      frozen_ = true;  // counted once a frozen stretch
-      ++counters_.frozen_entries;
-    }
-    // The answer to that state again; but a frozen stream on the ladder gets the ladder's
-    // command, never the nominal one it had before.
-    out = frozen_ && stale_ ? last_tick_ : last_;
+    answerRepeat(now_us, out);
     return true;
   }
   if (!isNewState(v)) return false;
-  if (v == IntakeVerdict::kRestart) {
-    // Another run of the state source: the flight starts again from its first state.
-    ++counters_.restarts;
-    phase_ = Phase::kReady;
-    route_complete_ = false;
-    flown_ = false;
-    last_valid_t_s_ = -1;
-  }
+  if (v == IntakeVerdict::kRestart) restartFlight();
   // The gap is measured from the last fresh state: a repeat (a lockstep source asking again
   // after a pause) shows that the link is back, but not that the gap was short.
   const std::uint64_t previous_rx_us = last_fresh_rx_us_;
   last_rx_us_ = now_us;
   last_fresh_rx_us_ = now_us;
   frozen_ = repeating_ = false;
-  const double t_s =
-      static_cast<double>((s.utime_us - intake_.runStartUtime()) / kControlPeriodUs) *
-      kControlPeriodS;
+  // Mission time on the control grid: whole periods since the run's first state.
+  const std::int64_t periods = (s.utime_us - intake_.runStartUtime()) / kControlPeriodUs;
+  const double t_s = static_cast<double>(periods) * kControlPeriodS;
   if (!valid) ++counters_.invalid_states;
   // After a gap the prediction is the open loop's guess over the whole gap: the first state
   // back is taken as it is (a landing still needs consecutive states on the ground).
   const bool after_gap = stale_;
-  if (stale_) {
-    // States are back after a gap: a short one resumes what was flown, a long one descends.
-    stale_ = false;
-    const double gap_s = static_cast<double>(now_us - previous_rx_us) * 1e-6;
-    if (rung_ == Rung::kOpenLoopDescent) {
-      if (valid && gap_s <= config_.stale_resume_s &&
-          (rung_before_stale_ == Rung::kNominal || rung_before_stale_ == Rung::kShiftedPlan)) {
-        rung_ = rung_before_stale_;
-        rung_since_s_ = t_s;
-        controller_.reset();  // its prediction and warm start are from before the gap
-        ++counters_.stale_recoveries;
-      } else {
-        enterRung(Rung::kDescent);
-      }
-    }
-  }
-  if (valid && phase_ == Phase::kFlying) {
-    // The navigation solution is latency_s old: moved on with the last command (not on the
-    // ground, where the model would sink it). The jump gate compares it with the MPC's own
-    // prediction on the nominal rung and with the core's dead reckoning on every other one; a
-    // state on the ground passes without the gate only where the vehicle is expected near it.
-    if (!onGround(x)) x = nav_.compensate(x, last_.force_n, controller_.extraAcceleration());
-    if (after_gap) {
-      nav_.reset();
-    } else {
-      const Eigen::Matrix<double, 12, 1>* predicted =
-          rung_ == Rung::kNominal ? controller_.prediction()
-          : reckoning_.anchored() ? &reckoning_.predictAt(t_s)
-                                  : nullptr;
-      const bool expected_near_ground =
-          predicted == nullptr || (*predicted)(model::kPosZ) <= config_.nav.gate_position_m;
-      if (!(onGround(x) && expected_near_ground)) x = nav_.gate(x, predicted);
-      // The residual against the MPC's own prediction: a motor that delivers less than asked.
-      if (rung_ == Rung::kNominal && predicted != nullptr && !onGround(x)) {
-        motor_monitor_.onResidual(x, *predicted, last_.force_n);
-      }
-    }
-  }
+  if (stale_) resumeAfterGap(valid, t_s, now_us - previous_rx_us);
+  if (valid && phase_ == Phase::kFlying) correctNavigation(x, t_s, after_gap);
   step(x, t_s, valid, s.utime_us, out);
   if (valid) {
     reckoning_.anchor(x, t_s, out.force_n);
@@ -217,6 +157,80 @@ bool FlightCore<Scalar>::onState(const StateSample& s, std::uint64_t now_us, Cor
   }
   last_ = out;
   return true;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::answerRepeat(std::uint64_t now_us, CoreCommand& out) {
+  // A repeat shows the link alive only for a while: a source that sends one state again and
+  // again for longer than frozen_limit_s is frozen, as stale as a silent one. The stretch is
+  // timed from its first repeat, so that a link back after a silence (the lockstep source
+  // asking again for the state it waits on) is taken as alive.
+  if (!repeating_) {
+    repeating_ = true;
+    repeats_since_us_ = now_us;
+  }
+  const auto frozen_us = static_cast<std::uint64_t>(config_.frozen_limit_s * 1e6);
+  if (now_us <= repeats_since_us_ + frozen_us) {
+    last_rx_us_ = now_us;
+  } else if (!frozen_) {
+    frozen_ = true;  // counted once a frozen stretch
+    ++counters_.frozen_entries;
+  }
+  // The answer to that state again; but a frozen stream on the ladder gets the ladder's
+  // command, never the nominal one it had before.
+  out = frozen_ && stale_ ? last_tick_ : last_;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::restartFlight() {
+  // Another run of the state source: the flight starts again from its first state.
+  ++counters_.restarts;
+  phase_ = Phase::kReady;
+  route_complete_ = false;
+  flown_ = false;
+  last_valid_t_s_ = -1;
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::resumeAfterGap(bool valid, double t_s, std::uint64_t gap_us) {
+  // States are back after a gap: a short one resumes what was flown, a long one descends.
+  stale_ = false;
+  const double gap_s = static_cast<double>(gap_us) * 1e-6;
+  if (rung_ != Rung::kOpenLoopDescent) return;
+  if (valid && gap_s <= config_.stale_resume_s &&
+      (rung_before_stale_ == Rung::kNominal || rung_before_stale_ == Rung::kShiftedPlan)) {
+    rung_ = rung_before_stale_;
+    rung_since_s_ = t_s;
+    controller_.reset();  // its prediction and warm start are from before the gap
+    ++counters_.stale_recoveries;
+  } else {
+    enterRung(Rung::kDescent);
+  }
+}
+
+template <typename Scalar>
+void FlightCore<Scalar>::correctNavigation(Eigen::Matrix<double, model::kNumStates, 1>& x,
+                                           double t_s, bool after_gap) {
+  // The navigation solution is latency_s old: moved on with the last command (not on the
+  // ground, where the model would sink it). The jump gate compares it with the MPC's own
+  // prediction on the nominal rung and with the core's dead reckoning on every other one; a
+  // state on the ground passes without the gate only where the vehicle is expected near it.
+  if (!onGround(x)) x = nav_.compensate(x, last_.force_n, controller_.extraAcceleration());
+  if (after_gap) {
+    nav_.reset();
+    return;
+  }
+  const Eigen::Matrix<double, model::kNumStates, 1>* predicted =
+      rung_ == Rung::kNominal ? controller_.prediction()
+      : reckoning_.anchored() ? &reckoning_.predictAt(t_s)
+                              : nullptr;
+  const bool expected_near_ground =
+      predicted == nullptr || (*predicted)(model::kPosZ) <= config_.nav.gate_position_m;
+  if (!(onGround(x) && expected_near_ground)) x = nav_.gate(x, predicted);
+  // The residual against the MPC's own prediction: a motor that delivers less than asked.
+  if (rung_ == Rung::kNominal && predicted != nullptr && !onGround(x)) {
+    motor_monitor_.onResidual(x, *predicted, last_.force_n);
+  }
 }
 
 template <typename Scalar>

@@ -9,18 +9,18 @@
 #include "airtube/firmware/model/mixer.hpp"
 #include "airtube/firmware/model/state_layout.hpp"
 #include "airtube/firmware/route/path_frame.hpp"
+#include "airtube/firmware/units.hpp"
 
 namespace airtube::control {
 
 namespace detail {
-constexpr double kPi = 3.14159265358979323846;
 /// Bounds on the measured state that the boundary accepts: beyond these the estimate is broken.
 constexpr double kMaxPositionM = 1e7;
 constexpr double kMaxSpeedMps = 1e3;
 constexpr double kMaxAngleRad = 10.0;
 constexpr double kMaxRateRadps = 100.0;
 
-inline bool finiteNonNegative(double v) {
+[[nodiscard]] inline bool finiteNonNegative(double v) {
   return std::isfinite(v) && v >= 0;
 }
 
@@ -120,7 +120,7 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
   }
   const Scalar inf = std::numeric_limits<Scalar>::infinity();
   const Scalar att =
-      config.attitude_limit_deg > 0 ? Scalar(config.attitude_limit_deg * detail::kPi / 180) : inf;
+      config.attitude_limit_deg > 0 ? Scalar(config.attitude_limit_deg * kPi / 180) : inf;
   for (int k = 0; k < kHorizon; ++k) {
     for (int j = 0; j < 3; ++j) qp_.x_soft_weight(j, k) = Scalar(config.weights.tube_weight_per_m);
     for (int j = 3; j < 5; ++j) {
@@ -174,7 +174,9 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
   auto& ref_vel = ref_velocity_;
   if (contouring() && !holding_) {
     // The progress decision's window (the plan's clock is not used).
-    progress_.step(x.head<3>(), x.segment<3>(3), t_s, ref_position_, ref_vel);
+    // Its status is reported with the solve's (progress_.lastStatus() in step).
+    static_cast<void>(
+        progress_.step(x.head<3>(), x.segment<3>(model::kVelX), t_s, ref_position_, ref_vel));
   } else {
     for (int k = 0; k <= kHorizon; ++k) {
       if (holding_) {
@@ -253,38 +255,57 @@ template <typename Scalar>
 ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
                                           const route::RoutePlan& plan) {
   ControlOutput out;
-  if (!ready_) {
+  if (!ready_ || !stateAcceptable(x, t_s)) {
     out.status = solver::SolveStatus::kInvalidProblem;
     out.input_rejected = true;
     return fallback(out);
   }
-  if (!stateAcceptable(x, t_s)) {
-    out.status = solver::SolveStatus::kInvalidProblem;
-    out.input_rejected = true;
-    return fallback(out);
+  updateDisturbance(x);
+  buildQp(x, t_s, plan);
+  addFeedForward(plan);
+  addOffsetFreeTargets();
+  if (warm_) solver_.shiftWarmStart();
+  solver::SolverSettings<Scalar> settings;
+  settings.max_iterations = config_.max_iterations;
+  if (contouring()) {
+    out.progress_status = static_cast<std::uint8_t>(progress_.lastStatus());
+    out.progress_iterations = progress_.lastStatus() == ProgressStatus::kSolved
+                                  ? progress_.solver().info().iterations
+                                  : 0;
   }
+  out.status = solver_.solve(qp_, warm_, settings);
+  reportSolve(out);
+  if (out.status != solver::SolveStatus::kOptimal) return fallback(out);
+  acceptSolution(x, out);
+  return out;
+}
+
+template <typename Scalar>
+void MpcController<Scalar>::updateDisturbance(const State& x) {
   // Disturbance estimate from what the model predicted for this state (the command applied was
   // the one returned last step). Positions are absolute here; the model is translation-invariant.
   // The prediction already holds the estimate, so its error is what the estimate misses: the
   // estimate integrates it (a first-order filter of the whole disturbance, which converges to
   // it; filtering the residual toward zero instead would settle at half of it).
-  if (have_prediction_ && config_.disturbance_gain > 0) {
-    const Eigen::Vector3d residual_mps2 =
-        (x.segment<3>(3) - predicted_next_.segment<3>(3)) / config_.ts_s;
-    disturbance_ += config_.disturbance_gain * residual_mps2;
-    // The same for the body rates: a torque the model does not know (motors of unequal thrust,
-    // a centre of mass off the middle), as an angular acceleration, ten times slower: at the
-    // full gain the noise of a navigation unit's rates came back as roll torque and the motors
-    // oscillated until the working set filled.
-    const Eigen::Vector3d residual_radps2 =
-        (x.segment<3>(model::kRateP) - predicted_next_.segment<3>(model::kRateP)) / config_.ts_s;
-    angular_disturbance_ += kAngularGainShare * config_.disturbance_gain * residual_radps2;
-    angular_disturbance_ = angular_disturbance_.cwiseMax(-kMaxAngularDisturbanceRadps2)
-                               .cwiseMin(kMaxAngularDisturbanceRadps2);
-    disturbance_ =
-        disturbance_.cwiseMax(-config_.disturbance_max_mps2).cwiseMin(config_.disturbance_max_mps2);
-  }
-  buildQp(x, t_s, plan);
+  if (!have_prediction_ || !(config_.disturbance_gain > 0)) return;
+  const Eigen::Vector3d residual_mps2 =
+      (x.segment<3>(model::kVelX) - predicted_next_.segment<3>(model::kVelX)) / config_.ts_s;
+  disturbance_ += config_.disturbance_gain * residual_mps2;
+  // The same for the body rates: a torque the model does not know (motors of unequal thrust,
+  // a centre of mass off the middle), as an angular acceleration, ten times slower: at the
+  // full gain the noise of a navigation unit's rates came back as roll torque and the motors
+  // oscillated until the working set filled.
+  const Eigen::Vector3d residual_radps2 =
+      (x.segment<3>(model::kRateP) - predicted_next_.segment<3>(model::kRateP)) / config_.ts_s;
+  angular_disturbance_ += kAngularGainShare * config_.disturbance_gain * residual_radps2;
+  angular_disturbance_ = angular_disturbance_.cwiseMax(-kMaxAngularDisturbanceRadps2)
+                             .cwiseMin(kMaxAngularDisturbanceRadps2);
+  disturbance_ =
+      disturbance_.cwiseMax(-config_.disturbance_max_mps2).cwiseMin(config_.disturbance_max_mps2);
+}
+
+template <typename Scalar>
+void MpcController<Scalar>::addFeedForward(const route::RoutePlan& plan) {
   // The drag feed-forward (PlanLimits: the drag per mass and the forecast wind the plan was made
   // for) at each stage's reference velocity, and the estimated disturbance for the rest.
   const route::PlanLimits& lim = plan.limits();
@@ -293,12 +314,16 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
     const Eigen::Vector3d air = ref_velocity_.col(k) - wind;
     drag_feedforward_.col(k) = -lim.drag_per_mass_1pm * air.norm() * air;
     for (int a = 0; a < 3; ++a) {
-      qp_.c(3 + a, k) =
-          Scalar(model_.c(3 + a) + config_.ts_s * (disturbance_(a) + drag_feedforward_(a, k)));
+      qp_.c(model::kVelX + a, k) = Scalar(
+          model_.c(model::kVelX + a) + config_.ts_s * (disturbance_(a) + drag_feedforward_(a, k)));
       qp_.c(model::kRateP + a, k) =
           Scalar(model_.c(model::kRateP + a) + config_.ts_s * angular_disturbance_(a));
     }
   }
+}
+
+template <typename Scalar>
+void MpcController<Scalar>::addOffsetFreeTargets() {
   // Offset-free targets: the weights pull the inputs toward the thrust that cancels the
   // vertical part of that extra acceleration and the attitude toward the tilt that cancels its
   // horizontal part (the linear model: dv1 = g pitch, dv2 = -g roll), instead of toward level
@@ -322,16 +347,10 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
     q(model::kRoll) -= q_diag_(model::kRoll) * Scalar(extra(1) / g);
     q(model::kPitch) -= q_diag_(model::kPitch) * Scalar(-extra(0) / g);
   }
-  if (warm_) solver_.shiftWarmStart();
-  solver::SolverSettings<Scalar> settings;
-  settings.max_iterations = config_.max_iterations;
-  if (contouring()) {
-    out.progress_status = static_cast<std::uint8_t>(progress_.lastStatus());
-    out.progress_iterations = progress_.lastStatus() == ProgressStatus::kSolved
-                                  ? progress_.solver().info().iterations
-                                  : 0;
-  }
-  out.status = solver_.solve(qp_, warm_, settings);
+}
+
+template <typename Scalar>
+void MpcController<Scalar>::reportSolve(ControlOutput& out) const {
   const auto& info = solver_.info();
   out.iterations = info.iterations;
   out.working_set_size = info.working_set_size;
@@ -340,10 +359,13 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
   out.max_soft_violation_m = double(info.max_soft_violation);
   out.kkt_max = double(info.kkt.stationarity);
   if (double(info.kkt.primal) > out.kkt_max) out.kkt_max = double(info.kkt.primal);
-  if (double(info.kkt.complementarity) > out.kkt_max)
+  if (double(info.kkt.complementarity) > out.kkt_max) {
     out.kkt_max = double(info.kkt.complementarity);
-  if (out.status != solver::SolveStatus::kOptimal) return fallback(out);
+  }
+}
 
+template <typename Scalar>
+void MpcController<Scalar>::acceptSolution(const State& x, ControlOutput& out) {
   const auto& z = solver_.solution();
   const Eigen::Vector3d origin = x.head<3>();
   for (int k = 0; k < kHorizon; ++k) plan_u_.col(k) = z.u.col(k).template cast<double>();
@@ -359,7 +381,6 @@ ControlOutput MpcController<Scalar>::step(const State& x, double t_s,
   out.holding = holding_;
   out.consecutive_fallbacks = 0;
   predictNext(x, out.motor_force_n);
-  return out;
 }
 
 template <typename Scalar>

@@ -139,6 +139,33 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     status_ = ProgressStatus::kNoPath;
     return status_;
   }
+  advanceWindowStart();
+  const route::PathPiece& piece = path_.piece(piece_);
+  // Every piece starts on the ground at a stop: at rest there, it waits for its departure.
+  const bool at_start_on_ground = sigma_ <= 0 && speed_ <= 0;
+  const bool released =
+      !at_start_on_ground || (departure_stop_ == piece.start_stop && t_s >= departure_s_);
+  const bool finished = piece_ + 1 == path_.numPieces() &&
+                        sigma_ >= piece.length_m - progress_detail::kDoneM &&
+                        speed_ <= progress_detail::kDoneMps;
+  if (!released || finished) {
+    restWindow();
+    fillWindow(position_m, velocity_mps);
+    status_ = finished ? ProgressStatus::kFinished : ProgressStatus::kWaiting;
+    return status_;
+  }
+  waitForVehicle(p_m, v_mps);
+  // The abscissa in the QP is relative to the window's start (x_0 has sigma 0), as the vehicle's
+  // positions are relative to the vehicle: a leg is tens of kilometres, too many for float.
+  qp_.x0 << Scalar(0), Scalar(speed_), Scalar(accel_);
+  setStageLimits(piece);
+  solveAndDecide();
+  fillWindow(position_m, velocity_mps);
+  return status_;
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::advanceWindowStart() {
   // The start of this period's window: the last decision's next stage (the progress state is
   // the MPC's own, carried by its model), or where it rests.
   if (have_plan_) {
@@ -146,32 +173,27 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     speed_ = plan_(1, 1) > 0 ? plan_(1, 1) : 0.0;
     accel_ = plan_(2, 1);
   }
-  const route::PathPiece* piece = &path_.piece(piece_);
-  if (sigma_ > piece->length_m) sigma_ = piece->length_m;
+  const route::PathPiece& piece = path_.piece(piece_);
+  if (sigma_ > piece.length_m) sigma_ = piece.length_m;
   // A piece flown to its end at rest: on to the next one (a take-off waits for its departure).
-  if (sigma_ >= piece->length_m - progress_detail::kDoneM && speed_ <= progress_detail::kDoneMps) {
-    sigma_ = piece->length_m;
+  if (sigma_ >= piece.length_m - progress_detail::kDoneM && speed_ <= progress_detail::kDoneMps) {
+    sigma_ = piece.length_m;
     speed_ = accel_ = 0;
     have_plan_ = false;
     if (piece_ + 1 < path_.numPieces()) nextPiece();
-    piece = &path_.piece(piece_);
   }
-  // Every piece starts on the ground at a stop: at rest there, it waits for its departure.
-  const bool at_start_on_ground = sigma_ <= 0 && speed_ <= 0;
-  const bool released =
-      !at_start_on_ground || (departure_stop_ == piece->start_stop && t_s >= departure_s_);
-  const bool finished = piece_ + 1 == path_.numPieces() &&
-                        sigma_ >= piece->length_m - progress_detail::kDoneM &&
-                        speed_ <= progress_detail::kDoneMps;
-  if (!released || finished) {
-    plan_.row(0).setConstant(sigma_);
-    plan_.row(1).setZero();
-    plan_.row(2).setZero();
-    have_plan_ = false;
-    fillWindow(position_m, velocity_mps);
-    status_ = finished ? ProgressStatus::kFinished : ProgressStatus::kWaiting;
-    return status_;
-  }
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::restWindow() {
+  plan_.row(0).setConstant(sigma_);
+  plan_.row(1).setZero();
+  plan_.row(2).setZero();
+  have_plan_ = false;
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::waitForVehicle(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps) {
   // The vehicle's own progress: its projection on the path's tangent at the window's start. A
   // window more than max_lead_m ahead of it waits for it.
   const route::PieceSample here = path_.sample(piece_, sigma_);
@@ -184,9 +206,10 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     if (speed_ > along) speed_ = along > 0 ? along : 0.0;
     if (accel_ > 0) accel_ = 0;
   }
-  // The abscissa in the QP is relative to the window's start (x_0 has sigma 0), as the vehicle's
-  // positions are relative to the vehicle: a leg is tens of kilometres, too many for float.
-  qp_.x0 << Scalar(0), Scalar(speed_), Scalar(accel_);
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::setStageLimits(const route::PathPiece& piece) {
   // Each stage's limits where the last decision put it (its prediction, shifted), or where the
   // present speed would take it.
   const double inf = std::numeric_limits<double>::infinity();
@@ -199,7 +222,7 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
                       ? plan_(0, src)
                       : plan_(0, kHorizon) + plan_(1, kHorizon) * (src - kHorizon) * ts_s_;
     }
-    if (sigma_bar > piece->length_m) sigma_bar = piece->length_m;
+    if (sigma_bar > piece.length_m) sigma_bar = piece.length_m;
     if (sigma_bar < sigma_) sigma_bar = sigma_;
     double v_brake = 0, accel_limit = 0;
     path_.limitsAt(piece_, sigma_bar, v_brake, accel_limit, &hint);
@@ -209,7 +232,7 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     const double v_target = v_brake < v_economic_mps_ ? v_brake : v_economic_mps_;
     const int col = k - 1;
     qp_.x_lower(0, col) = Scalar(-inf);
-    qp_.x_upper(0, col) = Scalar(piece->length_m - sigma_);
+    qp_.x_upper(0, col) = Scalar(piece.length_m - sigma_);
     qp_.x_lower(1, col) = Scalar(0);
     qp_.x_upper(1, col) = Scalar(v_brake);
     qp_.x_lower(2, col) = Scalar(-a_limit);
@@ -218,10 +241,14 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
     qp_.q_linear(1, k) = Scalar(-config_.q_speed * v_target);
     qp_.q_linear(2, k) = Scalar(0);
   }
+}
+
+template <typename Scalar>
+void ProgressMpc<Scalar>::solveAndDecide() {
   if (warm_) solver_.shiftWarmStart();
   solver::SolverSettings<Scalar> settings;
-  // A cold start at a piece's start needs about 100 passes (docs/path-frame-and-contouring.md "Contouring"); beyond the cap
-  // the last decision, shifted, is flown.
+  // A cold start at a piece's start needs about 100 passes (docs/path-frame-and-contouring.md
+  // "Contouring"); beyond the cap the last decision, shifted, is flown.
   settings.max_iterations = kMaxIterations;
   const solver::SolveStatus s = solver_.solve(qp_, warm_, settings);
   if (s == solver::SolveStatus::kOptimal) {
@@ -241,15 +268,10 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
   } else {
     // Nothing to fall back on: the window rests where it is (the vehicle's MPC brings the
     // vehicle to rest on the path) and the next period tries again.
-    plan_.row(0).setConstant(sigma_);
-    plan_.row(1).setZero();
-    plan_.row(2).setZero();
-    have_plan_ = false;
+    restWindow();
     warm_ = false;
     status_ = ProgressStatus::kStopped;
   }
-  fillWindow(position_m, velocity_mps);
-  return status_;
 }
 
 }  // namespace airtube::control

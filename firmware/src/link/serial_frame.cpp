@@ -141,62 +141,69 @@ bool FrameDecoder::push(std::uint8_t byte, Frame& out) {
       crc_received_ = static_cast<std::uint16_t>(byte << 8);
       stage_ = Stage::kCrcLow;
       return false;
-    case Stage::kCrcLow: {
+    case Stage::kCrcLow:
       stage_ = Stage::kWaitSync0;
       crc_received_ = static_cast<std::uint16_t>(crc_received_ | byte);
-      const std::uint8_t id_byte =
-          static_cast<std::uint8_t>(frame_.id | (frame_.is_signed ? kSignedFlag : 0));
-      std::uint8_t head[3] = {frame_.size, id_byte, frame_.seq};
-      std::uint16_t crc = crc16Ccitt(head, 3);
-      crc = crc16Ccitt(frame_.payload, frame_.size, crc);
-      if (frame_.is_signed) crc = crc16Ccitt(signature_, kSignatureBytes, crc);
-      if (crc != crc_received_) {
-        ++counters_.bad_crc;
-        return false;
-      }
-      if (!isKnownId(frame_.id)) {
-        ++counters_.unknown_id;
-        return false;
-      }
-      if (frame_.is_signed || !check_sequence_) {
-        frame_.sender = signature_[0];
-        frame_.timestamp = 0;
-        for (int i = 0; i < 6; ++i) {
-          frame_.timestamp |= static_cast<std::uint64_t>(signature_[1 + i]) << (8 * i);
-        }
-        for (std::size_t i = 0; i < kTagBytes; ++i) frame_.tag[i] = signature_[7 + i];
-        if (!frame_.is_signed) {
-          frame_.sender = 0;
-          frame_.timestamp = 0;
-        }
-        ++counters_.frames_ok;
-        out = frame_;
-        return true;
-      }
-      // Newer means 1..127 ahead (modulo 256); anything else is a repeat or from the past.
-      const auto ahead = static_cast<std::uint8_t>(frame_.seq - last_seq_);
-      if (have_seq_ && (ahead == 0 || ahead > 127)) {
-        // Two good frames in a row outside the window, the second right after the first: the
-        // other side restarted its counter. Re-anchor on them instead of refusing up to 128.
-        const bool follows =
-            have_candidate_ && frame_.seq == static_cast<std::uint8_t>(candidate_seq_ + 1);
-        if (!follows) {
-          have_candidate_ = true;
-          candidate_seq_ = frame_.seq;
-          ++counters_.out_of_order;
-          return false;
-        }
-        ++counters_.resyncs;
-      }
-      have_candidate_ = false;
-      have_seq_ = true;
-      last_seq_ = frame_.seq;
-      ++counters_.frames_ok;
-      out = frame_;
-      return true;
-    }
+      return completeFrame(out);
   }
   return false;
+}
+
+bool FrameDecoder::completeFrame(Frame& out) {
+  const std::uint8_t id_byte =
+      static_cast<std::uint8_t>(frame_.id | (frame_.is_signed ? kSignedFlag : 0));
+  std::uint8_t head[3] = {frame_.size, id_byte, frame_.seq};
+  std::uint16_t crc = crc16Ccitt(head, 3);
+  crc = crc16Ccitt(frame_.payload, frame_.size, crc);
+  if (frame_.is_signed) crc = crc16Ccitt(signature_, kSignatureBytes, crc);
+  if (crc != crc_received_) {
+    ++counters_.bad_crc;
+    return false;
+  }
+  if (!isKnownId(frame_.id)) {
+    ++counters_.unknown_id;
+    return false;
+  }
+  if (frame_.is_signed || !check_sequence_) {
+    frame_.sender = signature_[0];
+    frame_.timestamp = 0;
+    for (int i = 0; i < 6; ++i) {
+      frame_.timestamp |= static_cast<std::uint64_t>(signature_[1 + i]) << (8 * i);
+    }
+    for (std::size_t i = 0; i < kTagBytes; ++i) frame_.tag[i] = signature_[7 + i];
+    if (!frame_.is_signed) {
+      frame_.sender = 0;
+      frame_.timestamp = 0;
+    }
+    ++counters_.frames_ok;
+    out = frame_;
+    return true;
+  }
+  return acceptInSequence(out);
+}
+
+bool FrameDecoder::acceptInSequence(Frame& out) {
+  // Newer means 1..127 ahead (modulo 256); anything else is a repeat or from the past.
+  const auto ahead = static_cast<std::uint8_t>(frame_.seq - last_seq_);
+  if (have_seq_ && (ahead == 0 || ahead > 127)) {
+    // Two good frames in a row outside the window, the second right after the first: the
+    // other side restarted its counter. Re-anchor on them instead of refusing up to 128.
+    const bool follows =
+        have_candidate_ && frame_.seq == static_cast<std::uint8_t>(candidate_seq_ + 1);
+    if (!follows) {
+      have_candidate_ = true;
+      candidate_seq_ = frame_.seq;
+      ++counters_.out_of_order;
+      return false;
+    }
+    ++counters_.resyncs;
+  }
+  have_candidate_ = false;
+  have_seq_ = true;
+  last_seq_ = frame_.seq;
+  ++counters_.frames_ok;
+  out = frame_;
+  return true;
 }
 
 void PayloadWriter::put(std::uint64_t v, int bytes) {

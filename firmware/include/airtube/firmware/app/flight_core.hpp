@@ -181,9 +181,10 @@ class FlightCore {
   }
 
   /// Loads a route and the controller's configuration; refused while armed or airborne.
-  RouteLoad loadRoute(const route::RouteDescription& route, const control::MpcConfig& mpc,
-                      double landing_tolerance_m,
-                      const model::VehicleParams<double>& params = model::VehicleParams<double>());
+  [[nodiscard]] RouteLoad loadRoute(
+      const route::RouteDescription& route, const control::MpcConfig& mpc,
+      double landing_tolerance_m,
+      const model::VehicleParams<double>& params = model::VehicleParams<double>());
   /// After loadRoute: this computer was reset in flight (its reset cause said so) and rejoins
   /// the run of states under way since `run_start_utime`. Its first state flies at that run's
   /// mission time; airborne, with the ESCs taken as armed (no arming sequence of stop frames
@@ -193,17 +194,17 @@ class FlightCore {
     rejoining_ = true;
   }
   /// True when a route may be loaded now (not armed, not airborne).
-  bool routeUnlocked() const {
+  [[nodiscard]] bool routeUnlocked() const {
     return phase_ == Phase::kNoRoute || phase_ == Phase::kReady || phase_ == Phase::kDisarmed;
   }
 
   /// A state from the transport, received at now_us (transport clock). Returns true when `out`
   /// holds a command to send: a fresh state flown, or a repeat answered again.
-  bool onState(const StateSample& s, std::uint64_t now_us, CoreCommand& out);
+  [[nodiscard]] bool onState(const StateSample& s, std::uint64_t now_us, CoreCommand& out);
   /// The transport's own clock, at least once a period. Returns true when `out` holds a command
   /// to send because states have stopped (the failsafe on the core's clock): at most one a
   /// control period.
-  bool onTick(std::uint64_t now_us, CoreCommand& out);
+  [[nodiscard]] bool onTick(std::uint64_t now_us, CoreCommand& out);
   /// ESC telemetry answering the command for state utime: which ESCs report armed.
   void onTelemetry(std::int64_t utime, std::uint8_t armed_mask);
   /// A verdict from outside this computer: a hot standby's command selector found the two
@@ -218,18 +219,20 @@ class FlightCore {
   Phase phase() const { return phase_; }
   Rung rung() const { return rung_; }
   /// Disarmed after landing at the route's last stop.
-  bool missionComplete() const { return phase_ == Phase::kDisarmed && route_complete_; }
+  [[nodiscard]] bool missionComplete() const {
+    return phase_ == Phase::kDisarmed && route_complete_;
+  }
   /// The flight is over (disarmed), completed or not.
-  bool finished() const { return phase_ == Phase::kDisarmed && flown_; }
+  [[nodiscard]] bool finished() const { return phase_ == Phase::kDisarmed && flown_; }
   const CoreCounters& counters() const { return counters_; }
   /// Navigation solutions replaced by the prediction, and re-syncs (nav_filter.hpp).
   const NavFilterCounters& navCounters() const { return nav_.counters(); }
   const IntakeCounters& intakeCounters() const { return intake_.counters(); }
-  IntakeVerdict lastVerdict() const { return last_verdict_; }
+  [[nodiscard]] IntakeVerdict lastVerdict() const { return last_verdict_; }
   const CoreCommand& lastCommand() const { return last_; }
   const route::RoutePlan& plan() const { return plan_; }
-  route::PlanError planError() const { return plan_error_; }
-  control::SetupError setupError() const { return setup_error_; }
+  [[nodiscard]] route::PlanError planError() const { return plan_error_; }
+  [[nodiscard]] control::SetupError setupError() const { return setup_error_; }
   const control::MpcController<Scalar>& controller() const { return controller_; }
   control::MpcController<Scalar>& controller() { return controller_; }
   const CoreConfig& config() const { return config_; }
@@ -238,6 +241,15 @@ class FlightCore {
 
  private:
   void startFlight();
+  /// onState for a state already flown: the last answer again, or the ladder's once frozen.
+  void answerRepeat(std::uint64_t now_us, CoreCommand& out);
+  /// onState for another run of the state source: the flight starts again.
+  void restartFlight();
+  /// onState for the first fresh state after a gap of gap_us: resume or descend.
+  void resumeAfterGap(bool valid, double t_s, std::uint64_t gap_us);
+  /// onState in flight: x moved on by the latency and gated against the prediction.
+  void correctNavigation(Eigen::Matrix<double, model::kNumStates, 1>& x, double t_s,
+                         bool after_gap);
   void step(const Eigen::Matrix<double, 12, 1>& x, double t_s, bool valid, std::int64_t utime_us,
             CoreCommand& out);
   void flyRoute(const Eigen::Matrix<double, 12, 1>& x, double t_s, bool valid, CoreCommand& out);
@@ -248,15 +260,17 @@ class FlightCore {
   void frames(const Eigen::Vector4d& f, double t_s, CoreCommand& out);
   void idleFrames(double t_s, CoreCommand& out);
   void stopFrames(CoreCommand& out);
-  bool onGround(const Eigen::Matrix<double, 12, 1>& x) const;
+  [[nodiscard]] bool onGround(const Eigen::Matrix<double, 12, 1>& x) const;
   /// The core's own record of the vehicle on the ground: the last ground_confirm_states states
   /// flown on it and the motors below its weight since.
-  bool groundKnown() const;
+  [[nodiscard]] bool groundKnown() const;
   /// Counts x towards the ground record (a state off the ground, or invalid, clears it).
   void confirmGround(const Eigen::Matrix<double, 12, 1>& x, bool valid);
   /// ground_confirm_states consecutive states flown on the ground, the last one included.
-  bool groundConfirmed() const { return ground_streak_ >= config_.ground_confirm_states; }
-  bool stateValid(const Eigen::Matrix<double, 12, 1>& x) const;
+  [[nodiscard]] bool groundConfirmed() const {
+    return ground_streak_ >= config_.ground_confirm_states;
+  }
+  [[nodiscard]] bool stateValid(const Eigen::Matrix<double, 12, 1>& x) const;
 
   CoreConfig config_;
   StateIntake intake_;

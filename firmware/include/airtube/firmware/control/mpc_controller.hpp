@@ -40,7 +40,7 @@ const char* toString(SetupError error);
 
 /// Bounds on a measured state that the boundary accepts (beyond them the estimate is broken):
 /// |position| <= 1e7 m, |velocity| <= 1e3 m/s, |angle| <= 10 rad, |rate| <= 100 rad/s, all finite.
-bool stateInRange(const Eigen::Matrix<double, 12, 1>& x);
+[[nodiscard]] bool stateInRange(const Eigen::Matrix<double, 12, 1>& x);
 
 /// What one step produced.
 struct ControlOutput {
@@ -70,12 +70,15 @@ class MpcController {
   static constexpr int kHorizon = solver::kFlightHorizon;
 
   /// Checks the configuration, builds the model and factors the QP. Must succeed before step().
-  SetupError setup(const model::VehicleParams<double>& params, const MpcConfig& config);
+  [[nodiscard]] SetupError setup(const model::VehicleParams<double>& params,
+                                 const MpcConfig& config);
 
   /// Contouring: builds the path of `plan` (which must outlive the flight) and restarts the
   /// progress at the route's start. Tracking: nothing to do. Call after setup().
-  SetupError prepareRoute(const route::RoutePlan& plan);
-  bool contouring() const { return config_.controller == ControllerKind::kContouring; }
+  [[nodiscard]] SetupError prepareRoute(const route::RoutePlan& plan);
+  [[nodiscard]] bool contouring() const {
+    return config_.controller == ControllerKind::kContouring;
+  }
   /// Contouring: the progress back at the route's start, leaving it at depart_at_s.
   void restartProgress(double depart_at_s) { progress_.restart(depart_at_s); }
   /// Contouring: the progress may leave stop `stop` (where it rests) at depart_at_s.
@@ -84,7 +87,7 @@ class MpcController {
   }
   /// Contouring: the reference rests within 1 m of landing at `stop` (or on it), and no
   /// departure from it is scheduled: a touchdown there is the landing.
-  bool arrivingAt(int stop) const { return progress_.arrivingAt(stop, kArriveM); }
+  [[nodiscard]] bool arrivingAt(int stop) const { return progress_.arrivingAt(stop, kArriveM); }
   const ProgressMpc<Scalar>& progress() const { return progress_; }
   static constexpr double kArriveM = 1.0;
 
@@ -102,7 +105,7 @@ class MpcController {
   Eigen::Vector3d referencePosition(int k) const { return ref_position_.col(k); }
   /// Reference velocity of stage k of the last step (m/s).
   Eigen::Vector3d referenceVelocity(int k) const { return ref_velocity_.col(k); }
-  bool holding() const { return holding_; }
+  [[nodiscard]] bool holding() const { return holding_; }
   /// Estimated acceleration disturbance (m/s^2, world frame).
   const Eigen::Vector3d& disturbance() const { return disturbance_; }
   /// What the model adds to its linear dynamics now (m/s^2): the disturbance estimate and the
@@ -119,8 +122,18 @@ class MpcController {
  private:
   void buildQp(const State& x, double t_s, const route::RoutePlan& plan);
   ControlOutput fallback(ControlOutput out);
+  /// step: the disturbance estimate from the error of the last prediction.
+  void updateDisturbance(const State& x);
+  /// step: the drag feed-forward and the estimated disturbance in the QP's affine terms.
+  void addFeedForward(const route::RoutePlan& plan);
+  /// step: the input and attitude targets that cancel the steady disturbance.
+  void addOffsetFreeTargets();
+  /// step: the solve's counts and KKT residuals into out.
+  void reportSolve(ControlOutput& out) const;
+  /// step: an optimal solve becomes the plan and the command.
+  void acceptSolution(const State& x, ControlOutput& out);
   void predictNext(const State& x, const Eigen::Vector4d& u);
-  bool stateAcceptable(const State& x, double t_s) const;
+  [[nodiscard]] bool stateAcceptable(const State& x, double t_s) const;
 
   Solver solver_;
   Qp qp_;

@@ -5,7 +5,8 @@
 /// acceleration, with the jerk as its input. Every control period it decides how far along the path
 /// each of the N + 1 stages of the vehicle's MPC should be, under the speed limit and the comfort
 /// limits, and hands the vehicle's MPC that window (positions and velocities on the path). The
-/// vehicle's MPC then keeps the vehicle in the path-frame tube around it. See docs/path-frame-and-contouring.md "Contouring".
+/// vehicle's MPC then keeps the vehicle in the path-frame tube around it. See
+/// docs/path-frame-and-contouring.md "Contouring".
 ///
 ///   state (sigma m, v m/s, a m/s^2), input j (m/s^3), exact zero-order-hold triple integrator
 ///   min  sum_k  1/2 q_v (v_k - v_target_k)^2 + 1/2 q_a a_k^2 + 1/2 r_j j_k^2
@@ -40,13 +41,18 @@
 
 #include "airtube/firmware/control/mpc_config.hpp"
 #include "airtube/firmware/route/progress_path.hpp"
-#include "airtube/firmware/solver/dual_active_set.hpp"
 #include "airtube/firmware/solver/flight_solver.hpp"
 
 namespace airtube::control {
 
+/// The progress QP's sizes: state (sigma, v, a), input (the jerk), three soft rows a stage.
+inline constexpr int kProgressStates = 3;
+inline constexpr int kProgressInputs = 1;
+inline constexpr int kProgressRows = 3;
+inline constexpr int kProgressMaxActive = 40;  ///< working-set capacity of the progress QP
+
 /// True when every setting is finite and in range (weights >= 0, the limits > 0, w in [0, 1]).
-bool progressConfigValid(const ProgressConfig& c);
+[[nodiscard]] bool progressConfigValid(const ProgressConfig& c);
 
 /// The speed (m/s) in (0, v_cap] that minimises (P(v) + lambda) / v for the vehicle of `mass_kg`
 /// (see the file comment); v_cap when w = 1. A bounded scan in 0.05 m/s steps.
@@ -67,17 +73,19 @@ template <typename Scalar>
 class ProgressMpc {
  public:
   static constexpr int kHorizon = solver::kFlightHorizon;
-  static constexpr int kMaxActive = 40;       ///< working-set capacity of the progress QP
+  static constexpr int kMaxActive = kProgressMaxActive;
   static constexpr int kMaxIterations = 300;  ///< solver passes a period at most
-  using Qp = solver::OcpQp<Scalar, 3, 1, kHorizon, 3>;
-  using Solver = solver::DualActiveSetSolver<Scalar, 3, 1, kHorizon, 3, kMaxActive>;
+  using Qp = solver::OcpQp<Scalar, kProgressStates, kProgressInputs, kHorizon, kProgressRows>;
+  using Solver = solver::DualActiveSetSolver<Scalar, kProgressStates, kProgressInputs, kHorizon,
+                                             kProgressRows, kMaxActive>;
 
   /// Checks the settings and factors the QP (period ts_s). False on bad settings.
-  bool setup(const ProgressConfig& config, double ts_s, double mass_kg, double gravity_mps2);
+  [[nodiscard]] bool setup(const ProgressConfig& config, double ts_s, double mass_kg,
+                           double gravity_mps2);
   /// Builds the path of `plan` (which must outlive this object's use of it), with the comfort
   /// limits capped by the plan's own (its cruise speed, its accelerations along level and
   /// vertical track). False when it does not build (ProgressPath::build).
-  bool preparePath(const route::RoutePlan& plan);
+  [[nodiscard]] bool preparePath(const route::RoutePlan& plan);
   /// Back to the start of the route, waiting there until depart_at_s.
   void restart(double depart_at_s);
   /// Lets the window leave stop `stop` (where it waits at rest) at depart_at_s.
@@ -85,13 +93,13 @@ class ProgressMpc {
 
   /// One period at mission time t_s for the vehicle at position p_m with velocity v_mps (world).
   /// Fills the window: stage k's reference position and velocity.
-  ProgressStatus step(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps, double t_s,
-                      Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
-                      Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps);
+  [[nodiscard]] ProgressStatus step(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps,
+                                    double t_s, Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
+                                    Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps);
 
   /// True while the window rests at (or within arrive_m of) the end of the piece that lands at
   /// `stop`, and no departure from it is scheduled: the vehicle may land there now.
-  bool arrivingAt(int stop, double arrive_m) const;
+  [[nodiscard]] bool arrivingAt(int stop, double arrive_m) const;
   int leg() const { return path_.numPieces() > 0 ? path_.piece(piece_).leg : 0; }
   int piece() const { return piece_; }
   /// Abscissa of the window's start within the current piece (m), its speed and acceleration.
@@ -102,9 +110,19 @@ class ProgressMpc {
   const route::ProgressPath& path() const { return path_; }
   const Solver& solver() const { return solver_; }
   const Qp& qp() const { return qp_; }
-  ProgressStatus lastStatus() const { return status_; }
+  [[nodiscard]] ProgressStatus lastStatus() const { return status_; }
 
  private:
+  /// step: the window's start moves to the last decision's next stage (or on to the next piece).
+  void advanceWindowStart();
+  /// The decision: at rest where the window starts.
+  void restWindow();
+  /// step: a window too far ahead of the vehicle's own progress waits for it.
+  void waitForVehicle(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps);
+  /// step: each stage's bounds and speed target, where the stage will be.
+  void setStageLimits(const route::PathPiece& piece);
+  /// step: the solve, and the decision it gives (or the fallback's).
+  void solveAndDecide();
   void fillWindow(Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
                   Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps) const;
   void nextPiece();
@@ -134,9 +152,16 @@ extern template class ProgressMpc<float>;
 
 }  // namespace airtube::control
 
+// Compiled once each, in firmware/src/control/progress_mpc_{double,float}.cpp.
 namespace airtube::solver {
-extern template class RiccatiFactorization<double, 3, 1, 35>;
-extern template class RiccatiFactorization<float, 3, 1, 35>;
-extern template class DualActiveSetSolver<double, 3, 1, 35, 3, 40>;
-extern template class DualActiveSetSolver<float, 3, 1, 35, 3, 40>;
+extern template class RiccatiFactorization<double, control::kProgressStates,
+                                           control::kProgressInputs, kFlightHorizon>;
+extern template class RiccatiFactorization<float, control::kProgressStates,
+                                           control::kProgressInputs, kFlightHorizon>;
+extern template class DualActiveSetSolver<double, control::kProgressStates,
+                                          control::kProgressInputs, kFlightHorizon,
+                                          control::kProgressRows, control::kProgressMaxActive>;
+extern template class DualActiveSetSolver<float, control::kProgressStates, control::kProgressInputs,
+                                          kFlightHorizon, control::kProgressRows,
+                                          control::kProgressMaxActive>;
 }  // namespace airtube::solver

@@ -36,7 +36,7 @@ enum class MessageId : std::uint8_t {
   kRouteCommit = 0x13,       ///< bridge -> firmware: build the plan, set up the controller
   kRouteAck = 0x14,          ///< firmware -> bridge: the result
 };
-bool isKnownId(std::uint8_t id);
+[[nodiscard]] bool isKnownId(std::uint8_t id);
 
 std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
 /// CRC-32 (IEEE 802.3 / zlib: reflected 0xEDB88320, init and final xor 0xFFFFFFFF). Chain calls
@@ -45,14 +45,17 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t size, std::uint32_t cr
 
 /// Writes one unsigned frame into out (capacity `capacity`); returns its size, 0 if it does not
 /// fit.
-std::size_t encodeFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
-                        std::size_t payload_size, std::uint8_t* out, std::size_t capacity);
+[[nodiscard]] std::size_t encodeFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
+                                      std::size_t payload_size, std::uint8_t* out,
+                                      std::size_t capacity);
 
 /// Writes one signed frame: the tag covers length, id (with kSignedFlag), seq, payload, sender
 /// and timestamp. Returns its size, 0 if it does not fit.
-std::size_t encodeSignedFrame(MessageId id, std::uint8_t seq, const std::uint8_t* payload,
-                              std::size_t payload_size, const SigningKey& key, SenderId sender,
-                              std::uint64_t timestamp, std::uint8_t* out, std::size_t capacity);
+[[nodiscard]] std::size_t encodeSignedFrame(MessageId id, std::uint8_t seq,
+                                            const std::uint8_t* payload, std::size_t payload_size,
+                                            const SigningKey& key, SenderId sender,
+                                            std::uint64_t timestamp, std::uint8_t* out,
+                                            std::size_t capacity);
 
 struct Frame {
   std::uint8_t id = 0;  ///< without kSignedFlag
@@ -85,7 +88,7 @@ struct LinkCounters {
 class FrameDecoder {
  public:
   /// True when `byte` completed a good frame, now in `out`.
-  bool push(std::uint8_t byte, Frame& out);
+  [[nodiscard]] bool push(std::uint8_t byte, Frame& out);
   const LinkCounters& counters() const { return counters_; }
   /// On a signed link the sequence numbers are not checked at all: the signed timestamps order
   /// the frames once their tag is good, and a forged unsigned frame must not be able to move
@@ -105,6 +108,10 @@ class FrameDecoder {
   }
 
  private:
+  /// The frame's last byte is in: its CRC and id checked, its signature block unpacked.
+  [[nodiscard]] bool completeFrame(Frame& out);
+  /// An unsigned frame on a link that checks the order: newer than the last, or a restart.
+  [[nodiscard]] bool acceptInSequence(Frame& out);
   enum class Stage : std::uint8_t {
     kWaitSync0,
     kWaitSync1,
@@ -139,7 +146,7 @@ class PayloadWriter {
   void i64(std::int64_t v);
   void f64(double v);
   std::size_t size() const { return size_; }
-  bool ok() const { return ok_; }
+  [[nodiscard]] bool ok() const { return ok_; }
 
  private:
   void put(std::uint64_t v, int bytes);
@@ -157,8 +164,8 @@ class PayloadReader {
   std::int64_t i64();
   double f64();
   /// True when every read was inside the payload and the payload is used up exactly.
-  bool done() const { return ok_ && pos_ == size_; }
-  bool ok() const { return ok_; }
+  [[nodiscard]] bool done() const { return ok_ && pos_ == size_; }
+  [[nodiscard]] bool ok() const { return ok_; }
 
  private:
   std::uint64_t get(int bytes);
