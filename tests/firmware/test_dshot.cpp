@@ -1,7 +1,7 @@
 // DShot frames: hand-computed vectors, every one of the 65536 words, and the thrust curve.
 #include <catch2/catch.hpp>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 
 #include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/firmware/esc/esc_commander.hpp"

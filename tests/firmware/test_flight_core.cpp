@@ -179,7 +179,9 @@ TEST_CASE("states of another run id do not restart a flight in the air", "[core]
   // States of a new run that claim the ground are refused too: the core's own record says
   // the vehicle is 50 m up.
   Eigen::Matrix<double, 12, 1> ground = Eigen::Matrix<double, 12, 1>::Zero();
-  for (int i = 0; i < 5; ++i) g_core.onState(sampleOf(ground, i, 100), (k + 1 + i) * kPeriodUs, c);
+  for (int i = 0; i < 5; ++i) {
+    static_cast<void>(g_core.onState(sampleOf(ground, i, 100), (k + 1 + i) * kPeriodUs, c));
+  }
   CHECK(g_core.counters().restarts == 0);
   CHECK(stepLoop(g_core, plant, k + 1).rung == Rung::kNominal);
   // On the ground in the arming sequence (the core's record: states on the ground, motors
@@ -187,7 +189,9 @@ TEST_CASE("states of another run id do not restart a flight in the air", "[core]
   load(g_core, config());
   GroundPlant on_ground;
   flyTo(g_core, on_ground, 0, 4);
-  for (int i = 0; i < 3; ++i) g_core.onState(sampleOf(ground, i, 100), (5 + i) * kPeriodUs, c);
+  for (int i = 0; i < 3; ++i) {
+    static_cast<void>(g_core.onState(sampleOf(ground, i, 100), (5 + i) * kPeriodUs, c));
+  }
   CHECK(g_core.counters().restarts == 1);
   CHECK_FALSE(c.armed);  // the flight begins again: arming
 }
@@ -420,7 +424,7 @@ TEST_CASE("ladder: stale states on the core's clock, a short gap resumes, a long
   // A 3 s gap: the states that come back are flown by the closed-loop descent.
   const std::uint64_t t1 = last_us + 1100000;
   for (int ms = 10; ms <= 3000; ms += 10)
-    g_core.onTick(t1 + static_cast<std::uint64_t>(ms) * 1000, c);
+    static_cast<void>(g_core.onTick(t1 + static_cast<std::uint64_t>(ms) * 1000, c));
   REQUIRE(g_core.onState(sampleOf(plant.x, k), t1 + 3010000, c));
   CHECK(c.rung == Rung::kDescent);
   CHECK(g_core.counters().stale_entries == 2);
@@ -438,7 +442,7 @@ TEST_CASE("ladder: a long gap ended by a repeated state still descends", "[core]
   const auto recoveries_before = g_core.counters().stale_recoveries;
   app::CoreCommand c;
   for (int ms = 10; ms <= 3000; ms += 10)
-    g_core.onTick(last_us + static_cast<std::uint64_t>(ms) * 1000, c);
+    static_cast<void>(g_core.onTick(last_us + static_cast<std::uint64_t>(ms) * 1000, c));
   CHECK(c.rung == Rung::kOpenLoopDescent);
   REQUIRE(g_core.onState(last_state, last_us + 3010000, c));
   CHECK(g_core.lastVerdict() == app::IntakeVerdict::kRepeat);
@@ -498,8 +502,8 @@ TEST_CASE("evidence: zero states of a new run in the air are no restart", "[core
     const app::CoreCommand c = stepLoop(g_core, plant, k);
     lowest_force_n = std::min(lowest_force_n, c.force_n.sum());
     app::CoreCommand forged;
-    g_core.onState(sampleOf(Eigen::Matrix<double, 12, 1>::Zero(), k, /*boot=*/2),
-                   static_cast<std::uint64_t>(k * kPeriodUs + 50000), forged);
+    static_cast<void>(g_core.onState(sampleOf(Eigen::Matrix<double, 12, 1>::Zero(), k, /*boot=*/2),
+                                     static_cast<std::uint64_t>(k * kPeriodUs + 50000), forged));
   }
   CHECK(g_core.counters().restarts == restarts_before);
   CHECK(g_core.intakeCounters().other_run >= other_run_before + 50);

@@ -152,7 +152,8 @@ TEST_CASE("the progress waits for a vehicle held back: the window at most max_le
   for (int k = 0; k < 600; ++k) {
     const double t = k * 0.1;
     const Eigen::Vector3d p(0, 0, std::min(t * 1.0, 90.0));
-    progress.step(p, Eigen::Vector3d(0, 0, 1.0), t, pos, vel);
+    CHECK(progress.step(p, Eigen::Vector3d(0, 0, 1.0), t, pos, vel) !=
+          control::ProgressStatus::kNoPath);
     CHECK(progress.sigmaM() <= p.z() + config.max_lead_m + 1e-6);
   }
   CHECK(progress.sigmaM() > 60);  // it does follow the vehicle up

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "airtube/firmware/route/route_plan.hpp"
+#include "airtube/firmware/units.hpp"
 #include "test_routes.hpp"
 
 using namespace airtube::route;
@@ -138,11 +139,12 @@ TEST_CASE("landed: within the tolerance of the stop and slower than 0.5 m/s", "[
   CHECK(landedAt(stop, {100, 200, 0}, {0, 0, -0.6}, 2.0, 1.0));
 }
 
-// --- the speed plan against the attitude limit (docs/flying.md "Speed plan") ----------------------------
+// --- the speed plan against the attitude limit (docs/flying.md "Speed plan")
+// ----------------------------
 
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180;
+using airtube::kDegToRad;
 constexpr double kDragPerMass = 0.5 * 1.225 * 1.5 / 800;  // the default vehicle
 
 /// One leg, 10 km due east, with drag and the 30 deg limit less 5 deg.

@@ -17,26 +17,26 @@ std::uint16_t throttle(double force_n) {
 TEST_CASE("an ESC spins only after the arming sequence", "[esc]") {
   hil::Esc e;
   // Throttle at once: ignored and counted.
-  e.onFrame(throttle(2000), 0.0);
+  CHECK(e.onFrame(throttle(2000), 0.0));
   CHECK(e.advance(0.0, 0.1) == 0.0);
   CHECK(e.counters().throttle_disarmed == 1);
   // Zero frames for 0.2 s: not yet armed (0.3 s needed).
   for (int k = 1; k <= 3; ++k) {
-    e.onFrame(kStop, 0.1 * k);
+    CHECK(e.onFrame(kStop, 0.1 * k));
     e.advance(0.1 * k, 0.1);
   }
   CHECK_FALSE(e.armed());
-  e.onFrame(kStop, 0.4);
+  CHECK(e.onFrame(kStop, 0.4));
   CHECK(e.armed());
-  e.onFrame(throttle(2000), 0.5);
+  CHECK(e.onFrame(throttle(2000), 0.5));
   CHECK(e.advance(0.5, 0.1) > 0);
 }
 
 TEST_CASE("an ESC cuts its motor 250 ms after the last valid frame", "[esc]") {
   hil::Esc e;
-  for (int k = 0; k <= 4; ++k) e.onFrame(kStop, 0.1 * k);
+  for (int k = 0; k <= 4; ++k) CHECK(e.onFrame(kStop, 0.1 * k));
   REQUIRE(e.armed());
-  e.onFrame(throttle(3000), 0.5);
+  CHECK(e.onFrame(throttle(3000), 0.5));
   for (int k = 0; k < 10; ++k) e.advance(0.5 + 0.01 * k, 0.01);
   CHECK(e.forceN() > 1000);
   // Frames stop at 0.5 s; at 0.7 s the motor still runs, after 0.75 s it is cut.
@@ -48,7 +48,7 @@ TEST_CASE("an ESC cuts its motor 250 ms after the last valid frame", "[esc]") {
   // A corrupted frame does not count as a signal, and throttle needs re-arming.
   CHECK_FALSE(e.onFrame(throttle(3000) ^ 0x0010, 0.9));
   CHECK(e.counters().bad_checksum == 1);
-  e.onFrame(throttle(3000), 1.0);
+  CHECK(e.onFrame(throttle(3000), 1.0));
   CHECK(e.counters().throttle_disarmed == 1);
   for (int k = 0; k < 20; ++k) e.advance(1.0 + 0.05 * k, 0.05);
   CHECK(e.forceN() < 1e-6);
@@ -78,8 +78,8 @@ TEST_CASE("bad checksums and commands are dropped, counted and never applied", "
 TEST_CASE("a corrupted word that passes the checksum lasts one frame, no longer", "[esc]") {
   // Two bits flipped at the same place of two nibbles pass the 4-bit checksum (test_dshot.cpp
   // counts them): the ESC takes that throttle until the next good frame, and then the right one.
-  // No plausibility limit is put in front of it (docs/lcm.md "The ESC bridge"): a legitimate command
-  // falls by 870 steps in one period at touchdown, which a limit would hold back with the
+  // No plausibility limit is put in front of it (docs/lcm.md "The ESC bridge"): a legitimate
+  // command falls by 870 steps in one period at touchdown, which a limit would hold back with the
   // vehicle on the ground.
   hil::EscBridgeModel escs;
   for (int k = 0; k <= 4; ++k) escs.onFrames({kStop, kStop, kStop, kStop}, 0.1 * k);
@@ -107,9 +107,9 @@ TEST_CASE("a corrupted word that passes the checksum lasts one frame, no longer"
 TEST_CASE("the rotor follows the throttle with the documented first-order lag", "[esc]") {
   hil::EscConfig cfg;
   hil::Esc e(cfg);
-  for (int k = 0; k <= 4; ++k) e.onFrame(kStop, 0.1 * k);
+  for (int k = 0; k <= 4; ++k) CHECK(e.onFrame(kStop, 0.1 * k));
   const std::uint16_t value = esc::ThrustCurve{}.throttleFor(4000);
-  e.onFrame(esc::encodeDshot(value, true), 0.5);
+  CHECK(e.onFrame(esc::encodeDshot(value, true), 0.5));
   CHECK(e.takeTelemetryRequest());
   CHECK_FALSE(e.takeTelemetryRequest());
   const double target = esc::ThrustCurve::speedShare(value);
@@ -127,7 +127,7 @@ TEST_CASE("the rotor follows the throttle with the documented first-order lag", 
   CHECK(e.speedShare() == Approx(target * (1 - std::exp(-dt / tau))).epsilon(1e-12));
   // Telemetry: eRPM from speed, current from the momentum-theory power at the bus voltage.
   for (int k = 1; k < 30; ++k) {
-    e.onFrame(esc::encodeDshot(value, false), 0.5 + 0.1 * k);
+    CHECK(e.onFrame(esc::encodeDshot(value, false), 0.5 + 0.1 * k));
     e.advance(0.5 + 0.1 * k, 0.1);
   }
   const hil::EscTelemetry t = e.telemetry();

@@ -237,8 +237,9 @@ TEST_CASE("the run folder holds the report fields and one CSV row a step", "[fli
   CHECK(rows == f.report.steps);
 }
 
-TEST_CASE("the seed profile stays in the 50 m tube on the linear plant but rides low, into the ground",
-          "[flight][seed]") {
+TEST_CASE(
+    "the seed profile stays in the 50 m tube on the linear plant but rides low, into the ground",
+    "[flight][seed]") {
   route::SpeedPlanOptions paper;  // the seed paper's model: no drag
   paper.drag = false;
   const Flown f = flyRoute("short_test.toml", "linear", 50.0, "seed", {}, paper);

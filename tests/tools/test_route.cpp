@@ -24,7 +24,7 @@ lon_deg = -122.0
 
 std::string errorOf(const std::string& text) {
   try {
-    parseRoute(text, "test.toml");
+    static_cast<void>(parseRoute(text, "test.toml"));  // only its error is wanted
   } catch (const RouteError& e) {
     return e.what();
   }

@@ -63,7 +63,12 @@ int main(int argc, char** argv) {
   link::FrameDecoder decoder;
   decoder.setSequenceCheck(false);
   link::Frame f;
-  for (std::size_t i = 0; i < frame_size; ++i) decoder.push(frame[i], f);
+  bool decoded = false;
+  for (std::size_t i = 0; i < frame_size; ++i) decoded = decoder.push(frame[i], f);
+  if (!decoded) {
+    std::fprintf(stderr, "airtube-bench-signing: the signed frame did not decode\n");
+    return 1;
+  }
   const Result check_frame = timeIt(reps, [&] {
     std::uint8_t tag[link::kTagBytes];
     link::frameTag(key, f, tag);

@@ -12,7 +12,7 @@ inline volatile std::uint32_t& reg(std::uintptr_t address) {
 
 /// Nested vectored interrupt controller: enable one external interrupt.
 struct Nvic {
-  static void enable(int irq) { reg(0xE000E100 + 4 * (irq / 32)) = 1u << (irq % 32); }
+  static void enable(std::uint32_t irq) { reg(0xE000E100u + 4u * (irq / 32u)) = 1u << (irq % 32u); }
 };
 
 /// SysTick on the processor clock. Stopped while bytes are handled, so that a control step's

@@ -23,11 +23,16 @@ void* __dso_handle = nullptr;
 
 namespace {
 constexpr std::uint32_t kStackPaint = 0xA5A5A5A5u;
-}
+// kLinkerBounds: the linker script's symbols (_sdata/_edata, _sbss/_ebss, _sstack/_estack, the
+// init arrays) are the two ends of one region each, which C++ can only declare as separate
+// objects: comparing them is what every startup code does, and cppcheck's comparePointers is
+// suppressed on exactly those lines.
+}  // namespace
 
 /// Bytes of stack ever used: the painted words overwritten, counted from the top.
 extern "C" std::uint32_t airtubeStackPeakBytes() {
   const std::uint32_t* p = &_sstack;
+  // cppcheck-suppress comparePointers ; see kLinkerBounds
   while (p < &_estack && *p == kStackPaint) ++p;
   return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&_estack) -
                                     reinterpret_cast<std::uintptr_t>(p));
@@ -52,7 +57,9 @@ extern "C" __attribute__((naked, noreturn)) void Reset_Handler() {
 
 extern "C" __attribute__((noreturn, used)) void airtubeStart() {
   volatile std::uint32_t* src = &_sidata;
+  // cppcheck-suppress comparePointers ; see kLinkerBounds
   for (volatile std::uint32_t* dst = &_sdata; dst < &_edata;) *dst++ = *src++;
+  // cppcheck-suppress comparePointers ; see kLinkerBounds
   for (volatile std::uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;
   // Paint the stack below the current frame (leave 256 bytes for this function).
   std::uint32_t sp;
@@ -60,7 +67,9 @@ extern "C" __attribute__((noreturn, used)) void airtubeStart() {
   for (volatile std::uint32_t* p = &_sstack; reinterpret_cast<std::uint32_t>(p) < sp - 256;) {
     *p++ = kStackPaint;
   }
+  // cppcheck-suppress comparePointers ; see kLinkerBounds
   for (auto f = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();
+  // cppcheck-suppress comparePointers ; see kLinkerBounds
   for (auto f = __init_array_start; f < __init_array_end; ++f) (*f)();
   airtubeMain();
   for (;;) {

@@ -32,8 +32,9 @@ struct Uart {
   }
 };
 
-inline constexpr int kUart0RxIrq = 0;  ///< mps2-an500: UART0 RX is IRQ 0 (TX is 1)
-inline constexpr int kTimer1Irq = 9;   ///< mps2-an500: CMSDK timer 1 is IRQ 9 (timer 0 is 8)
+inline constexpr std::uint32_t kUart0RxIrq = 0;  ///< mps2-an500: UART0 RX is IRQ 0 (TX is 1)
+inline constexpr std::uint32_t kTimer1Irq =
+    9;  ///< mps2-an500: CMSDK timer 1 is IRQ 9 (timer 0 is 8)
 
 /// CMSDK timer 0 at 0x40000000: a 32-bit down counter at the 25 MHz system clock.
 struct Timer {

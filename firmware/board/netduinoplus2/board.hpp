@@ -41,8 +41,8 @@ struct Usart {
     return false;
   }
 };
-inline constexpr int kUsart1Irq = 37;
-inline constexpr int kTim3Irq = 29;
+inline constexpr std::uint32_t kUsart1Irq = 37;
+inline constexpr std::uint32_t kTim3Irq = 29;
 
 /// A general-purpose timer (TIM2 at 0x40000000, TIM3 at 0x40000400): CR1 (bit 0 CEN), DIER
 /// (bit 0 UIE), SR (bit 0 UIF), EGR (bit 0 UG), CNT, PSC, ARR.

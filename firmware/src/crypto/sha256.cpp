@@ -33,7 +33,7 @@ void Sha256::reset() {
 void Sha256::compress(const std::uint8_t block[kSha256BlockBytes]) {
   // The message schedule is kept as a 16-word ring: 64 bytes of stack instead of 256.
   std::uint32_t w[16];
-  for (int i = 0; i < 16; ++i) {
+  for (std::size_t i = 0; i < 16; ++i) {
     w[i] = static_cast<std::uint32_t>(block[4 * i]) << 24 |
            static_cast<std::uint32_t>(block[4 * i + 1]) << 16 |
            static_cast<std::uint32_t>(block[4 * i + 2]) << 8 | block[4 * i + 3];
@@ -98,7 +98,7 @@ void Sha256::finish(std::uint8_t digest[kSha256DigestBytes]) {
   for (int i = 0; i < 8; ++i) buffer_[56 + i] = static_cast<std::uint8_t>(bits >> (56 - 8 * i));
   compress(buffer_);
   buffered_ = 0;
-  for (int i = 0; i < 8; ++i) {
+  for (std::size_t i = 0; i < 8; ++i) {
     digest[4 * i] = static_cast<std::uint8_t>(h_[i] >> 24);
     digest[4 * i + 1] = static_cast<std::uint8_t>(h_[i] >> 16);
     digest[4 * i + 2] = static_cast<std::uint8_t>(h_[i] >> 8);

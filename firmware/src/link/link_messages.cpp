@@ -202,9 +202,9 @@ std::size_t RouteStopMsg::encode(std::uint8_t* buf, std::size_t capacity) const 
   w.f64(x_m);
   w.f64(y_m);
   std::uint8_t len = 0;
-  while (len < 47 && name[len] != '\0') ++len;
+  while (len < kNameBytes - 1 && name[len] != '\0') ++len;
   w.u8(len);
-  for (int i = 0; i < 48; ++i) w.u8(i < len ? static_cast<std::uint8_t>(name[i]) : 0);
+  for (int i = 0; i < kNameBytes; ++i) w.u8(i < len ? static_cast<std::uint8_t>(name[i]) : 0);
   return w.ok() ? w.size() : 0;
 }
 bool RouteStopMsg::decode(const Frame& f) {
@@ -219,12 +219,13 @@ bool RouteStopMsg::decode(const Frame& f) {
   // writes it. Anything else is refused, so a stop's name (and the route's checksum over it)
   // never carries bytes past its end.
   bool canonical = true;
-  for (int i = 0; i < 48; ++i) {
+  for (int i = 0; i < kNameBytes; ++i) {
     const std::uint8_t byte = r.u8();
     canonical = canonical && (i < len ? (byte >= 0x20 && byte <= 0x7e) : byte == 0);
     m.name[i] = static_cast<char>(byte);
   }
-  if (!r.done() || len > 47 || !canonical || !finite(m.x_m) || !finite(m.y_m)) return false;
+  if (!r.done() || len > kNameBytes - 1 || !canonical || !finite(m.x_m) || !finite(m.y_m))
+    return false;
   *this = m;
   return true;
 }

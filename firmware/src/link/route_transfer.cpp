@@ -59,7 +59,9 @@ void applyLimits(const RouteLimitsMsg& m, route::RouteDescription& d) {
 bool applyStop(const RouteStopMsg& m, route::RouteDescription& d) {
   if (m.index >= route::kMaxStops) return false;
   d.stop[m.index] = route::Point3{m.x_m, m.y_m, 0};
-  for (int c = 0; c < 48; ++c) d.stop_name[m.index][c] = m.name[c];
+  static_assert(RouteStopMsg::kNameBytes == route::kMaxStopNameLength + 1,
+                "a stop's name fits the route description's buffer");
+  for (int c = 0; c < RouteStopMsg::kNameBytes; ++c) d.stop_name[m.index][c] = m.name[c];
   d.num_via[m.index] = 0;
   return true;
 }

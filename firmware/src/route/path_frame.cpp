@@ -5,6 +5,8 @@
 #include "point_math.hpp"
 
 namespace airtube::route {
+
+using namespace point_math;  // the route files' own vector helpers
 namespace {
 
 /// Below this horizontal length of the tangent a segment counts as vertical.

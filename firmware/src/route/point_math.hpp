@@ -1,12 +1,11 @@
 #pragma once
 // Vector arithmetic on Point3 for the route code (private to firmware/src/route/): the plan and
-// the path frame share it. Internal linkage: each file gets its own inline copies.
+// the path frame share it.
 #include <cmath>
 
 #include "airtube/firmware/route/route_plan.hpp"
 
-namespace airtube::route {
-namespace {
+namespace airtube::route::point_math {
 
 inline Point3 add(const Point3& a, const Point3& b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
@@ -26,7 +25,7 @@ inline Point3 cross(const Point3& a, const Point3& b) {
 inline double norm(const Point3& a) {
   return std::sqrt(dot(a, a));
 }
-inline bool finite(const Point3& a) {
+[[nodiscard]] inline bool finite(const Point3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
 inline double minOf(double a, double b) {
@@ -36,5 +35,4 @@ inline double maxOf(double a, double b) {
   return a > b ? a : b;
 }
 
-}  // namespace
-}  // namespace airtube::route
+}  // namespace airtube::route::point_math

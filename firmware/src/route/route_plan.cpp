@@ -2,12 +2,14 @@
 
 #include <cmath>
 
+#include "airtube/firmware/units.hpp"
 #include "point_math.hpp"
 
 namespace airtube::route {
+
+using namespace point_math;  // the route files' own vector helpers
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 /// Points closer than this are the same point (a zero-length leg or segment).
 constexpr double kSamePointM = 1.0;
 

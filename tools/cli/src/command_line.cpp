@@ -2,9 +2,9 @@
 #include "airtube/cli/command_line.hpp"
 
 #include <CLI/CLI.hpp>
-#include <iostream>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <optional>
 #include <type_traits>
 

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// Every time the plant's vehicle meets the ground from the air, and whether that was a landing
-/// or a crash. The limits are the one place that says what a crash is (docs/flight-core.md "Outcomes"):
-/// faster than kCrashDownMps down, kCrashAcrossMps across, or tilted past kCrashTiltDeg at the
-/// moment of contact. Every summary, report, campaign and fleet takes its verdict from here.
+/// or a crash. The limits are the one place that says what a crash is (docs/flight-core.md
+/// "Outcomes"): faster than kCrashDownMps down, kCrashAcrossMps across, or tilted past
+/// kCrashTiltDeg at the moment of contact. Every summary, report, campaign and fleet takes its
+/// verdict from here.
 
 #include <string>
 #include <vector>

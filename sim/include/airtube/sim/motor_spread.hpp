@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// The motors as built rather than as the controller assumes them (docs/flying.md "The vehicle as built"):
-/// each motor's thrust is its commanded force times a scale (manufacturing, wear, a damaged
-/// blade), reached through a first-order lag (rotor inertia, ESC response), and held within the
-/// motor's range. Applied between the forces commanded for a period and the plant.
+/// The motors as built rather than as the controller assumes them (docs/flying.md "The vehicle as
+/// built"): each motor's thrust is its commanded force times a scale (manufacturing, wear, a
+/// damaged blade), reached through a first-order lag (rotor inertia, ESC response), and held within
+/// the motor's range. Applied between the forces commanded for a period and the plant.
 
 #include <Eigen/Core>
 
@@ -14,7 +14,9 @@ namespace airtube::sim {
 struct MotorSpreadConfig {
   Eigen::Vector4d thrust_scale = Eigen::Vector4d::Ones();  ///< per motor; 1: as assumed
   Eigen::Vector4d lag_s = Eigen::Vector4d::Zero();         ///< per motor time constant; 0: none
-  bool active() const { return thrust_scale != Eigen::Vector4d::Ones() || !lag_s.isZero(); }
+  [[nodiscard]] bool active() const {
+    return thrust_scale != Eigen::Vector4d::Ones() || !lag_s.isZero();
+  }
   /// Throws std::invalid_argument for a scale outside [0.5, 1.5] or a lag outside [0, 1] s.
   void validate() const;
 };

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The navigation unit the flight computer reads (docs/flying.md "Navigation"): the simulator publishes
-/// its solution, not the truth. Each component is the truth plus a slowly varying bias (a
+/// The navigation unit the flight computer reads (docs/flying.md "Navigation"): the simulator
+/// publishes its solution, not the truth. Each component is the truth plus a slowly varying bias (a
 /// first-order Gauss-Markov process, seeded) plus white noise, and the solution is `latency_s`
 /// old when it is published: the state sent at step time t is the vehicle's at t - latency_s.
 ///

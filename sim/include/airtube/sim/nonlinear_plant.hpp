@@ -40,7 +40,7 @@ class NonlinearPlant final : public Plant {
   const State& state() const override { return state_; }
   double timeS() const override { return time_s_; }
   const char* name() const override { return "nonlinear"; }
-  bool onGround() const { return on_ground_; }
+  [[nodiscard]] bool onGround() const { return on_ground_; }
   const Params& params() const { return params_; }
 
   /// One RK4 step of the free-flight dynamics (no ground contact), exposed for the tests.

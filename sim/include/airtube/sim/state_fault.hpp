@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Faults of the state source, injected by the simulator for the flight computer's tests
-/// (docs/flight-core.md "Evidence rules"). Each is one fault of the navigation solution as the flight
-/// computer receives it; the plant flies on as commanded.
+/// (docs/flight-core.md "Evidence rules"). Each is one fault of the navigation solution as the
+/// flight computer receives it; the plant flies on as commanded.
 
 #include <string>
 #include <vector>

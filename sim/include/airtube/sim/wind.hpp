@@ -20,7 +20,9 @@ struct WindConfig {
   double gust_std_mps = 0;
   double gust_tau_s = 2.0;
   std::uint64_t seed = 1;
-  bool enabled() const { return mean_east_mps != 0 || mean_north_mps != 0 || gust_std_mps > 0; }
+  [[nodiscard]] bool enabled() const {
+    return mean_east_mps != 0 || mean_north_mps != 0 || gust_std_mps > 0;
+  }
 };
 
 class Wind {

@@ -65,7 +65,7 @@ class FlightComputer {
   std::uint32_t framesWithoutKey() const { return no_key_drops_; }
   std::uint32_t payloadsRejected() const { return payloads_rejected_; }
   std::uint32_t routeMessagesRefused() const { return route_refused_; }
-  bool routeReady() const { return core_.phase() != Phase::kNoRoute; }
+  [[nodiscard]] bool routeReady() const { return core_.phase() != Phase::kNoRoute; }
   /// The board was reset in flight (it learnt so at boot, from memory a reset keeps): the next
   /// route accepted rejoins the flight under way (FlightCore::rejoinAfterReset).
   void setResetInFlight(bool reset_in_flight) { reset_in_flight_ = reset_in_flight; }
@@ -73,9 +73,9 @@ class FlightComputer {
   [[nodiscard]] bool inFlight() const {
     return core_.phase() == Phase::kFlying || core_.phase() == Phase::kGroundIdle;
   }
-  bool landed() const { return core_.missionComplete(); }
+  [[nodiscard]] bool landed() const { return core_.missionComplete(); }
   std::uint32_t steps() const { return core_.counters().steps; }
-  bool sessionOpen() const { return session_open_; }
+  [[nodiscard]] bool sessionOpen() const { return session_open_; }
   /// COMMAND frames sent again on the timer to keep the ESCs' signal (see onTick).
   std::uint32_t commandRefreshes() const { return command_refreshes_; }
   std::uint32_t sessionsOpened() const { return sessions_opened_; }
@@ -95,8 +95,8 @@ class FlightComputer {
                      std::size_t capacity);
   template <typename Msg>
   std::size_t send(const Msg& m, std::uint8_t* out, std::size_t capacity);
-  bool routeMessageAllowed();
-  bool authenticate(const link::Frame& f);
+  [[nodiscard]] bool routeMessageAllowed();
+  [[nodiscard]] bool authenticate(const link::Frame& f);
   /// A SESSION_OPEN frame: opens the session when it carries the current number.
   void onSessionOpen(const link::Frame& f);
   /// A SESSION_CHALLENGE when one is due (no session, or the bridge locked out), at most one a

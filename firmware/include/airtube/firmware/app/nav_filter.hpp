@@ -40,7 +40,8 @@ class NavFilter {
  public:
   using State = Eigen::Matrix<double, 12, 1>;
   /// False for a latency that is negative, not finite or longer than 0.1 s, or bad gates.
-  bool setup(const model::VehicleParams<double>& params, const NavFilterConfig& config);
+  [[nodiscard]] bool setup(const model::VehicleParams<double>& params,
+                           const NavFilterConfig& config);
   /// The solution `measured` (valid latency_s ago) moved on to now.
   State compensate(const State& measured, const Eigen::Vector4d& force_n,
                    const Eigen::Vector3d& extra_accel_mps2) const;

@@ -31,7 +31,7 @@ enum class IntakeVerdict : std::uint8_t {
 };
 
 /// True for the verdicts after which the state is flown.
-inline bool isNewState(IntakeVerdict v) {
+[[nodiscard]] inline bool isNewState(IntakeVerdict v) {
   return v == IntakeVerdict::kAccepted || v == IntakeVerdict::kRestart ||
          v == IntakeVerdict::kResync;
 }
@@ -56,14 +56,15 @@ class StateIntake {
   /// Judges one state's time and run id; updates the gate. With `restart_allowed` false another
   /// run id is never confirmed (the caller's veto: e.g. airborne, with a state that is not on
   /// the ground, which no restarted simulator sends).
-  IntakeVerdict offer(std::int64_t utime_us, std::uint32_t boot_id, bool restart_allowed = true);
+  [[nodiscard]] IntakeVerdict offer(std::int64_t utime_us, std::uint32_t boot_id,
+                                    bool restart_allowed = true);
   /// Forgets everything: the next state is accepted as the first of its run.
   void reset();
   /// The next first state belongs to a run already under way since `run_start_utime` (a flight
   /// computer reset in flight): its mission time counts from there, not from that state.
   void joinRunStartedAt(std::int64_t run_start_utime) { join_run_start_utime_ = run_start_utime; }
 
-  bool started() const { return started_; }
+  [[nodiscard]] bool started() const { return started_; }
   std::uint32_t bootId() const { return boot_id_; }
   std::int64_t lastUtime() const { return last_utime_; }
   /// utime of the first state of the current run (its mission time 0).
@@ -78,7 +79,7 @@ class StateIntake {
     std::int64_t first_utime = 0, last_utime = 0;
     int count = 0;
   };
-  bool extend(Streak& s, std::int64_t utime_us, std::uint32_t boot_id) const;
+  [[nodiscard]] bool extend(Streak& s, std::int64_t utime_us, std::uint32_t boot_id) const;
 
   Config config_;
   bool started_ = false;

@@ -116,8 +116,8 @@ struct MpcConfig {
   double attitude_limit_deg = 30.0;  ///< |roll|, |pitch| bound; <= 0: none
   double attitude_weight_per_rad = 1e5;
   /// Solver passes per step. The largest count a flight's QPs needed in the wind campaigns
-  /// (docs/flight-core.md "The solver on the failure path") was 327 passes (15 m/s, gusts, at a corner);
-  /// the cap leaves 1.5 times that. A pass is about 2.2 us on the host; a 500-pass step is
+  /// (docs/flight-core.md "The solver on the failure path") was 327 passes (15 m/s, gusts, at a
+  /// corner); the cap leaves 1.5 times that. A pass is about 2.2 us on the host; a 500-pass step is
   /// estimated at about 72 ms on a 480 MHz Cortex-M7, still inside the 100 ms period.
   int max_iterations = 500;
   /// Offset-free tracking: a constant acceleration disturbance (wind, the lift lost when

@@ -44,6 +44,7 @@ class HmacSha256 {
 };
 
 /// Compares two byte strings in time that does not depend on where they differ.
-bool equalConstantTime(const std::uint8_t* a, const std::uint8_t* b, std::size_t size);
+[[nodiscard]] bool equalConstantTime(const std::uint8_t* a, const std::uint8_t* b,
+                                     std::size_t size);
 
 }  // namespace airtube::crypto

@@ -40,12 +40,12 @@ struct DshotFrame {
 };
 
 /// Decodes a frame; false (and `out` untouched) when the checksum does not match.
-constexpr bool decodeDshot(std::uint16_t frame, DshotFrame& out) {
+[[nodiscard]] constexpr bool decodeDshot(std::uint16_t frame, DshotFrame& out) {
   const auto packet = static_cast<std::uint16_t>(frame >> 4);
   if (dshotChecksum(packet) != (frame & 0xF)) return false;
   out.value = static_cast<std::uint16_t>(packet >> 1);
   out.telemetry = (packet & 1) != 0;
-  out.kind = out.value == kDshotStop             ? DshotKind::kStop
+  out.kind = out.value == kDshotStop         ? DshotKind::kStop
              : out.value <= kDshotMaxCommand ? DshotKind::kCommand
                                              : DshotKind::kThrottle;
   return true;

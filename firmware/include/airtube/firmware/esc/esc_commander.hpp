@@ -49,8 +49,8 @@ class EscCommander {
   /// ESC `esc` alone runs its arming sequence again from t_s (it reported itself unarmed).
   void rearm(int esc, double t_s);
   /// True when every ESC's arming sequence is complete at t_s.
-  bool armingDone(double t_s) const;
-  bool escArmingDone(int esc, double t_s) const {
+  [[nodiscard]] bool armingDone(double t_s) const;
+  [[nodiscard]] bool escArmingDone(int esc, double t_s) const {
     return started_[esc] && t_s - start_s_[esc] >= arming_s_ - 1e-9;
   }
   const ThrustCurve& curve() const { return curve_; }

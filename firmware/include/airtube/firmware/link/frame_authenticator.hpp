@@ -21,12 +21,12 @@ class FrameAuthenticator {
     peer_ = peer;
     guard_.clear();
   }
-  bool secure() const { return key_ != nullptr; }
+  [[nodiscard]] bool secure() const { return key_ != nullptr; }
   /// now_10us: the receiver's clock in timestamp units, 0 when it has none.
-  AuthVerdict check(const Frame& f, std::uint64_t now_10us);
+  [[nodiscard]] AuthVerdict check(const Frame& f, std::uint64_t now_10us);
   /// The tag and the sender only, not the timestamps (a session's opening, whose freshness is
   /// its number, not its time). Counted like check().
-  AuthVerdict checkTag(const Frame& f);
+  [[nodiscard]] AuthVerdict checkTag(const Frame& f);
   /// A new session from `opened_10us` on: every sender forgotten, only later frames accepted.
   void openSession(std::uint64_t opened_10us) {
     guard_.openSession(opened_10us);
@@ -38,7 +38,7 @@ class FrameAuthenticator {
 
  private:
   /// kUnsigned, kBadSignature, kWrongSender or kAccepted.
-  AuthVerdict tagVerdict(const Frame& f) const;
+  [[nodiscard]] AuthVerdict tagVerdict(const Frame& f) const;
 
   const SigningKey* key_ = nullptr;
   SenderId peer_ = SenderId::kNone;

@@ -8,6 +8,8 @@
 #include <cstdint>
 
 #include "airtube/firmware/link/serial_frame.hpp"
+#include "airtube/firmware/model/state_layout.hpp"
+#include "airtube/firmware/route/route_plan.hpp"
 
 namespace airtube::link {
 
@@ -16,11 +18,11 @@ struct StateMsg {
   static constexpr MessageId kId = MessageId::kState;
   std::int64_t utime = 0;  ///< simulated time, us
   std::uint32_t boot_id =
-      0;              ///< the state source's run id (changes at each start of the simulator)
-  double x[12] = {};  ///< position, velocity, Euler angles, body rates (SI)
+      0;  ///< the state source's run id (changes at each start of the simulator)
+  double x[model::kNumStates] = {};  ///< position, velocity, Euler angles, body rates (SI)
   std::uint8_t on_ground = 0;
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Firmware -> bridge: the four DShot words (17 bytes).
@@ -29,8 +31,8 @@ struct CommandMsg {
   std::int64_t state_utime = 0;
   std::uint16_t dshot[4] = {};
   std::uint8_t armed = 0;
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Firmware -> bridge: what the step cost and did (49 bytes).
@@ -62,8 +64,8 @@ struct StatusMsg {
   std::uint32_t auth_dropped = 0;  ///< frames dropped by the signature check (or for no key)
   std::uint32_t sign_ticks = 0;    ///< ticks checking the state's tag and signing the answer
   std::uint8_t security = 0;       ///< FlightComputer::Security: 0 signed, 1 insecure, 2 no key
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Bridge -> firmware: the ESCs' arming, as telemetry reports it (9 bytes).
@@ -71,8 +73,8 @@ struct TelemetryMsg {
   static constexpr MessageId kId = MessageId::kTelemetry;
   std::int64_t utime = 0;
   std::uint8_t armed_mask = 0;  ///< bit i: ESC i+1 armed
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Firmware -> bridge: the number a session must be opened with (12 bytes). Sent (signed) while
@@ -83,8 +85,8 @@ struct SessionChallengeMsg {
   static constexpr MessageId kId = MessageId::kSessionChallenge;
   std::uint64_t nonce = 0;
   std::uint32_t sessions_opened = 0;  ///< sessions opened since the firmware started
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Bridge -> firmware: opens the session of `nonce` (8 bytes). Its signed timestamp is the
@@ -93,8 +95,8 @@ struct SessionChallengeMsg {
 struct SessionOpenMsg {
   static constexpr MessageId kId = MessageId::kSessionOpen;
   std::uint64_t nonce = 0;
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Bridge -> firmware: the route's limits and its speed plan's drag, forecast wind and tilt
@@ -105,8 +107,8 @@ struct RouteLimitsMsg {
          dwell_s = 30;
   double drag_per_mass_1pm = 0, forecast_wind_east_mps = 0, forecast_wind_north_mps = 0,
          tilt_limit_deg = 0, tilt_margin_deg = 5;
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Bridge -> firmware: one stop (66 bytes: index, x, y, name length, 48 name bytes).
@@ -114,18 +116,23 @@ struct RouteStopMsg {
   static constexpr MessageId kId = MessageId::kRouteStop;
   std::uint8_t index = 0;
   double x_m = 0, y_m = 0;
-  char name[48] = {};  ///< zero-terminated
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  /// The name's bytes on the wire: the longest name and its terminating zero.
+  static constexpr int kNameBytes = route::kMaxStopNameLength + 1;
+  char name[kNameBytes] = {};  ///< zero-terminated
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
+
+static_assert(RouteStopMsg::kNameBytes == 48,
+              "hil/PROTOCOL.md: ROUTE_STOP carries 48 name bytes (a new length is a new protocol)");
 
 /// Bridge -> firmware: via point `via` on the way to stop `stop` (26 bytes).
 struct RouteViaMsg {
   static constexpr MessageId kId = MessageId::kRouteVia;
   std::uint8_t stop = 0, via = 0;
   double x_m = 0, y_m = 0, z_m = 0;
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Bridge -> firmware: build the plan of the stops sent and set up the controller (30 bytes).
@@ -141,8 +148,8 @@ struct RouteCommitMsg {
   std::uint8_t controller = 0;
   double tube_radius_m = 50, attitude_limit_deg = 30, landing_tolerance_m = 2;
   std::uint32_t route_crc = 0;  ///< routeCrc32() of everything sent, this message included
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 /// Firmware -> bridge: the plan and controller set-up result (16 bytes).
@@ -160,8 +167,8 @@ struct RouteAckMsg {
   double plan_duration_s = 0;
   std::uint8_t precision_bytes = 8;
   std::uint32_t route_crc = 0;  ///< routeCrc32() of what the firmware received
-  std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
-  bool decode(const Frame& f);
+  [[nodiscard]] std::size_t encode(std::uint8_t* buf, std::size_t capacity) const;
+  [[nodiscard]] bool decode(const Frame& f);
 };
 
 }  // namespace airtube::link

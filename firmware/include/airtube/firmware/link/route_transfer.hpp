@@ -18,8 +18,8 @@ RouteViaMsg viaMessage(const route::RouteDescription& d, int stop, int via);
 /// Starts a transfer: the limits, and every stop and via point forgotten.
 void applyLimits(const RouteLimitsMsg& m, route::RouteDescription& d);
 /// False when the index is outside the firmware's capacity (the message is refused).
-bool applyStop(const RouteStopMsg& m, route::RouteDescription& d);
-bool applyVia(const RouteViaMsg& m, route::RouteDescription& d);
+[[nodiscard]] bool applyStop(const RouteStopMsg& m, route::RouteDescription& d);
+[[nodiscard]] bool applyVia(const RouteViaMsg& m, route::RouteDescription& d);
 
 /// CRC-32 over the payloads of ROUTE_LIMITS, of each of the commit's stops in index order, each
 /// followed by its via points in order, and of ROUTE_COMMIT with route_crc = 0. A lost, stale

@@ -45,8 +45,8 @@ enum class SenderId : std::uint8_t {
   kSimulator = 1,
   kFlightComputer = 2,
   kBridge = 3,
-  kTool = 4,      ///< launchers and test programs (never accepted by the flight processes)
-  kRecorder = 5,  ///< the flight recorder: only its step acknowledgements are acted on (sim)
+  kTool = 4,             ///< launchers and test programs (never accepted by the flight processes)
+  kRecorder = 5,         ///< the flight recorder: only its step acknowledgements are acted on (sim)
   kStandbyComputer = 6,  ///< the second flight computer (hot standby): a key of its own
 };
 
@@ -57,7 +57,7 @@ class SigningKey {
     hmac_.setKey(key, kKeyBytes);
     set_ = true;
   }
-  bool isSet() const { return set_; }
+  [[nodiscard]] bool isSet() const { return set_; }
   const crypto::HmacSha256& hmac() const { return hmac_; }
 
  private:

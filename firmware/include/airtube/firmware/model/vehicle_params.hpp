@@ -45,7 +45,7 @@ struct VehicleParams {
   Scalar hoverForcePerMotorN() const { return mass_kg * gravity_mps2 / Scalar(4); }
 
   /// True when every value is finite and physically meaningful.
-  bool isValid() const {
+  [[nodiscard]] bool isValid() const {
     const Scalar values[] = {
         mass_kg,           arm_length_m,      moment_arm_m,   yaw_torque_per_thrust_m,
         jxx_kgm2,          jyy_kgm2,          jzz_kgm2,       gravity_mps2,

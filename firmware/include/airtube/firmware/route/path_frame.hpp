@@ -35,8 +35,8 @@ struct PathOffset {
 /// [t_from_s, t_to_s] (a window around the current reference: the route may pass the same place
 /// twice; where two are equally close, the one flown nearest the window's middle). False when no
 /// line or arc is in the window. O(primitives), bounded by kMaxPrimitives.
-bool closestPathPoint(const RoutePlan& plan, const Point3& q_m, double t_from_s, double t_to_s,
-                      PathPoint& out);
+[[nodiscard]] bool closestPathPoint(const RoutePlan& plan, const Point3& q_m, double t_from_s,
+                                    double t_to_s, PathPoint& out);
 
 /// The normal and binormal of the frame of a unit tangent (as described above).
 void frameForTangent(const Point3& tangent, Point3& normal, Point3& binormal);
@@ -47,7 +47,8 @@ inline constexpr double kTravelFrameMinSpeedMps = 1e-3;
 /// The frame of the direction of travel at a reference velocity (the MPC's path-frame tube).
 /// False, and east, north, up as normal, binormal, tangent, when the speed is below
 /// kTravelFrameMinSpeedMps.
-bool travelFrame(const Point3& velocity_mps, Point3& tangent, Point3& normal, Point3& binormal);
+[[nodiscard]] bool travelFrame(const Point3& velocity_mps, Point3& tangent, Point3& normal,
+                               Point3& binormal);
 
 /// `q_m` in the frame of `p`.
 PathOffset offsetInFrame(const PathPoint& p, const Point3& q_m);

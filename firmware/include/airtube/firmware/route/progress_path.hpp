@@ -81,7 +81,7 @@ class ProgressPath {
  public:
   /// Makes one piece of each leg of the plan. False (and no pieces) when a limit is out of
   /// range or a leg is not the plan's climb, cruise and descent.
-  bool build(const RoutePlan& plan, const ProgressLimits& limits, double decel_share);
+  [[nodiscard]] bool build(const RoutePlan& plan, const ProgressLimits& limits, double decel_share);
 
   int numPieces() const { return count_; }
   const PathPiece& piece(int i) const { return pieces_[i]; }
@@ -106,7 +106,7 @@ class ProgressPath {
   double decelShare() const { return decel_share_; }
 
  private:
-  bool buildPieces(const RoutePlan& plan, int legs);
+  [[nodiscard]] bool buildPieces(const RoutePlan& plan, int legs);
   /// Elements of a piece: climb, blend, the cruise primitives, blend, descent.
   static int elementCount(const PathPiece& p) { return 4 + p.last_cruise - p.first_cruise + 1; }
   /// Abscissa where element e starts, and its length (m).

@@ -47,8 +47,8 @@ struct PlanLimits {
   double gravity_mps2 = 9.81;
   double settle_s = 2.0;  ///< hover between climb, cruise and descent
   double dwell_s = 30.0;  ///< on the ground at each intermediate stop
-  /// The speed plan against the attitude limit (docs/flying.md "Speed plan"). The vehicle's drag per
-  /// unit mass, k = 1/2 rho CdA / m (1/m): its drag acceleration is -k |v - w| (v - w). 0: no
+  /// The speed plan against the attitude limit (docs/flying.md "Speed plan"). The vehicle's drag
+  /// per unit mass, k = 1/2 rho CdA / m (1/m): its drag acceleration is -k |v - w| (v - w). 0: no
   /// drag (the seed paper's model). The controller uses the same k and forecast for its drag
   /// feed-forward.
   double drag_per_mass_1pm = 0;
@@ -70,8 +70,9 @@ inline constexpr double kLandedSpeedMps = 0.5;
 
 /// True when `position_m` is within `tolerance_m` of `stop` and `velocity_mps` is slower than
 /// `max_speed_mps`: the one landing test of the flight computer, the flights and the reports.
-bool landedAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
-              double tolerance_m, double max_speed_mps = kLandedSpeedMps);
+[[nodiscard]] bool landedAt(const Point3& stop, const Point3& position_m,
+                            const Point3& velocity_mps, double tolerance_m,
+                            double max_speed_mps = kLandedSpeedMps);
 
 /// Height above the ground (m) below which a slow vehicle is on the ground.
 inline constexpr double kTouchdownHeightM = 0.3;
@@ -83,8 +84,9 @@ inline constexpr double kTouchdownEarlyS = 2.0;
 /// kTouchdownHeightM, slower than max_speed_mps) within `box_half_m` of the stop on each
 /// horizontal axis: a gust may set the vehicle down off the point but inside the tube, and it
 /// has landed there. Used by the flight computer's core and the reports alike.
-bool touchedDownAt(const Point3& stop, const Point3& position_m, const Point3& velocity_mps,
-                   double tolerance_m, double box_half_m, double max_speed_mps = kLandedSpeedMps);
+[[nodiscard]] bool touchedDownAt(const Point3& stop, const Point3& position_m,
+                                 const Point3& velocity_mps, double tolerance_m, double box_half_m,
+                                 double max_speed_mps = kLandedSpeedMps);
 
 /// The route as the controller receives it: stops on the ground (z ignored, taken as 0) and the
 /// via points (with their height) on the way to each stop.
@@ -145,7 +147,7 @@ double primitiveSpeedLimit(const Primitive& p, double accel_mps2, const PlanLimi
 class RoutePlan {
  public:
   /// Builds the plan; on error the plan is empty and sampling returns the first stop.
-  PlanError build(const RouteDescription& route);
+  [[nodiscard]] PlanError build(const RouteDescription& route);
 
   /// Reference at time t_s: before the start, on the ground at the first stop; after the end,
   /// on the ground at the last stop. Binary search over the primitives: O(log kMaxPrimitives).
@@ -174,11 +176,11 @@ class RoutePlan {
   double distanceToPath(const Point3& p, double t_from_s, double t_to_s) const;
 
  private:
-  PlanError addPrimitive(const Primitive& prim);
-  PlanError addHold(const Point3& at, double duration_s, int leg);
+  [[nodiscard]] PlanError addPrimitive(const Primitive& prim);
+  [[nodiscard]] PlanError addHold(const Point3& at, double duration_s, int leg);
   /// A rest-to-rest piece through `points` (count >= 2) with rounded corners.
-  PlanError addPiece(const Point3* points, int count, double corner_radius_m, double accel_mps2,
-                     int leg, const PlanLimits& limits);
+  [[nodiscard]] PlanError addPiece(const Point3* points, int count, double corner_radius_m,
+                                   double accel_mps2, int leg, const PlanLimits& limits);
   void profilePiece(int first, int last, double accel_mps2);
   int findPrimitive(double t_s) const;
 

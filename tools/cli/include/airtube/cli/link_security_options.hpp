@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The --key-file / --insecure options every LCM program has (docs/signed-links.md "Signed links"); what they
-/// resolve to is hil's (key_file.hpp).
+/// The --key-file / --insecure options every LCM program has (docs/signed-links.md "Signed links");
+/// what they resolve to is hil's (key_file.hpp).
 
 #include "airtube/cli/command_line.hpp"
 #include "airtube/hil/key_file.hpp"

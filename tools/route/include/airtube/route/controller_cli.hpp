@@ -31,8 +31,9 @@ inline void addControllerOptions(airtube::cli::CommandLine& app, ControllerCli& 
                       "tracking (the plan's timed reference, the seed paper's) or contouring "
                       "(progress along the path decided by its own MPC under the comfort limits; "
                       "the tube in the path's frame)");
-  app.add_option("--time-energy-weight", c.time_energy_weight,
-                 "contouring: 0 = minimum energy, 1 = minimum time (docs/path-frame-and-contouring.md)")
+  app.add_option(
+         "--time-energy-weight", c.time_energy_weight,
+         "contouring: 0 = minimum energy, 1 = minimum time (docs/path-frame-and-contouring.md)")
       ->check(airtube::cli::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--jerk-limit", c.jerk_limit_mps3,

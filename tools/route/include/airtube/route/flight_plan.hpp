@@ -11,10 +11,10 @@
 
 namespace airtube::route {
 
-/// How the speed plan sees the vehicle and the weather (docs/flying.md "Speed plan"): the plan's drag per
-/// unit mass k = 1/2 rho CdA / m, the forecast wind, the tilt limit. Every program that builds
-/// or loads a plan (airtube-fly, airtube-fc, airtube-hil, airtube-report) must be given the same
-/// options (speed_plan_cli.hpp), so that they all see the flight computer's plan.
+/// How the speed plan sees the vehicle and the weather (docs/flying.md "Speed plan"): the plan's
+/// drag per unit mass k = 1/2 rho CdA / m, the forecast wind, the tilt limit. Every program that
+/// builds or loads a plan (airtube-fly, airtube-fc, airtube-hil, airtube-report) must be given the
+/// same options (speed_plan_cli.hpp), so that they all see the flight computer's plan.
 struct SpeedPlanOptions {
   bool drag = true;           ///< false: the seed paper's plan (no drag, no tilt check)
   double drag_area_m2 = 1.5;  ///< the vehicle's Cd A (the plant's default, sim/aero.hpp)
@@ -37,10 +37,11 @@ void buildPlan(const LocalRoute& route, const std::string& source, RoutePlan& pl
 
 /// Reads, checks and projects a route file into `local` and returns the firmware's description
 /// of it (what the flight computer's core loads). Throws RouteError.
-RouteDescription loadRouteDescription(const std::string& file, LocalRoute& local,
-                                      const SpeedPlanOptions& speed = {});
+[[nodiscard]] RouteDescription loadRouteDescription(const std::string& file, LocalRoute& local,
+                                                    const SpeedPlanOptions& speed = {});
 
 /// Reads, checks and projects a route file and builds its plan. Throws RouteError.
-LocalRoute loadRoute(const std::string& file, RoutePlan& plan, const SpeedPlanOptions& speed = {});
+[[nodiscard]] LocalRoute loadRoute(const std::string& file, RoutePlan& plan,
+                                   const SpeedPlanOptions& speed = {});
 
 }  // namespace airtube::route

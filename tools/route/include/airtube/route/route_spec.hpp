@@ -60,6 +60,6 @@ struct RouteSpec {
 /// Reads and checks a route file. Throws RouteError.
 RouteSpec readRouteFile(const std::string& path);
 /// The same from TOML text; `source` names it in errors.
-RouteSpec parseRoute(const std::string& toml_text, const std::string& source);
+[[nodiscard]] RouteSpec parseRoute(const std::string& toml_text, const std::string& source);
 
 }  // namespace airtube::route
