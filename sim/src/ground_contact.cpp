@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "airtube/firmware/model/state_layout.hpp"
+#include "airtube/firmware/units.hpp"
 
 namespace airtube::sim {
 
@@ -37,7 +38,7 @@ GroundContact contactOf(const State& x, double t_s) {
   c.down_mps = std::max(0.0, -x(model::kVelZ));
   c.across_mps = std::hypot(x(model::kVelX), x(model::kVelY));
   // The attitude as the ground sees it: wrapped to (-180, 180] so that inverted reads 180.
-  auto wrapDeg = [](double rad) { return std::remainder(rad, 2 * M_PI) * 180 / M_PI; };
+  auto wrapDeg = [](double rad) { return std::remainder(rad, 2 * kPi) * 180 / kPi; };
   c.roll_deg = wrapDeg(x(model::kRoll));
   c.pitch_deg = wrapDeg(x(model::kPitch));
   c.x_m = x(model::kPosX);

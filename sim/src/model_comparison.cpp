@@ -4,11 +4,10 @@
 #include <cmath>
 
 #include "airtube/firmware/model/mixer.hpp"
+#include "airtube/firmware/units.hpp"
 
 namespace airtube::sim {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 constexpr double kStartAltitudeM = 100.0;
 }  // namespace
 

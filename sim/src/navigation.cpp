@@ -5,10 +5,11 @@
 #include <stdexcept>
 
 #include "airtube/firmware/model/state_layout.hpp"
+#include "airtube/firmware/units.hpp"
 
 namespace airtube::sim {
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = kDegToRad;
 }  // namespace
 
 NavGrade navGradeFromName(const std::string& name) {

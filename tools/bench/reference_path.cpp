@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "airtube/firmware/units.hpp"
+
 namespace airtube::bench {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kHoverBetweenS = 2.0;
 }  // namespace
 

@@ -9,11 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include "airtube/firmware/route/path_frame.hpp"
+#include "airtube/firmware/units.hpp"
 
 namespace airtube::fly {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;

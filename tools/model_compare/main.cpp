@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/firmware/units.hpp"
 #include "airtube/sim/model_comparison.hpp"
 
 namespace {
@@ -24,7 +25,7 @@ void writeTrajectory(const std::filesystem::path& path,
   out << "time_s,lin_x_m,lin_y_m,lin_z_m,nl_x_m,nl_y_m,nl_z_m,lin_roll_deg,lin_pitch_deg,"
          "nl_roll_deg,nl_pitch_deg,f1_n,f2_n,f3_n,f4_n,position_error_m,horizontal_error_m,"
          "vertical_error_m\n";
-  const double r2d = 180.0 / M_PI;
+  const double r2d = airtube::kRadToDeg;
   for (const auto& s : samples) {
     out << s.time_s;
     for (int i = 0; i < 3; ++i) out << ',' << s.linear(i);
