@@ -1,4 +1,6 @@
 #include "airtube/hil/fc_node.hpp"
+#include "airtube/hil/diagnostic.hpp"
+#include "airtube/hil/lcm_boolean.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -105,7 +107,7 @@ void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
   fillStatus(c, s);
   s.seq = status_seq_++;
   s.solve_us = c.solved ? solve_us : 0;
-  s.landed = core_.missionComplete();
+  s.landed = lcmBoolean(core_.missionComplete());
   s.fallbacks_total = static_cast<std::int32_t>(core_.counters().fallbacks);
   s.messages_dropped = messagesDropped();
   s.states_refused = core_.intakeCounters().refused();
@@ -127,7 +129,7 @@ void FlightComputerNode::publish(const app::CoreCommand& c, double solve_us) {
     s.reference_velocity_mps[2] = ref.velocity_mps.z;
   }
   if (c.solved) {
-    for (int k = 0; k <= solver::kFlightHorizon; ++k) {
+    for (int k = 0; k < kPredictedPoints; ++k) {
       const Eigen::Vector3d p = core_.controller().predictedPosition(k);
       for (int i = 0; i < 3; ++i) s.predicted_position_m[k][i] = p(i);
     }
@@ -222,9 +224,7 @@ std::string FlightComputerNode::summary() const {
   const app::CoreCounters& c = core_.counters();
   const app::IntakeCounters& in = core_.intakeCounters();
   const char* name = computer_ == Computer::kB ? "airtube-fc B" : "airtube-fc";
-  char text[2048];
-  std::snprintf(
-      text, sizeof text,
+  return formatText(
       "%s: %s after %u steps, %u fallbacks, %lld messages dropped, %lld state retries "
       "answered, %lld command refreshes, %u re-arms, %u simulator restarts, %u failsafe entries, "
       "%u recoveries; states refused: %u old, %u ahead, %u other run, %u resyncs; ladder: %u "
@@ -240,7 +240,6 @@ std::string FlightComputerNode::summary() const {
       c.failsafe_landings, c.liftoffs_in_landed, c.frozen_entries, core_.navCounters().rejected,
       core_.navCounters().resyncs, c.motor_losses, c.descent_verdicts, app::toString(core_.rung()),
       name, describeAuth(bus_).c_str());
-  return text;
 }
 
 }  // namespace airtube::hil

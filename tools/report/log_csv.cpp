@@ -12,6 +12,7 @@
 #include "airtube/esc_command_t.hpp"
 #include "airtube/esc_telemetry_t.hpp"
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/message_layout.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/mission_t.hpp"
 #include "airtube/motor_forces_t.hpp"
@@ -142,7 +143,7 @@ void columns(Row& r, const airtube::controller_status_t& m) {
   r.reals("motor_force_cmd_n", "N", m.motor_force_cmd_n);
   r.reals("reference_position_m", "m", m.reference_position_m);
   r.reals("reference_velocity_mps", "m/s", m.reference_velocity_mps);
-  for (int k = 0; k < 36; ++k) {
+  for (int k = 0; k < hil::kPredictedPoints; ++k) {
     r.reals("predicted_position_m_" + std::to_string(k), "m", m.predicted_position_m[k]);
   }
   r.integer("messages_dropped", "count", m.messages_dropped);

@@ -9,6 +9,8 @@
 #include "airtube/controller_status_t.hpp"
 #include "airtube/esc_command_t.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
+#include "airtube/hil/lcm_boolean.hpp"
+#include "airtube/hil/message_layout.hpp"
 #include "airtube/vehicle_state_t.hpp"
 
 namespace airtube::hil {
@@ -53,7 +55,7 @@ inline airtube::esc_command_t toEscCommand(const app::CoreCommand& c, std::int64
   m.seq = c.state_utime / period_us;
   m.state_utime = c.state_utime;
   for (int i = 0; i < 4; ++i) m.dshot[i] = static_cast<std::int16_t>(c.dshot[i]);
-  m.armed = c.armed;
+  m.armed = lcmBoolean(c.armed);
   m.rung = static_cast<std::int8_t>(c.rung);
   m.phase = static_cast<std::int8_t>(c.phase);
   return m;
@@ -61,7 +63,7 @@ inline airtube::esc_command_t toEscCommand(const app::CoreCommand& c, std::int64
 
 /// A failsafe step: flying on the ladder's descent or below it (the core enters Rung::kLanded
 /// only after Phase::kLanded, so a landed vehicle is never counted).
-inline bool isFailsafe(app::Rung rung, app::Phase phase) {
+[[nodiscard]] inline bool isFailsafe(app::Rung rung, app::Phase phase) {
   return rung >= app::Rung::kDescent && rung != app::Rung::kLanded && phase == app::Phase::kFlying;
 }
 
@@ -71,13 +73,13 @@ inline void fillStatus(const app::CoreCommand& c, airtube::controller_status_t& 
   s.state_utime = c.state_utime;
   s.iterations = c.solved ? c.control.iterations : 0;
   s.solver_status = static_cast<std::int8_t>(c.solved ? static_cast<int>(c.control.status) : 0);
-  s.fallback = c.control.fallback;
-  s.holding = c.rung == app::Rung::kPositionHold;
+  s.fallback = lcmBoolean(c.control.fallback);
+  s.holding = lcmBoolean(c.rung == app::Rung::kPositionHold);
   s.rung = static_cast<std::int8_t>(c.rung);
   s.phase = static_cast<std::int8_t>(c.phase);
   s.motor_lost = static_cast<std::int8_t>(c.motor_lost + 1);
-  s.failsafe = isFailsafe(c.rung, c.phase);
-  s.from_tick = c.from_tick;
+  s.failsafe = lcmBoolean(isFailsafe(c.rung, c.phase));
+  s.from_tick = lcmBoolean(c.from_tick);
   s.leg = c.leg;
   s.active_state_bounds = c.solved ? c.control.active_state_bounds : 0;
   for (int i = 0; i < 4; ++i) s.motor_force_cmd_n[i] = c.force_n(i);
