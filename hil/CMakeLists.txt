@@ -57,7 +57,7 @@ else()
 endif()
 
 # --- the ESC model (no LCM) ---------------------------------------------------------------------
-add_library(airtube_hil STATIC src/esc_model.cpp)
+add_library(airtube_hil STATIC src/esc_model.cpp src/diagnostic.cpp)
 target_include_directories(airtube_hil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_hil PUBLIC airtube_firmware)
 airtube_strict_warnings(airtube_hil)
@@ -66,7 +66,7 @@ airtube_strict_warnings(airtube_hil)
 add_library(airtube_lcm_bus STATIC src/signed_bus.cpp src/key_file.cpp src/key_ring.cpp
             src/flight_recorder.cpp)
 target_include_directories(airtube_lcm_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_firmware)
+target_link_libraries(airtube_lcm_bus PUBLIC airtube_lcmtypes airtube_hil airtube_firmware)
 airtube_strict_warnings(airtube_lcm_bus)
 if(AIRTUBE_SANITIZE)
   # LCM 1.3's C++ header hands its subscription objects through the C library as void*; UBSan's

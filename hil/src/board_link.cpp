@@ -1,4 +1,5 @@
 #include "airtube/hil/board_link.hpp"
+#include "airtube/hil/diagnostic.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -119,8 +120,8 @@ bool BoardLink::open() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  std::fprintf(stderr, "airtube-hil: serial device %s open: %d baud 8N1, %s flow control\n",
-               tty_spec_.path.c_str(), tty_spec_.baud, tty_spec_.rtscts ? "RTS/CTS" : "no");
+  printDiagnostic("airtube-hil: serial device %s open: %d baud 8N1, %s flow control\n",
+                  tty_spec_.path.c_str(), tty_spec_.baud, tty_spec_.rtscts ? "RTS/CTS" : "no");
   return true;
 }
 

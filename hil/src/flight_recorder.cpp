@@ -1,4 +1,5 @@
 #include "airtube/hil/flight_recorder.hpp"
+#include "airtube/hil/diagnostic.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -59,7 +60,11 @@ bool FlightRecorder::open() {
               << "': " << std::strerror(errno) << "\n";
     return false;
   }
-  std::fclose(probe);
+  if (std::fclose(probe) != 0) {
+    std::cerr << "airtube-recorder: cannot write the log '" << o_.log_path
+              << "': " << std::strerror(errno) << "\n";
+    return false;
+  }
   log_ = std::make_unique<lcm::LogFile>(o_.log_path, "w");
   if (!log_->good()) {
     std::cerr << "airtube-recorder: cannot open the log '" << o_.log_path << "'\n";
@@ -90,7 +95,10 @@ void FlightRecorder::close() {
   if (!log_) return;
   heartbeat(failed_ ? ProcessState::kFailed : ProcessState::kFinished);
   drain(50);  // our own last heartbeat, and anything behind it
-  std::fflush(log_->getFilePtr());
+  if (std::fflush(log_->getFilePtr()) != 0) {
+    ++counters_.write_errors;
+    failed_ = true;
+  }
   log_.reset();
 }
 
@@ -259,20 +267,18 @@ void FlightRecorder::heartbeat(ProcessState state) {
 }
 
 std::string FlightRecorder::summary() const {
-  char text[512];
-  std::snprintf(text, sizeof text,
-                "airtube-recorder: %lld messages (%lld bytes) in %s; %lld steps held and "
-                "acknowledged; %lld messages not counted for a step (undecodable or refused "
-                "signature); evidence (messages not the vehicle's own): %lld written, %lld "
-                "over the budget of %lld bytes a step counted but not written; %lld write errors",
-                static_cast<long long>(counters_.events), static_cast<long long>(counters_.bytes),
-                o_.log_path.c_str(), static_cast<long long>(counters_.steps_acknowledged),
-                static_cast<long long>(counters_.not_counted),
-                static_cast<long long>(counters_.evidence_written),
-                static_cast<long long>(counters_.evidence_not_written),
-                static_cast<long long>(o_.evidence_bytes_per_step),
-                static_cast<long long>(counters_.write_errors));
-  return text;
+  return formatText(
+      "airtube-recorder: %lld messages (%lld bytes) in %s; %lld steps held and "
+      "acknowledged; %lld messages not counted for a step (undecodable or refused "
+      "signature); evidence (messages not the vehicle's own): %lld written, %lld "
+      "over the budget of %lld bytes a step counted but not written; %lld write errors",
+      static_cast<long long>(counters_.events), static_cast<long long>(counters_.bytes),
+      o_.log_path.c_str(), static_cast<long long>(counters_.steps_acknowledged),
+      static_cast<long long>(counters_.not_counted),
+      static_cast<long long>(counters_.evidence_written),
+      static_cast<long long>(counters_.evidence_not_written),
+      static_cast<long long>(o_.evidence_bytes_per_step),
+      static_cast<long long>(counters_.write_errors));
 }
 
 }  // namespace airtube::hil

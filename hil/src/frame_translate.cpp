@@ -1,4 +1,5 @@
 #include "airtube/hil/frame_translate.hpp"
+#include "airtube/hil/lcm_boolean.hpp"
 
 #include <cmath>
 #include <limits>
@@ -48,13 +49,14 @@ airtube::controller_status_t toControllerStatus(const link::StatusMsg& st, const
   s.solve_us = cost.estimated_us;
   s.iterations = st.iterations;
   s.solver_status = static_cast<std::int8_t>(st.solver_status);
-  s.fallback = (st.flags & link::StatusMsg::kFallback) != 0;
-  s.holding = (st.flags & link::StatusMsg::kHolding) != 0;
-  s.landed = (st.flags & link::StatusMsg::kLanded) != 0;
-  s.from_tick = (st.flags & link::StatusMsg::kFromTick) != 0;
+  s.fallback = lcmBoolean((st.flags & link::StatusMsg::kFallback) != 0);
+  s.holding = lcmBoolean((st.flags & link::StatusMsg::kHolding) != 0);
+  s.landed = lcmBoolean((st.flags & link::StatusMsg::kLanded) != 0);
+  s.from_tick = lcmBoolean((st.flags & link::StatusMsg::kFromTick) != 0);
   s.rung = static_cast<std::int8_t>(st.rung);
   s.phase = static_cast<std::int8_t>(st.phase);
-  s.failsafe = isFailsafe(static_cast<app::Rung>(st.rung), static_cast<app::Phase>(st.phase));
+  s.failsafe =
+      lcmBoolean(isFailsafe(static_cast<app::Rung>(st.rung), static_cast<app::Phase>(st.phase)));
   s.states_refused = st.states_refused;
   s.leg = st.leg;
   if (contouring) {

@@ -1,4 +1,5 @@
 #include "airtube/hil/key_file.hpp"
+#include "airtube/hil/diagnostic.hpp"
 
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -45,9 +46,8 @@ KeyFileResult readKeyFile(const std::string& path) {
                 std::to_string(::geteuid()) + "; a key must be its user's own");
   }
   if ((st.st_mode & 077) != 0) {
-    char mode[8];
-    std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(st.st_mode & 0777));
-    return fail(std::string("mode ") + mode +
+    const std::string mode = formatText("%03o", static_cast<unsigned>(st.st_mode & 0777));
+    return fail("mode " + mode +
                 " lets others read or change it; chmod 600 it (tools/keygen makes it so)");
   }
   // A key and a newline, or a keyring of a few dozen lines; a little more than the largest is
@@ -141,12 +141,14 @@ bool parseKeyRing(const std::string& text, KeyRing& ring, std::string& error) {
     } else if (kind == "node") {
       continue;  // for people: whose ring it is
     } else {
-      error = where + "unknown entry '" + kind + "' (node, serial or key)";
+      error = where;
+      error += "unknown entry '" + kind + "' (node, serial or key)";
       return false;
     }
     std::string trailing;
     if (words >> trailing) {
-      error = where + "unexpected '" + trailing + "' after the key";
+      error = where;
+      error += "unexpected '" + trailing + "' after the key";
       return false;
     }
     std::string hex_error;

@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -186,13 +187,13 @@ class Forger {
   std::map<std::string, long> sent_;
 };
 
-const std::vector<std::string> kAllKinds = {
-    "state-ahead", "state-position", "stop-command", "finish",      "restart",
-    "disarm",      "zero-forces",    "replay",       "future-skew", "future-years"};
+constexpr const char* kAllKinds[] = {"state-ahead", "state-position", "stop-command", "finish",
+                                     "restart",     "disarm",         "zero-forces",  "replay",
+                                     "future-skew", "future-years"};
 /// Kinds given by name only (not in "all"): they change what the flight must show (the one
 /// just inside the skew is accepted by design; a flood loads the machine).
-const std::vector<std::string> kNamedKinds = {"future-inside", "flood", "other-sender-key",
-                                              "failsafe-command", "rogue-bridge"};
+constexpr const char* kNamedKinds[] = {"future-inside", "flood", "other-sender-key",
+                                       "failsafe-command", "rogue-bridge"};
 
 struct FloodOptions {
   double rate_hz = 20000;
@@ -382,12 +383,14 @@ bool readCapture(const std::string& path,
     std::string channel(n, '\0');
     std::uint32_t size = 0;
     if (!in.read(channel.data(), n) || !u32(size) || size == 0 || size > 65536) {
-      error = path + ": truncated or oversized message after channel " + channel;
+      error = path;
+      error += ": truncated or oversized message after channel " + channel;
       return false;
     }
     std::vector<std::uint8_t> bytes(size);
     if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
-      error = path + ": truncated message on " + channel;
+      error = path;
+      error += ": truncated message on " + channel;
       return false;
     }
     out.emplace_back(std::move(channel), std::move(bytes));
@@ -404,7 +407,7 @@ bool readCapture(const std::string& path,
 bool parseForgeKinds(const std::string& text, std::vector<std::string>& out, std::string& error) {
   out.clear();
   if (text == "all") {
-    out = kAllKinds;
+    out.assign(std::begin(kAllKinds), std::end(kAllKinds));
     return true;
   } else {
     std::stringstream in(text);
@@ -502,7 +505,8 @@ int runForger(const ForgeOptions& o, const KeyRing* vehicle_key) {
   }
   std::cerr << "airtube-lcm-forge: sent " << forger.total()
             << " forged messages:" << forger.summary()
-            << " the last after the state at t = " << heard.latest.utime * 1e-6 << " s\n";
+            << " the last after the state at t = " << static_cast<double>(heard.latest.utime) * 1e-6
+            << " s\n";
   return 0;
 }
 

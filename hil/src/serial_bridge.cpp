@@ -1,4 +1,5 @@
 #include "airtube/hil/serial_bridge.hpp"
+#include "airtube/hil/diagnostic.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -53,8 +54,13 @@ SerialBridge::SerialBridge(const SerialOptions& options, lcm::LCM& lcm, const Ch
 }
 
 SerialBridge::~SerialBridge() {
-  if (step_log_ != nullptr) std::fclose(step_log_);
-  if (capture_ != nullptr) std::fclose(capture_);
+  if (step_log_ != nullptr && std::fclose(step_log_) != 0) {
+    printDiagnostic("airtube-hil: %s: the last steps could not be written\n", o_.step_log.c_str());
+  }
+  if (capture_ != nullptr && std::fclose(capture_) != 0) {
+    printDiagnostic("airtube-hil: %s: the last frames could not be written\n",
+                    o_.capture_frames.c_str());
+  }
 }
 
 std::size_t SerialBridge::encode(link::MessageId id, const std::uint8_t* payload, std::size_t size,
@@ -84,18 +90,23 @@ bool SerialBridge::replayRecordedFrames() {
   }
   std::uint8_t bytes[kMaxReplayBytes];
   const std::size_t n = std::fread(bytes, 1, sizeof bytes, in);
-  std::fclose(in);
+  static_cast<void>(std::fclose(in));  // read only: what was read is all that is needed
   write(bytes, n);
   replayed_bytes_ = static_cast<std::int64_t>(n);
-  std::fprintf(stderr,
-               "airtube-hil: played back %zu bytes of frames recorded earlier (%s) to the "
-               "firmware before anything else\n",
-               n, o_.replay_frames.c_str());
+  printDiagnostic(
+      "airtube-hil: played back %zu bytes of frames recorded earlier (%s) to the "
+      "firmware before anything else\n",
+      n, o_.replay_frames.c_str());
   return true;
 }
 
 void SerialBridge::write(const std::uint8_t* frame, std::size_t n) {
-  if (capture_ != nullptr) std::fwrite(frame, 1, n, capture_);
+  if (capture_ != nullptr && std::fwrite(frame, 1, n, capture_) != n) {
+    printDiagnostic("airtube-hil: --capture-frames %s: a write failed; the capture stops here\n",
+                    o_.capture_frames.c_str());
+    static_cast<void>(std::fclose(capture_));
+    capture_ = nullptr;
+  }
   link_.write(frame, n);
 }
 
@@ -129,6 +140,13 @@ void SerialBridge::handOverAgain() {
   sendRoute();
 }
 
+void SerialBridge::stopStepLog() {
+  printDiagnostic("airtube-hil: --step-log %s: a write failed; the step log stops here\n",
+                  o_.step_log.c_str());
+  static_cast<void>(std::fclose(step_log_));
+  step_log_ = nullptr;
+}
+
 bool SerialBridge::start() {
   if (!link_.open()) return false;
   if (!o_.step_log.empty()) {
@@ -137,10 +155,12 @@ bool SerialBridge::start() {
       std::cerr << "airtube-hil: cannot write " << o_.step_log << "\n";
       return false;
     }
-    std::fprintf(step_log_,
-                 "state_utime,ticks,tick_hz,instructions,estimated_us,iterations,"
-                 "solver_status,flags,stack_peak_bytes,precision_bytes,sign_instructions,"
-                 "step_with_signing_instructions\n");
+    if (std::fprintf(step_log_,
+                     "state_utime,ticks,tick_hz,instructions,estimated_us,iterations,"
+                     "solver_status,flags,stack_peak_bytes,precision_bytes,sign_instructions,"
+                     "step_with_signing_instructions\n") < 0) {
+      stopStepLog();
+    }
   }
   if (!std::isfinite(o_.mission.tube_radius_m) || o_.mission.tube_radius_m <= 0 ||
       o_.route.num_stops < 2) {
@@ -223,12 +243,12 @@ bool SerialBridge::poll() {
         break;
     }
     last_rx_s_ = nowS();
-    std::fprintf(stderr,
-                 "airtube-hil: the serial device %s is back after %.2f s (reconnect %lld); "
-                 "handing the route over again (a board that was reset needs it; one that kept "
-                 "flying refuses it as locked)\n",
-                 link_.device().path.c_str(), link_.lastAbsenceS(),
-                 static_cast<long long>(link_.counters().reconnects));
+    printDiagnostic(
+        "airtube-hil: the serial device %s is back after %.2f s (reconnect %lld); "
+        "handing the route over again (a board that was reset needs it; one that kept "
+        "flying refuses it as locked)\n",
+        link_.device().path.c_str(), link_.lastAbsenceS(),
+        static_cast<long long>(link_.counters().reconnects));
     decoder_.dropPartialFrame();  // bytes of a frame cut by the unplug are not a frame
     awaiting_board_ = true;
     reconnected_s_ = nowS();
@@ -248,10 +268,10 @@ bool SerialBridge::poll() {
   }
   if (awaiting_board_ && nowS() - reconnected_s_ > kAwaitBoardS) {
     awaiting_board_ = false;  // a board that only answers states: give it states
-    std::fprintf(stderr,
-                 "airtube-hil: the board said nothing within %.1f s of the reconnect; "
-                 "forwarding states again\n",
-                 kAwaitBoardS);
+    printDiagnostic(
+        "airtube-hil: the board said nothing within %.1f s of the reconnect; "
+        "forwarding states again\n",
+        kAwaitBoardS);
   }
   for (;;) {
     std::size_t n = 0;
@@ -317,10 +337,10 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string& ch
   }
   if (o_.kill_board_at_s >= 0 && o_.board_pid > 0 &&
       static_cast<double>(m.utime) * 1e-6 >= o_.kill_board_at_s - 1e-9) {
-    std::fprintf(stderr,
-                 "airtube-hil: --kill-board-at: the board (process %d) killed at the state "
-                 "of t = %.2f s\n",
-                 o_.board_pid, static_cast<double>(m.utime) * 1e-6);
+    printDiagnostic(
+        "airtube-hil: --kill-board-at: the board (process %d) killed at the state "
+        "of t = %.2f s\n",
+        o_.board_pid, static_cast<double>(m.utime) * 1e-6);
     ::kill(o_.board_pid, SIGKILL);
     o_.kill_board_at_s = -1;
     return;  // this state never reaches it
@@ -328,11 +348,10 @@ void SerialBridge::onState(const lcm::ReceiveBuffer* rbuf, const std::string& ch
   if (o_.reset_board_at_s >= 0 &&
       static_cast<double>(m.utime) * 1e-6 >= o_.reset_board_at_s - 1e-9) {
     o_.reset_board_at_s = -1;
-    std::fprintf(stderr,
-                 "airtube-hil: --reset-board-at: the emulator resets the board at the "
-                 "state of t = %.2f s: %s\n",
-                 static_cast<double>(m.utime) * 1e-6,
-                 resetBoard(o_.board_monitor) ? "done" : "FAILED");
+    printDiagnostic(
+        "airtube-hil: --reset-board-at: the emulator resets the board at the "
+        "state of t = %.2f s: %s\n",
+        static_cast<double>(m.utime) * 1e-6, resetBoard(o_.board_monitor) ? "done" : "FAILED");
     reset_sent_s_ = nowS();
     return;  // this state never reaches it
   }
@@ -436,172 +455,186 @@ void SerialBridge::sendTelemetry(std::int64_t utime, std::uint8_t armed_mask) {
 }
 
 void SerialBridge::handleFrame(const link::Frame& f) {
+  bool decoded = false;
   switch (static_cast<link::MessageId>(f.id)) {
-    case link::MessageId::kSessionChallenge: {
-      link::SessionChallengeMsg c;
-      if (!c.decode(f) || key_ == nullptr) break;
-      link::SessionOpenMsg open;
-      open.nonce = c.nonce;
-      std::uint8_t payload[link::kMaxPayload], frame[link::kMaxFrame];
-      const std::size_t size = open.encode(payload, sizeof payload);
-      const std::size_t n =
-          encode(link::MessageId::kSessionOpen, payload, size, frame, sizeof frame);
-      if (first_opening_size_ == 0 && n <= sizeof first_opening_) {
-        std::copy(frame, frame + n, first_opening_);  // replayed later by --forge-frames-after
-        first_opening_size_ = n;
-      }
-      write(frame, n);
-      ++sessions_opened_;
-      session_answered_ = true;
-      if (sessions_opened_ > 1 || c.sessions_opened > 0) {
-        std::fprintf(stderr,
-                     "airtube-hil: the firmware asked for a new session (%u opened before); "
-                     "opened it\n",
-                     c.sessions_opened);
-      }
-      if (sessions_opened_ > 1 && c.sessions_opened == 0 && ack_ok_) {
-        // A board that has opened no session before, after this bridge had one with it: it
-        // was reset. The route goes to it again (signed, CRC-checked; it takes it only as a
-        // board without one). States go on: the ones before the route are refused there.
-        std::fprintf(stderr,
-                     "airtube-hil: the board was reset (%.3f s after the reset was asked); "
-                     "handing the route over again\n",
-                     reset_sent_s_ > 0 ? nowS() - reset_sent_s_ : -1.0);
-        handover_attempts_ = 0;
-        ++board_resets_;
-        handOverAgain();
-      }
-      return;
-    }
-    case link::MessageId::kRouteAck: {
-      link::RouteAckMsg ack;
-      if (!ack.decode(f)) break;
-      if (handover_after_reconnect_) {
-        // After a reconnect: either the firmware kept its route (it is flying: locked), or it
-        // was reset and took the route again; either way the flight goes on.
-        const RouteHandover::Answer answer = handover_.answer(ack);
-        if (answer == RouteHandover::Answer::kResend && handover_attempts_ < o_.route_attempts) {
-          handOverAgain();  // a frame of it was lost on the fresh line
-          return;
-        }
-        handover_after_reconnect_ = false;
-        const bool again = answer == RouteHandover::Answer::kAccepted;
-        const bool kept = answer == RouteHandover::Answer::kLocked;
-        std::fprintf(stderr, "airtube-hil: after the reconnect the firmware %s\n",
-                     again  ? "took the route again (it had been reset)"
-                     : kept ? "kept its route (locked: armed or airborne)"
-                            : "refused the route; the states it gets decide what it flies");
-        return;
-      }
-      have_ack_ = true;
-      const RouteHandover::Answer answer = handover_.answer(ack);
-      ack_ok_ = answer == RouteHandover::Answer::kAccepted;
-      ack_refused_ =
-          answer == RouteHandover::Answer::kLocked || answer == RouteHandover::Answer::kRefused;
-      if (answer == RouteHandover::Answer::kResend) {
-        std::fprintf(stderr,
-                     "airtube-hil: route CRC %08X at the firmware, %08X sent: sending "
-                     "it again\n",
-                     ack.route_crc, handover_.crc());
-      } else if (ack_refused_) {
-        std::cerr << "airtube-hil: the firmware refused the route: result " << int(ack.result)
-                  << (ack.result == link::RouteAckMsg::kLocked ? " (locked: armed or airborne)"
-                                                               : "")
-                  << ", plan error " << int(ack.plan_error) << ", controller set-up error "
-                  << int(ack.setup_error) << "\n";
-      } else {
-        std::fprintf(stderr,
-                     "airtube-hil: firmware ready (%s controller), plan of %.0f s, route CRC "
-                     "%08X\n",
-                     ack.precision_bytes == 4 ? "float" : "double", ack.plan_duration_s,
-                     ack.route_crc);
-      }
-      return;
-    }
-    case link::MessageId::kCommand: {
-      link::CommandMsg c;
-      if (!c.decode(f)) break;
-      const airtube::esc_command_t cmd = toEscCommand(c);
-      ++commands_;
-      // Held until its STATUS (sent right after it) tells whether the flight is over: then the
-      // heartbeat goes out before the forces (see handleFrame, kStatus).
-      pending_command_ = cmd;
-      have_pending_command_ = true;
-      return;
-    }
-    case link::MessageId::kStatus: {
-      link::StatusMsg st;
-      if (!st.decode(f)) break;
-      const StepCost cost = stepCost(st, o_.clock);
-      const double instructions = cost.instructions, estimated_us = cost.estimated_us;
-      const double sign_instructions = cost.sign_instructions;
-      airtube::controller_status_t s = toControllerStatus(st, cost, o_.mission.controller == 1);
-      s.seq = status_seq_++;
-      if (st.states_refused > max_states_refused_) max_states_refused_ = st.states_refused;
-      const bool finished = (st.flags & link::StatusMsg::kFinished) != 0;
-      if (st.phase == static_cast<std::uint8_t>(app::Phase::kFlying) && s.rung > max_rung_) {
-        max_rung_ = s.rung;
-      }
-      if (s.from_tick) {
-        ++tick_statuses_;
-        if (!in_firmware_failsafe_) {
-          in_firmware_failsafe_ = true;
-          std::fprintf(stderr,
-                       "airtube-hil: the firmware's own clock: rung %d (%s) %.2f s after the "
-                       "last state sent\n",
-                       st.rung, app::toString(static_cast<app::Rung>(st.rung)),
-                       nowS() - last_state_sent_s_);
-        }
-      } else {
-        in_firmware_failsafe_ = false;
-      }
-      if (st.state_utime != last_utime_ && !s.from_tick) {
-        if (step_log_ != nullptr && !s.landed) {
-          std::fprintf(step_log_, "%lld,%u,%u,%.0f,%.3f,%u,%u,%u,%u,%u,%.0f,%.0f\n",
-                       static_cast<long long>(st.state_utime), st.step_ticks, st.tick_hz,
-                       instructions, estimated_us, st.iterations, st.solver_status, st.flags,
-                       st.stack_peak_bytes, st.precision_bytes, sign_instructions,
-                       instructions + sign_instructions);
-        }
-        if (static_cast<std::int64_t>(instructions) > max_instructions_ && !s.landed) {
-          max_instructions_ = static_cast<std::int64_t>(instructions);
-        }
-        if (!s.landed) {
-          max_sign_instructions_ =
-              std::max(max_sign_instructions_, static_cast<std::int64_t>(sign_instructions));
-          max_step_with_signing_ = std::max(
-              max_step_with_signing_, static_cast<std::int64_t>(instructions + sign_instructions));
-        }
-        if (st.stack_peak_bytes > max_stack_) max_stack_ = st.stack_peak_bytes;
-      }
-      last_utime_ = st.state_utime;
-      firmware_security_ = st.security;
-      firmware_auth_dropped_ = st.auth_dropped;
-      // The firmware reads its bytes in order: every forged frame written before this state
-      // had been judged when it answered.
-      if (st.state_utime == last_state_utime_sent_) forged_covered_ = forged_before_state_;
-      bus_.publish(ch_.controllerStatus(), s);
-      if (finished) {
-        landed_ = true;
-        heartbeat(ProcessState::kFinished, st.state_utime);
-      }
-      if (have_pending_command_ && pending_command_.state_utime == st.state_utime) {
-        have_pending_command_ = false;
-        // The board's health beside its command, as airtube-fc sends it (a hot standby's
-        // selector reads it); a new session is a new run of the board.
-        pending_command_.rung = static_cast<std::int8_t>(st.rung);
-        pending_command_.phase = static_cast<std::int8_t>(st.phase);
-        pending_command_.boot_id = sessions_opened_;
-        // On LCM as airtube-fc would publish it: the record holds the DShot words in PIL too.
-        bus_.publish(ch_.escCommand(), pending_command_);
-        if (on_command_) on_command_(pending_command_);
-      }
-      return;
-    }
+    case link::MessageId::kSessionChallenge:
+      decoded = onSessionChallenge(f);
+      break;
+    case link::MessageId::kRouteAck:
+      decoded = onRouteAck(f);
+      break;
+    case link::MessageId::kCommand:
+      decoded = onCommandFrame(f);
+      break;
+    case link::MessageId::kStatus:
+      decoded = onStatusFrame(f);
+      break;
     default:
       break;
   }
-  ++bad_payloads_;
+  if (!decoded) ++bad_payloads_;
+}
+
+bool SerialBridge::onSessionChallenge(const link::Frame& f) {
+  link::SessionChallengeMsg c;
+  if (!c.decode(f) || key_ == nullptr) return false;
+  link::SessionOpenMsg open;
+  open.nonce = c.nonce;
+  std::uint8_t payload[link::kMaxPayload], frame[link::kMaxFrame];
+  const std::size_t size = open.encode(payload, sizeof payload);
+  const std::size_t n = encode(link::MessageId::kSessionOpen, payload, size, frame, sizeof frame);
+  if (first_opening_size_ == 0 && n <= sizeof first_opening_) {
+    std::copy(frame, frame + n, first_opening_);  // replayed later by --forge-frames-after
+    first_opening_size_ = n;
+  }
+  write(frame, n);
+  ++sessions_opened_;
+  session_answered_ = true;
+  if (sessions_opened_ > 1 || c.sessions_opened > 0) {
+    printDiagnostic(
+        "airtube-hil: the firmware asked for a new session (%u opened before); "
+        "opened it\n",
+        c.sessions_opened);
+  }
+  if (sessions_opened_ > 1 && c.sessions_opened == 0 && ack_ok_) {
+    // A board that has opened no session before, after this bridge had one with it: it
+    // was reset. The route goes to it again (signed, CRC-checked; it takes it only as a
+    // board without one). States go on: the ones before the route are refused there.
+    printDiagnostic(
+        "airtube-hil: the board was reset (%.3f s after the reset was asked); "
+        "handing the route over again\n",
+        reset_sent_s_ > 0 ? nowS() - reset_sent_s_ : -1.0);
+    handover_attempts_ = 0;
+    ++board_resets_;
+    handOverAgain();
+  }
+  return true;
+}
+
+bool SerialBridge::onRouteAck(const link::Frame& f) {
+  link::RouteAckMsg ack;
+  if (!ack.decode(f)) return false;
+  if (handover_after_reconnect_) {
+    // After a reconnect: either the firmware kept its route (it is flying: locked), or it
+    // was reset and took the route again; either way the flight goes on.
+    const RouteHandover::Answer answer = handover_.answer(ack);
+    if (answer == RouteHandover::Answer::kResend && handover_attempts_ < o_.route_attempts) {
+      handOverAgain();  // a frame of it was lost on the fresh line
+      return true;
+    }
+    handover_after_reconnect_ = false;
+    const bool again = answer == RouteHandover::Answer::kAccepted;
+    const bool kept = answer == RouteHandover::Answer::kLocked;
+    printDiagnostic("airtube-hil: after the reconnect the firmware %s\n",
+                    again  ? "took the route again (it had been reset)"
+                    : kept ? "kept its route (locked: armed or airborne)"
+                           : "refused the route; the states it gets decide what it flies");
+    return true;
+  }
+  have_ack_ = true;
+  const RouteHandover::Answer answer = handover_.answer(ack);
+  ack_ok_ = answer == RouteHandover::Answer::kAccepted;
+  ack_refused_ =
+      answer == RouteHandover::Answer::kLocked || answer == RouteHandover::Answer::kRefused;
+  if (answer == RouteHandover::Answer::kResend) {
+    printDiagnostic(
+        "airtube-hil: route CRC %08X at the firmware, %08X sent: sending "
+        "it again\n",
+        ack.route_crc, handover_.crc());
+  } else if (ack_refused_) {
+    std::cerr << "airtube-hil: the firmware refused the route: result " << int(ack.result)
+              << (ack.result == link::RouteAckMsg::kLocked ? " (locked: armed or airborne)" : "")
+              << ", plan error " << int(ack.plan_error) << ", controller set-up error "
+              << int(ack.setup_error) << "\n";
+  } else {
+    printDiagnostic(
+        "airtube-hil: firmware ready (%s controller), plan of %.0f s, route CRC "
+        "%08X\n",
+        ack.precision_bytes == 4 ? "float" : "double", ack.plan_duration_s, ack.route_crc);
+  }
+  return true;
+}
+
+bool SerialBridge::onCommandFrame(const link::Frame& f) {
+  link::CommandMsg c;
+  if (!c.decode(f)) return false;
+  const airtube::esc_command_t cmd = toEscCommand(c);
+  ++commands_;
+  // Held until its STATUS (sent right after it) tells whether the flight is over: then the
+  // heartbeat goes out before the forces (see handleFrame, kStatus).
+  pending_command_ = cmd;
+  have_pending_command_ = true;
+  return true;
+}
+
+bool SerialBridge::onStatusFrame(const link::Frame& f) {
+  link::StatusMsg st;
+  if (!st.decode(f)) return false;
+  const StepCost cost = stepCost(st, o_.clock);
+  const double instructions = cost.instructions, estimated_us = cost.estimated_us;
+  const double sign_instructions = cost.sign_instructions;
+  airtube::controller_status_t s = toControllerStatus(st, cost, o_.mission.controller == 1);
+  s.seq = status_seq_++;
+  if (st.states_refused > max_states_refused_) max_states_refused_ = st.states_refused;
+  const bool finished = (st.flags & link::StatusMsg::kFinished) != 0;
+  if (st.phase == static_cast<std::uint8_t>(app::Phase::kFlying) && s.rung > max_rung_) {
+    max_rung_ = s.rung;
+  }
+  if (s.from_tick) {
+    ++tick_statuses_;
+    if (!in_firmware_failsafe_) {
+      in_firmware_failsafe_ = true;
+      printDiagnostic(
+          "airtube-hil: the firmware's own clock: rung %d (%s) %.2f s after the "
+          "last state sent\n",
+          st.rung, app::toString(static_cast<app::Rung>(st.rung)), nowS() - last_state_sent_s_);
+    }
+  } else {
+    in_firmware_failsafe_ = false;
+  }
+  if (st.state_utime != last_utime_ && !s.from_tick) {
+    if (step_log_ != nullptr && !s.landed) {
+      const int written = std::fprintf(
+          step_log_, "%lld,%u,%u,%.0f,%.3f,%u,%u,%u,%u,%u,%.0f,%.0f\n",
+          static_cast<long long>(st.state_utime), st.step_ticks, st.tick_hz, instructions,
+          estimated_us, st.iterations, st.solver_status, st.flags, st.stack_peak_bytes,
+          st.precision_bytes, sign_instructions, instructions + sign_instructions);
+      if (written < 0) stopStepLog();
+    }
+    if (static_cast<std::int64_t>(instructions) > max_instructions_ && !s.landed) {
+      max_instructions_ = static_cast<std::int64_t>(instructions);
+    }
+    if (!s.landed) {
+      max_sign_instructions_ =
+          std::max(max_sign_instructions_, static_cast<std::int64_t>(sign_instructions));
+      max_step_with_signing_ = std::max(
+          max_step_with_signing_, static_cast<std::int64_t>(instructions + sign_instructions));
+    }
+    if (st.stack_peak_bytes > max_stack_) max_stack_ = st.stack_peak_bytes;
+  }
+  last_utime_ = st.state_utime;
+  firmware_security_ = st.security;
+  firmware_auth_dropped_ = st.auth_dropped;
+  // The firmware reads its bytes in order: every forged frame written before this state
+  // had been judged when it answered.
+  if (st.state_utime == last_state_utime_sent_) forged_covered_ = forged_before_state_;
+  bus_.publish(ch_.controllerStatus(), s);
+  if (finished) {
+    landed_ = true;
+    heartbeat(ProcessState::kFinished, st.state_utime);
+  }
+  if (have_pending_command_ && pending_command_.state_utime == st.state_utime) {
+    have_pending_command_ = false;
+    // The board's health beside its command, as airtube-fc sends it (a hot standby's
+    // selector reads it); a new session is a new run of the board.
+    pending_command_.rung = static_cast<std::int8_t>(st.rung);
+    pending_command_.phase = static_cast<std::int8_t>(st.phase);
+    pending_command_.boot_id = sessions_opened_;
+    // On LCM as airtube-fc would publish it: the record holds the DShot words in PIL too.
+    bus_.publish(ch_.escCommand(), pending_command_);
+    if (on_command_) on_command_(pending_command_);
+  }
+  return true;
 }
 
 void SerialBridge::heartbeat(ProcessState state, std::int64_t utime) {
@@ -619,24 +652,24 @@ void SerialBridge::heartbeat(ProcessState state, std::int64_t utime) {
 
 void SerialBridge::printSummary() const {
   const link::LinkCounters& c = decoder_.counters();
-  std::fprintf(stderr,
-               "airtube-hil: serial link: %lld states sent, %lld commands, %u frames ok, %u bad "
-               "CRC, %u bad length, %u unknown id, %u out of order, %u resyncs, %lld bad payloads, "
-               "%lld route resends, %lld send timeouts, %lld statuses on the firmware's own "
-               "clock, highest rung %d, the firmware refused %u states; worst step "
-               "%lld instructions (%.2f ms at %.0f MHz, %.1f cycles/instruction: an estimate), "
-               "stack peak %u bytes\n",
-               static_cast<long long>(states_sent_), static_cast<long long>(commands_), c.frames_ok,
-               c.bad_crc, c.bad_length, c.unknown_id, c.out_of_order, c.resyncs,
-               static_cast<long long>(bad_payloads_), static_cast<long long>(route_resends_),
-               static_cast<long long>(link_.counters().send_timeouts),
-               static_cast<long long>(tick_statuses_), static_cast<int>(max_rung_),
-               max_states_refused_, static_cast<long long>(max_instructions_),
-               max_instructions_ * o_.clock.cycles_per_instruction / o_.clock.cpu_hz * 1e3,
-               o_.clock.cpu_hz / 1e6, o_.clock.cycles_per_instruction, max_stack_);
+  printDiagnostic(
+      "airtube-hil: serial link: %lld states sent, %lld commands, %u frames ok, %u bad "
+      "CRC, %u bad length, %u unknown id, %u out of order, %u resyncs, %lld bad payloads, "
+      "%lld route resends, %lld send timeouts, %lld statuses on the firmware's own "
+      "clock, highest rung %d, the firmware refused %u states; worst step "
+      "%lld instructions (%.2f ms at %.0f MHz, %.1f cycles/instruction: an estimate), "
+      "stack peak %u bytes\n",
+      static_cast<long long>(states_sent_), static_cast<long long>(commands_), c.frames_ok,
+      c.bad_crc, c.bad_length, c.unknown_id, c.out_of_order, c.resyncs,
+      static_cast<long long>(bad_payloads_), static_cast<long long>(route_resends_),
+      static_cast<long long>(link_.counters().send_timeouts),
+      static_cast<long long>(tick_statuses_), static_cast<int>(max_rung_), max_states_refused_,
+      static_cast<long long>(max_instructions_),
+      static_cast<double>(max_instructions_) * o_.clock.cycles_per_instruction / o_.clock.cpu_hz *
+          1e3,
+      o_.clock.cpu_hz / 1e6, o_.clock.cycles_per_instruction, max_stack_);
   const link::AuthCounters& a = auth_.counters();
-  std::fprintf(
-      stderr,
+  printDiagnostic(
       "airtube-hil: serial link %s (%lld sessions opened); the firmware (%s) dropped %u "
       "frames for their signature, %lld forged frames were sent to it (%lld before its "
       "last status); "
@@ -655,44 +688,43 @@ void SerialBridge::printSummary() const {
       static_cast<long long>(forged_covered_), a.dropped(), a.unsigned_messages, a.bad_signature,
       a.wrong_sender, a.replayed, a.out_of_window, static_cast<long long>(max_sign_instructions_),
       static_cast<long long>(max_step_with_signing_),
-      max_step_with_signing_ * o_.clock.cycles_per_instruction / o_.clock.cpu_hz * 1e3,
-      max_step_with_signing_ * o_.clock.cycles_per_instruction / o_.clock.cpu_hz / 0.1 * 100);
-  std::fprintf(stderr, "airtube-hil: LCM (for the flight computer): %s\n",
-               describeAuth(bus_).c_str());
+      static_cast<double>(max_step_with_signing_) * o_.clock.cycles_per_instruction /
+          o_.clock.cpu_hz * 1e3,
+      static_cast<double>(max_step_with_signing_) * o_.clock.cycles_per_instruction /
+          o_.clock.cpu_hz / 0.1 * 100);
+  printDiagnostic("airtube-hil: LCM (for the flight computer): %s\n", describeAuth(bus_).c_str());
   // What the wire carried a step, against what the line carries in one control period.
   const BoardLinkCounters& wire = link_.counters();
   const double down = states_sent_ > 0 ? double(wire.bytes_down) / double(states_sent_) : 0;
   const double up = commands_ > 0 ? double(wire.bytes_up) / double(commands_) : 0;
-  std::fprintf(stderr, "airtube-hil: wire bytes: %lld down (%.1f a step), %lld up (%.1f a step)",
-               static_cast<long long>(wire.bytes_down), down, static_cast<long long>(wire.bytes_up),
-               up);
+  printDiagnostic("airtube-hil: wire bytes: %lld down (%.1f a step), %lld up (%.1f a step)",
+                  static_cast<long long>(wire.bytes_down), down,
+                  static_cast<long long>(wire.bytes_up), up);
   if (link_.isSerialDevice()) {
     const SerialDeviceSpec& tty = link_.device();
     const double budget = bytesPerSecond8N1(tty.baud) * 0.1;
-    std::fprintf(stderr,
-                 "; at %d baud 8N1 a 100 ms period carries %.0f bytes each way (%.0f %% used "
-                 "down, %.0f %% up); serial device %s: %lld reconnects, longest absence %.2f s, "
-                 "%lld frames lost while it was away, %lld states held until it spoke",
-                 tty.baud, budget, 100 * down / budget, 100 * up / budget, tty.path.c_str(),
-                 static_cast<long long>(wire.reconnects), wire.longest_unplug_s,
-                 static_cast<long long>(wire.frames_lost_unplugged),
-                 static_cast<long long>(states_held_));
+    printDiagnostic(
+        "; at %d baud 8N1 a 100 ms period carries %.0f bytes each way (%.0f %% used "
+        "down, %.0f %% up); serial device %s: %lld reconnects, longest absence %.2f s, "
+        "%lld frames lost while it was away, %lld states held until it spoke",
+        tty.baud, budget, 100 * down / budget, 100 * up / budget, tty.path.c_str(),
+        static_cast<long long>(wire.reconnects), wire.longest_unplug_s,
+        static_cast<long long>(wire.frames_lost_unplugged), static_cast<long long>(states_held_));
   }
-  std::fprintf(stderr, "\n");
+  printDiagnostic("\n");
 }
 
 int flyBoard(EscBridgeNode& bridge, SerialBridge& link) {
   if (!link.start()) return 3;
-  bridge.before_forces_ = [&](std::int64_t utime, std::uint8_t mask) {
-    link.sendTelemetry(utime, mask);
-  };
-  link.on_command_ = [&](const airtube::esc_command_t& cmd) { bridge.boardCommand(cmd); };
-  bridge.poll_ = [&]() {
+  bridge.setBeforeForces(
+      [&](std::int64_t utime, std::uint8_t mask) { link.sendTelemetry(utime, mask); });
+  link.setOnCommand([&](const airtube::esc_command_t& cmd) { bridge.boardCommand(cmd); });
+  bridge.setPoll([&]() {
     const bool ok = link.poll();
-    bridge.link_fd_ = link.waitDescriptor();  // a serial device reopened has a new one
+    bridge.setLinkDescriptor(link.waitDescriptor());  // a serial device reopened has a new one
     return ok;
-  };
-  bridge.link_fd_ = link.waitDescriptor();
+  });
+  bridge.setLinkDescriptor(link.waitDescriptor());
   const int rc = bridge.run();
   link.printSummary();
   return rc;

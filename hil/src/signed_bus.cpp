@@ -1,4 +1,5 @@
 #include "airtube/hil/signed_bus.hpp"
+#include "airtube/hil/diagnostic.hpp"
 
 #include <cstdio>
 
@@ -100,9 +101,7 @@ link::AuthVerdict LogVerifier::check(const std::string& channel, const std::uint
 
 std::string describeAuth(const SignedBus& bus) {
   const BusCounters& c = bus.counters();
-  char text[384];
-  std::snprintf(
-      text, sizeof text,
+  return formatText(
       "signed links %s: %lld accepted, dropped %lld unsigned, %lld bad signature, "
       "%lld wrong sender, %lld replayed, %lld out of window, %lld undecodable; %lld not sent "
       "(no key of this node for them)",
@@ -111,7 +110,6 @@ std::string describeAuth(const SignedBus& bus) {
       static_cast<long long>(c.auth.bad_signature), static_cast<long long>(c.auth.wrong_sender),
       static_cast<long long>(c.auth.replayed), static_cast<long long>(c.auth.out_of_window),
       static_cast<long long>(c.decode_errors), static_cast<long long>(c.not_signable));
-  return text;
 }
 
 }  // namespace airtube::hil

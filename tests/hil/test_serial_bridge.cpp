@@ -146,7 +146,7 @@ TEST_CASE("the serial bridge flies the board's core over a pseudo terminal", "[s
   std::memcpy(o.mission.route_text, kRouteText, sizeof kRouteText - 1);
   hil::SerialBridge bridge(o, lcm, heard.ch, &test::testRing());
   std::vector<airtube::esc_command_t> commands;
-  bridge.on_command_ = [&](const airtube::esc_command_t& c) { commands.push_back(c); };
+  bridge.setOnCommand([&](const airtube::esc_command_t& c) { commands.push_back(c); });
   REQUIRE(bridge.start());  // connected, a session opened, the route's CRC acknowledged
 
   // The simulator's states, resting at stop A: each is answered, in order, by a command for it.

@@ -226,8 +226,7 @@ int main(int argc, char** argv) {
                 << "'\n";
       return 2;
     }
-    node.command_bias_n_ = bias_n;
-    node.command_bias_from_s_ = from_s;
+    node.setCommandBias(from_s, bias_n);
   }
   if (reset_at_s >= 0) {
     // The command line of the computer after its reset: the same, told that it was reset.
@@ -243,7 +242,7 @@ int main(int argc, char** argv) {
     }
     words.push_back("--rejoin");
     const auto reset_at_utime = static_cast<std::int64_t>(std::llround(reset_at_s * 1e6));
-    node.before_state_ = [reset_at_utime, boot_ms](std::int64_t state_utime) {
+    node.setBeforeState([reset_at_utime, boot_ms](std::int64_t state_utime) {
       if (state_utime < reset_at_utime) return true;
       std::fprintf(stderr, "airtube-fc: --reset-at: reset at the state of t = %.2f s\n",
                    static_cast<double>(state_utime) * 1e-6);
@@ -260,24 +259,23 @@ int main(int argc, char** argv) {
       std::perror("airtube-fc: --reset-at: execv");
       std::_Exit(5);
       return false;
-    };
+    });
   }
   if (rejoin && booting_until_s > 0) {
     const auto booted_utime = static_cast<std::int64_t>(std::llround(booting_until_s * 1e6));
-    node.before_state_ = [booted_utime](std::int64_t state_utime) {
-      return state_utime >= booted_utime;
-    };
+    node.setBeforeState(
+        [booted_utime](std::int64_t state_utime) { return state_utime >= booted_utime; });
   }
   if (die_at_s >= 0) {
     const auto die_at_utime = static_cast<std::int64_t>(std::llround(die_at_s * 1e6));
-    node.before_state_ = [die_at_utime](std::int64_t state_utime) {
+    node.setBeforeState([die_at_utime](std::int64_t state_utime) {
       if (state_utime < die_at_utime) return true;
       std::fprintf(stderr, "airtube-fc: --die-at: killed at the state of t = %.2f s\n",
                    static_cast<double>(state_utime) * 1e-6);
       std::fflush(stderr);
       ::raise(SIGKILL);
       return false;
-    };
+    });
   }
   node.setMission(record);
   const int rc = node.run(idle_timeout_s, url);

@@ -71,8 +71,8 @@ class BoardLink {
   [[nodiscard]] const BoardLinkCounters& counters() const { return counters_; }
 
  private:
-  bool openFileLink(const std::string& dir);
-  bool openTty(bool first);
+  [[nodiscard]] bool openFileLink(const std::string& dir);
+  [[nodiscard]] bool openTty(bool first);
   void lose(const char* why);
 
   BoardLinkOptions o_;

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include <poll.h>
 
@@ -25,7 +27,9 @@
 #include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/command_selector.hpp"
+#include "airtube/hil/diagnostic.hpp"
 #include "airtube/hil/esc_model.hpp"
+#include "airtube/hil/lcm_boolean.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/signed_bus.hpp"
 #include "airtube/mission_t.hpp"
@@ -65,7 +69,7 @@ struct BridgeOptions {
   /// (the lossless lockstep). A hot standby needs a bound (stepWaitS()).
   double step_wait_s = 0;
   double stepWaitS() const { return step_wait_s > 0 ? step_wait_s : (standby ? 0.1 : 0.0); }
-  bool periodBounded() const { return stepWaitS() > 0 && !realtime; }
+  [[nodiscard]] bool periodBounded() const { return stepWaitS() > 0 && !realtime; }
   SelectorConfig selector;
   /// Fault injection: the link from flight computer `link_cut_computer` to the bridge is cut
   /// for link_cut_s from simulated time link_cut_from_s (its commands do not arrive).
@@ -146,7 +150,7 @@ class EscBridgeNode {
           return 3;
         }
         // The board was computer A: with a standby, the flight goes on without it.
-        std::fprintf(stderr, "airtube-hil: the board's link is dead; the standby flies on\n");
+        printDiagnostic("airtube-hil: the board's link is dead; the standby flies on\n");
         poll_ = nullptr;
         link_fd_ = -1;
       }
@@ -181,29 +185,28 @@ class EscBridgeNode {
     heartbeat(ProcessState::kFinished);
     if (!o_.quiet) {
       const auto& c = totals();
-      std::fprintf(stderr,
-                   "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
-                   "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
-                   "messages dropped (%lld off the control grid), %lld injected drops; worst "
-                   "cut %.3f s after the last valid frame (wall clock); %s\n",
-                   static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
-                   static_cast<long long>(c.commands_ignored),
-                   static_cast<long long>(c.throttle_disarmed),
-                   static_cast<long long>(c.signal_loss_cuts),
-                   static_cast<long long>(dropped_ + stale_ + bus_.counters().dropped()),
-                   static_cast<long long>(dropped_), static_cast<long long>(injected_drops_),
-                   worst_cut_s_, describeAuth(bus_).c_str());
+      printDiagnostic(
+          "airtube-hil: done: %lld commands, %lld DShot words with bad checksum, %lld "
+          "ignored commands, %lld throttle before arming, %lld signal-loss cuts, %lld "
+          "messages dropped (%lld off the control grid), %lld injected drops; worst "
+          "cut %.3f s after the last valid frame (wall clock); %s\n",
+          static_cast<long long>(commands_), static_cast<long long>(c.bad_checksum),
+          static_cast<long long>(c.commands_ignored), static_cast<long long>(c.throttle_disarmed),
+          static_cast<long long>(c.signal_loss_cuts),
+          static_cast<long long>(dropped_) + static_cast<long long>(stale_) +
+              static_cast<long long>(bus_.counters().dropped()),
+          static_cast<long long>(dropped_), static_cast<long long>(injected_drops_), worst_cut_s_,
+          describeAuth(bus_).c_str());
       if (o_.periodBounded()) {
-        std::fprintf(stderr,
-                     "airtube-hil: bounded periods of %.0f ms: %lld steps without a command (the "
-                     "ESCs ran on without a frame); %lld commands lost to the link cut\n",
-                     o_.stepWaitS() * 1e3, static_cast<long long>(steps_without_command_),
-                     static_cast<long long>(link_cut_commands_));
+        printDiagnostic(
+            "airtube-hil: bounded periods of %.0f ms: %lld steps without a command (the "
+            "ESCs ran on without a frame); %lld commands lost to the link cut\n",
+            o_.stepWaitS() * 1e3, static_cast<long long>(steps_without_command_),
+            static_cast<long long>(link_cut_commands_));
       }
       if (o_.standby) {
         const SelectorCounters& sc = selector_.counters();
-        std::fprintf(
-            stderr,
+        printDiagnostic(
             "airtube-hil: hot standby: %lld steps decided, %lld switches on a missing "
             "command, %lld on a failsafe, %lld on a restart, %lld ladder steps, %lld stale "
             "commands ignored, answers missed: A %lld, B %lld; computer %s commands at the end\n",
@@ -218,7 +221,9 @@ class EscBridgeNode {
   }
 
  private:
-  bool chance(double p) { return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
+  [[nodiscard]] bool chance(double p) {
+    return p > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < p;
+  }
 
   EscCounters totals() const {
     EscCounters t;
@@ -276,7 +281,7 @@ class EscBridgeNode {
   static std::size_t slot(Computer c) { return static_cast<std::size_t>(c); }
 
   /// --link-cut: that computer's commands for states in the window do not arrive (counted).
-  bool linkCut(Computer from, std::int64_t state_utime) {
+  [[nodiscard]] bool linkCut(Computer from, std::int64_t state_utime) {
     const double t_s = static_cast<double>(state_utime) * 1e-6;
     if (o_.link_cut_s <= 0 || from != o_.link_cut_computer || t_s < o_.link_cut_from_s - 1e-9 ||
         t_s >= o_.link_cut_from_s + o_.link_cut_s - 1e-9) {
@@ -290,7 +295,7 @@ class EscBridgeNode {
   /// computer that has been answering has answered, or when its period ends (the deadline);
   /// a command for the step already decided is a retry (the same forces again).
   void offerCommand(Computer from, const airtube::esc_command_t& cmd) {
-    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    const std::int64_t period_us = periodUs();
     if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
       ++dropped_;  // not on the control grid: not a command of this system
       return;
@@ -329,7 +334,7 @@ class EscBridgeNode {
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     airtube::vehicle_state_t state;
     if (!bus_.receive(rbuf, channel, link::SenderId::kSimulator, state)) return;  // counted
-    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    const std::int64_t period_us = periodUs();
     if (state.utime < 0 || state.utime % period_us != 0 || state.utime <= decided_utime_) return;
     if (pending_ && state.utime > pending_utime_) endStep();
     if (!pending_) openStep(state.utime);
@@ -388,12 +393,13 @@ class EscBridgeNode {
       return;
     }
     if (olderThanLast(cmd)) return;
-    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    const std::int64_t period_us = periodUs();
     if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
       ++dropped_;  // not on the control grid: not a command of this system
       return;
     }
-    const double t_s = static_cast<double>(cmd.state_utime / period_us) * o_.period_s;
+    const std::int64_t step = cmd.state_utime / period_us;  // whole periods
+    const double t_s = static_cast<double>(step) * o_.period_s;
     escs_.onFrames(wordsOnTheWire(cmd), t_s);
     const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
     ++commands_;
@@ -415,8 +421,9 @@ class EscBridgeNode {
   /// A step whose period ended with no command: the ESCs run on without a new frame (an ESC
   /// whose last frame is older than its timeout cuts its motor) and the forces go out.
   void runOnWithoutCommand(std::int64_t utime) {
-    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
-    const double t_s = static_cast<double>(utime / period_us) * o_.period_s;
+    const std::int64_t period_us = periodUs();
+    const std::int64_t step = utime / period_us;  // whole periods
+    const double t_s = static_cast<double>(step) * o_.period_s;
     const std::array<double, 4> f = escs_.advance(t_s, o_.period_s);
     ++steps_without_command_;
     last_forces_ = forcesOf(utime, t_s, f, -1);  // the verdict has no commander: -1
@@ -434,12 +441,12 @@ class EscBridgeNode {
     for (int i = 0; i < 4; ++i) {
       const bool stopped = motorStopped(i, t_s);
       out.force_n[i] = stopped ? 0.0 : f[static_cast<std::size_t>(i)];
-      out.motor_running[i] = !stopped && escs_.esc(i).armed();
+      out.motor_running[i] = lcmBoolean(!stopped && escs_.esc(i).armed());
     }
     out.commander = static_cast<std::int8_t>(
         o_.periodBounded() ? (verdict_.commander ? static_cast<int>(*verdict_.commander) : -1) : 0);
     out.switch_reason = static_cast<std::int8_t>(verdict_.switched);
-    out.ladder = verdict_.ladder;
+    out.ladder = lcmBoolean(verdict_.ladder);
     return out;
   }
 
@@ -449,14 +456,23 @@ class EscBridgeNode {
     return static_cast<std::uint8_t>(m);
   }
   /// Serial mode: called with the ESCs' arming before the forces go out.
-  std::function<void(std::int64_t, std::uint8_t)> before_forces_;
+  void setBeforeForces(std::function<void(std::int64_t, std::uint8_t)> hook) {
+    before_forces_ = std::move(hook);
+  }
   /// Serial mode: polled every loop turn with the LCM wait; returns false to stop with an error.
-  std::function<bool()> poll_;
-  /// With poll_: a descriptor that is readable when the serial link has bytes (-1: none).
-  int link_fd_ = -1;
+  void setPoll(std::function<bool()> poll) { poll_ = std::move(poll); }
+  /// With the poll: a descriptor that is readable when the serial link has bytes (-1: none).
+  void setLinkDescriptor(int fd) { link_fd_ = fd; }
   lcm::LCM& lcm() { return lcm_; }
 
  private:
+  /// The control period in whole microseconds: the grid every command's state time is on.
+  [[nodiscard]] std::int64_t periodUs() const {
+    return static_cast<std::int64_t>(std::llround(o_.period_s * 1e6));
+  }
+  std::function<void(std::int64_t, std::uint8_t)> before_forces_;
+  std::function<bool()> poll_;
+  int link_fd_ = -1;
   /// The four DShot words as the ESCs receive them: with --corrupt-rate, one bit flipped.
   std::array<std::uint16_t, 4> wordsOnTheWire(const airtube::esc_command_t& cmd) {
     std::array<std::uint16_t, 4> words{};
@@ -474,7 +490,7 @@ class EscBridgeNode {
   /// agree among themselves (not decreasing) re-anchor the sequence, so that a stray newer
   /// command (e.g. the flight computer's failsafe for a simulator run that has just ended)
   /// cannot lock the bridge out.
-  bool olderThanLast(const airtube::esc_command_t& cmd) {
+  [[nodiscard]] bool olderThanLast(const airtube::esc_command_t& cmd) {
     if (!have_last_ || cmd.seq >= last_seq_) {
       older_streak_ = 0;
       return false;
@@ -495,7 +511,7 @@ class EscBridgeNode {
   /// state is a new frame on the wire too); the forces of the next period go out at once.
   void realtimeCommand(const airtube::esc_command_t& cmd) {
     if (olderThanLast(cmd)) return;
-    const auto period_us = static_cast<std::int64_t>(o_.period_s * 1e6 + 0.5);
+    const std::int64_t period_us = periodUs();
     if (cmd.state_utime < 0 || cmd.state_utime % period_us != 0) {
       ++dropped_;
       return;
@@ -538,14 +554,14 @@ class EscBridgeNode {
       const auto u = static_cast<std::size_t>(i);
       const bool stopped = motorStopped(i, static_cast<double>(latest_utime_) * 1e-6);
       out.force_n[i] = stopped ? 0.0 : f[u];
-      out.motor_running[i] = !stopped && escs_.esc(i).armed();
+      out.motor_running[i] = lcmBoolean(!stopped && escs_.esc(i).armed());
       if (armed_before[u] && !escs_.esc(i).armed()) {
         // Cut on signal loss: measured from the last valid frame to these zero forces.
         // Measured on the wall clock at the publication of the zero forces.
         const double since = (wallS() - clock_start_s_) - last_valid_frame_s_[i];
         if (since > worst_cut_s_) worst_cut_s_ = since;
-        std::fprintf(stderr, "airtube-hil: ESC %d cut %.3f s after its last valid frame\n", i + 1,
-                     since);
+        printDiagnostic("airtube-hil: ESC %d cut %.3f s after its last valid frame\n", i + 1,
+                        since);
         out.force_n[i] = 0.0;  // the cut is at the start of this period
       }
     }
@@ -554,7 +570,7 @@ class EscBridgeNode {
   }
 
   /// --stop-motor: motor i (0..3) stands still from stop_at_s on (simulated time).
-  bool motorStopped(int i, double t_s) const {
+  [[nodiscard]] bool motorStopped(int i, double t_s) const {
     return o_.stop_motor == i + 1 && t_s >= o_.stop_at_s;
   }
 
@@ -570,7 +586,7 @@ class EscBridgeNode {
       t.voltage_v[i] = v.voltage_cv / 100.0;
       t.current_a[i] = v.current_ca / 100.0;
       t.consumption_mah[i] = v.consumption_mah;
-      t.armed[i] = esc.armed();
+      t.armed[i] = lcmBoolean(esc.armed());
       if (motorStopped(i, static_cast<double>(utime) * 1e-6)) {
         // The stopped motor's rotor stands still and draws nothing, whatever its ESC is told.
         t.erpm[i] = 0;
@@ -600,9 +616,9 @@ class EscBridgeNode {
     last_handover_s_ = now;
     bus_.publish(ch.routeHandover(), *handover_);
     if (handovers_++ == 0) {
-      std::fprintf(stderr,
-                   "airtube-hil: a flight computer without a route asked; its route "
-                   "handed over (signed, CRC-32 of the route)\n");
+      printDiagnostic(
+          "airtube-hil: a flight computer without a route asked; its route "
+          "handed over (signed, CRC-32 of the route)\n");
     }
   }
 
@@ -618,7 +634,7 @@ class EscBridgeNode {
       decided_utime_ = -1;
       offered_ = {false, false};
       ++sim_restarts_;
-      std::fprintf(stderr, "airtube-hil: the simulator restarted; ESCs reset\n");
+      printDiagnostic("airtube-hil: the simulator restarted; ESCs reset\n");
     }
     sim_boot_id_ = hb.boot_id;
     if (hb.state == static_cast<std::int8_t>(ProcessState::kFinished) ||

@@ -55,17 +55,17 @@ class Esc {
   explicit Esc(const EscConfig& config = {}) : config_(config) {}
 
   /// A frame received at t_s. Returns false when it was dropped (bad checksum).
-  bool onFrame(std::uint16_t frame, double t_s);
+  [[nodiscard]] bool onFrame(std::uint16_t frame, double t_s);
   /// Advances the motor from t_s by dt_s; returns the mean thrust over the interval (N).
   double advance(double t_s, double dt_s);
 
-  bool armed() const { return armed_; }
+  [[nodiscard]] bool armed() const { return armed_; }
   double speedShare() const { return speed_; }
   double forceN() const { return config_.max_force_n * speed_ * speed_; }
   const EscCounters& counters() const { return counters_; }
   EscTelemetry telemetry() const;
   /// True once after a frame asked for telemetry (the bridge then publishes it).
-  bool takeTelemetryRequest();
+  [[nodiscard]] bool takeTelemetryRequest();
 
  private:
   EscConfig config_;

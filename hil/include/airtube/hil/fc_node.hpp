@@ -18,6 +18,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "airtube/controller_status_t.hpp"
 #include "airtube/esc_command_t.hpp"
@@ -58,7 +59,7 @@ class FlightComputerNode {
   /// so that the flight record holds it.
   void setMission(const airtube::mission_t& mission);
 
-  bool simulatorDone() const { return sim_done_; }
+  [[nodiscard]] bool simulatorDone() const { return sim_done_; }
   const FcNodeCounters& counters() const { return counters_; }
   std::int64_t messagesDropped() const;
   const app::FlightCore<double>& core() const { return core_; }
@@ -70,12 +71,19 @@ class FlightComputerNode {
   /// Called with each state's time before the core gets it; false: the state is not heard.
   /// Fault injection: airtube-fc's --die-at and --reset-at end the process there, as a
   /// computer that dies or resets mid-step, and a computer still booting hears nothing.
-  std::function<bool(std::int64_t state_utime)> before_state_;
+  void setBeforeState(std::function<bool(std::int64_t state_utime)> hook) {
+    before_state_ = std::move(hook);
+  }
   /// Fault injection: from this simulated time, motor 1's command is this much higher (N): a
   /// computer that computes wrongly (airtube-fc --command-bias).
-  double command_bias_from_s_ = -1, command_bias_n_ = 0;
+  void setCommandBias(double from_s, double bias_n) {
+    command_bias_from_s_ = from_s;
+    command_bias_n_ = bias_n;
+  }
 
  private:
+  std::function<bool(std::int64_t state_utime)> before_state_;
+  double command_bias_from_s_ = -1, command_bias_n_ = 0;
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void onSimHeartbeat(const lcm::ReceiveBuffer* rbuf, const std::string& channel);

@@ -88,9 +88,9 @@ class FlightRecorder {
   FlightRecorder& operator=(const FlightRecorder&) = delete;
 
   /// Opens the log; false, with the reason on stderr, when it cannot be written.
-  bool open();
+  [[nodiscard]] bool open();
   /// Handles traffic for at most `timeout_ms`; false on an LCM or write error.
-  bool spinOnce(int timeout_ms);
+  [[nodiscard]] bool spinOnce(int timeout_ms);
   /// Writes whatever is still queued (a stop): handles until nothing arrives for `quiet_ms`, or
   /// for `max_ms` in all (a flood never ends by itself).
   void drain(int quiet_ms, int max_ms = 2000);
@@ -112,12 +112,13 @@ class FlightRecorder {
   };
   /// The step a message belongs to and its part of the step (decoded once); false for other
   /// messages.
-  bool stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel, StepMessage& out) const;
+  [[nodiscard]] bool stepOf(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                            StepMessage& out) const;
   /// The signature check of a message (with the key; true without one).
-  bool genuine(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  bool writeEvent(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  [[nodiscard]] bool genuine(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  [[nodiscard]] bool writeEvent(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   /// One more state of run `boot_id` in a row; true once kRunConfirmStates have come.
-  bool confirmRun(std::int64_t boot_id);
+  [[nodiscard]] bool confirmRun(std::int64_t boot_id);
   void acknowledge(std::int64_t utime);
 
   void heartbeat(ProcessState state);

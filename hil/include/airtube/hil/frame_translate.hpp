@@ -22,9 +22,9 @@ namespace airtube::hil {
 /// LCM flight computer numbers its commands.
 [[nodiscard]] airtube::esc_command_t toEscCommand(const link::CommandMsg& c);
 
-/// How the emulated board's tick counts become instructions and time (docs/bench-rig.md "Bench rig"):
-/// QEMU's -icount shift=S gives 2^S ns of virtual time per instruction; the time is an estimate
-/// at `cycles_per_instruction` on a processor of `cpu_hz`, not a measurement of silicon.
+/// How the emulated board's tick counts become instructions and time (docs/bench-rig.md "Bench
+/// rig"): QEMU's -icount shift=S gives 2^S ns of virtual time per instruction; the time is an
+/// estimate at `cycles_per_instruction` on a processor of `cpu_hz`, not a measurement of silicon.
 struct InstructionClock {
   int icount_shift = 0;
   double cycles_per_instruction = 1.5;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The keys a program signs and checks LCM messages with (docs/signed-links.md "Signed links"). A key per
-/// sender and channel, derived from the vehicle's master key:
+/// The keys a program signs and checks LCM messages with (docs/signed-links.md "Signed links"). A
+/// key per sender and channel, derived from the vehicle's master key:
 ///   K(sender, channel) = HMAC-SHA-256(master, "airtube lcm key" 0x00 sender 0x00 channel)
 /// and one for the serial link, K(serial) = HMAC-SHA-256(master, "airtube serial key").
 /// Two kinds of ring:

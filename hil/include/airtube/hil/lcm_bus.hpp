@@ -56,7 +56,7 @@ enum class ProcessState : std::int8_t { kStarting = 0, kRunning = 1, kFinished =
 /// Decodes a received buffer into msg; false for a truncated message, a message of another type
 /// (the fingerprint differs) or trailing bytes. Never aborts: only fixed-size arrays are used.
 template <typename Msg>
-bool decodeChecked(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
+[[nodiscard]] bool decodeChecked(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
   if (rbuf == nullptr || rbuf->data == nullptr || rbuf->data_size > 1u << 20) return false;
   const int size = static_cast<int>(rbuf->data_size);
   return msg.decode(rbuf->data, 0, size) == size;
@@ -74,7 +74,7 @@ inline std::int64_t wallUtime() {
 }
 
 /// Waits for LCM traffic for at most timeout_ms; returns false on error.
-inline bool handleFor(lcm::LCM& lcm, int timeout_ms) {
+[[nodiscard]] inline bool handleFor(lcm::LCM& lcm, int timeout_ms) {
   return lcm.handleTimeout(timeout_ms) >= 0;
 }
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <lcm/lcm-cpp.hpp>
 #include <string>
+#include <utility>
 
 #include "airtube/esc_command_t.hpp"
 #include "airtube/firmware/link/frame_authenticator.hpp"
@@ -75,17 +76,21 @@ class SerialBridge {
                const KeyRing* keys);
   ~SerialBridge();
   /// Connects, sends the route, waits for the firmware's acknowledgement. Prints why on failure.
-  bool start();
+  [[nodiscard]] bool start();
   /// Reads what the firmware sent; false when the link is broken or silent too long.
-  bool poll();
+  [[nodiscard]] bool poll();
   /// A descriptor that becomes readable when the firmware has sent something (for poll(2)).
   int waitDescriptor() const { return link_.waitDescriptor(); }
   void sendTelemetry(std::int64_t utime, std::uint8_t armed_mask);
   void printSummary() const;
 
-  std::function<void(const airtube::esc_command_t&)> on_command_;
+  /// Called with each command the board sends.
+  void setOnCommand(std::function<void(const airtube::esc_command_t&)> hook) {
+    on_command_ = std::move(hook);
+  }
 
  private:
+  std::function<void(const airtube::esc_command_t&)> on_command_;
   void send(link::MessageId id, const std::uint8_t* payload, std::size_t size);
   void sendRoute();  ///< one transfer of the route (handover_)
   template <typename Msg>
@@ -96,6 +101,13 @@ class SerialBridge {
   }
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string&);
   void handleFrame(const link::Frame& f);
+  /// A write to the step log failed: said once, and the log is closed (never a partial row).
+  void stopStepLog();
+  // One a message the board sends; false when its payload does not decode (counted).
+  [[nodiscard]] bool onSessionChallenge(const link::Frame& f);
+  [[nodiscard]] bool onRouteAck(const link::Frame& f);
+  [[nodiscard]] bool onCommandFrame(const link::Frame& f);
+  [[nodiscard]] bool onStatusFrame(const link::Frame& f);
   void heartbeat(ProcessState state, std::int64_t utime);
   void sendForgedFrames();
   std::size_t encode(link::MessageId id, const std::uint8_t* payload, std::size_t size,
@@ -124,9 +136,9 @@ class SerialBridge {
   bool session_answered_ = false;
   /// Waits (polling the link) for the firmware's first challenge and answers it, sending a
   /// hello until it comes; false after `timeout_s`.
-  bool openSession(double timeout_s);
+  [[nodiscard]] bool openSession(double timeout_s);
   /// --replay-frames: the recorded bytes to the firmware; false, said why, when unreadable.
-  bool replayRecordedFrames();
+  [[nodiscard]] bool replayRecordedFrames();
   static constexpr std::size_t kMaxReplayBytes = 16384;
   std::FILE* capture_ = nullptr;
   std::int64_t replayed_bytes_ = 0;

@@ -17,7 +17,8 @@ struct SerialDeviceSpec {
 
 /// Parses `PATH[@BAUD]`. False (with `error` saying why) for an empty path or a baud rate this
 /// POSIX system has no constant for.
-bool parseSerialDevice(const std::string& text, SerialDeviceSpec& out, std::string& error);
+[[nodiscard]] bool parseSerialDevice(const std::string& text, SerialDeviceSpec& out,
+                                     std::string& error);
 
 /// The baud rates termios can set on Linux (B9600 ... B4000000), comma-separated, for errors.
 std::string supportedBaudRates();
@@ -38,9 +39,9 @@ class SerialPort {
   /// Opens and configures the device. On failure returns false and `error` says what went wrong
   /// in the user's terms: a missing device, a busy one (another program holds it), a permission
   /// problem, a path that is not a serial device, a rate the device refuses.
-  bool open(const SerialDeviceSpec& spec, std::string& error);
+  [[nodiscard]] bool open(const SerialDeviceSpec& spec, std::string& error);
   void close();
-  bool isOpen() const { return fd_ >= 0; }
+  [[nodiscard]] bool isOpen() const { return fd_ >= 0; }
   int fd() const { return fd_; }
 
  private:

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// Signing and checking of LCM messages (docs/signed-links.md "Signed links"). Every airtube message ends
-/// with an `auth` signature_t, so the tag is the last 6 bytes of its encoding; it covers the
-/// channel name, a zero byte and every byte before it, so a message cannot be moved to another
-/// channel either. The log keeps the signed bytes: it stays decodable and checkable.
+/// Signing and checking of LCM messages (docs/signed-links.md "Signed links"). Every airtube
+/// message ends with an `auth` signature_t, so the tag is the last 6 bytes of its encoding; it
+/// covers the channel name, a zero byte and every byte before it, so a message cannot be moved to
+/// another channel either. The log keeps the signed bytes: it stays decodable and checkable.
 ///
 /// One SignedBus per role a process speaks for (its SenderId). receive() is the only way in:
 /// undecodable, unsigned, badly signed, wrong-sender, replayed and out-of-window messages are
@@ -28,13 +28,13 @@ void lcmTag(const link::SigningKey& key, const std::string& channel, const std::
             std::size_t size, std::uint8_t tag[link::kTagBytes]);
 
 /// Checks an encoded message's tag (its last 6 bytes) under `key`.
-bool lcmTagValid(const link::SigningKey& key, const std::string& channel, const std::uint8_t* data,
-                 std::size_t size);
+[[nodiscard]] bool lcmTagValid(const link::SigningKey& key, const std::string& channel,
+                               const std::uint8_t* data, std::size_t size);
 
 /// The signature fields of an encoded message, read from its last 15 bytes (sender, timestamp
 /// big-endian as LCM encodes it, tag); false when it is too short to hold them.
-bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& sender,
-                   std::int64_t& timestamp);
+[[nodiscard]] bool readSignature(const std::uint8_t* data, std::size_t size, std::int8_t& sender,
+                                 std::int64_t& timestamp);
 
 /// The one sender allowed on each airtube channel (kNone for a channel of no airtube role).
 link::SenderId allowedSender(const Channels& ch, const std::string& channel);
@@ -44,9 +44,10 @@ link::SenderId allowedSender(const Channels& ch, const std::string& channel);
 /// from `ring` (a ring without it: wrong sender, as this receiver takes nothing from it there),
 /// then the sender's timestamps through `guard`, with the receiver's clock `now_10us` (0: none,
 /// order only). Records the timestamp when accepted.
-link::AuthVerdict checkLcmSignature(const KeyRing& ring, link::ReplayGuard& guard,
-                                    const std::string& channel, const std::uint8_t* data,
-                                    std::size_t size, link::SenderId from, std::uint64_t now_10us);
+[[nodiscard]] link::AuthVerdict checkLcmSignature(const KeyRing& ring, link::ReplayGuard& guard,
+                                                  const std::string& channel,
+                                                  const std::uint8_t* data, std::size_t size,
+                                                  link::SenderId from, std::uint64_t now_10us);
 
 /// Checks a recorded message as its receivers did (an LCM log): signature, sender, timestamps
 /// that only grow per sender, and the same window, with the log's time of reception as the
@@ -59,8 +60,8 @@ class LogVerifier {
       : ring_(KeyRing::fromMaster(master)), ch_(ch) {}
   LogVerifier(const KeyRing& ring, const Channels& ch) : ring_(ring), ch_(ch) {}
   /// receive_utime: the log event's time of reception (Unix us).
-  link::AuthVerdict check(const std::string& channel, const std::uint8_t* data, std::size_t size,
-                          std::int64_t receive_utime);
+  [[nodiscard]] link::AuthVerdict check(const std::string& channel, const std::uint8_t* data,
+                                        std::size_t size, std::int64_t receive_utime);
   const link::AuthCounters& counters() const { return counters_; }
 
  private:
@@ -70,9 +71,9 @@ class LogVerifier {
   link::AuthCounters counters_;
 };
 
-/// Opens a receiver's session now (docs/signed-links.md "Signed links"): nothing stamped before its start is
-/// accepted afterwards. Nothing was sent to it before it listened, so whatever is older is a
-/// capture played back (a sender whose clock is behind by d is refused for its first d).
+/// Opens a receiver's session now (docs/signed-links.md "Signed links"): nothing stamped before its
+/// start is accepted afterwards. Nothing was sent to it before it listened, so whatever is older is
+/// a capture played back (a sender whose clock is behind by d is refused for its first d).
 void openSessionNow(link::ReplayGuard& guard);
 
 struct BusCounters {
@@ -105,7 +106,7 @@ class SignedBus {
   SignedBus(const SignedBus&) = delete;
   SignedBus& operator=(const SignedBus&) = delete;
 
-  bool secure() const { return ring_ != nullptr; }
+  [[nodiscard]] bool secure() const { return ring_ != nullptr; }
   lcm::LCM& lcm() { return lcm_; }
 
   /// Signs `msg` (its auth field is overwritten) with this sender's key for the channel, and
@@ -137,8 +138,8 @@ class SignedBus {
   /// Decodes and checks a received message; true only when it may be acted on. `from` is the
   /// one sender allowed on this channel.
   template <typename Msg>
-  bool receive(const lcm::ReceiveBuffer* rbuf, const std::string& channel, link::SenderId from,
-               Msg& out) {
+  [[nodiscard]] bool receive(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                             link::SenderId from, Msg& out) {
     Msg m;
     if (!decodeChecked(rbuf, m)) {
       ++counters_.decode_errors;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "airtube/heartbeat_t.hpp"
+#include "airtube/hil/diagnostic.hpp"
 #include "airtube/hil/flight_recorder.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/lcm_translate.hpp"
@@ -140,11 +141,10 @@ class SimulatorNode {
     if (recorder_) {
       recorder_->drain(100);  // the others' last heartbeats
       recorder_->close();
-      if (!o_.quiet) std::fprintf(stderr, "%s\n", recorder_->summary().c_str());
+      if (!o_.quiet) printDiagnostic("%s\n", recorder_->summary().c_str());
     }
     if (!o_.quiet) {
-      std::fprintf(stderr, "airtube-sim: %s\n",
-                   sim::describeContacts(plant_.groundContacts()).c_str());
+      printDiagnostic("airtube-sim: %s\n", sim::describeContacts(plant_.groundContacts()).c_str());
     }
     if (recorder_ && recorder_->counters().write_errors > 0 && rc == 0) return 6;
     return rc;
@@ -167,7 +167,7 @@ class SimulatorNode {
       pauseIfDue(k * o_.period_s);
       if (o_.hang_at_s >= 0 && k * o_.period_s >= o_.hang_at_s - 1e-9) {
         if (!o_.quiet)
-          std::fprintf(stderr, "airtube-sim: hanging at %.1f s (--hang-at)\n", k * o_.period_s);
+          printDiagnostic("airtube-sim: hanging at %.1f s (--hang-at)\n", k * o_.period_s);
         for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
       }
       publishState(utime);
@@ -198,13 +198,12 @@ class SimulatorNode {
     }
     const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
     if (!o_.quiet) {
-      std::fprintf(stderr,
-                   "airtube-sim: %lld steps, %.1f s simulated in %.2f s wall (x%.0f real time), "
-                   "%lld state retries (%lld for the recorder), %lld messages dropped; %s\n",
-                   static_cast<long long>(k), k * o_.period_s, wall,
-                   wall > 0 ? k * o_.period_s / wall : 0.0, static_cast<long long>(retries_),
-                   static_cast<long long>(recorder_retries_), static_cast<long long>(dropped()),
-                   describeAuth(bus_).c_str());
+      printDiagnostic(
+          "airtube-sim: %lld steps, %.1f s simulated in %.2f s wall (x%.0f real time), "
+          "%lld state retries (%lld for the recorder), %lld messages dropped; %s\n",
+          static_cast<long long>(k), k * o_.period_s, wall, wall > 0 ? k * o_.period_s / wall : 0.0,
+          static_cast<long long>(retries_), static_cast<long long>(recorder_retries_),
+          static_cast<long long>(dropped()), describeAuth(bus_).c_str());
     }
     return result;
   }
@@ -249,10 +248,10 @@ class SimulatorNode {
       if (restedOnGround()) {
         ended_on_ground_ = true;
         if (!o_.quiet) {
-          std::fprintf(stderr,
-                       "airtube-sim: the vehicle has rested on the ground for %.1f s: the run "
-                       "ends (--end-on-ground)\n",
-                       o_.end_on_ground_s);
+          printDiagnostic(
+              "airtube-sim: the vehicle has rested on the ground for %.1f s: the run "
+              "ends (--end-on-ground)\n",
+              o_.end_on_ground_s);
         }
         break;
       }
@@ -268,20 +267,19 @@ class SimulatorNode {
                                 : latency_ms[static_cast<std::size_t>(p * (latency_ms.size() - 1))];
     };
     if (!o_.quiet) {
-      std::fprintf(stderr,
-                   "airtube-sim: real time: %lld steps (%.1f s), %s; state-to-forces latency "
-                   "median %.2f ms, p99 %.2f ms, max %.2f ms; %lld steps without their own "
-                   "answer within the period; %lld clock resets; %lld messages dropped; %s\n",
-                   static_cast<long long>(k), k * o_.period_s,
-                   fc_finished_ ? "the flight computer finished" : "time limit", pct(0.5),
-                   pct(0.99), pct(1.0), static_cast<long long>(misses),
-                   static_cast<long long>(clock_resets), static_cast<long long>(dropped()),
-                   describeAuth(bus_).c_str());
+      printDiagnostic(
+          "airtube-sim: real time: %lld steps (%.1f s), %s; state-to-forces latency "
+          "median %.2f ms, p99 %.2f ms, max %.2f ms; %lld steps without their own "
+          "answer within the period; %lld clock resets; %lld messages dropped; %s\n",
+          static_cast<long long>(k), k * o_.period_s,
+          fc_finished_ ? "the flight computer finished" : "time limit", pct(0.5), pct(0.99),
+          pct(1.0), static_cast<long long>(misses), static_cast<long long>(clock_resets),
+          static_cast<long long>(dropped()), describeAuth(bus_).c_str());
     }
     return result;
   }
 
-  bool waitForPeers() {
+  [[nodiscard]] bool waitForPeers() {
     const auto start = Clock::now();
     const bool need_recorder = o_.wait_for_recorder && !o_.realtime;
     auto last_beat = start - std::chrono::seconds(1);
@@ -307,7 +305,7 @@ class SimulatorNode {
   /// finish) and, with a recorder, for its acknowledgement that the log holds the step. A lost
   /// message is asked for again by publishing the state once more: the others answer a repeated
   /// state with the same messages.
-  bool waitForStep(std::int64_t utime) {
+  [[nodiscard]] bool waitForStep(std::int64_t utime) {
     const auto start = Clock::now();
     auto last_send = start;
     have_forces_ = false;
@@ -402,7 +400,7 @@ class SimulatorNode {
   }
 
   /// --end-on-ground: on the ground for end_on_ground_s since the last contact from the air.
-  bool restedOnGround() const {
+  [[nodiscard]] bool restedOnGround() const {
     if (o_.end_on_ground_s <= 0 || !plant_.onGround() || plant_.groundContacts().empty()) {
       return false;
     }
@@ -416,8 +414,8 @@ class SimulatorNode {
       if (f.kind != sim::StateFault::Kind::kPause || paused_ || t_s < f.at_s - 1e-9) continue;
       paused_ = true;
       if (!o_.quiet) {
-        std::fprintf(stderr, "airtube-sim: pausing %.1f s of wall time at %.1f s (--state-fault)\n",
-                     sim::StateFault::kPauseS, t_s);
+        printDiagnostic("airtube-sim: pausing %.1f s of wall time at %.1f s (--state-fault)\n",
+                        sim::StateFault::kPauseS, t_s);
       }
       std::this_thread::sleep_for(std::chrono::duration<double>(sim::StateFault::kPauseS));
     }
@@ -431,7 +429,7 @@ class SimulatorNode {
   }
 
   /// One fault on the state about to go out; false when it must not go out.
-  bool applyFault(const sim::StateFault& f, airtube::vehicle_state_t& m) {
+  [[nodiscard]] bool applyFault(const sim::StateFault& f, airtube::vehicle_state_t& m) {
     using Kind = sim::StateFault::Kind;
     const double t_s = static_cast<double>(m.utime) * 1e-6;
     const bool from_at = t_s >= f.at_s - 1e-9;
