@@ -170,6 +170,19 @@ add_test(NAME docs:checkers_catch_defects
 add_test(NAME docs:readme_tour
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_tour_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs:readme_tour PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS alone)
+# The coding standard's static checks (docs/coding-standard.md) at zero findings, each finding
+# failing with its file and line: clang-tidy over firmware/ and hil/ (two processes, hence two
+# processors for ctest's schedule), cppcheck over firmware/, clang-format over every C++ file;
+# and each check failing on a planted defect.
+add_test(NAME static:clang_tidy
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/static-analysis --tidy --jobs 2
+                 --build-dir ${PROJECT_BINARY_DIR})
+set_tests_properties(static:clang_tidy PROPERTIES PROCESSORS 2 TIMEOUT 600)
+add_test(NAME static:cppcheck COMMAND ${PROJECT_SOURCE_DIR}/tools/static-analysis --cppcheck)
+add_test(NAME static:clang_format COMMAND ${PROJECT_SOURCE_DIR}/tools/static-analysis --format)
+add_test(NAME static:checkers_catch_defects
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/static_analysis_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/static_analysis)
 add_test(NAME docs:run_folder_reference
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_doc_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_folder_doc)
