@@ -211,7 +211,7 @@ void forgeFuture(const std::string& kind, const airtube::vehicle_state_t& s,
                  const hil::Channels& ch, Forger& f, std::uint64_t ahead) {
   const std::uint64_t t = nowTimestamp() + ahead;
   airtube::vehicle_state_t state = s;
-  state.utime += 100000;
+  state.utime += app::kControlPeriodUs;  // the next period
   f.sendAsAt(kind, ch.state(), state, link::SenderId::kSimulator, t);
   airtube::heartbeat_t hb{};
   hb.utime = s.utime;
@@ -233,7 +233,7 @@ void forge(const std::string& kind, const Listener& heard, const hil::Channels& 
     f.send(kind, ch.state(), m);
   } else if (kind == "state-position") {
     airtube::vehicle_state_t m = s;
-    m.utime += 100000;
+    m.utime += app::kControlPeriodUs;  // the next period
     m.position_m[0] += 500;
     f.send(kind, ch.state(), m);
   } else if (kind == "stop-command") {
@@ -283,7 +283,7 @@ void forge(const std::string& kind, const Listener& heard, const hil::Channels& 
     // the one key it holds of its own (its motor forces'); with the vehicle's master key this
     // is a state it could sign (one key for every node), and it is not sent.
     airtube::vehicle_state_t low = s;
-    low.utime += 100000;
+    low.utime += app::kControlPeriodUs;  // the next period
     low.position_m[2] -= 9;
     if (f.ring() != nullptr && !f.ring()->isMaster()) {
       f.sendAsAt(kind, ch.state(), low, link::SenderId::kSimulator, nowTimestamp(),

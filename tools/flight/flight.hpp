@@ -20,7 +20,7 @@
 namespace airtube::fly {
 
 struct FlightOptions {
-  double period_s = 0.1;
+  double period_s = app::kControlPeriodS;
   double landing_tolerance_m = 2.0;  ///< landed: within this of the stop, slower than 0.5 m/s
   double landed_speed_mps = route::kLandedSpeedMps;
   double extra_time_s = 120.0;  ///< the flight is given up this long after the plan's end

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 #include "flight.hpp"
 
@@ -47,7 +48,7 @@ struct ReportContext {
   double tube_radius_m = 50;
   double vehicle_width_m = 2;
   double attitude_limit_deg = 30;  ///< <= 0: none
-  double period_s = 0.1;
+  double period_s = app::kControlPeriodS;
   /// Ideal induced power by momentum theory, P = T^1.5 / sqrt(2 rho A) per rotor.
   double rotor_disk_area_m2 = 12.566;  ///< a 2 m rotor radius (fits the 3 m arms at 45 deg)
   double air_density_kgpm3 = 1.225;

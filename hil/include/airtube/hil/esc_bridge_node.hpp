@@ -24,6 +24,7 @@
 
 #include "airtube/esc_command_t.hpp"
 #include "airtube/esc_telemetry_t.hpp"
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/esc/dshot.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/command_selector.hpp"
@@ -42,7 +43,7 @@ namespace airtube::hil {
 struct BridgeOptions {
   std::string url = kDefaultLcmUrl;
   std::string prefix = kDefaultPrefix;
-  double period_s = 0.1;
+  double period_s = app::kControlPeriodS;
   double drop_rate = 0;     ///< share of messages dropped, in and out
   double corrupt_rate = 0;  ///< share of DShot words with one bit flipped
   double latency_ms = 0;    ///< added before every publication

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/diagnostic.hpp"
 #include "airtube/hil/flight_recorder.hpp"
@@ -39,7 +40,7 @@ namespace airtube::hil {
 struct SimOptions {
   std::string url = kDefaultLcmUrl;
   std::string prefix = kDefaultPrefix;
-  double period_s = 0.1;
+  double period_s = app::kControlPeriodS;
   double max_time_s = 3600;
   double step_timeout_s = 10;   ///< wall time to wait for the forces of one state
   double retry_ms = 50;         ///< the state is published again after this long without forces

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "airtube/firmware/control/control_period.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/firmware/model/vehicle_params.hpp"
 
@@ -42,7 +43,7 @@ class DeadReckoning {
   State predicted_ = State::Zero();
   Eigen::Vector4d force_n_ = Eigen::Vector4d::Zero();
   double predicted_t_s_ = 0;
-  double period_s_ = 0.1;
+  double period_s_ = control::kControlPeriodS;
   bool anchored_ = false;
 };
 

@@ -30,6 +30,7 @@
 #include "airtube/firmware/app/motor_monitor.hpp"
 #include "airtube/firmware/app/nav_filter.hpp"
 #include "airtube/firmware/app/state_intake.hpp"
+#include "airtube/firmware/control/control_period.hpp"
 #include "airtube/firmware/control/descent_controller.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/esc/esc_commander.hpp"
@@ -37,9 +38,9 @@
 
 namespace airtube::app {
 
-/// The one control period of the flight computer.
-inline constexpr std::int64_t kControlPeriodUs = 100000;
-inline constexpr double kControlPeriodS = 0.1;
+/// The one control period of the flight computer (control/control_period.hpp).
+using control::kControlPeriodS;
+using control::kControlPeriodUs;
 
 /// Where the flight is.
 enum class Phase : std::uint8_t {

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "airtube/firmware/control/control_period.hpp"
 #include "airtube/firmware/model/vehicle_params.hpp"
 
 namespace airtube::app {
@@ -69,7 +70,7 @@ class MotorMonitor {
 
   model::VehicleParams<double> params_;
   MotorMonitorConfig config_;
-  double period_s_ = 0.1;
+  double period_s_ = control::kControlPeriodS;
   int lost_ = kNone, suspect_ = kNone, suspect_steps_ = 0;
 };
 

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "airtube/firmware/control/control_period.hpp"
 #include "airtube/firmware/route/progress_path.hpp"
 
 namespace airtube::control {
@@ -110,8 +111,8 @@ struct MpcConfig {
   ControllerKind controller = ControllerKind::kTracking;
   ProgressConfig progress;  ///< contouring only
   MpcWeights weights = defaultWeights();
-  double ts_s = 0.1;            ///< control period
-  double tube_radius_m = 50.0;  ///< the box half-width is tube_radius - vehicle width / 2
+  double ts_s = kControlPeriodS;  ///< control period
+  double tube_radius_m = 50.0;    ///< the box half-width is tube_radius - vehicle width / 2
   TubeFrame tube_frame = TubeFrame::kWorld;
   double attitude_limit_deg = 30.0;  ///< |roll|, |pitch| bound; <= 0: none
   double attitude_weight_per_rad = 1e5;

@@ -131,7 +131,7 @@ class ProgressMpc {
   Solver solver_;
   route::ProgressPath path_;
   ProgressConfig config_;
-  double ts_s_ = 0.1;
+  double ts_s_ = kControlPeriodS;
   double mass_kg_ = 800, gravity_mps2_ = 9.81;
   double v_economic_mps_ = 0;
   int piece_ = 0;
