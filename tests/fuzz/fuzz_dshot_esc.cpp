@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     airtube::esc::DshotFrame f;
     const bool ok = airtube::esc::decodeDshot(word, f);
     if (ok && airtube::esc::encodeDshot(f.value, f.telemetry) != word) std::abort();
-    esc.onFrame(word, t);
+    // The ESC takes exactly the frames the decoder takes.
+    if (esc.onFrame(word, t) != ok) std::abort();
     const double dt = 0.001 * (1 + data[i + 2]);  // 1..256 ms
     const double force = esc.advance(t, dt);
     if (!std::isfinite(force) || force < 0 || force > 9000 + 1e-9) std::abort();
