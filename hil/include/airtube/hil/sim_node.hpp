@@ -22,6 +22,7 @@
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/diagnostic.hpp"
 #include "airtube/hil/flight_recorder.hpp"
+#include "airtube/hil/lcm_boolean.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/hil/lcm_translate.hpp"
 #include "airtube/hil/signed_bus.hpp"
@@ -114,7 +115,7 @@ class SimulatorNode {
       lcm_.subscribe(ch.recorderAck(), &SimulatorNode::onRecorderAck, this);
       lcm_.subscribe(ch.heartbeat("REC"), &SimulatorNode::onRecorderHeartbeat, this);
     }
-    period_us_ = static_cast<std::int64_t>(o.period_s * 1e6 + 0.5);
+    period_us_ = static_cast<std::int64_t>(std::llround(o.period_s * 1e6));
     boot_id_ = wallUtime();
     if (!o.record_path.empty()) {
       RecorderOptions r;
@@ -165,10 +166,11 @@ class SimulatorNode {
     if (o_.realtime) return runRealtime(wall_start, max_steps);
     for (; k <= max_steps; ++k) {
       const std::int64_t utime = stepUtime(k, period_us_);
-      pauseIfDue(k * o_.period_s);
-      if (o_.hang_at_s >= 0 && k * o_.period_s >= o_.hang_at_s - 1e-9) {
+      pauseIfDue(static_cast<double>(k) * o_.period_s);
+      if (o_.hang_at_s >= 0 && static_cast<double>(k) * o_.period_s >= o_.hang_at_s - 1e-9) {
         if (!o_.quiet)
-          printDiagnostic("airtube-sim: hanging at %.1f s (--hang-at)\n", k * o_.period_s);
+          printDiagnostic("airtube-sim: hanging at %.1f s (--hang-at)\n",
+                          static_cast<double>(k) * o_.period_s);
         for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
       }
       publishState(utime);
@@ -183,8 +185,9 @@ class SimulatorNode {
       advancePlant();
       if (o_.max_rate_hz > 0) {
         // Pace the lockstep (a slower study; the recorder needs no pacing).
-        const auto due = wall_start + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>((k + 1) / o_.max_rate_hz));
+        const auto due =
+            wall_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                             static_cast<double>(k + 1) / o_.max_rate_hz));
         std::this_thread::sleep_until(due);
       }
     }
@@ -202,7 +205,8 @@ class SimulatorNode {
       printDiagnostic(
           "airtube-sim: %lld steps, %.1f s simulated in %.2f s wall (x%.0f real time), "
           "%lld state retries (%lld for the recorder), %lld messages dropped; %s\n",
-          static_cast<long long>(k), k * o_.period_s, wall, wall > 0 ? k * o_.period_s / wall : 0.0,
+          static_cast<long long>(k), static_cast<double>(k) * o_.period_s, wall,
+          wall > 0 ? static_cast<double>(k) * o_.period_s / wall : 0.0,
           static_cast<long long>(retries_), static_cast<long long>(recorder_retries_),
           static_cast<long long>(dropped()), describeAuth(bus_).c_str());
     }
@@ -265,14 +269,15 @@ class SimulatorNode {
     std::sort(latency_ms.begin(), latency_ms.end());
     auto pct = [&](double p) {
       return latency_ms.empty() ? 0.0
-                                : latency_ms[static_cast<std::size_t>(p * (latency_ms.size() - 1))];
+                                : latency_ms[static_cast<std::size_t>(
+                                      p * static_cast<double>(latency_ms.size() - 1))];
     };
     if (!o_.quiet) {
       printDiagnostic(
           "airtube-sim: real time: %lld steps (%.1f s), %s; state-to-forces latency "
           "median %.2f ms, p99 %.2f ms, max %.2f ms; %lld steps without their own "
           "answer within the period; %lld clock resets; %lld messages dropped; %s\n",
-          static_cast<long long>(k), k * o_.period_s,
+          static_cast<long long>(k), static_cast<double>(k) * o_.period_s,
           fc_finished_ ? "the flight computer finished" : "time limit", pct(0.5), pct(0.99),
           pct(1.0), static_cast<long long>(misses), static_cast<long long>(clock_resets),
           static_cast<long long>(dropped()), describeAuth(bus_).c_str());
@@ -322,15 +327,16 @@ class SimulatorNode {
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - start).count() > o_.step_timeout_s) {
         if (!answered()) {
-          std::cerr << "airtube-sim: no motor forces for t = " << utime * 1e-6 << " s within "
-                    << o_.step_timeout_s << " s; is airtube-hil running?\n";
+          std::cerr << "airtube-sim: no motor forces for t = " << static_cast<double>(utime) * 1e-6
+                    << " s within " << o_.step_timeout_s << " s; is airtube-hil running?\n";
         } else if (!recorded()) {
-          std::cerr << "airtube-sim: the flight record does not hold t = " << utime * 1e-6
-                    << " s within " << o_.step_timeout_s << " s; writing " << o_.record_path
-                    << " failed?\n";
+          std::cerr << "airtube-sim: the flight record does not hold t = "
+                    << static_cast<double>(utime) * 1e-6 << " s within " << o_.step_timeout_s
+                    << " s; writing " << o_.record_path << " failed?\n";
         } else {
-          std::cerr << "airtube-sim: the recorder did not acknowledge t = " << utime * 1e-6
-                    << " s within " << o_.step_timeout_s << " s; is airtube-recorder running?\n";
+          std::cerr << "airtube-sim: the recorder did not acknowledge t = "
+                    << static_cast<double>(utime) * 1e-6 << " s within " << o_.step_timeout_s
+                    << " s; is airtube-recorder running?\n";
         }
         return false;
       }
@@ -365,7 +371,7 @@ class SimulatorNode {
         t_s < o_.nav_jump_from_s + o_.nav_jump_s - 1e-9) {
       m.position_m[0] += o_.nav_jump_m;  // the fault: the solution jumps east
     }
-    m.on_ground = plant_.onGround();  // the skids' contact switch
+    m.on_ground = lcmBoolean(plant_.onGround());  // the skids' contact switch
     publishFaulty(m);
     const sim::State& x = plant_.state();
     airtube::truth_t t{};
