@@ -177,7 +177,8 @@ set_tests_properties(docs:readme_tour PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LAB
 add_test(NAME static:clang_tidy
          COMMAND ${PROJECT_SOURCE_DIR}/tools/static-analysis --tidy --jobs 2
                  --build-dir ${PROJECT_BINARY_DIR})
-set_tests_properties(static:clang_tidy PROPERTIES PROCESSORS 2 TIMEOUT 600)
+# ./tools/test runs it as a background job at idle priority (label `background`).
+set_tests_properties(static:clang_tidy PROPERTIES PROCESSORS 2 TIMEOUT 600 LABELS background)
 add_test(NAME static:cppcheck COMMAND ${PROJECT_SOURCE_DIR}/tools/static-analysis --cppcheck)
 add_test(NAME static:clang_format COMMAND ${PROJECT_SOURCE_DIR}/tools/static-analysis --format)
 add_test(NAME static:checkers_catch_defects
