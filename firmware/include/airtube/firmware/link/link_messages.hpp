@@ -123,8 +123,9 @@ struct RouteStopMsg {
   [[nodiscard]] bool decode(const Frame& f);
 };
 
-static_assert(RouteStopMsg::kNameBytes == 48,
-              "hil/PROTOCOL.md: ROUTE_STOP carries 48 name bytes (a new length is a new protocol)");
+static_assert(
+    RouteStopMsg::kNameBytes == 48,
+    "hil/PROTOCOL.md: ROUTE_STOP carries 48 name bytes (another length: another protocol)");
 
 /// Bridge -> firmware: via point `via` on the way to stop `stop` (26 bytes).
 struct RouteViaMsg {
