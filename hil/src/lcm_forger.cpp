@@ -495,9 +495,22 @@ int runForger(const ForgeOptions& o, const KeyRing* vehicle_key) {
       forge(o.kinds[i], heard, heard.ch, forger);
     }
   }
-  // A capture for another run waits for the end of this one (its "finished" heartbeat).
-  while (!o.capture_file.empty() && !heard.sim_finished && elapsed_s() < o.timeout_s) {
-    if (lcm.handleTimeout(100) < 0) return 3;
+  // A capture for another run waits for the end of this one: its "finished" heartbeat, or,
+  // where a loaded host's socket lost all three of those, a quiet bus once the flight had
+  // begun (its processes have exited). Waiting out the timeout instead would leave the capture
+  // so old that the next run refuses it for its age, not as a replay.
+  constexpr int kQuietPollsToEnd = 20;  // 2 s of 100 ms polls without a message
+  int quiet_polls = 0;
+  while (!o.capture_file.empty() && !heard.sim_finished && elapsed_s() < o.timeout_s &&
+         !(heard.states > 0 && quiet_polls >= kQuietPollsToEnd)) {
+    const int handled = lcm.handleTimeout(100);
+    if (handled < 0) return 3;
+    quiet_polls = handled == 0 ? quiet_polls + 1 : 0;
+  }
+  if (!o.capture_file.empty() && !heard.sim_finished) {
+    std::cerr << "airtube-lcm-forge: the simulator's \"finished\" heartbeat was not heard; the "
+              << "capture ends " << (heard.states > 0 ? "on a quiet bus" : "at the timeout")
+              << "\n";
   }
   if (!o.capture_file.empty() && !writeCapture(o.capture_file, heard)) {
     std::cerr << "airtube-lcm-forge: --capture " << o.capture_file << ": cannot be written\n";

@@ -919,13 +919,20 @@ print(sum(d) / max(1, len(d)) if d else 0, rows[-1]['phase'], rows[-1]['z_m'])")
     clean_flight "$work/run2"
     replays=$(sed -n 's/.*replay-earlier \([0-9]*\);.*/\1/p' "$work/forge2.log")
     [[ ${replays:-0} -gt 100 ]] || fail "only '${replays:-}' replayed: $(cat "$work/forge2.log")"
+    # A receiver with a clock refuses what is older than its window for its age, before it
+    # asks whether it is a replay: on a slow host part of the capture is refused that way.
+    refusals=""
     for p in sim fc hil; do
-      n=$(sed -n "s/.*signed links on: .* \([0-9]*\) replayed.*/\1/p" "$work/run2/$p.log" | tail -1)
-      [[ ${n:-0} -gt 0 ]] || fail "$p refused nothing as replayed: $(cat "$work/run2/$p.log")"
+      line=$(grep -h "signed links on:" "$work/run2/$p.log" | tail -1 || true)
+      n=$(sed -n "s/.* \([0-9]*\) replayed.*/\1/p" <<<"$line")
+      w=$(sed -n "s/.* \([0-9]*\) out of window.*/\1/p" <<<"$line")
+      [[ $((${n:-0} + ${w:-0})) -gt 0 ]] ||
+        fail "$p refused nothing as replayed or too old: $(cat "$work/run2/$p.log")"
+      refusals+=" $p ${n:-0} replayed + ${w:-0} too old;"
     done
     grep -q "states refused: 0 old, 0 ahead, 0 other run" "$work/run2/fc.log" ||
       fail "a state of run 1 reached the core: $(cat "$work/run2/fc.log")"
-    echo "replayed into run 2: $replays messages; $(grep -h "signed links on" "$work/run2/fc.log")"
+    echo "replayed into run 2: $replays messages; refused:$refusals"
     ;;
   flood)
     # 20,000 unsigned and badly signed states a second through most of a lockstep flight paced
