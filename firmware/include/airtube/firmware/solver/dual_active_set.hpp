@@ -276,8 +276,11 @@ class DualActiveSetSolver {
   void computeKkt(const Qp& qp, const BoundViolation& scanned);
   /// Dual feasibility, complementarity and the counts: every row with a multiplier.
   void accountMultipliers(const Qp& qp, KktResiduals<Scalar>& kkt);
-  /// Stationarity in u, with the costates of the dynamics computed backwards.
-  [[nodiscard]] Scalar stationarityResidual(const Qp& qp) const;
+  /// Stationarity in u, with the costates of the dynamics computed backwards. Flattened: the
+  /// products with A' and B' it calls at every stage are small enough that a call each costs
+  /// more than the product, and inlining them into this one function keeps the Riccati passes,
+  /// which call them too, as they are.
+  [[nodiscard, gnu::flatten]] Scalar stationarityResidual(const Qp& qp) const;
   void sanitizeOnFailure();
   [[nodiscard]] SolveStatus finish(const Qp& qp, SolveStatus status,
                                    const BoundViolation* scanned = nullptr);
