@@ -81,7 +81,9 @@ if(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m7")
   endforeach()
 elseif(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m4")
   # netduinoplus2 (STM32F405, Cortex-M4F, single-precision FPU): the float controller only. Its
-  # 128 KiB of SRAM hold a plan of 160 primitives, not 256 (docs/pil.md "A second flight computer").
-  target_compile_definitions(airtube_firmware PUBLIC AIRTUBE_MAX_PLAN_PRIMITIVES=160)
+  # 128 KiB of SRAM hold a plan of 160 primitives, not 256, and the tracking solver's workspace
+  # is in the core-coupled RAM (docs/pil.md "A second flight computer").
+  target_compile_definitions(airtube_firmware PUBLIC AIRTUBE_MAX_PLAN_PRIMITIVES=160
+                                                     AIRTUBE_BOARD_PLACES_SOLVER)
   airtube_image(airtube-fw-m4f-float float netduinoplus2 netduinoplus2.ld)
 endif()

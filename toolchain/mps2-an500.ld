@@ -55,6 +55,15 @@ SECTIONS
     . = ALIGN(8);
     _ebss = .;
   } > RAM
+  /* What a board places in a memory of its own (firmware/board/common/flight_loop.hpp); this
+     image places nothing (its RAM holds everything), so the section is empty, but the start-up
+     zeroes it on every board. */
+  .ccm (NOLOAD) : ALIGN(8) {
+    _sccm = .;
+    *(.ccm*)
+    . = ALIGN(8);
+    _eccm = .;
+  } > RAM
   /* Kept through a reset: not loaded, not zeroed (firmware/board/common/flight_loop.hpp). */
   .noinit (NOLOAD) : ALIGN(8) {
     *(.noinit*)

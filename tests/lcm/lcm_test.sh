@@ -492,6 +492,11 @@ PY
         fail "the $run report from the record differs from the one told the mission"
     done
     grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/pil/hil.log"
+    # Every step within the committed budget of its phase (tools/m7-bench-budget.json).
+    "$src/tools/m7-bench" --controller contouring --from-run "mps2-an500-double=$work/pil" \
+      --budget "$src/tools/m7-bench-budget.json" >"$work/m7-bench.out" 2>&1 ||
+      fail "over the budget: $(cat "$work/m7-bench.out")"
+    grep -A7 "^    phase" "$work/m7-bench.out"
     ;;
   report_from_record)
     # The record holds the mission the flight computer flew: the report made from the record
@@ -574,6 +579,12 @@ PY
     [[ "$(report "$work/host" "['stops_reached']")" == "$(report "$work/m4f" "['stops_reached']")" ]] ||
       fail "different stops"
     grep -o "worst step [0-9]* instructions ([^)]*)\|stack peak [0-9]* bytes" "$work/m4f/hil.log"
+    # Every step within the committed budget of its phase, the stack within its own, and at
+    # least 32 KiB of the chip's SRAM free (tools/m7-bench-budget.json).
+    "$src/tools/m7-bench" --from-run "netduinoplus2-float=$work/m4f" \
+      --budget "$src/tools/m7-bench-budget.json" >"$work/m7-bench.out" 2>&1 ||
+      fail "over the budget: $(cat "$work/m7-bench.out")"
+    grep "memory RAM\|memory CCM\|stack peak" "$work/m7-bench.out"
     ;;
   sim_restart)
     # The simulator dies on the ground (it hangs in the arming sequence, then is killed) and a

@@ -184,6 +184,12 @@ add_test(NAME static:clang_format COMMAND ${PROJECT_SOURCE_DIR}/tools/static-ana
 add_test(NAME static:checkers_catch_defects
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/static_analysis_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/static_analysis)
+# tools/m7-bench's phases, memory map and budget check on a made-up flight (the budget's own
+# check: a step planted over its phase's budget fails it by phase and step). The memory map reads
+# the cortex-m7 image, which ./tools/test cross-builds first.
+add_test(NAME tools:m7_bench_budget
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/m7_bench_budget_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/m7_bench_budget)
 add_test(NAME docs:run_folder_reference
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_doc_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_folder_doc)

@@ -27,6 +27,12 @@ extern "C" std::uint32_t airtubeStackPeakBytes();
 namespace airtube::board {
 
 namespace loop {
+#if defined(AIRTUBE_BOARD_PLACES_SOLVER)
+/// The tracking solver's workspace, in the section the board's linker script puts in its
+/// core-coupled RAM (.ccm, zeroed at start as .bss is). Defined before g_fc, so constructed
+/// before the controller that uses it.
+[[gnu::section(".ccm")]] inline airtube::solver::FlightSolver<AIRTUBE_FW_SCALAR> g_flight_solver;
+#endif
 inline airtube::app::FlightComputer<AIRTUBE_FW_SCALAR> g_fc;
 inline std::uint8_t g_tx[1024];
 // Received bytes: filled by the UART interrupt, emptied by the main loop (single producer,
@@ -170,3 +176,11 @@ template <typename Board>
 }
 
 }  // namespace airtube::board
+
+#if defined(AIRTUBE_BOARD_PLACES_SOLVER)
+/// The image's one tracking solver (control/mpc_controller.hpp), of the image's precision.
+airtube::solver::FlightSolver<AIRTUBE_FW_SCALAR>& airtube::control::placedFlightSolver(
+    AIRTUBE_FW_SCALAR /*precision_tag*/) {
+  return airtube::board::loop::g_flight_solver;
+}
+#endif

@@ -1,11 +1,11 @@
 // Start-up of every airtube Cortex-M image (the vector table is the board's): reset handler (FPU
-// on, .data copied, .bss zeroed, the stack painted for the high-water mark), static
+// on, .data copied, .bss and .ccm zeroed, the stack painted for the high-water mark), static
 // constructors, main. No heap, no stdio. The linker script of each board defines the symbols.
 #include <cstdint>
 
 extern "C" {
 // From the board's linker script (toolchain/*.ld).
-extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack;
+extern std::uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sccm, _eccm, _sstack, _estack;
 extern void (*__preinit_array_start[])();
 extern void (*__preinit_array_end[])();
 extern void (*__init_array_start[])();
@@ -23,10 +23,10 @@ void* __dso_handle = nullptr;
 
 namespace {
 constexpr std::uint32_t kStackPaint = 0xA5A5A5A5u;
-// kLinkerBounds: the linker script's symbols (_sdata/_edata, _sbss/_ebss, _sstack/_estack, the
-// init arrays) are the two ends of one region each, which C++ can only declare as separate
-// objects: comparing them is what every startup code does, and cppcheck's comparePointers is
-// suppressed on exactly those lines.
+// kLinkerBounds: the linker script's symbols (_sdata/_edata, _sbss/_ebss, _sccm/_eccm,
+// _sstack/_estack, the init arrays) are the two ends of one region each, which C++ can only
+// declare as separate objects: comparing them is what every startup code does, and cppcheck's
+// comparePointers is suppressed on exactly those lines.
 }  // namespace
 
 /// Bytes of stack ever used: the painted words overwritten, counted from the top.
@@ -61,6 +61,8 @@ extern "C" __attribute__((noreturn, used)) void airtubeStart() {
   for (volatile std::uint32_t* dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   // cppcheck-suppress comparePointers ; see kLinkerBounds
   for (volatile std::uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;
+  // cppcheck-suppress comparePointers ; see kLinkerBounds
+  for (volatile std::uint32_t* dst = &_sccm; dst < &_eccm;) *dst++ = 0;
   // Paint the stack below the current frame (leave 256 bytes for this function).
   std::uint32_t sp;
   __asm volatile("mov %0, sp" : "=r"(sp));

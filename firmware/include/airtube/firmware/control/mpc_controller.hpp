@@ -42,6 +42,15 @@ const char* toString(SetupError error);
 /// |position| <= 1e7 m, |velocity| <= 1e3 m/s, |angle| <= 10 rad, |rate| <= 100 rad/s, all finite.
 [[nodiscard]] bool stateInRange(const Eigen::Matrix<double, 12, 1>& x);
 
+#if defined(AIRTUBE_BOARD_PLACES_SOLVER)
+/// Where a board puts the tracking solver's workspace in a memory of its own (the STM32F405's
+/// core-coupled RAM, which no DMA reaches), the image defines the one of its precision
+/// (firmware/board/common/flight_loop.hpp) and its one controller uses that solver. Everywhere
+/// else the solver is a member of the controller, as everything else is.
+solver::FlightSolver<float>& placedFlightSolver(float precision_tag);
+solver::FlightSolver<double>& placedFlightSolver(double precision_tag);
+#endif
+
 /// What one step produced.
 struct ControlOutput {
   Eigen::Vector4d motor_force_n = Eigen::Vector4d::Zero();
@@ -135,7 +144,11 @@ class MpcController {
   void predictNext(const State& x, const Eigen::Vector4d& u);
   [[nodiscard]] bool stateAcceptable(const State& x, double t_s) const;
 
+#if defined(AIRTUBE_BOARD_PLACES_SOLVER)
+  Solver& solver_ = placedFlightSolver(Scalar{});
+#else
   Solver solver_;
+#endif
   Qp qp_;
   ProgressMpc<Scalar> progress_;
   MpcConfig config_;
