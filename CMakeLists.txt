@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-project(airtube VERSION 0.1.0 LANGUAGES CXX C)
+# The version, in one place: the VERSION file (the programs' --version, the package, the report).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION AIRTUBE_VERSION LIMIT_COUNT 1)
+project(airtube VERSION ${AIRTUBE_VERSION} LANGUAGES CXX C)
 
 # AIRTUBE_FIRMWARE_ONLY builds just the portable firmware library: used by the cross builds
 # (toolchain/*.cmake), where the host-only parts (simulator, tools, LCM) must not be compiled.
@@ -16,6 +18,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 include(AirtubeWarnings)
 include(AirtubeCompileTime)
 

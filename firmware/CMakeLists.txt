@@ -48,7 +48,7 @@ add_library(airtube_firmware STATIC
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   airtube_precompiled_headers(airtube_firmware)
 endif()
-target_include_directories(airtube_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(airtube_firmware PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)
 airtube_strict_warnings(airtube_firmware)
 airtube_firmware_rules(airtube_firmware)
@@ -87,3 +87,34 @@ elseif(CMAKE_SYSTEM_PROCESSOR STREQUAL "cortex-m4")
                                                      AIRTUBE_BOARD_PLACES_SOLVER)
   airtube_image(airtube-fw-m4f-float float netduinoplus2 netduinoplus2.ld)
 endif()
+
+# --- the installed package: the library, its headers, a CMake config and a pkg-config file -----
+# `cmake --install BUILD --prefix P` (or `--component firmware` for this part alone). The
+# definitions every user must compile with (the Eigen alignment; on the Cortex-M4F the plan's
+# capacity and the board's solver placement) travel with the target and in the .pc file.
+set_target_properties(airtube_firmware PROPERTIES EXPORT_NAME firmware)
+target_include_directories(airtube_firmware PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS airtube_firmware EXPORT airtubeTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT firmware)
+install(DIRECTORY include/airtube DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT firmware
+        FILES_MATCHING PATTERN "*.hpp")
+set(AIRTUBE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/airtube)
+install(EXPORT airtubeTargets NAMESPACE airtube:: DESTINATION ${AIRTUBE_CMAKE_DIR}
+        COMPONENT firmware)
+configure_package_config_file(cmake/airtubeConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/airtubeConfig.cmake
+                              INSTALL_DESTINATION ${AIRTUBE_CMAKE_DIR})
+# 0.x: a new minor version may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/airtubeConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airtubeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/airtubeConfigVersion.cmake
+        DESTINATION ${AIRTUBE_CMAKE_DIR} COMPONENT firmware)
+get_target_property(airtube_public_definitions airtube_firmware INTERFACE_COMPILE_DEFINITIONS)
+list(TRANSFORM airtube_public_definitions PREPEND "-D")
+list(JOIN airtube_public_definitions " " AIRTUBE_PC_DEFINITIONS)
+# Relocatable: the prefix is found from the .pc file's own folder, wherever it was installed.
+file(RELATIVE_PATH AIRTUBE_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(cmake/airtube-firmware.pc.in ${CMAKE_CURRENT_BINARY_DIR}/airtube-firmware.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airtube-firmware.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT firmware)

@@ -15,7 +15,7 @@ if(AIRTUBE_SANITIZE)
   target_compile_options(airtube_flight PRIVATE -O1)  # the flight loop (top CMakeLists)
 endif()
 target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route airtube_hil
-                                     PRIVATE nlohmann_json::nlohmann_json)
+                                     PRIVATE airtube_cli nlohmann_json::nlohmann_json)
 target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube_flight)
 

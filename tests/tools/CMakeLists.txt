@@ -162,6 +162,10 @@ add_test(NAME docs:check
 add_test(NAME docs:options_reference
          COMMAND ${PROJECT_SOURCE_DIR}/tools/options-reference --check
                  --bin-dir ${PROJECT_BINARY_DIR})
+# Every program's --version prints its name and the VERSION file's version.
+add_test(NAME docs:versions
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/options-reference --versions
+                 --bin-dir ${PROJECT_BINARY_DIR})
 add_test(NAME docs:checkers_catch_defects
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs)

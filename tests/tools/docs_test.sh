@@ -40,4 +40,15 @@ rc=0; out=$("$src/tools/options-reference" --check --bin-dir "$bin" --page "$wor
   fail "an option missing from the reference was not found (exit $rc): $out"
 "$src/tools/options-reference" --check --bin-dir "$bin" --page "$work/options.md" >/dev/null ||
   fail "the reference itself does not check"
-echo "docs_test: a broken link, 301 lines, an issue number, an outside path, an unknown program and a missing option each refused"
+# The versions: a build folder whose airtube-fly says another version.
+mkdir -p "$work/bin/tools/nodes"
+for f in "$bin"/tools/airtube-* "$bin"/tools/nodes/airtube-*; do
+  [[ -x $f && -f $f ]] && ln -s "$f" "$work/bin/${f#"$bin"/}"
+done
+rm "$work/bin/tools/airtube-fly"
+printf '#!/bin/sh\necho "airtube-fly 9.9.9"\n' >"$work/bin/tools/airtube-fly"
+chmod +x "$work/bin/tools/airtube-fly"
+rc=0; out=$("$src/tools/options-reference" --versions --bin-dir "$work/bin") || rc=$?
+[[ $rc == 1 && $out == *"airtube-fly --version: exit 0, printed 'airtube-fly 9.9.9'"* ]] ||
+  fail "a program with another version was not found (exit $rc): $out"
+echo "docs_test: a broken link, 301 lines, an issue number, an outside path, an unknown program, a missing option and a wrong version each refused"

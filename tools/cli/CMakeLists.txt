@@ -2,5 +2,7 @@
 add_library(airtube_cli STATIC src/command_line.cpp)
 target_include_directories(airtube_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(airtube_cli PRIVATE CLI11::CLI11)
+# Every program's --version, and the version a report names (the VERSION file, via project()).
+target_compile_definitions(airtube_cli PRIVATE AIRTUBE_VERSION="${PROJECT_VERSION}")
 airtube_strict_warnings(airtube_cli)
 airtube_light_optimisation(src/command_line.cpp)  # parsing runs once a process

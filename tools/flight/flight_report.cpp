@@ -1,5 +1,7 @@
 #include "flight_report.hpp"
 
+#include "airtube/cli/command_line.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -258,6 +260,7 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   const fs::path root(dir);
 
   nlohmann::ordered_json j;
+  j["airtube_version"] = cli::version();  // the software that flew (and wrote) it
   j["route"] = r.route;
   j["plant"] = r.plant;
   j["profile"] = r.profile;

@@ -42,7 +42,8 @@ void writeTrajectory(const std::filesystem::path& path,
 
 int main(int argc, char** argv) {
   airtube::cli::CommandLine app{
-      "Fig. 2 check of the seed paper: the same inputs through the linear and the "
+      "airtube-model-compare: the Fig. 2 check of the seed paper, the same inputs through the "
+      "linear and the "
       "nonlinear quadcopter model, written as CSV."};
   std::string out_dir = "runs/model-compare";
   double peak_deg = 45.0;

@@ -85,7 +85,16 @@ Option* Option::delimiter(char separator) {
 }
 
 CommandLine::CommandLine(const std::string& description)
-    : app_(std::make_unique<CLI::App>(description)) {}
+    : app_(std::make_unique<CLI::App>(description)) {
+  // "airtube-x: what it does." -> "airtube-x 0.2.0".
+  const std::string name = description.substr(0, description.find(':'));
+  app_->set_version_flag("--version", name + " " + version(),
+                         "print the program's version and exit");
+}
+
+const char* version() {
+  return AIRTUBE_VERSION;
+}
 
 CommandLine::~CommandLine() = default;
 

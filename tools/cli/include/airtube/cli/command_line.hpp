@@ -8,8 +8,9 @@
 /// -O3 and 5 s of clang with the sanitizers, in each of the 14 programs' entry files, for code
 /// that runs once per process. This facade keeps CLI11's way of declaring options
 /// (`add_option`, `add_flag`, chained `->check(...)`) and its messages, help text and exit
-/// codes, while CLI11 itself is compiled only in command_line.cpp. One thing is added: every
-/// real-valued option (double, std::optional<double>, std::vector<double>) must be finite.
+/// codes, while CLI11 itself is compiled only in command_line.cpp. Two things are added: every
+/// program has --version, and every real-valued option (double, std::optional<double>,
+/// std::vector<double>) must be finite.
 /// CLI11's Range, PositiveNumber and NonNegativeNumber let NaN through (and PositiveNumber
 /// infinity), which reached the programs as, e.g., `--tube-radius nan`.
 ///
@@ -31,6 +32,10 @@ class Option;
 }  // namespace CLI
 
 namespace airtube::cli {
+
+/// airtube's version (the VERSION file): what every program's --version prints after its name,
+/// and what a report names as the software that flew.
+[[nodiscard]] const char* version();
 
 /// A check on an option's value; each maps onto CLI11's validator of the same name.
 struct Check {

@@ -1,0 +1,8 @@
+# The installed package used from outside the tree (docs/install.md): a fresh install of the
+# firmware component, a CMake project and a pkg-config user of it, no path of the tree in it.
+# The release build only (the sanitizer build's library needs the sanitizer runtime).
+if(NOT AIRTUBE_SANITIZE)
+  add_test(NAME package:firmware_consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
+endif()

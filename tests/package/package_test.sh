@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# The installed package, used from outside the tree: `cmake --install` of the firmware component
+# into a fresh prefix; no installed file names the source or the build tree; a CMake project of
+# its own (tests/package/consumer) finds it with find_package(airtube 0.2), sets up the seed
+# vehicle's MPC and certifies one step; asking for a version it is not (0.3) fails; and a
+# program built with pkg-config's flags alone links the library and runs; the Cortex-M7 build
+# installs and its consumer links heap-free.
+# usage: package_test.sh SOURCE_DIR BUILD_DIR WORK_DIR
+set -euo pipefail
+src=$1
+build=$2
+work=$3
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "FAILED: $*" >&2; exit 1; }
+prefix="$work/prefix"
+cmake --install "$build" --prefix "$prefix" --component firmware >"$work/install.log" ||
+  fail "the install failed: $(cat "$work/install.log")"
+[[ -f "$prefix/lib/cmake/airtube/airtubeConfig.cmake" ]] || fail "no airtubeConfig.cmake"
+[[ -f "$prefix/lib/pkgconfig/airtube-firmware.pc" ]] || fail "no airtube-firmware.pc"
+names_tree() {  # DIR: the files under DIR that name the source or the build tree
+  grep -rlF -e "$src" -e "$(cd "$build" && pwd)" "$1" || true
+}
+hits=$(names_tree "$prefix")
+[[ -z $hits ]] || fail "installed files name the source or build tree: $hits"
+# The check itself finds a planted path.
+mkdir -p "$work/planted/lib/cmake"
+echo "set(_where \"$src/firmware/include\")" >"$work/planted/lib/cmake/planted.cmake"
+[[ $(names_tree "$work/planted") == "$work/planted/lib/cmake/planted.cmake" ]] ||
+  fail "the path check missed a planted path"
+cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
+cmake -S "$src/tests/package/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Release >"$work/configure.log" 2>&1 ||
+  fail "the consumer does not configure: $(cat "$work/configure.log")"
+cmake --build "$work/consumer" >"$work/build.log" 2>&1 ||
+  fail "the consumer does not build: $(cat "$work/build.log")"
+"$work/consumer/mpc_one_step" || fail "the consumer's step is not certified"
+rc=0
+cmake -S "$src/tests/package/consumer" -B "$work/consumer-0.3" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_CXX_COMPILER="$cxx" -DAIRTUBE_WANTED_VERSION=0.3 >"$work/configure-0.3.log" 2>&1 || rc=$?
+[[ $rc != 0 ]] || fail "find_package(airtube 0.3) was satisfied by $(cat "$src/VERSION")"
+grep -q "compatible with requested version \"0.3\"" "$work/configure-0.3.log" ||
+  fail "0.3 not refused for its version: $(cat "$work/configure-0.3.log")"
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
+[[ $(pkg-config --modversion airtube-firmware) == "$(cat "$src/VERSION")" ]] ||
+  fail "pkg-config says version $(pkg-config --modversion airtube-firmware)"
+# shellcheck disable=SC2046  # pkg-config's flags are words
+"$cxx" -std=c++17 -O1 "$src/tests/package/pkg_config_user.cpp" -o "$work/pkg_config_user" \
+  $(pkg-config --cflags --libs airtube-firmware) || fail "the pkg-config user does not build"
+"$work/pkg_config_user" || fail "the pkg-config user's digest is wrong"
+# The Cortex-M7 build installed the same way, and the consumer cross-compiled against it and
+# linked as a bare-metal image with every allocation function left undefined; the same
+# consumer with an allocation planted in it does not link.
+m7_build="$src/build-cortex-m7"
+[[ -f "$m7_build/CMakeCache.txt" ]] || fail "$m7_build not configured: run the cortex-m7 preset first (./tools/test does)"
+m7_prefix="$work/prefix-cortex-m7"
+cmake --install "$m7_build" --prefix "$m7_prefix" --component firmware >"$work/install-m7.log" ||
+  fail "the Cortex-M7 install failed: $(cat "$work/install-m7.log")"
+hits=$(names_tree "$m7_prefix")
+[[ -z $hits ]] || fail "installed Cortex-M7 files name the source or build tree: $hits"
+m7_consumer() {  # DIR [CMAKE ARGS]: configure and build the cross consumer
+  local dir=$1
+  shift
+  cmake -S "$src/tests/package/consumer" -B "$dir" \
+    -DCMAKE_TOOLCHAIN_FILE="$src/toolchain/arm-none-eabi-cortex-m7.cmake" \
+    -DCMAKE_PREFIX_PATH="$m7_prefix" -DCMAKE_BUILD_TYPE=Release "$@" >"$dir.log" 2>&1 &&
+    cmake --build "$dir" >>"$dir.log" 2>&1
+}
+m7_consumer "$work/consumer-m7" || fail "the Cortex-M7 consumer does not build: $(cat "$work/consumer-m7.log")"
+[[ $(arm-none-eabi-readelf -h "$work/consumer-m7/mpc_one_step" | sed -n 's/ *Machine: *//p') == ARM ]] ||
+  fail "the Cortex-M7 consumer is not an ARM image"
+rc=0
+m7_consumer "$work/consumer-m7-malloc" -DAIRTUBE_CONSUMER_PLANT_MALLOC=ON || rc=$?
+[[ $rc != 0 ]] || fail "an allocation planted in the Cortex-M7 consumer linked"
+grep -q "undefined reference to \`__wrap_malloc'" "$work/consumer-m7-malloc.log" ||
+  fail "the planted allocation failed for another reason: $(cat "$work/consumer-m7-malloc.log")"
+echo "package: installed for the host and the Cortex-M7; the CMake consumer (host: a certified step; Cortex-M7: a heap-free link), the pkg-config user and the checks pass"
