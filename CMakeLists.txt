@@ -56,6 +56,13 @@ if(NOT AIRTUBE_FIRMWARE_ONLY)
   find_package(CLI11 REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)  # LCM 1.3 ships no CMake config
+  # The files the programs look for (tools/cli/include/airtube/cli/data_files.hpp): in the build
+  # tree, links to the checkout's; in an install, copies under share/airtube (tools/).
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/airtube)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tools/routes ${PROJECT_BINARY_DIR}/share/airtube/routes
+       SYMBOLIC)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tools/plot_flight.py
+       ${PROJECT_BINARY_DIR}/share/airtube/plot_flight.py SYMBOLIC)
   # The layers, each using only those above it in this list (tools/check-layers checks it).
   add_subdirectory(sim)
   add_subdirectory(hil)

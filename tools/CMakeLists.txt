@@ -16,20 +16,17 @@ if(AIRTUBE_SANITIZE)
 endif()
 target_link_libraries(airtube_flight PUBLIC airtube_sim airtube_route airtube_hil
                                      PRIVATE airtube_cli nlohmann_json::nlohmann_json)
-target_compile_definitions(airtube_flight PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube_flight)
 
 # The in-process flight of a mission in a world: a library of its own (airtube-fly's main is the
 # options only).
 add_library(airtube_fly_mission STATIC flight/fly_mission.cpp)
 target_link_libraries(airtube_fly_mission PUBLIC airtube_flight airtube_mission airtube_world)
-target_compile_definitions(airtube_fly_mission PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube_fly_mission)
 airtube_light_optimisation(flight/fly_mission.cpp)
 
 add_executable(airtube-fly flight/main.cpp)
 target_link_libraries(airtube-fly PRIVATE airtube_fly_mission)
-target_compile_definitions(airtube-fly PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fly)
 airtube_light_optimisation(flight/main.cpp)
 
@@ -51,8 +48,6 @@ if(NOT AIRTUBE_SANITIZE)
   add_executable(airtube-bench-contouring bench/contouring_bench.cpp)
   target_link_libraries(airtube-bench-contouring PRIVATE airtube_firmware airtube_route
                                                          airtube_cli)
-  target_compile_definitions(airtube-bench-contouring
-                             PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   airtube_strict_warnings(airtube-bench-contouring)
 endif()
 
@@ -69,7 +64,6 @@ airtube_strict_warnings(airtube_log_report)
 airtube_light_optimisation(report/log_report.cpp)
 add_executable(airtube-report report/airtube_report.cpp)
 target_link_libraries(airtube-report PRIVATE airtube_log_report)
-target_compile_definitions(airtube-report PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-report)
 airtube_light_optimisation(report/airtube_report.cpp)
 
@@ -84,3 +78,13 @@ add_executable(airtube-log-merge fleet_apps/log_merge.cpp)
 target_link_libraries(airtube-log-merge PRIVATE airtube_lcmtypes airtube_cli)
 airtube_strict_warnings(airtube-log-merge)
 airtube_light_optimisation(fleet_apps/log_merge.cpp)
+
+# The installed programs and their data (`cmake --install BUILD --component programs`; the
+# benchmarks and the tests' own tools stay in the build tree). They find the data from their
+# own folder (cli/data_files.hpp): PREFIX/bin/../share/airtube.
+install(TARGETS airtube-fly airtube-report airtube-model-compare airtube-fleet-frame
+                airtube-log-merge
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs)
+install(DIRECTORY routes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/airtube/routes
+        COMPONENT programs)
+install(PROGRAMS plot_flight.py DESTINATION ${CMAKE_INSTALL_DATADIR}/airtube COMPONENT programs)

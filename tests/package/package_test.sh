@@ -3,8 +3,9 @@
 # into a fresh prefix; no installed file names the source or the build tree; a CMake project of
 # its own (tests/package/consumer) finds it with find_package(airtube 0.2), sets up the seed
 # vehicle's MPC and certifies one step; asking for a version it is not (0.3) fails; and a
-# program built with pkg-config's flags alone links the library and runs; the Cortex-M7 build
-# installs and its consumer links heap-free.
+# program built with pkg-config's flags alone links the library and runs; the programs install
+# with their data and fly from the prefix; the Cortex-M7 build installs and its consumer links
+# heap-free.
 # usage: package_test.sh SOURCE_DIR BUILD_DIR WORK_DIR
 set -euo pipefail
 src=$1
@@ -48,6 +49,28 @@ export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 "$cxx" -std=c++17 -O1 "$src/tests/package/pkg_config_user.cpp" -o "$work/pkg_config_user" \
   $(pkg-config --cflags --libs airtube-firmware) || fail "the pkg-config user does not build"
 "$work/pkg_config_user" || fail "the pkg-config user's digest is wrong"
+# The programs and their data, installed beside the library: no path of the tree in them
+# (binaries included), their default route in the prefix, a flight of the short route from the
+# prefix with its plots drawn by the installed script, and AIRTUBE_DATA_DIR obeyed.
+cmake --install "$build" --prefix "$prefix" --component programs >"$work/install-programs.log" ||
+  fail "the programs' install failed: $(cat "$work/install-programs.log")"
+for program in airtube-fly airtube-sim airtube-fc airtube-hil airtube-recorder airtube-report; do
+  [[ -x "$prefix/bin/$program" ]] || fail "$program not installed"
+done
+[[ -f "$prefix/share/airtube/routes/short_test.toml" ]] || fail "the routes not installed"
+hits=$(names_tree "$prefix")
+[[ -z $hits ]] || fail "installed files name the source or build tree: $hits"
+"$prefix/bin/airtube-fly" --help | grep -qF "TEXT:FILE=$prefix/share/airtube/routes/bay_area.toml" ||
+  fail "the installed airtube-fly does not default to the prefix's route: $("$prefix/bin/airtube-fly" --help | grep -A1 -- --route)"
+(cd "$work" && "$prefix/bin/airtube-fly" --route "$prefix/share/airtube/routes/short_test.toml" \
+   --out "$work/fly" --quiet) || fail "the installed airtube-fly did not fly"
+python3 -c "import json, sys; sys.exit(0 if json.load(open('$work/fly/report.json'))['completed'] else 1)" ||
+  fail "the installed flight did not complete"
+ls "$work/fly/"*.png >/dev/null 2>&1 || fail "no plots: the installed plotting script was not found"
+mkdir -p "$work/data/routes"
+AIRTUBE_DATA_DIR="$work/data" "$prefix/bin/airtube-fly" --help |
+  grep -qF "TEXT:FILE=$work/data/routes/bay_area.toml" || fail "AIRTUBE_DATA_DIR was not obeyed"
+
 # The Cortex-M7 build installed the same way, and the consumer cross-compiled against it and
 # linked as a bare-metal image with every allocation function left undefined; the same
 # consumer with an allocation planted in it does not link.
@@ -74,4 +97,4 @@ m7_consumer "$work/consumer-m7-malloc" -DAIRTUBE_CONSUMER_PLANT_MALLOC=ON || rc=
 [[ $rc != 0 ]] || fail "an allocation planted in the Cortex-M7 consumer linked"
 grep -q "undefined reference to \`__wrap_malloc'" "$work/consumer-m7-malloc.log" ||
   fail "the planted allocation failed for another reason: $(cat "$work/consumer-m7-malloc.log")"
-echo "package: installed for the host and the Cortex-M7; the CMake consumer (host: a certified step; Cortex-M7: a heap-free link), the pkg-config user and the checks pass"
+echo "package: installed for the host and the Cortex-M7; the CMake consumer (host: a certified step; Cortex-M7: a heap-free link), the pkg-config user, the installed programs' flight and the checks pass"

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/data_files.hpp"
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/model/linear_model.hpp"
 #include "airtube/route/controller_cli.hpp"
@@ -102,7 +103,7 @@ int main(int argc, char** argv) {
       "airtube-bench-contouring: the controller's whole control step (the progress decision and "
       "the vehicle's QP) on a route, contouring beside tracking, linear model as the plant; "
       "median, p99 and worst step against the 100 ms period"};
-  std::string route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/short_test.toml";
+  std::string route_file = airtube::cli::dataFile("routes/short_test.toml");
   app.add_option("--route", route_file, "route file (TOML)")
       ->check(airtube::cli::ExistingFile)
       ->capture_default_str();

@@ -1,6 +1,7 @@
 #include "flight_report.hpp"
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/data_files.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -486,9 +487,8 @@ bool drawPlots(const std::string& dir, const std::string& program) {
     for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
     return out + "'";
   };
-  const std::string cmd = "/usr/bin/python3 " +
-                          quote(std::string(AIRTUBE_SOURCE_DIR) + "/tools/plot_flight.py") + " " +
-                          quote(dir);
+  const std::string cmd =
+      "/usr/bin/python3 " + quote(cli::dataFile("plot_flight.py")) + " " + quote(dir);
   if (std::system(cmd.c_str()) != 0) {
     std::cerr << program << ": plotting failed (the data in " << dir
               << " is complete); command: " << cmd << "\n";

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/data_files.hpp"
 #include "airtube/mission/mission_config.hpp"
 #include "airtube/world/world_config.hpp"
 #include "fly_mission.hpp"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
       "run folder fails, 4 when the plots fail, 5 when the vehicle crashed (report.json says "
       "how)."};
   mission::MissionConfig mission;
-  mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  mission.route_file = cli::dataFile("routes/bay_area.toml");
   mission.landing_tolerance_m = fly::FlightOptions{}.landing_tolerance_m;
   world::WorldConfig world;
   fly::InProcessOptions o;

@@ -9,13 +9,11 @@ airtube_light_optimisation(airtube_sim.cpp)
 add_executable(airtube-fc airtube_fc.cpp)
 # airtube_sim: the navigation grades' documented latencies (navigation.hpp), defined once.
 target_link_libraries(airtube-fc PRIVATE airtube_fc_node airtube_mission airtube_sim)
-target_compile_definitions(airtube-fc PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-fc)
 airtube_light_optimisation(airtube_fc.cpp)
 
 add_executable(airtube-hil airtube_hil.cpp)
 target_link_libraries(airtube-hil PRIVATE airtube_serial_bridge airtube_mission airtube_world)
-target_compile_definitions(airtube-hil PRIVATE AIRTUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 airtube_strict_warnings(airtube-hil)
 airtube_light_optimisation(airtube_hil.cpp)
 
@@ -35,3 +33,7 @@ add_executable(airtube-lcm-noise airtube_lcm_noise.cpp)
 target_link_libraries(airtube-lcm-noise PRIVATE airtube_lcm_bus airtube_cli)
 airtube_strict_warnings(airtube-lcm-noise)
 airtube_light_optimisation(airtube_lcm_noise.cpp)
+
+# The LCM nodes of a flight, installed with the programs (tools/CMakeLists.txt).
+install(TARGETS airtube-sim airtube-fc airtube-hil airtube-recorder
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs)

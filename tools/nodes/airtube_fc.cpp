@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/data_files.hpp"
 #include "airtube/cli/link_security_options.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/hil/fc_node.hpp"
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
       "plan, MPC controller, ESC arming, failsafe ladder) behind a thin LCM node."};
   std::string url = hil::kDefaultLcmUrl, prefix = hil::kDefaultPrefix;
   mission::MissionConfig mission;
-  mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  mission.route_file = airtube::cli::dataFile("routes/bay_area.toml");
   mission::addMissionOptions(app, mission, mission::MissionOptions::kAll);
   double idle_timeout_s = 30, stale_limit_s = 0.3;
   bool quiet = false;

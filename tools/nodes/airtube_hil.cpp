@@ -6,6 +6,7 @@
 #include <string>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/data_files.hpp"
 #include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/esc_bridge_node.hpp"
 #include "airtube/hil/serial_bridge.hpp"
@@ -84,7 +85,7 @@ int main(int argc, char** argv) {
                "LCM mode: hold the mission (--route ...) and hand it, signed, to a flight computer "
                "reset in flight that asks for it (airtube-fc --rejoin --route-from-bridge)");
   mission::MissionConfig mission;  // serial mode (and --hand-over-route): the mission flown
-  mission.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  mission.route_file = airtube::cli::dataFile("routes/bay_area.toml");
   mission::addMissionOptions(app, mission, mission::MissionOptions::kWithoutProgressSettings);
   app.add_option("--step-log", serial.step_log, "serial mode: CSV of every step's timing");
   app.add_option("--cpu-hz", serial.clock.cpu_hz,

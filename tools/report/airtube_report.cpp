@@ -4,6 +4,7 @@
 #include <string>
 
 #include "airtube/cli/command_line.hpp"
+#include "airtube/cli/data_files.hpp"
 #include "airtube/cli/link_security_options.hpp"
 #include "airtube/hil/lcm_bus.hpp"
 #include "airtube/mission/mission_config.hpp"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   r.prefix = hil::kDefaultPrefix;
   // What was flown: the record's own copy of the mission; an option given here overrides it
   // (and is all there is for a record without one).
-  r.typed.route_file = std::string(AIRTUBE_SOURCE_DIR) + "/tools/routes/bay_area.toml";
+  r.typed.route_file = cli::dataFile("routes/bay_area.toml");
   app.add_option("log", r.log_path, "LCM log file")->required()->check(cli::ExistingFile);
   app.add_option("--out", r.out_dir, "run folder (default: LOG.report)");
   app.add_option("--prefix", r.prefix, "channel prefix")->capture_default_str();
