@@ -61,6 +61,13 @@ cat >"$work/budget.json" <<'EOF'
   "ground": 1500, "take-off": 2500, "cruise": 1500, "turn": 1500, "hover": 1500, "landing": 1500}}}}
 EOF
 
+refused() {  # RC RUN BUDGET TEXT: m7-bench on RUN with BUDGET exits RC and prints TEXT (a grep -E)
+  local rc=0 out="$work/$(basename "$3" .json)-$(basename "$2").out"
+  "$src/tools/m7-bench" --from-run "mps2-an500-double=$2" --budget "$3" >"$out" 2>&1 || rc=$?
+  [[ $rc == "$1" ]] || fail "$3 on $2: exit $rc, not $1: $(cat "$out")"
+  grep -Eq "$4" "$out" || fail "$3 on $2: not '$4': $(cat "$out")"
+}
+
 make_run "$work/within" -1 0
 "$src/tools/m7-bench" --from-run "mps2-an500-double=$work/within" --budget "$work/budget.json" \
   >"$work/within.out" 2>&1 || fail "a flight within its budget failed: $(cat "$work/within.out")"
@@ -78,12 +85,8 @@ make_run "$work/own" -1 0 nan
 
 # One turn step over the turn's budget (but under the take-off's): the check names both.
 make_run "$work/over" 5.5 1600
-rc=0
-"$src/tools/m7-bench" --from-run "mps2-an500-double=$work/over" --budget "$work/budget.json" \
-  >"$work/over.out" 2>&1 || rc=$?
-[[ $rc == 1 ]] || fail "a step over its budget: exit $rc, not 1: $(cat "$work/over.out")"
-grep -q "over budget: mps2-an500-double tracking turn: the step at t = 5.5 s took 1600 instructions, over its budget of 1500" \
-  "$work/over.out" || fail "the step over budget not named: $(cat "$work/over.out")"
+refused 1 "$work/over" "$work/budget.json" \
+  "over budget: mps2-an500-double tracking turn: the step at t = 5.5 s took 1600 instructions, over its budget of 1500"
 
 # A memory region with less free than its budget (the M7 image's RAM region is 4 MiB).
 python3 - "$work/budget.json" "$work/memory.json" <<'PY'
@@ -92,23 +95,13 @@ b = json.load(open(sys.argv[1]))
 b["min_free_bytes"] = {"mps2-an500-double": {"RAM": 4 * 1024 * 1024}}
 json.dump(b, open(sys.argv[2], "w"))
 PY
-rc=0
-"$src/tools/m7-bench" --from-run "mps2-an500-double=$work/within" --budget "$work/memory.json" \
-  >"$work/memory.out" 2>&1 || rc=$?
-[[ $rc == 1 ]] || fail "a region under its free budget: exit $rc, not 1: $(cat "$work/memory.out")"
-grep -Eq "over budget: mps2-an500-double memory RAM: [0-9]+ B free, under its budget of 4194304 B" \
-  "$work/memory.out" || fail "the region under budget not named: $(cat "$work/memory.out")"
+refused 1 "$work/within" "$work/memory.json" \
+  "over budget: mps2-an500-double memory RAM: [0-9]+ B free, under its budget of 4194304 B"
 
 # Budgets that cannot be read are refused, with the key.
 echo '{"max_instructions": {"mps2-an500-double": {"tracking": {"climb": 10}}}}' >"$work/bad1.json"
 echo '{"max_instructions": {"mps2-an500-double": {"tracking": {"turn": -1}}}}' >"$work/bad2.json"
-for bad in "bad1:max_instructions.mps2-an500-double.tracking.climb: not a phase" \
-           "bad2:max_instructions.mps2-an500-double.tracking.turn: -1 is not a positive number"; do
-  name=${bad%%:*}
-  rc=0
-  "$src/tools/m7-bench" --from-run "mps2-an500-double=$work/within" --budget "$work/$name.json" \
-    >"$work/$name.out" 2>&1 || rc=$?
-  [[ $rc == 2 ]] || fail "$name: exit $rc, not 2"
-  grep -qF "${bad#*:}" "$work/$name.out" || fail "$name: not refused by name: $(cat "$work/$name.out")"
-done
+refused 2 "$work/within" "$work/bad1.json" "max_instructions.mps2-an500-double.tracking.climb: not a phase"
+refused 2 "$work/within" "$work/bad2.json" \
+  "max_instructions.mps2-an500-double.tracking.turn: -1 is not a positive number"
 echo "m7-bench: phases and memory map read, the step over budget named, bad budgets refused"
