@@ -30,6 +30,18 @@ modes=(lockstep determinism corruption drops_latency garbage bridge_restart sim_
 lcm=(--lcm-url "$url" --prefix "$prefix")
 fly() { "$src/tools/lcm-flight" --bin-dir "$bin" --route "$route" "${lcm[@]}" --no-plots \
           --quiet --sim-timeout 300 --key-file "$key" "$@"; }
+# pid_of DIR NAME: the id of the process NAME (sim, fc, fc-b, hil, recorder, qemu) the launcher
+# started for the flight in the run folder DIR (its `pids` file), waiting up to 10 s for it: a
+# test signals only what it started, never a process found by a name pattern.
+pid_of() {
+  local i pid
+  for ((i = 0; i < 100; i++)); do
+    pid=$(awk -v n="$2" '$1 == n {print $2}' "$1/pids" 2>/dev/null | tail -1)
+    [[ -n $pid ]] && { echo "$pid"; return 0; }
+    sleep 0.1
+  done
+  return 1
+}
 # report DIR EXPR: print(r EXPR) of DIR/report.json, e.g. report "$work/run" "['steps']". Python
 # starts in about 0.1 s here, and a test reads a dozen fields: the first call writes every
 # field's printed value beside the report (report.fields: EXPR, a tab, the value), the others
@@ -250,7 +262,7 @@ PY
     fly --out "$work/run" --latency-ms 4 --tube-radius 50 >"$work/fly.out" 2>&1 &
     flight=$!
     sleep 2.5
-    pkill -f "airtube-hil --lcm-url .* --prefix $prefix" || fail "no bridge to kill"
+    pid=$(pid_of "$work/run" hil) && kill "$pid" || fail "no bridge to kill"
     sleep 0.5
     "$bin/tools/nodes/airtube-hil" "${lcm[@]}" --latency-ms 4 --key-file "$key" >"$work/hil2.log" 2>&1 &
     wait "$flight" || true  # the first bridge's exit is reported as a failure: it was killed
@@ -265,9 +277,9 @@ PY
     fly --out "$work/run" --realtime --max-time 8 >"$work/fly.out" 2>&1 &
     flight=$!
     sleep 3
-    pkill -STOP -f "airtube-sim --lcm-url .* --prefix $prefix" || fail "no simulator to pause"
+    pid=$(pid_of "$work/run" sim) && kill -STOP "$pid" || fail "no simulator to pause"
     sleep 1
-    pkill -CONT -f "airtube-sim --lcm-url .* --prefix $prefix"
+    kill -CONT "$pid"
     wait "$flight" || true  # the time limit ends the flight: not completed by design
     grep -q "1 failsafe entries, 1 recoveries" "$work/run/fc.log" ||
       fail "failsafe not entered and left once: $(cat "$work/run/fc.log")"
@@ -617,7 +629,7 @@ PY
     fly --out "$work/run" --realtime --max-time 7 >"$work/fly.out" 2>&1 &
     flight=$!
     sleep 4
-    pkill -KILL -f "airtube-fc --lcm-url .* --prefix $prefix" || fail "no flight computer to kill"
+    pid=$(pid_of "$work/run" fc) && kill -KILL "$pid" || fail "no flight computer to kill"
     wait "$flight" || true  # killed and time-limited: not completed by design
     cuts=$(grep -c "cut .* s after its last valid frame" "$work/run/hil.log" || true)
     [[ $cuts -eq 4 ]] || fail "expected 4 cuts: $(cat "$work/run/hil.log")"
@@ -636,9 +648,9 @@ PY
     fly --out "$work/run" --pil --fw-image "$image" --max-rate 100 >"$work/fly.out" 2>&1 &
     flight=$!
     sleep 8
-    pkill -STOP -f "airtube-sim --lcm-url .* --prefix $prefix" || fail "no simulator to stop"
+    pid=$(pid_of "$work/run" sim) && kill -STOP "$pid" || fail "no simulator to stop"
     sleep 4
-    pkill -CONT -f "airtube-sim --lcm-url .* --prefix $prefix"
+    kill -CONT "$pid"
     wait "$flight" || true
     grep -q "the firmware's own clock: rung 4 (open-loop descent)" "$work/run/hil.log" ||
       fail "the image did not go to the descent on its own: $(cat "$work/run/hil.log")"

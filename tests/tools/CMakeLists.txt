@@ -162,6 +162,13 @@ add_test(NAME docs:check
 add_test(NAME docs:options_reference
          COMMAND ${PROJECT_SOURCE_DIR}/tools/options-reference --check
                  --bin-dir ${PROJECT_BINARY_DIR})
+# Tests and tools signal the processes they started (the launcher's `pids` file), never processes
+# found by a name pattern: no kill by a name pattern in any script or program (the documentation may
+# name them). The pattern is split so that this line does not match itself.
+# (git grep exits 1 when nothing matches, 2 on an error: only 1 passes.)
+add_test(NAME tools:no_kill_by_name
+         COMMAND sh -c "git -C \"$0\" grep -nE 'p[k]ill|k[i]llall' -- . ':!*.md'; [ $? -eq 1 ]"
+                 ${PROJECT_SOURCE_DIR})
 # Every program's --version prints its name and the VERSION file's version.
 add_test(NAME docs:versions
          COMMAND ${PROJECT_SOURCE_DIR}/tools/options-reference --versions
