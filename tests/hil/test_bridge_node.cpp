@@ -1,6 +1,7 @@
 // The ESC bridge's LCM node in one process over memq://: arming, a repeated command answered
 // without advancing the ESCs, older commands dropped (and the re-anchoring that keeps a stray
-// newer one from locking the bridge out), and the ESCs reset on a simulator restart.
+// newer one from locking the bridge out), the ESCs reset on a simulator restart, and in real
+// time the signal-loss cut on the bridge's own clock (stepped by the test).
 #include <catch2/catch.hpp>
 #include <lcm/lcm-cpp.hpp>
 #include <vector>
@@ -111,6 +112,72 @@ TEST_CASE("the bridge resets its ESCs when the simulator restarts", "[bridge]") 
   // The new run's first command (step 0) is taken although the last one was step 3.
   f.command(0, 0);
   CHECK(f.heard.forces.back().utime == 0);
+}
+
+namespace {
+// The bridge's wall clock in the real-time test: stepped by the test, not by the machine.
+double g_fake_wall_s = 1000.0;
+double fakeWallS() {
+  return g_fake_wall_s;
+}
+}  // namespace
+
+TEST_CASE(
+    "real time: commands stopped, the bridge's own clock cuts every motor 250 ms after "
+    "its last valid frame, not before",
+    "[bridge][realtime]") {
+  g_fake_wall_s = 1000.0;
+  lcm::LCM lcm{"memq://"};
+  REQUIRE(lcm.good());
+  const hil::Channels ch{"BRIDGE_RT_TEST_"};
+  Heard heard;
+  lcm.subscribe(ch.motorForces(), &Heard::on, &heard);
+  hil::BridgeOptions options;
+  options.prefix = ch.prefix;
+  options.quiet = true;
+  options.realtime = true;
+  options.wall_clock_s = &fakeWallS;
+  hil::EscBridgeNode node(lcm, options, &test::testRing());
+  hil::SignedBus fc{lcm, &test::testKey(), link::SenderId::kFlightComputer};
+  auto command = [&](std::int64_t k, std::uint16_t value) {
+    airtube::esc_command_t c{};
+    c.utime = k * 100000;
+    c.state_utime = c.utime;
+    c.seq = k;
+    for (int i = 0; i < 4; ++i) {
+      c.dshot[i] = static_cast<std::int16_t>(esc::encodeDshot(value, false));
+    }
+    c.armed = value >= esc::kDshotMinThrottle;
+    fc.publish(ch.escCommand(), c);
+    for (int i = 0; i < 10 && node.spinOnce(0) > 0; ++i) {
+    }
+  };
+  // Armed by 0.4 s of stops, then flying at throttle 1500, a command every 0.1 s.
+  std::int64_t k = 0;
+  for (; k < 5; ++k, g_fake_wall_s += 0.1) command(k, 0);
+  for (; k < 12; ++k, g_fake_wall_s += 0.1) command(k, 1500);
+  const double last_frame_s = g_fake_wall_s - 0.1;
+  REQUIRE(node.escs().esc(0).armed());
+  REQUIRE(heard.forces.back().force_n[0] > 0);
+  // No command from here on: the clock runs in 10 ms ticks and the forces go out each period.
+  double cut_at_s = -1;
+  for (; g_fake_wall_s < last_frame_s + 1.0; g_fake_wall_s += 0.01) {
+    const std::size_t before = heard.forces.size();
+    node.spinOnce(0);
+    for (std::size_t i = before; i < heard.forces.size(); ++i) {
+      const airtube::motor_forces_t& f = heard.forces[i];
+      const bool all_cut = f.force_n[0] == 0 && f.force_n[1] == 0 && f.force_n[2] == 0 &&
+                           f.force_n[3] == 0 && !f.motor_running[0] && !f.motor_running[3];
+      if (cut_at_s < 0 && all_cut) cut_at_s = g_fake_wall_s;
+      // Before the timeout the motors still run on their last frames.
+      if (g_fake_wall_s < last_frame_s + 0.25 - 1e-9) CHECK(f.force_n[0] > 0);
+    }
+  }
+  INFO("cut " << cut_at_s - last_frame_s << " s after the last valid frame");
+  REQUIRE(cut_at_s > 0);
+  CHECK(cut_at_s - last_frame_s >= 0.25 - 1e-9);
+  CHECK(cut_at_s - last_frame_s <= 0.25 + options.period_s + 0.01 + 1e-9);
+  for (int i = 0; i < 4; ++i) CHECK(node.escs().esc(i).counters().signal_loss_cuts == 1);
 }
 
 TEST_CASE("a hot standby: a step waits for both computers, then its period ends without one",

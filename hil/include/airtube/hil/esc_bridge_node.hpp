@@ -40,6 +40,11 @@
 
 namespace airtube::hil {
 
+using WallClock = std::chrono::steady_clock;
+inline double wallS() {
+  return std::chrono::duration<double>(WallClock::now().time_since_epoch()).count();
+}
+
 struct BridgeOptions {
   std::string url = kDefaultLcmUrl;
   std::string prefix = kDefaultPrefix;
@@ -76,12 +81,10 @@ struct BridgeOptions {
   /// for link_cut_s from simulated time link_cut_from_s (its commands do not arrive).
   double link_cut_from_s = -1, link_cut_s = 0;
   Computer link_cut_computer = Computer::kA;
+  /// The wall clock (s) the bridge runs its ESCs on in real time and bounds its periods with;
+  /// a test gives a clock of its own, to step the signal-loss cut without waiting for it.
+  double (*wall_clock_s)() = &wallS;
 };
-
-using WallClock = std::chrono::steady_clock;
-inline double wallS() {
-  return std::chrono::duration<double>(WallClock::now().time_since_epoch()).count();
-}
 
 class EscBridgeNode {
  public:
@@ -115,8 +118,8 @@ class EscBridgeNode {
   /// most wait_ms, then the bridge's own clock in real time. Returns the messages handled.
   int spinOnce(int wait_ms) {
     const int handled = lcm_.handleTimeout(wait_ms);
-    if (o_.realtime) clockTick(wallS());
-    endStepAtDeadline(wallS());
+    if (o_.realtime) clockTick(o_.wall_clock_s());
+    endStepAtDeadline(o_.wall_clock_s());
     return handled;
   }
   const EscBridgeModel& escs() const { return escs_; }
@@ -164,8 +167,8 @@ class EscBridgeNode {
       } else {
         handled = lcm_.handleTimeout(poll_ ? 1 : (o_.realtime || o_.periodBounded() ? 10 : 100));
       }
-      if (o_.realtime) clockTick(wallS());
-      endStepAtDeadline(wallS());
+      if (o_.realtime) clockTick(o_.wall_clock_s());
+      endStepAtDeadline(o_.wall_clock_s());
       if (handled < 0) {
         std::cerr << "airtube-hil: LCM error on " << o_.url << "\n";
         return 3;
@@ -344,7 +347,7 @@ class EscBridgeNode {
   void openStep(std::int64_t utime) {
     pending_ = true;
     pending_utime_ = utime;
-    step_deadline_s_ = wallS() + o_.stepWaitS();
+    step_deadline_s_ = o_.wall_clock_s() + o_.stepWaitS();
   }
 
   void endStepAtDeadline(double now_s) {
@@ -517,7 +520,7 @@ class EscBridgeNode {
       ++dropped_;
       return;
     }
-    const double now = wallS();
+    const double now = o_.wall_clock_s();
     if (clock_start_s_ < 0) clock_start_s_ = now;
     const std::array<std::uint16_t, 4> words = wordsOnTheWire(cmd);
     const double t = now - clock_start_s_;
@@ -559,7 +562,7 @@ class EscBridgeNode {
       if (armed_before[u] && !escs_.esc(i).armed()) {
         // Cut on signal loss: measured from the last valid frame to these zero forces.
         // Measured on the wall clock at the publication of the zero forces.
-        const double since = (wallS() - clock_start_s_) - last_valid_frame_s_[i];
+        const double since = (o_.wall_clock_s() - clock_start_s_) - last_valid_frame_s_[i];
         if (since > worst_cut_s_) worst_cut_s_ = since;
         printDiagnostic("airtube-hil: ESC %d cut %.3f s after its last valid frame\n", i + 1,
                         since);
@@ -612,7 +615,7 @@ class EscBridgeNode {
     airtube::heartbeat_t hb;
     if (!bus_.receive(rbuf, channel, from, hb)) return;  // counted
     if (hb.state != static_cast<std::int8_t>(ProcessState::kStarting) || !handover_) return;
-    const double now = wallS();
+    const double now = o_.wall_clock_s();
     if (now < last_handover_s_ + 0.05) return;  // it asks every 50 ms: one answer is enough
     last_handover_s_ = now;
     bus_.publish(ch.routeHandover(), *handover_);
