@@ -201,6 +201,11 @@ add_test(NAME static:checkers_catch_defects
 add_test(NAME tools:m7_bench_budget
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/m7_bench_budget_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/m7_bench_budget)
+# tools/coverage's branch counts and its --min-branches bar on one firmware file compiled with
+# --coverage (the tool itself runs on demand: its build takes minutes).
+add_test(NAME tools:coverage_counts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coverage_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/coverage)
 add_test(NAME docs:run_folder_reference
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_doc_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_folder_doc)
