@@ -121,3 +121,18 @@ TEST_CASE("the commander sends the arming sequence before any throttle", "[dshot
   CHECK(s.telemetry);
   CHECK_FALSE(commander.command(hover, 0.6).armed);  // stopped: arms again from scratch
 }
+
+TEST_CASE("a re-arm of an ESC that does not exist changes nothing", "[dshot]") {
+  EscCommander commander(0.5);
+  commander.assumeArmed(1.0);
+  // One past the last and one before the first: refused, every ESC stays armed (a write past
+  // the arrays would land on the others' state).
+  commander.rearm(kNumEscs, 2.0);
+  commander.rearm(-1, 2.0);
+  for (int i = 0; i < kNumEscs; ++i) CHECK(commander.escArmingDone(i, 2.0));
+  CHECK(commander.command(Eigen::Vector4d::Constant(1962), 2.0).armed);
+  // A real one re-arms alone.
+  commander.rearm(2, 2.0);
+  CHECK_FALSE(commander.escArmingDone(2, 2.1));
+  CHECK(commander.escArmingDone(1, 2.1));
+}

@@ -160,6 +160,25 @@ TEST_CASE("the state gate: window, repeats, resync and restarts that cannot lock
   CHECK(c.bad_time == 1);
 }
 
+TEST_CASE("the state gate: refused states of different runs never add up to a restart",
+          "[core][intake]") {
+  app::StateIntake gate;  // 3 states to confirm
+  using V = app::IntakeVerdict;
+  CHECK(gate.offer(0, 5) == V::kAccepted);
+  // Forgeries under two run ids, interleaved, each in order: no three of one run in a row.
+  for (int i = 0; i < 6; ++i) {
+    CHECK(gate.offer(100000 + i * 100000, i % 2 == 0 ? 8u : 9u) == V::kOtherRun);
+  }
+  CHECK(gate.bootId() == 5u);
+  CHECK(gate.counters().restarts == 0);
+  // Ahead of the window in the flown run, but alternating with another run's: no resync either.
+  for (int i = 0; i < 6; ++i) {
+    const bool own = i % 2 == 0;
+    CHECK(gate.offer(5000000 + i * 100000, own ? 5u : 8u) == (own ? V::kAhead : V::kOtherRun));
+  }
+  CHECK(gate.counters().resyncs == 0);
+}
+
 TEST_CASE("states of another run id do not restart a flight in the air", "[core][intake]") {
   load(g_core, config());
   GroundPlant plant;
@@ -280,6 +299,29 @@ TEST_CASE("an ESC that reports unarmed is re-armed alone, after three frames", "
   CHECK(d.kind == esc::DshotKind::kThrottle);
   for (int i = 0; i < 5; ++i) c = stepLoop(g_core, plant, k++);
   CHECK(c.throttle_mask == 0x0F);  // 0.5 s later: all four again
+}
+
+TEST_CASE("ladder: a position hold lasts hold_max_s at most, then the descent",
+          "[core][failsafe]") {
+  // Failures in the hold never reach the descent by their count here: only the hold's time
+  // bound (2 s) can end it.
+  app::CoreConfig core_config = withoutJumpGate();
+  core_config.hold_max_s = 2.0;
+  core_config.hold_failures_to_descent = 100000;
+  load(g_core, config(/*max_iterations=*/1), core_config);
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  REQUIRE(g_core.rung() == Rung::kNominal);
+  plant.x(1) += 30;  // far off the route: the one pass a step allows is never enough
+  std::int64_t hold_at = -1, descent_at = -1;
+  for (const std::int64_t k0 = k; k < k0 + 600 && descent_at < 0; ++k) {
+    const app::CoreCommand c = stepLoop(g_core, plant, k);
+    if (c.rung == Rung::kPositionHold && hold_at < 0) hold_at = k;
+    if (c.rung == Rung::kDescent) descent_at = k;
+  }
+  REQUIRE(hold_at >= 0);
+  REQUIRE(descent_at > hold_at);
+  CHECK(descent_at - hold_at == 20);  // 2 s of hold at 10 steps a second
 }
 
 TEST_CASE("ladder: a tiny iteration cap goes shifted plan, hold, descent, landed, disarmed",
@@ -572,6 +614,28 @@ TEST_CASE("evidence: a landing needs consecutive states on the ground, and keeps
   k = flyTo(g_core, plant, k, k + 100);
   CHECK(g_core.finished());
   CHECK(g_core.counters().failsafe_landings == landings_before + 2);
+}
+
+TEST_CASE("evidence: on the ground is at the touchdown height or below, at rest",
+          "[core][evidence]") {
+  load(g_core, config());
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 400);
+  k = nanStatesFor(g_core, plant, k, 4);
+  for (; k < 3000 && g_core.phase() == Phase::kFlying; ++k) stepLoop(g_core, plant, k);
+  REQUIRE(g_core.phase() == Phase::kLanded);
+  const auto liftoffs_before = g_core.counters().liftoffs_in_landed;
+  // Exactly at the height, at rest: still on the ground.
+  Eigen::Matrix<double, 12, 1> at = plant.x;
+  at(2) = g_core.config().touchdown_height_m;
+  app::StateSample s = sampleOf(at, k);
+  CHECK(stepLoop(g_core, plant, k++, &s).phase == Phase::kLanded);
+  CHECK(g_core.counters().liftoffs_in_landed == liftoffs_before);
+  // A centimetre above it: off the ground.
+  at(2) += 0.01;
+  s = sampleOf(at, k);
+  CHECK(stepLoop(g_core, plant, k++, &s).phase == Phase::kFlying);
+  CHECK(g_core.counters().liftoffs_in_landed == liftoffs_before + 1);
 }
 
 TEST_CASE("evidence: a frozen state stream is stale", "[core][evidence]") {

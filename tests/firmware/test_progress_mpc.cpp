@@ -80,7 +80,10 @@ TEST_CASE(
     // The vehicle exactly where the window starts, moving with it.
     const Eigen::Vector3d p = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(pos.col(0));
     const Eigen::Vector3d v = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(vel.col(0));
+    const int piece_before = progress.piece();
     const control::ProgressStatus s = progress.step(p, v, t, pos, vel);
+    // A piece is left only from rest at its end: the window's speed before the switch.
+    if (progress.piece() != piece_before) CHECK(last_v <= 0.1);
     REQUIRE(s != control::ProgressStatus::kNoPath);
     REQUIRE(s != control::ProgressStatus::kStopped);
     REQUIRE(s != control::ProgressStatus::kShiftedPlan);

@@ -206,6 +206,19 @@ TEST_CASE("the decoder resynchronises after the other side restarts its sequence
   CHECK(d.counters().resyncs == 1);
 }
 
+TEST_CASE("the sequence window's edges: 127 ahead is newer, 128 ahead is the past", "[link]") {
+  TelemetryMsg t;
+  t.utime = 1;
+  FrameDecoder d;
+  Frame f;
+  REQUIRE(feed(d, frameOf(t, 10), f) == 1);
+  CHECK(feed(d, frameOf(t, static_cast<std::uint8_t>(10 + 128)), f) == 0);  // 128 ahead
+  CHECK(d.counters().out_of_order == 1);
+  CHECK(feed(d, frameOf(t, static_cast<std::uint8_t>(10 + 127)), f) == 1);  // 127 ahead
+  CHECK(f.seq == static_cast<std::uint8_t>(10 + 127));
+  CHECK(d.counters().resyncs == 0);
+}
+
 TEST_CASE("bad frames are dropped and counted, the stream resynchronises", "[link]") {
   TelemetryMsg t;
   t.utime = 5;

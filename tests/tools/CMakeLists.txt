@@ -206,6 +206,10 @@ add_test(NAME tools:m7_bench_budget
 add_test(NAME tools:coverage_counts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coverage_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/coverage)
+# The mutation campaign's list still fits the code (tools/mutants runs on demand).
+add_test(NAME tools:mutants_list
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mutants_list_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mutants_list)
 add_test(NAME docs:run_folder_reference
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_doc_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/run_folder_doc)
