@@ -30,10 +30,15 @@ struct Fixture {
   hil::EscBridgeNode* node = nullptr;
   hil::SignedBus fc{lcm, &test::testKey(), link::SenderId::kFlightComputer};
   hil::SignedBus sim{lcm, &test::testKey(), link::SenderId::kSimulator};
-  Fixture() {
+  /// `wall_clock_s`: a clock of the test's own, and the bridge in real time on it.
+  explicit Fixture(double (*wall_clock_s)() = nullptr) {
     REQUIRE(lcm.good());
     options.prefix = ch.prefix;
     options.quiet = true;
+    if (wall_clock_s != nullptr) {
+      options.realtime = true;
+      options.wall_clock_s = wall_clock_s;
+    }
     lcm.subscribe(ch.motorForces(), &Heard::on, &heard);
     node = new hil::EscBridgeNode(lcm, options, &test::testRing());
   }
@@ -127,31 +132,10 @@ TEST_CASE(
     "its last valid frame, not before",
     "[bridge][realtime]") {
   g_fake_wall_s = 1000.0;
-  lcm::LCM lcm{"memq://"};
-  REQUIRE(lcm.good());
-  const hil::Channels ch{"BRIDGE_RT_TEST_"};
-  Heard heard;
-  lcm.subscribe(ch.motorForces(), &Heard::on, &heard);
-  hil::BridgeOptions options;
-  options.prefix = ch.prefix;
-  options.quiet = true;
-  options.realtime = true;
-  options.wall_clock_s = &fakeWallS;
-  hil::EscBridgeNode node(lcm, options, &test::testRing());
-  hil::SignedBus fc{lcm, &test::testKey(), link::SenderId::kFlightComputer};
-  auto command = [&](std::int64_t k, std::uint16_t value) {
-    airtube::esc_command_t c{};
-    c.utime = k * 100000;
-    c.state_utime = c.utime;
-    c.seq = k;
-    for (int i = 0; i < 4; ++i) {
-      c.dshot[i] = static_cast<std::int16_t>(esc::encodeDshot(value, false));
-    }
-    c.armed = value >= esc::kDshotMinThrottle;
-    fc.publish(ch.escCommand(), c);
-    for (int i = 0; i < 10 && node.spinOnce(0) > 0; ++i) {
-    }
-  };
+  Fixture fixture(&fakeWallS);
+  hil::EscBridgeNode& node = *fixture.node;
+  const Heard& heard = fixture.heard;
+  auto command = [&](std::int64_t k, std::uint16_t value) { fixture.command(k, value); };
   // Armed by 0.4 s of stops, then flying at throttle 1500, a command every 0.1 s.
   std::int64_t k = 0;
   for (; k < 5; ++k, g_fake_wall_s += 0.1) command(k, 0);
@@ -176,7 +160,7 @@ TEST_CASE(
   INFO("cut " << cut_at_s - last_frame_s << " s after the last valid frame");
   REQUIRE(cut_at_s > 0);
   CHECK(cut_at_s - last_frame_s >= 0.25 - 1e-9);
-  CHECK(cut_at_s - last_frame_s <= 0.25 + options.period_s + 0.01 + 1e-9);
+  CHECK(cut_at_s - last_frame_s <= 0.25 + fixture.options.period_s + 0.01 + 1e-9);
   for (int i = 0; i < 4; ++i) CHECK(node.escs().esc(i).counters().signal_loss_cuts == 1);
 }
 
