@@ -199,3 +199,25 @@ TEST_CASE("the core finds a lost motor in flight and flies the descent without i
   // no ground to stop it).
   CHECK(x(model::kPosZ) < 10.0);
 }
+
+TEST_CASE("the descent sinks at its rate above the slow height and slows below it",
+          "[control][descent]") {
+  const model::VehicleParams<double> params;
+  const control::DescentConfig config;
+  const double weight_n = params.mass_kg * params.gravity_mps2;
+  // Level, at rest across, sinking at the rate the law wants there: no vertical push, so the
+  // four forces together hold the weight.
+  for (const double z : {config.slow_height_m + 15.0, config.slow_height_m - 3.0}) {
+    const double wanted = z > config.slow_height_m ? config.descent_rate_mps : config.slow_rate_mps;
+    Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+    x(model::kPosZ) = z;
+    x(model::kVelZ) = -wanted;
+    INFO("height " << z << " m, sinking at " << wanted << " m/s");
+    CHECK(control::descentForces(params, config, x).sum() == Approx(weight_n).margin(1.0));
+  }
+  // Below the slow height, sinking at the fast rate: the law brakes (more than the weight).
+  Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+  x(model::kPosZ) = config.slow_height_m - 3.0;
+  x(model::kVelZ) = -config.descent_rate_mps;
+  CHECK(control::descentForces(params, config, x).sum() > weight_n + 100);
+}

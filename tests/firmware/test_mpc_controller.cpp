@@ -29,6 +29,22 @@ const route::RoutePlan& straightPlan() {
 
 }  // namespace
 
+TEST_CASE("the boundary's state range: each bound refused just past it, taken just inside",
+          "[control]") {
+  // |position| <= 1e7 m, |velocity| <= 1e3 m/s, |angle| <= 10 rad, |rate| <= 100 rad/s.
+  const int first[4] = {model::kPosX, model::kVelX, model::kRoll, model::kRateP};
+  const double bound[4] = {1e7, 1e3, 10, 100};
+  for (int q = 0; q < 4; ++q) {
+    for (int axis = 0; axis < 3; ++axis) {
+      Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+      x(first[q] + axis) = 0.99 * bound[q];
+      CHECK(control::stateInRange(x));
+      x(first[q] + axis) = -1.01 * bound[q];
+      CHECK_FALSE(control::stateInRange(x));
+    }
+  }
+}
+
 TEMPLATE_TEST_CASE("controller set-up refuses bad configurations", "[control]", float, double) {
   static control::MpcController<TestType> c;
   const model::VehicleParams<double> params;

@@ -74,3 +74,29 @@ TEST_CASE("nav filter: a jump is replaced by the prediction, a lasting one re-sy
   config.gate_position_m = 0;
   CHECK_FALSE(filter.setup(params, config));
 }
+
+TEST_CASE("nav filter: the gate holds on every axis of position, velocity and attitude", "[nav]") {
+  const model::VehicleParams<double> params;
+  app::NavFilter filter;
+  app::NavFilterConfig config;
+  config.max_rejects = 1000;
+  REQUIRE(filter.setup(params, config));
+  State predicted = State::Zero();
+  predicted(2) = 100;
+  // One axis at a time, each just past its gate: refused, the prediction flown instead.
+  const struct {
+    int index;
+    double past_gate;
+  } axes[] = {{0, 1.01 * config.gate_position_m},   {1, 1.01 * config.gate_position_m},
+              {2, 1.01 * config.gate_position_m},   {3, 1.01 * config.gate_velocity_mps},
+              {4, 1.01 * config.gate_velocity_mps}, {5, 1.01 * config.gate_velocity_mps},
+              {6, 1.01 * config.gate_angle_rad},    {7, 1.01 * config.gate_angle_rad}};
+  int refused = 0;
+  for (const auto& a : axes) {
+    State off = predicted;
+    off(a.index) += a.past_gate;
+    INFO("state component " << a.index);
+    CHECK(filter.gate(off, &predicted) == predicted);
+    CHECK(filter.counters().rejected == static_cast<std::uint32_t>(++refused));
+  }
+}

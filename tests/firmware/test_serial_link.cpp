@@ -295,3 +295,49 @@ TEST_CASE("payloads of the wrong size or with NaN are refused", "[link]") {
   REQUIRE(back.decode(f));
   CHECK(back.name[0] == 'B');
 }
+
+TEST_CASE("route messages at their bounds: a name filling every byte, NaN, one index past the end",
+          "[link]") {
+  FrameDecoder d;
+  Frame f;
+  RouteStopMsg stop;
+  stop.index = 1;
+  std::uint8_t raw[kMaxPayload];
+  const std::size_t stop_size = stop.encode(raw, sizeof raw);
+  const std::size_t len_at = 1 + 8 + 8;
+  // 48 printable bytes: no room for the terminator the name must keep.
+  raw[len_at] = RouteStopMsg::kNameBytes;
+  for (int i = 0; i < RouteStopMsg::kNameBytes; ++i) raw[len_at + 1 + i] = 'x';
+  REQUIRE(feed(d, frameOf(MessageId::kRouteStop, 1, raw, stop_size), f) == 1);
+  RouteStopMsg back;
+  CHECK_FALSE(back.decode(f));
+  // 47 of them, then the zero: the longest name there is.
+  raw[len_at] = RouteStopMsg::kNameBytes - 1;
+  raw[len_at + RouteStopMsg::kNameBytes] = 0;
+  REQUIRE(feed(d, frameOf(MessageId::kRouteStop, 2, raw, stop_size), f) == 1);
+  CHECK(back.decode(f));
+  // A coordinate that is not a number, east or north.
+  for (int axis = 0; axis < 2; ++axis) {
+    RouteStopMsg bad;
+    bad.index = 1;
+    (axis == 0 ? bad.x_m : bad.y_m) = NAN;
+    REQUIRE(feed(d, frameOf(bad, static_cast<std::uint8_t>(3 + axis)), f) == 1);
+    CHECK_FALSE(back.decode(f));
+  }
+  // Indices one past the route's capacity are refused; the last one is taken.
+  airtube::route::RouteDescription route;
+  RouteStopMsg last;
+  last.index = airtube::route::kMaxStops - 1;
+  CHECK(applyStop(last, route));
+  last.index = airtube::route::kMaxStops;
+  CHECK_FALSE(applyStop(last, route));
+  RouteViaMsg via;
+  via.stop = 1;
+  via.via = airtube::route::kMaxViaPerLeg - 1;
+  CHECK(applyVia(via, route));
+  via.via = airtube::route::kMaxViaPerLeg;
+  CHECK_FALSE(applyVia(via, route));
+  via.via = 0;
+  via.stop = airtube::route::kMaxStops;
+  CHECK_FALSE(applyVia(via, route));
+}

@@ -109,6 +109,25 @@ TEST_CASE("a lasting disagreement with no healthy side is the ladder, never a sw
   }
 }
 
+TEST_CASE("the disagreement bound's edge: just past it counts, just inside it does not",
+          "[selector]") {
+  hil::SelectorConfig config;
+  config.disagreement_bound_n = 500;
+  config.disagreement_steps = 3;
+  for (const double apart_n :
+       {1.1 * config.disagreement_bound_n, 0.9 * config.disagreement_bound_n}) {
+    hil::CommandSelector s(config);
+    bool ladder = false;
+    for (int k = 0; k < config.disagreement_steps; ++k) {
+      s.offer(Computer::kA, command(k, 1962));
+      s.offer(Computer::kB, command(k, 1962 + apart_n));
+      ladder = s.decide(k * kPeriod).ladder;
+    }
+    INFO(apart_n << " N apart for " << config.disagreement_steps << " steps");
+    CHECK(ladder == (apart_n > config.disagreement_bound_n));
+  }
+}
+
 TEST_CASE("a replayed command changes nothing", "[selector]") {
   hil::CommandSelector s;
   s.offer(Computer::kA, command(0));
