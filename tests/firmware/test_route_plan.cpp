@@ -131,6 +131,35 @@ TEST_CASE("a plan that needs more primitives than the capacity is refused", "[ro
   CHECK(plan.build(d) == PlanError::kTooManyPrimitives);
 }
 
+TEST_CASE("a plan exactly at the capacity is built; one primitive more is refused", "[route]") {
+  // Sixteen stops, eight zig-zag via points a leg, and on the first leg a few more: each one
+  // more adds one primitive, so the first route refused needs exactly one past the capacity.
+  static RoutePlan plan;
+  auto route = [](int extra) {
+    RouteDescription d;
+    d.num_stops = kMaxStops;
+    for (int i = 0; i < kMaxStops; ++i) {
+      d.stop[i] = {i * 10000.0, 0, 0};
+      d.num_via[i] = i == 0 ? 0 : 8 + (i == 1 ? extra : 0);
+      for (int v = 0; v < d.num_via[i]; ++v) {
+        d.via[i][v] = {(i - 1) * 10000.0 + (v + 1) * 500.0, (v % 2) * 300.0, 100};
+      }
+    }
+    return d;
+  };
+  int last_built = -1;
+  int extra = 0;
+  for (; extra <= kMaxViaPerLeg - 8; ++extra) {
+    if (plan.build(route(extra)) != PlanError::kOk) break;
+    if (last_built >= 0) CHECK(plan.numPrimitives() == last_built + 1);
+    last_built = plan.numPrimitives();
+  }
+  REQUIRE(extra <= kMaxViaPerLeg - 8);  // the capacity was reached
+  CHECK(last_built == kMaxPrimitives);
+  CHECK(plan.build(route(extra)) == PlanError::kTooManyPrimitives);
+  CHECK(plan.numPrimitives() == 0);
+}
+
 TEST_CASE("landed: within the tolerance of the stop and slower than 0.5 m/s", "[route]") {
   const Point3 stop{100, 200, 0};
   CHECK(landedAt(stop, {101, 200, 0.5}, {0.1, 0, 0}, 2.0));

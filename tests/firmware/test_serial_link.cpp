@@ -341,3 +341,31 @@ TEST_CASE("route messages at their bounds: a name filling every byte, NaN, one i
   via.stop = airtube::route::kMaxStops;
   CHECK_FALSE(applyVia(via, route));
 }
+
+TEST_CASE(
+    "the decoder's edges: the largest length, the ids next to the known ones, a read one "
+    "past the payload",
+    "[link]") {
+  FrameDecoder d;
+  Frame f;
+  // One above the largest payload: refused at once, from its length byte.
+  CHECK(feed(d, {0xA5, 0x5A, static_cast<std::uint8_t>(kMaxPayload + 1), 0x04, 0x03}, f) == 0);
+  CHECK(d.counters().bad_length == 1);
+  // The ids on either side of each known range, each with a correct CRC: unknown.
+  const std::uint8_t payload[1] = {0};
+  std::uint8_t seq = 1;
+  for (const int id : {0x00, 0x07, 0x0F, 0x15}) {
+    CHECK(feed(d, frameOf(static_cast<MessageId>(id), seq++, payload, 1), f) == 0);
+  }
+  CHECK(d.counters().unknown_id == 4);
+  // A reader never reads past its payload: a byte after the last, or 8 bytes out of 7.
+  const std::uint8_t bytes[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+  PayloadReader four(bytes, 4);
+  CHECK(four.u32() == 0x04030201u);
+  CHECK(four.done());
+  CHECK(four.u8() == 0);
+  CHECK_FALSE(four.ok());
+  PayloadReader seven(bytes, 7);
+  CHECK(seven.i64() == 0);
+  CHECK_FALSE(seven.ok());
+}
