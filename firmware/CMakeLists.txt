@@ -49,6 +49,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   airtube_precompiled_headers(airtube_firmware)
 endif()
 target_include_directories(airtube_firmware PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# The version header (airtube/firmware/version.hpp), generated from the VERSION file.
+set(AIRTUBE_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+configure_file(cmake/version.hpp.in ${AIRTUBE_GENERATED_INCLUDE}/airtube/firmware/version.hpp @ONLY)
+target_include_directories(airtube_firmware PUBLIC $<BUILD_INTERFACE:${AIRTUBE_GENERATED_INCLUDE}>)
 target_link_libraries(airtube_firmware PUBLIC Eigen3::Eigen)
 airtube_strict_warnings(airtube_firmware)
 airtube_firmware_rules(airtube_firmware)
@@ -98,6 +102,8 @@ install(TARGETS airtube_firmware EXPORT airtubeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT firmware)
 install(DIRECTORY include/airtube DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT firmware
         FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${AIRTUBE_GENERATED_INCLUDE}/airtube/firmware/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/airtube/firmware COMPONENT firmware)
 set(AIRTUBE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/airtube)
 install(EXPORT airtubeTargets NAMESPACE airtube:: DESTINATION ${AIRTUBE_CMAKE_DIR}
         COMPONENT firmware)

@@ -257,6 +257,7 @@ void FlightRecorder::acknowledge(std::int64_t utime) {
   hb.state = static_cast<std::int8_t>(ProcessState::kRunning);
   hb.boot_id = boot_id_;
   hb.security = bus_.secure() ? 0 : 1;
+  stampSoftwareVersion(hb);
   bus_.publish(ch_.recorderAck(), hb);
 }
 

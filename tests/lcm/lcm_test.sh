@@ -120,6 +120,12 @@ case "$mode" in
       done
     done
     [[ $(report "$work/run" "['link_security']['mode']") == signed ]] || fail "report: not signed"
+    # The record says what flew: every process's version, from its signed heartbeats (the
+    # forger's heartbeats, which carry none, are refused before they count).
+    for p in sim fc hil recorder; do
+      [[ $(report "$work/run" "['flown_by']['$p']") == "$(cat "$src/VERSION")" ]] ||
+        fail "the report's flown_by.$p is '$(report "$work/run" "['flown_by']" 2>&1)'"
+    done
     in_log=$(report "$work/run" "['link_security']['log_refused']" |
       python3 -c "import ast,sys; print(sum(ast.literal_eval(sys.stdin.read()).values()))")
     [[ $in_log -eq $sent ]] || fail "the report refused $in_log messages of the log, $sent were forged"

@@ -261,7 +261,12 @@ void writeRunFolder(const std::string& dir, const FlightReport& r, const FlightL
   const fs::path root(dir);
 
   nlohmann::ordered_json j;
-  j["airtube_version"] = cli::version();  // the software that flew (and wrote) it
+  j["airtube_version"] = cli::version();  // the software that wrote it (and, in-process, flew it)
+  if (!r.recorded_versions.empty()) {
+    nlohmann::ordered_json flown_by = nlohmann::ordered_json::object();
+    for (const auto& [process, version] : r.recorded_versions) flown_by[process] = version;
+    j["flown_by"] = flown_by;  // each process of a distributed flight, from its heartbeats
+  }
   j["route"] = r.route;
   j["plant"] = r.plant;
   j["profile"] = r.profile;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "airtube/firmware/app/flight_core.hpp"
@@ -143,6 +144,9 @@ struct FlightReport {
   /// Per receiver (simulator, flight computer, bridge), from its last signed heartbeat: messages
   /// it dropped for their signature (-1: no heartbeat heard).
   std::int64_t sim_auth_dropped = -1, fc_auth_dropped = -1, hil_auth_dropped = -1;
+  /// Set from an LCM log: (process, airtube version) from each process's heartbeats, so the
+  /// report says what flew the flight, not only what read it back.
+  std::vector<std::pair<std::string, std::string>> recorded_versions;
   /// Set from an LCM log: the motor the flight computer found lost (1..4; 0: none) and when.
   int motor_lost = 0;
   double motor_lost_detected_t_s = 0;

@@ -207,6 +207,7 @@ void columns(Row& r, const airtube::heartbeat_t& m) {
   r.integer("boot_id", "id", m.boot_id);
   r.integer("auth_dropped", "count", m.auth_dropped);
   r.integer("security", "enum: 0 signed 1 insecure", m.security);
+  r.text("software_version", "airtube version", hil::softwareVersion(m));
   r.signature(m.auth);
 }
 

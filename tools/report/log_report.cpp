@@ -226,6 +226,7 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
   std::optional<hil::LogVerifier> verifier;
   if (const hil::KeyRing* keys = hil::keysOrNull(security)) verifier.emplace(*keys, ch);
   std::map<std::string, std::int64_t> auth_dropped;  // heartbeat channel -> its last count
+  std::map<std::string, std::string> versions;       // heartbeat channel -> its sender's version
   unsigned world_parts = 0;                          // bit p-1: world part p seen
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     ++events;
@@ -253,9 +254,12 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
       continue;
     }
     if (ev->channel == ch.heartbeat("SIM") || ev->channel == ch.heartbeat("FC") ||
-        ev->channel == ch.heartbeat("HIL")) {
+        ev->channel == ch.heartbeat("HIL") || ev->channel == ch.heartbeat("REC")) {
       airtube::heartbeat_t hb;
-      if (decodeEvent(ev, hb)) auth_dropped[ev->channel] = hb.auth_dropped;
+      if (decodeEvent(ev, hb)) {
+        auth_dropped[ev->channel] = hb.auth_dropped;
+        versions[ev->channel] = hil::softwareVersion(hb);
+      }
       continue;
     }
     if (ev->channel == ch.state()) {
@@ -518,6 +522,12 @@ int reportLog(const LogReportRequest& request, const cli::CommandLine& app) {
   report.sim_auth_dropped = dropped("SIM");
   report.fc_auth_dropped = dropped("FC");
   report.hil_auth_dropped = dropped("HIL");
+  // What flew it: each process's version, from its heartbeats (the last one heard).
+  for (const auto& [process, name] :
+       {std::pair{"SIM", "sim"}, {"FC", "fc"}, {"HIL", "hil"}, {"REC", "recorder"}}) {
+    const auto it = versions.find(ch.heartbeat(process));
+    if (it != versions.end()) report.recorded_versions.emplace_back(name, it->second);
+  }
   try {
     fly::writeRunFolder(out_dir, report, flight, g_plan, ctx);
   } catch (const std::exception& e) {

@@ -1,6 +1,8 @@
 // The one file that compiles CLI11 (command_line.hpp says why).
 #include "airtube/cli/command_line.hpp"
 
+#include "airtube/firmware/version.hpp"
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -93,7 +95,7 @@ CommandLine::CommandLine(const std::string& description)
 }
 
 const char* version() {
-  return AIRTUBE_VERSION;
+  return firmware::kVersion;
 }
 
 CommandLine::~CommandLine() = default;

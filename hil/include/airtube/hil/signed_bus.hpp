@@ -9,6 +9,7 @@
 /// undecodable, unsigned, badly signed, wrong-sender, replayed and out-of-window messages are
 /// dropped and counted, and the caller never sees them.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <lcm/lcm-cpp.hpp>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "airtube/firmware/link/signature.hpp"
+#include "airtube/firmware/version.hpp"
 #include "airtube/heartbeat_t.hpp"
 #include "airtube/hil/key_ring.hpp"
 #include "airtube/hil/lcm_bus.hpp"
@@ -173,6 +175,21 @@ class SignedBus {
 /// "signed links on: dropped 0 unsigned, ..." for the programs' summaries.
 std::string describeAuth(const SignedBus& bus);
 
+/// Writes this build's version (firmware/version.hpp) into the heartbeat, NUL-padded.
+inline void stampSoftwareVersion(airtube::heartbeat_t& hb) {
+  static_assert(sizeof(firmware::kVersion) <= sizeof(hb.software_version),
+                "the version does not fit the heartbeat's field");
+  std::fill(std::begin(hb.software_version), std::end(hb.software_version), std::int8_t{0});
+  std::copy(std::begin(firmware::kVersion), std::end(firmware::kVersion) - 1,
+            std::begin(hb.software_version));
+}
+
+/// The version a heartbeat carries ("" if it carries none).
+[[nodiscard]] inline std::string softwareVersion(const airtube::heartbeat_t& hb) {
+  const auto* begin = reinterpret_cast<const char*>(hb.software_version);
+  return {begin, std::find(begin, begin + sizeof(hb.software_version), '\0')};
+}
+
 /// Publishes one heartbeat of `process` (seq is the sender's counter, advanced here), with the
 /// bus's security and its count of messages dropped for their signature, plus `also_dropped`
 /// (a process speaking for another link too: the serial bridge for the board).
@@ -188,6 +205,7 @@ inline void publishHeartbeat(SignedBus& bus, const std::string& channel, Process
   hb.boot_id = boot_id;
   hb.auth_dropped = bus.counters().auth.dropped() + also_dropped;
   hb.security = bus.secure() ? 0 : 1;
+  stampSoftwareVersion(hb);
   bus.publish(channel, hb);
 }
 
