@@ -19,6 +19,12 @@ add_library(airtube_lcmtypes INTERFACE)
 target_include_directories(airtube_lcmtypes SYSTEM INTERFACE ${AIRTUBE_LCM_GEN_DIR})
 target_link_libraries(airtube_lcmtypes INTERFACE PkgConfig::LCM)
 add_dependencies(airtube_lcmtypes airtube_lcmtypes_gen)
+# Installed where LCM users look for them (`--component lcmtypes`): the definitions for lcm-gen
+# in share/airtube/lcmtypes, the generated C++ headers as <airtube/heartbeat_t.hpp> and so on.
+install(FILES ${AIRTUBE_LCM_DEFS} DESTINATION ${CMAKE_INSTALL_DATADIR}/airtube/lcmtypes
+        COMPONENT lcmtypes)
+install(FILES ${AIRTUBE_LCM_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/airtube
+        COMPONENT lcmtypes)
 
 # --- the same types for Java: lcm-spy decodes our channels with them (tools/spy) -------------
 # lcm-gen -j writes airtube/*.java; javac against the packaged lcm.jar; one jar in the build tree.
@@ -51,6 +57,14 @@ if(Java_FOUND AND AIRTUBE_LCM_JAR)
     COMMENT "javac: airtube_spy_check.jar (lcm-spy's test harness)")
   add_custom_target(airtube_lcmtypes_java ALL DEPENDS ${AIRTUBE_LCM_TYPES_JAR} ${AIRTUBE_SPY_CHECK_JAR})
   set(AIRTUBE_HAVE_JAVA_TYPES ON PARENT_SCOPE)
+  # The jar beside Debian's lcm.jar, for lcm-spy on a bench PC (docs/lcm.md "lcm-spy").
+  # Debian's Java policy: the jar named with its version, and a link without it.
+  install(FILES ${AIRTUBE_LCM_TYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java
+          RENAME airtube-lcmtypes-${PROJECT_VERSION}.jar COMPONENT programs)
+  file(CREATE_LINK airtube-lcmtypes-${PROJECT_VERSION}.jar
+       ${CMAKE_CURRENT_BINARY_DIR}/airtube-lcmtypes.jar SYMBOLIC)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airtube-lcmtypes.jar
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/java COMPONENT programs)
 else()
   message(STATUS "no JDK or /usr/share/java/lcm.jar: the Java message types for lcm-spy are not built "
                  "(tools/setup installs default-jdk-headless and liblcm-java)")

@@ -82,9 +82,10 @@ airtube_light_optimisation(fleet_apps/log_merge.cpp)
 # The installed programs and their data (`cmake --install BUILD --component programs`; the
 # benchmarks and the tests' own tools stay in the build tree). They find the data from their
 # own folder (cli/data_files.hpp): PREFIX/bin/../share/airtube.
-install(TARGETS airtube-fly airtube-report airtube-model-compare airtube-fleet-frame
-                airtube-log-merge
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs)
+airtube_install_programs(airtube-fly airtube-report airtube-model-compare airtube-fleet-frame
+                         airtube-log-merge)
 install(DIRECTORY routes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/airtube/routes
         COMPONENT programs)
-install(PROGRAMS plot_flight.py DESTINATION ${CMAKE_INSTALL_DATADIR}/airtube COMPONENT programs)
+install(DIRECTORY campaigns fleets DESTINATION ${CMAKE_INSTALL_DATADIR}/airtube COMPONENT programs)
+install(PROGRAMS plot_flight.py plot_model_comparison.py DESTINATION ${CMAKE_INSTALL_DATADIR}/airtube
+        COMPONENT programs)

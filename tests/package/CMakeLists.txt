@@ -5,4 +5,8 @@ if(NOT AIRTUBE_SANITIZE)
   add_test(NAME package:firmware_consumer
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
+  # The Debian packages (packaging/): built, lintian-clean of errors, unpacked and flown.
+  add_test(NAME package:deb
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deb-work)
 endif()

@@ -19,6 +19,8 @@ cmake --install "$build" --prefix "$prefix" --component firmware >"$work/install
   fail "the install failed: $(cat "$work/install.log")"
 [[ -f "$prefix/lib/cmake/airtube/airtubeConfig.cmake" ]] || fail "no airtubeConfig.cmake"
 [[ -f "$prefix/lib/pkgconfig/airtube-firmware.pc" ]] || fail "no airtube-firmware.pc"
+grep -qF "kVersion[] = \"$(cat "$src/VERSION")\"" "$prefix/include/airtube/firmware/version.hpp" ||
+  fail "the installed version header does not say $(cat "$src/VERSION")"
 names_tree() {  # DIR: the files under DIR that name the source or the build tree
   grep -rlF -e "$src" -e "$(cd "$build" && pwd)" "$1" || true
 }
@@ -60,16 +62,17 @@ done
 [[ -f "$prefix/share/airtube/routes/short_test.toml" ]] || fail "the routes not installed"
 hits=$(names_tree "$prefix")
 [[ -z $hits ]] || fail "installed files name the source or build tree: $hits"
-"$prefix/bin/airtube-fly" --help | grep -qF "TEXT:FILE=$prefix/share/airtube/routes/bay_area.toml" ||
-  fail "the installed airtube-fly does not default to the prefix's route: $("$prefix/bin/airtube-fly" --help | grep -A1 -- --route)"
+help=$("$prefix/bin/airtube-fly" --help)  # whole, not piped into grep -q (SIGPIPE under pipefail)
+[[ $help == *"TEXT:FILE=$prefix/share/airtube/routes/bay_area.toml"* ]] ||
+  fail "the installed airtube-fly does not default to the prefix's route: $(grep -A1 -- --route <<<"$help")"
 (cd "$work" && "$prefix/bin/airtube-fly" --route "$prefix/share/airtube/routes/short_test.toml" \
    --out "$work/fly" --quiet) || fail "the installed airtube-fly did not fly"
 python3 -c "import json, sys; sys.exit(0 if json.load(open('$work/fly/report.json'))['completed'] else 1)" ||
   fail "the installed flight did not complete"
 ls "$work/fly/"*.png >/dev/null 2>&1 || fail "no plots: the installed plotting script was not found"
 mkdir -p "$work/data/routes"
-AIRTUBE_DATA_DIR="$work/data" "$prefix/bin/airtube-fly" --help |
-  grep -qF "TEXT:FILE=$work/data/routes/bay_area.toml" || fail "AIRTUBE_DATA_DIR was not obeyed"
+help=$(AIRTUBE_DATA_DIR="$work/data" "$prefix/bin/airtube-fly" --help)
+[[ $help == *"TEXT:FILE=$work/data/routes/bay_area.toml"* ]] || fail "AIRTUBE_DATA_DIR was not obeyed"
 
 # The Cortex-M7 build installed the same way, and the consumer cross-compiled against it and
 # linked as a bare-metal image with every allocation function left undefined; the same

@@ -35,5 +35,4 @@ airtube_strict_warnings(airtube-lcm-noise)
 airtube_light_optimisation(airtube_lcm_noise.cpp)
 
 # The LCM nodes of a flight, installed with the programs (tools/CMakeLists.txt).
-install(TARGETS airtube-sim airtube-fc airtube-hil airtube-recorder
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs)
+airtube_install_programs(airtube-sim airtube-fc airtube-hil airtube-recorder)
