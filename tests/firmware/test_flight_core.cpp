@@ -751,3 +751,22 @@ TEST_CASE("a computer reset in flight rejoins at the run's mission time with the
     CHECK(c.t_s == 0.0);
   }
 }
+
+TEST_CASE("a cap of no solver passes is taken as one: the flight is the one-pass flight",
+          "[core][failsafe]") {
+  // The controller raises max_iterations to 1: a configuration that would let every step fall
+  // back (no pass, no solution) flies as the one-pass controller does, step for step.
+  GroundPlant one_pass;
+  load(g_core, config(/*max_iterations=*/1));
+  flyTo(g_core, one_pass, 0, 300);
+  REQUIRE(g_core.rung() == Rung::kNominal);
+  for (const int cap : {0, -3}) {
+    GroundPlant plant;
+    load(g_core, config(cap));
+    flyTo(g_core, plant, 0, 300);
+    INFO("max_iterations " << cap);
+    CHECK(g_core.controller().config().max_iterations == 1);
+    CHECK(g_core.rung() == Rung::kNominal);
+    CHECK(plant.x == one_pass.x);
+  }
+}

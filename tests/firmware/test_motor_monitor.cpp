@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "airtube/firmware/app/dead_reckoning.hpp"
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/app/motor_monitor.hpp"
 #include "airtube/firmware/control/descent_controller.hpp"
@@ -220,4 +221,74 @@ TEST_CASE("the descent sinks at its rate above the slow height and slows below i
   x(model::kPosZ) = config.slow_height_m - 3.0;
   x(model::kVelZ) = -config.descent_rate_mps;
   CHECK(control::descentForces(params, config, x).sum() > weight_n + 100);
+}
+
+TEST_CASE("with a motor lost the descent sinks on its braking profile: fast only high up",
+          "[control][descent][motor]") {
+  const model::VehicleParams<double> params;
+  const control::DescentConfig config;
+  const double weight_n = params.mass_kg * params.gravity_mps2;
+  // Level, at rest across, sinking at the profile's speed for its height (slow + sqrt(2 a z),
+  // at most the motor-loss rate): no vertical push, so the three motors left hold the weight.
+  for (const double z : {1.0, 4.0, 30.0, 200.0}) {
+    const double profile_mps =
+        std::fmin(config.motor_loss_rate_mps,
+                  config.slow_rate_mps + std::sqrt(2 * config.motor_loss_brake_mps2 * z));
+    Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+    x(model::kPosZ) = z;
+    x(model::kVelZ) = -profile_mps;
+    INFO("height " << z << " m, sinking at " << profile_mps << " m/s");
+    const Eigen::Vector4d f = control::descentForces(params, config, x, /*lost_motor=*/0);
+    CHECK(f(0) == 0.0);
+    CHECK(f.sum() == Approx(weight_n).margin(1.0));
+  }
+}
+
+TEST_CASE("the descent's tilt toward stopping a drift is bounded on both sides",
+          "[control][descent]") {
+  const model::VehicleParams<double> params;
+  const control::DescentConfig config;
+  const Eigen::Matrix4d mixer = model::mixerMatrix(params);
+  // Level and without rates, drifting fast along x or y: the law wants more tilt than its bound,
+  // so the torque it asks is the attitude stiffness times the bound, whichever way it leans.
+  const double bound_torque_roll_nm = params.jxx_kgm2 * config.k_angle_per_s2 * config.max_tilt_rad;
+  const double bound_torque_pitch_nm =
+      params.jyy_kgm2 * config.k_angle_per_s2 * config.max_tilt_rad;
+  for (const double drift_mps : {-40.0, 40.0}) {
+    for (const int axis : {model::kVelX, model::kVelY}) {
+      Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+      x(model::kPosZ) = 50;
+      x(model::kVelZ) = -config.descent_rate_mps;
+      x(axis) = drift_mps;
+      INFO("drift " << drift_mps << " m/s along state " << axis);
+      const Eigen::Vector4d wrench = mixer * control::descentForces(params, config, x);
+      const int torque_row = axis == model::kVelX ? 2 : 1;
+      const double bound_nm = axis == model::kVelX ? bound_torque_pitch_nm : bound_torque_roll_nm;
+      CHECK(std::fabs(wrench(torque_row)) == Approx(bound_nm).epsilon(1e-6));
+      CHECK(std::fabs(wrench(3 - torque_row)) < 1e-6 * bound_nm);  // the other axis left alone
+    }
+  }
+}
+
+TEST_CASE("dead reckoning moves to the last period boundary at or before the time asked",
+          "[app][dead-reckoning]") {
+  const model::VehicleParams<double> params;
+  const model::DiscreteLinearModel<double> m = model::discretize(
+      model::continuousLinearModel(params), 0.1, model::Discretization::kZeroOrderHold);
+  app::DeadReckoning dr;
+  dr.setup(params, 0.1);
+  Eigen::Matrix<double, 12, 1> x0 = Eigen::Matrix<double, 12, 1>::Zero();
+  x0(model::kPosZ) = 40;
+  x0(model::kVelX) = 10;
+  const Eigen::Vector4d climb_n = Eigen::Vector4d::Constant(2100);  // above hover: it climbs
+  dr.anchor(x0, 5.0, climb_n);
+  const Eigen::Matrix<double, 12, 1> x1 = m.a * x0 + m.b * climb_n + m.c;
+  const Eigen::Matrix<double, 12, 1> x2 = m.a * x1 + m.b * climb_n + m.c;
+  // Before the next boundary (within the half period a time computed in double may miss it by):
+  // the anchor itself; on it and up to just before the one after: one period; then two.
+  CHECK(dr.predictAt(5.04) == x0);
+  CHECK(dr.predictAt(5.1) == x1);
+  CHECK(dr.predictAt(5.14) == x1);
+  CHECK(dr.predictAt(5.2) == x2);
+  CHECK(dr.predictAt(5.1) == x2);  // never back
 }
