@@ -10,6 +10,7 @@ airtube_add_test(airtube_firmware_tests
     test_mpc_controller.cpp
     test_dshot.cpp
     test_serial_link.cpp
+    test_link_edges.cpp
     test_flight_computer_app.cpp
     test_flight_core.cpp
     test_motor_monitor.cpp

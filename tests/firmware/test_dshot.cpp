@@ -136,3 +136,28 @@ TEST_CASE("a re-arm of an ESC that does not exist changes nothing", "[dshot]") {
   CHECK_FALSE(commander.escArmingDone(2, 2.1));
   CHECK(commander.escArmingDone(1, 2.1));
 }
+
+TEST_CASE("the thrust curve's ends: a value past the top is the top, a force just under it too",
+          "[dshot]") {
+  const ThrustCurve curve;
+  // A throttle value past the protocol's largest (11 bits hold up to 2047) is read as the top.
+  CHECK(curve.forceAt(kDshotMaxThrottle + 1) == curve.forceAt(kDshotMaxThrottle));
+  CHECK(curve.forceAt(4095) == curve.max_force_n);
+  // Just under the largest force, the square root rounds to the top step: never a step past it.
+  for (double below = 1e-12; below < 1e-5; below *= 10) {
+    INFO("a force " << below << " of the largest below it");
+    CHECK(curve.throttleFor(curve.max_force_n * (1 - below)) == kDshotMaxThrottle);
+  }
+  CHECK(curve.throttleFor(std::nextafter(curve.max_force_n, 0.0)) == kDshotMaxThrottle);
+}
+
+TEST_CASE("the commander's arming is done only when every ESC has had its arming time", "[dshot]") {
+  EscCommander commander(0.5);
+  CHECK_FALSE(commander.armingDone(0.0));  // none started
+  (void)commander.command(Eigen::Vector4d::Constant(1000), 0.0, false);
+  CHECK_FALSE(commander.armingDone(0.49));
+  CHECK(commander.armingDone(0.5));
+  commander.rearm(2, 1.0);  // one ESC arming again: the whole commander waits for it
+  CHECK_FALSE(commander.armingDone(1.2));
+  CHECK(commander.armingDone(1.5));
+}

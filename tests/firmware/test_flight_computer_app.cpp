@@ -265,3 +265,60 @@ TEST_CASE("a restarted state source is flown again from the start after its run 
   CHECK(run(fc, frameOf(stateAt(5, 7), seq++)).empty());
   CHECK(fc.core().intakeCounters().other_run == 3);
 }
+
+TEST_CASE("route frames that do not decode are dropped, a bad route is refused with its reason",
+          "[app]") {
+  // A board without a tick counter or a stack report: the answers carry zero times.
+  static app::FlightComputer<double> fc;
+  fc.init(app::Clock{});
+  std::uint8_t seq = 0;
+  // Each route message with a payload one byte long: dropped, nothing answered, nothing staged.
+  for (const link::MessageId id : {link::MessageId::kRouteLimits, link::MessageId::kRouteStop,
+                                   link::MessageId::kRouteVia, link::MessageId::kRouteCommit}) {
+    const std::uint8_t payload[1] = {0};
+    std::vector<std::uint8_t> in(link::kMaxFrame);
+    in.resize(link::encodeFrame(id, seq++, payload, 1, in.data(), in.size()));
+    INFO("message id " << static_cast<int>(id));
+    CHECK(run(fc, in).empty());
+  }
+  CHECK_FALSE(fc.routeReady());
+  // A stop index past the route's capacity and a via point past a leg's: refused when staged.
+  link::RouteStopMsg far_stop;
+  far_stop.index = route::kMaxStops;
+  std::strcpy(far_stop.name, "X");
+  CHECK(run(fc, frameOf(far_stop, seq++)).empty());
+  link::RouteViaMsg far_via;
+  far_via.via = route::kMaxViaPerLeg;
+  CHECK(run(fc, frameOf(far_via, seq++)).empty());
+
+  // Two stops at one place: the plan does not build, and the bridge is told why.
+  Route same_place;
+  same_place.d.stop[1].x = 0;
+  same_place.commit.route_crc = link::routeCrc32(same_place.d, same_place.commit);
+  link::RouteAckMsg ack = ackOf(run(fc, same_place.frames(seq)));
+  CHECK(ack.result == link::RouteAckMsg::kPlanError);
+  CHECK(ack.plan_error == static_cast<std::uint8_t>(route::PlanError::kDuplicateStop));
+  CHECK_FALSE(fc.routeReady());
+  // A tube narrower than the vehicle: the controller does not set up.
+  Route narrow;
+  narrow.commit.tube_radius_m = 0.5;
+  narrow.commit.route_crc = link::routeCrc32(narrow.d, narrow.commit);
+  ack = ackOf(run(fc, narrow.frames(seq)));
+  CHECK(ack.result == link::RouteAckMsg::kSetupError);
+  CHECK(ack.setup_error == static_cast<std::uint8_t>(control::SetupError::kBadTube));
+  CHECK_FALSE(fc.routeReady());
+
+  // The seed's weights and the contouring controller, as the commit's options ask.
+  Route seed_contouring;
+  seed_contouring.commit.profile = 1;
+  seed_contouring.commit.controller = 1;
+  seed_contouring.commit.route_crc = link::routeCrc32(seed_contouring.d, seed_contouring.commit);
+  ack = ackOf(run(fc, seed_contouring.frames(seq)));
+  REQUIRE(ack.result == link::RouteAckMsg::kAccepted);
+  CHECK(fc.core().controller().contouring());
+  CHECK(fc.core().controller().config().weights.r_force == control::seedWeights().r_force);
+  const Answer a = answerOf(run(fc, frameOf(stateAt(0), seq++)));
+  CHECK(a.status.step_ticks == 0);
+  CHECK(a.status.stack_peak_bytes == 0);
+  CHECK(a.status.flags == 0);  // no fallback, hold, rejection, tick or landing
+}

@@ -1,7 +1,9 @@
 // The flight computer's navigation filter: latency compensation against the model it uses, the
 // jump gate, and the re-sync that keeps it from locking out.
 #include <catch2/catch.hpp>
+#include <cmath>
 
+#include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/app/nav_filter.hpp"
 #include "airtube/firmware/model/mixer.hpp"
 
@@ -99,4 +101,36 @@ TEST_CASE("nav filter: the gate holds on every axis of position, velocity and at
     CHECK(filter.gate(off, &predicted) == predicted);
     CHECK(filter.counters().rejected == static_cast<std::uint32_t>(++refused));
   }
+}
+
+TEST_CASE("nav filter: each setting out of its range is refused, and the core will not load then",
+          "[nav]") {
+  const model::VehicleParams<double> params;
+  app::NavFilter filter;
+  REQUIRE(filter.setup(params, app::NavFilterConfig{}));
+  const auto spoiled = [](auto spoil) {
+    app::NavFilterConfig c;
+    spoil(c);
+    return c;
+  };
+  const app::NavFilterConfig bad[] = {
+      spoiled([](auto& c) { c.latency_s = std::nan(""); }),
+      spoiled([](auto& c) { c.latency_s = -0.01; }),
+      spoiled([](auto& c) { c.latency_s = 0.11; }),
+      spoiled([](auto& c) { c.gate_position_m = 0; }),
+      spoiled([](auto& c) { c.gate_velocity_mps = 0; }),
+      spoiled([](auto& c) { c.gate_angle_rad = -1; }),
+      spoiled([](auto& c) { c.max_rejects = -1; }),
+  };
+  for (const app::NavFilterConfig& c : bad) CHECK_FALSE(filter.setup(params, c));
+  // The flight core asks the filter first: a route is refused with the reason, not flown.
+  static app::FlightCore<double> core;
+  core.powerOnReset();
+  app::CoreConfig core_config;
+  core_config.nav.gate_angle_rad = 0;
+  core.configure(core_config);
+  route::RouteDescription d;
+  d.num_stops = 2;
+  d.stop[1].x = 1000;
+  CHECK(core.loadRoute(d, control::MpcConfig{}, 2.0) == app::RouteLoad::kNavConfig);
 }
