@@ -770,3 +770,67 @@ TEST_CASE("a cap of no solver passes is taken as one: the flight is the one-pass
     CHECK(plant.x == one_pass.x);
   }
 }
+
+TEST_CASE("a selector's verdict descends a flight once, from the next state, and only in flight",
+          "[core][failsafe]") {
+  load(g_core, config());
+  GroundPlant plant;
+  // Before the first state the core is ready, not flying: a verdict then waits for the flight,
+  // and the first state flies the descent from the ground (it takes no route with it).
+  std::int64_t k = flyTo(g_core, plant, 0, 200);  // climbing
+  REQUIRE(g_core.phase() == app::Phase::kFlying);
+  REQUIRE(g_core.rung() == Rung::kNominal);
+  g_core.descendOnVerdict();
+  CHECK(g_core.rung() == Rung::kNominal);  // nothing before the next state
+  stepLoop(g_core, plant, k++);
+  CHECK(g_core.rung() == Rung::kDescent);
+  CHECK(g_core.counters().descent_verdicts == 1);
+  // A second verdict in the descent changes nothing and is not counted again.
+  g_core.descendOnVerdict();
+  stepLoop(g_core, plant, k++);
+  CHECK(g_core.rung() == Rung::kDescent);
+  CHECK(g_core.counters().descent_verdicts == 1);
+}
+
+TEST_CASE(
+    "landed with nobody talking, the core's clock disarms; telemetry outside a flight "
+    "is ignored",
+    "[core][failsafe]") {
+  // Without a route, and with one before any state: no flight, the clock sends nothing,
+  // telemetry and motor reports are not judged (nothing was commanded).
+  app::CoreCommand c;
+  g_core.powerOnReset();
+  REQUIRE(g_core.phase() == app::Phase::kNoRoute);
+  const std::uint32_t stale_before = g_core.counters().stale_telemetry;  // of earlier flights
+  CHECK_FALSE(g_core.onTick(10'000'000, c));
+  g_core.onTelemetry(0, 0);
+  load(g_core, config());
+  REQUIRE(g_core.phase() == app::Phase::kReady);
+  CHECK_FALSE(g_core.onTick(10'000'000, c));
+  g_core.onTelemetry(0, 0);
+  g_core.onMotorTelemetry(0, app::MotorTelemetry{});
+  CHECK(g_core.counters().stale_telemetry == stale_before);
+  CHECK(g_core.lostMotor() == app::MotorMonitor::kNone);
+  GroundPlant plant;
+  std::int64_t k = flyTo(g_core, plant, 0, 10);
+  REQUIRE(g_core.phase() == app::Phase::kFlying);
+  // Telemetry of another command than the last: counted as stale, not judged.
+  g_core.onTelemetry(12345, 0);
+  CHECK(g_core.counters().stale_telemetry == stale_before + 1);
+  g_core.onMotorTelemetry(12345, app::MotorTelemetry{});
+  CHECK(g_core.lostMotor() == app::MotorMonitor::kNone);
+  // Flown to the landing at the last stop.
+  for (; k < 6000 && g_core.phase() != app::Phase::kLanded; ++k) stepLoop(g_core, plant, k);
+  REQUIRE(g_core.phase() == app::Phase::kLanded);
+  // States stop: idle frames on the core's clock until ground_disarm_s, then disarmed for good.
+  const std::uint64_t last_us = static_cast<std::uint64_t>((k - 1) * kPeriodUs);
+  const auto after = [&](double s) { return last_us + static_cast<std::uint64_t>(s * 1e6); };
+  const double disarm_s = g_core.config().ground_disarm_s;
+  REQUIRE(g_core.onTick(after(disarm_s - 1), c));
+  CHECK(c.from_tick);
+  CHECK(g_core.phase() == app::Phase::kLanded);
+  REQUIRE(g_core.onTick(after(disarm_s + 0.5), c));
+  CHECK(g_core.phase() == app::Phase::kDisarmed);
+  CHECK(c.rung == Rung::kDisarmed);
+  CHECK_FALSE(g_core.onTick(after(disarm_s + 1), c));  // disarmed: the clock sends nothing more
+}

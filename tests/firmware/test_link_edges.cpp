@@ -199,3 +199,46 @@ TEST_CASE("every verdict, phase, rung and route result has a name of its own; pa
   CHECK(std::string(app::toString(static_cast<app::RouteLoad>(99))) == "unknown");
   CHECK(std::string(app::toString(static_cast<app::IntakeVerdict>(99))) == "unknown");
 }
+
+TEST_CASE(
+    "frames: a payload past the largest or a buffer a byte short writes nothing; an empty "
+    "payload goes through, signed or not",
+    "[link][edges]") {
+  std::uint8_t key_bytes[link::kKeyBytes] = {};
+  for (std::size_t i = 0; i < sizeof key_bytes; ++i) key_bytes[i] = static_cast<std::uint8_t>(i);
+  link::SigningKey key;
+  key.set(key_bytes);
+  std::uint8_t payload[link::kMaxPayload + 1] = {};
+  std::uint8_t out[link::kMaxFrame + 1] = {};
+  const auto id = link::MessageId::kState;
+  // Unsigned.
+  CHECK(link::encodeFrame(id, 0, payload, link::kMaxPayload + 1, out, sizeof out) == 0);
+  CHECK(link::encodeFrame(id, 0, payload, 10, out, 10 + link::kOverhead - 1) == 0);
+  CHECK(link::encodeFrame(id, 0, payload, 10, out, 10 + link::kOverhead) == 10 + link::kOverhead);
+  // Signed.
+  const auto sender = link::SenderId::kBridge;
+  CHECK(link::encodeSignedFrame(id, 0, payload, link::kMaxPayload + 1, key, sender, 1, out,
+                                sizeof out) == 0);
+  const std::size_t signed_size = 10 + link::kOverhead + link::kSignatureBytes;
+  CHECK(link::encodeSignedFrame(id, 0, payload, 10, key, sender, 1, out, signed_size - 1) == 0);
+  CHECK(link::encodeSignedFrame(id, 0, payload, 10, key, sender, 1, out, signed_size) ==
+        signed_size);
+  // A frame of no payload, unsigned then signed: decoded whole, the signature read after the
+  // header.
+  for (const bool is_signed : {false, true}) {
+    INFO((is_signed ? "signed" : "unsigned"));
+    const std::size_t n =
+        is_signed ? link::encodeSignedFrame(id, 9, payload, 0, key, sender, 77, out, sizeof out)
+                  : link::encodeFrame(id, 9, payload, 0, out, sizeof out);
+    REQUIRE(n > 0);
+    link::FrameDecoder decoder;
+    link::Frame f;
+    int frames = 0;
+    for (std::size_t i = 0; i < n; ++i) frames += decoder.push(out[i], f) ? 1 : 0;
+    CHECK(frames == 1);
+    CHECK(f.size == 0);
+    CHECK(f.seq == 9);
+    CHECK(f.is_signed == is_signed);
+    if (is_signed) CHECK(f.timestamp == 77);
+  }
+}

@@ -53,6 +53,16 @@ TEST_CASE("the residual finds the motor that gives nothing, in two steps", "[mot
       }
     }
     CHECK(mon.lost() == lost);
+    // Once lost, it stays the one lost: another motor short afterwards is not blamed instead.
+    const int other = (lost + 1) % 4;
+    Eigen::Vector4d other_short = commanded;
+    other_short(other) = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Matrix<double, 12, 1> predicted = stepModel(x, commanded);
+      x = stepModel(x, other_short);
+      mon.onResidual(x, predicted, commanded);
+    }
+    CHECK(mon.lost() == lost);
   }
 }
 
