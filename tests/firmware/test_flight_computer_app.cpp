@@ -268,9 +268,9 @@ TEST_CASE("a restarted state source is flown again from the start after its run 
 
 TEST_CASE("route frames that do not decode are dropped, a bad route is refused with its reason",
           "[app]") {
-  // A board without a tick counter or a stack report: the answers carry zero times.
+  // A board without a tick counter: the answers carry zero times, and its stack report.
   static app::FlightComputer<double> fc;
-  fc.init(app::Clock{});
+  fc.init(app::Clock{}, [] { return std::uint32_t{12345}; });
   std::uint8_t seq = 0;
   // Each route message with a payload one byte long: dropped, nothing answered, nothing staged.
   for (const link::MessageId id : {link::MessageId::kRouteLimits, link::MessageId::kRouteStop,
@@ -282,6 +282,19 @@ TEST_CASE("route frames that do not decode are dropped, a bad route is refused w
     CHECK(run(fc, in).empty());
   }
   CHECK_FALSE(fc.routeReady());
+  CHECK(fc.payloadsRejected() == 4);
+  // A state and a telemetry frame that do not decode, and a message only the firmware sends:
+  // rejected and counted; a telemetry frame that decodes is taken (nothing to answer).
+  for (const link::MessageId id : {link::MessageId::kState, link::MessageId::kTelemetry,
+                                   link::MessageId::kStatus}) {
+    const std::uint8_t payload[1] = {0};
+    std::vector<std::uint8_t> in(link::kMaxFrame);
+    in.resize(link::encodeFrame(id, seq++, payload, 1, in.data(), in.size()));
+    CHECK(run(fc, in).empty());
+  }
+  CHECK(fc.payloadsRejected() == 7);
+  CHECK(run(fc, frameOf(link::TelemetryMsg{}, seq++)).empty());
+  CHECK(fc.payloadsRejected() == 7);
   // A stop index past the route's capacity and a via point past a leg's: refused when staged.
   link::RouteStopMsg far_stop;
   far_stop.index = route::kMaxStops;
@@ -319,6 +332,11 @@ TEST_CASE("route frames that do not decode are dropped, a bad route is refused w
   CHECK(fc.core().controller().config().weights.r_force == control::seedWeights().r_force);
   const Answer a = answerOf(run(fc, frameOf(stateAt(0), seq++)));
   CHECK(a.status.step_ticks == 0);
-  CHECK(a.status.stack_peak_bytes == 0);
+  CHECK(a.status.stack_peak_bytes == 12345);
   CHECK(a.status.flags == 0);  // no fallback, hold, rejection, tick or landing
+  // Signed links asked for without a key: no key, so nothing is taken, signed or not.
+  using Security = app::FlightComputer<double>::Security;
+  fc.configureSecurity(Security::kSigned, nullptr);
+  CHECK(fc.security() == Security::kNoKey);
+  CHECK(run(fc, frameOf(stateAt(1), seq++)).empty());
 }

@@ -11,7 +11,9 @@
 
 #include "airtube/firmware/app/flight_core.hpp"
 #include "airtube/firmware/app/state_intake.hpp"
+#include "airtube/firmware/link/frame_authenticator.hpp"
 #include "airtube/firmware/link/link_messages.hpp"
+#include "airtube/firmware/link/route_transfer.hpp"
 #include "airtube/firmware/link/signature.hpp"
 
 using namespace airtube;
@@ -241,4 +243,68 @@ TEST_CASE(
     CHECK(f.is_signed == is_signed);
     if (is_signed) CHECK(f.timestamp == 77);
   }
+}
+
+TEST_CASE(
+    "the replay guard refuses a sender id past its table; an insecure authenticator "
+    "takes every tag",
+    "[link][edges]") {
+  link::ReplayGuard guard;
+  const auto unknown = static_cast<link::SenderId>(200);
+  CHECK(guard.check(unknown, 100, 0) == link::AuthVerdict::kWrongSender);
+  guard.accept(unknown, 100);  // nothing recorded: no slot of its own
+  CHECK(guard.check(unknown, 100, 0) == link::AuthVerdict::kWrongSender);
+  CHECK(guard.check(link::SenderId::kBridge, 100, 0) == link::AuthVerdict::kAccepted);
+  // Without a key (an --insecure link) the session's opening is not judged by its tag.
+  link::FrameAuthenticator insecure;
+  insecure.configure(nullptr, link::SenderId::kBridge);
+  link::Frame f;
+  f.id = static_cast<std::uint8_t>(link::MessageId::kSessionOpen);
+  CHECK(insecure.checkTag(f) == link::AuthVerdict::kAccepted);
+  CHECK(insecure.counters().accepted == 1);
+}
+
+TEST_CASE(
+    "the route's edges on the link: a name of every byte, a via point sent again, a leg "
+    "counted past its capacity, a sync byte twice",
+    "[link][edges]") {
+  // A 47-character name (the 48th byte is its terminator) goes through whole.
+  link::RouteStopMsg longest = namedStop();
+  std::memset(longest.name, 'a', link::RouteStopMsg::kNameBytes - 1);
+  longest.name[link::RouteStopMsg::kNameBytes - 1] = '\0';
+  link::RouteStopMsg decoded;
+  REQUIRE(decoded.decode(frameOf(longest)));
+  CHECK(std::string(decoded.name) == std::string(link::RouteStopMsg::kNameBytes - 1, 'a'));
+  // Via points 1 then 0 of one leg: the leg has two, whatever the order they came in.
+  route::RouteDescription d;
+  d.num_stops = 2;
+  link::RouteViaMsg via;
+  via.stop = 1;
+  via.via = 1;
+  REQUIRE(link::applyVia(via, d));
+  via.via = 0;
+  REQUIRE(link::applyVia(via, d));
+  CHECK(d.num_via[1] == 2);
+  // A description that claims more via points on a leg than it can hold: the route's CRC reads
+  // only the capacity (no read past the leg's array).
+  link::RouteCommitMsg commit;
+  commit.num_stops = 2;
+  route::RouteDescription full = d;
+  full.num_via[1] = route::kMaxViaPerLeg;
+  route::RouteDescription over = full;
+  over.num_via[1] = route::kMaxViaPerLeg + 5;
+  CHECK(link::routeCrc32(over, commit) == link::routeCrc32(full, commit));
+  // A first sync byte twice before the second: the decoder takes the later one and the frame.
+  std::uint8_t payload[4] = {1, 2, 3, 4};
+  std::uint8_t bytes[link::kMaxFrame + 1] = {link::kSync0};
+  const std::size_t n = link::encodeFrame(link::MessageId::kState, 3, payload, sizeof payload,
+                                          bytes + 1, link::kMaxFrame);
+  REQUIRE(n > 0);
+  link::FrameDecoder decoder;
+  link::Frame f;
+  int frames = 0;
+  for (std::size_t i = 0; i < n + 1; ++i) frames += decoder.push(bytes[i], f) ? 1 : 0;
+  CHECK(frames == 1);
+  CHECK(f.size == 4);
+  CHECK(decoder.counters().bytes_skipped == 1);
 }

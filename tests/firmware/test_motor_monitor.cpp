@@ -301,4 +301,14 @@ TEST_CASE("dead reckoning moves to the last period boundary at or before the tim
   CHECK(dr.predictAt(5.14) == x1);
   CHECK(dr.predictAt(5.2) == x2);
   CHECK(dr.predictAt(5.1) == x2);  // never back
+  // A gap longer than one call may cover is taken as that long: the reckoning stops there and
+  // goes on from it at the next call.
+  app::DeadReckoning capped;
+  capped.setup(params, 0.1);
+  capped.anchor(x0, 0.0, climb_n);
+  Eigen::Matrix<double, 12, 1> x_cap = x0;
+  for (int i = 0; i < app::DeadReckoning::kMaxPeriodsPerCall; ++i) {
+    x_cap = m.a * x_cap + m.b * climb_n + m.c;
+  }
+  CHECK(capped.predictAt(1e6) == x_cap);
 }
