@@ -336,6 +336,8 @@ TEST_CASE("route frames that do not decode are dropped, a bad route is refused w
   CHECK(a.status.flags == 0);  // no fallback, hold, rejection, tick or landing
   // Signed links asked for without a key: no key, so nothing is taken, signed or not.
   using Security = app::FlightComputer<double>::Security;
+  fc.configureSecurity(Security::kInsecure, nullptr);
+  CHECK(fc.security() == Security::kInsecure);
   fc.configureSecurity(Security::kSigned, nullptr);
   CHECK(fc.security() == Security::kNoKey);
   CHECK(run(fc, frameOf(stateAt(1), seq++)).empty());
