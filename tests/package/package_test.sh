@@ -100,4 +100,20 @@ m7_consumer "$work/consumer-m7-malloc" -DAIRTUBE_CONSUMER_PLANT_MALLOC=ON || rc=
 [[ $rc != 0 ]] || fail "an allocation planted in the Cortex-M7 consumer linked"
 grep -q "undefined reference to \`__wrap_malloc'" "$work/consumer-m7-malloc.log" ||
   fail "the planted allocation failed for another reason: $(cat "$work/consumer-m7-malloc.log")"
-echo "package: installed for the host and the Cortex-M7; the CMake consumer (host: a certified step; Cortex-M7: a heap-free link), the pkg-config user, the installed programs' flight and the checks pass"
+# The Cortex-M4F build (float only, the solver placed by the image) installed the same way: its
+# float consumer, defining the placed solver, links heap-free.
+m4f_build="$src/build-cortex-m4f"
+[[ -f "$m4f_build/CMakeCache.txt" ]] || fail "$m4f_build not configured: run the cortex-m4f preset first (./tools/test does)"
+m4f_prefix="$work/prefix-cortex-m4f"
+cmake --install "$m4f_build" --prefix "$m4f_prefix" --component firmware >"$work/install-m4f.log" ||
+  fail "the Cortex-M4F install failed: $(cat "$work/install-m4f.log")"
+hits=$(names_tree "$m4f_prefix")
+[[ -z $hits ]] || fail "installed Cortex-M4F files name the source or build tree: $hits"
+cmake -S "$src/tests/package/consumer" -B "$work/consumer-m4f" \
+  -DCMAKE_TOOLCHAIN_FILE="$src/toolchain/arm-none-eabi-cortex-m4f.cmake" \
+  -DCMAKE_PREFIX_PATH="$m4f_prefix" -DCMAKE_BUILD_TYPE=Release -DAIRTUBE_CONSUMER_SCALAR=float \
+  >"$work/consumer-m4f.log" 2>&1 && cmake --build "$work/consumer-m4f" >>"$work/consumer-m4f.log" 2>&1 ||
+  fail "the Cortex-M4F consumer does not build: $(cat "$work/consumer-m4f.log")"
+grep -q "AIRTUBE_BOARD_PLACES_SOLVER" "$m4f_prefix/lib/cmake/airtube/airtubeTargets.cmake" ||
+  fail "the Cortex-M4F package does not carry the solver's placement"
+echo "package: installed for the host, the Cortex-M7 and the Cortex-M4F; the CMake consumer (host: a certified step; Cortex-M7 and M4F: a heap-free link), the pkg-config user, the installed programs' flight and the checks pass"

@@ -15,6 +15,23 @@
 #include "airtube/firmware/control/mpc_controller.hpp"
 #include "airtube/firmware/route/route_plan.hpp"
 
+// The precision the installed library was built for (the Cortex-M4F's is float only).
+#ifndef AIRTUBE_CONSUMER_SCALAR
+#define AIRTUBE_CONSUMER_SCALAR double
+#endif
+using Scalar = AIRTUBE_CONSUMER_SCALAR;
+
+#ifdef AIRTUBE_BOARD_PLACES_SOLVER
+// A library built for a board that places the solver (the F405's core-coupled RAM): the image
+// defines it, here as a plain static.
+namespace {
+airtube::solver::FlightSolver<Scalar> g_solver;
+}
+airtube::solver::FlightSolver<Scalar>& airtube::control::placedFlightSolver(Scalar) {
+  return g_solver;
+}
+#endif
+
 namespace {
 
 airtube::route::RouteDescription twoStops() {
@@ -30,7 +47,7 @@ airtube::route::RouteDescription twoStops() {
 
 // Large objects: static, as on a flight computer.
 airtube::route::RoutePlan g_plan;
-airtube::control::MpcController<double> g_mpc;
+airtube::control::MpcController<Scalar> g_mpc;
 
 }  // namespace
 
@@ -52,8 +69,8 @@ int main() {
     return 1;
   }
   // At rest on the ground at A, one second into the flight (the plan's climb has begun).
-  const airtube::control::MpcController<double>::State x =
-      airtube::control::MpcController<double>::State::Zero();
+  const airtube::control::MpcController<Scalar>::State x =
+      airtube::control::MpcController<Scalar>::State::Zero();
   const airtube::control::ControlOutput out = g_mpc.step(x, 1.0, g_plan);
 #ifdef AIRTUBE_CONSUMER_PLANT_MALLOC
   static void* volatile planted = nullptr;  // kept: the compiler may not drop the allocation
@@ -71,5 +88,6 @@ int main() {
       airtube::solver::toString(out.status), out.iterations, out.kkt_max, out.motor_force_n(0),
       out.motor_force_n(1), out.motor_force_n(2), out.motor_force_n(3),
       vehicle.hoverForcePerMotorN());
-  return optimal && out.kkt_max < 1e-6 && forces_ok && !out.fallback ? 0 : 1;
+  const double kkt_bound = sizeof(Scalar) == sizeof(double) ? 1e-6 : 1e-2;
+  return optimal && out.kkt_max < kkt_bound && forces_ok && !out.fallback ? 0 : 1;
 }
