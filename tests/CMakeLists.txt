@@ -45,7 +45,13 @@ endfunction()
 
 add_subdirectory(firmware)
 if(AIRTUBE_FIRMWARE_TESTS_ONLY)
-  return()  # cross build: the firmware's tests only
+  # cross build: the firmware's tests only, and the installed package used from outside the
+  # tree (docs/install.md), run under the build's emulator
+  add_test(NAME package:cross_consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/cross_consumer_test.sh
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package-work
+                   ${CMAKE_TOOLCHAIN_FILE} ${CMAKE_CROSSCOMPILING_EMULATOR})
+  return()
 endif()
 add_subdirectory(sim)
 add_subdirectory(hil)

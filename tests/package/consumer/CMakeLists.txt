@@ -10,8 +10,8 @@ add_executable(mpc_one_step mpc_one_step.cpp)
 target_link_libraries(mpc_one_step PRIVATE airtube::firmware)
 set(AIRTUBE_CONSUMER_SCALAR double CACHE STRING "the controller's precision (float for a float-only build)")
 target_compile_definitions(mpc_one_step PRIVATE AIRTUBE_CONSUMER_SCALAR=${AIRTUBE_CONSUMER_SCALAR})
-if(CMAKE_CROSSCOMPILING)
-  # A bare-metal image: no printf (newlib's would allocate), newlib's start-up and system-call
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  # A bare-metal image (the Cortex-M toolchains; an aarch64 Linux build is an ordinary program): no printf (newlib's would allocate), newlib's start-up and system-call
   # stubs, and every allocation function wrapped to a symbol nobody defines, so that the link
   # fails if the library or the step asks for the heap.
   target_compile_definitions(mpc_one_step PRIVATE AIRTUBE_CONSUMER_BARE)
