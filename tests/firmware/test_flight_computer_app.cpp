@@ -285,8 +285,8 @@ TEST_CASE("route frames that do not decode are dropped, a bad route is refused w
   CHECK(fc.payloadsRejected() == 4);
   // A state and a telemetry frame that do not decode, and a message only the firmware sends:
   // rejected and counted; a telemetry frame that decodes is taken (nothing to answer).
-  for (const link::MessageId id : {link::MessageId::kState, link::MessageId::kTelemetry,
-                                   link::MessageId::kStatus}) {
+  for (const link::MessageId id :
+       {link::MessageId::kState, link::MessageId::kTelemetry, link::MessageId::kStatus}) {
     const std::uint8_t payload[1] = {0};
     std::vector<std::uint8_t> in(link::kMaxFrame);
     in.resize(link::encodeFrame(id, seq++, payload, 1, in.data(), in.size()));
