@@ -128,3 +128,36 @@ TEST_CASE("the frame of a reference velocity: the MPC's path-frame tube rows",
   CHECK(t.z == 1);
   CHECK_FALSE(travelFrame({NAN, 0, 0}, t, n, b));  // a broken velocity gives the world box
 }
+
+TEST_CASE(
+    "the travel frame in float, as a float board's controller builds it, is the double "
+    "frame within 1e-6 on every axis",
+    "[route][path_frame]") {
+  // Velocities of every direction and of speeds from a crawl to 80 m/s, the vertical ones too.
+  double worst = 0;
+  int moving = 0;
+  for (int i = 0; i < 24; ++i) {
+    for (int j = -6; j <= 6; ++j) {
+      for (const double speed : {2e-3, 0.3, 5.0, 31.7, 80.0}) {
+        const double heading = i * 2 * 3.14159265358979 / 24, climb = j * 3.14159265358979 / 12;
+        const airtube::route::Point3 v{speed * std::cos(climb) * std::cos(heading),
+                                       speed * std::cos(climb) * std::sin(heading),
+                                       speed * std::sin(climb)};
+        airtube::route::Point3 t, n, b;
+        const bool moving_d = airtube::route::travelFrame(v, t, n, b);
+        airtube::route::Direction3<float> tf, nf, bf;
+        const bool moving_f = airtube::route::travelFrameIn<float>(
+            {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)}, tf, nf,
+            bf);
+        REQUIRE(moving_f == moving_d);
+        moving += moving_d ? 1 : 0;
+        const double errors[] = {t.x - tf.x, t.y - tf.y, t.z - tf.z, n.x - nf.x, n.y - nf.y,
+                                 n.z - nf.z, b.x - bf.x, b.y - bf.y, b.z - bf.z};
+        for (const double e : errors) worst = std::fmax(worst, std::fabs(e));
+      }
+    }
+  }
+  INFO("largest difference " << worst);
+  CHECK(moving == 24 * 13 * 5);
+  CHECK(worst < 1e-6);
+}

@@ -26,12 +26,15 @@ constexpr double kMaxRateRadps = 100.0;
 
 /// The tube's three position rows at one stage, as unit directions (rows of the matrix): the
 /// path's normal, binormal and tangent at the reference velocity, or east, north, up where it
-/// has none. `moving` says which.
-inline Eigen::Matrix3d tubeDirections(const Eigen::Vector3d& ref_velocity_mps, bool& moving) {
-  route::Point3 t, n, b;
-  moving = route::travelFrame({ref_velocity_mps.x(), ref_velocity_mps.y(), ref_velocity_mps.z()}, t,
-                              n, b);
-  Eigen::Matrix3d rows;
+/// has none. `moving` says which. In the controller's precision: a float board computes the
+/// frame with its FPU (route::travelFrameIn: the plan's formulas), not in software double.
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 3> tubeDirections(const Eigen::Matrix<Scalar, 3, 1>& ref_velocity_mps,
+                                           bool& moving) {
+  route::Direction3<Scalar> t, n, b;
+  moving = route::travelFrameIn<Scalar>(
+      {ref_velocity_mps.x(), ref_velocity_mps.y(), ref_velocity_mps.z()}, t, n, b);
+  Eigen::Matrix<Scalar, 3, 3> rows;
   rows << n.x, n.y, n.z, b.x, b.y, b.z, t.x, t.y, t.z;
   return rows;
 }
@@ -78,7 +81,7 @@ SetupError MpcController<Scalar>::setup(const model::VehicleParams<double>& para
   if (config_.max_consecutive_fallbacks < 0) config_.max_consecutive_fallbacks = 0;
   params_ = params;
   hover_n_ = model::hoverForces(params);
-  inverse_mixer_ = model::inverseMixerMatrix(params);
+  inverse_mixer_ = model::inverseMixerMatrix(params).template cast<Scalar>();
 
   const auto lin = model::discretize(model::continuousLinearModel(params), config.ts_s,
                                      model::Discretization::kForwardEuler);
@@ -211,15 +214,17 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
     if (!path_frame) continue;
     // Rows 0-2 bound d' p for the stage's normal, binormal and tangent d: the displacement
     // from the reference point across the path is held in the box, the one along it is free.
+    // Relative to the vehicle (within a horizon's reach), so in the controller's precision.
     bool moving = false;
-    const Eigen::Matrix3d dirs = detail::tubeDirections(ref_vel.col(k), moving);
+    const Eigen::Matrix<Scalar, 3, 1>& p_rel_s = p_rel.template cast<Scalar>();  // a copy in float
+    const Eigen::Matrix<Scalar, 3, 3> dirs =
+        detail::tubeDirections<Scalar>(ref_vel.col(k).template cast<Scalar>(), moving);
     for (int j = 0; j < 3; ++j) {
-      const double centre = dirs.row(j).dot(p_rel);
-      const double row_half = (moving && j == 2 && !equality) ? inf : half;
-      qp_.x_row_coeff.col((k - 1) * solver::kFlightStateBounds + j) =
-          dirs.row(j).transpose().cast<Scalar>();
-      qp_.x_lower(j, k - 1) = Scalar(centre - row_half);
-      qp_.x_upper(j, k - 1) = Scalar(centre + row_half);
+      const Scalar centre = dirs.row(j).dot(p_rel_s);
+      const Scalar row_half = Scalar((moving && j == 2 && !equality) ? inf : half);
+      qp_.x_row_coeff.col((k - 1) * solver::kFlightStateBounds + j) = dirs.row(j).transpose();
+      qp_.x_lower(j, k - 1) = centre - row_half;
+      qp_.x_upper(j, k - 1) = centre + row_half;
     }
   }
 }
@@ -308,16 +313,26 @@ template <typename Scalar>
 void MpcController<Scalar>::addFeedForward(const route::RoutePlan& plan) {
   // The drag feed-forward (PlanLimits: the drag per mass and the forecast wind the plan was made
   // for) at each stage's reference velocity, and the estimated disturbance for the rest.
+  // In the controller's precision: velocities and accelerations, no absolute positions.
+  using Vector3s = Eigen::Matrix<Scalar, 3, 1>;
   const route::PlanLimits& lim = plan.limits();
-  const Eigen::Vector3d wind(lim.forecast_wind_east_mps, lim.forecast_wind_north_mps, 0.0);
+  const Vector3s wind(Scalar(lim.forecast_wind_east_mps), Scalar(lim.forecast_wind_north_mps),
+                      Scalar(0));
+  const Scalar drag_per_mass = Scalar(lim.drag_per_mass_1pm);
+  const Scalar ts_s = Scalar(config_.ts_s);
+  Vector3s c_velocity, disturbance, c_rate;
+  for (int a = 0; a < 3; ++a) {
+    c_velocity(a) = Scalar(model_.c(model::kVelX + a));
+    disturbance(a) = Scalar(disturbance_(a));
+    c_rate(a) = Scalar(model_.c(model::kRateP + a) + config_.ts_s * angular_disturbance_(a));
+  }
   for (int k = 0; k < kHorizon; ++k) {
-    const Eigen::Vector3d air = ref_velocity_.col(k) - wind;
-    drag_feedforward_.col(k) = -lim.drag_per_mass_1pm * air.norm() * air;
+    const Vector3s air = ref_velocity_.col(k).template cast<Scalar>() - wind;
+    drag_feedforward_.col(k) = -drag_per_mass * air.norm() * air;
     for (int a = 0; a < 3; ++a) {
-      qp_.c(model::kVelX + a, k) = Scalar(
-          model_.c(model::kVelX + a) + config_.ts_s * (disturbance_(a) + drag_feedforward_(a, k)));
-      qp_.c(model::kRateP + a, k) =
-          Scalar(model_.c(model::kRateP + a) + config_.ts_s * angular_disturbance_(a));
+      qp_.c(model::kVelX + a, k) =
+          c_velocity(a) + ts_s * (disturbance(a) + drag_feedforward_(a, k));
+      qp_.c(model::kRateP + a, k) = c_rate(a);
     }
   }
 }
@@ -328,24 +343,30 @@ void MpcController<Scalar>::addOffsetFreeTargets() {
   // vertical part of that extra acceleration and the attitude toward the tilt that cancels its
   // horizontal part (the linear model: dv1 = g pitch, dv2 = -g roll), instead of toward level
   // hover, so that a steady disturbance leaves no steady position error.
+  // In the controller's precision (forces and accelerations).
+  using Vector3s = Eigen::Matrix<Scalar, 3, 1>;
+  using Vector4s = Eigen::Matrix<Scalar, 4, 1>;
   const MpcWeights& w = config_.weights;
-  const double g = params_.gravity_mps2;
+  const Scalar g = Scalar(params_.gravity_mps2);
   // The torque that cancels the angular disturbance, shared by the motors through the mixer.
-  const Eigen::Vector3d trim_torque_nm(-params_.jxx_kgm2 * angular_disturbance_(0),
-                                       -params_.jyy_kgm2 * angular_disturbance_(1),
-                                       -params_.jzz_kgm2 * angular_disturbance_(2));
+  const Vector3s trim_torque_nm(Scalar(-params_.jxx_kgm2 * angular_disturbance_(0)),
+                                Scalar(-params_.jyy_kgm2 * angular_disturbance_(1)),
+                                Scalar(-params_.jzz_kgm2 * angular_disturbance_(2)));
+  const Vector3s disturbance = disturbance_.template cast<Scalar>();
+  const Scalar hover_thrust_n = Scalar(4) * Scalar(hover_n_(0));
+  const Scalar mass_kg = Scalar(params_.mass_kg);
+  const Scalar r_force = Scalar(w.r_force);
   for (int k = 0; k < kHorizon; ++k) {
-    const Eigen::Vector3d extra = disturbance_ + drag_feedforward_.col(k);
+    const Vector3s extra = disturbance + drag_feedforward_.col(k);
     if (w.r_on_deviation) {
-      const double thrust_n = 4 * hover_n_(0) - params_.mass_kg * extra(2);
-      const Eigen::Vector4d wrench(thrust_n, trim_torque_nm(0), trim_torque_nm(1),
-                                   trim_torque_nm(2));
-      const Eigen::Vector4d trim_n = inverse_mixer_ * wrench;
-      qp_.r_linear.col(k) = -Scalar(w.r_force) * trim_n.cast<Scalar>();
+      const Scalar thrust_n = hover_thrust_n - mass_kg * extra(2);
+      const Vector4s wrench(thrust_n, trim_torque_nm(0), trim_torque_nm(1), trim_torque_nm(2));
+      const Vector4s trim_n = inverse_mixer_ * wrench;
+      qp_.r_linear.col(k) = -r_force * trim_n;
     }
     auto q = qp_.q_linear.col(k + 1);
-    q(model::kRoll) -= q_diag_(model::kRoll) * Scalar(extra(1) / g);
-    q(model::kPitch) -= q_diag_(model::kPitch) * Scalar(-extra(0) / g);
+    q(model::kRoll) -= q_diag_(model::kRoll) * (extra(1) / g);
+    q(model::kPitch) -= q_diag_(model::kPitch) * (-extra(0) / g);
   }
 }
 
@@ -386,7 +407,8 @@ void MpcController<Scalar>::acceptSolution(const State& x, ControlOutput& out) {
 template <typename Scalar>
 void MpcController<Scalar>::predictNext(const State& x, const Eigen::Vector4d& u) {
   predicted_next_ = model_.a * x + model_.b * u + model_.c;
-  predicted_next_.segment<3>(3) += config_.ts_s * (disturbance_ + drag_feedforward_.col(0));
+  predicted_next_.segment<3>(3) +=
+      config_.ts_s * (disturbance_ + drag_feedforward_.col(0).template cast<double>());
   predicted_next_.segment<3>(model::kRateP) += config_.ts_s * angular_disturbance_;
   have_prediction_ = true;
 }

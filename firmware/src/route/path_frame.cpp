@@ -9,8 +9,6 @@ namespace airtube::route {
 using namespace point_math;  // the route files' own vector helpers
 namespace {
 
-/// Below this horizontal length of the tangent a segment counts as vertical.
-constexpr double kVerticalTangent = 1e-6;
 /// Closest points this close count as equally close (m).
 constexpr double kSameDistanceM = 1e-3;
 
@@ -78,23 +76,20 @@ bool closestPathPoint(const RoutePlan& plan, const Point3& q_m, double t_from_s,
 }
 
 void frameForTangent(const Point3& tangent, Point3& normal, Point3& binormal) {
-  const double h = std::sqrt(tangent.x * tangent.x + tangent.y * tangent.y);
-  normal =
-      h > kVerticalTangent ? Point3{-tangent.y / h, tangent.x / h, 0.0} : Point3{1.0, 0.0, 0.0};
-  binormal = cross(tangent, normal);
+  Direction3<double> n, b;
+  frameForTangentIn<double>({tangent.x, tangent.y, tangent.z}, n, b);
+  normal = {n.x, n.y, n.z};
+  binormal = {b.x, b.y, b.z};
 }
 
 bool travelFrame(const Point3& velocity_mps, Point3& tangent, Point3& normal, Point3& binormal) {
-  const double speed = norm(velocity_mps);
-  if (!(speed > kTravelFrameMinSpeedMps)) {
-    normal = {1.0, 0.0, 0.0};
-    binormal = {0.0, 1.0, 0.0};
-    tangent = {0.0, 0.0, 1.0};
-    return false;
-  }
-  tangent = scale(velocity_mps, 1.0 / speed);
-  frameForTangent(tangent, normal, binormal);
-  return true;
+  Direction3<double> t, n, b;
+  const bool moving =
+      travelFrameIn<double>({velocity_mps.x, velocity_mps.y, velocity_mps.z}, t, n, b);
+  tangent = {t.x, t.y, t.z};
+  normal = {n.x, n.y, n.z};
+  binormal = {b.x, b.y, b.z};
+  return moving;
 }
 
 PathOffset offsetInFrame(const PathPoint& p, const Point3& q_m) {

@@ -138,6 +138,8 @@ bool ProgressPath::buildPieces(const RoutePlan& plan, int legs) {
       // drag: the same tilt limit allows a higher speed than the plan's own profile's.
       const double v = primitiveSpeedLimit(q, decel_share_ * q.accel_mps2, plan.limits());
       v_limit_mps_[j] = minOf(v < 0 ? q.v_limit_mps : v, limits_.speed_mps);
+      // The braking limit along it, asked for every stage of every period: computed once.
+      accel_mps2_[j] = decel_share_ * accelLimit(q.accel_mps2, q.dir);
       if (j < p.first_cruise || j > p.last_cruise) continue;
       cruise_start_m_[j] = cruise_length;
       cruise_length += q.length_m;
@@ -227,9 +229,8 @@ void ProgressPath::elementLimits(const PathPiece& p, int e, double& v_limit, dou
     v_exit = e == 1 ? p.exit_blend_climb_mps : p.exit_blend_descent_mps;
   } else {
     const int j = p.first_cruise + e - 2;
-    const Primitive& q = plan_->primitive(j);
     v_limit = v_limit_mps_[j];
-    accel = decel_share_ * accelLimit(q.accel_mps2, q.dir);
+    accel = accel_mps2_[j];
     v_exit = exit_mps_[j];
   }
 }
@@ -325,7 +326,13 @@ void ProgressPath::limitsAt(int i, double sigma_m, double& v_brake_mps, double& 
   double v_limit = 0, accel = 0, v_exit = 0;
   elementLimits(p, e, v_limit, accel, v_exit);
   const double to_end = maxOf(0.0, start + length - sigma);
-  v_brake_mps = minOf(v_limit, std::sqrt(v_exit * v_exit + 2 * accel * to_end));
+  const double reach_squared = v_exit * v_exit + 2 * accel * to_end;
+  // Far from the element's end the braking bound is well above the element's limit: the square
+  // root (software on a float board) is skipped only where the margin puts the minimum beyond
+  // doubt, so the result is the same to the bit.
+  v_brake_mps = v_limit * v_limit < reach_squared * (1 - 1e-9)
+                    ? v_limit
+                    : minOf(v_limit, std::sqrt(reach_squared));
   accel_limit_mps2 = accel / decel_share_;  // the element's own limit (sample()'s)
 }
 

@@ -119,7 +119,9 @@ class MpcController {
   const Eigen::Vector3d& disturbance() const { return disturbance_; }
   /// What the model adds to its linear dynamics now (m/s^2): the disturbance estimate and the
   /// drag feed-forward of the first stage.
-  Eigen::Vector3d extraAcceleration() const { return disturbance_ + drag_feedforward_.col(0); }
+  Eigen::Vector3d extraAcceleration() const {
+    return disturbance_ + drag_feedforward_.col(0).template cast<double>();
+  }
   /// The model's prediction of the next state (from the last state flown and the command
   /// returned for it); null when there is none (no optimal solve since the last reset or
   /// fallback).
@@ -165,11 +167,12 @@ class MpcController {
   Eigen::Vector3d angular_disturbance_ = Eigen::Vector3d::Zero();
   static constexpr double kMaxAngularDisturbanceRadps2 = 0.5;
   static constexpr double kAngularGainShare = 0.1;  ///< of disturbance_gain: slower (below)
-  Eigen::Matrix4d inverse_mixer_ = Eigen::Matrix4d::Identity();
+  /// The mixer's inverse in the controller's precision (the trim targets, per stage).
+  Eigen::Matrix<Scalar, 4, 4> inverse_mixer_ = Eigen::Matrix<Scalar, 4, 4>::Identity();
   /// Reference velocity of the window (m/s) and the drag feed-forward at it (m/s^2, per stage).
   Eigen::Matrix<double, 3, kHorizon + 1> ref_velocity_ =
       Eigen::Matrix<double, 3, kHorizon + 1>::Zero();
-  Eigen::Matrix<double, 3, kHorizon> drag_feedforward_ = Eigen::Matrix<double, 3, kHorizon>::Zero();
+  Eigen::Matrix<Scalar, 3, kHorizon> drag_feedforward_ = Eigen::Matrix<Scalar, 3, kHorizon>::Zero();
   Eigen::Matrix<double, 12, 1> predicted_next_ = Eigen::Matrix<double, 12, 1>::Zero();
   bool have_prediction_ = false;
   model::DiscreteLinearModel<double> model_{};

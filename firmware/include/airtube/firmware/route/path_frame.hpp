@@ -13,6 +13,8 @@
 /// normal plane: n is east and b = t x n, so lateral is east and vertical is north there.
 /// Holds (a vehicle resting or hovering at a point) have no direction and no frame.
 
+#include <cmath>
+
 #include "airtube/firmware/route/route_plan.hpp"
 
 namespace airtube::route {
@@ -43,6 +45,44 @@ void frameForTangent(const Point3& tangent, Point3& normal, Point3& binormal);
 
 /// Below this speed (m/s) a reference point has no direction of travel: the route holds there.
 inline constexpr double kTravelFrameMinSpeedMps = 1e-3;
+/// Below this horizontal length of the tangent a segment counts as vertical.
+inline constexpr double kVerticalTangent = 1e-6;
+
+/// A direction in the precision T: the frame's formulas below are written once and compiled
+/// in double (the plan, the simulator, the reports) and in float (the controller of a float
+/// board, whose FPU has no double).
+template <typename T>
+struct Direction3 {
+  T x, y, z;
+};
+
+/// frameForTangent in the precision T.
+template <typename T>
+void frameForTangentIn(const Direction3<T>& t, Direction3<T>& normal, Direction3<T>& binormal) {
+  const T h = std::sqrt(t.x * t.x + t.y * t.y);
+  normal = h > T(kVerticalTangent) ? Direction3<T>{-t.y / h, t.x / h, T(0)}
+                                   : Direction3<T>{T(1), T(0), T(0)};
+  const Direction3<T>& n = normal;
+  binormal = {t.y * n.z - t.z * n.y, t.z * n.x - t.x * n.z, t.x * n.y - t.y * n.x};
+}
+
+/// travelFrame in the precision T.
+template <typename T>
+[[nodiscard]] bool travelFrameIn(const Direction3<T>& velocity_mps, Direction3<T>& tangent,
+                                 Direction3<T>& normal, Direction3<T>& binormal) {
+  const Direction3<T>& v = velocity_mps;
+  const T speed = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+  if (!(speed > T(kTravelFrameMinSpeedMps))) {
+    normal = {T(1), T(0), T(0)};
+    binormal = {T(0), T(1), T(0)};
+    tangent = {T(0), T(0), T(1)};
+    return false;
+  }
+  const T inverse = T(1) / speed;
+  tangent = {v.x * inverse, v.y * inverse, v.z * inverse};
+  frameForTangentIn(tangent, normal, binormal);
+  return true;
+}
 
 /// The frame of the direction of travel at a reference velocity (the MPC's path-frame tube).
 /// False, and east, north, up as normal, binormal, tangent, when the speed is below
