@@ -74,46 +74,40 @@ mkdir -p "$work/data/routes"
 help=$(AIRTUBE_DATA_DIR="$work/data" "$prefix/bin/airtube-fly" --help)
 [[ $help == *"TEXT:FILE=$work/data/routes/bay_area.toml"* ]] || fail "AIRTUBE_DATA_DIR was not obeyed"
 
-# The Cortex-M7 build installed the same way, and the consumer cross-compiled against it and
-# linked as a bare-metal image with every allocation function left undefined; the same
-# consumer with an allocation planted in it does not link.
-m7_build="$src/build-cortex-m7"
-[[ -f "$m7_build/CMakeCache.txt" ]] || fail "$m7_build not configured: run the cortex-m7 preset first (./tools/test does)"
-m7_prefix="$work/prefix-cortex-m7"
-cmake --install "$m7_build" --prefix "$m7_prefix" --component firmware >"$work/install-m7.log" ||
-  fail "the Cortex-M7 install failed: $(cat "$work/install-m7.log")"
-hits=$(names_tree "$m7_prefix")
-[[ -z $hits ]] || fail "installed Cortex-M7 files name the source or build tree: $hits"
-m7_consumer() {  # DIR [CMAKE ARGS]: configure and build the cross consumer
-  local dir=$1
-  shift
+# The cross builds installed the same way, and the consumer cross-compiled against each.
+install_cross() {  # PRESET: install build-PRESET's firmware into work/prefix-PRESET, checked
+  local build="$src/build-$1" prefix="$work/prefix-$1"
+  [[ -f "$build/CMakeCache.txt" ]] || fail "$build not configured: run the $1 preset first (./tools/test does)"
+  cmake --install "$build" --prefix "$prefix" --component firmware >"$work/install-$1.log" ||
+    fail "the $1 install failed: $(cat "$work/install-$1.log")"
+  hits=$(names_tree "$prefix")
+  [[ -z $hits ]] || fail "installed $1 files name the source or build tree: $hits"
+}
+cross_consumer() {  # PRESET DIR [CMAKE ARGS]: configure and build the consumer against that install
+  local preset=$1 dir=$2
+  shift 2
   cmake -S "$src/tests/package/consumer" -B "$dir" \
-    -DCMAKE_TOOLCHAIN_FILE="$src/toolchain/arm-none-eabi-cortex-m7.cmake" \
-    -DCMAKE_PREFIX_PATH="$m7_prefix" -DCMAKE_BUILD_TYPE=Release "$@" >"$dir.log" 2>&1 &&
+    -DCMAKE_TOOLCHAIN_FILE="$src/toolchain/arm-none-eabi-$preset.cmake" \
+    -DCMAKE_PREFIX_PATH="$work/prefix-$preset" -DCMAKE_BUILD_TYPE=Release "$@" >"$dir.log" 2>&1 &&
     cmake --build "$dir" >>"$dir.log" 2>&1
 }
-m7_consumer "$work/consumer-m7" || fail "the Cortex-M7 consumer does not build: $(cat "$work/consumer-m7.log")"
+# The Cortex-M7: linked as a bare-metal image with every allocation function left undefined;
+# the same consumer with an allocation planted in it does not link.
+install_cross cortex-m7
+cross_consumer cortex-m7 "$work/consumer-m7" ||
+  fail "the Cortex-M7 consumer does not build: $(cat "$work/consumer-m7.log")"
 [[ $(arm-none-eabi-readelf -h "$work/consumer-m7/mpc_one_step" | sed -n 's/ *Machine: *//p') == ARM ]] ||
   fail "the Cortex-M7 consumer is not an ARM image"
 rc=0
-m7_consumer "$work/consumer-m7-malloc" -DAIRTUBE_CONSUMER_PLANT_MALLOC=ON || rc=$?
+cross_consumer cortex-m7 "$work/consumer-m7-malloc" -DAIRTUBE_CONSUMER_PLANT_MALLOC=ON || rc=$?
 [[ $rc != 0 ]] || fail "an allocation planted in the Cortex-M7 consumer linked"
 grep -q "undefined reference to \`__wrap_malloc'" "$work/consumer-m7-malloc.log" ||
   fail "the planted allocation failed for another reason: $(cat "$work/consumer-m7-malloc.log")"
-# The Cortex-M4F build (float only, the solver placed by the image) installed the same way: its
-# float consumer, defining the placed solver, links heap-free.
-m4f_build="$src/build-cortex-m4f"
-[[ -f "$m4f_build/CMakeCache.txt" ]] || fail "$m4f_build not configured: run the cortex-m4f preset first (./tools/test does)"
-m4f_prefix="$work/prefix-cortex-m4f"
-cmake --install "$m4f_build" --prefix "$m4f_prefix" --component firmware >"$work/install-m4f.log" ||
-  fail "the Cortex-M4F install failed: $(cat "$work/install-m4f.log")"
-hits=$(names_tree "$m4f_prefix")
-[[ -z $hits ]] || fail "installed Cortex-M4F files name the source or build tree: $hits"
-cmake -S "$src/tests/package/consumer" -B "$work/consumer-m4f" \
-  -DCMAKE_TOOLCHAIN_FILE="$src/toolchain/arm-none-eabi-cortex-m4f.cmake" \
-  -DCMAKE_PREFIX_PATH="$m4f_prefix" -DCMAKE_BUILD_TYPE=Release -DAIRTUBE_CONSUMER_SCALAR=float \
-  >"$work/consumer-m4f.log" 2>&1 && cmake --build "$work/consumer-m4f" >>"$work/consumer-m4f.log" 2>&1 ||
+# The Cortex-M4F (float only, the solver placed by the image): its float consumer, defining the
+# placed solver, links heap-free.
+install_cross cortex-m4f
+cross_consumer cortex-m4f "$work/consumer-m4f" -DAIRTUBE_CONSUMER_SCALAR=float ||
   fail "the Cortex-M4F consumer does not build: $(cat "$work/consumer-m4f.log")"
-grep -q "AIRTUBE_BOARD_PLACES_SOLVER" "$m4f_prefix/lib/cmake/airtube/airtubeTargets.cmake" ||
+grep -q "AIRTUBE_BOARD_PLACES_SOLVER" "$work/prefix-cortex-m4f/lib/cmake/airtube/airtubeTargets.cmake" ||
   fail "the Cortex-M4F package does not carry the solver's placement"
 echo "package: installed for the host, the Cortex-M7 and the Cortex-M4F; the CMake consumer (host: a certified step; Cortex-M7 and M4F: a heap-free link), the pkg-config user, the installed programs' flight and the checks pass"
