@@ -208,10 +208,15 @@ void MpcController<Scalar>::buildQp(const State& x, double t_s, const route::Rou
       q(a) = -q_diag_(a) * Scalar(p_rel(a));
       q(3 + a) = -q_diag_(3 + a) * Scalar(ref_vel(a, k));
       if (k < kHorizon) q(a) -= pull * Scalar(last_rel(a));
-      qp_.x_lower(a, k - 1) = Scalar(p_rel(a) - half);
-      qp_.x_upper(a, k - 1) = Scalar(p_rel(a) + half);
     }
-    if (!path_frame) continue;
+    if (!path_frame) {
+      // The world box: rows 0-2 bound the position itself.
+      for (int a = 0; a < 3; ++a) {
+        qp_.x_lower(a, k - 1) = Scalar(p_rel(a) - half);
+        qp_.x_upper(a, k - 1) = Scalar(p_rel(a) + half);
+      }
+      continue;
+    }
     // Rows 0-2 bound d' p for the stage's normal, binormal and tangent d: the displacement
     // from the reference point across the path is held in the box, the one along it is free.
     // Relative to the vehicle (within a horizon's reach), so in the controller's precision.

@@ -140,6 +140,7 @@ bool ProgressPath::buildPieces(const RoutePlan& plan, int legs) {
       v_limit_mps_[j] = minOf(v < 0 ? q.v_limit_mps : v, limits_.speed_mps);
       // The braking limit along it, asked for every stage of every period: computed once.
       accel_mps2_[j] = decel_share_ * accelLimit(q.accel_mps2, q.dir);
+      own_accel_mps2_[j] = accel_mps2_[j] / decel_share_;  // limitsAt's, computed as it would
       if (j < p.first_cruise || j > p.last_cruise) continue;
       cruise_start_m_[j] = cruise_length;
       cruise_length += q.length_m;
@@ -325,6 +326,8 @@ void ProgressPath::limitsAt(int i, double sigma_m, double& v_brake_mps, double& 
   const int e = findElement(p, sigma, start, length, hint);
   double v_limit = 0, accel = 0, v_exit = 0;
   elementLimits(p, e, v_limit, accel, v_exit);
+  const int cruise = p.first_cruise + e - 2;  // the primitive, when e is a cruise element
+  const bool in_cruise = e >= 2 && e <= elementCount(p) - 3;
   const double to_end = maxOf(0.0, start + length - sigma);
   const double reach_squared = v_exit * v_exit + 2 * accel * to_end;
   // Far from the element's end the braking bound is well above the element's limit: the square
@@ -333,7 +336,8 @@ void ProgressPath::limitsAt(int i, double sigma_m, double& v_brake_mps, double& 
   v_brake_mps = v_limit * v_limit < reach_squared * (1 - 1e-9)
                     ? v_limit
                     : minOf(v_limit, std::sqrt(reach_squared));
-  accel_limit_mps2 = accel / decel_share_;  // the element's own limit (sample()'s)
+  // The element's own limit (sample()'s): cached for the cruise's primitives.
+  accel_limit_mps2 = in_cruise ? own_accel_mps2_[cruise] : accel / decel_share_;
 }
 
 }  // namespace airtube::route

@@ -137,7 +137,8 @@ class ProgressPath {
   /// cruise's, its start's abscissa from the leg's first cruise primitive (m) and the
   /// envelope's speed at its end (m/s).
   double v_limit_mps_[kMaxPrimitives] = {};
-  double accel_mps2_[kMaxPrimitives] = {};  ///< each primitive's braking limit (elementLimits)
+  double accel_mps2_[kMaxPrimitives] = {};      ///< each primitive's braking limit (elementLimits)
+  double own_accel_mps2_[kMaxPrimitives] = {};  ///< and its own limit (limitsAt)
   double cruise_start_m_[kMaxPrimitives] = {};
   double exit_mps_[kMaxPrimitives] = {};
 };
