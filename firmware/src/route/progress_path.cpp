@@ -217,7 +217,7 @@ void ProgressPath::elementSpan(const PathPiece& p, int e, double& start_m, doubl
 }
 
 void ProgressPath::elementLimits(const PathPiece& p, int e, double& v_limit, double& accel,
-                                 double& v_exit) const {
+                                 double& v_exit, double* own_accel) const {
   const int elements = elementCount(p);
   if (e == 0 || e == elements - 1) {
     v_limit = v_limit_mps_[e == 0 ? p.climb : p.descent];
@@ -233,7 +233,10 @@ void ProgressPath::elementLimits(const PathPiece& p, int e, double& v_limit, dou
     v_limit = v_limit_mps_[j];
     accel = accel_mps2_[j];
     v_exit = exit_mps_[j];
+    if (own_accel != nullptr) *own_accel = own_accel_mps2_[j];
+    return;
   }
+  if (own_accel != nullptr) *own_accel = accel / decel_share_;
 }
 
 double ProgressPath::elementAt(const PathPiece& p, int e, double s_m, Point3& position,
@@ -325,9 +328,7 @@ void ProgressPath::limitsAt(int i, double sigma_m, double& v_brake_mps, double& 
   double start = 0, length = 0;
   const int e = findElement(p, sigma, start, length, hint);
   double v_limit = 0, accel = 0, v_exit = 0;
-  elementLimits(p, e, v_limit, accel, v_exit);
-  const int cruise = p.first_cruise + e - 2;  // the primitive, when e is a cruise element
-  const bool in_cruise = e >= 2 && e <= elementCount(p) - 3;
+  elementLimits(p, e, v_limit, accel, v_exit, &accel_limit_mps2);  // its own: sample()'s
   const double to_end = maxOf(0.0, start + length - sigma);
   const double reach_squared = v_exit * v_exit + 2 * accel * to_end;
   // Far from the element's end the braking bound is well above the element's limit: the square
@@ -336,8 +337,6 @@ void ProgressPath::limitsAt(int i, double sigma_m, double& v_brake_mps, double& 
   v_brake_mps = v_limit * v_limit < reach_squared * (1 - 1e-9)
                     ? v_limit
                     : minOf(v_limit, std::sqrt(reach_squared));
-  // The element's own limit (sample()'s): cached for the cruise's primitives.
-  accel_limit_mps2 = in_cruise ? own_accel_mps2_[cruise] : accel / decel_share_;
 }
 
 }  // namespace airtube::route

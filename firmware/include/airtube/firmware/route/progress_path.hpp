@@ -113,9 +113,10 @@ class ProgressPath {
   void elementSpan(const PathPiece& p, int e, double& start_m, double& length_m) const;
   /// Position and tangent at local abscissa s_m of element e; returns its speed limit.
   double elementAt(const PathPiece& p, int e, double s_m, Point3& position, Point3& tangent) const;
-  /// Element e's speed limit, braking acceleration and the envelope's speed at its end.
-  void elementLimits(const PathPiece& p, int e, double& v_limit, double& accel,
-                     double& v_exit) const;
+  /// Element e's speed limit, braking acceleration and the envelope's speed at its end, and
+  /// when asked its own acceleration limit (the braking one before the decel share).
+  void elementLimits(const PathPiece& p, int e, double& v_limit, double& accel, double& v_exit,
+                     double* own_accel = nullptr) const;
   /// The element holding sigma_m (clamped), and its start.
   int findElement(const PathPiece& p, double sigma_m, double& start_m, double& length_m,
                   int* hint = nullptr) const;
