@@ -32,10 +32,11 @@ bool progressConfigValid(const ProgressConfig& c) {
   return positiveFinite(l.speed_mps) && positiveFinite(l.longitudinal_accel_mps2) &&
          positiveFinite(l.vertical_accel_mps2) && positiveFinite(l.jerk_mps3) &&
          finiteIn(c.time_energy_weight, 0, 1) && positiveFinite(c.max_lead_m) &&
-         finiteIn(c.decel_share, 0.05, 1) && positiveFinite(c.rotor_disk_area_m2) &&
-         positiveFinite(c.air_density_kgpm3) && finiteIn(c.drag_area_m2, 0, 1e3) &&
-         finiteIn(c.q_speed, 1e-9, 1e6) && finiteIn(c.q_accel, 0, 1e6) &&
-         finiteIn(c.r_jerk, 1e-9, 1e6) && finiteIn(c.velocity_weight_scale, 1e-3, 1e3);
+         finiteIn(c.decel_share, 0.05, 1) && finiteIn(c.reference_share, 0.5, 1) &&
+         positiveFinite(c.rotor_disk_area_m2) && positiveFinite(c.air_density_kgpm3) &&
+         finiteIn(c.drag_area_m2, 0, 1e3) && finiteIn(c.q_speed, 1e-9, 1e6) &&
+         finiteIn(c.q_accel, 0, 1e6) && finiteIn(c.r_jerk, 1e-9, 1e6) &&
+         finiteIn(c.velocity_weight_scale, 1e-3, 1e3);
 }
 
 double economicSpeedMps(const ProgressConfig& c, double mass_kg, double gravity_mps2,

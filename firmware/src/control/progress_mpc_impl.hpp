@@ -74,7 +74,7 @@ bool ProgressMpc<Scalar>::preparePath(const route::RoutePlan& plan) {
     limits.vertical_accel_mps2 = plan_limits.vertical_accel_mps2;
   }
   v_economic_mps_ = economicSpeedMps(config_, mass_kg_, gravity_mps2_, limits.speed_mps);
-  const bool ok = path_.build(plan, limits, config_.decel_share);
+  const bool ok = path_.build(plan, limits, config_.decel_share * config_.reference_share);
   restart(0);
   return ok;
 }
@@ -214,6 +214,10 @@ void ProgressMpc<Scalar>::setStageLimits(const route::PathPiece& piece) {
   // present speed would take it.
   const double inf = std::numeric_limits<double>::infinity();
   int hint = 0;  // the stages walk the piece forward
+  // The speed the target may reach by each stage, speeding up at reference_share of the bound
+  // from the present speed: without it the target is the economic speed at once and every stage
+  // of a speed-up holds its acceleration row.
+  double v_ramp_mps = speed_;
   for (int k = 1; k <= kHorizon; ++k) {
     double sigma_bar = sigma_ + speed_ * k * ts_s_;
     if (have_plan_) {
@@ -229,7 +233,9 @@ void ProgressMpc<Scalar>::setStageLimits(const route::PathPiece& piece) {
     // Planned within the same share of the acceleration limit as the braking: the vehicle
     // follows its reference a little late and catches up, beyond what the reference asks.
     const double a_limit = config_.decel_share * accel_limit;
-    const double v_target = v_brake < v_economic_mps_ ? v_brake : v_economic_mps_;
+    v_ramp_mps += config_.reference_share * a_limit * ts_s_;
+    double v_target = v_brake < v_economic_mps_ ? v_brake : v_economic_mps_;
+    if (v_ramp_mps < v_target) v_target = v_ramp_mps;
     const int col = k - 1;
     qp_.x_lower(0, col) = Scalar(-inf);
     qp_.x_upper(0, col) = Scalar(piece.length_m - sigma_);

@@ -84,6 +84,13 @@ struct ProgressConfig {
   /// on the bay route at 0.95 its peaks were 2.11 m/s^2 along a level track (limit 2) and 1.07
   /// vertical (limit 1); at 0.85 they are 1.88 and 0.95.
   double decel_share = 0.85;
+  /// Share of that bound (decel_share of the limit) the decision's own shape plans with: the
+  /// braking envelope (route/progress_path.hpp) and the speed target's ramp from the present
+  /// speed (progress_mpc.hpp). What is left is the QP's room for the jerk-limited turns into and
+  /// out of a braking or a speed-up, so that in nominal flight no acceleration row is held and
+  /// the solver's passes stay few (docs/path-frame-and-contouring.md "The progress QP's working
+  /// set"). At 1 the envelope brakes at the bound itself and every stage of a braking holds it.
+  double reference_share = 0.9;
   /// The vehicle's MPC weighs its velocity error this many times more than the tracking
   /// controller does: the reference's position along the path is the progress decision's, so it
   /// is the speed that matters. At 1 the catch-up after each speed change reached 2.32 m/s^2.

@@ -27,7 +27,10 @@
 /// theory for the induced part, the drag's power: the flight report's energy model). v_target is
 /// the speed that minimises it, capped by the limits: w = 0 is the minimum-energy speed (about
 /// 32 m/s for the 800 kg vehicle with 1.5 m^2 of drag area), w = 1 is the minimum time (the speed
-/// limit), w = 0.5 values a second of trip at the energy of a second of hover.
+/// limit), w = 0.5 values a second of trip at the energy of a second of hover. The target of stage
+/// k is also capped by a ramp from the present speed at reference_share of the acceleration
+/// bound, and the envelope brakes at that share too: the bounds are the QP's room to turn into a
+/// speed change within the jerk limit, not the shape of the decision, so they are seldom held.
 ///
 /// The vehicle's own progress bounds the decision: the window's start is kept at most max_lead_m
 /// ahead of the vehicle's projection on the path, so that a vehicle held back (a headwind stronger
