@@ -6,6 +6,7 @@ airtube_add_test(airtube_firmware_tests
     test_route_plan.cpp
     test_path_frame.cpp
     test_progress_path.cpp
+    test_path_walker.cpp
     test_sparse_products.cpp
     test_mpc_controller.cpp
     test_dshot.cpp

@@ -141,6 +141,58 @@ TEST_CASE(
   CHECK((pos.col(0) - Eigen::Vector3d(plan.stop(2).x, plan.stop(2).y, 0)).norm() < 0.1);
 }
 
+TEMPLATE_TEST_CASE(
+    "the decision's own shape keeps its bounds slack: few solver passes a period, none for the "
+    "first decision of a piece",
+    "[control][progress]", double, float) {
+  // The envelope and the speed ramp plan at reference_share of the acceleration bound, and the
+  // speed bound stops at a creep speed: what the QP is asked in nominal flight is its
+  // unconstrained optimum, give or take the turns into and out of a speed change.
+  static route::RoutePlan plan;
+  REQUIRE(plan.build(airtube::testing::twoLegTestRoute()) == route::PlanError::kOk);
+  static control::ProgressMpc<TestType> progress;
+  control::ProgressConfig config;
+  config.limits.blend_deviation_m = 4.0;
+  const double ts = 0.1;
+  REQUIRE(progress.setup(config, ts, 800, 9.81));
+  REQUIRE(progress.preparePath(plan));
+  progress.restart(1.0);
+  Eigen::Matrix<double, 3, control::ProgressMpc<TestType>::kHorizon + 1> pos, vel;
+  long passes = 0;
+  int solved = 0, worst = 0, first_decisions = 0, first_passes = 0;
+  bool scheduled = false;
+  int last_piece = -1;
+  double t = 0;
+  for (int k = 0; k < 20000 && progress.lastStatus() != control::ProgressStatus::kFinished; ++k) {
+    t = k * ts;
+    const Eigen::Vector3d p = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(pos.col(0));
+    const Eigen::Vector3d v = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(vel.col(0));
+    const control::ProgressStatus s = progress.step(p, v, t, pos, vel);
+    if (!scheduled && progress.piece() == 1) {
+      progress.scheduleDeparture(1, t + 1);
+      scheduled = true;
+    }
+    if (s != control::ProgressStatus::kSolved) continue;
+    const int n = progress.solver().info().iterations;
+    ++solved;
+    passes += n;
+    worst = std::max(worst, n);
+    if (progress.piece() != last_piece) {  // the piece's first decision: a cold start
+      last_piece = progress.piece();
+      ++first_decisions;
+      first_passes = std::max(first_passes, n);
+    }
+  }
+  const double mean = solved > 0 ? double(passes) / solved : 0;
+  INFO(solved << " decisions, " << mean << " passes on average, " << worst << " at worst, "
+              << first_passes << " for a piece's first");
+  REQUIRE(progress.lastStatus() == control::ProgressStatus::kFinished);
+  CHECK(first_decisions == 2);
+  CHECK(first_passes == 0);
+  CHECK(mean < 1.5);
+  CHECK(worst <= 30);
+}
+
 TEST_CASE("the progress waits for a vehicle held back: the window at most max_lead ahead",
           "[control][progress]") {
   static route::RoutePlan plan;

@@ -120,13 +120,16 @@ void ProgressMpc<Scalar>::nextPiece() {
 }
 
 template <typename Scalar>
-void ProgressMpc<Scalar>::fillWindow(Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
+void ProgressMpc<Scalar>::fillWindow(Walker& walk,
+                                     Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
                                      Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps) const {
-  int hint = 0;  // the stages walk the piece forward
+  const route::Point3& anchor = walk.anchor();
+  const Eigen::Vector3d anchor_m(anchor.x, anchor.y, anchor.z);
+  typename Walker::Vector3 position_rel = Walker::Vector3::Zero(), tangent = position_rel;
   for (int k = 0; k <= kHorizon; ++k) {
-    const route::PieceSample s = path_.sample(piece_, plan_(0, k), &hint);
-    position_m.col(k) = progress_detail::toEigen(s.position_m);
-    velocity_mps.col(k) = progress_detail::toEigen(s.tangent) * plan_(1, k);
+    walk.point(Scalar(plan_(0, k) - walk.anchorSigmaM()), position_rel, tangent);
+    position_m.col(k) = anchor_m + position_rel.template cast<double>();
+    velocity_mps.col(k) = (tangent * Scalar(plan_(1, k))).template cast<double>();
   }
 }
 
@@ -148,9 +151,10 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
   const bool finished = piece_ + 1 == path_.numPieces() &&
                         sigma_ >= piece.length_m - progress_detail::kDoneM &&
                         speed_ <= progress_detail::kDoneMps;
+  Walker walk;
   if (!released || finished) {
     restWindow();
-    fillWindow(position_m, velocity_mps);
+    if (walk.begin(path_, piece_, sigma_)) fillWindow(walk, position_m, velocity_mps);
     status_ = finished ? ProgressStatus::kFinished : ProgressStatus::kWaiting;
     return status_;
   }
@@ -158,9 +162,13 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
   // The abscissa in the QP is relative to the window's start (x_0 has sigma 0), as the vehicle's
   // positions are relative to the vehicle: a leg is tens of kilometres, too many for float.
   qp_.x0 << Scalar(0), Scalar(speed_), Scalar(accel_);
-  setStageLimits(piece);
+  if (!walk.begin(path_, piece_, sigma_)) {
+    status_ = ProgressStatus::kNoPath;
+    return status_;
+  }
+  setStageLimits(piece, walk);
   solveAndDecide();
-  fillWindow(position_m, velocity_mps);
+  fillWindow(walk, position_m, velocity_mps);
   return status_;
 }
 
@@ -209,15 +217,26 @@ void ProgressMpc<Scalar>::waitForVehicle(const Eigen::Vector3d& p_m, const Eigen
 }
 
 template <typename Scalar>
-void ProgressMpc<Scalar>::setStageLimits(const route::PathPiece& piece) {
+void ProgressMpc<Scalar>::setStageLimits(const route::PathPiece& piece, Walker& walk) {
   // Each stage's limits where the last decision put it (its prediction, shifted), or where the
-  // present speed would take it.
-  const double inf = std::numeric_limits<double>::infinity();
-  int hint = 0;  // the stages walk the piece forward
+  // present speed would take it; in the QP's precision, relative to the window's start.
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  const Scalar ahead_m = Scalar(piece.length_m - sigma_);
+  const Scalar decel_share = Scalar(config_.decel_share);
+  const Scalar ramp_per_stage = Scalar(config_.reference_share * ts_s_);
+  const Scalar v_economic = Scalar(v_economic_mps_);
+  const Scalar q_speed = Scalar(config_.q_speed);
+  // The speed bound is not taken below the speed at which a piece counts as flown. Near the stop
+  // the envelope falls to zero as the square root of the distance left, so a millimetre's change
+  // in a stage's prediction moves its bound by centimetres a second and the rows at rest flip
+  // between the speed's bound and the abscissa's from one period to the next, each flip dozens
+  // of solver passes. The stop itself is the abscissa's row,
+  // and the target still follows the envelope down to rest.
+  const Scalar creep_mps = Scalar(progress_detail::kDoneMps);
   // The speed the target may reach by each stage, speeding up at reference_share of the bound
   // from the present speed: without it the target is the economic speed at once and every stage
   // of a speed-up holds its acceleration row.
-  double v_ramp_mps = speed_;
+  Scalar v_ramp_mps = Scalar(speed_);
   for (int k = 1; k <= kHorizon; ++k) {
     double sigma_bar = sigma_ + speed_ * k * ts_s_;
     if (have_plan_) {
@@ -226,25 +245,26 @@ void ProgressMpc<Scalar>::setStageLimits(const route::PathPiece& piece) {
                       ? plan_(0, src)
                       : plan_(0, kHorizon) + plan_(1, kHorizon) * (src - kHorizon) * ts_s_;
     }
-    if (sigma_bar > piece.length_m) sigma_bar = piece.length_m;
-    if (sigma_bar < sigma_) sigma_bar = sigma_;
-    double v_brake = 0, accel_limit = 0;
-    path_.limitsAt(piece_, sigma_bar, v_brake, accel_limit, &hint);
+    Scalar ds_bar = Scalar(sigma_bar - sigma_);
+    if (ds_bar > ahead_m) ds_bar = ahead_m;
+    if (ds_bar < Scalar(0)) ds_bar = Scalar(0);
+    Scalar v_brake = 0, accel_limit = 0;
+    walk.limits(ds_bar, v_brake, accel_limit);
     // Planned within the same share of the acceleration limit as the braking: the vehicle
     // follows its reference a little late and catches up, beyond what the reference asks.
-    const double a_limit = config_.decel_share * accel_limit;
-    v_ramp_mps += config_.reference_share * a_limit * ts_s_;
-    double v_target = v_brake < v_economic_mps_ ? v_brake : v_economic_mps_;
+    const Scalar a_limit = decel_share * accel_limit;
+    v_ramp_mps += ramp_per_stage * a_limit;
+    Scalar v_target = v_brake < v_economic ? v_brake : v_economic;
     if (v_ramp_mps < v_target) v_target = v_ramp_mps;
     const int col = k - 1;
-    qp_.x_lower(0, col) = Scalar(-inf);
-    qp_.x_upper(0, col) = Scalar(piece.length_m - sigma_);
+    qp_.x_lower(0, col) = -inf;
+    qp_.x_upper(0, col) = ahead_m;
     qp_.x_lower(1, col) = Scalar(0);
-    qp_.x_upper(1, col) = Scalar(v_brake);
-    qp_.x_lower(2, col) = Scalar(-a_limit);
-    qp_.x_upper(2, col) = Scalar(a_limit);
+    qp_.x_upper(1, col) = v_brake > creep_mps ? v_brake : creep_mps;
+    qp_.x_lower(2, col) = -a_limit;
+    qp_.x_upper(2, col) = a_limit;
     qp_.q_linear(0, k) = Scalar(0);
-    qp_.q_linear(1, k) = Scalar(-config_.q_speed * v_target);
+    qp_.q_linear(1, k) = -q_speed * v_target;
     qp_.q_linear(2, k) = Scalar(0);
   }
 }

@@ -276,6 +276,58 @@ double ProgressPath::elementAt(const PathPiece& p, int e, double s_m, Point3& po
   return v_limit;
 }
 
+int ProgressPath::numElements(int i) const {
+  return plan_ != nullptr && i >= 0 && i < count_ ? elementCount(pieces_[i]) : 0;
+}
+
+void ProgressPath::element(int i, int e, PathElement& out) const {
+  out = PathElement{};
+  const int elements = numElements(i);
+  if (elements == 0) return;
+  const PathPiece& p = pieces_[i];
+  e = e < 0 ? 0 : e >= elements ? elements - 1 : e;
+  elementSpan(p, e, out.start_m, out.length_m);
+  elementLimits(p, e, out.v_limit_mps, out.accel_mps2, out.v_exit_mps, &out.own_accel_mps2);
+  // The same geometry as elementAt's, written as a shape and its origin.
+  if (e == 1 || e == elements - 2) {
+    const BlendArc& b = e == 1 ? p.top_of_climb : p.top_of_descent;
+    if (b.radius_m > 0) {
+      out.shape = PathElement::Shape::kArc;
+      out.origin = add(b.start, scale(b.normal, b.radius_m));
+      out.dir = b.dir;
+      out.normal = b.normal;
+      out.radius_m = b.radius_m;
+      return;
+    }
+    const Primitive& q = plan_->primitive(e == 1 ? p.climb : p.last_cruise);
+    out.shape = PathElement::Shape::kPoint;
+    out.origin = lineEnd(q);
+    out.dir = q.dir;
+    return;
+  }
+  int j = p.climb;
+  double along0 = 0;  // where the element starts along its primitive
+  if (e == elements - 1) {
+    j = p.descent;
+    along0 = p.top_of_descent.cut_m;
+  } else if (e >= 2) {
+    j = p.first_cruise + e - 2;
+    if (j == p.first_cruise) along0 = p.top_of_climb.cut_m;
+  }
+  const Primitive& q = plan_->primitive(j);
+  out.dir = q.dir;
+  if (q.kind == PrimitiveKind::kLine) {
+    out.shape = PathElement::Shape::kLine;
+    out.origin = add(q.start, scale(q.dir, along0));
+  } else {
+    out.shape = PathElement::Shape::kArc;
+    out.origin = add(q.start, scale(q.normal, q.radius_m));
+    out.normal = q.normal;
+    out.radius_m = q.radius_m;
+    out.angle0_rad = along0 / q.radius_m;
+  }
+}
+
 int ProgressPath::findElement(const PathPiece& p, double sigma_m, double& start_m, double& length_m,
                               int* hint) const {
   const int elements = elementCount(p);

@@ -43,6 +43,7 @@
 #include <cstdint>
 
 #include "airtube/firmware/control/mpc_config.hpp"
+#include "airtube/firmware/route/path_walker.hpp"
 #include "airtube/firmware/route/progress_path.hpp"
 #include "airtube/firmware/solver/flight_solver.hpp"
 
@@ -122,11 +123,13 @@ class ProgressMpc {
   void restWindow();
   /// step: a window too far ahead of the vehicle's own progress waits for it.
   void waitForVehicle(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps);
+  using Walker = route::PathWalker<Scalar>;
   /// step: each stage's bounds and speed target, where the stage will be.
-  void setStageLimits(const route::PathPiece& piece);
+  void setStageLimits(const route::PathPiece& piece, Walker& walk);
   /// step: the solve, and the decision it gives (or the fallback's).
   void solveAndDecide();
-  void fillWindow(Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
+  /// The window's points and velocities at the decision's stages.
+  void fillWindow(Walker& walk, Eigen::Matrix<double, 3, kHorizon + 1>& position_m,
                   Eigen::Matrix<double, 3, kHorizon + 1>& velocity_mps) const;
   void nextPiece();
 

@@ -20,6 +20,8 @@
 ///
 /// No heap: capacities are compile-time constants, every loop is bounded by them.
 
+#include <cstdint>
+
 #include "airtube/firmware/route/route_plan.hpp"
 
 namespace airtube::route {
@@ -63,6 +65,25 @@ struct PieceSample {
   double accel_limit_mps2 = 0;  ///< along the track, from the plan's and the comfort limits
 };
 
+/// One element of a piece, whole: where it lies along the piece, its limits and its shape. What a
+/// walk along the piece in another precision (route/path_walker.hpp) needs to take it over.
+struct PathElement {
+  enum class Shape : std::uint8_t {
+    kLine,   ///< origin + s dir
+    kArc,    ///< about origin (the centre): origin - radius cos(a) normal + radius sin(a) dir,
+             ///< a = angle0 + s / radius
+    kPoint,  ///< a corner flown through rest: origin, its tangent dir
+  };
+  Shape shape = Shape::kPoint;
+  double start_m = 0, length_m = 0;  ///< along the piece; s in [0, length]
+  Point3 origin, dir, normal;
+  double radius_m = 0, angle0_rad = 0;
+  double v_limit_mps = 0;
+  double accel_mps2 = 0;      ///< braking limit (the decel share of its own)
+  double v_exit_mps = 0;      ///< the envelope's speed at its end
+  double own_accel_mps2 = 0;  ///< its acceleration limit along the track (sample()'s)
+};
+
 /// The comfort and speed limits a progress decision keeps (all > 0). The defaults are those of
 /// the plan's own speed profile (PlanLimits), so that a contouring flight and a tracking flight
 /// are held to the same numbers; the jerk limit is the one the plan does not have.
@@ -102,6 +123,10 @@ class ProgressPath {
   /// one search for the element and no geometry: what the progress QP asks of every stage.
   void limitsAt(int i, double sigma_m, double& v_brake_mps, double& accel_limit_mps2,
                 int* hint = nullptr) const;
+  /// Elements of piece i (0 when there is no such piece), and element e of it (clamped to them),
+  /// as sample() and limitsAt() compute with it.
+  int numElements(int i) const;
+  void element(int i, int e, PathElement& out) const;
   /// The share of the acceleration limits the braking envelope plans with (build's argument).
   double decelShare() const { return decel_share_; }
 
