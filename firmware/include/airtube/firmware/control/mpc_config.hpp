@@ -79,11 +79,11 @@ struct ProgressConfig {
   route::ProgressLimits limits;
   double time_energy_weight = 1.0;  ///< 0: minimum energy ... 1: minimum time
   double max_lead_m = 20;           ///< the window's start at most this far ahead of the vehicle
-  /// Share of the acceleration limits the progress plans with, accelerating and braking. The
-  /// vehicle follows its reference a little late and catches up beyond what the reference asks:
-  /// on the bay route at 0.95 its peaks were 2.11 m/s^2 along a level track (limit 2) and 1.07
-  /// vertical (limit 1); at 0.85 they are 1.88 and 0.95.
-  double decel_share = 0.85;
+  /// Share of the acceleration limits the progress QP's acceleration bound holds. The vehicle
+  /// follows its reference a little late and catches up beyond what the reference asks, so the
+  /// reference is planned below the limits: at reference_share of this bound. The flown peaks
+  /// against the limits are in docs/path-frame-and-contouring.md ("The comfort limits").
+  double decel_share = 0.95;
   /// Share of that bound (decel_share of the limit) the decision's own shape plans with: the
   /// braking envelope (route/progress_path.hpp) and the speed target's ramp from the present
   /// speed (progress_mpc.hpp). What is left is the QP's room for the jerk-limited turns into and
