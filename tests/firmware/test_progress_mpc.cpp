@@ -54,6 +54,17 @@ TEST_CASE("the economic speed minimises energy plus the time's value per metre",
   CHECK_FALSE(control::progressConfigValid(c));
   c.time_energy_weight = NAN;
   CHECK_FALSE(control::progressConfigValid(c));
+  // The reference's share of the bound: at most all of it, at least half.
+  control::ProgressConfig share;
+  CHECK(control::progressConfigValid(share));
+  for (const double bad : {0.49, 1.01, double(NAN)}) {
+    share.reference_share = bad;
+    CHECK_FALSE(control::progressConfigValid(share));
+  }
+  share.reference_share = 1.0;
+  CHECK(control::progressConfigValid(share));
+  share.reference_share = 0.5;
+  CHECK(control::progressConfigValid(share));
 }
 
 TEST_CASE(
