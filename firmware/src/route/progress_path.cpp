@@ -328,6 +328,13 @@ void ProgressPath::element(int i, int e, PathElement& out) const {
   }
 }
 
+int ProgressPath::elementHolding(int i, double sigma_m) const {
+  if (numElements(i) == 0) return 0;
+  const PathPiece& p = pieces_[i];
+  double start = 0, length = 0;
+  return findElement(p, maxOf(0.0, minOf(p.length_m, sigma_m)), start, length);
+}
+
 int ProgressPath::findElement(const PathPiece& p, double sigma_m, double& start_m, double& length_m,
                               int* hint) const {
   const int elements = elementCount(p);

@@ -37,9 +37,9 @@ class PathWalker {
     ds_max_ = Scalar(length - sigma0_m_);
     const PieceSample here = path.sample(piece, sigma0_m_);
     anchor_ = here.position_m;
-    load(0);
-    // The element holding the anchor, found forward from the piece's start.
-    seek(Scalar(0));
+    // The element holding the anchor, found by its span alone (a walk from the piece's start
+    // would take every element before it over, arcs' trigonometry and all).
+    load(path.elementHolding(piece, sigma0_m_));
     return true;
   }
 

@@ -127,6 +127,9 @@ class ProgressPath {
   /// as sample() and limitsAt() compute with it.
   int numElements(int i) const;
   void element(int i, int e, PathElement& out) const;
+  /// The element of piece i that holds sigma_m (clamped), as sample() finds it; 0 when there is
+  /// no such piece. O(elements of the piece), no geometry.
+  int elementHolding(int i, double sigma_m) const;
   /// The share of the acceleration limits the braking envelope plans with (build's argument).
   double decelShare() const { return decel_share_; }
 
