@@ -575,7 +575,8 @@ PY
     ;;
   pil_m4f)
     # The second flight computer: the float image on the STM32F405 (Cortex-M4F, QEMU
-    # netduinoplus2) flies the short route processor in the loop. Its outcome must be the host
+    # netduinoplus2) flies the short route processor in the loop, with each controller. The
+    # tracking flight's outcome must be the host
     # float flight's: completed at the same step, in the tube, the same stops, the trajectory
     # within centimetres (the rounding of the M4F's fused multiply-adds differs from the host's,
     # so a DShot word may differ by one step late in the flight).
@@ -603,6 +604,19 @@ PY
       --budget "$src/tools/m7-bench-budget.json" >"$work/m7-bench.out" 2>&1 ||
       fail "over the budget: $(cat "$work/m7-bench.out")"
     grep "memory RAM\|memory CCM\|stack peak" "$work/m7-bench.out"
+    # The contouring controller on the same board (the short route in a 10 m tube, the progress
+    # decided and its path walked in float on the board): inside the path-frame tube, and every
+    # step within the contouring budget of its phase.
+    fly --out "$work/m4f-contouring" --pil --board netduinoplus2 --fw-image "$image" \
+      --tube-radius 10 --controller contouring
+    [[ $(report "$work/m4f-contouring" "['completed']") == True ]] ||
+      fail "the M4F contouring flight did not complete"
+    [[ $(report "$work/m4f-contouring" "['path_frame']['tube_violation_steps']") == 0 ]] ||
+      fail "the M4F contouring flight left the path-frame tube"
+    "$src/tools/m7-bench" --controller contouring --from-run "netduinoplus2-float=$work/m4f-contouring" \
+      --budget "$src/tools/m7-bench-budget.json" >"$work/m7-bench-contouring.out" 2>&1 ||
+      fail "the contouring flight over the budget: $(cat "$work/m7-bench-contouring.out")"
+    grep "netduinoplus2-float: " "$work/m7-bench-contouring.out"
     ;;
   sim_restart)
     # The simulator dies on the ground (it hangs in the arming sequence, then is killed) and a
