@@ -12,14 +12,16 @@
 ///   min  sum_k  1/2 q_v (v_k - v_target_k)^2 + 1/2 q_a a_k^2 + 1/2 r_j j_k^2
 ///   s.t. |j_k| <= j_max                                       (hard)
 ///        sigma_k <= length                                    (exact L1 penalty)
-///        0 <= v_k <= v_brake(sigma_bar_k)                     (exact L1 penalty)
+///        0 <= v_k <= max(v_brake(sigma_bar_k), v_creep)       (exact L1 penalty)
 ///        |a_k| <= a_max(sigma_bar_k)                          (exact L1 penalty)
 ///
 /// sigma_bar_k is the last solution's prediction of stage k (shifted one period): the limits are
-/// those of where the stage will be. v_brake (route/progress_path.hpp) is the speed from which the
-/// rest of the piece can still be flown within its limits and brought to rest at its end: the
-/// horizon (3.5 s) is shorter than a braking from cruise (25 s), so the stop must be foreseen by
-/// the bound, not by the horizon.
+/// those of where the stage will be. v_creep is the speed below which a piece counts as flown: the
+/// stop is the abscissa's row, so the speed's need not follow the envelope's square root to zero
+/// (where a stage's prediction moving by a millimetre moves its bound by centimetres a second).
+/// v_brake (route/progress_path.hpp) is the speed from which the rest of the piece can still be
+/// flown within its limits and brought to rest at its end: the horizon is shorter than a braking
+/// from cruise, so the stop must be foreseen by the bound, not by the horizon.
 ///
 /// The trade between trip time and energy is one weight w in [0, 1] (time_energy_weight): the trip
 /// costs E + lambda T, energy plus lambda times the time, with lambda = w / (1 - w) P_hover. Per
