@@ -151,21 +151,26 @@ ProgressStatus ProgressMpc<Scalar>::step(const Eigen::Vector3d& p_m, const Eigen
   const bool finished = piece_ + 1 == path_.numPieces() &&
                         sigma_ >= piece.length_m - progress_detail::kDoneM &&
                         speed_ <= progress_detail::kDoneMps;
+  // The walk along the piece from the window's start: the path there and at every stage.
   Walker walk;
-  if (!released || finished) {
-    restWindow();
-    if (walk.begin(path_, piece_, sigma_)) fillWindow(walk, position_m, velocity_mps);
-    status_ = finished ? ProgressStatus::kFinished : ProgressStatus::kWaiting;
-    return status_;
-  }
-  waitForVehicle(p_m, v_mps);
-  // The abscissa in the QP is relative to the window's start (x_0 has sigma 0), as the vehicle's
-  // positions are relative to the vehicle: a leg is tens of kilometres, too many for float.
-  qp_.x0 << Scalar(0), Scalar(speed_), Scalar(accel_);
   if (!walk.begin(path_, piece_, sigma_)) {
     status_ = ProgressStatus::kNoPath;
     return status_;
   }
+  if (!released || finished) {
+    restWindow();
+    fillWindow(walk, position_m, velocity_mps);
+    status_ = finished ? ProgressStatus::kFinished : ProgressStatus::kWaiting;
+    return status_;
+  }
+  // A window moved back to wait for the vehicle starts its walk again from where it now starts.
+  if (waitForVehicle(walk, p_m, v_mps) && !walk.begin(path_, piece_, sigma_)) {
+    status_ = ProgressStatus::kNoPath;
+    return status_;
+  }
+  // The abscissa in the QP is relative to the window's start (x_0 has sigma 0), as the vehicle's
+  // positions are relative to the vehicle: a leg is tens of kilometres, too many for float.
+  qp_.x0 << Scalar(0), Scalar(speed_), Scalar(accel_);
   setStageLimits(piece, walk);
   solveAndDecide();
   fillWindow(walk, position_m, velocity_mps);
@@ -201,19 +206,20 @@ void ProgressMpc<Scalar>::restWindow() {
 }
 
 template <typename Scalar>
-void ProgressMpc<Scalar>::waitForVehicle(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps) {
-  // The vehicle's own progress: its projection on the path's tangent at the window's start. A
-  // window more than max_lead_m ahead of it waits for it.
-  const route::PieceSample here = path_.sample(piece_, sigma_);
-  const Eigen::Vector3d tangent = progress_detail::toEigen(here.tangent);
-  const double sigma_vehicle =
-      sigma_ + tangent.dot(p_m - progress_detail::toEigen(here.position_m));
-  if (sigma_ > sigma_vehicle + config_.max_lead_m) {
-    sigma_ = sigma_vehicle + config_.max_lead_m > 0 ? sigma_vehicle + config_.max_lead_m : 0.0;
-    const double along = tangent.dot(v_mps);
-    if (speed_ > along) speed_ = along > 0 ? along : 0.0;
-    if (accel_ > 0) accel_ = 0;
-  }
+bool ProgressMpc<Scalar>::waitForVehicle(Walker& walk, const Eigen::Vector3d& p_m,
+                                         const Eigen::Vector3d& v_mps) {
+  // The vehicle's own progress: its projection on the path's tangent at the window's start (the
+  // walk's anchor). A window more than max_lead_m ahead of it waits for it.
+  typename Walker::Vector3 at_start = Walker::Vector3::Zero(), tangent_s = at_start;
+  walk.point(Scalar(0), at_start, tangent_s);
+  const Eigen::Vector3d tangent = tangent_s.template cast<double>();
+  const double sigma_vehicle = sigma_ + tangent.dot(p_m - progress_detail::toEigen(walk.anchor()));
+  if (!(sigma_ > sigma_vehicle + config_.max_lead_m)) return false;
+  sigma_ = sigma_vehicle + config_.max_lead_m > 0 ? sigma_vehicle + config_.max_lead_m : 0.0;
+  const double along = tangent.dot(v_mps);
+  if (speed_ > along) speed_ = along > 0 ? along : 0.0;
+  if (accel_ > 0) accel_ = 0;
+  return true;
 }
 
 template <typename Scalar>

@@ -123,9 +123,10 @@ class ProgressMpc {
   void advanceWindowStart();
   /// The decision: at rest where the window starts.
   void restWindow();
-  /// step: a window too far ahead of the vehicle's own progress waits for it.
-  void waitForVehicle(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps);
   using Walker = route::PathWalker<Scalar>;
+  /// step: a window too far ahead of the vehicle's own progress waits for it (true: it moved).
+  [[nodiscard]] bool waitForVehicle(Walker& walk, const Eigen::Vector3d& p_m,
+                                    const Eigen::Vector3d& v_mps);
   /// step: each stage's bounds and speed target, where the stage will be.
   void setStageLimits(const route::PathPiece& piece, Walker& walk);
   /// step: the solve, and the decision it gives (or the fallback's).
