@@ -17,16 +17,6 @@ Point3 lineEnd(const Primitive& p) {
   return add(p.start, scale(p.dir, p.length_m));
 }
 
-/// Position and tangent of an arc (start, dir, normal toward the centre, radius) at s.
-void arcAt(const Point3& start, const Point3& dir, const Point3& normal, double radius, double s,
-           Point3& position, Point3& tangent) {
-  const double angle = s / radius;
-  const Point3 center = add(start, scale(normal, radius));
-  position = add(
-      center, add(scale(normal, -radius * std::cos(angle)), scale(dir, radius * std::sin(angle))));
-  tangent = add(scale(normal, std::sin(angle)), scale(dir, std::cos(angle)));
-}
-
 /// A vertical line of the plan: up (+1) or down (-1).
 bool verticalLine(const Primitive& p, double sign) {
   return p.kind == PrimitiveKind::kLine && p.dir.z * sign > 1 - 1e-9;
@@ -239,56 +229,24 @@ void ProgressPath::elementLimits(const PathPiece& p, int e, double& v_limit, dou
   if (own_accel != nullptr) *own_accel = accel / decel_share_;
 }
 
-double ProgressPath::elementAt(const PathPiece& p, int e, double s_m, Point3& position,
-                               Point3& tangent) const {
-  const int elements = elementCount(p);
-  double v_limit = 0, accel = 0, v_exit = 0;
-  elementLimits(p, e, v_limit, accel, v_exit);
-  if (e == 1 || e == elements - 2) {
-    const BlendArc& b = e == 1 ? p.top_of_climb : p.top_of_descent;
-    if (b.radius_m > 0) {
-      arcAt(b.start, b.dir, b.normal, b.radius_m, s_m, position, tangent);
-      return v_limit;
-    }
-    // No blend: the corner itself (the end of the line before it).
-    const Primitive& q = plan_->primitive(e == 1 ? p.climb : p.last_cruise);
-    position = lineEnd(q);
-    tangent = q.dir;
-    return v_limit;
-  }
-  int j = p.climb;
-  double along = s_m;
-  if (e == elements - 1) {
-    j = p.descent;
-    along = p.top_of_descent.cut_m + s_m;
-  } else if (e >= 2) {
-    j = p.first_cruise + e - 2;
-    if (j == p.first_cruise) along += p.top_of_climb.cut_m;
-  }
-  const Primitive& q = plan_->primitive(j);
-  along = maxOf(0.0, minOf(q.length_m, along));
-  if (q.kind == PrimitiveKind::kLine) {
-    position = add(q.start, scale(q.dir, along));
-    tangent = q.dir;
-  } else {
-    arcAt(q.start, q.dir, q.normal, q.radius_m, along, position, tangent);
-  }
-  return v_limit;
-}
-
 int ProgressPath::numElements(int i) const {
   return plan_ != nullptr && i >= 0 && i < count_ ? elementCount(pieces_[i]) : 0;
 }
 
 void ProgressPath::element(int i, int e, PathElement& out) const {
-  out = PathElement{};
   const int elements = numElements(i);
-  if (elements == 0) return;
-  const PathPiece& p = pieces_[i];
-  e = e < 0 ? 0 : e >= elements ? elements - 1 : e;
+  if (elements == 0) {
+    out = PathElement{};
+    return;
+  }
+  elementOf(pieces_[i], e < 0 ? 0 : e >= elements ? elements - 1 : e, out);
+}
+
+void ProgressPath::elementOf(const PathPiece& p, int e, PathElement& out) const {
+  out = PathElement{};
+  const int elements = elementCount(p);
   elementSpan(p, e, out.start_m, out.length_m);
   elementLimits(p, e, out.v_limit_mps, out.accel_mps2, out.v_exit_mps, &out.own_accel_mps2);
-  // The same geometry as elementAt's, written as a shape and its origin.
   if (e == 1 || e == elements - 2) {
     const BlendArc& b = e == 1 ? p.top_of_climb : p.top_of_descent;
     if (b.radius_m > 0) {
@@ -297,35 +255,58 @@ void ProgressPath::element(int i, int e, PathElement& out) const {
       out.dir = b.dir;
       out.normal = b.normal;
       out.radius_m = b.radius_m;
+      out.along_end_m = b.length_m;
       return;
     }
+    // No blend: the corner itself (the end of the line before it).
     const Primitive& q = plan_->primitive(e == 1 ? p.climb : p.last_cruise);
     out.shape = PathElement::Shape::kPoint;
     out.origin = lineEnd(q);
     out.dir = q.dir;
     return;
   }
+  // A line or arc of the plan, its start cut by a blend where one rounds the corner before it.
   int j = p.climb;
-  double along0 = 0;  // where the element starts along its primitive
   if (e == elements - 1) {
     j = p.descent;
-    along0 = p.top_of_descent.cut_m;
+    out.along0_m = p.top_of_descent.cut_m;
   } else if (e >= 2) {
     j = p.first_cruise + e - 2;
-    if (j == p.first_cruise) along0 = p.top_of_climb.cut_m;
+    if (j == p.first_cruise) out.along0_m = p.top_of_climb.cut_m;
   }
   const Primitive& q = plan_->primitive(j);
   out.dir = q.dir;
+  out.along_end_m = q.length_m;
   if (q.kind == PrimitiveKind::kLine) {
     out.shape = PathElement::Shape::kLine;
-    out.origin = add(q.start, scale(q.dir, along0));
+    out.origin = q.start;
   } else {
     out.shape = PathElement::Shape::kArc;
     out.origin = add(q.start, scale(q.normal, q.radius_m));
     out.normal = q.normal;
     out.radius_m = q.radius_m;
-    out.angle0_rad = along0 / q.radius_m;
   }
+}
+
+void elementPoint(const PathElement& el, double s_m, Point3& position, Point3& tangent,
+                  Point3* inward) {
+  if (el.shape == PathElement::Shape::kPoint) {
+    position = el.origin;
+    tangent = el.dir;
+    return;
+  }
+  const double along = maxOf(0.0, minOf(el.along_end_m, el.along0_m + s_m));
+  if (el.shape == PathElement::Shape::kLine) {
+    position = add(el.origin, scale(el.dir, along));
+    tangent = el.dir;
+    return;
+  }
+  const double angle = along / el.radius_m;
+  const double c = std::cos(angle), sn = std::sin(angle);
+  position =
+      add(el.origin, add(scale(el.normal, -el.radius_m * c), scale(el.dir, el.radius_m * sn)));
+  tangent = add(scale(el.normal, sn), scale(el.dir, c));
+  if (inward != nullptr) *inward = sub(scale(el.normal, c), scale(el.dir, sn));
 }
 
 int ProgressPath::elementHolding(int i, double sigma_m) const {
@@ -363,12 +344,11 @@ PieceSample ProgressPath::sample(int i, double sigma_m, int* hint) const {
   const PathPiece& p = pieces_[i];
   const double sigma = maxOf(0.0, minOf(p.length_m, sigma_m));
   double start = 0, length = 0;
-  const int e = findElement(p, sigma, start, length, hint);
-  out.speed_limit_mps =
-      elementAt(p, e, maxOf(0.0, minOf(length, sigma - start)), out.position_m, out.tangent);
-  double v_limit = 0, accel = 0, v_exit = 0;
-  elementLimits(p, e, v_limit, accel, v_exit);
-  out.accel_limit_mps2 = accel / decel_share_;
+  PathElement el;
+  elementOf(p, findElement(p, sigma, start, length, hint), el);
+  elementPoint(el, maxOf(0.0, minOf(length, sigma - start)), out.position_m, out.tangent);
+  out.speed_limit_mps = el.v_limit_mps;
+  out.accel_limit_mps2 = el.own_accel_mps2;
   return out;
 }
 

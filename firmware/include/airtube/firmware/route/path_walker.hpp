@@ -109,19 +109,8 @@ class PathWalker {
     origin_ds_ = Scalar(el.start_m + s - sigma0_m_);
     u_min_ = Scalar(-s);
     u_max_ = Scalar(el.length_m - s);
-    Point3 origin = el.origin, dir = el.dir, normal = el.normal;
-    if (shape_ == PathElement::Shape::kLine) {
-      origin = {origin.x + dir.x * s, origin.y + dir.y * s, origin.z + dir.z * s};
-    } else if (shape_ == PathElement::Shape::kArc) {
-      const double angle = el.angle0_rad + s / el.radius_m;
-      const double c = std::cos(angle), sn = std::sin(angle), r = el.radius_m;
-      const Point3& n = el.normal;
-      const Point3& d = el.dir;
-      origin = {origin.x - r * (c * n.x - sn * d.x), origin.y - r * (c * n.y - sn * d.y),
-                origin.z - r * (c * n.z - sn * d.z)};
-      dir = {sn * n.x + c * d.x, sn * n.y + c * d.y, sn * n.z + c * d.z};
-      normal = {c * n.x - sn * d.x, c * n.y - sn * d.y, c * n.z - sn * d.z};
-    }
+    Point3 origin, dir, normal;
+    elementPoint(el, s, origin, dir, &normal);
     origin_ << Scalar(origin.x - anchor_.x), Scalar(origin.y - anchor_.y),
         Scalar(origin.z - anchor_.z);
     dir_ << Scalar(dir.x), Scalar(dir.y), Scalar(dir.z);

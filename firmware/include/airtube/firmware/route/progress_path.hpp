@@ -65,24 +65,33 @@ struct PieceSample {
   double accel_limit_mps2 = 0;  ///< along the track, from the plan's and the comfort limits
 };
 
-/// One element of a piece, whole: where it lies along the piece, its limits and its shape. What a
-/// walk along the piece in another precision (route/path_walker.hpp) needs to take it over.
+/// One element of a piece, whole: where it lies along the piece, its limits and its shape. What
+/// sample() computes a point with, and what a walk along the piece in another precision
+/// (route/path_walker.hpp) takes over.
 struct PathElement {
   enum class Shape : std::uint8_t {
-    kLine,   ///< origin + s dir
-    kArc,    ///< about origin (the centre): origin - radius cos(a) normal + radius sin(a) dir,
-             ///< a = angle0 + s / radius
+    kLine,   ///< origin (the line's start) + a dir
+    kArc,    ///< about origin (its centre): origin - radius (cos t normal - sin t dir), t = a /
+             ///< radius
     kPoint,  ///< a corner flown through rest: origin, its tangent dir
   };
   Shape shape = Shape::kPoint;
-  double start_m = 0, length_m = 0;  ///< along the piece; s in [0, length]
-  Point3 origin, dir, normal;
-  double radius_m = 0, angle0_rad = 0;
+  double start_m = 0, length_m = 0;  ///< along the piece; the local abscissa s is in [0, length]
+  Point3 origin, dir, normal;        ///< normal: an arc's, toward its centre at a = 0
+  double radius_m = 0;
+  /// The abscissa a along the line or arc at s = 0 (what a blend cut off its start), and its end:
+  /// a = along0 + s, held to [0, along_end].
+  double along0_m = 0, along_end_m = 0;
   double v_limit_mps = 0;
   double accel_mps2 = 0;      ///< braking limit (the decel share of its own)
   double v_exit_mps = 0;      ///< the envelope's speed at its end
   double own_accel_mps2 = 0;  ///< its acceleration limit along the track (sample()'s)
 };
+
+/// The point and unit tangent of element `el` at its local abscissa s_m (sample()'s), and for an
+/// arc, when asked, its unit normal toward the centre there.
+void elementPoint(const PathElement& el, double s_m, Point3& position, Point3& tangent,
+                  Point3* inward = nullptr);
 
 /// The comfort and speed limits a progress decision keeps (all > 0). The defaults are those of
 /// the plan's own speed profile (PlanLimits), so that a contouring flight and a tracking flight
@@ -139,8 +148,8 @@ class ProgressPath {
   static int elementCount(const PathPiece& p) { return 4 + p.last_cruise - p.first_cruise + 1; }
   /// Abscissa where element e starts, and its length (m).
   void elementSpan(const PathPiece& p, int e, double& start_m, double& length_m) const;
-  /// Position and tangent at local abscissa s_m of element e; returns its speed limit.
-  double elementAt(const PathPiece& p, int e, double s_m, Point3& position, Point3& tangent) const;
+  /// Element e of piece p, whole (element()'s).
+  void elementOf(const PathPiece& p, int e, PathElement& out) const;
   /// Element e's speed limit, braking acceleration and the envelope's speed at its end, and
   /// when asked its own acceleration limit (the braking one before the decel share).
   void elementLimits(const PathPiece& p, int e, double& v_limit, double& accel, double& v_exit,
